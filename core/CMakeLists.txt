@@ -7,6 +7,7 @@ add_library(galileo_core SHARED
   src/config_yaml.cpp
   src/dynamics.cpp
   src/error.cpp
+  src/gauss_newton.cpp
   src/lgr.cpp
   src/output.cpp
   src/plugin_host.cpp

@@ -28,6 +28,7 @@ galileo_test(core/lgr_test.cpp)
 galileo_test(accuracy/classic_problems_test.cpp LABELS accuracy)
 galileo_test(accuracy/spectral_convergence_test.cpp LABELS accuracy)
 galileo_test(core/transcription_test.cpp)
+galileo_test(core/gauss_newton_test.cpp)
 galileo_test(manifolds/manifold_invariants_test.cpp)
 galileo_test(dynamics/dynamics_conformance_test.cpp)
 

@@ -255,6 +255,12 @@ void apply_option(const std::string& key, const Config& v, Settings* s) {
 // Reads backend_options; false with a located reason on the first bad entry.
 bool parse_settings(const SolverOptions& options, Settings* s, std::string* error) {
   if (!options.is_valid(error)) return false;
+  if (options.hessian != galileo::HessianStrategy::kExact) {
+    *error = "ceres chooses its curvature itself: solver.hessian must be exact, not " +
+             galileo::to_string(options.hessian) +
+             " (backend_options: {curvature: gauss_newton} drops the Lagrangian's)";
+    return false;
+  }
   const Config& bo = options.backend_options;
   if (bo.is_null()) return true;
   if (!bo.is_map()) {

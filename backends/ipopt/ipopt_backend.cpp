@@ -230,6 +230,10 @@ class IpoptBackend final : public galileo::NlpBackend {
     o.SetIntegerValue("max_iter", options.max_iterations);
     o.SetNumericValue("tol", options.tolerance);
     o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+    // Gauss-Newton arrives as the Nlp's Hessian (see solve_problem); limited-memory is
+    // Ipopt's own L-BFGS.
+    if (options.hessian == galileo::HessianStrategy::kLimitedMemory)
+      o.SetStringValue("hessian_approximation", "limited-memory");
     const Config& bo = options.backend_options;
     if (bo.is_null()) return true;
     if (!bo.is_map()) {

@@ -115,6 +115,11 @@ void read_option(const std::string& key, const Config& v, Settings* s) {
 // Generic and backend options; false with a located reason on the first bad one.
 bool read_settings(const SolverOptions& options, Settings* s, std::string* error) {
   if (!options.is_valid(error)) return false;
+  if (options.hessian != galileo::HessianStrategy::kExact) {
+    *error = "nlopt's algorithms use no Hessian (they build their own quasi-Newton model): "
+             "solver.hessian must be exact, not " + galileo::to_string(options.hessian);
+    return false;
+  }
   const Config& bo = options.backend_options;
   if (bo.is_null()) return true;
   if (!bo.is_map()) {

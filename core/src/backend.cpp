@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "galileo/core/error.hpp"
+
 namespace galileo {
 
 std::string to_string(SolverStatus status) {
@@ -31,6 +33,24 @@ std::string to_string(SolverStatus status) {
       return "failure";
   }
   return "failure";
+}
+
+std::string to_string(HessianStrategy h) {
+  switch (h) {
+    case HessianStrategy::kExact: return "exact";
+    case HessianStrategy::kGaussNewton: return "gauss-newton";
+    case HessianStrategy::kLimitedMemory: return "limited-memory";
+  }
+  return "?";
+}
+
+HessianStrategy hessian_strategy_from_string(const std::string& name) {
+  if (name == "exact") return HessianStrategy::kExact;
+  if (name == "gauss-newton") return HessianStrategy::kGaussNewton;
+  if (name == "limited-memory") return HessianStrategy::kLimitedMemory;
+  throw Error("unknown Hessian strategy '" + name + "'" +
+              did_you_mean(name, {"exact", "gauss-newton", "limited-memory"}) +
+              " (exact, gauss-newton or limited-memory)");
 }
 
 bool SolverOptions::is_valid(std::string* error) const {

@@ -188,6 +188,13 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     o.tolerance = s->get("tolerance", o.tolerance);
     o.constraint_tolerance = s->get("constraint_tolerance", o.constraint_tolerance);
     if (const Config* t = s->find("time_limit")) o.time_limit_s = t->as_bound(kInfinity);
+    if (const Config* h = s->find("hessian")) {
+      try {
+        o.hessian = hessian_strategy_from_string(h->as_string());
+      } catch (const Error& e) {
+        h->fail(e.what());
+      }
+    }
     std::string why;
     if (!o.is_valid(&why)) s->fail(why);
   }

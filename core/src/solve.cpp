@@ -1,5 +1,8 @@
 #include "galileo/core/solve.hpp"
 
+#include "galileo/core/error.hpp"
+#include "galileo/core/gauss_newton.hpp"
+
 namespace galileo {
 
 SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
@@ -7,7 +10,20 @@ SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
   LgrTranscription nlp(problem);
   SolveResult r;
   r.counts = nlp.counts();
-  r.summary = backend.solve(nlp, options, &r.solution);
+  if (options.hessian == HessianStrategy::kGaussNewton) {
+    // Gauss-Newton drops every cost that is not a sum of squares: refuse such problems.
+    GaussNewtonNlp gn(nlp);
+    std::vector<double> x0(nlp.num_variables());
+    nlp.initial_point(x0.data());
+    double mismatch = 0;
+    if (gn.objective_mismatch(x0.data(), &mismatch) && mismatch > 1e-9)
+      throw Error("hessian: gauss-newton needs every cost to be a sum of squares (the built-in "
+                  "quadratic costs); this problem's objective differs from 1/2 |r|^2 by a "
+                  "relative " + std::to_string(mismatch) + " at the initial guess");
+    r.summary = backend.solve(gn, options, &r.solution);
+  } else {
+    r.summary = backend.solve(nlp, options, &r.solution);
+  }
   std::vector<double>& x = r.solution.x;
   if (static_cast<int>(x.size()) != nlp.num_variables()) {
     x.resize(nlp.num_variables());

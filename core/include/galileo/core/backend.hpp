@@ -42,6 +42,14 @@ struct IterationInfo {
   double elapsed_s = 0.0;
 };
 
+/// How the backend gets the Hessian of the Lagrangian: exact second derivatives (AD), the
+/// Gauss-Newton matrix of the least-squares costs (galileo/core/gauss_newton.hpp), or the
+/// solver's own limited-memory quasi-Newton update (backends that have one).
+enum class HessianStrategy { kExact, kGaussNewton, kLimitedMemory };
+GALILEO_API std::string to_string(HessianStrategy h);
+/// "exact", "gauss-newton" or "limited-memory"; throws Error otherwise.
+GALILEO_API HessianStrategy hessian_strategy_from_string(const std::string& name);
+
 /// Options every backend honours. Backend-specific settings go in backend_options, which
 /// each backend validates before a solve (an unknown option is an error, never ignored).
 struct GALILEO_API SolverOptions {
@@ -51,6 +59,7 @@ struct GALILEO_API SolverOptions {
   double constraint_tolerance = 1e-8;  ///< Absolute constraint violation accepted.
   /// 0 quiet; 1 calls on_iteration; 2 also lets the backend print its own log.
   int verbosity = 0;
+  HessianStrategy hessian = HessianStrategy::kExact;
   /// Called once per iteration; returning false stops the solve (status kInterrupted).
   std::function<bool(const IterationInfo&)> on_iteration;
   /// When set and true, the solve stops at the next iteration (status kInterrupted).

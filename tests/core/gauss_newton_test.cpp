@@ -1,0 +1,112 @@
+// The Gauss-Newton Hessian: equal to the exact one where the residuals and constraints are
+// linear, the same optimum as the exact Hessian where they are not, and refused for costs
+// that are not sums of squares.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "galileo/core/gauss_newton.hpp"
+#include "testing/testing.hpp"
+
+namespace galileo {
+namespace {
+
+// Dense lower triangle of a triplet Hessian.
+Eigen::MatrixXd dense(Nlp& nlp, const double* x, const std::vector<double>& lambda) {
+  const int nnz = nlp.hessian_nonzeros(), n = nlp.num_variables();
+  std::vector<int> r(nnz), c(nnz);
+  std::vector<double> v(nnz);
+  nlp.hessian_structure(r.data(), c.data());
+  EXPECT_TRUE(nlp.hessian(x, 0.7, lambda.data(), v.data()));
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < nnz; ++k) {
+    EXPECT_GE(r[k], c[k]);
+    H(r[k], c[k]) += v[k];
+  }
+  return H;
+}
+
+TEST(GaussNewton, EqualsTheExactHessianOnALinearQuadraticProblem) {
+  PluginHost host;
+  const ProblemFile pf = load_problem_file(testing::SourcePath("examples/lqr_fixed_end.yaml"), host);
+  LgrTranscription nlp(pf.problem);
+  GaussNewtonNlp gn(nlp);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  std::vector<double> x(nlp.num_variables()), lambda(nlp.num_constraints());
+  for (double& v : x) v = normal(rng);
+  for (double& v : lambda) v = normal(rng);
+  double mismatch = 1;
+  ASSERT_TRUE(gn.objective_mismatch(x.data(), &mismatch));
+  EXPECT_LT(mismatch, 1e-14);
+  const Eigen::MatrixXd exact = dense(nlp, x.data(), lambda), approx = dense(gn, x.data(), lambda);
+  EXPECT_GT(exact.norm(), 0.1);  // not trivially zero
+  EXPECT_LT((exact - approx).norm(), 1e-12 * exact.norm());
+}
+
+TEST(GaussNewton, ReachesTheExactHessiansOptimumOnANonlinearProblem) {
+  // Hypersensitive problem: x' = -x^3 + u, J* = 1.3308069049 (problems.md #6).
+  PluginHost host;
+  ProblemFile pf = load_problem_file(testing::SourcePath("examples/hypersensitive.yaml"), host);
+  auto ipopt = host.make_backend("ipopt", Config::map());
+  const SolveResult exact = solve_problem(pf.problem, *ipopt, pf.solver, 1);
+  ASSERT_EQ(exact.summary.status, SolverStatus::kSuccess);
+  for (HessianStrategy h : {HessianStrategy::kGaussNewton, HessianStrategy::kLimitedMemory}) {
+    SolverOptions o = pf.solver;
+    o.hessian = h;
+    o.tolerance = 1e-8;
+    const SolveResult r = solve_problem(pf.problem, *ipopt, o, 1);
+    ASSERT_TRUE(r.summary.converged()) << to_string(h) << ": " << r.summary.message;
+    EXPECT_NEAR(r.summary.objective, exact.summary.objective, 1e-6) << to_string(h);
+    EXPECT_NEAR(r.summary.objective, 1.3308069049, 2e-6) << to_string(h);
+  }
+}
+
+TEST(GaussNewton, IsRefusedForCostsThatAreNotSumsOfSquares) {
+  PluginHost host;
+  ProblemFile pf = load_problem_file(testing::SourcePath("examples/brachistochrone.yaml"), host);
+  auto ipopt = host.make_backend("ipopt", Config::map());
+  pf.solver.hessian = HessianStrategy::kGaussNewton;
+  try {
+    solve_problem(pf.problem, *ipopt, pf.solver, 1);
+    FAIL() << "a minimum-time problem was solved with a Gauss-Newton Hessian";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sum of squares"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GaussNewton, IsReadFromTheProblemFileAndCheckedThere) {
+  PluginHost host;
+  const std::string phase =
+      "phases: [{name: p, dynamics: integrator, segments: 1, degree: 2, duration: 1,"
+      " initial_state: [1], running_cost: {type: quadratic, state_weights: [1]}}]\n";
+  EXPECT_EQ(testing::LoadProblem("solver: {hessian: gauss-newton}\n" + phase, host).solver.hessian,
+            HessianStrategy::kGaussNewton);
+  try {
+    testing::LoadProblem("solver: {hessian: gauss_newton}\n" + phase, host);
+    FAIL() << "an unknown Hessian strategy was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'gauss-newton'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(GaussNewton, BackendsWithTheirOwnCurvatureRefuseTheOtherStrategies) {
+  PluginHost host;
+  int checked = 0;
+  for (const std::string& name : host.available(PluginKind::kBackend)) {
+    auto backend = host.make_backend(name, Config::map());
+    for (HessianStrategy h : {HessianStrategy::kGaussNewton, HessianStrategy::kLimitedMemory}) {
+      SolverOptions o;
+      o.hessian = h;
+      std::string why;
+      const bool ok = backend->validate(o, &why);
+      EXPECT_EQ(ok, name == "ipopt") << name << ", " << to_string(h) << ": " << why;
+      if (!ok) EXPECT_NE(why.find(to_string(h)), std::string::npos) << why;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 1);
+}
+
+}  // namespace
+}  // namespace galileo
