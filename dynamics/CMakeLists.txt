@@ -8,7 +8,8 @@ galileo_warnings(galileo_dynamics_rigid_body)
 # Legged robots: the robot model loader (MuJoCo reads MJCF and URDF) and the templated
 # kinematics shared by the legged dynamics plugins, the controllers and the tests.
 if(GALILEO_HAVE_MUJOCO)
-  add_library(galileo_legged STATIC legged/robot_model.cpp legged/centroidal_model.cpp)
+  add_library(galileo_legged STATIC legged/robot_model.cpp legged/centroidal_model.cpp
+              legged/terrain.cpp)
   target_include_directories(galileo_legged PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(galileo_legged PUBLIC galileo_core Eigen3::Eigen PRIVATE mujoco::mujoco)
   set_target_properties(galileo_legged PROPERTIES POSITION_INDEPENDENT_CODE ON)

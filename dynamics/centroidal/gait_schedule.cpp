@@ -4,6 +4,9 @@
 //   - joint position limits (state bounds) and joint-rate limits (control bounds);
 //   - swing feet unloaded and stance normal forces in [0, max_force] (control bounds);
 //   - a legged_contact constraint: no slip and friction in stance, clearance in swing;
+//   - on terrain with steppable regions, a region for every stance of every foot: the one
+//     that holds the foot's nominal position (the home stance carried along the nominal base
+//     path, at mid-stance), so that choosing regions stays out of the NLP;
 //   - a quadratic cost towards a nominal stance (base moving linearly from start to goal,
 //     joints at home, weight-sharing forces, slow joints);
 //   - the start state (at rest in the model's home pose unless given) and the goal (at rest
@@ -12,12 +15,14 @@
 // Gaits for four feet given in the order (front right, front left, rear right, rear left):
 // stand, trot (diagonal pairs), pace (lateral pairs), bound (front, rear), pronk (all, then
 // flight); for two feet (left, right): stand, walk (double support, left stance, double
-// support, right stance); or an explicit list of stance sets by site name.
+// support, right stance); or an explicit list of stance sets by site name. Optional all-feet
+// phases before (settle) and after (finish, e.g. a landing).
 #include <algorithm>
 #include <cmath>
 
 #include "centroidal.hpp"
 #include "galileo/core/error.hpp"
+#include "legged/terrain.hpp"
 
 namespace galileo::legged {
 namespace {
@@ -94,17 +99,29 @@ Config make_gait_schedule(const Config& params) {
     if (cycles < 1) params.at("cycles").fail("cycles must be at least 1");
     for (int c = 0; c < cycles; ++c) stances.insert(stances.end(), cycle.begin(), cycle.end());
   }
-  const double settle = params.get("settle", 0.05);
+  // Durations: one for every phase, or a list repeated along the stance sets (e.g. the
+  // stance and flight times of a pronk).
+  std::vector<double> cycle_durations{0.3};
+  if (const Config* d = params.find("phase_duration"))
+    cycle_durations = d->is_sequence() ? d->as_vector() : std::vector<double>{d->as_double()};
+  for (double d : cycle_durations)
+    if (!(d > 0)) params.at("phase_duration").fail("phase durations must be positive");
   std::vector<double> durations;
-  const double T = params.get("phase_duration", 0.3);
-  if (!(T > 0)) params.at("phase_duration").fail("phase_duration must be positive");
+  for (std::size_t k = 0; k < stances.size(); ++k)
+    durations.push_back(cycle_durations[k % cycle_durations.size()]);
+  // All feet down for `settle` seconds first and `finish` seconds last (a landing).
+  std::vector<int> all(nc);
+  for (int i = 0; i < nc; ++i) all[i] = i;
+  const double settle = params.get("settle", 0.05), finish = params.get("finish", 0.0);
+  if (settle < 0 || finish < 0) params.fail("settle and finish must not be negative");
   if (settle > 0) {
-    std::vector<int> all(nc);
-    for (int i = 0; i < nc; ++i) all[i] = i;
     stances.insert(stances.begin(), all);
-    durations.push_back(settle);
+    durations.insert(durations.begin(), settle);
   }
-  while (durations.size() < stances.size()) durations.push_back(T);
+  if (finish > 0) {
+    stances.push_back(all);
+    durations.push_back(finish);
+  }
 
   // Start and goal.
   if (robot.home.empty()) params.fail("the robot model has no 'home' keyframe to start from");
@@ -131,13 +148,20 @@ Config make_gait_schedule(const Config& params) {
 
   const double mu = params.get("friction", 0.7);
   const std::string cone = params.get("cone", "pyramid");
-  const double terrain = params.get("terrain_height", 0.0);
+  const Terrain terrain = Terrain::from_config(params.find("terrain"));
   const double clearance = params.get("clearance", 0.08);
   const double weight = robot.total_mass * model.gravity().norm();
   const double fmax = params.get("max_force", 2.0 * weight);
   const double vmax = params.get("joint_velocity_limit", 20.0);
   const int segments = params.get("segments", 3), degree = params.get("degree", 3);
-  double w_mom = 1.0, w_pos = 100.0, w_rot = 100.0, w_joint = 1.0, w_force = 1e-4, w_rate = 1e-2;
+  // Controls of degree d by default: with piecewise-linear joint rates the stance feet's
+  // no-slip conditions at d collocation points per segment over-determine the motion (every
+  // example then hit the iteration limit).
+  const int control_degree = params.get("control_degree", degree);
+  // Weights are absolute (SI units squared inverse). Forces at 1e-2 N^-2 rather than 1e-4: the
+  // lighter weight let forces chatter between collocation points and the Go1 pronk took 133
+  // Ipopt iterations instead of 35.
+  double w_mom = 1.0, w_pos = 100.0, w_rot = 100.0, w_joint = 1.0, w_force = 1e-2, w_rate = 1e-2;
   if (const Config* w = params.find("weights")) {
     w_mom = w->get("momentum", w_mom);
     w_pos = w->get("position", w_pos);
@@ -159,6 +183,51 @@ Config make_gait_schedule(const Config& params) {
     x.insert(x.end(), q0.begin(), q0.end());
     return x;
   };
+  // Feet of the home stance, in the start's yaw frame relative to the base.
+  std::vector<Eigen::Vector2d> foot_offset(nc);
+  {
+    KinematicsData<double> kd(robot);
+    const auto b = pose(Eigen::Vector3d::Zero(), 0.0);
+    compute_kinematics(robot, b.data(), b.data() + 3, q0.data(), kd);
+    for (int i = 0; i < nc; ++i) foot_offset[i] = contact_position(robot, kd, i).head<2>();
+  }
+  auto nominal_foot = [&](int i, double t) {
+    const double s = t / total, yaw = yaw0 + s * (yaw1 - yaw0);
+    const Eigen::Vector2d base = (p0 + s * displacement).head<2>();
+    return Eigen::Vector2d(base + Eigen::Rotation2Dd(yaw) * foot_offset[i]);
+  };
+  // Per phase and foot: the steppable region of the stance it is in, lifts off from or lands
+  // on (-1: flat ground). One region per stance: the foot does not slide.
+  std::vector<double> t_start(stances.size() + 1, 0.0);
+  for (std::size_t k = 0; k < stances.size(); ++k) t_start[k + 1] = t_start[k] + durations[k];
+  auto in_stance = [&](std::size_t k, int i) {
+    return std::find(stances[k].begin(), stances[k].end(), i) != stances[k].end();
+  };
+  std::vector<std::vector<int>> region(stances.size(), std::vector<int>(nc, -1));
+  for (int i = 0; i < nc && !terrain.flat(); ++i) {
+    for (std::size_t k = 0; k < stances.size();) {
+      if (!in_stance(k, i)) {
+        ++k;
+        continue;
+      }
+      std::size_t e = k;
+      while (e < stances.size() && in_stance(e, i)) ++e;
+      // The first stance is where the foot starts, the last where it ends.
+      const double t = k == 0 ? 0.0 : e == stances.size() ? total : 0.5 * (t_start[k] + t_start[e]);
+      const int r = terrain.region_for(nominal_foot(i, t));
+      for (std::size_t j = k; j < e; ++j) region[j][i] = r;
+      k = e;
+    }
+  }
+  auto ground = [&](int r) { return r < 0 ? terrain.height : terrain.regions[r].height; };
+  // The region a swinging foot left (step -1) or lands on (+1); a foot still in the air at
+  // the end is over the region of its nominal final position (-1: flat ground).
+  auto swing_region = [&](std::size_t k, int i, int step) {
+    for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(k); j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
+      if (in_stance(j, i)) return region[j][i];
+    return terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, step > 0 ? total : 0.0));
+  };
+
   auto nominal_control = [&](const std::vector<int>& stance) {
     std::vector<double> u(nu, 0.0);
     for (int i : stance) u[model.contact_offset(i) + 2] = stance.empty() ? 0 : weight / stance.size();
@@ -176,6 +245,7 @@ Config make_gait_schedule(const Config& params) {
     ph.set("dynamics", dyn_spec);
     ph.set("segments", static_cast<double>(segments));
     ph.set("degree", static_cast<double>(degree));
+    ph.set("control_degree", static_cast<double>(control_degree));
     ph.set("duration", durations[k]);
 
     std::vector<double> xl(13 + nj, kNull), xu(13 + nj, kNull);
@@ -215,8 +285,29 @@ Config make_gait_schedule(const Config& params) {
     contact.set("stance", names(stance_names));
     contact.set("friction", mu);
     contact.set("cone", cone);
-    contact.set("terrain_height", terrain);
+    contact.set("terrain_height", terrain.height);
     contact.set("clearance", clearance);
+    Config footholds = Config::sequence(), swing = Config::sequence();
+    for (int i = 0; i < nc && !terrain.flat(); ++i) {
+      if (in_stance(k, i)) {
+        Config h = Config::map();
+        h.set("foot", robot.contacts[i].spec.site);
+        Config vs = Config::sequence();
+        for (const Eigen::Vector2d& v : terrain.regions[region[k][i]].vertices)
+          vs.push_back(numbers({v.x(), v.y()}));
+        h.set("vertices", vs);
+        h.set("margin", terrain.margin);
+        footholds.push_back(h);
+      } else {
+        Config h = Config::map();
+        h.set("foot", robot.contacts[i].spec.site);
+        h.set("from", ground(swing_region(k, i, -1)));
+        h.set("to", ground(swing_region(k, i, +1)));
+        swing.push_back(h);
+      }
+    }
+    if (footholds.size() > 0) contact.set("footholds", footholds);
+    if (swing.size() > 0) contact.set("swing_heights", swing);
     contact.set("start_time", t);
     contact.set("duration", durations[k]);
     Config pcs = Config::sequence();
@@ -271,7 +362,11 @@ Config make_gait_schedule(const Config& params) {
         Config td = Config::map();
         td.set("type", "legged_touchdown");
         td.set("feet", names(landing));
-        td.set("terrain_height", terrain);
+        std::vector<double> heights;
+        for (const std::string& site : landing)
+          for (int i = 0; i < nc; ++i)
+            if (robot.contacts[i].spec.site == site) heights.push_back(ground(region[k][i]));
+        td.set("heights", heights);
         Config pt = Config::map();
         pt.set("phase", "phase" + std::to_string(k));
         pt.set("at", "start");
