@@ -27,7 +27,16 @@ ContactSpec read_contact(const Config& c) {
     s.site = c.as_string();
     return s;
   }
-  s.site = c.at("site").as_string();
+  if (const Config* b = c.find("body")) {
+    // URDF files have no sites: a contact is then a point fixed on a body.
+    if (c.has("site")) c.fail("a contact is given by a site or by a body, not both");
+    s.body = b->as_string();
+    const auto o = c.get("offset", std::vector<double>{0, 0, 0}, 3);
+    s.offset = Eigen::Vector3d(o[0], o[1], o[2]);
+    s.site = c.get("name", s.body);
+  } else {
+    s.site = c.at("site").as_string();
+  }
   const std::string type = c.get("type", "point");
   if (type == "point") {
     s.type = ContactType::kPoint;

@@ -91,6 +91,22 @@ RobotModel RobotModel::load(const std::string& path, const std::vector<ContactSp
   // Joints in qpos order: MuJoCo numbers them in body order, which is ours.
 
   for (const ContactSpec& spec : contacts) {
+    if (!spec.body.empty()) {
+      const int b = mj_name2id(m, mjOBJ_BODY, spec.body.c_str());
+      if (b < 0 || index[b] < 0) {
+        std::string known;
+        for (int i = 1; i < m->nbody; ++i) known += (i > 1 ? ", " : "") + name_of(m, mjOBJ_BODY, i);
+        throw Error("robot model '" + path + "' has no body '" + spec.body + "' on the robot (bodies: " +
+                    known + ")");
+      }
+      Contact c;
+      c.spec = spec;
+      c.body = index[b];
+      c.pos = spec.offset;
+      c.rot = Eigen::Matrix3d::Identity();
+      r.contacts.push_back(c);
+      continue;
+    }
     const int s = mj_name2id(m, mjOBJ_SITE, spec.site.c_str());
     if (s < 0) {
       std::string known;

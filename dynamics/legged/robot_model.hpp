@@ -19,11 +19,13 @@ enum class ContactType {
 
 /// A contact the user names: a site of the model and its kind.
 struct ContactSpec {
-  std::string site;
+  std::string site;  ///< the site, and the foot's name everywhere else
   ContactType type = ContactType::kPoint;
   double radius = 0.0;       ///< point: distance from the site to the ground in stance
   double half_length = 0.0;  ///< flat: sole half size along the site's x
   double half_width = 0.0;   ///< flat: along the site's y
+  std::string body;          ///< instead of a site: a body (URDF has no sites) ...
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< ... and a point in its frame
 };
 
 struct RobotModel {

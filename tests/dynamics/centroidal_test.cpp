@@ -116,6 +116,23 @@ TEST(Centroidal, BadParametersAreLocatedErrors) {
          "'point' or 'flat'");
   expect("{model: " + testing::SourcePath("models/go1/go1.xml") + ", feet: [FR_foot], base: so3}",
          "r3xso3 or se3");
+  expect("{model: " + testing::SourcePath("models/go1/go1.xml") +
+             ", feet: [{site: FR_foot, body: FR_calf}]}",
+         "a site or by a body, not both");
+}
+
+TEST(Centroidal, UrdfFeetArePointsOnBodies) {
+  PluginHost host;
+  const auto f = host.make_dynamics(
+      "centroidal", Config::from_yaml_string(
+                        "{model: " + testing::SourcePath("tests/dynamics/data/biped.urdf") +
+                        ", feet: [{body: l_shank, offset: [0, 0, -0.3], name: l_foot, radius: 0.02},"
+                        " {body: r_shank, offset: [0, 0, -0.3]}]}"));
+  const auto names = f->control_names();
+  ASSERT_EQ(names.size(), 2u * 3 + 4);
+  EXPECT_EQ(names[0], "l_foot_fx");
+  EXPECT_EQ(names[3], "r_shank_fx");  // named after the body when no name is given
+  EXPECT_EQ(f->state_names().size(), 13u + 4);
 }
 
 }  // namespace

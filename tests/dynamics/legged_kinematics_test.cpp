@@ -115,10 +115,22 @@ TEST_P(VersusMujoco, FramesComMomentumAndContactsAgree) {
     // Contacts: positions and velocities.
     std::vector<double> jacp(3 * m_->nv), jacr(3 * m_->nv);
     for (std::size_t i = 0; i < r.contacts.size(); ++i) {
-      const int s = mj_name2id(m_, mjOBJ_SITE, r.contacts[i].spec.site.c_str());
+      const ContactSpec& spec = r.contacts[i].spec;
       const Eigen::Vector3d x = contact_position(r, kd, static_cast<int>(i));
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(x[k], d_->site_xpos[3 * s + k], 1e-10);
-      mj_jacSite(m_, d_, jacp.data(), jacr.data(), s);
+      if (spec.body.empty()) {
+        const int s = mj_name2id(m_, mjOBJ_SITE, spec.site.c_str());
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(x[k], d_->site_xpos[3 * s + k], 1e-10);
+        mj_jacSite(m_, d_, jacp.data(), jacr.data(), s);
+      } else {  // a point on a body: xpos + xmat offset
+        const int b = mj_name2id(m_, mjOBJ_BODY, spec.body.c_str());
+        mjtNum point[3];
+        for (int k = 0; k < 3; ++k) {
+          point[k] = d_->xpos[3 * b + k];
+          for (int j = 0; j < 3; ++j) point[k] += d_->xmat[9 * b + 3 * k + j] * spec.offset[j];
+          EXPECT_NEAR(x[k], point[k], 1e-10);
+        }
+        mj_jac(m_, d_, jacp.data(), jacr.data(), point, b);
+      }
       const Eigen::Vector3d w_world = R * w_b;
       const Eigen::Vector3d v = contact_velocity(r, kd, static_cast<int>(i), v_world, w_world, d_->qvel + 6);
       const Eigen::Vector3d w = contact_angular_velocity(r, kd, static_cast<int>(i), w_world, d_->qvel + 6);
@@ -169,8 +181,14 @@ INSTANTIATE_TEST_SUITE_P(
                            {{"FR_foot"}, {"FL_foot"}, {"RR_foot"}, {"RL_foot"}}},
                       Case{"models/humanoid/humanoid.xml",
                            {{"l_sole", ContactType::kFlat, 0, 0.1302, 0.0643},
-                            {"r_sole", ContactType::kFlat, 0, 0.1302, 0.0643}}}),
-    [](const auto& info) { return info.index == 0 ? std::string("go1") : std::string("humanoid"); });
+                            {"r_sole", ContactType::kFlat, 0, 0.1302, 0.0643}}},
+                      // URDF: feet as points on bodies.
+                      Case{"tests/dynamics/data/biped.urdf",
+                           {{"l_foot", ContactType::kPoint, 0.02, 0, 0, "l_shank", {0.01, 0, -0.3}},
+                            {"r_foot", ContactType::kPoint, 0.02, 0, 0, "r_shank", {0, 0.01, -0.3}}}}),
+    [](const auto& info) {
+      return std::string(info.index == 0 ? "go1" : info.index == 1 ? "humanoid" : "urdf_biped");
+    });
 
 TEST(RobotModelLoad, ErrorsNameTheProblem) {
   try {
@@ -179,6 +197,16 @@ TEST(RobotModelLoad, ErrorsNameTheProblem) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("no site 'FR_toe'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("FR_foot"), std::string::npos) << e.what();
+  }
+  try {
+    ContactSpec foot;
+    foot.site = "toe";
+    foot.body = "FR_toe";
+    RobotModel::load(testing::SourcePath("models/go1/go1.xml"), {foot});
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no body 'FR_toe'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("FR_calf"), std::string::npos) << e.what();
   }
   try {
     RobotModel::load(testing::SourcePath("models/missing.xml"), {});
