@@ -26,6 +26,7 @@ Centroidal::Centroidal(const Config& p) : model_(CentroidalModel::from_config(p)
 
 GALILEO_PLUGIN(registrar) {
   galileo::legged::register_legged_terms(registrar);
+  galileo::legged::register_single_rigid_body(registrar);
   registrar.add_dynamics("centroidal", GALILEO_VERSION,
                          "centroidal momentum dynamics with full kinematics of a legged robot; "
                          "parameters model, feet, base, gravity",

@@ -41,5 +41,7 @@ class Centroidal final : public Dynamics {
 
 /// Registers the legged terms (legged_contact) and the gait schedule.
 void register_legged_terms(PluginRegistrar& registrar);
+/// Registers the single_rigid_body dynamics.
+void register_single_rigid_body(PluginRegistrar& registrar);
 
 }  // namespace galileo::legged

@@ -62,6 +62,16 @@ INSTANTIATE_TEST_SUITE_P(
                          ", base: se3, feet: [{site: l_sole, type: flat, half_length: 0.13,"
                          " half_width: 0.064}, {site: r_sole, type: flat, half_length: 0.13,"
                          " half_width: 0.064}]}",
+                     1.0, ""},
+        DynamicsCase{"single_rigid_body",
+                     "{model: " + testing::SourcePath("models/go1/go1.xml") +
+                         ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}",
+                     1.0, ""},
+        DynamicsCase{"single_rigid_body",
+                     "{model: " + testing::SourcePath("models/humanoid/humanoid.xml") +
+                         ", base: se3, feet: [{site: l_sole, type: flat, half_length: 0.13,"
+                         " half_width: 0.064}, {site: r_sole, type: flat, half_length: 0.13,"
+                         " half_width: 0.064}]}",
                      1.0, ""}),
     [](const auto& info) {
       return info.param.plugin + (info.param.manifold.empty() ? "" : "_r3xso3") + "_" +
