@@ -2,6 +2,8 @@
 //   classic:      bundled problems with analytic optima, on each backend.
 //   formulations: Lie-group problems with each transcription of the state (tangent exact,
 //                 tangent first-order, the normalized baseline), measured against closed forms.
+//   legged:       the offline legged examples with each Hessian strategy (exact,
+//                 gauss-newton, limited-memory).
 // Every configuration is solved --repeat times; times are medians, the rest is from the
 // first run (solves are deterministic).
 #include "bench.hpp"
@@ -228,6 +230,59 @@ int run_formulations(const BenchArgs& args, const std::string& examples) {
   return 0;
 }
 
+// ---- legged ----
+
+const std::vector<std::string> kLegged = {"go1_trot_in_place", "go1_trot_forward", "go1_pronk",
+                                          "go1_step_climb", "humanoid_walk"};
+
+int run_legged(const BenchArgs& args, const std::string& examples) {
+  PluginHost host;
+  std::vector<JsonRecord> records;
+  std::printf("%-18s %-7s %-14s %-15s %6s %6s %5s %9s %9s %9s %8s %14s\n", "problem", "backend",
+              "hessian", "status", "vars", "cons", "iter", "wall_s", "eval_s", "solver_s",
+              "ms/iter", "objective");
+  for (const std::string& example : kLegged) {
+    for (const std::string& name : args.backends) {
+      for (HessianStrategy h : {HessianStrategy::kExact, HessianStrategy::kGaussNewton,
+                                HessianStrategy::kLimitedMemory}) {
+        ProblemFile pf = load_problem_file(examples + "/" + example + ".yaml", host);
+        auto backend = host.make_backend(name, Config::map());
+        SolverOptions opts = pf.solver;
+        if (name != pf.backend) opts.backend_options = Config::map();
+        opts.hessian = h;
+        std::string why;
+        if (!backend->validate(opts, &why)) {
+          std::printf("%-18s %-7s %-14s not available: %s\n", example.c_str(), name.c_str(),
+                      to_string(h).c_str(), why.c_str());
+          continue;
+        }
+        const SolveResult r = timed_solve(pf.problem, *backend, opts, args.repeat, 1);
+        const SolverSummary& s = r.summary;
+        const double per_iter = s.iterations > 0 ? 1e3 * s.wall_time_s / s.iterations : 0.0;
+        std::printf("%-18s %-7s %-14s %-15s %6d %6d %5d %9.2f %9.2f %9.2f %8.1f %14.8g\n",
+                    example.c_str(), name.c_str(), to_string(h).c_str(),
+                    to_string(s.status).c_str(), s.n_variables, s.n_constraints, s.iterations,
+                    s.wall_time_s, s.evaluation_time_s, s.solver_time_s, per_iter, s.objective);
+        std::fflush(stdout);
+        records.push_back({{"problem", example},
+                           {"backend", name},
+                           {"hessian", to_string(h)},
+                           {"status", to_string(s.status)},
+                           {"n_variables", static_cast<long long>(s.n_variables)},
+                           {"n_constraints", static_cast<long long>(s.n_constraints)},
+                           {"iterations", static_cast<long long>(s.iterations)},
+                           {"wall_time_s", s.wall_time_s},
+                           {"eval_time_s", s.evaluation_time_s},
+                           {"solver_time_s", s.solver_time_s},
+                           {"objective", s.objective},
+                           {"max_violation", s.max_constraint_violation}});
+      }
+    }
+  }
+  if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
+  return 0;
+}
+
 }  // namespace
 
 int run_bench(const BenchArgs& args) {
@@ -248,10 +303,11 @@ int run_bench(const BenchArgs& args) {
   int rc = 2;
   if (args.suite == "classic") rc = run_classic(args, examples);
   else if (args.suite == "formulations") rc = run_formulations(args, examples);
+  else if (args.suite == "legged") rc = run_legged(args, examples);
   else
     throw Error("unknown benchmark suite '" + args.suite + "'" +
-                did_you_mean(args.suite, {"classic", "formulations"}) +
-                "; available: classic, formulations");
+                did_you_mean(args.suite, {"classic", "formulations", "legged"}) +
+                "; available: classic, formulations, legged");
   if (!args.json.empty()) std::printf("wrote %s\n", args.json.c_str());
   return rc;
 }
