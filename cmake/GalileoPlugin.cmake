@@ -11,6 +11,11 @@ function(galileo_add_plugin target)
   else()
     target_link_libraries(${target} PRIVATE galileo_plugin_sdk ${ARG_LINK})
   endif()
+  # A symbol the plugin uses but nobody defines is a link error here, not a dlopen failure
+  # when a user loads the plugin.
+  if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+  endif()
   # Only the plugin's manifest symbols are exported: no clashes between plugins.
   set_target_properties(${target} PROPERTIES
     PREFIX ""

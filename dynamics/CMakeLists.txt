@@ -16,7 +16,7 @@ if(GALILEO_HAVE_MUJOCO)
   galileo_warnings(galileo_legged)
   galileo_add_plugin(galileo_dynamics_centroidal
     SOURCES centroidal/centroidal.cpp centroidal/legged_terms.cpp centroidal/gait_schedule.cpp
-            centroidal/single_rigid_body.cpp
+            centroidal/single_rigid_body.cpp centroidal/contact_settings.cpp
     LINK galileo_legged)
   galileo_warnings(galileo_dynamics_centroidal)
 else()

@@ -232,8 +232,9 @@ int run_formulations(const BenchArgs& args, const std::string& examples) {
 
 // ---- legged ----
 
-const std::vector<std::string> kLegged = {"go1_trot_in_place", "go1_trot_forward", "go1_pronk",
-                                          "go1_step_climb", "humanoid_walk"};
+const std::vector<std::string> kLegged = {"go1_trot_in_place", "go1_trot_forward",
+                                          "go1_trot_forward_srb", "go1_pronk", "go1_step_climb",
+                                          "humanoid_walk"};
 
 int run_legged(const BenchArgs& args, const std::string& examples) {
   PluginHost host;

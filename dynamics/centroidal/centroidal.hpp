@@ -43,5 +43,9 @@ class Centroidal final : public Dynamics {
 void register_legged_terms(PluginRegistrar& registrar);
 /// Registers the single_rigid_body dynamics.
 void register_single_rigid_body(PluginRegistrar& registrar);
+/// legged_contact and legged_touchdown for a single_rigid_body phase; nullptr if the
+/// phase's dynamics is not single_rigid_body.
+std::shared_ptr<PathConstraint> make_srb_contact(const Config& p, const TermContext& ctx);
+std::shared_ptr<BoundaryConstraint> make_srb_touchdown(const Config& p, const TermContext& point);
 
 }  // namespace galileo::legged

@@ -70,13 +70,18 @@ std::vector<double> pose(const Eigen::Vector3d& p, double yaw) {
 
 Config make_gait_schedule(const Config& params) {
   const Config& dyn_spec = params.at("dynamics");
-  if (!dyn_spec.is_map()) dyn_spec.fail("dynamics: a centroidal dynamics spec {type: centroidal, ...}");
-  if (dyn_spec.at("type").as_string() != "centroidal")
-    dyn_spec.at("type").fail("the gait schedule needs type: centroidal");
+  if (!dyn_spec.is_map()) dyn_spec.fail("dynamics: a legged dynamics spec {type: centroidal, ...}");
+  const std::string dyn_type = dyn_spec.at("type").as_string();
+  if (dyn_type != "centroidal" && dyn_type != "single_rigid_body")
+    dyn_spec.at("type").fail("the gait schedule needs type: centroidal or single_rigid_body");
+  // The rigid body has foot positions where the centroidal model has joints, and foot
+  // velocities where it has joint rates (its own layout: single_rigid_body.cpp).
+  const bool srb = dyn_type == "single_rigid_body";
   const CentroidalModel model = CentroidalModel::from_config(dyn_spec);
   const RobotModel& robot = model.robot();
   const int nc = model.num_contacts(), nj = robot.num_joints();
-  const int nu = model.num_contact_inputs() + nj;
+  const int n_tail = srb ? 3 * nc : nj;  // joints, or foot positions
+  const int nu = model.num_contact_inputs() + n_tail;
 
   // The stance sets, in order.
   std::vector<std::vector<int>> stances;
@@ -152,7 +157,8 @@ Config make_gait_schedule(const Config& params) {
   const double clearance = params.get("clearance", 0.08);
   const double weight = robot.total_mass * model.gravity().norm();
   const double fmax = params.get("max_force", 2.0 * weight);
-  const double vmax = params.get("joint_velocity_limit", 20.0);
+  const double vmax = srb ? params.get("foot_velocity_limit", 5.0) : params.get("joint_velocity_limit", 20.0);
+  const Config* reach = srb ? params.find("reach") : nullptr;
   const int segments = params.get("segments", 3), degree = params.get("degree", 3);
   // Controls of degree d by default: with piecewise-linear joint rates the stance feet's
   // no-slip conditions at d collocation points per segment over-determine the motion (every
@@ -161,35 +167,35 @@ Config make_gait_schedule(const Config& params) {
   // Weights are absolute (SI units squared inverse). Forces at 1e-2 N^-2 rather than 1e-4: the
   // lighter weight let forces chatter between collocation points and the Go1 pronk took 133
   // Ipopt iterations instead of 35.
+  // The rigid body's feet weigh towards their footholds, its foot velocities towards zero.
   double w_mom = 1.0, w_pos = 100.0, w_rot = 100.0, w_joint = 1.0, w_force = 1e-2, w_rate = 1e-2;
+  double w_feet = 1.0;
   if (const Config* w = params.find("weights")) {
     w_mom = w->get("momentum", w_mom);
     w_pos = w->get("position", w_pos);
     w_rot = w->get("orientation", w_rot);
-    w_joint = w->get("joints", w_joint);
     w_force = w->get("force", w_force);
-    w_rate = w->get("joint_rate", w_rate);
+    if (srb) {
+      w_feet = w->get("feet", w_feet);
+      w_rate = w->get("foot_velocity", w_rate);
+    } else {
+      w_joint = w->get("joints", w_joint);
+      w_rate = w->get("joint_rate", w_rate);
+    }
   }
 
   double total = 0;
   for (double d : durations) total += d;
   const Eigen::Vector3d v_avg = displacement / total;
-  auto nominal_state = [&](double t) {
-    const double s = t / total;
-    std::vector<double> x(6, 0.0);
-    for (int i = 0; i < 3; ++i) x[i] = robot.total_mass * v_avg[i];
-    const auto b = pose(p0 + s * displacement, yaw0 + s * (yaw1 - yaw0));
-    x.insert(x.end(), b.begin(), b.end());
-    x.insert(x.end(), q0.begin(), q0.end());
-    return x;
-  };
-  // Feet of the home stance, in the start's yaw frame relative to the base.
+  // Feet and CoM of the home stance, in the start's yaw frame relative to the base.
   std::vector<Eigen::Vector2d> foot_offset(nc);
+  Eigen::Vector3d com_offset;
   {
     KinematicsData<double> kd(robot);
     const auto b = pose(Eigen::Vector3d::Zero(), 0.0);
     compute_kinematics(robot, b.data(), b.data() + 3, q0.data(), kd);
     for (int i = 0; i < nc; ++i) foot_offset[i] = contact_position(robot, kd, i).head<2>();
+    com_offset = kd.com;
   }
   auto nominal_foot = [&](int i, double t) {
     const double s = t / total, yaw = yaw0 + s * (yaw1 - yaw0);
@@ -204,7 +210,8 @@ Config make_gait_schedule(const Config& params) {
     return std::find(stances[k].begin(), stances[k].end(), i) != stances[k].end();
   };
   std::vector<std::vector<int>> region(stances.size(), std::vector<int>(nc, -1));
-  for (int i = 0; i < nc && !terrain.flat(); ++i) {
+  std::vector<std::vector<Eigen::Vector2d>> foothold(stances.size(), std::vector<Eigen::Vector2d>(nc));
+  for (int i = 0; i < nc; ++i) {
     for (std::size_t k = 0; k < stances.size();) {
       if (!in_stance(k, i)) {
         ++k;
@@ -215,7 +222,10 @@ Config make_gait_schedule(const Config& params) {
       // The first stance is where the foot starts, the last where it ends.
       const double t = k == 0 ? 0.0 : e == stances.size() ? total : 0.5 * (t_start[k] + t_start[e]);
       const int r = terrain.region_for(nominal_foot(i, t));
-      for (std::size_t j = k; j < e; ++j) region[j][i] = r;
+      for (std::size_t j = k; j < e; ++j) {
+        region[j][i] = r;
+        foothold[j][i] = nominal_foot(i, t);
+      }
       k = e;
     }
   }
@@ -226,6 +236,40 @@ Config make_gait_schedule(const Config& params) {
     for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(k); j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
       if (in_stance(j, i)) return region[j][i];
     return terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, step > 0 ? total : 0.0));
+  };
+
+  // The nominal state at time t in phase k: the base on the line from start to goal, at the
+  // average velocity; joints at home, or (rigid body) feet on their footholds, swing feet
+  // between the one they left and the one they land on.
+  auto foot_at = [&](std::size_t k, int i, double s) {
+    auto hold = [&](std::ptrdiff_t j, int step) -> Eigen::Vector3d {
+      for (; j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
+        if (in_stance(j, i)) return {foothold[j][i].x(), foothold[j][i].y(), ground(region[j][i])};
+      const Eigen::Vector2d xy = nominal_foot(i, step > 0 ? total : 0.0);
+      return {xy.x(), xy.y(), terrain.height_at(xy)};
+    };
+    const auto kk = static_cast<std::ptrdiff_t>(k);
+    Eigen::Vector3d p = in_stance(k, i) ? hold(kk, 1) : (1 - s) * hold(kk, -1) + s * hold(kk, 1);
+    p.z() += robot.contacts[i].spec.radius;
+    return p;
+  };
+  auto nominal_state = [&](double t, std::size_t k, double s_phase) {
+    const double s = t / total, yaw = yaw0 + s * (yaw1 - yaw0);
+    std::vector<double> x(6, 0.0);
+    for (int i = 0; i < 3; ++i) x[i] = robot.total_mass * v_avg[i];
+    Eigen::Vector3d p = p0 + s * displacement;
+    if (srb) p += Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * com_offset;
+    const auto b = pose(p, yaw);
+    x.insert(x.end(), b.begin(), b.end());
+    if (!srb) {
+      x.insert(x.end(), q0.begin(), q0.end());
+      return x;
+    }
+    for (int i = 0; i < nc; ++i) {
+      const Eigen::Vector3d f = foot_at(k, i, s_phase);
+      x.insert(x.end(), {f.x(), f.y(), f.z()});
+    }
+    return x;
   };
 
   auto nominal_control = [&](const std::vector<int>& stance) {
@@ -248,15 +292,17 @@ Config make_gait_schedule(const Config& params) {
     ph.set("control_degree", static_cast<double>(control_degree));
     ph.set("duration", durations[k]);
 
-    std::vector<double> xl(13 + nj, kNull), xu(13 + nj, kNull);
-    for (int j = 0; j < nj; ++j) {
-      xl[13 + j] = robot.joints[j].lower;
-      xu[13 + j] = robot.joints[j].upper;
+    if (!srb) {
+      std::vector<double> xl(13 + nj, kNull), xu(13 + nj, kNull);
+      for (int j = 0; j < nj; ++j) {
+        xl[13 + j] = robot.joints[j].lower;
+        xu[13 + j] = robot.joints[j].upper;
+      }
+      Config sb = Config::map();
+      sb.set("lower", numbers(xl));
+      sb.set("upper", numbers(xu));
+      ph.set("state_bounds", sb);
     }
-    Config sb = Config::map();
-    sb.set("lower", numbers(xl));
-    sb.set("upper", numbers(xu));
-    ph.set("state_bounds", sb);
 
     std::vector<double> ul(nu, 0.0), uh(nu, 0.0);
     for (int i : stance) {
@@ -269,9 +315,11 @@ Config make_gait_schedule(const Config& params) {
         uh[o + a] = fmax;
       }
     }
-    for (int j = 0; j < nj; ++j) {
-      ul[model.num_contact_inputs() + j] = -vmax;
-      uh[model.num_contact_inputs() + j] = vmax;
+    // Joint rates within their limit; rigid-body feet still in stance, free in swing.
+    for (int j = 0; j < n_tail; ++j) {
+      const bool still = srb && in_stance(k, j / 3);
+      ul[model.num_contact_inputs() + j] = still ? 0.0 : -vmax;
+      uh[model.num_contact_inputs() + j] = still ? 0.0 : vmax;
     }
     Config cb = Config::map();
     cb.set("lower", numbers(ul));
@@ -310,6 +358,7 @@ Config make_gait_schedule(const Config& params) {
     if (swing.size() > 0) contact.set("swing_heights", swing);
     contact.set("start_time", t);
     contact.set("duration", durations[k]);
+    if (reach) contact.set("reach", *reach);
     Config pcs = Config::sequence();
     pcs.push_back(contact);
     ph.set("path_constraints", pcs);
@@ -317,39 +366,36 @@ Config make_gait_schedule(const Config& params) {
     std::vector<double> sw(6, w_mom);
     for (int i = 0; i < 3; ++i) sw.push_back(w_pos);
     for (int i = 0; i < 3; ++i) sw.push_back(w_rot);
-    for (int j = 0; j < nj; ++j) sw.push_back(w_joint);
+    for (int j = 0; j < n_tail; ++j) sw.push_back(srb ? w_feet : w_joint);
     std::vector<double> cw(nu, w_force);
-    for (int j = 0; j < nj; ++j) cw[model.num_contact_inputs() + j] = w_rate;
+    for (int j = 0; j < n_tail; ++j) cw[model.num_contact_inputs() + j] = w_rate;
     Config cost = Config::map();
     cost.set("type", "quadratic");
     cost.set("state_weights", sw);
-    cost.set("state_reference", nominal_state(t + durations[k]));
+    cost.set("state_reference", nominal_state(t + durations[k], k, 1.0));
     cost.set("control_weights", cw);
     cost.set("control_reference", nominal_control(stance));
     ph.set("running_cost", cost);
 
     Config guess = Config::map();
     Config gx = Config::sequence(), gu = Config::sequence();
-    gx.push_back(numbers(nominal_state(t)));
-    gx.push_back(numbers(nominal_state(t + durations[k])));
+    gx.push_back(numbers(nominal_state(t, k, 0.0)));
+    gx.push_back(numbers(nominal_state(t + durations[k], k, 1.0)));
     gu.push_back(numbers(nominal_control(stance)));
     gu.push_back(numbers(nominal_control(stance)));
     guess.set("state", gx);
     guess.set("control", gu);
     ph.set("guess", guess);
 
-    if (k == 0) {
-      std::vector<double> x0(6, 0.0);
-      const auto b = pose(p0, yaw0);
-      x0.insert(x0.end(), b.begin(), b.end());
-      x0.insert(x0.end(), q0.begin(), q0.end());
+    if (k == 0) {  // at rest in the nominal start
+      std::vector<double> x0 = nominal_state(0.0, 0, 0.0);
+      std::fill(x0.begin(), x0.begin() + 6, 0.0);
       ph.set("initial_state", numbers(x0));
     }
-    if (k + 1 == stances.size()) {
-      std::vector<double> xf(6, 0.0);
-      const auto b = pose(p0 + displacement, yaw1);
-      xf.insert(xf.end(), b.begin(), b.end());
-      xf.insert(xf.end(), nj, kNull);
+    if (k + 1 == stances.size()) {  // at rest at the goal; joints or feet free
+      std::vector<double> xf = nominal_state(total, k, 1.0);
+      std::fill(xf.begin(), xf.begin() + 6, 0.0);
+      std::fill(xf.begin() + 13, xf.end(), kNull);
       ph.set("final_state", numbers(xf));
     }
     // Feet that swung in the previous phase land at this phase's start.

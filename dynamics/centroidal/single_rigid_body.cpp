@@ -11,11 +11,14 @@
 // The same parameters as `centroidal` (model, feet, base, gravity); the model file gives the
 // mass and inertia. No joint kinematics: evaluation costs a few dozen flops, against the
 // full tree's kinematics for `centroidal`. What it leaves out (leg inertia, reachability)
-// the problem must bound itself (e.g. a box on p_i - p).
+// legged_contact bounds (`reach`: a box on each foot relative to the CoM).
 #include <galileo/plugin/plugin.hpp>
 
-#include "galileo/core/error.hpp"
+#include <limits>
+
 #include "centroidal.hpp"
+#include "contact_settings.hpp"
+#include "galileo/core/error.hpp"
 
 namespace galileo::legged {
 namespace {
@@ -90,7 +93,129 @@ struct SrbModel {
   std::vector<Eigen::Vector3d> home_feet;  // relative to the CoM, base axes, home pose
 };
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// legged_contact on the rigid body, per foot: its position relative to the CoM in the base
+// frame within `reach` of the home stance (3 rows, both sides); in stance the foothold
+// region, the friction cone on the world force (terrain normal z) and, for flat feet, the
+// centre of pressure and yaw torque in the base frame (the sole's orientation is not
+// modelled: it is taken parallel to the base); in swing the clearance profile. Stance feet
+// stand still by their velocity bounds (the gait schedule sets them).
+class SrbContact final : public PathConstraintT<SrbContact> {
+ public:
+  SrbContact(const Config& p, const SrbModel& m)
+      : m_(&m), c_(ContactSettings::parse(p, m.legs.robot())) {
+    const auto reach = p.get("reach", std::vector<double>{0.15, 0.1, 0.1}, 3);
+    for (double v : reach)
+      if (!(v > 0)) p.at("reach").fail("reach: three positive half sizes (m)");
+    for (int i = 0; i < m.nf(); ++i) {
+      for (int a = 0; a < 3; ++a) rows(1, -reach[a], reach[a]);
+      if (!c_.stance[i]) {
+        rows(1, 0.0, kInf);
+        continue;
+      }
+      rows(static_cast<int>(c_.region[i].normals.size()), -kInf, 0.0);
+      if (m.legs.contact_inputs(i) == 6) rows(6, -kInf, 0.0);
+      rows(c_.smooth ? 1 : 4, -kInf, 0.0);
+    }
+  }
+  int size() const override { return static_cast<int>(lower_.size()); }
+  std::vector<double> lower() const override { return lower_; }
+  std::vector<double> upper() const override { return upper_; }
+  bool time_varying() const override { return c_.clearance > 0; }
+
+  template <class T>
+  void eval(double t, const T* x, const T* u, T* c) const {
+    const RobotModel& r = m_->legs.robot();
+    const Vec3<T> p(x[6], x[7], x[8]);
+    const Mat3<T> R = rotation_of(x + 9);
+    int k = 0;
+    for (int i = 0; i < m_->nf(); ++i) {
+      const ContactSpec& spec = r.contacts[i].spec;
+      const Vec3<T> foot(x[13 + 3 * i], x[14 + 3 * i], x[15 + 3 * i]);
+      const Vec3<T> rel = R.transpose() * (foot - p);
+      for (int a = 0; a < 3; ++a) c[k++] = rel[a] - m_->home_feet[i][a];
+      if (!c_.stance[i]) {
+        c[k++] = foot.z() - (c_.swing_floor(i, t) + spec.radius);
+        continue;
+      }
+      const SteppableRegion& reg = c_.region[i];
+      for (std::size_t e = 0; e < reg.normals.size(); ++e)
+        c[k++] = reg.normals[e].x() * foot.x() + reg.normals[e].y() * foot.y() - (reg.offsets[e] - c_.margin[i]);
+      const T* fi = u + m_->legs.contact_offset(i);
+      const Vec3<T> f(fi[0], fi[1], fi[2]);
+      if (m_->legs.contact_inputs(i) == 6) {
+        const Vec3<T> fb = R.transpose() * f, tb = R.transpose() * Vec3<T>(fi[3], fi[4], fi[5]);
+        c[k++] = tb.x() - spec.half_width * fb.z();
+        c[k++] = -tb.x() - spec.half_width * fb.z();
+        c[k++] = tb.y() - spec.half_length * fb.z();
+        c[k++] = -tb.y() - spec.half_length * fb.z();
+        c[k++] = tb.z() - c_.yaw_mu * fb.z();
+        c[k++] = -tb.z() - c_.yaw_mu * fb.z();
+      }
+      if (c_.smooth) {
+        c[k++] = smooth_cone(f, c_.mu);
+      } else {
+        c[k++] = f.x() - c_.mu * f.z();
+        c[k++] = -f.x() - c_.mu * f.z();
+        c[k++] = f.y() - c_.mu * f.z();
+        c[k++] = -f.y() - c_.mu * f.z();
+      }
+    }
+  }
+
+ private:
+  void rows(int n, double lo, double hi) {
+    lower_.insert(lower_.end(), n, lo);
+    upper_.insert(upper_.end(), n, hi);
+  }
+  const SrbModel* m_;
+  ContactSettings c_;
+  std::vector<double> lower_, upper_;
+};
+
+// legged_touchdown on the rigid body: the landing feet at their ground's height.
+class SrbTouchdown final : public BoundaryConstraintT<SrbTouchdown> {
+ public:
+  SrbTouchdown(const Config& p, const SrbModel& m) : m_(&m) {
+    const RobotModel& r = m.legs.robot();
+    for (const std::string& name : p.at("feet").as_strings()) feet_.push_back(foot_index(r, p.at("feet"), name));
+    heights_.assign(feet_.size(), p.get("terrain_height", 0.0));
+    if (const Config* h = p.find("heights")) heights_ = h->as_vector(static_cast<int>(feet_.size()));
+  }
+  int size() const override { return static_cast<int>(feet_.size()); }
+  int num_points() const override { return 1; }
+  std::vector<double> lower() const override { return std::vector<double>(feet_.size(), 0.0); }
+  std::vector<double> upper() const override { return std::vector<double>(feet_.size(), 0.0); }
+  template <class T>
+  void eval(const T* const* points, T* b) const {
+    const RobotModel& r = m_->legs.robot();
+    for (std::size_t n = 0; n < feet_.size(); ++n)
+      b[n] = points[0][15 + 3 * feet_[n]] - (heights_[n] + r.contacts[feet_[n]].spec.radius);
+  }
+
+ private:
+  const SrbModel* m_;
+  std::vector<int> feet_;
+  std::vector<double> heights_;
+};
+
+const SrbModel* srb_of(const Dynamics* d) {
+  const auto* srb = dynamic_cast<const DynamicsT<SrbModel>*>(d);
+  return srb ? &srb->model() : nullptr;
+}
+
 }  // namespace
+
+std::shared_ptr<PathConstraint> make_srb_contact(const Config& p, const TermContext& ctx) {
+  const SrbModel* m = srb_of(ctx.dynamics);
+  return m ? std::make_shared<SrbContact>(p, *m) : nullptr;
+}
+
+std::shared_ptr<BoundaryConstraint> make_srb_touchdown(const Config& p, const TermContext& point) {
+  const SrbModel* m = srb_of(point.dynamics);
+  return m ? std::make_shared<SrbTouchdown>(p, *m) : nullptr;
+}
 
 void register_single_rigid_body(PluginRegistrar& registrar) {
   registrar.add_dynamics(

@@ -104,6 +104,7 @@ struct LeggedCase {
   double dense_clearance_tolerance;       // m, measured with margin
   std::vector<Box> regions = {};          // steppable regions; none: flat ground at 0
   double final_height = 0.0;              // m, the ground under the feet at the end
+  bool rigid_body = false;                // single_rigid_body: feet are states, no joints
   // The ground's height under p: its region's, or NaN outside every region.
   double ground(const Eigen::Vector3d& p) const {
     if (regions.empty()) return 0.0;
@@ -159,11 +160,31 @@ struct Violations {
   }
 };
 
+// Where the feet of a state are: by our kinematics for the centroidal model, read from the
+// state for the rigid body (whose soles, not modelled, are taken level).
+struct Feet {
+  const legged::RobotModel& robot;
+  bool rigid_body;
+  legged::KinematicsData<double> kd{robot};
+  void at(const std::vector<double>& x) {
+    if (!rigid_body) legged::compute_kinematics(robot, x.data() + 6, x.data() + 9, x.data() + 13, kd);
+    x_ = &x;
+  }
+  Eigen::Vector3d position(int f) const {
+    if (rigid_body) return Eigen::Vector3d((*x_)[13 + 3 * f], (*x_)[14 + 3 * f], (*x_)[15 + 3 * f]);
+    return legged::contact_position(robot, kd, f);
+  }
+  Eigen::Matrix3d rotation(int f) const {
+    return rigid_body ? Eigen::Matrix3d::Identity() : legged::contact_rotation(robot, kd, f);
+  }
+  const std::vector<double>* x_ = nullptr;
+};
+
 // `dense`: samples of dense_trajectory; otherwise the collocation trajectory.
 Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
                    const Problem& problem, const Trajectory& traj, bool dense) {
   const legged::RobotModel& robot = model.robot();
-  legged::KinematicsData<double> kd(robot);
+  Feet feet{robot, c.rigid_body};
   const double mu = 0.7;
   const int nf = model.num_contacts();
   Violations v;
@@ -175,10 +196,10 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
     std::vector<Eigen::Matrix3d> first_rot(nf);
     // Ground heights a swing leaves and lands on, from the feet at the phase's ends.
     std::vector<double> lift_off(nf), touch_down(nf);
-    legged::compute_kinematics(robot, tr.x.front().data() + 6, tr.x.front().data() + 9, tr.x.front().data() + 13, kd);
-    for (int f = 0; f < nf; ++f) lift_off[f] = c.ground(legged::contact_position(robot, kd, f));
-    legged::compute_kinematics(robot, tr.x.back().data() + 6, tr.x.back().data() + 9, tr.x.back().data() + 13, kd);
-    for (int f = 0; f < nf; ++f) touch_down[f] = c.ground(legged::contact_position(robot, kd, f));
+    feet.at(tr.x.front());
+    for (int f = 0; f < nf; ++f) lift_off[f] = c.ground(feet.position(f));
+    feet.at(tr.x.back());
+    for (int f = 0; f < nf; ++f) touch_down[f] = c.ground(feet.position(f));
     // The dense samples before the first determined one, and the phase's first control node
     // in the collocation trajectory, are extrapolations no constraint sees (first_determined).
     const std::size_t start = dense ? first_determined(problem.phases[p]) : 0;
@@ -187,14 +208,14 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
       const auto& x = tr.x[i];
       const auto& u = tr.u[i];
       const bool check_u = !(skip_u0 && i == 0);
-      for (int j = 0; j < robot.num_joints(); ++j)
+      for (int j = 0; j < robot.num_joints() && !c.rigid_body; ++j)
         v.joint = std::max({v.joint, robot.joints[j].lower - x[13 + j], x[13 + j] - robot.joints[j].upper});
-      legged::compute_kinematics(robot, x.data() + 6, x.data() + 9, x.data() + 13, kd);
+      feet.at(x);
       for (int f = 0; f < nf; ++f) {
         const legged::ContactSpec& spec = robot.contacts[f].spec;
         const double* F = u.data() + model.contact_offset(f);
-        const Eigen::Vector3d pos = legged::contact_position(robot, kd, f);
-        const Eigen::Matrix3d rot = legged::contact_rotation(robot, kd, f);
+        const Eigen::Vector3d pos = feet.position(f);
+        const Eigen::Matrix3d rot = feet.rotation(f);
         if (!c.stance[p][f]) {
           if (check_u)
             for (int a = 0; a < model.contact_inputs(f); ++a) v.force_at(std::fabs(F[a]), p, tr.t[i], f);
@@ -281,12 +302,11 @@ TEST_P(LeggedOffline, SolvesAndTheSolutionHolds) {
   // The feet in stance at the end stand on the ground of the goal (the step's top for the
   // climb).
   {
-    legged::KinematicsData<double> kd(model.robot());
-    const auto& xf = r.trajectory.phases.back().x.back();
-    legged::compute_kinematics(model.robot(), xf.data() + 6, xf.data() + 9, xf.data() + 13, kd);
+    Feet feet{model.robot(), c.rigid_body};
+    feet.at(r.trajectory.phases.back().x.back());
     for (int f = 0; f < model.num_contacts(); ++f)
       if (c.stance.back()[f])
-        EXPECT_NEAR(legged::contact_position(model.robot(), kd, f).z() - model.robot().contacts[f].spec.radius,
+        EXPECT_NEAR(feet.position(f).z() - model.robot().contacts[f].spec.radius,
                     c.final_height, 1e-3) << "foot " << f;
   }
   // Swing feet lift off (in flight phases they may be lifted by the whole body).
@@ -303,6 +323,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         LeggedCase{"go1_trot_in_place", kGo1, schedule(4, kTrot, 2, false), 0.08, 5e-4, 1e-6, 1e-3},
         LeggedCase{"go1_trot_forward", kGo1, schedule(4, kTrot, 3, false), 0.08, 1e-2, 1e-6, 5e-3},
+        LeggedCase{"go1_trot_forward_srb", kGo1, schedule(4, kTrot, 3, false), 0.08, 5e-3, 1e-6, 1e-3, {}, 0.0, true},
         LeggedCase{"go1_pronk", kGo1,
                    schedule(4, {{true, true, true, true}, {false, false, false, false}}, 2, true),
                    0.08, 1e-2, 1e-6, 1e-3},

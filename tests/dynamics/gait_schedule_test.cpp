@@ -1,0 +1,120 @@
+// The gait schedule: each named gait becomes the right phase sequence (which feet may carry
+// force in each phase, read from the phases' control bounds), explicit lists and errors,
+// and on a stand that needs the friction limit, the smooth cone holds where the pyramid's
+// corners are used.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "testing/testing.hpp"
+
+namespace galileo {
+namespace {
+
+const std::string kGo1Feet =
+    "    feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+    " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]\n";
+
+std::string go1_schedule(const std::string& extra) {
+  return "schedule:\n  type: gait\n  dynamics:\n    type: centroidal\n    model: " +
+         testing::SourcePath("models/go1/go1.xml") + "\n" + kGo1Feet + extra;
+}
+
+// Per phase, per foot: whether its normal force may be positive.
+std::vector<std::vector<bool>> loaded_feet(const Problem& p, int feet) {
+  std::vector<std::vector<bool>> out;
+  for (const Phase& ph : p.phases) {
+    std::vector<bool> row;
+    for (int f = 0; f < feet; ++f) row.push_back(ph.control_upper[3 * f + 2] > 0);
+    out.push_back(row);
+  }
+  return out;
+}
+
+TEST(GaitSchedule, NamedQuadrupedGaitsBecomePhases) {
+  // Feet in the order FR, FL, RR, RL.
+  const std::vector<std::pair<std::string, std::vector<std::vector<bool>>>> gaits = {
+      {"stand", {{true, true, true, true}}},
+      {"trot", {{false, true, true, false}, {true, false, false, true}}},
+      {"pace", {{false, true, false, true}, {true, false, true, false}}},
+      {"bound", {{false, false, true, true}, {true, true, false, false}}},
+      {"pronk", {{true, true, true, true}, {false, false, false, false}}},
+  };
+  PluginHost host;
+  for (const auto& [gait, cycle] : gaits) {
+    const ProblemFile pf = testing::LoadProblem(
+        go1_schedule("  gait: " + gait + "\n  cycles: 2\n  settle: 0.1\n  finish: 0.2\n"), host);
+    std::vector<std::vector<bool>> expected{{true, true, true, true}};
+    for (int c = 0; c < 2; ++c) expected.insert(expected.end(), cycle.begin(), cycle.end());
+    expected.push_back({true, true, true, true});
+    EXPECT_EQ(loaded_feet(pf.problem, 4), expected) << gait;
+    EXPECT_EQ(pf.problem.phases.front().duration.value, 0.1) << gait;
+    EXPECT_EQ(pf.problem.phases.back().duration.value, 0.2) << gait;
+  }
+}
+
+TEST(GaitSchedule, ExplicitListsAndDurationsCycle) {
+  PluginHost host;
+  const ProblemFile pf = testing::LoadProblem(
+      go1_schedule("  gait: [[FR_foot, FL_foot, RR_foot], [FL_foot, RR_foot, RL_foot], []]\n"
+                   "  settle: 0\n  phase_duration: [0.2, 0.1]\n"),
+      host);
+  EXPECT_EQ(loaded_feet(pf.problem, 4),
+            (std::vector<std::vector<bool>>{{true, true, true, false}, {false, true, true, true},
+                                            {false, false, false, false}}));
+  ASSERT_EQ(pf.problem.phases.size(), 3u);
+  EXPECT_EQ(pf.problem.phases[0].duration.value, 0.2);
+  EXPECT_EQ(pf.problem.phases[1].duration.value, 0.1);
+  EXPECT_EQ(pf.problem.phases[2].duration.value, 0.2);
+}
+
+TEST(GaitSchedule, BadGaitsAreLocatedErrors) {
+  PluginHost host;
+  const auto expect = [&](const std::string& extra, const std::string& part) {
+    try {
+      testing::LoadProblem(go1_schedule(extra), host);
+      FAIL() << "accepted: " << extra;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  expect("  gait: walk\n", "not known for 4 feet");
+  expect("  gait: [[FR_foot, FL_fot]]\n", "'FL_fot' is not one of the feet");
+  expect("  gait: trot\n  cycles: 0\n", "cycles must be at least 1");
+  expect("  gait: trot\n  phase_duration: [0.3, -0.1]\n", "phase durations must be positive");
+  expect("  gait: trot\n  terrain: {regions: [{vertices: [[0, 0], [1, 0]]}]}\n", "at least 3 vertices");
+}
+
+// Largest f_t - mu f_z over the feet and collocation points of a solved stand.
+double worst_cone(const SolveResult& r, double mu) {
+  double worst = -1e9;
+  for (const PhaseTrajectory& tr : r.trajectory.phases)
+    for (std::size_t i = 1; i < tr.t.size(); ++i)  // u at t0 is extrapolated
+      for (int f = 0; f < 4; ++f) {
+        const double* F = tr.u[i].data() + 3 * f;
+        worst = std::max(worst, std::hypot(F[0], F[1]) - mu * F[2]);
+      }
+  return worst;
+}
+
+TEST(GaitSchedule, TheSmoothConeHoldsWhereThePyramidsCornersWouldNot) {
+  // A diagonal shift on low friction (mu = 0.1) needs tangential forces at the cone's limit.
+  PluginHost host;
+  const auto solve = [&](const std::string& cone) {
+    const SolveResult r = testing::SolveYaml(
+        "solver: {tolerance: 1.0e-6, constraint_tolerance: 1.0e-6, max_iterations: 300}\n" +
+            go1_schedule("  gait: stand\n  settle: 0\n  phase_duration: 0.6\n  segments: 2\n"
+                         "  cone: " + cone + "\n  friction: 0.1\n"
+                         "  goal: {displacement: [0.04, 0.04, 0]}\n"),
+        host);
+    EXPECT_EQ(r.summary.status, SolverStatus::kSuccess) << cone << ": " << r.summary.message;
+    return worst_cone(r, 0.1);
+  };
+  const double smooth = solve("smooth"), pyramid = solve("pyramid");
+  EXPECT_LT(smooth, 1e-6);
+  EXPECT_GT(smooth, -1e-3) << "the cone is not active: the test would not tell the cones apart";
+  EXPECT_GT(pyramid, 1e-2) << "the pyramid's corners (|f_t| up to sqrt(2) mu f_z) were not used";
+}
+
+}  // namespace
+}  // namespace galileo
