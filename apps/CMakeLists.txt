@@ -1,5 +1,11 @@
+# The MPC and whole-body-controller pieces (issue 6), as a library the app and the tests use.
+add_library(galileo_mpc STATIC mpc/dense_qp.cpp)
+target_include_directories(galileo_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mpc)
+target_link_libraries(galileo_mpc PUBLIC Eigen3::Eigen)
+galileo_warnings(galileo_mpc)
+
 add_executable(galileo galileo/main.cpp galileo/bench.cpp)
-target_link_libraries(galileo PRIVATE galileo_core CLI11::CLI11)
+target_link_libraries(galileo PRIVATE galileo_core galileo_mpc CLI11::CLI11)
 galileo_warnings(galileo)
 install(TARGETS galileo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

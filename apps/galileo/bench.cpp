@@ -4,12 +4,16 @@
 //                 tangent first-order, the normalized baseline), measured against closed forms.
 //   legged:       the offline legged examples with each Hessian strategy (exact,
 //                 gauss-newton, limited-memory).
+//   qp:           the whole-body controller's dense QP solver on random strictly convex QPs
+//                 of the controller's sizes (solve-time distribution).
 // Every configuration is solved --repeat times; times are medians, the rest is from the
 // first run (solves are deterministic).
 #include "bench.hpp"
 
 #include <algorithm>
 #include <array>
+#include <chrono>
+#include <random>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +23,7 @@
 #include "galileo/core/output.hpp"
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
+#include "dense_qp.hpp"
 
 namespace galileo::app {
 namespace {
@@ -284,6 +289,68 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
   return 0;
 }
 
+// ---- qp ----
+
+// Sizes of the controller's QP: joint accelerations and contact forces as variables, the
+// floating base and stance feet as equalities, friction and torque limits as inequalities.
+struct QpSize {
+  std::string name;
+  int n, n_eq, n_in;
+};
+
+int run_qp(const BenchArgs& args) {
+  const std::vector<QpSize> sizes = {{"go1_trot (2 stance feet)", 18 + 6, 6 + 6, 8 + 24},
+                                     {"go1_stand (4 stance feet)", 18 + 12, 6 + 12, 16 + 24},
+                                     {"humanoid (2 soles)", 18 + 12, 6 + 12, 2 * 11 + 24}};
+  const int samples = 200 * std::max(1, args.repeat);
+  std::vector<JsonRecord> records;
+  std::printf("%-28s %4s %5s %5s %8s %10s %10s %10s %8s\n", "size", "n", "n_eq", "n_in", "solved",
+              "median_us", "p95_us", "max_us", "active");
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unif(0, 1);
+  for (const QpSize& q : sizes) {
+    mpc::DenseQp solver(q.n, q.n_eq, q.n_in);
+    Eigen::VectorXd x;
+    std::vector<double> us;
+    double active = 0;
+    for (int k = 0; k < samples; ++k) {
+      // Strictly convex, feasible by construction (a point x_f satisfies everything).
+      const Eigen::MatrixXd M = Eigen::MatrixXd::NullaryExpr(q.n, q.n, [&] { return normal(rng); });
+      const Eigen::MatrixXd H = M.transpose() * M + 0.1 * Eigen::MatrixXd::Identity(q.n, q.n);
+      const Eigen::VectorXd g = Eigen::VectorXd::NullaryExpr(q.n, [&] { return 3 * normal(rng); });
+      const Eigen::VectorXd xf = Eigen::VectorXd::NullaryExpr(q.n, [&] { return normal(rng); });
+      const Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(q.n_eq, q.n, [&] { return normal(rng); });
+      const Eigen::VectorXd b = A * xf;
+      const Eigen::MatrixXd C = Eigen::MatrixXd::NullaryExpr(q.n_in, q.n, [&] { return normal(rng); });
+      const Eigen::VectorXd lo = C * xf - Eigen::VectorXd::NullaryExpr(q.n_in, [&] { return unif(rng); });
+      const Eigen::VectorXd hi = Eigen::VectorXd::Constant(q.n_in, std::numeric_limits<double>::infinity());
+      const auto t0 = std::chrono::steady_clock::now();
+      const mpc::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
+      const auto t1 = std::chrono::steady_clock::now();
+      if (s.status != mpc::DenseQp::Status::kSolved) continue;
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      active += s.active - q.n_eq;
+    }
+    std::sort(us.begin(), us.end());
+    const double med = median(us), p95 = us[us.size() * 95 / 100], mx = us.back();
+    std::printf("%-28s %4d %5d %5d %8zu %10.1f %10.1f %10.1f %8.1f\n", q.name.c_str(), q.n, q.n_eq,
+                q.n_in, us.size(), med, p95, mx, active / us.size());
+    records.push_back({{"size", q.name},
+                       {"n", static_cast<long long>(q.n)},
+                       {"n_eq", static_cast<long long>(q.n_eq)},
+                       {"n_in", static_cast<long long>(q.n_in)},
+                       {"samples", static_cast<long long>(samples)},
+                       {"solved", static_cast<long long>(us.size())},
+                       {"median_us", med},
+                       {"p95_us", p95},
+                       {"max_us", mx},
+                       {"mean_active_inequalities", active / us.size()}});
+  }
+  if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
+  return 0;
+}
+
 }  // namespace
 
 int run_bench(const BenchArgs& args) {
@@ -305,10 +372,11 @@ int run_bench(const BenchArgs& args) {
   if (args.suite == "classic") rc = run_classic(args, examples);
   else if (args.suite == "formulations") rc = run_formulations(args, examples);
   else if (args.suite == "legged") rc = run_legged(args, examples);
+  else if (args.suite == "qp") rc = run_qp(args);
   else
     throw Error("unknown benchmark suite '" + args.suite + "'" +
-                did_you_mean(args.suite, {"classic", "formulations", "legged"}) +
-                "; available: classic, formulations, legged");
+                did_you_mean(args.suite, {"classic", "formulations", "legged", "qp"}) +
+                "; available: classic, formulations, legged, qp");
   if (!args.json.empty()) std::printf("wrote %s\n", args.json.c_str());
   return rc;
 }

@@ -290,7 +290,7 @@ TEST_F(Cli, UnknownBenchSuite) {
   const CliRun r = run("bench --suite formulation");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "did you mean 'formulations'")) << r.output;
-  EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged")) << r.output;
+  EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, qp")) << r.output;
 }
 
 }  // namespace
