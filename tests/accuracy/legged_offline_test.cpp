@@ -150,6 +150,7 @@ struct Violations {
   double clearance = 0;  // m: swing foot below clearance 4 s (1 - s) over the floor
   double turn = 0;    // stance sole turned or tilted (rotation-matrix entries)
   double joint = 0;   // rad: outside the joint limits
+  double rate = 0;    // rad/s or m/s: joint rates (rigid body: foot velocities) over their limit
   std::vector<std::vector<double>> lift;  // per phase, per foot: highest swing-foot lift, m
   std::string force_where;                 // where the worst force violation is
   void force_at(double value, std::size_t phase, double t, int foot) {
@@ -210,6 +211,10 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
       const bool check_u = !(skip_u0 && i == 0);
       for (int j = 0; j < robot.num_joints() && !c.rigid_body; ++j)
         v.joint = std::max({v.joint, robot.joints[j].lower - x[13 + j], x[13 + j] - robot.joints[j].upper});
+      // The schedule's default limits: 20 rad/s per joint, 5 m/s per rigid-body foot.
+      const double rate_limit = c.rigid_body ? 5.0 : 20.0;
+      for (std::size_t j = model.num_contact_inputs(); j < u.size() && check_u; ++j)
+        v.rate = std::max(v.rate, std::fabs(u[j]) - rate_limit);
       feet.at(x);
       for (int f = 0; f < nf; ++f) {
         const legged::ContactSpec& spec = robot.contacts[f].spec;
@@ -272,13 +277,13 @@ TEST_P(LeggedOffline, SolvesAndTheSolutionHolds) {
   const Violations between = measure(model, c, s.pf.problem, fine, true);
   std::printf(
       "%s: %d iterations, %.1f s; RK4 re-integration error %.2e\n"
-      "  worst violation      force [N]  slide [m]  height [m]  foothold [m]  clearance [m]  sole turn  joint [rad]\n"
-      "  collocation points   %9.2e  %9.2e  %10.2e  %12.2e  %13.2e  %9.2e  %11.2e\n"
-      "  dense samples        %9.2e  %9.2e  %10.2e  %12.2e  %13.2e  %9.2e  %11.2e  %s\n",
+      "  worst violation      force [N]  slide [m]  height [m]  foothold [m]  clearance [m]  sole turn  joint [rad]  rate\n"
+      "  collocation points   %9.2e  %9.2e  %10.2e  %12.2e  %13.2e  %9.2e  %11.2e  %9.2e\n"
+      "  dense samples        %9.2e  %9.2e  %10.2e  %12.2e  %13.2e  %9.2e  %11.2e  %9.2e  %s\n",
       c.example.c_str(), r.summary.iterations, r.summary.wall_time_s, err, at_nodes.force,
       at_nodes.slide, at_nodes.height, at_nodes.foothold, at_nodes.clearance, at_nodes.turn,
-      at_nodes.joint, between.force, between.slide, between.height, between.foothold,
-      between.clearance, between.turn, between.joint,
+      at_nodes.joint, at_nodes.rate, between.force, between.slide, between.height,
+      between.foothold, between.clearance, between.turn, between.joint, between.rate,
       between.force > 0 ? ("(worst force: " + between.force_where + ")").c_str() : "");
   EXPECT_LT(err, c.rk4_tolerance);
 
@@ -295,6 +300,7 @@ TEST_P(LeggedOffline, SolvesAndTheSolutionHolds) {
   EXPECT_LT(between.foothold, 1e-3);
   for (const Violations* v : {&at_nodes, &between}) {
     EXPECT_LT(v->joint, 1e-6);
+    EXPECT_LT(v->rate, 1e-6);
     EXPECT_LT(v->slide, 1e-3);
     EXPECT_LT(v->height, 1e-3);
     EXPECT_LT(v->turn, 1e-3);
