@@ -1,0 +1,221 @@
+#include "wbc.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace galileo::mpc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kJdotStep = 1e-6;  // s: Jdot qd by a forward difference along qd
+
+}  // namespace
+
+struct WholeBodyController::MaskProblem {
+  MaskProblem(int nx, int ne, int ni)
+      : qp(nx, ne, ni), H(nx, nx), A(ne, nx), C(ni, nx), g(nx), b(ne), lo(ni), hi(ni), x(nx) {}
+  DenseQp qp;
+  Eigen::MatrixXd H, A, C;
+  Eigen::VectorXd g, b, lo, hi, x;
+};
+
+WholeBodyController::WholeBodyController(const mjModel* m, const std::vector<std::string>& feet,
+                                         Options options)
+    : m_(m), scratch_(mj_makeData(m)), options_(options), nv_(m->nv) {
+  if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE)
+    throw std::invalid_argument("the whole-body controller needs a model whose first joint is free");
+  for (const std::string& f : feet) {
+    const int s = mj_name2id(m, mjOBJ_SITE, f.c_str());
+    if (s < 0) throw std::invalid_argument("the model has no site '" + f + "'");
+    sites_.push_back(s);
+  }
+  for (int a = 0; a < m->nu; ++a) {
+    if (m->actuator_trntype[a] != mjTRN_JOINT)
+      throw std::invalid_argument("actuator " + std::to_string(a) + " does not drive a joint");
+    actuator_dof_.push_back(m->jnt_dofadr[m->actuator_trnid[2 * a]]);
+    const double gear = m->actuator_gear[6 * a];
+    gear_.push_back(gear);
+    const bool limited = m->actuator_ctrllimited[a];
+    const double lo = limited ? m->actuator_ctrlrange[2 * a] * gear : -kInf;
+    const double hi = limited ? m->actuator_ctrlrange[2 * a + 1] * gear : kInf;
+    lo_tau_.push_back(std::min(lo, hi));
+    hi_tau_.push_back(std::max(lo, hi));
+  }
+  M_.resize(nv_, nv_);
+  J2_.resize(3, nv_);
+  h_.resize(nv_);
+  qd_.resize(nv_);
+  J_.assign(sites_.size(), Eigen::MatrixXd(3, nv_));
+  bias_.assign(sites_.size(), Eigen::Vector3d::Zero());
+  jac_.resize(3 * nv_);
+  problems_.resize(std::size_t(1) << sites_.size());
+}
+
+WholeBodyController::~WholeBodyController() { mj_deleteData(scratch_); }
+
+WholeBodyController::MaskProblem& WholeBodyController::problem_for(const std::vector<bool>& stance) {
+  std::size_t mask = 0;
+  int ns = 0;
+  for (std::size_t i = 0; i < stance.size(); ++i)
+    if (stance[i]) {
+      mask |= std::size_t(1) << i;
+      ++ns;
+    }
+  if (!problems_[mask])
+    problems_[mask] = std::make_unique<MaskProblem>(nv_ + 3 * ns, 6 + 3 * ns, 5 * ns + m_->nu);
+  return *problems_[mask];
+}
+
+WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const Reference& ref,
+                                                          double* ctrl) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Summary sum;
+  const int nf = num_feet(), nj = nv_ - 6;
+  if (static_cast<int>(ref.stance.size()) != nf || static_cast<int>(ref.forces.size()) != nf ||
+      ref.joints.size() != nj || ref.joint_velocities.size() != nj) {
+    sum.message = "the reference does not match the controller's feet and joints";
+    return sum;
+  }
+  const bool any_swing = [&] {
+    for (bool s : ref.stance)
+      if (!s) return true;
+    return false;
+  }();
+  if (any_swing && (static_cast<int>(ref.foot_positions.size()) != nf ||
+                    static_cast<int>(ref.foot_velocities.size()) != nf ||
+                    static_cast<int>(ref.foot_accelerations.size()) != nf)) {
+    sum.message = "swing feet need position, velocity and acceleration references";
+    return sum;
+  }
+
+  // The model at this state: M, h, foot Jacobians and Jdot qd.
+  mj_fullM(m_, M_.data(), d->qM);  // row-major, but M is symmetric
+  // M qacc + bias = passive (joint damping, springs) + actuation + contact: damping is known.
+  for (int i = 0; i < nv_; ++i) {
+    h_[i] = d->qfrc_bias[i] - d->qfrc_passive[i];
+    qd_[i] = d->qvel[i];
+  }
+  mju_copy(scratch_->qpos, d->qpos, m_->nq);
+  mj_integratePos(m_, scratch_->qpos, d->qvel, kJdotStep);
+  mj_kinematics(m_, scratch_);
+  mj_comPos(m_, scratch_);
+  for (int f = 0; f < nf; ++f) {
+    mj_jacSite(m_, d, jac_.data(), nullptr, sites_[f]);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < nv_; ++c) J_[f](r, c) = jac_[r * nv_ + c];
+    mj_jacSite(m_, scratch_, jac_.data(), nullptr, sites_[f]);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < nv_; ++c) J2_(r, c) = jac_[r * nv_ + c];
+    bias_[f] = (J2_ - J_[f]) * qd_ / kJdotStep;
+  }
+
+  MaskProblem& P = problem_for(ref.stance);
+  P.H.setZero();
+  P.g.setZero();
+  P.A.setZero();
+  P.C.setZero();
+  // Weighted task rows: w |T x - t|^2 adds w T^T T to H and -w T^T t to g. Tasks act on the
+  // accelerations; `select` is the task qdd[i0 .. i0 + n) = t.
+  auto task = [&](double w, const Eigen::MatrixXd& T, const Eigen::Vector3d& t) {
+    P.H.topLeftCorner(nv_, nv_).noalias() += w * T.transpose() * T;
+    P.g.head(nv_).noalias() -= w * T.transpose() * t;
+  };
+  auto select = [&](double w, int i0, int n, auto value_at) {
+    for (int i = 0; i < n; ++i) {
+      P.H(i0 + i, i0 + i) += w;
+      P.g[i0 + i] -= w * value_at(i);
+    }
+  };
+
+  // Base position (world) and orientation (qacc[3..6] is the body-frame angular acceleration).
+  const Eigen::Vector3d p(d->qpos[0], d->qpos[1], d->qpos[2]);
+  const Eigen::Quaterniond q(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]);
+  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
+  const Eigen::Vector3d v(d->qvel[0], d->qvel[1], d->qvel[2]);
+  const Eigen::Vector3d w_world = R * Eigen::Vector3d(d->qvel[3], d->qvel[4], d->qvel[5]);
+  const Eigen::Vector3d a_des = ref.base_acceleration + options_.kp_base * (ref.base_position - p) +
+                                options_.kd_base * (ref.base_velocity - v);
+  const Eigen::AngleAxisd err(ref.base_orientation.normalized() * q.normalized().conjugate());
+  const Eigen::Vector3d e = err.angle() * err.axis();
+  const Eigen::Vector3d alpha_b =
+      R.transpose() * (options_.kp_orientation * e +
+                       options_.kd_orientation * (ref.base_angular_velocity - w_world));
+  select(options_.w_base, 0, 3, [&](int i) { return a_des[i]; });
+  select(options_.w_orientation, 3, 3, [&](int i) { return alpha_b[i]; });
+  // Joint posture.
+  select(options_.w_posture, 6, nj, [&](int j) {
+    return options_.kp_posture * (ref.joints[j] - d->qpos[7 + j]) +
+           options_.kd_posture * (ref.joint_velocities[j] - d->qvel[6 + j]);
+  });
+  // Swing feet: J qdd + Jdot qd = the PD acceleration.
+  for (int f = 0; f < nf; ++f) {
+    if (ref.stance[f]) continue;
+    const Eigen::Vector3d pf(d->site_xpos[3 * sites_[f]], d->site_xpos[3 * sites_[f] + 1],
+                             d->site_xpos[3 * sites_[f] + 2]);
+    const Eigen::Vector3d vf = J_[f] * qd_;
+    const Eigen::Vector3d af = ref.foot_accelerations[f] +
+                               options_.kp_swing * (ref.foot_positions[f] - pf) +
+                               options_.kd_swing * (ref.foot_velocities[f] - vf);
+    task(options_.w_swing, J_[f], af - bias_[f]);
+  }
+  P.H.diagonal().array() += options_.w_regularization;
+
+  // Stance feet: forces towards the reference, the floating-base rows, no acceleration,
+  // friction and the normal-force range.
+  P.A.topLeftCorner(6, nv_) = M_.topRows(6);
+  P.b.head(6) = -h_.head(6);
+  const double mu = options_.friction;
+  int k = 0;
+  for (int f = 0; f < nf; ++f) {
+    if (!ref.stance[f]) continue;
+    const int col = nv_ + 3 * k;
+    P.H.block(col, col, 3, 3).diagonal().array() += options_.w_force;
+    P.g.segment(col, 3) -= options_.w_force * ref.forces[f];
+    P.A.block(0, col, 6, 3) = -J_[f].leftCols(6).transpose();
+    P.A.block(6 + 3 * k, 0, 3, nv_) = J_[f];
+    P.b.segment(6 + 3 * k, 3) = -bias_[f];
+    const int row = 5 * k;
+    const double signs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (int s = 0; s < 4; ++s) {
+      P.C(row + s, col) = signs[s][0];
+      P.C(row + s, col + 1) = signs[s][1];
+      P.C(row + s, col + 2) = -mu;
+      P.lo[row + s] = -kInf;
+      P.hi[row + s] = 0.0;
+    }
+    P.C(row + 4, col + 2) = 1.0;
+    P.lo[row + 4] = 0.0;
+    P.hi[row + 4] = options_.max_force;
+    ++k;
+  }
+  // Torque limits: tau_dof = M_dof qdd + h_dof - sum J_i(:, dof)^T f_i.
+  const int ns = k;
+  for (int a = 0; a < m_->nu; ++a) {
+    const int dof = actuator_dof_[a], row = 5 * ns + a;
+    P.C.row(row).head(nv_) = M_.row(dof);
+    int kk = 0;
+    for (int f = 0; f < nf; ++f) {
+      if (!ref.stance[f]) continue;
+      P.C.block(row, nv_ + 3 * kk, 1, 3) = -J_[f].col(dof).transpose();
+      ++kk;
+    }
+    P.lo[row] = lo_tau_[a] - h_[dof];
+    P.hi[row] = hi_tau_[a] - h_[dof];
+  }
+
+  const DenseQp::Summary s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
+  sum.status = s.status;
+  sum.message = s.message;
+  sum.qp_iterations = s.iterations;
+  if (s.status == DenseQp::Status::kSolved) {
+    x_ = P.x;
+    for (int a = 0; a < m_->nu; ++a) ctrl[a] = P.C.row(5 * ns + a).dot(P.x) + h_[actuator_dof_[a]];
+    for (int a = 0; a < m_->nu; ++a) ctrl[a] /= gear_[a];
+  }
+  sum.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+}  // namespace galileo::mpc
