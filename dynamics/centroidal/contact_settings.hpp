@@ -15,6 +15,17 @@ namespace galileo::legged {
 /// The index of a foot named by its site, or a located error listing the feet.
 int foot_index(const RobotModel& r, const Config& where, const std::string& name);
 
+/// The smooth friction cone as a constraint c <= 0: sqrt(f_x^2 + f_y^2 + eps^2) - mu f_z, the
+/// second-order cone (convex, unlike f_x^2 + f_y^2 - mu^2 f_z^2, whose indefinite Hessian
+/// made Ipopt stall), smoothed at its apex by eps = 1e-3 N: a stance foot then carries at
+/// least eps / mu.
+inline constexpr double kConeSmoothing = 1e-3;
+template <class T>
+T smooth_cone(const Vec3<T>& f, double mu) {
+  using std::sqrt;
+  return sqrt(f.x() * f.x() + f.y() * f.y() + kConeSmoothing * kConeSmoothing) - mu * f.z();
+}
+
 struct ContactSettings {
   std::vector<bool> stance;              // per foot
   double mu = 0.7, yaw_mu = 0.05;        // friction; flat feet's yaw-torque coefficient
@@ -30,17 +41,40 @@ struct ContactSettings {
   /// Lowest height of swing foot i (its contact point, radius excluded) at time t:
   /// min(h0, h1) + (|h1 - h0| + clearance) 4 s (1 - s).
   double swing_floor(int i, double t) const;
-};
 
-/// The smooth friction cone as a constraint c <= 0: sqrt(f_x^2 + f_y^2 + eps^2) - mu f_z, the
-/// second-order cone (convex, unlike f_x^2 + f_y^2 - mu^2 f_z^2, whose indefinite Hessian
-/// made Ipopt stall), smoothed at its apex by eps = 1e-3 N: a stance foot then carries at
-/// least eps / mu.
-inline constexpr double kConeSmoothing = 1e-3;
-template <class T>
-T smooth_cone(const Vec3<T>& f, double mu) {
-  using std::sqrt;
-  return sqrt(f.x() * f.x() + f.y() * f.y() + kConeSmoothing * kConeSmoothing) - mu * f.z();
-}
+  /// Rows (<= 0) keeping stance foot i at `pos` inside its foothold: one per region edge.
+  template <class T>
+  int foothold_rows(int i, const Vec3<T>& pos, T* c) const {
+    const SteppableRegion& reg = region[i];
+    for (std::size_t e = 0; e < reg.normals.size(); ++e)
+      c[e] = reg.normals[e].x() * pos.x() + reg.normals[e].y() * pos.y() - (reg.offsets[e] - margin[i]);
+    return static_cast<int>(reg.normals.size());
+  }
+  /// Rows (<= 0) of a sole's wrench in its frame (f, tau): the centre of pressure inside the
+  /// rectangle and the yaw torque bound. 6 rows.
+  template <class T>
+  int sole_rows(const ContactSpec& spec, const Vec3<T>& f, const Vec3<T>& tau, T* c) const {
+    c[0] = tau.x() - spec.half_width * f.z();
+    c[1] = -tau.x() - spec.half_width * f.z();
+    c[2] = tau.y() - spec.half_length * f.z();
+    c[3] = -tau.y() - spec.half_length * f.z();
+    c[4] = tau.z() - yaw_mu * f.z();
+    c[5] = -tau.z() - yaw_mu * f.z();
+    return 6;
+  }
+  /// Rows (<= 0) of the friction cone on f, z along the terrain normal: 1 (smooth) or 4.
+  template <class T>
+  int friction_rows(const Vec3<T>& f, T* c) const {
+    if (smooth) {
+      c[0] = smooth_cone(f, mu);
+      return 1;
+    }
+    c[0] = f.x() - mu * f.z();
+    c[1] = -f.x() - mu * f.z();
+    c[2] = f.y() - mu * f.z();
+    c[3] = -f.y() - mu * f.z();
+    return 4;
+  }
+};
 
 }  // namespace galileo::legged

@@ -60,33 +60,17 @@ class LeggedContact final : public PathConstraintT<LeggedContact> {
       }
       const Vec3<T> vel = contact_velocity(r, kd, i, v_p, w, vj);
       for (int a = 0; a < 3; ++a) c[k++] = vel[a];
-      const SteppableRegion& reg = c_.region[i];
-      for (std::size_t e = 0; e < reg.normals.size(); ++e)
-        c[k++] = reg.normals[e].x() * pos.x() + reg.normals[e].y() * pos.y() - (reg.offsets[e] - c_.margin[i]);
+      k += c_.foothold_rows(i, pos, c + k);
       const T* fi = u + model_->contact_offset(i);
       Vec3<T> f(fi[0], fi[1], fi[2]);
       if (spec.type == ContactType::kFlat) {
         const Vec3<T> wf = contact_angular_velocity(r, kd, i, w, vj);
         for (int a = 0; a < 3; ++a) c[k++] = wf[a];
         const Mat3<T> Rs = contact_rotation(r, kd, i);
-        const Vec3<T> tau(fi[3], fi[4], fi[5]);
-        f = Rs.transpose() * f;
-        const Vec3<T> ts = Rs.transpose() * tau;
-        c[k++] = ts.x() - spec.half_width * f.z();
-        c[k++] = -ts.x() - spec.half_width * f.z();
-        c[k++] = ts.y() - spec.half_length * f.z();
-        c[k++] = -ts.y() - spec.half_length * f.z();
-        c[k++] = ts.z() - c_.yaw_mu * f.z();
-        c[k++] = -ts.z() - c_.yaw_mu * f.z();
+        f = Rs.transpose() * f;  // the sole's frame, for friction too
+        k += c_.sole_rows(spec, f, Vec3<T>(Rs.transpose() * Vec3<T>(fi[3], fi[4], fi[5])), c + k);
       }
-      if (c_.smooth) {
-        c[k++] = smooth_cone(f, c_.mu);
-      } else {
-        c[k++] = f.x() - c_.mu * f.z();
-        c[k++] = -f.x() - c_.mu * f.z();
-        c[k++] = f.y() - c_.mu * f.z();
-        c[k++] = -f.y() - c_.mu * f.z();
-      }
+      k += c_.friction_rows(f, c + k);
     }
   }
 

@@ -139,28 +139,13 @@ class SrbContact final : public PathConstraintT<SrbContact> {
         c[k++] = foot.z() - (c_.swing_floor(i, t) + spec.radius);
         continue;
       }
-      const SteppableRegion& reg = c_.region[i];
-      for (std::size_t e = 0; e < reg.normals.size(); ++e)
-        c[k++] = reg.normals[e].x() * foot.x() + reg.normals[e].y() * foot.y() - (reg.offsets[e] - c_.margin[i]);
+      k += c_.foothold_rows(i, foot, c + k);
       const T* fi = u + m_->legs.contact_offset(i);
       const Vec3<T> f(fi[0], fi[1], fi[2]);
-      if (m_->legs.contact_inputs(i) == 6) {
-        const Vec3<T> fb = R.transpose() * f, tb = R.transpose() * Vec3<T>(fi[3], fi[4], fi[5]);
-        c[k++] = tb.x() - spec.half_width * fb.z();
-        c[k++] = -tb.x() - spec.half_width * fb.z();
-        c[k++] = tb.y() - spec.half_length * fb.z();
-        c[k++] = -tb.y() - spec.half_length * fb.z();
-        c[k++] = tb.z() - c_.yaw_mu * fb.z();
-        c[k++] = -tb.z() - c_.yaw_mu * fb.z();
-      }
-      if (c_.smooth) {
-        c[k++] = smooth_cone(f, c_.mu);
-      } else {
-        c[k++] = f.x() - c_.mu * f.z();
-        c[k++] = -f.x() - c_.mu * f.z();
-        c[k++] = f.y() - c_.mu * f.z();
-        c[k++] = -f.y() - c_.mu * f.z();
-      }
+      if (m_->legs.contact_inputs(i) == 6)  // the sole taken parallel to the base
+        k += c_.sole_rows(spec, Vec3<T>(R.transpose() * f),
+                          Vec3<T>(R.transpose() * Vec3<T>(fi[3], fi[4], fi[5])), c + k);
+      k += c_.friction_rows(f, c + k);
     }
   }
 
