@@ -1,7 +1,7 @@
 # The MPC and whole-body-controller pieces (issue 6), as a library the app and the tests use.
-add_library(galileo_mpc STATIC mpc/dense_qp.cpp)
+add_library(galileo_mpc STATIC mpc/dense_qp.cpp mpc/mpc.cpp)
 target_include_directories(galileo_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mpc)
-target_link_libraries(galileo_mpc PUBLIC Eigen3::Eigen)
+target_link_libraries(galileo_mpc PUBLIC galileo_core Eigen3::Eigen)
 galileo_warnings(galileo_mpc)
 if(GALILEO_HAVE_MUJOCO)
   target_sources(galileo_mpc PRIVATE mpc/wbc.cpp)

@@ -9,8 +9,9 @@
 //     path, at mid-stance), so that choosing regions stays out of the NLP;
 //   - a quadratic cost towards a nominal stance (base moving linearly from start to goal,
 //     joints at home, weight-sharing forces, slow joints);
-//   - the start state (at rest in the model's home pose unless given) and the goal (at rest
-//     at the start pose plus a displacement and a yaw);
+//   - the start state (at rest in the model's home pose, or a given state, e.g. the one an
+//     MPC measured) and the goal (the start pose plus a displacement and a yaw, or a velocity
+//     and a yaw rate held over the schedule; at rest there unless at_rest is false);
 //   - a guess that interpolates the nominal motion.
 // Gaits for four feet given in the order (front right, front left, rear right, rear left):
 // stand, trot (diagonal pairs), pace (lateral pairs), bound (front, rear), pronk (all, then
@@ -133,24 +134,45 @@ Config make_gait_schedule(const Config& params) {
   Eigen::Vector3d p0(robot.home[0], robot.home[1], robot.home[2]);
   std::vector<double> q0(robot.home.begin() + 7, robot.home.end());
   double yaw0 = 0.0;
+  std::vector<double> start_state;  // all of it, when given
+  bool start_position = false, start_yaw = false;
   if (const Config* s = params.find("start")) {
     if (const Config* p = s->find("position")) {
       const auto v = p->as_vector(3);
       p0 = Eigen::Vector3d(v[0], v[1], v[2]);
+      start_position = true;
     }
-    yaw0 = s->get("yaw", 0.0);
+    if (const Config* y = s->find("yaw")) {
+      yaw0 = y->as_double();
+      start_yaw = true;
+    }
     if (const Config* q = s->find("joints")) q0 = q->as_vector(nj);
+    if (const Config* x = s->find("state")) {
+      start_state = x->as_vector(13 + n_tail);
+      const double* qb = start_state.data() + 9;  // the base's yaw, from its quaternion
+      if (!start_yaw) yaw0 = std::atan2(2 * (qb[0] * qb[3] + qb[1] * qb[2]), 1 - 2 * (qb[2] * qb[2] + qb[3] * qb[3]));
+      if (!srb) q0.assign(start_state.begin() + 13, start_state.end());
+    }
   }
-  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
-  double yaw1 = yaw0;
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
+  double yaw_change = 0.0, yaw_rate = 0.0;
+  bool at_rest = true;
   if (const Config* g = params.find("goal")) {
     if (const Config* d = g->find("displacement")) {
       const auto v = d->as_vector(3);
       displacement = Eigen::Vector3d(v[0], v[1], v[2]);
     }
-    yaw1 = yaw0 + g->get("yaw", 0.0);
+    if (const Config* v = g->find("velocity")) {
+      const auto xy = v->as_vector(2);
+      velocity = Eigen::Vector3d(xy[0], xy[1], 0.0);
+    }
+    yaw_change = g->get("yaw", 0.0);
+    yaw_rate = g->get("yaw_rate", 0.0);
+    at_rest = g->get("at_rest", true);
   }
 
+  const double elapsed = params.get("first_phase_elapsed", 0.0);
+  if (elapsed < 0) params.at("first_phase_elapsed").fail("first_phase_elapsed must not be negative");
   const double mu = params.get("friction", 0.7);
   const std::string cone = params.get("cone", "pyramid");
   const Terrain terrain = Terrain::from_config(params.find("terrain"));
@@ -186,6 +208,9 @@ Config make_gait_schedule(const Config& params) {
 
   double total = 0;
   for (double d : durations) total += d;
+  // A velocity goal in the start's heading frame becomes a displacement over the schedule.
+  displacement += Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()) * velocity * total;
+  const double yaw1 = yaw0 + yaw_change + yaw_rate * total;
   const Eigen::Vector3d v_avg = displacement / total;
   // Feet and CoM of the home stance, in the start's yaw frame relative to the base.
   std::vector<Eigen::Vector2d> foot_offset(nc);
@@ -196,6 +221,17 @@ Config make_gait_schedule(const Config& params) {
     compute_kinematics(robot, b.data(), b.data() + 3, q0.data(), kd);
     for (int i = 0; i < nc; ++i) foot_offset[i] = contact_position(robot, kd, i).head<2>();
     com_offset = kd.com;
+  }
+  // From a given state: the base position (the rigid body's state holds its CoM).
+  if (!start_state.empty() && !start_position) {
+    p0 = Eigen::Vector3d(start_state[6], start_state[7], start_state[8]);
+    if (srb) p0 -= Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()) * com_offset;
+  }
+  // The nominal base height: the start's, a number, or `home` (the keyframe's), e.g. for an
+  // MPC that starts from a measured state and should return to its standing height.
+  if (const Config* h = params.find("height")) {
+    if (h->is_scalar() && h->as_string() == "home") p0.z() = robot.home[2];
+    else p0.z() = h->as_double();
   }
   auto nominal_foot = [&](int i, double t) {
     const double s = t / total, yaw = yaw0 + s * (yaw1 - yaw0);
@@ -219,12 +255,15 @@ Config make_gait_schedule(const Config& params) {
       }
       std::size_t e = k;
       while (e < stances.size() && in_stance(e, i)) ++e;
-      // The first stance is where the foot starts, the last where it ends.
+      // The first stance is where the foot starts (a rigid body's given feet are where they
+      // are), the last where it ends.
       const double t = k == 0 ? 0.0 : e == stances.size() ? total : 0.5 * (t_start[k] + t_start[e]);
-      const int r = terrain.region_for(nominal_foot(i, t));
+      Eigen::Vector2d xy = nominal_foot(i, t);
+      if (k == 0 && srb && !start_state.empty()) xy = Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i]);
+      const int r = terrain.region_for(xy);
       for (std::size_t j = k; j < e; ++j) {
         region[j][i] = r;
-        foothold[j][i] = nominal_foot(i, t);
+        foothold[j][i] = xy;
       }
       k = e;
     }
@@ -356,8 +395,11 @@ Config make_gait_schedule(const Config& params) {
     }
     if (footholds.size() > 0) contact.set("footholds", footholds);
     if (swing.size() > 0) contact.set("swing_heights", swing);
-    contact.set("start_time", t);
-    contact.set("duration", durations[k]);
+    // The swing profile runs over the whole contact phase: an MPC's first phase may have
+    // begun `first_phase_elapsed` seconds before the schedule.
+    const double before = k == 0 ? elapsed : 0.0;
+    contact.set("start_time", t - before);
+    contact.set("duration", durations[k] + before);
     if (reach) contact.set("reach", *reach);
     Config pcs = Config::sequence();
     pcs.push_back(contact);
@@ -387,12 +429,15 @@ Config make_gait_schedule(const Config& params) {
     guess.set("control", gu);
     ph.set("guess", guess);
 
-    if (k == 0) {  // at rest in the nominal start
-      std::vector<double> x0 = nominal_state(0.0, 0, 0.0);
-      std::fill(x0.begin(), x0.begin() + 6, 0.0);
+    if (k == 0) {  // the given state, or at rest in the nominal start
+      std::vector<double> x0 = start_state;
+      if (x0.empty()) {
+        x0 = nominal_state(0.0, 0, 0.0);
+        std::fill(x0.begin(), x0.begin() + 6, 0.0);
+      }
       ph.set("initial_state", numbers(x0));
     }
-    if (k + 1 == stances.size()) {  // at rest at the goal; joints or feet free
+    if (k + 1 == stances.size() && at_rest) {  // at rest at the goal; joints or feet free
       std::vector<double> xf = nominal_state(total, k, 1.0);
       std::fill(xf.begin(), xf.begin() + 6, 0.0);
       std::fill(xf.begin() + 13, xf.end(), kNull);

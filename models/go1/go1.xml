@@ -11,8 +11,11 @@
     <joint damping="0.1" armature="0.01" frictionloss="0.2"/>
     <geom friction="0.6" margin="0.001" condim="1" rgba="0.3 0.3 0.35 1"/>
     <default class="foot">
+      <!-- menagerie softens the feet (solimp 0.015 1 0.031): standing, they sink 17 mm into
+           the floor, and a planner's feet (spheres on the floor) would be 17 mm off the
+           simulated ones. MuJoCo's default impedance keeps the sinkage near 1 mm. -->
       <geom type="sphere" size="0.023" condim="6" friction="0.8 0.02 0.01" priority="1"
-            solimp="0.015 1 0.031" rgba="0.1 0.1 0.1 1"/>
+            rgba="0.1 0.1 0.1 1"/>
     </default>
   </default>
   <worldbody>

@@ -85,6 +85,36 @@ TEST(GaitSchedule, BadGaitsAreLocatedErrors) {
   expect("  gait: trot\n  terrain: {regions: [{vertices: [[0, 0], [1, 0]]}]}\n", "at least 3 vertices");
 }
 
+TEST(GaitSchedule, StartsFromAGivenStateTowardsAVelocityForAnMpc) {
+  PluginHost host;
+  const ProblemFile home = testing::LoadProblem(go1_schedule("  gait: trot\n"), host);
+  ASSERT_EQ(home.problem.fixed_states.size(), 2u);  // at rest at both ends
+  std::vector<double> x = home.problem.fixed_states.front().value;
+  x[8] -= 0.03;  // the base 3 cm low, moving
+  x[0] = 1.0;
+  std::string state = "[";
+  for (double v : x) state += std::to_string(v) + ",";
+  state.back() = ']';
+  const ProblemFile pf = testing::LoadProblem(
+      go1_schedule("  gait: trot\n  settle: 0\n  first_phase_elapsed: 0.1\n  height: home\n"
+                   "  start: {state: " + state + "}\n"
+                   "  goal: {velocity: [0.3, 0], at_rest: false}\n"),
+      host);
+  ASSERT_EQ(pf.problem.fixed_states.size(), 1u) << "a final state was fixed";
+  for (std::size_t i = 0; i < x.size(); ++i)
+    EXPECT_NEAR(pf.problem.fixed_states.front().value[i], x[i], 1e-5) << i;
+  // The nominal motion returns to the home height and moves at 0.3 m/s over the 0.6 s.
+  const PhaseGuess& last = pf.problem.phases.back().guess;
+  EXPECT_NEAR(last.x.back()[8], home.problem.fixed_states.front().value[8], 1e-9);
+  EXPECT_NEAR(last.x.back()[6] - x[6], 0.3 * 0.6, 1e-9);
+  try {
+    testing::LoadProblem(go1_schedule("  gait: trot\n  first_phase_elapsed: -1\n"), host);
+    FAIL() << "a negative elapsed time was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("first_phase_elapsed"), std::string::npos) << e.what();
+  }
+}
+
 // Largest f_t - mu f_z over the feet and collocation points of a solved stand.
 double worst_cone(const SolveResult& r, double mu) {
   double worst = -1e9;

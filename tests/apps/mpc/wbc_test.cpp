@@ -33,8 +33,8 @@ class Go1Wbc : public ::testing::Test {
     ref_.foot_velocities.assign(4, Eigen::Vector3d::Zero());
     ref_.foot_accelerations.assign(4, Eigen::Vector3d::Zero());
     ref_.foot_positions.assign(4, Eigen::Vector3d::Zero());
-    // The keyframe is not MuJoCo's soft-contact equilibrium: the robot settles onto its
-    // feet in the first 0.1 s (they splay by 7 mm). Feet are measured from there.
+    // The keyframe is not exactly MuJoCo's soft-contact equilibrium: the robot settles onto
+    // its feet first. Feet are measured from there.
     run(0.3);
     for (int f = 0; f < 4; ++f) home_feet_.push_back(foot(f));
     ref_.foot_positions = home_feet_;

@@ -1,0 +1,159 @@
+#include "mpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "galileo/core/error.hpp"
+#include "galileo/core/problem_file.hpp"
+#include "galileo/core/solve.hpp"
+
+namespace galileo::mpc {
+namespace {
+
+Config numbers(const std::vector<double>& v) {
+  Config seq = Config::sequence();
+  for (double x : v) seq.push_back(Config::number(x));
+  return seq;
+}
+
+// Linear interpolation of a phase's samples at time t (inside its span).
+void interpolate(const PhaseTrajectory& tr, double t, std::vector<double>* x, std::vector<double>* u) {
+  const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
+  const std::size_t hi = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.t.begin(), 1), tr.t.size() - 1);
+  const std::size_t lo = hi - 1;
+  const double span = tr.t[hi] - tr.t[lo];
+  const double s = span > 0 ? std::clamp((t - tr.t[lo]) / span, 0.0, 1.0) : 0.0;
+  x->resize(tr.x[lo].size());
+  u->resize(tr.u[lo].size());
+  for (std::size_t i = 0; i < x->size(); ++i) (*x)[i] = (1 - s) * tr.x[lo][i] + s * tr.x[hi][i];
+  for (std::size_t i = 0; i < u->size(); ++i) (*u)[i] = (1 - s) * tr.u[lo][i] + s * tr.u[hi][i];
+}
+
+}  // namespace
+
+Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(options)) {
+  backend_ = host_.make_backend("ipopt", Config::map());
+  std::string why;
+  if (!backend_->validate(options_.solver, &why)) throw Error("MPC solver options: " + why);
+  const Config& feet = options_.dynamics.at("feet");
+  for (std::size_t i = 0; i < feet.size(); ++i) {
+    const Config& f = feet[i];
+    if (f.is_scalar()) feet_.push_back(f.as_string());
+    else if (f.has("site")) feet_.push_back(f.at("site").as_string());
+    else feet_.push_back(f.get("name", f.at("body").as_string()));
+  }
+  if (options_.gait.empty()) throw Error("the MPC needs a gait (stance sets of one cycle)");
+  if (!(options_.phase_duration > 0) || options_.horizon_phases < 1)
+    throw Error("the MPC needs a positive phase duration and at least one horizon phase");
+}
+
+Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const Command& command) {
+  const auto t_build = std::chrono::steady_clock::now();
+  Summary sum;
+  // The gait clock: the contact phase t is in, and what is left of it.
+  const double T = options_.phase_duration;
+  long k = static_cast<long>(std::floor(t / T));
+  double remaining = (k + 1) * T - t;
+  if (remaining < options_.min_first_phase) {
+    ++k;
+    remaining += T;
+  }
+  const long cycle = static_cast<long>(options_.gait.size());
+  Plan next;
+  next.t0 = t;
+  Config gait = Config::sequence(), durations = Config::sequence();
+  double start = t;
+  for (int p = 0; p < options_.horizon_phases; ++p) {
+    const auto& set = options_.gait[static_cast<std::size_t>((k + p) % cycle)];
+    Config stance = Config::sequence();
+    std::vector<bool> mask(feet_.size(), false);
+    for (const std::string& name : set) {
+      stance.push_back(Config::scalar(name));
+      const auto it = std::find(feet_.begin(), feet_.end(), name);
+      if (it == feet_.end()) throw Error("gait: '" + name + "' is not one of the feet");
+      mask[it - feet_.begin()] = true;
+    }
+    gait.push_back(stance);
+    const double d = p == 0 ? remaining : T;
+    durations.push_back(Config::number(d));
+    next.phase_start.push_back(start);
+    next.stance.push_back(mask);
+    start += d;
+  }
+  next.phase_start.push_back(start);
+
+  Config schedule = Config::map();
+  for (const std::string& key : options_.schedule.keys()) schedule.set(key, options_.schedule.at(key));
+  schedule.set("type", "gait");
+  schedule.set("dynamics", options_.dynamics);
+  schedule.set("gait", gait);
+  schedule.set("phase_duration", durations);
+  schedule.set("settle", 0.0);
+  schedule.set("first_phase_elapsed", std::max(0.0, T - remaining));
+  schedule.set("segments", static_cast<double>(options_.segments));
+  schedule.set("degree", static_cast<double>(options_.degree));
+  Config start_cfg = Config::map();
+  start_cfg.set("state", numbers(x_measured));
+  schedule.set("start", start_cfg);
+  Config goal = Config::map();
+  goal.set("velocity", std::vector<double>{command.forward, command.lateral});
+  goal.set("yaw_rate", command.yaw_rate);
+  goal.set("at_rest", Config::scalar("false"));
+  schedule.set("goal", goal);
+  if (std::isfinite(command.height)) schedule.set("height", command.height);
+  else schedule.set("height", "home");
+  Config root = Config::map();
+  root.set("schedule", schedule);
+  ProblemFile pf = load_problem(root, host_, ".");
+
+  // Warm start: the previous plan at the new phases' times (held at its end beyond it).
+  if (plan_.valid) {
+    constexpr int kGuessPoints = 9;
+    for (std::size_t p = 0; p < pf.problem.phases.size(); ++p) {
+      PhaseGuess& g = pf.problem.phases[p].guess;
+      g.s.clear();
+      g.x.clear();
+      g.u.clear();
+      for (int j = 0; j < kGuessPoints; ++j) {
+        const double s = static_cast<double>(j) / (kGuessPoints - 1);
+        std::vector<double> x, u;
+        std::vector<bool> ignored;
+        sample(next.phase_start[p] + s * (next.phase_start[p + 1] - next.phase_start[p]), &x, &u, &ignored);
+        g.s.push_back(s);
+        g.x.push_back(x);
+        g.u.push_back(u);
+      }
+    }
+  }
+  sum.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+
+  const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10);
+  sum.solver = r.summary;
+  const bool at_bound = r.summary.status == SolverStatus::kMaxIterations ||
+                        r.summary.status == SolverStatus::kTimeLimit;
+  if (r.summary.converged() ||
+      (at_bound && r.summary.max_constraint_violation < options_.usable_violation)) {
+    next.dense = r.dense;
+    for (std::size_t p = 0; p < next.dense.phases.size(); ++p)
+      for (double& ti : next.dense.phases[p].t) ti += t;
+    next.valid = true;
+    plan_ = std::move(next);
+    sum.used = true;
+  } else {
+    ++failures_;
+  }
+  return sum;
+}
+
+bool Mpc::sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const {
+  if (!plan_.valid) return false;
+  const std::size_t n = plan_.dense.phases.size();
+  std::size_t p = 0;
+  while (p + 1 < n && t >= plan_.phase_start[p + 1]) ++p;
+  interpolate(plan_.dense.phases[p], t, x, u);
+  *stance = plan_.stance[p];
+  return true;
+}
+
+}  // namespace galileo::mpc

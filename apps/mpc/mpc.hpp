@@ -1,0 +1,78 @@
+#pragma once
+
+// Receding-horizon MPC on a legged model (DESIGN.md section 5). Every update takes the
+// measured state and the gait clock, writes the horizon's phases with the `gait` schedule
+// (the current contact phase's remaining time first, then whole phases), warm-starts the
+// NLP from the previous plan sampled at the new phases' times, and solves within a work
+// bound. A solve that fails, or stops at its bound without a usable iterate, keeps the last
+// good plan and is counted.
+//
+// This first version rebuilds the problem every update (about 10-20 ms for a short horizon)
+// and warm-starts the primal variables only.
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "galileo/core/backend.hpp"
+#include "galileo/core/config.hpp"
+#include "galileo/core/plugin_host.hpp"
+#include "galileo/core/transcription.hpp"
+
+namespace galileo::mpc {
+
+class Mpc {
+ public:
+  struct Options {
+    Config dynamics;  ///< the legged dynamics spec (model path absolute or relative to cwd)
+    std::vector<std::vector<std::string>> gait;  ///< stance sets of one cycle, by foot name
+    double phase_duration = 0.3;
+    int horizon_phases = 2;
+    int segments = 2, degree = 3;
+    double min_first_phase = 0.04;  ///< s: a shorter remainder joins the next phase
+    /// More gait-schedule keys (friction, weights, ...). Without a terminal state the costs
+    /// alone pull the plan back: the pose weighs more than the offline defaults.
+    Config schedule = Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}");
+    SolverOptions solver;
+    /// An iterate at the work bound is used if its constraint violation is below this.
+    double usable_violation = 1e-3;
+  };
+  struct Command {
+    double forward = 0.0, lateral = 0.0, yaw_rate = 0.0;  ///< m/s in the heading frame, rad/s
+    double height = std::numeric_limits<double>::quiet_NaN();  ///< base, m; NaN: the home pose's
+  };
+  struct Plan {
+    bool valid = false;
+    double t0 = 0.0;                          ///< when it was made
+    std::vector<double> phase_start;          ///< absolute times, one per phase, and the end
+    std::vector<std::vector<bool>> stance;    ///< per phase, per foot
+    Trajectory dense;                         ///< times are absolute
+  };
+  struct Summary {
+    SolverSummary solver;
+    bool used = false;     ///< the plan was replaced
+    double build_s = 0.0;  ///< writing the problem and the warm start
+  };
+
+  Mpc(PluginHost& host, Options options);
+
+  Summary update(double t, const std::vector<double>& x_measured, const Command& command);
+  const Plan& plan() const { return plan_; }
+  /// The plan at time t (clamped to its span): state, control and the feet in stance.
+  bool sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const;
+  int failures() const { return failures_; }
+  /// The options, e.g. to change the work bound between updates.
+  Options& options() { return options_; }
+  int num_feet() const { return static_cast<int>(feet_.size()); }
+
+ private:
+  PluginHost& host_;
+  Options options_;
+  std::shared_ptr<NlpBackend> backend_;
+  std::vector<std::string> feet_;
+  Plan plan_;
+  int failures_ = 0;
+};
+
+}  // namespace galileo::mpc

@@ -1,0 +1,109 @@
+// The receding-horizon MPC on the Go1's single rigid body: it replans from a disturbed
+// state, a warm start from its own plan costs fewer iterations than a cold one and agrees
+// with it where they overlap, a trot plan lifts its swing feet, and a failed update keeps the
+// last good plan and is counted.
+#include "mpc.hpp"
+
+#include <gtest/gtest.h>
+
+#include "testing/testing.hpp"
+
+namespace galileo::mpc {
+namespace {
+
+Mpc::Options go1_options(std::vector<std::vector<std::string>> gait) {
+  Mpc::Options o;
+  o.dynamics = Config::from_yaml_string("{type: single_rigid_body, model: " +
+                                        testing::SourcePath("models/go1/go1.xml") +
+                                        ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+                                        " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}");
+  o.gait = std::move(gait);
+  o.phase_duration = 0.3;
+  o.horizon_phases = 2;
+  o.solver.tolerance = 1e-6;
+  o.solver.constraint_tolerance = 1e-6;
+  o.solver.max_iterations = 200;
+  return o;
+}
+
+const std::vector<std::vector<std::string>> kStand = {{"FR_foot", "FL_foot", "RR_foot", "RL_foot"}};
+const std::vector<std::vector<std::string>> kTrot = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
+
+// The rigid body's state at the Go1's home pose (from a one-phase stand the MPC plans).
+std::vector<double> home_state(PluginHost& host) {
+  const ProblemFile pf = testing::LoadProblem(
+      "schedule: {type: gait, gait: stand, settle: 0, dynamics: {type: single_rigid_body, model: " +
+          testing::SourcePath("models/go1/go1.xml") +
+          ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+          " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}}\n",
+      host);
+  return pf.problem.fixed_states.front().value;
+}
+
+TEST(Mpc, ReplansFromADisturbedStateAndWarmStartsFromItsPlan) {
+  PluginHost host;
+  std::vector<double> x = home_state(host);
+  x[8] -= 0.02;            // 2 cm low
+  x[1] = 12.74 * 0.1;      // drifting sideways at 0.1 m/s
+  Mpc mpc(host, go1_options(kStand));
+  const Mpc::Summary cold = mpc.update(0.0, x, {});
+  ASSERT_TRUE(cold.used) << cold.solver.message;
+  std::vector<double> xp, up;
+  std::vector<bool> stance;
+  ASSERT_TRUE(mpc.sample(0.5, &xp, &up, &stance));
+  const double z_home = home_state(host)[8];
+  EXPECT_NEAR(xp[8], z_home, 5e-3) << "the plan does not recover the height";
+  EXPECT_LT(std::fabs(xp[1]), 0.05 * 12.74) << "the plan does not stop the drift";
+  // Perfect tracking: 50 ms later the state is the plan's; replanning from there, warm.
+  std::vector<double> x1, u1;
+  ASSERT_TRUE(mpc.sample(0.05, &x1, &u1, &stance));
+  std::vector<double> before;
+  ASSERT_TRUE(mpc.sample(0.3, &before, &up, &stance));
+  const Mpc::Summary warm = mpc.update(0.05, x1, {});
+  ASSERT_TRUE(warm.used) << warm.solver.message;
+  EXPECT_LT(warm.solver.iterations, cold.solver.iterations);
+  std::vector<double> after;
+  ASSERT_TRUE(mpc.sample(0.3, &after, &up, &stance));
+  for (int i = 6; i < 9; ++i) EXPECT_NEAR(after[i], before[i], 2e-3) << "CoM coordinate " << i;
+  std::printf("cold %d iterations %.0f ms (build %.0f ms), warm %d iterations %.0f ms\n",
+              cold.solver.iterations, 1e3 * cold.solver.wall_time_s, 1e3 * cold.build_s,
+              warm.solver.iterations, 1e3 * warm.solver.wall_time_s);
+}
+
+TEST(Mpc, ATrotPlanLiftsItsSwingFeetAndHoldsItsStanceFeet) {
+  PluginHost host;
+  Mpc mpc(host, go1_options(kTrot));
+  const std::vector<double> x = home_state(host);
+  const Mpc::Summary s = mpc.update(0.0, x, {0.2, 0.0, 0.0});
+  ASSERT_TRUE(s.used) << s.solver.message;
+  std::vector<double> xm, um;
+  std::vector<bool> stance;
+  ASSERT_TRUE(mpc.sample(0.15, &xm, &um, &stance));  // mid-phase of the first pair
+  EXPECT_EQ(stance, (std::vector<bool>{false, true, true, false}));
+  for (int f : {0, 3}) EXPECT_GT(xm[15 + 3 * f] - 0.023, 0.02) << "swing foot " << f;
+  for (int f : {1, 2}) {
+    EXPECT_NEAR(xm[13 + 3 * f], x[13 + 3 * f], 1e-6) << "stance foot " << f;
+    EXPECT_NEAR(xm[15 + 3 * f], x[15 + 3 * f], 1e-6) << "stance foot " << f;
+  }
+  std::vector<double> xe;
+  ASSERT_TRUE(mpc.sample(0.6, &xe, &um, &stance));
+  EXPECT_GT(xe[0] / 12.74, 0.1) << "not moving forward at the commanded 0.2 m/s";
+}
+
+TEST(Mpc, AFailedUpdateKeepsTheLastPlanAndIsCounted) {
+  PluginHost host;
+  Mpc mpc(host, go1_options(kStand));
+  const std::vector<double> x = home_state(host);
+  ASSERT_TRUE(mpc.update(0.0, x, {}).used);
+  mpc.options().solver.max_iterations = 1;
+  mpc.options().usable_violation = 1e-12;
+  std::vector<double> far = x;
+  far[8] += 0.1;  // 10 cm up: one iteration does not get there
+  EXPECT_FALSE(mpc.update(0.1, far, {}).used);
+  EXPECT_EQ(mpc.failures(), 1);
+  ASSERT_TRUE(mpc.plan().valid);
+  EXPECT_EQ(mpc.plan().t0, 0.0) << "the failed update replaced the plan";
+}
+
+}  // namespace
+}  // namespace galileo::mpc
