@@ -1,5 +1,6 @@
 #include "wbc.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -205,14 +206,28 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     P.hi[row] = hi_tau_[a] - h_[dof];
   }
 
-  const DenseQp::Summary s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
+  DenseQp::Summary s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
+  if (s.status == DenseQp::Status::kInfeasible) {
+    // The torque limits cannot be met with the feet and base as asked: solve without them
+    // and clip the torques (reported), rather than leave the robot without a command.
+    for (int a = 0; a < m_->nu; ++a) {
+      P.lo[5 * ns + a] = -kInf;
+      P.hi[5 * ns + a] = kInf;
+    }
+    const int first = s.iterations;
+    s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
+    s.iterations += first;
+    sum.torque_limits_relaxed = s.status == DenseQp::Status::kSolved;
+  }
   sum.status = s.status;
   sum.message = s.message;
   sum.qp_iterations = s.iterations;
   if (s.status == DenseQp::Status::kSolved) {
     x_ = P.x;
-    for (int a = 0; a < m_->nu; ++a) ctrl[a] = P.C.row(5 * ns + a).dot(P.x) + h_[actuator_dof_[a]];
-    for (int a = 0; a < m_->nu; ++a) ctrl[a] /= gear_[a];
+    for (int a = 0; a < m_->nu; ++a) {
+      const double tau = P.C.row(5 * ns + a).dot(P.x) + h_[actuator_dof_[a]];
+      ctrl[a] = std::clamp(tau, lo_tau_[a], hi_tau_[a]) / gear_[a];
+    }
   }
   sum.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return sum;

@@ -6,7 +6,8 @@
 //   floating base:   M_b qdd + h_b = sum J_i,b^T f_i                       (6 equalities)
 //   stance feet:     J_i qdd + Jdot_i qd = 0                               (3 per stance foot)
 //   friction:        |f_x|, |f_y| <= mu f_z,  0 <= f_z <= max_force         (5 per stance foot)
-//   torque limits:   tau = M_j qdd + h_j - sum J_i,j^T f_i within ctrlrange  (one per actuator)
+//   torque limits:   tau = M_j qdd + h_j - sum J_i,j^T f_i within ctrlrange  (one per actuator;
+//                    if they make the QP infeasible it is solved without them, tau clipped)
 // minimizing weighted task errors: base position and orientation (PD on the reference plus
 // its feed-forward acceleration), swing feet (PD on their references), joint posture, the
 // reference contact forces, and a small regularization. The joint rows then give the torques.
@@ -54,6 +55,9 @@ class WholeBodyController {
     std::string message;
     double solve_us = 0.0;  ///< the whole tick: assembly and QP
     int qp_iterations = 0;
+    /// The torque limits made the QP infeasible: it was solved without them and the torques
+    /// clipped to the limits.
+    bool torque_limits_relaxed = false;
   };
 
   /// `feet`: site names of the point feet, in the order of Reference's per-foot vectors.

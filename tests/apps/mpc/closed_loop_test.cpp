@@ -76,6 +76,10 @@ class Go1ClosedLoop : public ::testing::Test {
       if (tick_++ % 20 == 0) {
         const Mpc::Summary s = mpc_->update(d_->time, measure(), cmd);
         mpc_ms_ = std::max(mpc_ms_, 1e3 * s.solver.wall_time_s);
+        if (!s.used && std::getenv("GALILEO_TEST_VERBOSE"))
+          std::printf("t %.3f: MPC %s after %d iterations, violation %.1e, vx %.2f, z %.3f\n", d_->time,
+                      to_string(s.solver.status).c_str(), s.solver.iterations,
+                      s.solver.max_constraint_violation, d_->qvel[0], d_->qpos[2]);
       }
       ASSERT_TRUE(mpc_->sample(d_->time, &x, &u, &stance)) << "no plan at t = " << d_->time;
       WholeBodyController::Reference ref;
@@ -99,6 +103,7 @@ class Go1ClosedLoop : public ::testing::Test {
       }
       const WholeBodyController::Summary w = wbc_->compute(d_, ref, d_->ctrl);
       ASSERT_EQ(w.status, DenseQp::Status::kSolved) << "t = " << d_->time << ": " << w.message;
+      relaxed_ += w.torque_limits_relaxed;
       mj_step2(m_, d_);
       min_height_ = std::min(min_height_, d_->qpos[2]);
       const Eigen::Quaterniond qb(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
@@ -121,6 +126,7 @@ class Go1ClosedLoop : public ::testing::Test {
   std::unique_ptr<Mpc> mpc_;
   long tick_ = 0;
   double min_height_ = 1e9, max_tilt_ = 0, mpc_ms_ = 0;
+  int relaxed_ = 0;  // WBC ticks whose torque limits were relaxed
   std::array<double, 4> lift_{};
 };
 

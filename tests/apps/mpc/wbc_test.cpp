@@ -136,5 +136,28 @@ TEST_F(Go1Wbc, LiftsAFootOnThreeLegs) {
   EXPECT_LT((base() - ref_.base_position).norm(), 5e-3);
 }
 
+TEST_F(Go1Wbc, ClipsTorquesWhenTheirLimitsMakeTheQpInfeasible) {
+  // With at most 1 N per foot the base falls, and keeping the feet still as it does needs
+  // more than 0.01 N m at the joints: the QP is solved without the torque limits instead,
+  // and the torques clipped to them.
+  for (int a = 0; a < m_->nu; ++a) {
+    m_->actuator_ctrlrange[2 * a] = -0.01;
+    m_->actuator_ctrlrange[2 * a + 1] = 0.01;
+  }
+  WholeBodyController::Options o;
+  o.max_force = 1.0;
+  WholeBodyController weak(m_, kFeet, o);
+  mj_step1(m_, d_);
+  const WholeBodyController::Summary s = weak.compute(d_, ref_, d_->ctrl);
+  EXPECT_EQ(s.status, DenseQp::Status::kSolved) << s.message;
+  EXPECT_TRUE(s.torque_limits_relaxed);
+  double largest = 0;
+  for (int a = 0; a < m_->nu; ++a) {
+    EXPECT_LE(std::fabs(d_->ctrl[a]), 0.01 + 1e-15) << "actuator " << a;
+    largest = std::max(largest, std::fabs(d_->ctrl[a]));
+  }
+  EXPECT_EQ(largest, 0.01) << "no torque was at its limit";
+}
+
 }  // namespace
 }  // namespace galileo::mpc
