@@ -4,7 +4,10 @@
 
 #include <mujoco/mujoco.h>
 
+#include <filesystem>
+#include <map>
 #include <memory>
+#include <mutex>
 
 #include "galileo/core/error.hpp"
 
@@ -19,14 +22,30 @@ std::string name_of(const mjModel* m, int type, int id) {
   return n ? n : "#" + std::to_string(id);
 }
 
+// mj_loadXML parses and compiles the file, milliseconds each time, and a problem makes one
+// dynamics object per phase (an MPC, every cycle). Compiled models are kept per path and
+// modification time of the file named (files it includes are not watched).
+std::shared_ptr<const mjModel> compiled(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<std::filesystem::file_time_type, std::shared_ptr<const mjModel>>> cache;
+  std::error_code ec;
+  const auto stamp = std::filesystem::last_write_time(path, ec);
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto it = cache.find(path);
+  if (!ec && it != cache.end() && it->second.first == stamp) return it->second.second;
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
+  if (m == nullptr) throw Error("robot model '" + path + "' does not load: " + err);
+  std::shared_ptr<const mjModel> model(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+  if (!ec) cache[path] = {stamp, model};
+  return model;
+}
+
 }  // namespace
 
 RobotModel RobotModel::load(const std::string& path, const std::vector<ContactSpec>& contacts) {
-  char err[1024] = "";
-  std::unique_ptr<mjModel, void (*)(mjModel*)> owner(mj_loadXML(path.c_str(), nullptr, err, sizeof err),
-                                                      mj_deleteModel);
+  const std::shared_ptr<const mjModel> owner = compiled(path);
   const mjModel* m = owner.get();
-  if (m == nullptr) throw Error("robot model '" + path + "' does not load: " + err);
 
   RobotModel r;
   r.path = path;

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <random>
 
@@ -214,6 +217,27 @@ TEST(RobotModelLoad, ErrorsNameTheProblem) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("does not load"), std::string::npos) << e.what();
   }
+}
+
+TEST(RobotModelLoad, AChangedFileIsReadAgain) {
+  // Compiled models are cached per file; editing the file must not serve the old model.
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "galileo_model_cache_test";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path copy = dir / "go1.xml";
+  std::filesystem::copy_file(testing::SourcePath("models/go1/go1.xml"), copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  const double m1 = RobotModel::load(copy.string(), {}).total_mass;
+  EXPECT_EQ(RobotModel::load(copy.string(), {}).total_mass, m1);
+  std::ifstream in(copy);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string trunk = "mass=\"5.204\"";
+  ASSERT_NE(text.find(trunk), std::string::npos);
+  text.replace(text.find(trunk), trunk.size(), "mass=\"6.204\"");
+  std::ofstream(copy) << text;
+  std::filesystem::last_write_time(copy, std::filesystem::last_write_time(copy) + std::chrono::seconds(2));
+  EXPECT_NEAR(RobotModel::load(copy.string(), {}).total_mass, m1 + 1.0, 1e-12);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
