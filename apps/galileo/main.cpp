@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "mpc_command.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
 #include "galileo/core/plugin_host.hpp"
@@ -140,6 +141,15 @@ int main(int argc, char** argv) {
   b->add_option("--repeat", bench.repeat, "solves per configuration; times are medians (default 5)");
   b->add_option("--examples", bench.examples, "folder of the problem files (default: installed)");
 
+#ifdef GALILEO_HAVE_MPC
+  galileo::app::MpcArgs mpc;
+  CLI::App* mp = app.add_subcommand("mpc", "run a legged scenario closed-loop: MPC, whole-body control, MuJoCo");
+  mp->add_option("scenario", mpc.scenario, "scenario file (YAML, docs/mpc.md)")->required();
+  mp->add_option("--duration", mpc.duration, "simulated seconds (default: the scenario's)");
+  mp->add_option("--out", mpc.out, "output folder (default: results/<scenario>)");
+  mp->add_flag("--quiet,-q", mpc.quiet, "no live status line");
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -150,6 +160,9 @@ int main(int argc, char** argv) {
     if (s->parsed()) return run_solve(solve);
     if (pl->parsed()) return run_plugins(json);
     if (b->parsed()) return galileo::app::run_bench(bench);
+#ifdef GALILEO_HAVE_MPC
+    if (mp->parsed()) return galileo::app::run_mpc(mpc);
+#endif
   } catch (const galileo::Error& e) {
     std::fprintf(stderr, "galileo: error: %s\n", e.what());
     return 2;

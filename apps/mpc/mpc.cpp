@@ -146,13 +146,14 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   return sum;
 }
 
-bool Mpc::sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const {
-  if (!plan_.valid) return false;
-  const std::size_t n = plan_.dense.phases.size();
+bool Mpc::sample(const Plan& plan, double t, std::vector<double>* x, std::vector<double>* u,
+                 std::vector<bool>* stance) {
+  if (!plan.valid) return false;
+  const std::size_t n = plan.dense.phases.size();
   std::size_t p = 0;
-  while (p + 1 < n && t >= plan_.phase_start[p + 1]) ++p;
-  interpolate(plan_.dense.phases[p], t, x, u);
-  *stance = plan_.stance[p];
+  while (p + 1 < n && t >= plan.phase_start[p + 1]) ++p;
+  interpolate(plan.dense.phases[p], t, x, u);
+  *stance = plan.stance[p];
   return true;
 }
 

@@ -60,7 +60,12 @@ class Mpc {
   Summary update(double t, const std::vector<double>& x_measured, const Command& command);
   const Plan& plan() const { return plan_; }
   /// The plan at time t (clamped to its span): state, control and the feet in stance.
-  bool sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const;
+  bool sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const {
+    return sample(plan_, t, x, u, stance);
+  }
+  /// The same on any plan (e.g. one kept while a newer one waits out its compute delay).
+  static bool sample(const Plan& plan, double t, std::vector<double>* x, std::vector<double>* u,
+                     std::vector<bool>* stance);
   int failures() const { return failures_; }
   /// The options, e.g. to change the work bound between updates.
   Options& options() { return options_; }

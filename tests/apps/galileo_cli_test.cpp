@@ -293,5 +293,44 @@ TEST_F(Cli, UnknownBenchSuite) {
   EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, qp")) << r.output;
 }
 
+#ifdef GALILEO_HAVE_MPC
+TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
+  const std::string out = (dir_ / "stand").string();
+  const CliRun r = run("mpc " + testing::SourcePath("examples/scenarios/go1_stand.yaml") +
+                       " --duration 0.3 --out " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream summary(fs::path(out) / "summary.json");
+  std::stringstream ss;
+  ss << summary.rdbuf();
+  const std::string json = ss.str();
+  for (const char* key : {"\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"",
+                          "\"mpc_solve_ms\": {\"median\"", "\"wbc_solve_ms\": {\"median\"",
+                          "\"mpc_failures\": 0", "\"real_time_factor\""})
+    EXPECT_TRUE(contains(json, key)) << key << " in " << json;
+  std::ifstream log(fs::path(out) / "log.csv");
+  std::string header, line;
+  std::getline(log, header);
+  EXPECT_TRUE(contains(header, "t,base_x,base_y,base_z")) << header;
+  EXPECT_TRUE(contains(header, "tau_FR_hip")) << header;
+  int rows = 0;
+  while (std::getline(log, line)) ++rows;
+  EXPECT_EQ(rows, 30);  // every 10 ms for 0.3 s
+}
+
+TEST_F(Cli, MpcRefusesABadScenarioWithTheKeyAndPlace) {
+  std::ifstream in(testing::SourcePath("examples/scenarios/go1_stand.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  text.replace(text.find("duration: 10.0"), 14, "duratoin: 10.0");
+  std::string model = testing::SourcePath("models/go1/go1.xml");
+  text.replace(text.find("../../models/go1/go1.xml"), 24, model);
+  const CliRun r = run("mpc " + write("bad.yaml", text) + " --out " + (dir_ / "bad").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "bad.yaml:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "did you mean 'duration'")) << r.output;
+}
+#endif
+
 }  // namespace
 }  // namespace galileo

@@ -1,0 +1,144 @@
+// `galileo mpc SCENARIO.yaml`: a scenario file (docs/mpc.md) becomes a LeggedSimulation.
+#include "mpc_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "galileo/core/config.hpp"
+#include "galileo/core/error.hpp"
+#include "galileo/core/output.hpp"
+#include "legged_simulation.hpp"
+
+namespace galileo::app {
+namespace {
+
+namespace fs = std::filesystem;
+using mpc::SimulationOptions;
+using mpc::SimulationSummary;
+
+std::vector<std::vector<std::string>> stance_sets(const Config& c) {
+  if (!c.is_sequence() || c.size() == 0) c.fail("cycle: a list of stance sets (lists of feet)");
+  std::vector<std::vector<std::string>> out;
+  for (std::size_t i = 0; i < c.size(); ++i) out.push_back(c[i].as_strings());
+  return out;
+}
+
+SimulationOptions read_scenario(const std::string& path) {
+  const Config root = Config::from_yaml_file(path);
+  const fs::path dir = fs::absolute(path).parent_path();
+  SimulationOptions o;
+  const Config& robot = root.at("robot");
+  const fs::path model = robot.at("model").as_string();
+  o.model = (model.is_absolute() ? model : dir / model).lexically_normal().string();
+  o.feet = robot.at("feet").as_strings();
+  o.foot_radius = robot.get("foot_radius", 0.0);
+  const Config& gait = root.at("gait");
+  o.gait = stance_sets(gait.at("cycle"));
+  o.phase_duration = gait.get("phase_duration", o.phase_duration);
+  if (!(o.phase_duration > 0)) gait.at("phase_duration").fail("phase_duration must be positive");
+  if (const Config* m = root.find("mpc")) {
+    o.horizon_phases = m->get("horizon_phases", o.horizon_phases);
+    o.segments = m->get("segments", o.segments);
+    o.degree = m->get("degree", o.degree);
+    o.mpc_rate = m->get("rate", o.mpc_rate);
+    o.compute_delay = m->get("compute_delay", o.compute_delay);
+    o.solver.max_iterations = m->get("max_iterations", o.solver.max_iterations);
+    o.solver.tolerance = m->get("tolerance", o.solver.tolerance);
+    if (const Config* t = m->find("time_limit")) o.solver.time_limit_s = t->as_double();
+    if (const Config* h = m->find("hessian")) {
+      try {
+        o.solver.hessian = hessian_strategy_from_string(h->as_string());
+      } catch (const Error& e) {
+        h->fail(e.what());
+      }
+    }
+    if (!(o.mpc_rate > 0)) m->at("rate").fail("rate must be positive (Hz)");
+  }
+  o.duration = root.get("duration", o.duration);
+  if (!(o.duration > 0)) root.at("duration").fail("duration must be positive");
+  if (const Config* cs = root.find("commands")) {
+    for (std::size_t i = 0; i < cs->size(); ++i) {
+      const Config& c = (*cs)[i];
+      SimulationOptions::CommandAt at;
+      at.time = c.get("time", 0.0);
+      at.command.forward = c.get("forward", 0.0);
+      at.command.lateral = c.get("lateral", 0.0);
+      at.command.yaw_rate = c.get("yaw_rate", 0.0);
+      if (const Config* h = c.find("height")) at.command.height = h->as_double();
+      o.commands.push_back(at);
+    }
+  }
+  if (const Config* ps = root.find("pushes")) {
+    for (std::size_t i = 0; i < ps->size(); ++i) {
+      const Config& p = (*ps)[i];
+      SimulationOptions::Push push;
+      push.time = p.at("time").as_double();
+      push.duration = p.at("duration").as_double();
+      const auto f = p.at("force").as_vector(3);
+      push.force = Eigen::Vector3d(f[0], f[1], f[2]);
+      if (!(push.duration > 0)) p.at("duration").fail("a push's duration must be positive");
+      o.pushes.push_back(push);
+    }
+  }
+  root.check_all_used();
+  return o;
+}
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string distribution(const mpc::Distribution& d) {
+  return "{\"median\": " + number(d.median) + ", \"p95\": " + number(d.p95) + ", \"max\": " + number(d.max) + "}";
+}
+
+std::string summary_json(const std::string& scenario, const SimulationSummary& s) {
+  return "{\n  \"scenario\": \"" + scenario + "\",\n  \"fell\": " + (s.fell ? "true" : "false") +
+         ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +
+         ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
+         ",\n  \"mpc_solve_ms\": " + distribution(s.mpc_solve_ms) +
+         ",\n  \"wbc_solve_ms\": " + distribution(s.wbc_solve_ms) +
+         ",\n  \"mpc_updates\": " + std::to_string(s.mpc_updates) +
+         ",\n  \"mpc_failures\": " + std::to_string(s.mpc_failures) +
+         ",\n  \"wbc_failures\": " + std::to_string(s.wbc_failures) +
+         ",\n  \"wbc_torque_limits_relaxed\": " + std::to_string(s.wbc_relaxed) +
+         ",\n  \"real_time_factor\": " + number(s.real_time_factor) +
+         ",\n  \"min_base_height_m\": " + number(s.min_base_height) +
+         ",\n  \"max_tilt_rad\": " + number(s.max_tilt) + "\n}\n";
+}
+
+}  // namespace
+
+int run_mpc(const MpcArgs& args) {
+  SimulationOptions o = read_scenario(args.scenario);
+  if (args.duration > 0) o.duration = args.duration;
+  const std::string name = fs::path(args.scenario).stem().string();
+  const std::string out = args.out.empty() ? (fs::path("results") / name).string() : args.out;
+  make_output_dir(out);
+  PluginHost host;
+  mpc::LeggedSimulation sim(host, o);
+  std::string log;
+  const SimulationSummary s = sim.run(
+      [&](const std::string& line) {
+        if (!args.quiet) {
+          std::printf("\r%s", line.c_str());
+          std::fflush(stdout);
+        }
+      },
+      &log);
+  if (!args.quiet) std::printf("\n");
+  write_file_atomically((fs::path(out) / "log.csv").string(), log);
+  write_file_atomically((fs::path(out) / "summary.json").string(), summary_json(name, s));
+  std::printf("%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f), "
+              "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
+              name.c_str(), s.fell ? "fell" : "standing", s.sim_time, s.distance_m,
+              s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_failures,
+              s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
+  return s.fell ? 1 : 0;
+}
+
+}  // namespace galileo::app

@@ -1,0 +1,18 @@
+#pragma once
+
+#include <string>
+
+namespace galileo::app {
+
+struct MpcArgs {
+  std::string scenario;  // YAML file
+  double duration = -1;  // s; negative: the scenario's
+  std::string out;       // output folder; empty: results/<scenario name>
+  bool quiet = false;
+};
+
+/// `galileo mpc`: runs a scenario closed-loop (MPC, whole-body controller, MuJoCo), prints a
+/// status line, writes DIR/log.csv and DIR/summary.json. 0 if the robot did not fall.
+int run_mpc(const MpcArgs& args);
+
+}  // namespace galileo::app

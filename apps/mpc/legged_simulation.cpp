@@ -1,0 +1,256 @@
+#include "legged_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "galileo/core/error.hpp"
+
+namespace galileo::mpc {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string name_of(const mjModel* m, int type, int id) {
+  const char* n = mj_id2name(m, type, id);
+  return n ? n : std::to_string(id);
+}
+
+}  // namespace
+
+SimulationOptions::SimulationOptions() {
+  solver.tolerance = 1e-4;
+  solver.constraint_tolerance = 1e-5;
+  solver.max_iterations = 30;
+}
+
+Distribution Distribution::of(std::vector<double> v) {
+  Distribution d;
+  if (v.empty()) return d;
+  std::sort(v.begin(), v.end());
+  d.median = v[v.size() / 2];
+  d.p95 = v[std::min(v.size() - 1, v.size() * 95 / 100)];
+  d.max = v.back();
+  return d;
+}
+
+LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
+    : host_(host), options_(std::move(options)) {
+  char err[1000] = "";
+  m_ = mj_loadXML(options_.model.c_str(), nullptr, err, sizeof err);
+  if (m_ == nullptr) throw Error("robot model '" + options_.model + "' does not load: " + err);
+  d_ = mj_makeData(m_);
+  const int key = mj_name2id(m_, mjOBJ_KEY, "home");
+  if (key < 0) throw Error("robot model '" + options_.model + "' has no 'home' keyframe");
+  mj_resetDataKeyframe(m_, d_, key);
+  mj_forward(m_, d_);
+  if (m_->njnt < 1 || m_->jnt_type[0] != mjJNT_FREE)
+    throw Error("robot model '" + options_.model + "' needs a free base as its first joint");
+  base_ = m_->jnt_bodyid[0];
+  for (int b = 0; b < m_->nbody; ++b) mass_ += m_->body_mass[b];
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->xmat + 9 * base_);
+  com_b_ = R.transpose() * (Eigen::Map<const Eigen::Vector3d>(d_->subtree_com + 3 * base_) -
+                            Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * base_));
+  home_joints_ = Eigen::Map<const Eigen::VectorXd>(d_->qpos + 7, m_->nq - 7);
+  for (const std::string& f : options_.feet) {
+    const int s = mj_name2id(m_, mjOBJ_SITE, f.c_str());
+    if (s < 0) throw Error("robot model '" + options_.model + "' has no site '" + f + "'");
+    foot_sites_.push_back(s);
+  }
+  wbc_ = std::make_unique<WholeBodyController>(m_, options_.feet, options_.wbc);
+  Mpc::Options o;
+  Config feet = Config::sequence();
+  for (const std::string& f : options_.feet) {
+    Config c = Config::map();
+    c.set("site", f);
+    c.set("radius", options_.foot_radius);
+    feet.push_back(c);
+  }
+  o.dynamics = Config::map();
+  o.dynamics.set("type", options_.planner);
+  o.dynamics.set("model", options_.model);
+  o.dynamics.set("feet", feet);
+  o.gait = options_.gait;
+  o.phase_duration = options_.phase_duration;
+  o.horizon_phases = options_.horizon_phases;
+  o.segments = options_.segments;
+  o.degree = options_.degree;
+  o.schedule = options_.schedule;
+  o.solver = options_.solver;
+  mpc_ = std::make_unique<Mpc>(host_, std::move(o));
+  if (options_.planner != "single_rigid_body")
+    throw Error("the closed loop plans on 'single_rigid_body' so far, not '" + options_.planner + "'");
+}
+
+LeggedSimulation::~LeggedSimulation() {
+  wbc_.reset();
+  mj_deleteData(d_);
+  mj_deleteModel(m_);
+}
+
+// The rigid body's state: momentum about the CoM, CoM and base orientation, feet.
+std::vector<double> LeggedSimulation::measure() {
+  mj_subtreeVel(m_, d_);
+  const int nf = static_cast<int>(foot_sites_.size());
+  std::vector<double> x(13 + 3 * nf);
+  for (int i = 0; i < 3; ++i) {
+    x[i] = mass_ * d_->subtree_linvel[3 * base_ + i];
+    x[3 + i] = d_->subtree_angmom[3 * base_ + i];
+    x[6 + i] = d_->subtree_com[3 * base_ + i];
+  }
+  for (int i = 0; i < 4; ++i) x[9 + i] = d_->qpos[3 + i];
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) x[13 + 3 * f + i] = d_->site_xpos[3 * foot_sites_[f] + i];
+  return x;
+}
+
+// What the WBC tracks from the plan: the base from the CoM and orientation, the CoM's
+// velocity and (from the planned forces) acceleration, forces, stance and swing feet.
+void LeggedSimulation::reference(const std::vector<double>& x, const std::vector<double>& u,
+                                 const std::vector<bool>& stance,
+                                 WholeBodyController::Reference* ref) const {
+  const int nf = static_cast<int>(foot_sites_.size());
+  ref->base_orientation = Eigen::Quaterniond(x[9], x[10], x[11], x[12]).normalized();
+  ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]) - ref->base_orientation * com_b_;
+  ref->base_velocity = Eigen::Vector3d(x[0], x[1], x[2]) / mass_;
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  ref->forces.clear();
+  ref->foot_positions.clear();
+  ref->foot_velocities.clear();
+  ref->foot_accelerations.assign(nf, Eigen::Vector3d::Zero());
+  for (int f = 0; f < nf; ++f) {
+    ref->forces.emplace_back(u[3 * f], u[3 * f + 1], u[3 * f + 2]);
+    total += ref->forces.back();
+    ref->foot_positions.emplace_back(x[13 + 3 * f], x[14 + 3 * f], x[15 + 3 * f]);
+    ref->foot_velocities.emplace_back(u[3 * nf + 3 * f], u[3 * nf + 3 * f + 1], u[3 * nf + 3 * f + 2]);
+  }
+  ref->base_acceleration = total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
+  ref->base_angular_velocity.setZero();
+  ref->joints = home_joints_;
+  ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
+  ref->stance = stance;
+}
+
+SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
+                                        std::string* log) {
+  SimulationSummary sum;
+  const auto wall0 = Clock::now();
+  const double dt = m_->opt.timestep;
+  const int steps = static_cast<int>(std::lround(options_.duration / dt));
+  const int mpc_every = std::max(1, static_cast<int>(std::lround(1.0 / (options_.mpc_rate * dt))));
+  const int nf = static_cast<int>(foot_sites_.size());
+  const Eigen::Vector3d start(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+  const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
+  const Eigen::Vector3d heading = q0.normalized() * Eigen::Vector3d::UnitX();
+  std::vector<double> mpc_ms, wbc_ms;
+  Mpc::Plan active;            // the plan in use
+  Mpc::Plan pending;           // a newer one, waiting out its compute delay
+  double pending_from = 0.0;
+  double last_mpc_ms = 0.0, last_wbc_us = 0.0;
+  std::vector<double> x, u;
+  std::vector<bool> stance;
+  WholeBodyController::Reference ref;
+  if (log != nullptr) {
+    *log = "t,base_x,base_y,base_z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz";
+    for (int j = 1; j < m_->njnt; ++j) *log += ",q_" + name_of(m_, mjOBJ_JOINT, j);
+    for (int j = 1; j < m_->njnt; ++j) *log += ",qd_" + name_of(m_, mjOBJ_JOINT, j);
+    for (int a = 0; a < m_->nu; ++a) *log += ",tau_" + name_of(m_, mjOBJ_ACTUATOR, a);
+    for (const std::string& f : options_.feet) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
+    *log += ",stance,mpc_ms,wbc_us\n";
+  }
+  Mpc::Command command;
+  sum.min_base_height = d_->qpos[2];
+  sum.max_foot_lift.assign(nf, 0.0);
+  for (int i = 0; i < steps; ++i) {
+    const double t = d_->time;
+    for (const auto& c : options_.commands)
+      if (c.time <= t + 1e-12) command = c.command;
+    const int base_body = base_;
+    for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] = 0.0;
+    for (const auto& p : options_.pushes)
+      if (t >= p.time && t < p.time + p.duration)
+        for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] += p.force[k];
+
+    mj_step1(m_, d_);
+    if (i % mpc_every == 0) {
+      const Mpc::Summary s = mpc_->update(t, measure(), command);
+      ++sum.mpc_updates;
+      last_mpc_ms = 1e3 * (s.solver.wall_time_s + s.build_s);
+      mpc_ms.push_back(last_mpc_ms);
+      if (s.used) {
+        if (!active.valid || !options_.compute_delay) {
+          active = mpc_->plan();
+        } else {
+          pending = mpc_->plan();
+          pending_from = t + 1e-3 * last_mpc_ms;
+        }
+      }
+    }
+    if (pending.valid && t >= pending_from) {
+      active = pending;
+      pending.valid = false;
+    }
+    if (!Mpc::sample(active, t, &x, &u, &stance)) throw Error("the MPC's first solve failed: nothing to track");
+    reference(x, u, stance, &ref);
+    const WholeBodyController::Summary w = wbc_->compute(d_, ref, d_->ctrl);
+    if (w.status != DenseQp::Status::kSolved) ++sum.wbc_failures;  // ctrl keeps the last torques
+    sum.wbc_relaxed += w.torque_limits_relaxed;
+    last_wbc_us = w.solve_us;
+    wbc_ms.push_back(1e-3 * w.solve_us);
+    mj_step2(m_, d_);
+
+    const Eigen::Quaterniond q(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
+    const double tilt = std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+    if (d_->qpos[2] < 0.5 * start.z() || tilt > 1.0) sum.fell = true;
+    sum.min_base_height = std::min(sum.min_base_height, d_->qpos[2]);
+    sum.max_tilt = std::max(sum.max_tilt, tilt);
+    for (int f = 0; f < nf; ++f)
+      sum.max_foot_lift[f] = std::max(sum.max_foot_lift[f], d_->site_xpos[3 * foot_sites_[f] + 2] - options_.foot_radius);
+    if (log != nullptr && i % options_.log_every == 0) {
+      char buf[64];
+      auto put = [&](double v) {
+        std::snprintf(buf, sizeof buf, ",%.6g", v);
+        *log += buf;
+      };
+      std::snprintf(buf, sizeof buf, "%.4f", d_->time);
+      *log += buf;
+      for (int k = 0; k < 7; ++k) put(d_->qpos[k]);
+      for (int k = 0; k < 6; ++k) put(d_->qvel[k]);
+      for (int k = 7; k < m_->nq; ++k) put(d_->qpos[k]);
+      for (int k = 6; k < m_->nv; ++k) put(d_->qvel[k]);
+      for (int a = 0; a < m_->nu; ++a) put(d_->ctrl[a] * m_->actuator_gear[6 * a]);
+      for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) put(ref.forces[f][k]);
+      std::string mask;
+      for (bool s : stance) mask += s ? '1' : '0';
+      *log += "," + mask;
+      put(last_mpc_ms);
+      put(last_wbc_us);
+      *log += "\n";
+    }
+    if (status && i % 100 == 0) {
+      char line[160];
+      std::snprintf(line, sizeof line, "t %6.2f s  vx %5.2f m/s  z %.3f m  mpc %6.1f ms  wbc %5.0f us  failures %d",
+                    d_->time, d_->qvel[0], d_->qpos[2], last_mpc_ms, last_wbc_us, mpc_->failures());
+      status(line);
+    }
+    if (sum.fell) break;
+  }
+  sum.sim_time = d_->time;
+  const Eigen::Vector3d end(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+  sum.distance_m = (end - start).head<2>().norm();
+  sum.mean_forward_velocity = sum.sim_time > 0 ? (end - start).dot(heading) / sum.sim_time : 0.0;
+  sum.mpc_solve_ms = Distribution::of(mpc_ms);
+  sum.wbc_solve_ms = Distribution::of(wbc_ms);
+  sum.mpc_failures = mpc_->failures();
+  const double wall = seconds_since(wall0);
+  sum.real_time_factor = wall > 0 ? sum.sim_time / wall : 0.0;
+  return sum;
+}
+
+}  // namespace galileo::mpc

@@ -1,0 +1,100 @@
+#pragma once
+
+// The closed loop: MuJoCo simulates the robot at its timestep, the whole-body controller
+// runs every step, the MPC every 1/rate seconds of simulated time. With compute delay, a
+// new plan is applied only after the wall time its solve took, as on a robot.
+
+#include <Eigen/Core>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mpc.hpp"
+#include "wbc.hpp"
+
+namespace galileo::mpc {
+
+struct SimulationOptions {
+  std::string model;  ///< MJCF file (torque-controlled joints, a free base, a "home" keyframe)
+  std::vector<std::string> feet;  ///< point-foot sites
+  double foot_radius = 0.0;
+  std::vector<std::vector<std::string>> gait;  ///< stance sets of one cycle
+  double phase_duration = 0.3;
+  std::string planner = "single_rigid_body";  ///< the MPC's dynamics
+  int horizon_phases = 2, segments = 2, degree = 3;
+  double mpc_rate = 50.0;  ///< Hz of simulated time
+  bool compute_delay = true;
+  SolverOptions solver;
+  Config schedule = Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}, reach: [0.25, 0.2, 0.15]}");
+  WholeBodyController::Options wbc;
+  double duration = 2.0;
+  struct CommandAt {
+    double time = 0.0;
+    Mpc::Command command;
+  };
+  std::vector<CommandAt> commands;  ///< each holds from its time on
+  struct Push {
+    double time = 0.0, duration = 0.0;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, world frame, on the base
+  };
+  std::vector<Push> pushes;
+  int log_every = 10;  ///< control steps between log rows
+  SimulationOptions();
+};
+
+struct Distribution {
+  double median = std::numeric_limits<double>::quiet_NaN();
+  double p95 = std::numeric_limits<double>::quiet_NaN();
+  double max = std::numeric_limits<double>::quiet_NaN();
+  static Distribution of(std::vector<double> v);
+};
+
+struct SimulationSummary {
+  bool fell = false;
+  double sim_time = 0.0;
+  double distance_m = 0.0;             ///< horizontal, start to end
+  double mean_forward_velocity = 0.0;  ///< along the start's heading
+  Distribution mpc_solve_ms, wbc_solve_ms;
+  int mpc_updates = 0, mpc_failures = 0;
+  int wbc_failures = 0, wbc_relaxed = 0;  ///< QPs without a solution; torque limits relaxed
+  double real_time_factor = 0.0;          ///< simulated time / wall time
+  double min_base_height = 0.0, max_tilt = 0.0;  ///< m; rad of the base's z axis from vertical
+  std::vector<double> max_foot_lift;             ///< per foot, m above its radius
+};
+
+class LeggedSimulation {
+ public:
+  LeggedSimulation(PluginHost& host, SimulationOptions options);
+  ~LeggedSimulation();
+  LeggedSimulation(const LeggedSimulation&) = delete;
+  LeggedSimulation& operator=(const LeggedSimulation&) = delete;
+
+  /// Runs for options.duration (or until the robot falls). `status` gets a one-line state
+  /// about every 0.1 s of simulated time; `log` gets the CSV (header first) when not null.
+  SimulationSummary run(const std::function<void(const std::string&)>& status, std::string* log);
+
+  const mjModel* model() const { return m_; }
+  const mjData* data() const { return d_; }
+  const Mpc& mpc() const { return *mpc_; }
+
+ private:
+  std::vector<double> measure();
+  void reference(const std::vector<double>& x, const std::vector<double>& u,
+                 const std::vector<bool>& stance, WholeBodyController::Reference* ref) const;
+
+  PluginHost& host_;
+  SimulationOptions options_;
+  mjModel* m_ = nullptr;
+  mjData* d_ = nullptr;
+  int base_ = 1;
+  double mass_ = 0.0;
+  Eigen::Vector3d com_b_;
+  Eigen::VectorXd home_joints_;
+  std::vector<int> foot_sites_;
+  std::unique_ptr<WholeBodyController> wbc_;
+  std::unique_ptr<Mpc> mpc_;
+};
+
+}  // namespace galileo::mpc
