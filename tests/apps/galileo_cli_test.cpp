@@ -317,6 +317,15 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   EXPECT_EQ(rows, 30);  // every 10 ms for 0.3 s
 }
 
+TEST_F(Cli, BundledLeggedExamplesFindTheirModelsWhereGalileoFindsTheExamples) {
+  // galileo bench reads the examples from <prefix>/share/galileo/examples; they name
+  // ../models, which must be there too.
+  const CliRun r = run("solve " + std::string(GALILEO_BINARY_DIR) +
+                       "/share/galileo/examples/go1_trot_forward_srb.yaml -q");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "success")) << r.output;
+}
+
 TEST_F(Cli, MpcRefusesABadScenarioWithTheKeyAndPlace) {
   std::ifstream in(testing::SourcePath("examples/scenarios/go1_stand.yaml"));
   std::stringstream ss;
