@@ -6,6 +6,8 @@
 //                 gauss-newton, limited-memory).
 //   qp:           the whole-body controller's dense QP solver on random strictly convex QPs
 //                 of the controller's sizes (solve-time distribution).
+//   mpc:          the Go1 trotting in place closed-loop (MPC on the rigid body, WBC, MuJoCo)
+//                 at two horizons and two meshes: MPC and WBC solve times, real-time factor.
 // Every configuration is solved --repeat times; times are medians, the rest is from the
 // first run (solves are deterministic).
 #include "bench.hpp"
@@ -24,6 +26,9 @@
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
 #include "dense_qp.hpp"
+#ifdef GALILEO_HAVE_MPC
+#include "legged_simulation.hpp"
+#endif
 
 namespace galileo::app {
 namespace {
@@ -351,6 +356,59 @@ int run_qp(const BenchArgs& args) {
   return 0;
 }
 
+// ---- mpc ----
+
+#ifdef GALILEO_HAVE_MPC
+int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
+  struct Case {
+    int phases, segments;
+  };
+  // Phases of 0.25 s: horizons of 0.5 s and 1.0 s; 2 or 3 segments of degree 3 per phase.
+  const std::vector<Case> cases = {{2, 2}, {2, 3}, {4, 2}, {4, 3}};
+  const double seconds = 1.0 * std::max(1, args.repeat);
+  std::vector<JsonRecord> records;
+  std::printf("%-9s %-8s %5s %6s %10s %9s %9s %10s %9s %8s %6s\n", "horizon", "segments", "vars",
+              "fell", "mpc_med_ms", "mpc_p95", "mpc_max", "wbc_med_ms", "wbc_p95", "failures", "rtf");
+  for (const Case& c : cases) {
+    mpc::SimulationOptions o;
+    o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
+    o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
+    o.foot_radius = 0.023;
+    o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
+    o.phase_duration = 0.25;
+    o.horizon_phases = c.phases;
+    o.segments = c.segments;
+    o.compute_delay = false;
+    o.duration = seconds;
+    PluginHost host;
+    mpc::LeggedSimulation sim(host, o);
+    const mpc::SimulationSummary s = sim.run(nullptr, nullptr);
+    // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
+    const int vars = c.phases * c.segments * 3 * (24 + 24);
+    std::printf("%-9.2f %-8d %5d %6s %10.1f %9.1f %9.1f %10.4f %9.4f %8d %6.3f\n",
+                0.25 * c.phases, c.segments, vars, s.fell ? "yes" : "no", s.mpc_solve_ms.median,
+                s.mpc_solve_ms.p95, s.mpc_solve_ms.max, s.wbc_solve_ms.median, s.wbc_solve_ms.p95,
+                s.mpc_failures, s.real_time_factor);
+    std::fflush(stdout);
+    records.push_back({{"horizon_s", 0.25 * c.phases},
+                       {"segments_per_phase", static_cast<long long>(c.segments)},
+                       {"approx_variables", static_cast<long long>(vars)},
+                       {"fell", std::string(s.fell ? "true" : "false")},
+                       {"mpc_median_ms", s.mpc_solve_ms.median},
+                       {"mpc_p95_ms", s.mpc_solve_ms.p95},
+                       {"mpc_max_ms", s.mpc_solve_ms.max},
+                       {"wbc_median_ms", s.wbc_solve_ms.median},
+                       {"wbc_p95_ms", s.wbc_solve_ms.p95},
+                       {"mpc_updates", static_cast<long long>(s.mpc_updates)},
+                       {"mpc_failures", static_cast<long long>(s.mpc_failures)},
+                       {"real_time_factor", s.real_time_factor},
+                       {"sim_time_s", s.sim_time}});
+  }
+  if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
+  return 0;
+}
+#endif
+
 }  // namespace
 
 int run_bench(const BenchArgs& args) {
@@ -373,10 +431,20 @@ int run_bench(const BenchArgs& args) {
   else if (args.suite == "formulations") rc = run_formulations(args, examples);
   else if (args.suite == "legged") rc = run_legged(args, examples);
   else if (args.suite == "qp") rc = run_qp(args);
-  else
-    throw Error("unknown benchmark suite '" + args.suite + "'" +
-                did_you_mean(args.suite, {"classic", "formulations", "legged", "qp"}) +
-                "; available: classic, formulations, legged, qp");
+#ifdef GALILEO_HAVE_MPC
+  else if (args.suite == "mpc") rc = run_mpc_suite(args, examples);
+#endif
+  else {
+#ifdef GALILEO_HAVE_MPC
+    const std::vector<std::string> suites = {"classic", "formulations", "legged", "qp", "mpc"};
+#else
+    const std::vector<std::string> suites = {"classic", "formulations", "legged", "qp"};
+#endif
+    std::string list;
+    for (const auto& name : suites) list += (list.empty() ? "" : ", ") + name;
+    throw Error("unknown benchmark suite '" + args.suite + "'" + did_you_mean(args.suite, suites) +
+                "; available: " + list);
+  }
   if (!args.json.empty()) std::printf("wrote %s\n", args.json.c_str());
   return rc;
 }

@@ -6,7 +6,7 @@
 namespace galileo::app {
 
 struct BenchArgs {
-  std::string suite;                          // "classic", "formulations", "legged" or "qp"
+  std::string suite;                          // "classic", "formulations", "legged", "qp" or "mpc"
   std::vector<std::string> backends{"ipopt"};
   std::string json;      // write the table as JSON here when not empty
   int repeat = 5;        // each configuration runs this often; times are medians

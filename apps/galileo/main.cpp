@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
 
   galileo::app::BenchArgs bench;
   CLI::App* b = app.add_subcommand("bench", "run a benchmark suite and print its table");
-  b->add_option("--suite", bench.suite, "suite: classic, formulations, legged or qp")->required();
+  b->add_option("--suite", bench.suite, "suite: classic, formulations, legged, qp or mpc")->required();
   b->add_option("--backends", bench.backends, "comma-separated backends (default: ipopt)")
       ->delimiter(',');
   b->add_option("--json", bench.json, "also write the table as JSON to this file");
