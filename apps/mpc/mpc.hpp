@@ -7,7 +7,7 @@
 // bound. A solve that fails, or stops at its bound without a usable iterate, keeps the last
 // good plan and is counted.
 //
-// This first version rebuilds the problem every update (about 10-20 ms for a short horizon)
+// This first version rebuilds the problem every update (3-15 ms for a short horizon)
 // and warm-starts the primal variables only.
 
 #include <limits>
