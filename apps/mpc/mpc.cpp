@@ -11,12 +11,6 @@
 namespace galileo::mpc {
 namespace {
 
-Config numbers(const std::vector<double>& v) {
-  Config seq = Config::sequence();
-  for (double x : v) seq.push_back(Config::number(x));
-  return seq;
-}
-
 // Linear interpolation of a phase's samples at time t (inside its span).
 void interpolate(const PhaseTrajectory& tr, double t, std::vector<double>* x, std::vector<double>* u) {
   const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
@@ -94,7 +88,7 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   schedule.set("segments", static_cast<double>(options_.segments));
   schedule.set("degree", static_cast<double>(options_.degree));
   Config start_cfg = Config::map();
-  start_cfg.set("state", numbers(x_measured));
+  start_cfg.set("state", x_measured);
   schedule.set("start", start_cfg);
   Config goal = Config::map();
   goal.set("velocity", std::vector<double>{command.forward, command.lateral});

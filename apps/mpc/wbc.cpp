@@ -109,7 +109,10 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     mj_jacSite(m_, scratch_, jac_.data(), nullptr, sites_[f]);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < nv_; ++c) J2_(r, c) = jac_[r * nv_ + c];
-    bias_[f] = (J2_ - J_[f]) * qd_ / kJdotStep;
+    // Jdot qd = (J(q + h qd) - J(q)) qd / h, as two products (no 3 x nv temporary per tick).
+    bias_[f].noalias() = J2_ * qd_;
+    bias_[f].noalias() -= J_[f] * qd_;
+    bias_[f] /= kJdotStep;
   }
 
   MaskProblem& P = problem_for(ref.stance);

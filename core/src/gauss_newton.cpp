@@ -7,12 +7,12 @@
 
 namespace galileo {
 
-GaussNewtonNlp::GaussNewtonNlp(Nlp& inner) : inner_(inner) {
-  const int nnz = inner_.residual_jacobian_nonzeros();
+GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : ForwardingNlp(wrapped) {
+  const int nnz = inner().residual_jacobian_nonzeros();
   std::vector<int> r(nnz), c(nnz);
-  if (nnz > 0) inner_.residual_jacobian_structure(r.data(), c.data());
+  if (nnz > 0) inner().residual_jacobian_structure(r.data(), c.data());
   // Entries of each residual row, then every pair of them (lower triangle) is one product.
-  std::vector<std::vector<int>> by_row(inner_.num_residuals());
+  std::vector<std::vector<int>> by_row(inner().num_residuals());
   for (int k = 0; k < nnz; ++k) by_row[r[k]].push_back(k);
   std::map<std::pair<int, int>, int> index;
   for (const auto& entries : by_row) {
@@ -31,12 +31,12 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& inner) : inner_(inner) {
     }
   }
   jac_.resize(nnz);
-  res_.resize(inner_.num_residuals());
+  res_.resize(inner().num_residuals());
 }
 
 bool GaussNewtonNlp::objective_mismatch(const double* x, double* mismatch) {
   double f = 0;
-  if (!inner_.objective(x, &f) || !inner_.residuals(x, res_.data())) return false;
+  if (!inner().objective(x, &f) || !inner().residuals(x, res_.data())) return false;
   double half_sq = 0;
   for (double v : res_) half_sq += 0.5 * v * v;
   *mismatch = std::fabs(f - half_sq) / std::max(1.0, std::fabs(f));
@@ -52,7 +52,7 @@ bool GaussNewtonNlp::hessian(const double* x, double objective_factor, const dou
                              double* values) {
   std::fill(values, values + rows_.size(), 0.0);
   if (jac_.empty()) return true;
-  if (!inner_.residual_jacobian(x, jac_.data())) return false;
+  if (!inner().residual_jacobian(x, jac_.data())) return false;
   for (const Product& p : products_) values[p.hessian] += objective_factor * jac_[p.left] * jac_[p.right];
   return true;
 }

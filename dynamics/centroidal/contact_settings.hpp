@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "galileo/core/config.hpp"
+#include "galileo/core/terms.hpp"
 #include "legged/kinematics.hpp"
 #include "legged/terrain.hpp"
 
@@ -75,6 +76,28 @@ struct ContactSettings {
     c[3] = -f.y() - mu * f.z();
     return 4;
   }
+};
+
+/// What both models' legged_contact share: the settings and the row bounds, appended group
+/// by group as the rows are laid out.
+template <class Derived>
+class LeggedContactT : public PathConstraintT<Derived> {
+ public:
+  int size() const override { return static_cast<int>(lower_.size()); }
+  std::vector<double> lower() const override { return lower_; }
+  std::vector<double> upper() const override { return upper_; }
+  bool time_varying() const override { return c_.clearance > 0; }
+
+ protected:
+  explicit LeggedContactT(ContactSettings c) : c_(std::move(c)) {}
+  void rows(int n, double lo, double hi) {
+    lower_.insert(lower_.end(), n, lo);
+    upper_.insert(upper_.end(), n, hi);
+  }
+  ContactSettings c_;
+
+ private:
+  std::vector<double> lower_, upper_;
 };
 
 }  // namespace galileo::legged

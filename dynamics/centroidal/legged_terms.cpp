@@ -29,18 +29,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-class LeggedContact final : public PathConstraintT<LeggedContact> {
+class LeggedContact final : public LeggedContactT<LeggedContact> {
  public:
   LeggedContact(const Config& p, const CentroidalModel& model)
-      : model_(&model), c_(ContactSettings::parse(p, model.robot())) {
+      : LeggedContactT(ContactSettings::parse(p, model.robot())), model_(&model) {
     const RobotModel& r = model_->robot();
     for (std::size_t i = 0; i < r.contacts.size(); ++i) add_rows(static_cast<int>(i));
   }
 
-  int size() const override { return static_cast<int>(lower_.size()); }
-  std::vector<double> lower() const override { return lower_; }
-  std::vector<double> upper() const override { return upper_; }
-  bool time_varying() const override { return c_.clearance > 0; }
 
   template <class T>
   void eval(double t, const T* x, const T* u, T* c) const {
@@ -75,10 +71,6 @@ class LeggedContact final : public PathConstraintT<LeggedContact> {
   }
 
  private:
-  void rows(int n, double lo, double hi) {
-    lower_.insert(lower_.end(), n, lo);
-    upper_.insert(upper_.end(), n, hi);
-  }
   void add_rows(int i) {
     if (!c_.stance[i]) {
       rows(1, 0.0, kInf);  // clearance
@@ -93,8 +85,6 @@ class LeggedContact final : public PathConstraintT<LeggedContact> {
   }
 
   const CentroidalModel* model_ = nullptr;
-  ContactSettings c_;
-  std::vector<double> lower_, upper_;
 };
 
 // The feet landing at a phase start stand on the terrain; flat soles are level.

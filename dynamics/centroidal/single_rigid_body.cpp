@@ -101,10 +101,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // centre of pressure and yaw torque in the base frame (the sole's orientation is not
 // modelled: it is taken parallel to the base); in swing the clearance profile. Stance feet
 // stand still by their velocity bounds (the gait schedule sets them).
-class SrbContact final : public PathConstraintT<SrbContact> {
+class SrbContact final : public LeggedContactT<SrbContact> {
  public:
   SrbContact(const Config& p, const SrbModel& m)
-      : m_(&m), c_(ContactSettings::parse(p, m.legs.robot())) {
+      : LeggedContactT(ContactSettings::parse(p, m.legs.robot())), m_(&m) {
     const auto reach = p.get("reach", std::vector<double>{0.15, 0.1, 0.1}, 3);
     for (double v : reach)
       if (!(v > 0)) p.at("reach").fail("reach: three positive half sizes (m)");
@@ -119,10 +119,6 @@ class SrbContact final : public PathConstraintT<SrbContact> {
       rows(c_.smooth ? 1 : 4, -kInf, 0.0);
     }
   }
-  int size() const override { return static_cast<int>(lower_.size()); }
-  std::vector<double> lower() const override { return lower_; }
-  std::vector<double> upper() const override { return upper_; }
-  bool time_varying() const override { return c_.clearance > 0; }
 
   template <class T>
   void eval(double t, const T* x, const T* u, T* c) const {
@@ -150,13 +146,7 @@ class SrbContact final : public PathConstraintT<SrbContact> {
   }
 
  private:
-  void rows(int n, double lo, double hi) {
-    lower_.insert(lower_.end(), n, lo);
-    upper_.insert(upper_.end(), n, hi);
-  }
   const SrbModel* m_;
-  ContactSettings c_;
-  std::vector<double> lower_, upper_;
 };
 
 // legged_touchdown on the rigid body: the landing feet at their ground's height.

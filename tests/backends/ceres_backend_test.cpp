@@ -23,48 +23,30 @@ bool contains(const std::string& s, const std::string& part) {
 
 // Delegates to another NLP; can hide its residuals and make evaluations fail (or throw) in
 // a region, and counts residual evaluations and failures.
-class WrappedNlp final : public Nlp {
+class WrappedNlp final : public ForwardingNlp {
  public:
-  explicit WrappedNlp(Nlp& inner) : inner_(inner) {}
+  explicit WrappedNlp(Nlp& inner) : ForwardingNlp(inner) {}
   bool hide_residuals = false;
   std::function<bool(const double*)> fails_at = [](const double*) { return false; };
   std::function<void(const double*)> throws_at = [](const double*) {};
   int residual_calls = 0;
   int failures = 0;
 
-  int num_variables() const override { return inner_.num_variables(); }
-  int num_constraints() const override { return inner_.num_constraints(); }
-  void bounds(double* xl, double* xu, double* gl, double* gu) const override {
-    inner_.bounds(xl, xu, gl, gu);
-  }
-  void initial_point(double* x) const override { inner_.initial_point(x); }
   bool objective(const double* x, double* f) override {
     throws_at(x);
-    return ok(x) && inner_.objective(x, f);
+    return ok(x) && ForwardingNlp::objective(x, f);
   }
-  bool gradient(const double* x, double* g) override { return ok(x) && inner_.gradient(x, g); }
-  bool constraints(const double* x, double* g) override { return inner_.constraints(x, g); }
-  int jacobian_nonzeros() const override { return inner_.jacobian_nonzeros(); }
-  void jacobian_structure(int* r, int* c) const override { inner_.jacobian_structure(r, c); }
-  bool jacobian(const double* x, double* v) override { return inner_.jacobian(x, v); }
-  int hessian_nonzeros() const override { return inner_.hessian_nonzeros(); }
-  void hessian_structure(int* r, int* c) const override { inner_.hessian_structure(r, c); }
-  bool hessian(const double* x, double s, const double* l, double* v) override {
-    return inner_.hessian(x, s, l, v);
-  }
-  int num_residuals() const override { return hide_residuals ? 0 : inner_.num_residuals(); }
+  bool gradient(const double* x, double* g) override { return ok(x) && ForwardingNlp::gradient(x, g); }
+  int num_residuals() const override { return hide_residuals ? 0 : ForwardingNlp::num_residuals(); }
   bool residuals(const double* x, double* r) override {
     ++residual_calls;
-    return ok(x) && inner_.residuals(x, r);
+    return ok(x) && ForwardingNlp::residuals(x, r);
   }
   int residual_jacobian_nonzeros() const override {
-    return hide_residuals ? 0 : inner_.residual_jacobian_nonzeros();
-  }
-  void residual_jacobian_structure(int* r, int* c) const override {
-    inner_.residual_jacobian_structure(r, c);
+    return hide_residuals ? 0 : ForwardingNlp::residual_jacobian_nonzeros();
   }
   bool residual_jacobian(const double* x, double* v) override {
-    return ok(x) && inner_.residual_jacobian(x, v);
+    return ok(x) && ForwardingNlp::residual_jacobian(x, v);
   }
   std::string failure_message() const override { return "model undefined in the test region"; }
 
@@ -74,7 +56,6 @@ class WrappedNlp final : public Nlp {
     ++failures;
     return false;
   }
-  Nlp& inner_;
 };
 
 class CeresBackendTest : public ::testing::Test {

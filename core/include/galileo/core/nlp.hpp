@@ -60,13 +60,11 @@ class GALILEO_API Nlp {
   virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
 };
 
-/// Wraps an Nlp and accumulates the wall time spent in its evaluations, so that a backend
-/// can report time in our evaluations vs. time in the solver.
-class GALILEO_API TimedNlp final : public Nlp {
+/// An Nlp that hands every call to another one: derive from it and override only what a
+/// wrapper changes (timing, a Hessian approximation, a test's faults).
+class GALILEO_API ForwardingNlp : public Nlp {
  public:
-  explicit TimedNlp(Nlp& inner) : inner_(inner) {}
-  double evaluation_seconds() const { return seconds_; }
-  int evaluations() const { return count_; }
+  explicit ForwardingNlp(Nlp& inner) : inner_(inner) {}
 
   int num_variables() const override { return inner_.num_variables(); }
   int num_constraints() const override { return inner_.num_constraints(); }
@@ -74,39 +72,64 @@ class GALILEO_API TimedNlp final : public Nlp {
     inner_.bounds(xl, xu, gl, gu);
   }
   void initial_point(double* x) const override { inner_.initial_point(x); }
-  bool objective(const double* x, double* f) override {
-    return timed([&] { return inner_.objective(x, f); });
-  }
-  bool gradient(const double* x, double* g) override {
-    return timed([&] { return inner_.gradient(x, g); });
-  }
-  bool constraints(const double* x, double* g) override {
-    return timed([&] { return inner_.constraints(x, g); });
-  }
+  bool objective(const double* x, double* f) override { return inner_.objective(x, f); }
+  bool gradient(const double* x, double* g) override { return inner_.gradient(x, g); }
+  bool constraints(const double* x, double* g) override { return inner_.constraints(x, g); }
   int jacobian_nonzeros() const override { return inner_.jacobian_nonzeros(); }
   void jacobian_structure(int* r, int* c) const override { inner_.jacobian_structure(r, c); }
-  bool jacobian(const double* x, double* v) override {
-    return timed([&] { return inner_.jacobian(x, v); });
-  }
+  bool jacobian(const double* x, double* v) override { return inner_.jacobian(x, v); }
   int hessian_nonzeros() const override { return inner_.hessian_nonzeros(); }
   void hessian_structure(int* r, int* c) const override { inner_.hessian_structure(r, c); }
   bool hessian(const double* x, double s, const double* l, double* v) override {
-    return timed([&] { return inner_.hessian(x, s, l, v); });
+    return inner_.hessian(x, s, l, v);
   }
   int num_residuals() const override { return inner_.num_residuals(); }
-  bool residuals(const double* x, double* r) override {
-    return timed([&] { return inner_.residuals(x, r); });
-  }
+  bool residuals(const double* x, double* r) override { return inner_.residuals(x, r); }
   int residual_jacobian_nonzeros() const override { return inner_.residual_jacobian_nonzeros(); }
   void residual_jacobian_structure(int* r, int* c) const override {
     inner_.residual_jacobian_structure(r, c);
   }
-  bool residual_jacobian(const double* x, double* v) override {
-    return timed([&] { return inner_.residual_jacobian(x, v); });
-  }
+  bool residual_jacobian(const double* x, double* v) override { return inner_.residual_jacobian(x, v); }
   std::string failure_message() const override { return inner_.failure_message(); }
   std::string variable_name(int i) const override { return inner_.variable_name(i); }
   std::string constraint_name(int j) const override { return inner_.constraint_name(j); }
+
+ protected:
+  Nlp& inner() const { return inner_; }
+
+ private:
+  Nlp& inner_;
+};
+
+/// Wraps an Nlp and accumulates the wall time spent in its evaluations, so that a backend
+/// can report time in our evaluations vs. time in the solver.
+class GALILEO_API TimedNlp final : public ForwardingNlp {
+ public:
+  explicit TimedNlp(Nlp& inner) : ForwardingNlp(inner) {}
+  double evaluation_seconds() const { return seconds_; }
+  int evaluations() const { return count_; }
+
+  bool objective(const double* x, double* f) override {
+    return timed([&] { return ForwardingNlp::objective(x, f); });
+  }
+  bool gradient(const double* x, double* g) override {
+    return timed([&] { return ForwardingNlp::gradient(x, g); });
+  }
+  bool constraints(const double* x, double* g) override {
+    return timed([&] { return ForwardingNlp::constraints(x, g); });
+  }
+  bool jacobian(const double* x, double* v) override {
+    return timed([&] { return ForwardingNlp::jacobian(x, v); });
+  }
+  bool hessian(const double* x, double s, const double* l, double* v) override {
+    return timed([&] { return ForwardingNlp::hessian(x, s, l, v); });
+  }
+  bool residuals(const double* x, double* r) override {
+    return timed([&] { return ForwardingNlp::residuals(x, r); });
+  }
+  bool residual_jacobian(const double* x, double* v) override {
+    return timed([&] { return ForwardingNlp::residual_jacobian(x, v); });
+  }
 
  private:
   template <class F>
@@ -117,7 +140,6 @@ class GALILEO_API TimedNlp final : public Nlp {
     ++count_;
     return ok;
   }
-  Nlp& inner_;
   double seconds_ = 0.0;
   int count_ = 0;
 };
