@@ -24,8 +24,9 @@ std::vector<std::vector<std::string>> stance_sets(const Config& c) {
   return out;
 }
 
-SimulationOptions read_scenario(const std::string& path) {
-  const Config root = Config::from_yaml_file(path);
+// The scenario's options; its `planner` keys are checked when the MPC first writes its
+// problem, the rest by the caller's root.check_all_used() after that.
+SimulationOptions read_scenario(const std::string& path, const Config& root) {
   const fs::path dir = fs::absolute(path).parent_path();
   SimulationOptions o;
   const Config& robot = root.at("robot");
@@ -81,7 +82,27 @@ SimulationOptions read_scenario(const std::string& path) {
       o.pushes.push_back(push);
     }
   }
-  root.check_all_used();
+  if (const Config* p = root.find("planner")) {
+    if (!p->is_map()) p->fail("planner: a map of gait-schedule keys (docs/mpc.md)");
+    o.schedule = *p;
+  }
+  if (const Config* w = root.find("wbc")) {
+    auto& c = o.wbc;
+    c.friction = w->get("friction", c.friction);
+    c.max_force = w->get("max_force", c.max_force);
+    const std::pair<const char*, double*> gains[] = {
+        {"w_base", &c.w_base}, {"kp_base", &c.kp_base}, {"kd_base", &c.kd_base},
+        {"w_orientation", &c.w_orientation}, {"kp_orientation", &c.kp_orientation},
+        {"kd_orientation", &c.kd_orientation}, {"w_swing", &c.w_swing}, {"kp_swing", &c.kp_swing},
+        {"kd_swing", &c.kd_swing}, {"w_posture", &c.w_posture}, {"kp_posture", &c.kp_posture},
+        {"kd_posture", &c.kd_posture}, {"w_force", &c.w_force}, {"w_regularization", &c.w_regularization}};
+    for (const auto& [key, value] : gains) {
+      *value = w->get(key, *value);
+      if (!(*value >= 0)) w->at(key).fail(std::string(key) + " must not be negative");
+    }
+    if (!(c.friction > 0)) w->at("friction").fail("friction must be positive");
+    if (!(c.max_force > 0)) w->at("max_force").fail("max_force must be positive");
+  }
   return o;
 }
 
@@ -114,13 +135,15 @@ std::string summary_json(const std::string& scenario, const SimulationSummary& s
 }  // namespace
 
 int run_mpc(const MpcArgs& args) {
-  SimulationOptions o = read_scenario(args.scenario);
+  const Config root = Config::from_yaml_file(args.scenario);
+  SimulationOptions o = read_scenario(args.scenario, root);
   if (args.duration > 0) o.duration = args.duration;
   const std::string name = fs::path(args.scenario).stem().string();
   const std::string out = args.out.empty() ? (fs::path("results") / name).string() : args.out;
-  make_output_dir(out);
   PluginHost host;
   mpc::LeggedSimulation sim(host, o);
+  root.check_all_used();
+  make_output_dir(out);
   std::string log;
   const SimulationSummary s = sim.run(
       [&](const std::string& line) {

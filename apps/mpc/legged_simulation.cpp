@@ -32,6 +32,10 @@ SimulationOptions::SimulationOptions() {
   solver.hessian = HessianStrategy::kGaussNewton;
 }
 
+Config SimulationOptions::default_schedule() {
+  return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15]}", "simulation defaults");
+}
+
 Distribution Distribution::of(std::vector<double> v) {
   Distribution d;
   if (v.empty()) return d;
@@ -83,11 +87,12 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.horizon_phases = options_.horizon_phases;
   o.segments = options_.segments;
   o.degree = options_.degree;
+  merge_defaults(options_.schedule, SimulationOptions::default_schedule());
   o.schedule = options_.schedule;
   o.solver = options_.solver;
-  mpc_ = std::make_unique<Mpc>(host_, std::move(o));
   if (options_.planner != "single_rigid_body")
     throw Error("the closed loop plans on 'single_rigid_body' so far, not '" + options_.planner + "'");
+  mpc_ = std::make_unique<Mpc>(host_, std::move(o));
 }
 
 LeggedSimulation::~LeggedSimulation() {

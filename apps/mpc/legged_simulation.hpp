@@ -27,7 +27,10 @@ struct SimulationOptions {
   double mpc_rate = 50.0;  ///< Hz of simulated time
   bool compute_delay = true;
   SolverOptions solver;
-  Config schedule = Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}, reach: [0.25, 0.2, 0.15]}");
+  /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from default_schedule().
+  Config schedule = Config::map();
+  /// The rigid body's feet stay within a box around their hips.
+  static Config default_schedule();
   WholeBodyController::Options wbc;
   double duration = 2.0;
   struct CommandAt {

@@ -26,6 +26,18 @@ void interpolate(const PhaseTrajectory& tr, double t, std::vector<double>* x, st
 
 }  // namespace
 
+Config Mpc::default_schedule() {
+  return Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}", "MPC defaults");
+}
+
+void merge_defaults(Config into, const Config& defaults) {
+  for (const std::string& key : defaults.keys()) {
+    const Config& d = defaults.at(key);
+    if (!into.has(key)) into.set(key, d);
+    else if (d.is_map() && into.find(key)->is_map()) merge_defaults(*into.find(key), d);
+  }
+}
+
 Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(options)) {
   backend_ = host_.make_backend("ipopt", Config::map());
   std::string why;
@@ -40,11 +52,17 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
   if (options_.gait.empty()) throw Error("the MPC needs a gait (stance sets of one cycle)");
   if (!(options_.phase_duration > 0) || options_.horizon_phases < 1)
     throw Error("the MPC needs a positive phase duration and at least one horizon phase");
+  if (!options_.schedule.is_map()) options_.schedule.fail("the MPC's schedule keys must be a map");
+  for (const char* key : {"type", "dynamics", "gait", "phase_duration", "settle", "finish",
+                          "first_phase_elapsed", "segments", "degree", "start", "goal", "height"})
+    if (options_.schedule.has(key))
+      options_.schedule.find(key)->fail(std::string("'") + key +
+                                        "' is set by the MPC (from the gait, the mesh, the measured state and the command)");
+  merge_defaults(options_.schedule, default_schedule());
+  write_problem(horizon(0.0), 0.0, nullptr, Command{});
 }
 
-Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const Command& command) {
-  const auto t_build = std::chrono::steady_clock::now();
-  Summary sum;
+Mpc::Plan Mpc::horizon(double t) const {
   // The gait clock: the contact phase t is in, and what is left of it.
   const double T = options_.phase_duration;
   long k = static_cast<long>(std::floor(t / T));
@@ -56,39 +74,45 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   const long cycle = static_cast<long>(options_.gait.size());
   Plan next;
   next.t0 = t;
-  Config gait = Config::sequence(), durations = Config::sequence();
   double start = t;
   for (int p = 0; p < options_.horizon_phases; ++p) {
     const auto& set = options_.gait[static_cast<std::size_t>((k + p) % cycle)];
-    Config stance = Config::sequence();
     std::vector<bool> mask(feet_.size(), false);
     for (const std::string& name : set) {
-      stance.push_back(Config::scalar(name));
       const auto it = std::find(feet_.begin(), feet_.end(), name);
       if (it == feet_.end()) throw Error("gait: '" + name + "' is not one of the feet");
       mask[it - feet_.begin()] = true;
     }
-    gait.push_back(stance);
-    const double d = p == 0 ? remaining : T;
-    durations.push_back(Config::number(d));
     next.phase_start.push_back(start);
     next.stance.push_back(mask);
-    start += d;
+    start += p == 0 ? remaining : T;
   }
   next.phase_start.push_back(start);
+  return next;
+}
 
-  Config schedule = Config::map();
-  for (const std::string& key : options_.schedule.keys()) schedule.set(key, options_.schedule.at(key));
+ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
+                               const Command& command) {
+  Config gait = Config::sequence(), durations = Config::sequence();
+  for (std::size_t p = 0; p < next.stance.size(); ++p) {
+    Config stance = Config::sequence();
+    for (std::size_t f = 0; f < feet_.size(); ++f)
+      if (next.stance[p][f]) stance.push_back(Config::scalar(feet_[f]));
+    gait.push_back(stance);
+    durations.push_back(Config::number(next.phase_start[p + 1] - next.phase_start[p]));
+  }
+  // The user's node itself: its keys are read (and checked) by the schedule.
+  Config schedule = options_.schedule;
   schedule.set("type", "gait");
   schedule.set("dynamics", options_.dynamics);
   schedule.set("gait", gait);
   schedule.set("phase_duration", durations);
   schedule.set("settle", 0.0);
-  schedule.set("first_phase_elapsed", std::max(0.0, T - remaining));
+  schedule.set("first_phase_elapsed", elapsed);
   schedule.set("segments", static_cast<double>(options_.segments));
   schedule.set("degree", static_cast<double>(options_.degree));
   Config start_cfg = Config::map();
-  start_cfg.set("state", x_measured);
+  if (x_measured != nullptr) start_cfg.set("state", *x_measured);
   schedule.set("start", start_cfg);
   Config goal = Config::map();
   goal.set("velocity", std::vector<double>{command.forward, command.lateral});
@@ -99,7 +123,15 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   else schedule.set("height", "home");
   Config root = Config::map();
   root.set("schedule", schedule);
-  ProblemFile pf = load_problem(root, host_, ".");
+  return load_problem(root, host_, ".");
+}
+
+Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const Command& command) {
+  const auto t_build = std::chrono::steady_clock::now();
+  Summary sum;
+  Plan next = horizon(t);
+  const double elapsed = std::max(0.0, options_.phase_duration - (next.phase_start[1] - t));
+  ProblemFile pf = write_problem(next, elapsed, &x_measured, command);
 
   // Warm start: the previous plan at the new phases' times (held at its end beyond it).
   if (plan_.valid) {

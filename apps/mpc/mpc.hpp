@@ -7,8 +7,8 @@
 // bound. A solve that fails, or stops at its bound without a usable iterate, keeps the last
 // good plan and is counted.
 //
-// This first version rebuilds the problem every update (3-15 ms for a short horizon)
-// and warm-starts the primal variables only.
+// This version rebuilds the problem every update (3-15 ms for a short horizon) and
+// warm-starts the primal variables only.
 
 #include <limits>
 #include <memory>
@@ -18,9 +18,14 @@
 #include "galileo/core/backend.hpp"
 #include "galileo/core/config.hpp"
 #include "galileo/core/plugin_host.hpp"
+#include "galileo/core/problem_file.hpp"
 #include "galileo/core/transcription.hpp"
 
 namespace galileo::mpc {
+
+/// Fills `into` with the entries of `defaults` it lacks, maps recursively. It reads `into`
+/// only where `defaults` has the key, so that its unknown keys stay unread and get reported.
+void merge_defaults(Config into, const Config& defaults);
 
 class Mpc {
  public:
@@ -31,9 +36,11 @@ class Mpc {
     int horizon_phases = 2;
     int segments = 2, degree = 3;
     double min_first_phase = 0.04;  ///< s: a shorter remainder joins the next phase
-    /// More gait-schedule keys (friction, weights, ...). Without a terminal state the costs
-    /// alone pull the plan back: the pose weighs more than the offline defaults.
-    Config schedule = Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}");
+    /// More gait-schedule keys (friction, weights, reach, terrain, ...); the keys the MPC
+    /// writes itself (gait, start, goal, mesh, ...) are refused. Missing entries are taken
+    /// from default_schedule(). The node is used as given, so that keys nobody reads are
+    /// reported against the user's file.
+    Config schedule = Config::map();
     SolverOptions solver;
     /// An iterate at the work bound is used if its constraint violation is below this.
     double usable_violation = 1e-3;
@@ -55,6 +62,11 @@ class Mpc {
     double build_s = 0.0;  ///< writing the problem and the warm start
   };
 
+  /// Without a terminal state the costs alone pull the plan back: the pose weighs more than
+  /// the offline defaults.
+  static Config default_schedule();
+
+  /// Checks the options by writing one problem from the home pose (errors name the key).
   Mpc(PluginHost& host, Options options);
 
   Summary update(double t, const std::vector<double>& x_measured, const Command& command);
@@ -72,6 +84,11 @@ class Mpc {
   int num_feet() const { return static_cast<int>(feet_.size()); }
 
  private:
+  /// The phases from t on: the gait clock's current phase's remainder, then whole phases.
+  Plan horizon(double t) const;
+  ProblemFile write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
+                            const Command& command);
+
   PluginHost& host_;
   Options options_;
   std::shared_ptr<NlpBackend> backend_;
