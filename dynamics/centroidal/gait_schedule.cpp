@@ -135,7 +135,7 @@ Config make_gait_schedule(const Config& params) {
   std::vector<double> q0(robot.home.begin() + 7, robot.home.end());
   double yaw0 = 0.0;
   std::vector<double> start_state;  // all of it, when given
-  bool start_position = false, start_yaw = false;
+  bool start_position = false, start_yaw = false, feet_on_ground = false;
   if (const Config* s = params.find("start")) {
     if (const Config* p = s->find("position")) {
       const auto v = p->as_vector(3);
@@ -153,6 +153,9 @@ Config make_gait_schedule(const Config& params) {
       if (!start_yaw) yaw0 = std::atan2(2 * (qb[0] * qb[3] + qb[1] * qb[2]), 1 - 2 * (qb[2] * qb[2] + qb[3] * qb[3]));
       if (!srb) q0.assign(start_state.begin() + 13, start_state.end());
     }
+    feet_on_ground = s->get("feet_on_ground", false);
+    if (feet_on_ground && (!srb || start_state.empty()))
+      s->at("feet_on_ground").fail("feet_on_ground applies to a given rigid-body state (start.state)");
   }
   Eigen::Vector3d displacement = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
   double yaw_change = 0.0, yaw_rate = 0.0;
@@ -414,7 +417,10 @@ Config make_gait_schedule(const Config& params) {
     Config cost = Config::map();
     cost.set("type", "quadratic");
     cost.set("state_weights", sw);
-    cost.set("state_reference", nominal_state(t + durations[k], k, 1.0));
+    // The base's reference is the nominal path's mid-phase point: of the constant references,
+    // the one a base moving along that path at its velocity tracks best (the phase-end point
+    // made an MPC's plans rush ahead, 0.8 m/s for a 0.5 m/s command). Feet: their footholds.
+    cost.set("state_reference", nominal_state(t + 0.5 * durations[k], k, 1.0));
     cost.set("control_weights", cw);
     cost.set("control_reference", nominal_control(stance));
     ph.set("running_cost", cost);
@@ -431,6 +437,10 @@ Config make_gait_schedule(const Config& params) {
 
     if (k == 0) {  // the given state, or at rest in the nominal start
       std::vector<double> x0 = start_state;
+      // An MPC's measured foot may still be in the air when its stance begins: it is taken
+      // as landed, at its measured xy.
+      if (feet_on_ground)
+        for (int i : stance) x0[15 + 3 * i] = ground(region[0][i]) + robot.contacts[i].spec.radius;
       if (x0.empty()) {
         x0 = nominal_state(0.0, 0, 0.0);
         std::fill(x0.begin(), x0.begin() + 6, 0.0);
