@@ -11,6 +11,9 @@ namespace galileo::mpc {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// m: a late foot is driven this far below its planned foothold, so that it lands rather than
+// hovers over it.
+constexpr double kLandingDepth = 0.02;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -33,7 +36,9 @@ SimulationOptions::SimulationOptions() {
 }
 
 Config SimulationOptions::default_schedule() {
-  return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15]}", "simulation defaults");
+  // Feet weighted towards their nominal footholds: at 1 (the offline default) the forward
+  // trot's plans put them 0.26 m ahead of the hips and the base sank and fell in 2 s.
+  return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15], weights: {feet: 100}}", "simulation defaults");
 }
 
 Distribution Distribution::of(std::vector<double> v) {
@@ -64,6 +69,17 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   com_b_ = R.transpose() * (Eigen::Map<const Eigen::Vector3d>(d_->subtree_com + 3 * base_) -
                             Eigen::Map<const Eigen::Vector3d>(d_->xpos + 3 * base_));
   home_joints_ = Eigen::Map<const Eigen::VectorXd>(d_->qpos + 7, m_->nq - 7);
+  // The home pose's inertia about the CoM in the base frame (the rigid body's, by the
+  // parallel-axis theorem), to turn planned angular momentum into angular velocity.
+  Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
+  const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(d_->subtree_com + 3 * base_);
+  for (int b = 1; b < m_->nbody; ++b) {
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Ri(d_->ximat + 9 * b);
+    const Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d_->xipos + 3 * b) - com;
+    I += Ri * Eigen::Map<const Eigen::Vector3d>(m_->body_inertia + 3 * b).asDiagonal() * Ri.transpose() +
+         m_->body_mass[b] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  }
+  inertia_b_ = R.transpose() * I * R;
   for (const std::string& f : options_.feet) {
     const int s = mj_name2id(m_, mjOBJ_SITE, f.c_str());
     if (s < 0) throw Error("robot model '" + options_.model + "' has no site '" + f + "'");
@@ -138,10 +154,27 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
     ref->foot_velocities.emplace_back(u[3 * nf + 3 * f], u[3 * nf + 3 * f + 1], u[3 * nf + 3 * f + 2]);
   }
   ref->base_acceleration = total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
-  ref->base_angular_velocity.setZero();
+  const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
+  ref->base_angular_velocity = Rb * inertia_b_.ldlt().solve(Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]));
   ref->joints = home_joints_;
   ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
   ref->stance = stance;
+  // A foot the plan has in stance that has not touched down yet stays a swing foot, driven to
+  // its planned foothold: forces on a foot in the air would kick the leg away.
+  for (int f = 0; f < nf; ++f)
+    if (stance[f] && !touching(f)) {
+      ref->stance[f] = false;
+      ref->foot_positions[f].z() -= kLandingDepth;
+      ref->foot_velocities[f].setZero();
+    }
+}
+
+bool LeggedSimulation::touching(int foot) const {
+  const int body = m_->site_bodyid[foot_sites_[foot]];
+  for (int c = 0; c < d_->ncon; ++c)
+    if (m_->geom_bodyid[d_->contact[c].geom1] == body || m_->geom_bodyid[d_->contact[c].geom2] == body)
+      return true;
+  return false;
 }
 
 SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
@@ -158,7 +191,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   std::vector<double> mpc_ms, wbc_ms;
   Mpc::Plan active;            // the plan in use
   Mpc::Plan pending;           // a newer one, waiting out its compute delay
-  double pending_from = 0.0;
+  double pending_from = 0.0, busy_until = 0.0;
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
   std::vector<double> x, u;
   std::vector<bool> stance;
@@ -169,15 +202,20 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     for (int j = 1; j < m_->njnt; ++j) *log += ",qd_" + name_of(m_, mjOBJ_JOINT, j);
     for (int a = 0; a < m_->nu; ++a) *log += ",tau_" + name_of(m_, mjOBJ_ACTUATOR, a);
     for (const std::string& f : options_.feet) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
-    *log += ",stance,mpc_ms,wbc_us\n";
+    for (const std::string& f : options_.feet) *log += "," + f + "_x," + f + "_y," + f + "_z";
+    for (const std::string& f : options_.feet) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
+    *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,wbc_us\n";
   }
   Mpc::Command command;
+  command.heading = std::atan2(heading.y(), heading.x());
   sum.min_base_height = d_->qpos[2];
   sum.max_foot_lift.assign(nf, 0.0);
   for (int i = 0; i < steps; ++i) {
     const double t = d_->time;
+    const double held = command.heading;
     for (const auto& c : options_.commands)
       if (c.time <= t + 1e-12) command = c.command;
+    command.heading = held + command.yaw_rate * dt;
     const int base_body = base_;
     for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] = 0.0;
     for (const auto& p : options_.pushes)
@@ -185,11 +223,16 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
         for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] += p.force[k];
 
     mj_step1(m_, d_);
-    if (i % mpc_every == 0) {
+    // With compute delay the MPC is busy until its plan is out, as on a robot: it starts its
+    // next update at the first scheduled tick after that.
+    if (i % mpc_every == 0 && t >= busy_until) {
       const Mpc::Summary s = mpc_->update(t, measure(), command);
-      ++sum.mpc_updates;
-      last_mpc_ms = 1e3 * (s.solver.wall_time_s + s.build_s);
-      mpc_ms.push_back(last_mpc_ms);
+      if (!s.skipped) {
+        ++sum.mpc_updates;
+        last_mpc_ms = 1e3 * (s.solver.wall_time_s + s.build_s);
+        mpc_ms.push_back(last_mpc_ms);
+        if (options_.compute_delay) busy_until = t + 1e-3 * last_mpc_ms;
+      }
       if (s.used) {
         if (!active.valid || !options_.compute_delay) {
           active = mpc_->plan();
@@ -234,8 +277,17 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       for (int a = 0; a < m_->nu; ++a) put(d_->ctrl[a] * m_->actuator_gear[6 * a]);
       for (int f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) put(ref.forces[f][k]);
+      for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * foot_sites_[f] + k]);
+      for (int f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) put(ref.foot_positions[f][k]);
+      for (int k = 0; k < 3; ++k) put(ref.base_position[k]);
+      for (int k = 0; k < 3; ++k) put(ref.base_velocity[k]);
       std::string mask;
       for (bool s : stance) mask += s ? '1' : '0';
+      *log += "," + mask;
+      mask.clear();
+      for (int f = 0; f < nf; ++f) mask += touching(f) ? '1' : '0';
       *log += "," + mask;
       put(last_mpc_ms);
       put(last_wbc_us);

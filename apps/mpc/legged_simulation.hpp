@@ -5,6 +5,7 @@
 // new plan is applied only after the wall time its solve took, as on a robot.
 
 #include <Eigen/Core>
+#include <Eigen/Dense>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -29,7 +30,7 @@ struct SimulationOptions {
   SolverOptions solver;
   /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from default_schedule().
   Config schedule = Config::map();
-  /// The rigid body's feet stay within a box around their hips.
+  /// The rigid body's feet within a box around their hips, weighted towards their footholds.
   static Config default_schedule();
   WholeBodyController::Options wbc;
   double duration = 2.0;
@@ -86,6 +87,8 @@ class LeggedSimulation {
   std::vector<double> measure();
   void reference(const std::vector<double>& x, const std::vector<double>& u,
                  const std::vector<bool>& stance, WholeBodyController::Reference* ref) const;
+  /// The foot's body has a contact in MuJoCo (what a contact sensor or estimator reports).
+  bool touching(int foot) const;
 
   PluginHost& host_;
   SimulationOptions options_;
@@ -94,6 +97,7 @@ class LeggedSimulation {
   int base_ = 1;
   double mass_ = 0.0;
   Eigen::Vector3d com_b_;
+  Eigen::Matrix3d inertia_b_;  // about the CoM, base frame, home pose
   Eigen::VectorXd home_joints_;
   std::vector<int> foot_sites_;
   std::unique_ptr<WholeBodyController> wbc_;

@@ -67,7 +67,7 @@ Mpc::Plan Mpc::horizon(double t) const {
   const double T = options_.phase_duration;
   long k = static_cast<long>(std::floor(t / T));
   double remaining = (k + 1) * T - t;
-  if (remaining < options_.min_first_phase) {
+  if (remaining < 1e-9 * T) {  // on a boundary, up to rounding
     ++k;
     remaining += T;
   }
@@ -112,7 +112,16 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   schedule.set("segments", static_cast<double>(options_.segments));
   schedule.set("degree", static_cast<double>(options_.degree));
   Config start_cfg = Config::map();
-  if (x_measured != nullptr) start_cfg.set("state", *x_measured);
+  if (x_measured != nullptr) {
+    start_cfg.set("state", *x_measured);
+    if (options_.dynamics.at("type").as_string() == "single_rigid_body") start_cfg.set("feet_on_ground", Config::scalar("true"));
+    if (std::isfinite(command.heading)) {
+      // The same heading within half a turn of the measured one: the path turns the short way.
+      const double* q = x_measured->data() + 9;
+      const double yaw = std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+      start_cfg.set("yaw", yaw + std::remainder(command.heading - yaw, 2 * M_PI));
+    }
+  }
   schedule.set("start", start_cfg);
   Config goal = Config::map();
   goal.set("velocity", std::vector<double>{command.forward, command.lateral});
@@ -130,6 +139,13 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   const auto t_build = std::chrono::steady_clock::now();
   Summary sum;
   Plan next = horizon(t);
+  // The last moments of a phase are not replanned: the current plan holds them, and merging
+  // them into the next phase would put its stance feet down early, wherever they are.
+  if (plan_.valid && next.phase_start[1] - t < options_.min_first_phase &&
+      plan_.phase_start.back() > next.phase_start[1]) {
+    sum.skipped = true;
+    return sum;
+  }
   const double elapsed = std::max(0.0, options_.phase_duration - (next.phase_start[1] - t));
   ProblemFile pf = write_problem(next, elapsed, &x_measured, command);
 

@@ -2,7 +2,8 @@
 
 // Receding-horizon MPC on a legged model (DESIGN.md section 5). Every update takes the
 // measured state and the gait clock, writes the horizon's phases with the `gait` schedule
-// (the current contact phase's remaining time first, then whole phases), warm-starts the
+// (the current contact phase's remaining time first, then whole phases; in a phase's last
+// min_first_phase seconds it does not replan), warm-starts the
 // NLP from the previous plan sampled at the new phases' times, and solves within a work
 // bound. A solve that fails, or stops at its bound without a usable iterate, keeps the last
 // good plan and is counted.
@@ -35,7 +36,7 @@ class Mpc {
     double phase_duration = 0.3;
     int horizon_phases = 2;
     int segments = 2, degree = 3;
-    double min_first_phase = 0.04;  ///< s: a shorter remainder joins the next phase
+    double min_first_phase = 0.04;  ///< s: a shorter remainder of a phase is not planned for
     /// More gait-schedule keys (friction, weights, reach, terrain, ...); the keys the MPC
     /// writes itself (gait, start, goal, mesh, ...) are refused. Missing entries are taken
     /// from default_schedule(). The node is used as given, so that keys nobody reads are
@@ -48,6 +49,9 @@ class Mpc {
   struct Command {
     double forward = 0.0, lateral = 0.0, yaw_rate = 0.0;  ///< m/s in the heading frame, rad/s
     double height = std::numeric_limits<double>::quiet_NaN();  ///< base, m; NaN: the home pose's
+    /// rad: the heading the plan's path starts from (the integral of the commanded yaw rate,
+    /// so that drift is turned back); NaN: the measured one.
+    double heading = std::numeric_limits<double>::quiet_NaN();
   };
   struct Plan {
     bool valid = false;
@@ -59,6 +63,7 @@ class Mpc {
   struct Summary {
     SolverSummary solver;
     bool used = false;     ///< the plan was replaced
+    bool skipped = false;  ///< not solved: the current phase ends too soon; the plan holds
     double build_s = 0.0;  ///< writing the problem and the warm start
   };
 

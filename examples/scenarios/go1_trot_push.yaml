@@ -1,7 +1,7 @@
 # The Go1 trotting in place (diagonal pairs, 0.3 s phases) under the MPC and the whole-body
 # controller in MuJoCo, with a 6 N s lateral push at 2 s. Plans apply at once: this machine's
-# MPC takes about 100 ms a solve (docs/mpc.md), and with that delay the Go1 trots but falls
-# after the push (measured: down at 2.7 s, 18 MPC updates failed).
+# MPC takes about 90 ms a solve (docs/mpc.md), and with that delay the push knocks the Go1
+# over (measured: down at 3.8 s, 5 MPC updates failed).
 robot:
   model: ../../models/go1/go1.xml
   feet: [FR_foot, FL_foot, RR_foot, RL_foot]

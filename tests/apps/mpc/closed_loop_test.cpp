@@ -1,9 +1,12 @@
 // MPC and whole-body control closed-loop in MuJoCo on the Go1 (LeggedSimulation): the MPC
 // plans on the single rigid body at 50 Hz of simulated time from the measured state, the
 // WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
-// must stand, trot in place lifting every foot, and take a push, without falling. Plans are
-// applied at once (no compute delay): this measures the controllers, not this machine.
+// must stand, trot in place lifting every foot, trot forward at the commanded velocity, turn
+// in place at the commanded yaw rate, and take a push, without falling. Plans are applied at
+// once (no compute delay): this measures the controllers, not this machine.
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "legged_simulation.hpp"
 #include "testing/testing.hpp"
@@ -53,6 +56,48 @@ TEST(Go1ClosedLoop, TrotsInPlace) {
   EXPECT_GT(s.min_base_height, 0.25);
   EXPECT_LT(s.max_tilt, 0.1);  // measured 0.056 rad
   for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
+}
+
+double yaw_of(const mjData* d) {
+  return std::atan2(2 * (d->qpos[3] * d->qpos[6] + d->qpos[4] * d->qpos[5]),
+                    1 - 2 * (d->qpos[5] * d->qpos[5] + d->qpos[6] * d->qpos[6]));
+}
+
+TEST(Go1ClosedLoop, TrotsForwardAtTheCommandedVelocity) {
+  PluginHost host;
+  SimulationOptions o = go1(kTrot, 3.0);
+  Mpc::Command forward;
+  forward.forward = 0.5;
+  o.commands.push_back({0.0, forward});
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  print("forward", s);
+  EXPECT_FALSE(s.fell);
+  // From standing, including the start: measured 0.48 m/s.
+  EXPECT_GE(s.mean_forward_velocity, 0.8 * forward.forward);
+  EXPECT_LT(s.mean_forward_velocity, 1.2 * forward.forward);
+  EXPECT_LT(std::fabs(sim.data()->qpos[1]), 0.15) << "drifted sideways";
+  EXPECT_LT(std::fabs(yaw_of(sim.data())), 0.1) << "the heading was not held";
+  EXPECT_GT(s.min_base_height, 0.25);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
+}
+
+TEST(Go1ClosedLoop, TurnsInPlaceAtTheCommandedYawRate) {
+  PluginHost host;
+  SimulationOptions o = go1(kTrot, 3.0);
+  Mpc::Command turn;
+  turn.yaw_rate = 0.5;
+  o.commands.push_back({0.0, turn});
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  print("turn", s);
+  EXPECT_FALSE(s.fell);
+  // The commanded heading after 3 s, 1.5 rad (the 6 s scenario ends 0.02 rad short of its).
+  EXPECT_NEAR(yaw_of(sim.data()), turn.yaw_rate * s.sim_time, 0.1);
+  EXPECT_LT(s.distance_m, 0.1);
   EXPECT_EQ(s.mpc_failures, 0);
   EXPECT_EQ(s.wbc_failures, 0);
 }
