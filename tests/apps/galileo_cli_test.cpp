@@ -339,6 +339,24 @@ TEST_F(Cli, MpcRefusesABadScenarioWithTheKeyAndPlace) {
   EXPECT_TRUE(contains(r.output, "bad.yaml:")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'duration'")) << r.output;
 }
+
+TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
+  const std::string head = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot], foot_radius: 0.023}\n"
+                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
+  // A misspelt key inside the planner's weights: found by the schedule, placed in this file.
+  CliRun r = run("mpc " + write("typo.yaml", head + "planner: {weights: {fet: 10}}\n") + " --out " +
+                 (dir_ / "typo").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "typo.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "did you mean 'feet'")) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "typo")) << "an output folder was made for a refused scenario";
+  // A key the MPC writes itself.
+  r = run("mpc " + write("owned.yaml", head + "planner: {segments: 4}\n") + " --out " + (dir_ / "owned").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "owned.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "'segments' is set by the MPC")) << r.output;
+}
 #endif
 
 }  // namespace
