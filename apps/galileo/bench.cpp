@@ -367,8 +367,8 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   const std::vector<Case> cases = {{2, 2}, {2, 3}, {4, 2}, {4, 3}};
   const double seconds = 1.0 * std::max(1, args.repeat);
   std::vector<JsonRecord> records;
-  std::printf("%-9s %-8s %5s %6s %10s %9s %9s %10s %9s %8s %6s\n", "horizon", "segments", "vars",
-              "fell", "mpc_med_ms", "mpc_p95", "mpc_max", "wbc_med_ms", "wbc_p95", "failures", "rtf");
+  std::printf("%-9s %-8s %5s %6s %6s %10s %9s %9s %10s %9s %8s %6s\n", "horizon", "segments", "vars",
+              "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max", "wbc_med_ms", "wbc_p95", "failures", "rtf");
   for (const Case& c : cases) {
     mpc::SimulationOptions o;
     o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
@@ -380,13 +380,16 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
     o.segments = c.segments;
     o.compute_delay = false;
     o.duration = seconds;
+    mpc::Mpc::Command forward;  // the demo's trot
+    forward.forward = 0.5;
+    o.commands.push_back({0.0, forward});
     PluginHost host;
     mpc::LeggedSimulation sim(host, o);
     const mpc::SimulationSummary s = sim.run(nullptr, nullptr);
     // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
     const int vars = c.phases * c.segments * 3 * (24 + 24);
-    std::printf("%-9.2f %-8d %5d %6s %10.1f %9.1f %9.1f %10.4f %9.4f %8d %6.3f\n",
-                0.25 * c.phases, c.segments, vars, s.fell ? "yes" : "no", s.mpc_solve_ms.median,
+    std::printf("%-9.2f %-8d %5d %6s %6.3f %10.1f %9.1f %9.1f %10.4f %9.4f %8d %6.3f\n",
+                0.25 * c.phases, c.segments, vars, s.fell ? "yes" : "no", s.mean_forward_velocity, s.mpc_solve_ms.median,
                 s.mpc_solve_ms.p95, s.mpc_solve_ms.max, s.wbc_solve_ms.median, s.wbc_solve_ms.p95,
                 s.mpc_failures, s.real_time_factor);
     std::fflush(stdout);
@@ -394,6 +397,7 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
                        {"segments_per_phase", static_cast<long long>(c.segments)},
                        {"approx_variables", static_cast<long long>(vars)},
                        {"fell", std::string(s.fell ? "true" : "false")},
+                       {"mean_forward_velocity", s.mean_forward_velocity},
                        {"mpc_median_ms", s.mpc_solve_ms.median},
                        {"mpc_p95_ms", s.mpc_solve_ms.p95},
                        {"mpc_max_ms", s.mpc_solve_ms.max},
