@@ -79,7 +79,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     I += Ri * Eigen::Map<const Eigen::Vector3d>(m_->body_inertia + 3 * b).asDiagonal() * Ri.transpose() +
          m_->body_mass[b] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
-  inertia_b_ = R.transpose() * I * R;
+  inertia_b_inverse_ = (R.transpose() * I * R).inverse();
   for (const std::string& f : options_.feet) {
     const int s = mj_name2id(m_, mjOBJ_SITE, f.c_str());
     if (s < 0) throw Error("robot model '" + options_.model + "' has no site '" + f + "'");
@@ -155,7 +155,7 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
   }
   ref->base_acceleration = total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
   const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
-  ref->base_angular_velocity = Rb * inertia_b_.ldlt().solve(Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]));
+  ref->base_angular_velocity = Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
   ref->joints = home_joints_;
   ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
   ref->stance = stance;
@@ -280,7 +280,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       for (int f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * foot_sites_[f] + k]);
       for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(ref.foot_positions[f][k]);
+        for (int k = 0; k < 3; ++k) put(x[13 + 3 * f + k]);
       for (int k = 0; k < 3; ++k) put(ref.base_position[k]);
       for (int k = 0; k < 3; ++k) put(ref.base_velocity[k]);
       std::string mask;

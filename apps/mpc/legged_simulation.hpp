@@ -5,7 +5,7 @@
 // new plan is applied only after the wall time its solve took, as on a robot.
 
 #include <Eigen/Core>
-#include <Eigen/Dense>
+#include <Eigen/LU>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -97,7 +97,7 @@ class LeggedSimulation {
   int base_ = 1;
   double mass_ = 0.0;
   Eigen::Vector3d com_b_;
-  Eigen::Matrix3d inertia_b_;  // about the CoM, base frame, home pose
+  Eigen::Matrix3d inertia_b_inverse_;  // of the inertia about the CoM, base frame, home pose
   Eigen::VectorXd home_joints_;
   std::vector<int> foot_sites_;
   std::unique_ptr<WholeBodyController> wbc_;

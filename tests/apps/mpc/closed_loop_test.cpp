@@ -65,41 +65,45 @@ double yaw_of(const mjData* d) {
                     1 - 2 * (d->qpos[5] * d->qpos[5] + d->qpos[6] * d->qpos[6]));
 }
 
-TEST(Go1ClosedLoop, TrotsForwardAtTheCommandedVelocity) {
+// Trots for 3 s under one command from the start, without falling or failing.
+struct Commanded {
+  SimulationSummary summary;
+  double yaw = 0.0, lateral = 0.0;  ///< at the end: rad, m
+};
+Commanded trot_with(const Mpc::Command& command, const char* name) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 3.0);
+  o.commands.push_back({0.0, command});
+  LeggedSimulation sim(host, o);
+  Commanded r{sim.run(nullptr, nullptr)};
+  print(name, r.summary);
+  r.yaw = yaw_of(sim.data());
+  r.lateral = sim.data()->qpos[1];
+  EXPECT_FALSE(r.summary.fell);
+  EXPECT_EQ(r.summary.mpc_failures, 0);
+  EXPECT_EQ(r.summary.wbc_failures, 0);
+  return r;
+}
+
+TEST(Go1ClosedLoop, TrotsForwardAtTheCommandedVelocity) {
   Mpc::Command forward;
   forward.forward = 0.5;
-  o.commands.push_back({0.0, forward});
-  LeggedSimulation sim(host, o);
-  const SimulationSummary s = sim.run(nullptr, nullptr);
-  print("forward", s);
-  EXPECT_FALSE(s.fell);
+  const Commanded r = trot_with(forward, "forward");
   // From standing, including the start: measured 0.48 m/s.
-  EXPECT_GE(s.mean_forward_velocity, 0.8 * forward.forward);
-  EXPECT_LT(s.mean_forward_velocity, 1.2 * forward.forward);
-  EXPECT_LT(std::fabs(sim.data()->qpos[1]), 0.15) << "drifted sideways";
-  EXPECT_LT(std::fabs(yaw_of(sim.data())), 0.1) << "the heading was not held";
-  EXPECT_GT(s.min_base_height, 0.25);
-  EXPECT_EQ(s.mpc_failures, 0);
-  EXPECT_EQ(s.wbc_failures, 0);
+  EXPECT_GE(r.summary.mean_forward_velocity, 0.8 * forward.forward);
+  EXPECT_LT(r.summary.mean_forward_velocity, 1.2 * forward.forward);
+  EXPECT_LT(std::fabs(r.lateral), 0.15) << "drifted sideways";
+  EXPECT_LT(std::fabs(r.yaw), 0.1) << "the heading was not held";
+  EXPECT_GT(r.summary.min_base_height, 0.25);
 }
 
 TEST(Go1ClosedLoop, TurnsInPlaceAtTheCommandedYawRate) {
-  PluginHost host;
-  SimulationOptions o = go1(kTrot, 3.0);
   Mpc::Command turn;
   turn.yaw_rate = 0.5;
-  o.commands.push_back({0.0, turn});
-  LeggedSimulation sim(host, o);
-  const SimulationSummary s = sim.run(nullptr, nullptr);
-  print("turn", s);
-  EXPECT_FALSE(s.fell);
-  // The commanded heading after 3 s, 1.5 rad (the 6 s scenario ends 0.02 rad short of its).
-  EXPECT_NEAR(yaw_of(sim.data()), turn.yaw_rate * s.sim_time, 0.1);
-  EXPECT_LT(s.distance_m, 0.1);
-  EXPECT_EQ(s.mpc_failures, 0);
-  EXPECT_EQ(s.wbc_failures, 0);
+  const Commanded r = trot_with(turn, "turn");
+  // The commanded heading after 3 s, 1.5 rad (the 6 s scenario ends 0.02 rad short of it).
+  EXPECT_NEAR(r.yaw, turn.yaw_rate * r.summary.sim_time, 0.1);
+  EXPECT_LT(r.summary.distance_m, 0.1);
 }
 
 TEST(Go1ClosedLoop, TakesALateralPushWhileTrotting) {
