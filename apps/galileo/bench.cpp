@@ -39,6 +39,20 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// A record's own fields, then what every solve reports.
+JsonRecord with_summary(JsonRecord record, const SolverSummary& s) {
+  record.insert(record.end(), {{"status", to_string(s.status)},
+                               {"objective", s.objective},
+                               {"max_violation", s.max_constraint_violation},
+                               {"iterations", static_cast<long long>(s.iterations)},
+                               {"wall_time_s", s.wall_time_s},
+                               {"eval_time_s", s.evaluation_time_s},
+                               {"solver_time_s", s.solver_time_s},
+                               {"n_variables", static_cast<long long>(s.n_variables)},
+                               {"n_constraints", static_cast<long long>(s.n_constraints)}});
+  return record;
+}
+
 // Solves `repeat` times; the result of the first solve with median times.
 SolveResult timed_solve(const Problem& p, NlpBackend& backend, const SolverOptions& o, int repeat,
                         int dense) {
@@ -93,20 +107,12 @@ int run_classic(const BenchArgs& args, const std::string& examples) {
                   ref.example.c_str(), name.c_str(), to_string(s.status).c_str(), s.objective, rel,
                   s.max_constraint_violation, s.iterations, 1e3 * s.wall_time_s,
                   1e3 * s.evaluation_time_s, 1e3 * s.solver_time_s);
-      records.push_back({{"problem", ref.example},
-                         {"backend", name},
-                         {"status", to_string(s.status)},
-                         {"objective", s.objective},
-                         {"reference", ref.objective},
-                         {"rel_error", rel},
-                         {"max_violation", s.max_constraint_violation},
-                         {"iterations", static_cast<long long>(s.iterations)},
-                         {"wall_time_s", s.wall_time_s},
-                         {"eval_time_s", s.evaluation_time_s},
-                         {"solver_time_s", s.solver_time_s},
-                         {"n_variables", static_cast<long long>(s.n_variables)},
-                         {"n_constraints", static_cast<long long>(s.n_constraints)},
-                         {"reference_source", ref.source}});
+      records.push_back(with_summary({{"problem", ref.example},
+                                      {"backend", name},
+                                      {"reference", ref.objective},
+                                      {"rel_error", rel},
+                                      {"reference_source", ref.source}},
+                                     s));
     }
   }
   if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
@@ -219,20 +225,14 @@ int run_formulations(const BenchArgs& args, const std::string& examples) {
         std::printf("%-21s %-7s %-12s %-10s %5d %5d %5d %9.2f %9.2f %10.2e %10.2e\n", c.name.c_str(),
                     name.c_str(), ode_name(ode).c_str(), to_string(s.status).c_str(), s.n_variables,
                     eqs, s.iterations, 1e3 * s.wall_time_s, 1e3 * s.evaluation_time_s, err, norm_err);
-        records.push_back({{"problem", c.name},
-                           {"backend", name},
-                           {"formulation", ode_name(ode)},
-                           {"status", to_string(s.status)},
-                           {"n_variables", static_cast<long long>(s.n_variables)},
-                           {"n_equality_constraints", static_cast<long long>(eqs)},
-                           {"n_constraints", static_cast<long long>(s.n_constraints)},
-                           {"iterations", static_cast<long long>(s.iterations)},
-                           {"wall_time_s", s.wall_time_s},
-                           {"eval_time_s", s.evaluation_time_s},
-                           {"solver_time_s", s.solver_time_s},
-                           {"accuracy_metric", c.accuracy_metric},
-                           {"error", err},
-                           {"unit_norm_error", norm_err}});
+        records.push_back(with_summary({{"problem", c.name},
+                                        {"backend", name},
+                                        {"formulation", ode_name(ode)},
+                                        {"n_equality_constraints", static_cast<long long>(eqs)},
+                                        {"accuracy_metric", c.accuracy_metric},
+                                        {"error", err},
+                                        {"unit_norm_error", norm_err}},
+                                       s));
       }
     }
   }
@@ -275,18 +275,7 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
                     to_string(s.status).c_str(), s.n_variables, s.n_constraints, s.iterations,
                     s.wall_time_s, s.evaluation_time_s, s.solver_time_s, per_iter, s.objective);
         std::fflush(stdout);
-        records.push_back({{"problem", example},
-                           {"backend", name},
-                           {"hessian", to_string(h)},
-                           {"status", to_string(s.status)},
-                           {"n_variables", static_cast<long long>(s.n_variables)},
-                           {"n_constraints", static_cast<long long>(s.n_constraints)},
-                           {"iterations", static_cast<long long>(s.iterations)},
-                           {"wall_time_s", s.wall_time_s},
-                           {"eval_time_s", s.evaluation_time_s},
-                           {"solver_time_s", s.solver_time_s},
-                           {"objective", s.objective},
-                           {"max_violation", s.max_constraint_violation}});
+        records.push_back(with_summary({{"problem", example}, {"backend", name}, {"hessian", to_string(h)}}, s));
       }
     }
   }

@@ -207,15 +207,15 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,wbc_us\n";
   }
   Mpc::Command command;
-  command.heading = std::atan2(heading.y(), heading.x());
+  double commanded_heading = std::atan2(heading.y(), heading.x());  // the yaw rate's integral
   sum.min_base_height = d_->qpos[2];
   sum.max_foot_lift.assign(nf, 0.0);
   for (int i = 0; i < steps; ++i) {
     const double t = d_->time;
-    const double held = command.heading;
     for (const auto& c : options_.commands)
       if (c.time <= t + 1e-12) command = c.command;
-    command.heading = held + command.yaw_rate * dt;
+    commanded_heading += command.yaw_rate * dt;
+    command.heading = commanded_heading;
     const int base_body = base_;
     for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] = 0.0;
     for (const auto& p : options_.pushes)

@@ -30,6 +30,10 @@ Config Mpc::default_schedule() {
   return Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}", "MPC defaults");
 }
 
+double heading_of(const double* q) {
+  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+}
+
 void merge_defaults(Config into, const Config& defaults) {
   for (const std::string& key : defaults.keys()) {
     const Config& d = defaults.at(key);
@@ -49,6 +53,7 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
     else if (f.has("site")) feet_.push_back(f.at("site").as_string());
     else feet_.push_back(f.get("name", f.at("body").as_string()));
   }
+  rigid_body_ = options_.dynamics.at("type").as_string() == "single_rigid_body";
   if (options_.gait.empty()) throw Error("the MPC needs a gait (stance sets of one cycle)");
   if (!(options_.phase_duration > 0) || options_.horizon_phases < 1)
     throw Error("the MPC needs a positive phase duration and at least one horizon phase");
@@ -114,11 +119,10 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   Config start_cfg = Config::map();
   if (x_measured != nullptr) {
     start_cfg.set("state", *x_measured);
-    if (options_.dynamics.at("type").as_string() == "single_rigid_body") start_cfg.set("feet_on_ground", Config::scalar("true"));
+    if (rigid_body_) start_cfg.set("feet_on_ground", Config::scalar("true"));
     if (std::isfinite(command.heading)) {
       // The same heading within half a turn of the measured one: the path turns the short way.
-      const double* q = x_measured->data() + 9;
-      const double yaw = std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+      const double yaw = heading_of(x_measured->data() + 9);
       start_cfg.set("yaw", yaw + std::remainder(command.heading - yaw, 2 * M_PI));
     }
   }

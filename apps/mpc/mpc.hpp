@@ -28,6 +28,9 @@ namespace galileo::mpc {
 /// only where `defaults` has the key, so that its unknown keys stay unread and get reported.
 void merge_defaults(Config into, const Config& defaults);
 
+/// rad: the heading (yaw about the world's z axis) of a unit quaternion (w, x, y, z).
+double heading_of(const double* q);
+
 class Mpc {
  public:
   struct Options {
@@ -98,6 +101,7 @@ class Mpc {
   Options options_;
   std::shared_ptr<NlpBackend> backend_;
   std::vector<std::string> feet_;
+  bool rigid_body_ = false;  // the feet are states: measured ones in stance are put down
   Plan plan_;
   int failures_ = 0;
 };

@@ -36,6 +36,13 @@ CliRun run(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+std::string read(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -52,10 +59,7 @@ class Cli : public ::testing::Test {
   }
   // A valid problem with one line replaced, for bad-input cases.
   std::string variant(const std::string& from, const std::string& to) {
-    std::ifstream in(testing::SourcePath("examples/brachistochrone.yaml"));
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string text = ss.str();
+    std::string text = read(testing::SourcePath("examples/brachistochrone.yaml"));
     const auto pos = text.find(from);
     EXPECT_NE(pos, std::string::npos) << from;
     text.replace(pos, from.size(), to);
@@ -211,10 +215,7 @@ phases:
 
 TEST_F(Cli, CtrlCStopsTheSolveAndStillWritesTheOutputs) {
   // A solve of a few seconds (1500 segments); SIGINT once two progress lines are out.
-  std::ifstream in(testing::SourcePath("examples/van_der_pol.yaml"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = read(testing::SourcePath("examples/van_der_pol.yaml"));
   text.replace(text.find("segments: 10"), 12, "segments: 1500");
   const std::string file = write("long.yaml", text), out = (dir_ / "out").string();
   int pipefd[2];
@@ -299,10 +300,7 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   const CliRun r = run("mpc " + testing::SourcePath("examples/scenarios/go1_stand.yaml") +
                        " --duration 0.3 --out " + out + " -q");
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream summary(fs::path(out) / "summary.json");
-  std::stringstream ss;
-  ss << summary.rdbuf();
-  const std::string json = ss.str();
+  const std::string json = read(fs::path(out) / "summary.json");
   for (const char* key : {"\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"",
                           "\"mpc_solve_ms\": {\"median\"", "\"wbc_solve_ms\": {\"median\"",
                           "\"mpc_failures\": 0", "\"real_time_factor\""})
@@ -327,10 +325,7 @@ TEST_F(Cli, BundledLeggedExamplesFindTheirModelsWhereGalileoFindsTheExamples) {
 }
 
 TEST_F(Cli, MpcRefusesABadScenarioWithTheKeyAndPlace) {
-  std::ifstream in(testing::SourcePath("examples/scenarios/go1_stand.yaml"));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string text = ss.str();
+  std::string text = read(testing::SourcePath("examples/scenarios/go1_stand.yaml"));
   text.replace(text.find("duration: 10.0"), 14, "duratoin: 10.0");
   std::string model = testing::SourcePath("models/go1/go1.xml");
   text.replace(text.find("../../models/go1/go1.xml"), 24, model);

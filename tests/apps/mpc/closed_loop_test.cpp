@@ -60,11 +60,6 @@ TEST(Go1ClosedLoop, TrotsInPlace) {
   EXPECT_EQ(s.wbc_failures, 0);
 }
 
-double yaw_of(const mjData* d) {
-  return std::atan2(2 * (d->qpos[3] * d->qpos[6] + d->qpos[4] * d->qpos[5]),
-                    1 - 2 * (d->qpos[5] * d->qpos[5] + d->qpos[6] * d->qpos[6]));
-}
-
 // Trots for 3 s under one command from the start, without falling or failing.
 struct Commanded {
   SimulationSummary summary;
@@ -77,7 +72,7 @@ Commanded trot_with(const Mpc::Command& command, const char* name) {
   LeggedSimulation sim(host, o);
   Commanded r{sim.run(nullptr, nullptr)};
   print(name, r.summary);
-  r.yaw = yaw_of(sim.data());
+  r.yaw = heading_of(sim.data()->qpos + 3);
   r.lateral = sim.data()->qpos[1];
   EXPECT_FALSE(r.summary.fell);
   EXPECT_EQ(r.summary.mpc_failures, 0);
