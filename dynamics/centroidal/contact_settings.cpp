@@ -69,7 +69,11 @@ ContactSettings ContactSettings::parse(const Config& p, const RobotModel& r) {
 double ContactSettings::swing_floor(int i, double t) const {
   const double s = std::min(1.0, std::max(0.0, (t - start) / duration));
   const double h0 = lift[i], h1 = land[i];
-  return std::min(h0, h1) + (std::fabs(h1 - h0) + clearance) * 4.0 * s * (1.0 - s);
+  // Rising from the height left to the peak, then falling to the height landed on: a foot
+  // stepping up stays above the step until it is over it (the symmetric profile from the
+  // lower height let the Go1 catch its toes on a riser).
+  const double top = std::max(h0, h1) + clearance, from = s < 0.5 ? h0 : h1;
+  return from + (top - from) * 4.0 * s * (1.0 - s);
 }
 
 }  // namespace galileo::legged

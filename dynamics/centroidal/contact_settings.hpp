@@ -40,7 +40,7 @@ struct ContactSettings {
   /// start_time, duration, swing_heights, footholds.
   static ContactSettings parse(const Config& p, const RobotModel& r);
   /// Lowest height of swing foot i (its contact point, radius excluded) at time t:
-  /// min(h0, h1) + (|h1 - h0| + clearance) 4 s (1 - s).
+  /// h + (max(h0, h1) + clearance - h) 4 s (1 - s), h = h0 in the first half, h1 in the second.
   double swing_floor(int i, double t) const;
 
   /// Rows (<= 0) keeping stance foot i at `pos` inside its foothold: one per region edge.

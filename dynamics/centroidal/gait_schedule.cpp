@@ -230,10 +230,12 @@ Config make_gait_schedule(const Config& params) {
     p0 = Eigen::Vector3d(start_state[6], start_state[7], start_state[8]);
     if (srb) p0 -= Eigen::AngleAxisd(yaw0, Eigen::Vector3d::UnitZ()) * com_offset;
   }
-  // The nominal base height: the start's, a number, or `home` (the keyframe's), e.g. for an
-  // MPC that starts from a measured state and should return to its standing height.
+  // The nominal base height: the start's, a number, or `home` (the keyframe's over the mean
+  // ground of the feet, which climbs with them on steps), e.g. for an MPC that starts from a
+  // measured state and should return to its standing height.
+  bool home_height = false;
   if (const Config* h = params.find("height")) {
-    if (h->is_scalar() && h->as_string() == "home") p0.z() = robot.home[2];
+    if (h->is_scalar() && h->as_string() == "home") home_height = true;
     else p0.z() = h->as_double();
   }
   auto nominal_foot = [&](int i, double t) {
@@ -250,6 +252,9 @@ Config make_gait_schedule(const Config& params) {
   };
   std::vector<std::vector<int>> region(stances.size(), std::vector<int>(nc, -1));
   std::vector<std::vector<Eigen::Vector2d>> foothold(stances.size(), std::vector<Eigen::Vector2d>(nc));
+  // A rigid body's given stance foot is where it is, in its region or not (a foot an MPC
+  // measured may have landed before a riser): no region is imposed on it.
+  std::vector<std::vector<bool>> given_foot(stances.size(), std::vector<bool>(nc, false));
   for (int i = 0; i < nc; ++i) {
     for (std::size_t k = 0; k < stances.size();) {
       if (!in_stance(k, i)) {
@@ -262,11 +267,16 @@ Config make_gait_schedule(const Config& params) {
       // are), the last where it ends.
       const double t = k == 0 ? 0.0 : e == stances.size() ? total : 0.5 * (t_start[k] + t_start[e]);
       Eigen::Vector2d xy = nominal_foot(i, t);
-      if (k == 0 && srb && !start_state.empty()) xy = Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i]);
+      const bool given = k == 0 && srb && !start_state.empty();
+      if (given) xy = Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i]);
       const int r = terrain.region_for(xy);
+      // A nominal foothold off its region (in the gap before a riser) is moved into it: the
+      // costs pulled a rigid body's swing foot towards the gap, over the riser's edge.
+      if (r >= 0 && !given) xy = terrain.regions[r].inside(xy, terrain.margin);
       for (std::size_t j = k; j < e; ++j) {
         region[j][i] = r;
         foothold[j][i] = xy;
+        given_foot[j][i] = given;
       }
       k = e;
     }
@@ -300,6 +310,11 @@ Config make_gait_schedule(const Config& params) {
     std::vector<double> x(6, 0.0);
     for (int i = 0; i < 3; ++i) x[i] = robot.total_mass * v_avg[i];
     Eigen::Vector3d p = p0 + s * displacement;
+    if (home_height) {
+      double ground_sum = 0.0;
+      for (int i = 0; i < nc; ++i) ground_sum += foot_at(k, i, s_phase).z() - robot.contacts[i].spec.radius;
+      p.z() = robot.home[2] + ground_sum / nc;
+    }
     if (srb) p += Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * com_offset;
     const auto b = pose(p, yaw);
     x.insert(x.end(), b.begin(), b.end());
@@ -379,6 +394,7 @@ Config make_gait_schedule(const Config& params) {
     contact.set("clearance", clearance);
     Config footholds = Config::sequence(), swing = Config::sequence();
     for (int i = 0; i < nc && !terrain.flat(); ++i) {
+      if (in_stance(k, i) && given_foot[k][i]) continue;
       if (in_stance(k, i)) {
         Config h = Config::map();
         h.set("foot", robot.contacts[i].spec.site);
@@ -438,9 +454,10 @@ Config make_gait_schedule(const Config& params) {
     if (k == 0) {  // the given state, or at rest in the nominal start
       std::vector<double> x0 = start_state;
       // An MPC's measured foot may still be in the air when its stance begins: it is taken
-      // as landed, at its measured xy.
+      // as landed on its region, at its measured xy (or where it is, if lower: before a riser).
       if (feet_on_ground)
-        for (int i : stance) x0[15 + 3 * i] = ground(region[0][i]) + robot.contacts[i].spec.radius;
+        for (int i : stance)
+          x0[15 + 3 * i] = std::min(x0[15 + 3 * i], ground(region[0][i]) + robot.contacts[i].spec.radius);
       if (x0.empty()) {
         x0 = nominal_state(0.0, 0, 0.0);
         std::fill(x0.begin(), x0.begin() + 6, 0.0);

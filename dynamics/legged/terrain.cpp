@@ -42,6 +42,15 @@ double SteppableRegion::signed_distance(const Eigen::Vector2d& p) const {
   return d;
 }
 
+Eigen::Vector2d SteppableRegion::inside(Eigen::Vector2d p, double margin) const {
+  for (int sweep = 0; sweep < 50 && signed_distance(p) > -margin + 1e-12; ++sweep)
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      const double excess = normals[i].dot(p) - offsets[i] + margin;
+      if (excess > 0) p -= excess * normals[i];
+    }
+  return p;
+}
+
 Terrain Terrain::from_config(const Config* c) {
   Terrain t;
   if (c == nullptr || c->is_null()) return t;

@@ -26,6 +26,9 @@ struct SteppableRegion {
   /// max over edges of n . p - b: negative inside (minus the distance to the nearest edge),
   /// positive outside.
   double signed_distance(const Eigen::Vector2d& p) const;
+  /// p if it lies `margin` inside, else a point that does (the edges' half-planes projected
+  /// onto in turn; the nearest for rectangles). The region must be wider than 2 margin.
+  Eigen::Vector2d inside(Eigen::Vector2d p, double margin) const;
 };
 
 struct Terrain {

@@ -226,7 +226,9 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
             for (int a = 0; a < model.contact_inputs(f); ++a) v.force_at(std::fabs(F[a]), p, tr.t[i], f);
           const double s = (tr.t[i] - t0) / T, h0 = lift_off[f], h1 = touch_down[f];
           v.lift[p][f] = std::max(v.lift[p][f], pos.z() - spec.radius - std::min(h0, h1));
-          const double profile = std::min(h0, h1) + (std::fabs(h1 - h0) + c.clearance) * 4 * s * (1 - s);
+          // Up from the lift-off height to the peak, down to the landing height.
+          const double from = s < 0.5 ? h0 : h1, top = std::max(h0, h1) + c.clearance;
+          const double profile = from + (top - from) * 4 * s * (1 - s);
           // (A phase's start node ends the previous stance, where no clearance is imposed.)
           if (dense || i > 0) v.clearance = std::max(v.clearance, spec.radius + profile - pos.z());
           continue;

@@ -56,6 +56,18 @@ TEST(Terrain, AFootGoesToTheRegionItIsInOrTheNearest) {
   EXPECT_EQ(flat.height_at({3, 4}), 0.0);
 }
 
+TEST(Terrain, APointIsMovedInsideItsRegionByTheMargin) {
+  const SteppableRegion sq = SteppableRegion::make(square(0, 1), 0.0);
+  EXPECT_EQ(sq.inside({0.5, 0.5}, 0.1), Eigen::Vector2d(0.5, 0.5));  // already inside
+  // Beyond an edge, and beyond a corner: the nearest point 0.1 inside.
+  EXPECT_TRUE(sq.inside({1.3, 0.5}, 0.1).isApprox(Eigen::Vector2d(0.9, 0.5), 1e-14));
+  EXPECT_TRUE(sq.inside({-1, 2}, 0.1).isApprox(Eigen::Vector2d(0.1, 0.9), 1e-14));
+  // A triangle, from outside its hypotenuse x + y <= 2 and beyond its corner (2, 0).
+  const SteppableRegion tri = SteppableRegion::make({{0, 0}, {2, 0}, {0, 2}}, 0.0);
+  for (const Eigen::Vector2d p : {Eigen::Vector2d(1.5, 1.5), Eigen::Vector2d(3, -1)})
+    EXPECT_LE(tri.signed_distance(tri.inside(p, 0.05)), -0.05 + 1e-9) << p.transpose();
+}
+
 TEST(Terrain, BadRegionsAreLocatedErrors) {
   const Config c = Config::from_yaml_string(
       "regions:\n  - {height: 0, vertices: [[0, 0], [1, 0], [0.5, 0.1], [1, 1], [0, 1]]}\n",
