@@ -82,6 +82,22 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
       o.pushes.push_back(push);
     }
   }
+  if (const Config* t = root.find("terrain")) {
+    const Config& steps = t->at("steps");
+    if (!steps.is_sequence() || steps.size() == 0) steps.fail("steps: a list of {x, height}");
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      o.steps.at.push_back({steps[i].at("x").as_double(), steps[i].at("height").as_double()});
+      if (!(o.steps.at.back().height > 0)) steps[i].at("height").fail("a step's height must be positive");
+      if (i > 0 && !(o.steps.at[i].x > o.steps.at[i - 1].x))
+        steps[i].at("x").fail("steps go by increasing x");
+    }
+    o.steps.width = t->get("width", o.steps.width);
+    o.steps.clearance = t->get("clearance", o.steps.clearance);
+    o.steps.margin = t->get("margin", o.steps.margin);
+    if (!(o.steps.width > 0)) t->at("width").fail("width must be positive");
+    if (!(o.steps.clearance >= 0)) t->at("clearance").fail("clearance must not be negative");
+    if (!(o.steps.margin >= 0)) t->at("margin").fail("margin must not be negative");
+  }
   if (const Config* p = root.find("planner")) {
     if (!p->is_map()) p->fail("planner: a map of gait-schedule keys (docs/mpc.md)");
     o.schedule = *p;

@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
 
 #include "galileo/core/error.hpp"
 
@@ -22,6 +25,71 @@ double seconds_since(Clock::time_point t0) {
 std::string name_of(const mjModel* m, int type, int id) {
   const char* n = mj_id2name(m, type, id);
   return n ? n : std::to_string(id);
+}
+
+constexpr double kStepLength = 20.0;  // m: the last step, and the ground before the first, run on
+
+// The model with the steps as boxes in its world. MuJoCo 2.2.2 cannot edit a model, so the
+// MJCF text gets the geoms and is loaded from memory under its own path, so that its relative
+// assets still resolve.
+mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps& steps, char* err, int err_size) {
+  if (steps.at.empty()) return mj_loadXML(path.c_str(), nullptr, err, err_size);
+  std::ifstream in(path);
+  if (!in) throw Error("robot model '" + path + "' cannot be read");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const std::size_t end = xml.find("</worldbody>");
+  if (end == std::string::npos) throw Error("robot model '" + path + "' has no <worldbody> to put the steps in");
+  std::string geoms;
+  for (const auto& st : steps.at) {
+    char g[256];
+    std::snprintf(g, sizeof g,
+                  "<geom type=\"box\" pos=\"%.9g 0 %.9g\" size=\"%.9g %.9g %.9g\" rgba=\"0.6 0.6 0.65 1\"/>\n",
+                  st.x + 0.5 * kStepLength, 0.5 * st.height, 0.5 * kStepLength, 0.5 * steps.width, 0.5 * st.height);
+    geoms += g;
+  }
+  xml.insert(end, geoms);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  if (mj_makeEmptyFileVFS(vfs.get(), path.c_str(), static_cast<int>(xml.size())) != 0)
+    throw Error("robot model '" + path + "': MuJoCo's in-memory file system refused it");
+  const int f = mj_findFileVFS(vfs.get(), path.c_str());
+  std::memcpy(vfs->filedata[f], xml.data(), xml.size());
+  mjModel* m = mj_loadXML(path.c_str(), vfs.get(), err, err_size);
+  mj_deleteVFS(vfs.get());
+  return m;
+}
+
+// The steppable regions between the risers, for the gait schedule's `terrain`.
+Config regions_of(const SimulationOptions::Steps& steps) {
+  Config regions = Config::sequence();
+  auto add = [&](double x0, double x1, double height) {
+    const double y = 0.5 * steps.width;
+    const double corners[4][2] = {{x0, -y}, {x1, -y}, {x1, y}, {x0, y}};
+    Config r = Config::map();
+    Config vs = Config::sequence();
+    for (const auto& c : corners) {
+      Config v = Config::sequence();
+      v.push_back(Config::number(c[0]));
+      v.push_back(Config::number(c[1]));
+      vs.push_back(v);
+    }
+    r.set("vertices", vs);
+    r.set("height", height);
+    regions.push_back(r);
+  };
+  double x = steps.at.front().x - kStepLength, height = 0.0;
+  for (const auto& st : steps.at) {
+    add(x, st.x - steps.clearance, height);
+    x = st.x + steps.clearance;
+    height = st.height;
+  }
+  add(x, x + kStepLength, height);
+  Config terrain = Config::map();
+  terrain.set("regions", regions);
+  terrain.set("margin", steps.margin);
+  return terrain;
 }
 
 }  // namespace
@@ -54,7 +122,14 @@ Distribution Distribution::of(std::vector<double> v) {
 LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     : host_(host), options_(std::move(options)) {
   char err[1000] = "";
-  m_ = mj_loadXML(options_.model.c_str(), nullptr, err, sizeof err);
+  for (std::size_t i = 0; i < options_.steps.at.size(); ++i) {
+    const auto& st = options_.steps.at[i];
+    if (!std::isfinite(st.x) || !(st.height > 0))
+      throw Error("steps[" + std::to_string(i) + "]: a step needs a finite x and a positive height");
+    if (i > 0 && !(st.x - options_.steps.at[i - 1].x > 2 * options_.steps.clearance))
+      throw Error("steps[" + std::to_string(i) + "]: risers must follow by increasing x, more than twice the clearance apart");
+  }
+  m_ = load_with_steps(options_.model, options_.steps, err, sizeof err);
   if (m_ == nullptr) throw Error("robot model '" + options_.model + "' does not load: " + err);
   d_ = mj_makeData(m_);
   const int key = mj_name2id(m_, mjOBJ_KEY, "home");
@@ -103,6 +178,11 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.horizon_phases = options_.horizon_phases;
   o.segments = options_.segments;
   o.degree = options_.degree;
+  if (!options_.steps.at.empty()) {
+    if (options_.schedule.has("terrain"))
+      options_.schedule.find("terrain")->fail("the terrain comes from the steps; give it there only");
+    options_.schedule.set("terrain", regions_of(options_.steps));
+  }
   merge_defaults(options_.schedule, SimulationOptions::default_schedule());
   o.schedule = options_.schedule;
   o.solver = options_.solver;
@@ -204,7 +284,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     for (const std::string& f : options_.feet) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
     for (const std::string& f : options_.feet) *log += "," + f + "_x," + f + "_y," + f + "_z";
     for (const std::string& f : options_.feet) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
-    *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,wbc_us\n";
+    *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us\n";
   }
   Mpc::Command command;
   double commanded_heading = std::atan2(heading.y(), heading.x());  // the yaw rate's integral
@@ -290,6 +370,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       for (int f = 0; f < nf; ++f) mask += touching(f) ? '1' : '0';
       *log += "," + mask;
       put(last_mpc_ms);
+      put(mpc_->failures());
       put(last_wbc_us);
       *log += "\n";
     }

@@ -44,6 +44,18 @@ struct SimulationOptions {
     Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, world frame, on the base
   };
   std::vector<Push> pushes;
+  /// Straight steps across the x axis: each riser at x rises to its height (absolute) and the
+  /// step runs on until the next. The simulation gets them as boxes, the MPC as steppable
+  /// regions between the risers, `clearance` clear of each.
+  struct Steps {
+    struct Step {
+      double x = 0.0, height = 0.0;
+    };
+    std::vector<Step> at;  ///< by increasing x
+    double width = 2.0;       ///< m, across y, centred on 0
+    double clearance = 0.04;  ///< m kept free on both sides of a riser
+    double margin = 0.02;     ///< m footholds keep inside their region
+  } steps;
   int log_every = 10;  ///< control steps between log rows
   SimulationOptions();
 };

@@ -352,6 +352,17 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
   EXPECT_TRUE(contains(r.output, "owned.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "'segments' is set by the MPC")) << r.output;
 }
+
+TEST_F(Cli, MpcRefusesStepsOutOfOrder) {
+  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
+                           "terrain: {steps: [{x: 1.0, height: 0.08}, {x: 0.6, height: 0.16}]}\n";
+  const CliRun r = run("mpc " + write("steps.yaml", text) + " --out " + (dir_ / "steps").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "steps.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "terrain.steps[1].x: steps go by increasing x")) << r.output;
+}
 #endif
 
 }  // namespace

@@ -2,8 +2,9 @@
 // plans on the single rigid body at 50 Hz of simulated time from the measured state, the
 // WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
 // must stand, trot in place lifting every foot, trot forward at the commanded velocity, turn
-// in place at the commanded yaw rate, and take a push, without falling. Plans are applied at
-// once (no compute delay): this measures the controllers, not this machine.
+// in place at the commanded yaw rate, trot up two steps, and take a push, without falling.
+// Plans are applied at once (no compute delay): this measures the controllers, not this
+// machine.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -99,6 +100,29 @@ TEST(Go1ClosedLoop, TurnsInPlaceAtTheCommandedYawRate) {
   // The commanded heading after 3 s, 1.5 rad (the 6 s scenario ends 0.02 rad short of it).
   EXPECT_NEAR(r.yaw, turn.yaw_rate * r.summary.sim_time, 0.1);
   EXPECT_LT(r.summary.distance_m, 0.1);
+}
+
+TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
+  PluginHost host;
+  SimulationOptions o = go1(kTrot, 4.0);
+  o.steps.at = {{0.45, 0.08}, {0.85, 0.16}};
+  Mpc::Command forward;
+  forward.forward = 0.4;
+  o.commands.push_back({0.0, forward});
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  print("steps", s);
+  EXPECT_FALSE(s.fell);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
+  // Every foot past the upper riser, on or over the step's top (two of them swing), and the
+  // base at its home height above the step.
+  for (int f = 0; f < 4; ++f) {
+    const int site = mj_name2id(sim.model(), mjOBJ_SITE, o.feet[f].c_str());
+    EXPECT_GT(sim.data()->site_xpos[3 * site], 0.85 + o.steps.clearance) << o.feet[f];
+    EXPECT_GT(sim.data()->site_xpos[3 * site + 2], 0.16 + o.foot_radius - 0.005) << o.feet[f];
+  }
+  EXPECT_NEAR(sim.data()->qpos[2], 0.16 + 0.288, 0.03);
 }
 
 TEST(Go1ClosedLoop, TakesALateralPushWhileTrotting) {
