@@ -3,17 +3,22 @@
      origins, axes, ranges and efforts, leg masses and inertias, the 0.2604 x 0.1286 m sole
      0.07645 below the ankle. The upper body is one rigid torso welded to the pelvis (Atlas's
      utorso mass; box inertia); arms are omitted. Torque-controlled. x forward, y left, z up.
-     Sites l_sole / r_sole: the centre of each sole's contact rectangle. -->
+     Sites l_sole / r_sole: the centre of each sole's contact rectangle; l_sole_fl ... r_sole_br
+     its corners (front/back, left/right), for controllers with point contacts. -->
 <mujoco model="humanoid">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" cone="elliptic" impratio="10"/>
   <default>
     <joint damping="0.5" armature="0.05"/>
-    <geom friction="0.9 0.02 0.01" condim="3" rgba="0.6 0.6 0.65 1"/>
+    <!-- The robot's geoms touch only the world's (conaffinity 0): its thighs overlap the
+         pelvis, and their contact held the pelvis against the controller. A 1 mm margin
+         makes the soles' contacts exist when they rest on the floor, as the Go1's. -->
+    <geom friction="0.9 0.02 0.01" condim="3" rgba="0.6 0.6 0.65 1" contype="1" conaffinity="0"
+          margin="0.001"/>
   </default>
   <worldbody>
     <light pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"/>
+    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1" conaffinity="1"/>
     <body name="pelvis" pos="0 0 0.86498">
       <freejoint name="root"/>
       <inertial pos="0.0111 0 0.0271" mass="9.509" diaginertia="0.1244 0.0958 0.1167"/>
@@ -46,6 +51,10 @@
                   <inertial pos="0.027 0 -0.067" mass="2.41" diaginertia="0.002 0.007 0.008"/>
                   <geom name="l_sole" type="box" size="0.1302 0.0643 0.01" pos="0.0426 0.0017 -0.06645"/>
                   <site name="l_sole" pos="0.0426 0.0017 -0.07645" size="0.01"/>
+                  <site name="l_sole_fl" pos="0.1728 0.0660 -0.07645" size="0.005"/>
+                  <site name="l_sole_fr" pos="0.1728 -0.0626 -0.07645" size="0.005"/>
+                  <site name="l_sole_bl" pos="-0.0876 0.0660 -0.07645" size="0.005"/>
+                  <site name="l_sole_br" pos="-0.0876 -0.0626 -0.07645" size="0.005"/>
                 </body>
               </body>
             </body>
@@ -75,6 +84,10 @@
                   <inertial pos="0.027 0 -0.067" mass="2.41" diaginertia="0.002 0.007 0.008"/>
                   <geom name="r_sole" type="box" size="0.1302 0.0643 0.01" pos="0.0426 -0.0017 -0.06645"/>
                   <site name="r_sole" pos="0.0426 -0.0017 -0.07645" size="0.01"/>
+                  <site name="r_sole_fl" pos="0.1728 0.0626 -0.07645" size="0.005"/>
+                  <site name="r_sole_fr" pos="0.1728 -0.0660 -0.07645" size="0.005"/>
+                  <site name="r_sole_bl" pos="-0.0876 0.0626 -0.07645" size="0.005"/>
+                  <site name="r_sole_br" pos="-0.0876 -0.0660 -0.07645" size="0.005"/>
                 </body>
               </body>
             </body>
