@@ -31,6 +31,7 @@ WholeBodyController::WholeBodyController(const mjModel* m, const std::vector<std
     const int s = mj_name2id(m, mjOBJ_SITE, f.c_str());
     if (s < 0) throw std::invalid_argument("the model has no site '" + f + "'");
     sites_.push_back(s);
+    body_.push_back(m->site_bodyid[s]);
   }
   for (int a = 0; a < m->nu; ++a) {
     if (m->actuator_trntype[a] != mjTRN_JOINT)
@@ -49,12 +50,21 @@ WholeBodyController::WholeBodyController(const mjModel* m, const std::vector<std
   h_.resize(nv_);
   qd_.resize(nv_);
   J_.assign(sites_.size(), Eigen::MatrixXd(3, nv_));
+  Jr_.assign(sites_.size(), Eigen::MatrixXd(3, nv_));
   bias_.assign(sites_.size(), Eigen::Vector3d::Zero());
+  bias_r_.assign(sites_.size(), Eigen::Vector3d::Zero());
   jac_.resize(3 * nv_);
+  jacr_.resize(3 * nv_);
   problems_.resize(std::size_t(1) << sites_.size());
 }
 
 WholeBodyController::~WholeBodyController() { mj_deleteData(scratch_); }
+
+int WholeBodyController::stance_feet_before(const std::vector<bool>& stance, int f) const {
+  int before = 0;
+  for (int g = 0; g < f; ++g) before += stance[g] && body_[g] == body_[f];
+  return before;
+}
 
 WholeBodyController::MaskProblem& WholeBodyController::problem_for(const std::vector<bool>& stance) {
   std::size_t mask = 0;
@@ -64,8 +74,11 @@ WholeBodyController::MaskProblem& WholeBodyController::problem_for(const std::ve
       mask |= std::size_t(1) << i;
       ++ns;
     }
-  if (!problems_[mask])
-    problems_[mask] = std::make_unique<MaskProblem>(nv_ + 3 * ns, 6 + 3 * ns, 5 * ns + m_->nu);
+  if (!problems_[mask]) {
+    int rows = 6;
+    for (int f = 0; f < num_feet(); ++f) rows += stance[f] && stance_feet_before(stance, f) < 2 ? 3 : 0;
+    problems_[mask] = std::make_unique<MaskProblem>(nv_ + 3 * ns, rows, 5 * ns + m_->nu);
+  }
   return *problems_[mask];
 }
 
@@ -103,16 +116,23 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   mj_kinematics(m_, scratch_);
   mj_comPos(m_, scratch_);
   for (int f = 0; f < nf; ++f) {
-    mj_jacSite(m_, d, jac_.data(), nullptr, sites_[f]);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < nv_; ++c) J_[f](r, c) = jac_[r * nv_ + c];
-    mj_jacSite(m_, scratch_, jac_.data(), nullptr, sites_[f]);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < nv_; ++c) J2_(r, c) = jac_[r * nv_ + c];
     // Jdot qd = (J(q + h qd) - J(q)) qd / h, as two products (no 3 x nv temporary per tick).
-    bias_[f].noalias() = J2_ * qd_;
-    bias_[f].noalias() -= J_[f] * qd_;
-    bias_[f] /= kJdotStep;
+    auto jdot_qd = [&](const std::vector<double>& shifted, const Eigen::MatrixXd& J, Eigen::Vector3d* bias) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < nv_; ++c) J2_(r, c) = shifted[r * nv_ + c];
+      bias->noalias() = J2_ * qd_;
+      bias->noalias() -= J * qd_;
+      *bias /= kJdotStep;
+    };
+    mj_jacSite(m_, d, jac_.data(), jacr_.data(), sites_[f]);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < nv_; ++c) {
+        J_[f](r, c) = jac_[r * nv_ + c];
+        Jr_[f](r, c) = jacr_[r * nv_ + c];
+      }
+    mj_jacSite(m_, scratch_, jac_.data(), jacr_.data(), sites_[f]);
+    jdot_qd(jac_, J_[f], &bias_[f]);
+    jdot_qd(jacr_, Jr_[f], &bias_r_[f]);
   }
 
   MaskProblem& P = problem_for(ref.stance);
@@ -171,15 +191,19 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   P.A.topLeftCorner(6, nv_) = M_.topRows(6);
   P.b.head(6) = -h_.head(6);
   const double mu = options_.friction;
-  int k = 0;
+  int k = 0, row_eq = 6;
   for (int f = 0; f < nf; ++f) {
     if (!ref.stance[f]) continue;
     const int col = nv_ + 3 * k;
     P.H.block(col, col, 3, 3).diagonal().array() += options_.w_force;
     P.g.segment(col, 3) -= options_.w_force * ref.forces[f];
     P.A.block(0, col, 6, 3) = -J_[f].leftCols(6).transpose();
-    P.A.block(6 + 3 * k, 0, 3, nv_) = J_[f];
-    P.b.segment(6 + 3 * k, 3) = -bias_[f];
+    const int before = stance_feet_before(ref.stance, f);
+    if (before < 2) {
+      P.A.block(row_eq, 0, 3, nv_) = before == 0 ? J_[f] : Jr_[f];
+      P.b.segment(row_eq, 3) = before == 0 ? -bias_[f] : -bias_r_[f];
+      row_eq += 3;
+    }
     const int row = 5 * k;
     const double signs[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     for (int s = 0; s < 4; ++s) {

@@ -4,7 +4,10 @@
 // full rigid-body model, over x = (joint-space accelerations qdd (nv), stance-foot forces
 // (3 each, world frame)):
 //   floating base:   M_b qdd + h_b = sum J_i,b^T f_i                       (6 equalities)
-//   stance feet:     J_i qdd + Jdot_i qd = 0                               (3 per stance foot)
+//   stance feet:     J_i qdd + Jdot_i qd = 0                               (3 per stance foot;
+//                    a second stance point on the same body, e.g. a sole's corners, holds
+//                    the body's rotation instead, Jr qdd + Jrdot qd = 0, and more add none:
+//                    their rows would repeat these)
 //   friction:        |f_x|, |f_y| <= mu f_z,  0 <= f_z <= max_force         (5 per stance foot)
 //   torque limits:   tau = M_j qdd + h_j - sum J_i,j^T f_i within ctrlrange  (one per actuator;
 //                    if they make the QP infeasible it is solved without them, tau clipped)
@@ -89,8 +92,14 @@ class WholeBodyController {
   std::vector<std::unique_ptr<MaskProblem>> problems_;  // indexed by the stance bit mask
   Eigen::MatrixXd M_, J2_;
   Eigen::VectorXd h_, qd_, x_;
-  std::vector<Eigen::MatrixXd> J_;     // per foot, 3 x nv
-  std::vector<Eigen::Vector3d> bias_;  // per foot, Jdot qd
+  /// Stance feet before foot f on its body: its equality rows are its translation (0), its
+  /// body's rotation (1), or none (more).
+  int stance_feet_before(const std::vector<bool>& stance, int f) const;
+
+  std::vector<int> body_;              // per foot, the body it is on
+  std::vector<Eigen::MatrixXd> J_, Jr_;     // per foot, 3 x nv: translation, rotation
+  std::vector<Eigen::Vector3d> bias_, bias_r_;  // per foot, Jdot qd of both
+  std::vector<double> jacr_;                   // MuJoCo's row-major 3 x nv
   std::vector<double> jac_;            // MuJoCo's row-major 3 x nv
 };
 

@@ -2,7 +2,8 @@
 // plans on the single rigid body at 50 Hz of simulated time from the measured state, the
 // WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
 // must stand, trot in place lifting every foot, trot forward at the commanded velocity, turn
-// in place at the commanded yaw rate, trot up two steps, and take a push, without falling.
+// in place at the commanded yaw rate, trot up two steps, and take a push, without falling;
+// the humanoid must stand.
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
@@ -123,6 +124,29 @@ TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
     EXPECT_GT(sim.data()->site_xpos[3 * site + 2], 0.16 + o.foot_radius - 0.005) << o.feet[f];
   }
   EXPECT_NEAR(sim.data()->qpos[2], 0.16 + 0.288, 0.03);
+}
+
+// The humanoid on the corners of its soles, the MPC at 10 Hz (standing needs no more).
+TEST(HumanoidClosedLoop, Stands) {
+  PluginHost host;
+  SimulationOptions o;
+  o.model = testing::SourcePath("models/humanoid/humanoid.xml");
+  o.feet = {"l_sole_fl", "l_sole_fr", "l_sole_bl", "l_sole_br", "r_sole_fl", "r_sole_fr", "r_sole_bl", "r_sole_br"};
+  o.gait = {o.feet};
+  o.compute_delay = false;
+  o.mpc_rate = 10.0;
+  o.duration = 2.0;
+  o.schedule = Config::from_yaml_string("{weights: {momentum: 100}}");
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  std::printf("humanoid stand: lowest base %.3f m, tilt %.4f rad, drift %.4f m, MPC median %.0f ms\n",
+              s.min_base_height, s.max_tilt, s.distance_m, s.mpc_solve_ms.median);
+  EXPECT_FALSE(s.fell);
+  EXPECT_LT(s.max_tilt, 0.02);
+  EXPECT_LT(s.distance_m, 0.01);
+  EXPECT_GT(s.min_base_height, 0.85);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
 }
 
 TEST(Go1ClosedLoop, TakesALateralPushWhileTrotting) {

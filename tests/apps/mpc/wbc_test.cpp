@@ -13,30 +13,33 @@ namespace {
 
 const std::vector<std::string> kFeet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
 
-class Go1Wbc : public ::testing::Test {
+// A robot under the controller alone, holding its home pose.
+class WbcTest : public ::testing::Test {
  protected:
-  void SetUp() override {
+  void load(const std::string& model, const std::vector<std::string>& feet) {
+    feet_ = feet;
+    const int nf = static_cast<int>(feet.size());
     char err[1000];
-    m_ = mj_loadXML(testing::SourcePath("models/go1/go1.xml").c_str(), nullptr, err, sizeof err);
+    m_ = mj_loadXML(testing::SourcePath(model).c_str(), nullptr, err, sizeof err);
     ASSERT_NE(m_, nullptr) << err;
     d_ = mj_makeData(m_);
     mj_resetDataKeyframe(m_, d_, mj_name2id(m_, mjOBJ_KEY, "home"));
     mj_forward(m_, d_);
-    wbc_ = std::make_unique<WholeBodyController>(m_, kFeet, WholeBodyController::Options{});
+    wbc_ = std::make_unique<WholeBodyController>(m_, feet_, WholeBodyController::Options{});
     double mass = 0;
     for (int b = 0; b < m_->nbody; ++b) mass += m_->body_mass[b];
     ref_.base_position = Eigen::Vector3d(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
-    ref_.joints = Eigen::Map<const Eigen::VectorXd>(d_->qpos + 7, 12);
-    ref_.joint_velocities = Eigen::VectorXd::Zero(12);
-    ref_.stance.assign(4, true);
-    ref_.forces.assign(4, Eigen::Vector3d(0, 0, mass * 9.81 / 4));
-    ref_.foot_velocities.assign(4, Eigen::Vector3d::Zero());
-    ref_.foot_accelerations.assign(4, Eigen::Vector3d::Zero());
-    ref_.foot_positions.assign(4, Eigen::Vector3d::Zero());
+    ref_.joints = Eigen::Map<const Eigen::VectorXd>(d_->qpos + 7, m_->nq - 7);
+    ref_.joint_velocities = Eigen::VectorXd::Zero(m_->nv - 6);
+    ref_.stance.assign(nf, true);
+    ref_.forces.assign(nf, Eigen::Vector3d(0, 0, mass * 9.81 / nf));
+    ref_.foot_velocities.assign(nf, Eigen::Vector3d::Zero());
+    ref_.foot_accelerations.assign(nf, Eigen::Vector3d::Zero());
+    ref_.foot_positions.assign(nf, Eigen::Vector3d::Zero());
     // The keyframe is not exactly MuJoCo's soft-contact equilibrium: the robot settles onto
     // its feet first. Feet are measured from there.
     run(0.3);
-    for (int f = 0; f < 4; ++f) home_feet_.push_back(foot(f));
+    for (int f = 0; f < nf; ++f) home_feet_.push_back(foot(f));
     ref_.foot_positions = home_feet_;
   }
   void TearDown() override {
@@ -63,16 +66,32 @@ class Go1Wbc : public ::testing::Test {
     return Eigen::AngleAxisd(ref_.base_orientation * q.normalized().conjugate()).angle();
   }
   Eigen::Vector3d foot(int f) const {
-    const int s = mj_name2id(m_, mjOBJ_SITE, kFeet[f].c_str());
+    const int s = mj_name2id(m_, mjOBJ_SITE, feet_[f].c_str());
     return {d_->site_xpos[3 * s], d_->site_xpos[3 * s + 1], d_->site_xpos[3 * s + 2]};
   }
 
+  std::vector<std::string> feet_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::unique_ptr<WholeBodyController> wbc_;
   WholeBodyController::Reference ref_;
   std::vector<Eigen::Vector3d> home_feet_;
   double worst_us_ = 0, min_height_ = 1e9;
+};
+
+class Go1Wbc : public WbcTest {
+ protected:
+  void SetUp() override { load("models/go1/go1.xml", kFeet); }
+};
+
+// The humanoid on the corners of its soles: four stance points on one body, of which the
+// controller holds the first's translation and the body's rotation.
+class HumanoidWbc : public WbcTest {
+ protected:
+  void SetUp() override {
+    load("models/humanoid/humanoid.xml", {"l_sole_fl", "l_sole_fr", "l_sole_bl", "l_sole_br",
+                                          "r_sole_fl", "r_sole_fr", "r_sole_bl", "r_sole_br"});
+  }
 };
 
 TEST_F(Go1Wbc, StandsStill) {
@@ -84,6 +103,15 @@ TEST_F(Go1Wbc, StandsStill) {
   EXPECT_LT((base() - ref_.base_position).norm(), 1e-3);
   EXPECT_LT(orientation_error(), 1e-3);
   for (int f = 0; f < 4; ++f) EXPECT_LT((foot(f) - home_feet_[f]).head<2>().norm(), 1e-3) << kFeet[f];
+}
+
+TEST_F(HumanoidWbc, StandsStillOnItsSoleCorners) {
+  run(2.0);
+  std::printf("humanoid stand: base error %.2e m, orientation %.2e rad, slowest tick %.0f us\n",
+              (base() - ref_.base_position).norm(), orientation_error(), worst_us_);
+  EXPECT_LT((base() - ref_.base_position).norm(), 1e-3);
+  EXPECT_LT(orientation_error(), 1e-3);
+  for (int f = 0; f < 8; ++f) EXPECT_LT((foot(f) - home_feet_[f]).norm(), 1e-3) << feet_[f];
 }
 
 TEST_F(Go1Wbc, TracksABodyPoseCommand) {
