@@ -32,8 +32,10 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   const Config& robot = root.at("robot");
   const fs::path model = robot.at("model").as_string();
   o.model = (model.is_absolute() ? model : dir / model).lexically_normal().string();
-  o.feet = robot.at("feet").as_strings();
+  if (const Config* f = robot.find("feet")) o.feet = f->as_strings();
   o.foot_radius = robot.get("foot_radius", 0.0);
+  if (const Config* s = robot.find("soles")) o.soles = s->as_strings();
+  if (o.feet.empty() && o.soles.empty()) robot.fail("robot: give feet, soles or both");
   const Config& gait = root.at("gait");
   o.gait = stance_sets(gait.at("cycle"));
   o.phase_duration = gait.get("phase_duration", o.phase_duration);
@@ -105,7 +107,10 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   if (const Config* w = root.find("wbc")) {
     auto& c = o.wbc;
     c.friction = w->get("friction", c.friction);
-    c.max_force = w->get("max_force", c.max_force);
+    if (const Config* f = w->find("max_force")) {
+      c.max_force = f->as_double();
+      if (!(c.max_force > 0)) f->fail("max_force must be positive");
+    }
     const std::pair<const char*, double*> gains[] = {
         {"w_base", &c.w_base}, {"kp_base", &c.kp_base}, {"kd_base", &c.kd_base},
         {"w_orientation", &c.w_orientation}, {"kp_orientation", &c.kp_orientation},
@@ -117,7 +122,6 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
       if (!(*value >= 0)) w->at(key).fail(std::string(key) + " must not be negative");
     }
     if (!(c.friction > 0)) w->at("friction").fail("friction must be positive");
-    if (!(c.max_force > 0)) w->at("max_force").fail("max_force must be positive");
   }
   return o;
 }

@@ -155,20 +155,57 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
          m_->body_mass[b] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
   inertia_b_inverse_ = (R.transpose() * I * R).inverse();
-  for (const std::string& f : options_.feet) {
-    const int s = mj_name2id(m_, mjOBJ_SITE, f.c_str());
-    if (s < 0) throw Error("robot model '" + options_.model + "' has no site '" + f + "'");
-    foot_sites_.push_back(s);
-  }
-  wbc_ = std::make_unique<WholeBodyController>(m_, options_.feet, options_.wbc);
-  Mpc::Options o;
+  auto site = [&](const std::string& name) {
+    const int s = mj_name2id(m_, mjOBJ_SITE, name.c_str());
+    if (s < 0) throw Error("robot model '" + options_.model + "' has no site '" + name + "'");
+    return s;
+  };
+  std::vector<std::string> points;  // the WBC's
   Config feet = Config::sequence();
   for (const std::string& f : options_.feet) {
-    Config c = Config::map();
-    c.set("site", f);
-    c.set("radius", options_.foot_radius);
-    feet.push_back(c);
+    Contact c;
+    c.site = site(f);
+    c.inputs = contact_inputs_;
+    c.first_point = static_cast<int>(points.size());
+    contact_inputs_ += 3;
+    points.push_back(f);
+    contacts_.push_back(c);
+    Config spec = Config::map();
+    spec.set("site", f);
+    spec.set("radius", options_.foot_radius);
+    feet.push_back(spec);
   }
+  for (const std::string& name : options_.soles) {
+    Contact c;
+    c.site = site(name);
+    c.flat = true;
+    c.points = 4;
+    c.inputs = contact_inputs_;
+    c.first_point = static_cast<int>(points.size());
+    contact_inputs_ += 6;
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rs(d_->site_xmat + 9 * c.site);
+    const Eigen::Map<const Eigen::Vector3d> ps(d_->site_xpos + 3 * c.site);
+    for (const char* corner : {"_fl", "_fr", "_bl", "_br"}) {
+      const int s = site(name + corner);
+      c.corners.push_back(Rs.transpose() * (Eigen::Map<const Eigen::Vector3d>(d_->site_xpos + 3 * s) - ps));
+      c.half_length = std::max(c.half_length, std::fabs(c.corners.back().x()));
+      c.half_width = std::max(c.half_width, std::fabs(c.corners.back().y()));
+      points.push_back(name + corner);
+    }
+    for (const Eigen::Vector3d& r : c.corners)
+      if (!(std::fabs(r.x()) > 0 && std::fabs(r.y()) > 0))
+        throw Error("sole '" + name + "': its corner sites must lie off the sole's axes, around its site");
+    contacts_.push_back(c);
+    Config spec = Config::map();
+    spec.set("site", name);
+    spec.set("type", "flat");
+    spec.set("half_length", c.half_length);
+    spec.set("half_width", c.half_width);
+    feet.push_back(spec);
+  }
+  if (contacts_.empty()) throw Error("the simulation needs feet or soles");
+  wbc_ = std::make_unique<WholeBodyController>(m_, points, options_.wbc);
+  Mpc::Options o;
   o.dynamics = Config::map();
   o.dynamics.set("type", options_.planner);
   o.dynamics.set("model", options_.model);
@@ -200,7 +237,7 @@ LeggedSimulation::~LeggedSimulation() {
 // The rigid body's state: momentum about the CoM, CoM and base orientation, feet.
 std::vector<double> LeggedSimulation::measure() {
   mj_subtreeVel(m_, d_);
-  const int nf = static_cast<int>(foot_sites_.size());
+  const int nf = static_cast<int>(contacts_.size());
   std::vector<double> x(13 + 3 * nf);
   for (int i = 0; i < 3; ++i) {
     x[i] = mass_ * d_->subtree_linvel[3 * base_ + i];
@@ -209,7 +246,7 @@ std::vector<double> LeggedSimulation::measure() {
   }
   for (int i = 0; i < 4; ++i) x[9 + i] = d_->qpos[3 + i];
   for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) x[13 + 3 * f + i] = d_->site_xpos[3 * foot_sites_[f] + i];
+    for (int i = 0; i < 3; ++i) x[13 + 3 * f + i] = d_->site_xpos[3 * contacts_[f].site + i];
   return x;
 }
 
@@ -218,39 +255,68 @@ std::vector<double> LeggedSimulation::measure() {
 void LeggedSimulation::reference(const std::vector<double>& x, const std::vector<double>& u,
                                  const std::vector<bool>& stance,
                                  WholeBodyController::Reference* ref) const {
-  const int nf = static_cast<int>(foot_sites_.size());
+  const int np = num_points();
   ref->base_orientation = Eigen::Quaterniond(x[9], x[10], x[11], x[12]).normalized();
   ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]) - ref->base_orientation * com_b_;
   ref->base_velocity = Eigen::Vector3d(x[0], x[1], x[2]) / mass_;
+  // The rigid body's soles are parallel to its base: level, at its heading.
+  const double heading = heading_of(x.data() + 9);
+  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
-  ref->forces.clear();
-  ref->foot_positions.clear();
-  ref->foot_velocities.clear();
-  ref->foot_accelerations.assign(nf, Eigen::Vector3d::Zero());
-  for (int f = 0; f < nf; ++f) {
-    ref->forces.emplace_back(u[3 * f], u[3 * f + 1], u[3 * f + 2]);
-    total += ref->forces.back();
-    ref->foot_positions.emplace_back(x[13 + 3 * f], x[14 + 3 * f], x[15 + 3 * f]);
-    ref->foot_velocities.emplace_back(u[3 * nf + 3 * f], u[3 * nf + 3 * f + 1], u[3 * nf + 3 * f + 2]);
+  ref->forces.resize(np);
+  ref->foot_positions.resize(np);
+  ref->foot_velocities.resize(np);
+  ref->foot_accelerations.assign(np, Eigen::Vector3d::Zero());
+  ref->stance.resize(np);
+  for (std::size_t c = 0; c < contacts_.size(); ++c) {
+    const Contact& k = contacts_[c];
+    const Eigen::Vector3d f(u[k.inputs], u[k.inputs + 1], u[k.inputs + 2]);
+    const Eigen::Vector3d p(x[13 + 3 * c], x[14 + 3 * c], x[15 + 3 * c]);
+    const Eigen::Vector3d v(u[contact_inputs_ + 3 * c], u[contact_inputs_ + 3 * c + 1], u[contact_inputs_ + 3 * c + 2]);
+    total += f;
+    if (!k.flat) {
+      ref->forces[k.first_point] = f;
+      ref->foot_positions[k.first_point] = p;
+      ref->foot_velocities[k.first_point] = v;
+      ref->stance[k.first_point] = stance[c];
+      continue;
+    }
+    // A sole's wrench shared by its corners: the force evenly, the torque's x and y by the
+    // normal forces (the least-squares split on a rectangle), in the sole's frame.
+    const Eigen::Vector3d tau = Ry.transpose() * Eigen::Vector3d(u[k.inputs + 3], u[k.inputs + 4], u[k.inputs + 5]);
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d& r = k.corners[i];
+      const double fz = f.z() / 4 + tau.x() / (4 * r.y()) - tau.y() / (4 * r.x());
+      ref->forces[k.first_point + i] = Eigen::Vector3d(f.x() / 4, f.y() / 4, fz);
+      ref->foot_positions[k.first_point + i] = p + Ry * r;
+      ref->foot_velocities[k.first_point + i] = v;
+      ref->stance[k.first_point + i] = stance[c];
+    }
   }
   ref->base_acceleration = total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
   const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
   ref->base_angular_velocity = Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
   ref->joints = home_joints_;
   ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
-  ref->stance = stance;
   // A foot the plan has in stance that has not touched down yet stays a swing foot, driven to
   // its planned foothold: forces on a foot in the air would kick the leg away.
-  for (int f = 0; f < nf; ++f)
-    if (stance[f] && !touching(f)) {
-      ref->stance[f] = false;
-      ref->foot_positions[f].z() -= kLandingDepth;
-      ref->foot_velocities[f].setZero();
+  for (std::size_t c = 0; c < contacts_.size(); ++c) {
+    if (!stance[c] || touching(static_cast<int>(c))) continue;
+    const Contact& k = contacts_[c];
+    for (int i = k.first_point; i < k.first_point + k.points; ++i) {
+      ref->stance[i] = false;
+      ref->foot_positions[i].z() -= kLandingDepth;
+      ref->foot_velocities[i].setZero();
     }
+  }
+}
+
+int LeggedSimulation::num_points() const {
+  return contacts_.back().first_point + contacts_.back().points;
 }
 
 bool LeggedSimulation::touching(int foot) const {
-  const int body = m_->site_bodyid[foot_sites_[foot]];
+  const int body = m_->site_bodyid[contacts_[foot].site];
   for (int c = 0; c < d_->ncon; ++c)
     if (m_->geom_bodyid[d_->contact[c].geom1] == body || m_->geom_bodyid[d_->contact[c].geom2] == body)
       return true;
@@ -264,7 +330,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   const double dt = m_->opt.timestep;
   const int steps = static_cast<int>(std::lround(options_.duration / dt));
   const int mpc_every = std::max(1, static_cast<int>(std::lround(1.0 / (options_.mpc_rate * dt))));
-  const int nf = static_cast<int>(foot_sites_.size());
+  const int nf = static_cast<int>(contacts_.size());
   const Eigen::Vector3d start(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
   const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
   const Eigen::Vector3d heading = q0.normalized() * Eigen::Vector3d::UnitX();
@@ -281,9 +347,11 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     for (int j = 1; j < m_->njnt; ++j) *log += ",q_" + name_of(m_, mjOBJ_JOINT, j);
     for (int j = 1; j < m_->njnt; ++j) *log += ",qd_" + name_of(m_, mjOBJ_JOINT, j);
     for (int a = 0; a < m_->nu; ++a) *log += ",tau_" + name_of(m_, mjOBJ_ACTUATOR, a);
-    for (const std::string& f : options_.feet) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
-    for (const std::string& f : options_.feet) *log += "," + f + "_x," + f + "_y," + f + "_z";
-    for (const std::string& f : options_.feet) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
+    std::vector<std::string> names = options_.feet;
+    names.insert(names.end(), options_.soles.begin(), options_.soles.end());
+    for (const std::string& f : names) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
+    for (const std::string& f : names) *log += "," + f + "_x," + f + "_y," + f + "_z";
+    for (const std::string& f : names) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
     *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us\n";
   }
   Mpc::Command command;
@@ -341,7 +409,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     sum.min_base_height = std::min(sum.min_base_height, d_->qpos[2]);
     sum.max_tilt = std::max(sum.max_tilt, tilt);
     for (int f = 0; f < nf; ++f)
-      sum.max_foot_lift[f] = std::max(sum.max_foot_lift[f], d_->site_xpos[3 * foot_sites_[f] + 2] - options_.foot_radius);
+      sum.max_foot_lift[f] = std::max(sum.max_foot_lift[f], d_->site_xpos[3 * contacts_[f].site + 2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
     if (log != nullptr && i % options_.log_every == 0) {
       char buf[64];
       auto put = [&](double v) {
@@ -356,9 +424,9 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       for (int k = 6; k < m_->nv; ++k) put(d_->qvel[k]);
       for (int a = 0; a < m_->nu; ++a) put(d_->ctrl[a] * m_->actuator_gear[6 * a]);
       for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(ref.forces[f][k]);
+        for (int k = 0; k < 3; ++k) put(u[contacts_[f].inputs + k]);
       for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * foot_sites_[f] + k]);
+        for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * contacts_[f].site + k]);
       for (int f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) put(x[13 + 3 * f + k]);
       for (int k = 0; k < 3; ++k) put(ref.base_position[k]);

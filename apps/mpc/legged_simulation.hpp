@@ -21,6 +21,10 @@ struct SimulationOptions {
   std::string model;  ///< MJCF file (torque-controlled joints, a free base, a "home" keyframe)
   std::vector<std::string> feet;  ///< point-foot sites
   double foot_radius = 0.0;
+  /// Flat feet: sites at the centres of rectangular soles with sites `<name>_fl`, `_fr`, `_bl`,
+  /// `_br` at their corners (front/back, left/right). The MPC plans a wrench on each sole, the
+  /// WBC holds it at its corners. Contacts are the feet, then the soles.
+  std::vector<std::string> soles;
   std::vector<std::vector<std::string>> gait;  ///< stance sets of one cycle
   double phase_duration = 0.3;
   std::string planner = "single_rigid_body";  ///< the MPC's dynamics
@@ -111,7 +115,19 @@ class LeggedSimulation {
   Eigen::Vector3d com_b_;
   Eigen::Matrix3d inertia_b_inverse_;  // of the inertia about the CoM, base frame, home pose
   Eigen::VectorXd home_joints_;
-  std::vector<int> foot_sites_;
+  // A contact the MPC plans (a point foot or a sole) and the WBC points that hold it.
+  struct Contact {
+    int site = -1;
+    bool flat = false;
+    double half_length = 0.0, half_width = 0.0;  // of a sole, from its corners
+    int inputs = 0;                              // offset of its force (or wrench) in u
+    int first_point = 0, points = 1;             // its WBC points: 1, or 4 corners
+    std::vector<Eigen::Vector3d> corners;        // in the sole's frame
+  };
+  int num_points() const;
+
+  std::vector<Contact> contacts_;
+  int contact_inputs_ = 0;       // all forces and wrenches
   std::unique_ptr<WholeBodyController> wbc_;
   std::unique_ptr<Mpc> mpc_;
 };

@@ -45,6 +45,11 @@ WholeBodyController::WholeBodyController(const mjModel* m, const std::vector<std
     lo_tau_.push_back(std::min(lo, hi));
     hi_tau_.push_back(std::max(lo, hi));
   }
+  if (!std::isfinite(options_.max_force)) {
+    double mass = 0.0;
+    for (int b = 0; b < m->nbody; ++b) mass += m->body_mass[b];
+    options_.max_force = 2.0 * mass * Eigen::Map<const Eigen::Vector3d>(m->opt.gravity).norm();
+  }
   M_.resize(nv_, nv_);
   J2_.resize(3, nv_);
   h_.resize(nv_);

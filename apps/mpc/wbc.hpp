@@ -21,6 +21,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,7 +34,9 @@ class WholeBodyController {
  public:
   struct Options {
     double friction = 0.7;
-    double max_force = 250.0;  ///< N per foot
+    /// N per stance point; NaN: twice the robot's weight (250 N for the Go1; a humanoid's
+    /// sole corners need more than a quarter of its weight each on one foot).
+    double max_force = std::numeric_limits<double>::quiet_NaN();
     double w_base = 100.0, kp_base = 400.0, kd_base = 40.0;
     double w_orientation = 100.0, kp_orientation = 400.0, kd_orientation = 40.0;
     double w_swing = 100.0, kp_swing = 900.0, kd_swing = 60.0;

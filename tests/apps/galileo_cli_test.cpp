@@ -66,6 +66,12 @@ class Cli : public ::testing::Test {
     variant_line_ = 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
     return write("variant.yaml", text);
   }
+  // `galileo mpc` on a scenario written as `name`, which must be refused as bad input.
+  CliRun mpc_refuses(const std::string& name, const std::string& text) {
+    const CliRun r = run("mpc " + write(name, text) + " --out " + (dir_ / ("out_" + name)).string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    return r;
+  }
   // "variant.yaml:LINE:COL" of the replaced text.
   std::string at(int column) const {
     return "variant.yaml:" + std::to_string(variant_line_) + ":" + std::to_string(column);
@@ -329,8 +335,7 @@ TEST_F(Cli, MpcRefusesABadScenarioWithTheKeyAndPlace) {
   text.replace(text.find("duration: 10.0"), 14, "duratoin: 10.0");
   std::string model = testing::SourcePath("models/go1/go1.xml");
   text.replace(text.find("../../models/go1/go1.xml"), 24, model);
-  const CliRun r = run("mpc " + write("bad.yaml", text) + " --out " + (dir_ / "bad").string());
-  EXPECT_EQ(r.code, 2) << r.output;
+  const CliRun r = mpc_refuses("bad.yaml", text);
   EXPECT_TRUE(contains(r.output, "bad.yaml:")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'duration'")) << r.output;
 }
@@ -340,17 +345,22 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
                            ", feet: [FR_foot, FL_foot, RR_foot, RL_foot], foot_radius: 0.023}\n"
                            "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
   // A misspelt key inside the planner's weights: found by the schedule, placed in this file.
-  CliRun r = run("mpc " + write("typo.yaml", head + "planner: {weights: {fet: 10}}\n") + " --out " +
-                 (dir_ / "typo").string());
-  EXPECT_EQ(r.code, 2) << r.output;
+  CliRun r = mpc_refuses("typo.yaml", head + "planner: {weights: {fet: 10}}\n");
   EXPECT_TRUE(contains(r.output, "typo.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'feet'")) << r.output;
-  EXPECT_FALSE(fs::exists(dir_ / "typo")) << "an output folder was made for a refused scenario";
+  EXPECT_FALSE(fs::exists(dir_ / "out_typo.yaml")) << "an output folder was made for a refused scenario";
   // A key the MPC writes itself.
-  r = run("mpc " + write("owned.yaml", head + "planner: {segments: 4}\n") + " --out " + (dir_ / "owned").string());
-  EXPECT_EQ(r.code, 2) << r.output;
+  r = mpc_refuses("owned.yaml", head + "planner: {segments: 4}\n");
   EXPECT_TRUE(contains(r.output, "owned.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "'segments' is set by the MPC")) << r.output;
+}
+
+TEST_F(Cli, MpcRefusesARobotWithoutContacts) {
+  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") + "}\n"
+                           "gait: {cycle: [[FR_foot]]}\n";
+  const CliRun r = mpc_refuses("nofeet.yaml", text);
+  EXPECT_TRUE(contains(r.output, "nofeet.yaml:1:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "give feet, soles or both")) << r.output;
 }
 
 TEST_F(Cli, MpcRefusesStepsOutOfOrder) {
@@ -358,8 +368,7 @@ TEST_F(Cli, MpcRefusesStepsOutOfOrder) {
                            ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
                            "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
                            "terrain: {steps: [{x: 1.0, height: 0.08}, {x: 0.6, height: 0.16}]}\n";
-  const CliRun r = run("mpc " + write("steps.yaml", text) + " --out " + (dir_ / "steps").string());
-  EXPECT_EQ(r.code, 2) << r.output;
+  const CliRun r = mpc_refuses("steps.yaml", text);
   EXPECT_TRUE(contains(r.output, "steps.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "terrain.steps[1].x: steps go by increasing x")) << r.output;
 }

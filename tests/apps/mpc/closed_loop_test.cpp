@@ -126,15 +126,15 @@ TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
   EXPECT_NEAR(sim.data()->qpos[2], 0.16 + 0.288, 0.03);
 }
 
-// The humanoid on the corners of its soles, the MPC at 10 Hz (standing needs no more).
+// The humanoid on its soles: the MPC plans a wrench on each, the WBC holds them at their
+// corners.
 TEST(HumanoidClosedLoop, Stands) {
   PluginHost host;
   SimulationOptions o;
   o.model = testing::SourcePath("models/humanoid/humanoid.xml");
-  o.feet = {"l_sole_fl", "l_sole_fr", "l_sole_bl", "l_sole_br", "r_sole_fl", "r_sole_fr", "r_sole_bl", "r_sole_br"};
-  o.gait = {o.feet};
+  o.soles = {"l_sole", "r_sole"};
+  o.gait = {o.soles};
   o.compute_delay = false;
-  o.mpc_rate = 10.0;
   o.duration = 2.0;
   o.schedule = Config::from_yaml_string("{weights: {momentum: 100}}");
   LeggedSimulation sim(host, o);

@@ -114,6 +114,31 @@ TEST_F(HumanoidWbc, StandsStillOnItsSoleCorners) {
   for (int f = 0; f < 8; ++f) EXPECT_LT((foot(f) - home_feet_[f]).norm(), 1e-3) << feet_[f];
 }
 
+TEST_F(HumanoidWbc, StandsOnOneSoleAndLiftsTheOther) {
+  // Move the pelvis over the left sole in 1 s, then lift the right sole's corners 5 cm.
+  const double shift = home_feet_[0].y() - 0.5 * (home_feet_[0].y() + home_feet_[4].y());
+  for (int k = 0; k < 20; ++k) {
+    ref_.base_position.y() += shift / 20;
+    run(0.05);
+  }
+  run(0.5);
+  for (int f = 4; f < 8; ++f) {
+    ref_.stance[f] = false;
+    ref_.forces[f].setZero();
+    ref_.foot_positions[f] = home_feet_[f] + Eigen::Vector3d(0, 0, 0.05);
+  }
+  for (int f = 0; f < 4; ++f) ref_.forces[f] *= 2;
+  run(1.5);
+  double slip = 0, swing = 0;
+  for (int f = 0; f < 4; ++f) slip = std::max(slip, (foot(f) - home_feet_[f]).norm());
+  for (int f = 4; f < 8; ++f) swing = std::max(swing, (foot(f) - ref_.foot_positions[f]).norm());
+  std::printf("humanoid on one sole: swing error %.2e m, slip %.2e m, base error %.2e m\n", swing, slip,
+              (base() - ref_.base_position).norm());
+  EXPECT_LT(swing, 5e-3);
+  EXPECT_LT(slip, 5e-3);
+  EXPECT_LT((base() - ref_.base_position).norm(), 1e-2);  // measured 4.3 mm
+}
+
 TEST_F(Go1Wbc, TracksABodyPoseCommand) {
   run(0.5);
   ref_.base_position += Eigen::Vector3d(0.03, -0.02, -0.04);
