@@ -3,10 +3,9 @@
 // Receding-horizon MPC on a legged model (DESIGN.md section 5). Every update takes the
 // measured state and the gait clock, writes the horizon's phases with the `gait` schedule
 // (the current contact phase's remaining time first, then whole phases; in a phase's last
-// min_first_phase seconds it does not replan), warm-starts the
-// NLP from the previous plan sampled at the new phases' times, and solves within a work
-// bound. A solve that fails, or stops at its bound without a usable iterate, keeps the last
-// good plan and is counted.
+// min_first_phase seconds it does not replan), warm-starts the NLP from the previous plan
+// sampled at the new phases' times, and solves within a work bound. A solve that fails, or
+// stops at its bound without a usable iterate, keeps the last good plan and is counted.
 //
 // This version rebuilds the problem every update (3-15 ms for a short horizon) and
 // warm-starts the primal variables only.

@@ -120,24 +120,27 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   mj_integratePos(m_, scratch_->qpos, d->qvel, kJdotStep);
   mj_kinematics(m_, scratch_);
   mj_comPos(m_, scratch_);
-  for (int f = 0; f < nf; ++f) {
-    // Jdot qd = (J(q + h qd) - J(q)) qd / h, as two products (no 3 x nv temporary per tick).
-    auto jdot_qd = [&](const std::vector<double>& shifted, const Eigen::MatrixXd& J, Eigen::Vector3d* bias) {
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < nv_; ++c) J2_(r, c) = shifted[r * nv_ + c];
-      bias->noalias() = J2_ * qd_;
-      bias->noalias() -= J * qd_;
-      *bias /= kJdotStep;
-    };
-    mj_jacSite(m_, d, jac_.data(), jacr_.data(), sites_[f]);
+  // Jdot qd = (J(q + h qd) - J(q)) qd / h, as two products (no 3 x nv temporary per tick).
+  auto jdot_qd = [&](const std::vector<double>& shifted, const Eigen::MatrixXd& J, Eigen::Vector3d* bias) {
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < nv_; ++c) {
-        J_[f](r, c) = jac_[r * nv_ + c];
-        Jr_[f](r, c) = jacr_[r * nv_ + c];
-      }
-    mj_jacSite(m_, scratch_, jac_.data(), jacr_.data(), sites_[f]);
+      for (int c = 0; c < nv_; ++c) J2_(r, c) = shifted[r * nv_ + c];
+    bias->noalias() = J2_ * qd_;
+    bias->noalias() -= J * qd_;
+    *bias /= kJdotStep;
+  };
+  auto copy = [&](const std::vector<double>& from, Eigen::MatrixXd* to) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < nv_; ++c) (*to)(r, c) = from[r * nv_ + c];
+  };
+  for (int f = 0; f < nf; ++f) {
+    // The rotation only where a body's second stance point holds it.
+    double* jacr = ref.stance[f] && stance_feet_before(ref.stance, f) == 1 ? jacr_.data() : nullptr;
+    mj_jacSite(m_, d, jac_.data(), jacr, sites_[f]);
+    copy(jac_, &J_[f]);
+    if (jacr) copy(jacr_, &Jr_[f]);
+    mj_jacSite(m_, scratch_, jac_.data(), jacr, sites_[f]);
     jdot_qd(jac_, J_[f], &bias_[f]);
-    jdot_qd(jacr_, Jr_[f], &bias_r_[f]);
+    if (jacr) jdot_qd(jacr_, Jr_[f], &bias_r_[f]);
   }
 
   MaskProblem& P = problem_for(ref.stance);
