@@ -66,7 +66,7 @@ galileo_test(backends/ipopt_backend_test.cpp)
 # find_package(galileo) from an install, used by an out-of-tree plugin.
 add_test(NAME Install.OutOfTreePlugin
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
-          ${CMAKE_CURRENT_SOURCE_DIR}/install/plugin_project ${PROJECT_BINARY_DIR}/tests/install_scratch)
+          ${PROJECT_SOURCE_DIR}/examples/plugins ${PROJECT_BINARY_DIR}/tests/install_scratch)
 set_tests_properties(Install.OutOfTreePlugin PROPERTIES LABELS install TIMEOUT 300)
 galileo_test(manifolds/lie_groups_test.cpp)
 if(GALILEO_HAVE_MUJOCO)
