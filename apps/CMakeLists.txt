@@ -27,5 +27,9 @@ add_custom_target(galileo_examples ALL
   COMMENT "Copying examples and models")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples
         FILES_MATCHING PATTERN "*.yaml")
+# The out-of-tree plugin example whole (sources, CMakeLists.txt, README.md): it builds
+# against the install it ships with.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/plugins/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/plugins)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/models
         FILES_MATCHING PATTERN "*.xml")

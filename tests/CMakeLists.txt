@@ -63,10 +63,10 @@ target_link_libraries(apps_galileo_cli_test PRIVATE nlohmann_json::nlohmann_json
 add_dependencies(apps_galileo_cli_test galileo galileo_examples)
 galileo_test(backends/ipopt_backend_test.cpp)
 
-# find_package(galileo) from an install, used by an out-of-tree plugin.
+# find_package(galileo) from an install, used by the out-of-tree plugin example it ships.
 add_test(NAME Install.OutOfTreePlugin
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_SOURCE_DIR}/examples/plugins ${PROJECT_BINARY_DIR}/tests/install_scratch)
+          ${PROJECT_BINARY_DIR}/tests/install_scratch)
 set_tests_properties(Install.OutOfTreePlugin PROPERTIES LABELS install TIMEOUT 300)
 galileo_test(manifolds/lie_groups_test.cpp)
 if(GALILEO_HAVE_MUJOCO)

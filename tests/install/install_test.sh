@@ -1,21 +1,50 @@
 #!/usr/bin/env bash
-# Installs the build into a scratch prefix, builds an out-of-tree plugin against it with
-# find_package(galileo), and checks that the installed galileo finds and uses it.
+# Installs the build into a scratch prefix, builds the plugin example it ships
+# (examples/plugins) against it with find_package(galileo) only, and solves the example's
+# problems with the installed galileo: the swing-up on the circle must cost what it costs
+# with the angle on R, and the full turn on the circle the analytic 6 pi^2.
 set -euo pipefail
 build="$1"
-project="$2"
-work="$3"
+work="$2"
 rm -rf "$work"
 mkdir -p "$work"
 cmake --install "$build" --prefix "$work/prefix" > "$work/install.log"
+project="$work/prefix/share/galileo/examples/plugins"
 cmake -S "$project" -B "$work/plugin" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
 cmake --build "$work/plugin" > "$work/build.log"
 export GALILEO_PLUGIN_PATH="$work/plugin"
-"$work/prefix/bin/galileo" plugins --json > "$work/plugins.json"
-grep -q '"name": "pendulum"' "$work/plugins.json" || { echo "pendulum plugin not found"; cat "$work/plugins.json"; exit 1; }
-grep -q '"name": "ipopt"' "$work/plugins.json" || { echo "installed ipopt plugin not found"; exit 1; }
-"$work/prefix/bin/galileo" solve "$project/swing.yaml" --out "$work/out" --quiet
-grep -q '"status": "success"' "$work/out/summary.json"
+galileo="$work/prefix/bin/galileo"
+
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$galileo" plugins --json > "$work/plugins.json"
+for name in pendulum circle_pendulum circle ipopt; do
+  grep -q "\"name\": \"$name\"" "$work/plugins.json" || fail "plugin '$name' not found"
+done
+
+# Solves examples/plugins/NAME.yaml; prints its objective after checking that it converged.
+solve() {
+  "$galileo" solve "$project/$1.yaml" --out "$work/$1" --quiet > "$work/$1.log"
+  grep -q '"status": "success"' "$work/$1/summary.json" || fail "$1 did not converge"
+  sed -n 's/^  "objective": \([^,]*\),$/\1/p' "$work/$1/summary.json"
+}
+# |a - b| <= tol (1 + |b|)
+close() {
+  awk -v a="$1" -v b="$2" -v tol="$3" \
+    'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && d <= tol * (1 + m)) }'
+}
+
+swing=$(solve swing)
+swing_circle=$(solve swing_circle)
+grep -q '"manifold": "circle x euclidean(1)"' "$work/swing_circle/summary.json" ||
+  fail "swing_circle did not run on the circle plugin"
+close "$swing_circle" "$swing" 1e-9 || fail "swing-up costs $swing_circle on the circle, $swing on R"
+
+turn=$(solve turn_circle)
+six_pi2=$(awk 'BEGIN { printf "%.15g", 6 * atan2(0, -1)^2 }')
+close "$turn" "$six_pi2" 1e-9 || fail "full turn costs $turn, analytic 6 pi^2 = $six_pi2"
+
 rm -rf "$work"
-echo "install + out-of-tree plugin: ok"
+echo "install + out-of-tree plugins: ok (swing-up $swing on R, $swing_circle on the circle;" \
+  "full turn $turn, 6 pi^2 = $six_pi2)"
