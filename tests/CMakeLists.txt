@@ -45,6 +45,22 @@ foreach(t test_nan_dynamics test_wrong_abi test_not_a_plugin)
 endforeach()
 target_compile_definitions(galileo_testing PUBLIC GALILEO_TEST_PLUGIN_DIR="${GALILEO_TEST_PLUGIN_DIR}")
 
+# The example plugins (examples/plugins), built here too so that the shared manifold and
+# dynamics tests check them; Install.OutOfTreePlugin builds them against an install.
+set(GALILEO_EXAMPLE_PLUGIN_DIR ${PROJECT_BINARY_DIR}/tests/example_plugins)
+foreach(p pendulum circle)
+  add_library(example_${p} MODULE ${PROJECT_SOURCE_DIR}/examples/plugins/${p}.cpp)
+  target_link_libraries(example_${p} PRIVATE galileo_plugin_sdk)
+  galileo_warnings(example_${p})
+  set_target_properties(example_${p} PROPERTIES PREFIX "" OUTPUT_NAME ${p}
+    LIBRARY_OUTPUT_DIRECTORY ${GALILEO_EXAMPLE_PLUGIN_DIR}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endforeach()
+foreach(t manifolds_manifold_invariants_test dynamics_dynamics_conformance_test)
+  target_compile_definitions(${t} PRIVATE GALILEO_EXAMPLE_PLUGIN_DIR="${GALILEO_EXAMPLE_PLUGIN_DIR}")
+  add_dependencies(${t} example_pendulum example_circle)
+endforeach()
+
 galileo_test(core/plugin_host_test.cpp)
 galileo_test(core/config_test.cpp)
 galileo_test(apps/galileo_cli_test.cpp)

@@ -19,9 +19,7 @@ struct DynamicsCase {
 
 class DynamicsConformance : public ::testing::TestWithParam<DynamicsCase> {};
 
-TEST_P(DynamicsConformance, DerivativesMatchFiniteDifferences) {
-  PluginHost host;
-  const DynamicsCase& c = GetParam();
+void ExpectConformance(PluginHost& host, const DynamicsCase& c) {
   const auto dyn = host.make_dynamics(c.plugin, Config::from_yaml_string(c.params));
   const std::string spec = c.manifold.empty() ? dyn->default_manifold() : c.manifold;
   const auto man = host.make_manifold(Config::from_yaml_string(spec),
@@ -37,6 +35,21 @@ TEST_P(DynamicsConformance, DerivativesMatchFiniteDifferences) {
     for (double& v : u) v = unif(rng);
     testing::ExpectDynamicsDerivatives(*dyn, *man, x, u, 1e-6);
   }
+}
+
+TEST_P(DynamicsConformance, DerivativesMatchFiniteDifferences) {
+  PluginHost host;
+  ExpectConformance(host, GetParam());
+}
+
+// The example dynamics plugin (examples/plugins/pendulum.cpp); circle_pendulum's default
+// manifold names the example manifold plugin, loaded alongside.
+TEST(ExampleDynamicsConformance, Pendulums) {
+  PluginHost host;
+  host.load_library(std::string(GALILEO_EXAMPLE_PLUGIN_DIR) + "/pendulum.so");
+  host.load_library(std::string(GALILEO_EXAMPLE_PLUGIN_DIR) + "/circle.so");
+  ExpectConformance(host, DynamicsCase{"pendulum", "{g: 9.81, length: 0.5}", 3.0, ""});
+  ExpectConformance(host, DynamicsCase{"circle_pendulum", "{g: 9.81, length: 0.5}", 3.0, ""});
 }
 
 INSTANTIATE_TEST_SUITE_P(

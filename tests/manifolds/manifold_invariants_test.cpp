@@ -55,5 +55,20 @@ INSTANTIATE_TEST_SUITE_P(
                      "[{type: euclidean, dim: 6}, se3, {type: euclidean, dim: 12}]", 2.5, {}}),
     [](const auto& info) { return info.param.name; });
 
+// The example manifold plugin (examples/plugins/circle.cpp), alone and in the product its
+// example dynamics uses; steps near half a turn, where Log switches sign.
+TEST(ExampleManifoldInvariants, Circle) {
+  PluginHost host;
+  host.load_library(std::string(GALILEO_EXAMPLE_PLUGIN_DIR) + "/circle.so");
+  const auto circle = host.make_manifold(Config::from_yaml_string("circle"), ManifoldContext{});
+  EXPECT_EQ(circle->nx(), 2);
+  EXPECT_EQ(circle->ndx(), 1);
+  testing::ExpectManifoldInvariants(*circle, 20, 3.0, 1e-6,
+                                    {{M_PI - 1e-6}, {-(M_PI - 1e-6)}, {1e-9}});
+  const auto product = host.make_manifold(
+      Config::from_yaml_string("[circle, {type: euclidean, dim: 1}]"), ManifoldContext{});
+  testing::ExpectManifoldInvariants(*product, 20, 3.0, 1e-6, {{M_PI - 1e-6, 2.0}});
+}
+
 }  // namespace
 }  // namespace galileo
