@@ -137,8 +137,38 @@ std::string distribution(const mpc::Distribution& d) {
   return "{\"median\": " + number(d.median) + ", \"p95\": " + number(d.p95) + ", \"max\": " + number(d.max) + "}";
 }
 
-std::string summary_json(const std::string& scenario, const SimulationSummary& s) {
-  return "{\n  \"scenario\": \"" + scenario + "\",\n  \"fell\": " + (s.fell ? "true" : "false") +
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+// What `galileo view` needs to rebuild the world the run saw: the model and the steps.
+std::string terrain_json(const SimulationOptions::Steps& steps) {
+  if (steps.at.empty()) return "null";
+  std::string list;
+  for (const auto& st : steps.at)
+    list += std::string(list.empty() ? "" : ", ") + "{\"x\": " + number(st.x) + ", \"height\": " + number(st.height) + "}";
+  return "{\"steps\": [" + list + "], \"width\": " + number(steps.width) + ", \"clearance\": " +
+         number(steps.clearance) + ", \"margin\": " + number(steps.margin) + "}";
+}
+
+std::string summary_json(const std::string& scenario, const std::string& scenario_file,
+                         const SimulationOptions& o, const SimulationSummary& s) {
+  return "{\n  \"scenario\": " + quoted(scenario) + ",\n  \"scenario_file\": " + quoted(scenario_file) +
+         ",\n  \"model\": " + quoted(o.model) + ",\n  \"terrain\": " + terrain_json(o.steps) +
+         ",\n  \"fell\": " + (s.fell ? "true" : "false") +
          ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
          ",\n  \"mpc_solve_ms\": " + distribution(s.mpc_solve_ms) +
@@ -175,7 +205,8 @@ int run_mpc(const MpcArgs& args) {
       &log);
   if (!args.quiet) std::printf("\n");
   write_file_atomically((fs::path(out) / "log.csv").string(), log);
-  write_file_atomically((fs::path(out) / "summary.json").string(), summary_json(name, s));
+  const std::string scenario_file = fs::absolute(args.scenario).lexically_normal().string();
+  write_file_atomically((fs::path(out) / "summary.json").string(), summary_json(name, scenario_file, o, s));
   std::printf("%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f), "
               "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
               name.c_str(), s.fell ? "fell" : "standing", s.sim_time, s.distance_m,

@@ -61,8 +61,16 @@ mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps
   return m;
 }
 
-// The steppable regions between the risers, for the gait schedule's `terrain`.
-Config regions_of(const SimulationOptions::Steps& steps) {
+}  // namespace
+
+mjModel* load_model(const std::string& path, const SimulationOptions::Steps& steps) {
+  char err[1000] = "";
+  mjModel* m = load_with_steps(path, steps, err, sizeof err);
+  if (m == nullptr) throw Error("robot model '" + path + "' does not load: " + err);
+  return m;
+}
+
+Config steps_terrain(const SimulationOptions::Steps& steps) {
   Config regions = Config::sequence();
   auto add = [&](double x0, double x1, double height) {
     const double y = 0.5 * steps.width;
@@ -92,8 +100,6 @@ Config regions_of(const SimulationOptions::Steps& steps) {
   return terrain;
 }
 
-}  // namespace
-
 SimulationOptions::SimulationOptions() {
   solver.tolerance = 1e-4;
   solver.constraint_tolerance = 1e-5;
@@ -121,7 +127,6 @@ Distribution Distribution::of(std::vector<double> v) {
 
 LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     : host_(host), options_(std::move(options)) {
-  char err[1000] = "";
   for (std::size_t i = 0; i < options_.steps.at.size(); ++i) {
     const auto& st = options_.steps.at[i];
     if (!std::isfinite(st.x) || !(st.height > 0))
@@ -129,8 +134,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     if (i > 0 && !(st.x - options_.steps.at[i - 1].x > 2 * options_.steps.clearance))
       throw Error("steps[" + std::to_string(i) + "]: risers must follow by increasing x, more than twice the clearance apart");
   }
-  m_ = load_with_steps(options_.model, options_.steps, err, sizeof err);
-  if (m_ == nullptr) throw Error("robot model '" + options_.model + "' does not load: " + err);
+  m_ = load_model(options_.model, options_.steps);
   d_ = mj_makeData(m_);
   const int key = mj_name2id(m_, mjOBJ_KEY, "home");
   if (key < 0) throw Error("robot model '" + options_.model + "' has no 'home' keyframe");
@@ -218,7 +222,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   if (!options_.steps.at.empty()) {
     if (options_.schedule.has("terrain"))
       options_.schedule.find("terrain")->fail("the terrain comes from the steps; give it there only");
-    options_.schedule.set("terrain", regions_of(options_.steps));
+    options_.schedule.set("terrain", steps_terrain(options_.steps));
   }
   merge_defaults(options_.schedule, SimulationOptions::default_schedule());
   o.schedule = options_.schedule;
@@ -352,7 +356,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     for (const std::string& f : names) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
     for (const std::string& f : names) *log += "," + f + "_x," + f + "_y," + f + "_z";
     for (const std::string& f : names) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
-    *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us\n";
+    *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us";
+    *log += ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading\n";
   }
   Mpc::Command command;
   double commanded_heading = std::atan2(heading.y(), heading.x());  // the yaw rate's integral
@@ -440,6 +445,11 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       put(last_mpc_ms);
       put(mpc_->failures());
       put(last_wbc_us);
+      put(command.forward);
+      put(command.lateral);
+      put(command.yaw_rate);
+      put(command.height);
+      put(command.heading);
       *log += "\n";
     }
     if (status && i % 100 == 0) {

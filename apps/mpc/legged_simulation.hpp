@@ -64,6 +64,14 @@ struct SimulationOptions {
   SimulationOptions();
 };
 
+/// The robot's MJCF with the steps as boxes in its world, as the simulation loads it. Throws
+/// Error with MuJoCo's message if it does not load; the caller owns the model.
+mjModel* load_model(const std::string& path, const SimulationOptions::Steps& steps);
+
+/// The gait schedule's `terrain` for the steps: `regions` (each `vertices` in xy and a
+/// `height`) between the risers, and the footholds' `margin`. Needs at least one step.
+Config steps_terrain(const SimulationOptions::Steps& steps);
+
 struct Distribution {
   double median = std::numeric_limits<double>::quiet_NaN();
   double p95 = std::numeric_limits<double>::quiet_NaN();

@@ -307,15 +307,18 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
                        " --duration 0.3 --out " + out + " -q");
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string json = read(fs::path(out) / "summary.json");
-  for (const char* key : {"\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"",
-                          "\"mpc_solve_ms\": {\"median\"", "\"wbc_solve_ms\": {\"median\"",
-                          "\"mpc_failures\": 0", "\"real_time_factor\""})
+  const std::vector<std::string> keys = {
+      "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
+      "\"wbc_solve_ms\": {\"median\"", "\"mpc_failures\": 0", "\"real_time_factor\"", "\"terrain\": null",
+      "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\""};
+  for (const std::string& key : keys)
     EXPECT_TRUE(contains(json, key)) << key << " in " << json;
   std::ifstream log(fs::path(out) / "log.csv");
   std::string header, line;
   std::getline(log, header);
   EXPECT_TRUE(contains(header, "t,base_x,base_y,base_z")) << header;
   EXPECT_TRUE(contains(header, "tau_FR_hip")) << header;
+  EXPECT_TRUE(contains(header, ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading")) << header;
   int rows = 0;
   while (std::getline(log, line)) ++rows;
   EXPECT_EQ(rows, 30);  // every 10 ms for 0.3 s
