@@ -8,7 +8,7 @@ if(GALILEO_HAVE_MUJOCO)
   target_link_libraries(galileo_mpc PUBLIC mujoco::mujoco)
 endif()
 
-add_executable(galileo galileo/main.cpp galileo/bench.cpp)
+add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/constraint_outputs.cpp)
 if(GALILEO_HAVE_MUJOCO)
   target_sources(galileo PRIVATE galileo/mpc_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)

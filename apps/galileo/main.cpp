@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "constraint_outputs.hpp"
 #include "mpc_command.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
@@ -80,8 +81,15 @@ int run_solve(const SolveArgs& a) {
     std::printf("%s\n", r.summary.brief_report().c_str());
   }
   if (!a.out.empty()) {
+    // Before core's outputs, whose summary.json, written last, says the folder is complete.
+    const std::filesystem::path out(a.out);
+    galileo::write_file_atomically((out / "constraints.csv").string(),
+                                   galileo::app::constraints_csv(pf.problem, r.trajectory));
+    galileo::write_file_atomically((out / "bounds.csv").string(), galileo::app::bounds_csv(pf.problem, r.trajectory));
     galileo::write_solve_outputs(a.out, r, pf.problem);
-    if (!a.quiet) std::printf("Wrote %s/{summary.json,trajectory.csv,trajectory_dense.csv}\n", a.out.c_str());
+    if (!a.quiet)
+      std::printf("Wrote %s/{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv}\n",
+                  a.out.c_str());
   }
   if (r.summary.status == galileo::SolverStatus::kInterrupted) return 130;
   if (!r.summary.converged()) {

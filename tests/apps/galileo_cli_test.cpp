@@ -115,6 +115,35 @@ TEST_F(Cli, SolveWritesSummaryAndTrajectories) {
   EXPECT_FALSE(fs::exists(out + "/summary.json.tmp." + std::to_string(::getpid())));
 }
 
+TEST_F(Cli, SolveWritesPathConstraintValuesAndBounds) {
+  // Bryson-Denham with its state bound as a path constraint enforced at the start too.
+  std::string text = read(testing::SourcePath("examples/bryson_denham.yaml"));
+  const std::string bound = "    state_bounds:\n      upper: [0.1111111111111111, null, null]\n";
+  ASSERT_NE(text.find(bound), std::string::npos);
+  text.replace(text.find(bound), bound.size(),
+               "    control_bounds: {lower: [-10]}\n    path_constraints:\n"
+               "      - {type: linear, state: [[1, 0, 0]], upper: [0.1111111111111111], at_start: true}\n");
+  const std::string out = (dir_ / "out").string();
+  const CliRun r = run("solve " + write("path.yaml", text) + " --out " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(out + "/constraints.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "phase,t,constraint,row,value,lower,upper");
+  int rows = 0;
+  double highest = -1;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_TRUE(contains(line, ",linear at ")) << line;
+    EXPECT_TRUE(contains(line, ",-inf,0.111111111111")) << line;
+    const std::string head = line.substr(0, line.rfind(",-inf"));  // ...,row,value
+    highest = std::max(highest, std::stod(head.substr(head.rfind(',') + 1)));
+  }
+  EXPECT_EQ(rows, 1 + 9 * 4);  // the start (at_start) and every collocation point
+  EXPECT_NEAR(highest, 1.0 / 9, 1e-6) << "the boundary arc touches the bound";
+  EXPECT_EQ(read(fs::path(out) / "bounds.csv"), "phase,column,lower,upper\n0,u,-10,inf\n");
+}
+
 TEST_F(Cli, PluginsJsonListsNameKindVersionPath) {
   const CliRun r = run("plugins --json");
   ASSERT_EQ(r.code, 0) << r.output;

@@ -1,0 +1,74 @@
+#include "constraint_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace galileo::app {
+namespace {
+
+std::string format(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return buf;
+}
+
+// A CSV field: quoted when it holds a comma or a quote (term names carry file:line:column).
+std::string field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string constraints_csv(const Problem& problem, const Trajectory& collocation) {
+  std::ostringstream out;
+  out << "phase,t,constraint,row,value,lower,upper\n";
+  for (std::size_t p = 0; p < problem.phases.size() && p < collocation.phases.size(); ++p) {
+    const PhaseTrajectory& tr = collocation.phases[p];
+    for (const PathConstraintEntry& c : problem.phases[p].path_constraints) {
+      const std::vector<double> lower = c.term->lower(), upper = c.term->upper();
+      std::vector<double> value(c.term->size());
+      const std::string name = field(c.name);
+      // Point 0 is the phase start, enforced only for at_start terms.
+      for (std::size_t i = c.include_start ? 0 : 1; i < tr.t.size(); ++i) {
+        c.term->evaluate(tr.t[i], tr.x[i].data(), tr.u[i].data(), value.data());
+        for (int r = 0; r < c.term->size(); ++r)
+          out << p << ',' << format(tr.t[i]) << ',' << name << ',' << r << ',' << format(value[r]) << ','
+              << format(lower[r]) << ',' << format(upper[r]) << '\n';
+      }
+    }
+  }
+  return out.str();
+}
+
+std::string bounds_csv(const Problem& problem, const Trajectory& collocation) {
+  // trajectory.csv names a control u_<name> when a state has its name (in any phase).
+  std::vector<std::string> states;
+  for (const auto& ph : collocation.phases) states.insert(states.end(), ph.state_names.begin(), ph.state_names.end());
+  std::ostringstream out;
+  out << "phase,column,lower,upper\n";
+  auto rows = [&](std::size_t p, const std::vector<std::string>& names, const std::vector<double>& lower,
+                  const std::vector<double>& upper, bool control) {
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const double lo = k < lower.size() ? lower[k] : -kInfinity;
+      const double hi = k < upper.size() ? upper[k] : kInfinity;
+      if (std::isinf(lo) && std::isinf(hi)) continue;
+      const bool clash = control && std::find(states.begin(), states.end(), names[k]) != states.end();
+      out << p << ',' << field(clash ? "u_" + names[k] : names[k]) << ',' << format(lo) << ',' << format(hi) << '\n';
+    }
+  };
+  for (std::size_t p = 0; p < problem.phases.size() && p < collocation.phases.size(); ++p) {
+    const Phase& ph = problem.phases[p];
+    const PhaseTrajectory& tr = collocation.phases[p];
+    rows(p, tr.state_names, ph.state_lower, ph.state_upper, false);
+    rows(p, tr.control_names, ph.control_lower, ph.control_upper, true);
+  }
+  return out.str();
+}
+
+}  // namespace galileo::app

@@ -1,0 +1,22 @@
+#pragma once
+
+// What `galileo solve --out` writes besides core's outputs, for `galileo plot`: the path
+// constraints' values and the states' and controls' bounds.
+
+#include <string>
+
+#include "galileo/core/problem.hpp"
+#include "galileo/core/transcription.hpp"
+
+namespace galileo::app {
+
+/// constraints.csv: `phase,t,constraint,row,value,lower,upper`, one line per row of each path
+/// constraint at each point of `collocation` where the NLP enforces it (the collocation
+/// points, and the phase start for `at_start` terms). Infinite bounds are `inf`/`-inf`.
+std::string constraints_csv(const Problem& problem, const Trajectory& collocation);
+
+/// bounds.csv: `phase,column,lower,upper` for every state and control with a finite bound,
+/// named by its trajectory.csv column.
+std::string bounds_csv(const Problem& problem, const Trajectory& collocation);
+
+}  // namespace galileo::app
