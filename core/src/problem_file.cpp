@@ -169,8 +169,12 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
   pf.path = root.location().file;
   Problem& prob = pf.problem;
 
-  if (const Config* c = root.find("plugin_paths"))
-    for (const auto& d : c->as_strings()) host.prepend_search_path(resolve(base_dir, d));
+  if (const Config* c = root.find("plugin_paths")) {
+    // Prepended last first: searched in the order listed.
+    const std::vector<std::string> dirs = c->as_strings();
+    for (auto d = dirs.rbegin(); d != dirs.rend(); ++d)
+      host.prepend_search_path(resolve(base_dir, *d));
+  }
   if (const Config* c = root.find("plugins"))
     for (const auto& f : c->as_strings()) host.load_library(resolve(base_dir, f));
 

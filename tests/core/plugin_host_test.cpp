@@ -113,6 +113,20 @@ TEST(PluginHost, GalileoPluginPathIsSearched) {
   EXPECT_TRUE(host.has(PluginKind::kDynamics, "nan_above"));
 }
 
+TEST(PluginHost, PluginPathsAreSearchedInTheirOrderBeforeTheEnvironment) {
+  ::setenv("GALILEO_PLUGIN_PATH", kTestPlugins.c_str(), 1);
+  PluginHost host;
+  ::unsetenv("GALILEO_PLUGIN_PATH");
+  testing::LoadProblem("plugin_paths: [first, second]\nphases:\n  - dynamics: brachistochrone\n",
+                       host);
+  const std::vector<std::string> path = host.search_path();
+  ASSERT_EQ(path.size(), 4u);
+  EXPECT_EQ(path[0], testing::SourcePath("tests/first"));
+  EXPECT_EQ(path[1], testing::SourcePath("tests/second"));
+  EXPECT_EQ(path[2], kTestPlugins);
+  EXPECT_EQ(path[3], PluginHost::default_plugin_dir());
+}
+
 TEST(PluginHost, NonFiniteDynamicsAreReportedWithTheirPlace) {
   PluginHost host;
   host.prepend_search_path(kTestPlugins);
