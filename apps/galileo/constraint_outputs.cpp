@@ -51,22 +51,22 @@ std::string bounds_csv(const Problem& problem, const Trajectory& collocation) {
   std::vector<std::string> states;
   for (const auto& ph : collocation.phases) states.insert(states.end(), ph.state_names.begin(), ph.state_names.end());
   std::ostringstream out;
-  out << "phase,column,lower,upper\n";
-  auto rows = [&](std::size_t p, const std::vector<std::string>& names, const std::vector<double>& lower,
-                  const std::vector<double>& upper, bool control) {
+  out << "phase,kind,column,lower,upper\n";
+  auto rows = [&](std::size_t p, const char* kind, const std::vector<std::string>& names,
+                  const std::vector<double>& lower, const std::vector<double>& upper) {
+    const bool control = kind[0] == 'c';
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const double lo = k < lower.size() ? lower[k] : -kInfinity;
-      const double hi = k < upper.size() ? upper[k] : kInfinity;
-      if (std::isinf(lo) && std::isinf(hi)) continue;
       const bool clash = control && std::find(states.begin(), states.end(), names[k]) != states.end();
-      out << p << ',' << field(clash ? "u_" + names[k] : names[k]) << ',' << format(lo) << ',' << format(hi) << '\n';
+      out << p << ',' << kind << ',' << field(clash ? "u_" + names[k] : names[k]) << ','
+          << format(k < lower.size() ? lower[k] : -kInfinity) << ','
+          << format(k < upper.size() ? upper[k] : kInfinity) << '\n';
     }
   };
   for (std::size_t p = 0; p < problem.phases.size() && p < collocation.phases.size(); ++p) {
     const Phase& ph = problem.phases[p];
     const PhaseTrajectory& tr = collocation.phases[p];
-    rows(p, tr.state_names, ph.state_lower, ph.state_upper, false);
-    rows(p, tr.control_names, ph.control_lower, ph.control_upper, true);
+    rows(p, "state", tr.state_names, ph.state_lower, ph.state_upper);
+    rows(p, "control", tr.control_names, ph.control_lower, ph.control_upper);
   }
   return out.str();
 }

@@ -15,8 +15,8 @@ namespace galileo::app {
 /// points, and the phase start for `at_start` terms). Infinite bounds are `inf`/`-inf`.
 std::string constraints_csv(const Problem& problem, const Trajectory& collocation);
 
-/// bounds.csv: `phase,column,lower,upper` for every state and control with a finite bound,
-/// named by its trajectory.csv column.
+/// bounds.csv: `phase,kind,column,lower,upper` for every state and control of each phase
+/// (kind `state` or `control`), named by its trajectory.csv column; no bound is `inf`/`-inf`.
 std::string bounds_csv(const Problem& problem, const Trajectory& collocation);
 
 }  // namespace galileo::app

@@ -141,7 +141,9 @@ TEST_F(Cli, SolveWritesPathConstraintValuesAndBounds) {
   }
   EXPECT_EQ(rows, 1 + 9 * 4);  // the start (at_start) and every collocation point
   EXPECT_NEAR(highest, 1.0 / 9, 1e-6) << "the boundary arc touches the bound";
-  EXPECT_EQ(read(fs::path(out) / "bounds.csv"), "phase,column,lower,upper\n0,u,-10,inf\n");
+  EXPECT_EQ(read(fs::path(out) / "bounds.csv"),
+            "phase,kind,column,lower,upper\n0,state,x1,-inf,inf\n0,state,x2,-inf,inf\n"
+            "0,state,cost,-inf,inf\n0,control,u,-10,inf\n");
 }
 
 TEST_F(Cli, PluginsJsonListsNameKindVersionPath) {
