@@ -8,7 +8,7 @@ if(GALILEO_HAVE_MUJOCO)
   target_link_libraries(galileo_mpc PUBLIC mujoco::mujoco)
 endif()
 
-add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/constraint_outputs.cpp)
+add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
 if(GALILEO_HAVE_MUJOCO)
   target_sources(galileo PRIVATE galileo/mpc_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
@@ -33,3 +33,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/plugins/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/plugins)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/models
         FILES_MATCHING PATTERN "*.xml")
+
+# `galileo plot` runs share/galileo/plot/galileo_plot.py, found beside bin/ in both trees.
+set(GALILEO_SHARE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/share/galileo)
+configure_file(galileo/plot/galileo_plot.py ${GALILEO_SHARE_OUTPUT_DIR}/plot/galileo_plot.py COPYONLY)
+install(FILES galileo/plot/galileo_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/plot)

@@ -77,6 +77,11 @@ if(TARGET galileo_dynamics_centroidal)
 endif()
 target_link_libraries(apps_galileo_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(apps_galileo_cli_test galileo galileo_examples)
+galileo_test(apps/galileo_plot_test.cpp)
+add_dependencies(apps_galileo_plot_test galileo galileo_examples)
+if(GALILEO_HAVE_MUJOCO)
+  target_compile_definitions(apps_galileo_plot_test PRIVATE GALILEO_HAVE_MPC=1)
+endif()
 galileo_test(backends/ipopt_backend_test.cpp)
 
 # find_package(galileo) from an install, used by the out-of-tree plugin example it ships.

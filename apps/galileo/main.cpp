@@ -14,6 +14,7 @@
 #include "bench.hpp"
 #include "constraint_outputs.hpp"
 #include "mpc_command.hpp"
+#include "plot_command.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
 #include "galileo/core/plugin_host.hpp"
@@ -33,11 +34,13 @@ struct SolveArgs {
   std::string out;
   bool quiet = false;
   bool verbose = false;
+  bool plot = false;
 };
 
 int run_solve(const SolveArgs& a) {
   galileo::PluginHost host;
   galileo::ProblemFile pf = galileo::load_problem_file(a.file, host);
+  if (a.plot && a.out.empty()) throw galileo::Error("--plot needs --out: the figures are made from its files");
   if (!a.out.empty()) galileo::make_output_dir(a.out);  // fail before solving, not after
 
   galileo::Config backend_params = pf.backend_params;
@@ -91,6 +94,11 @@ int run_solve(const SolveArgs& a) {
       std::printf("Wrote %s/{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv}\n",
                   a.out.c_str());
   }
+  if (a.plot) {
+    galileo::app::PlotArgs figures;
+    figures.dir = a.out;
+    if (galileo::app::run_plot(figures) != 0) return 2;
+  }
   if (r.summary.status == galileo::SolverStatus::kInterrupted) return 130;
   if (!r.summary.converged()) {
     std::fprintf(stderr, "galileo: the solver did not converge: %s (%s)\n",
@@ -135,6 +143,13 @@ int main(int argc, char** argv) {
   s->add_option("--out", solve.out, "write summary.json and trajectory CSVs to this folder");
   s->add_flag("--quiet,-q", solve.quiet, "print only a one-line summary");
   s->add_flag("--verbose,-v", solve.verbose, "also print the backend's own log");
+  s->add_flag("--plot", solve.plot, "then plot the outputs into OUT/plots (galileo plot)");
+
+  galileo::app::PlotArgs plot;
+  CLI::App* pt = app.add_subcommand("plot", "plot a solve or mpc run's outputs (SVG and PNG, with matplotlib)");
+  pt->add_option("dir", plot.dir, "a galileo solve --out or galileo mpc --out folder")->required();
+  pt->add_option("--out", plot.out, "folder for the figures (default: DIR/plots)");
+  pt->add_option("--format", plot.format, "comma-separated formats: svg, png, pdf (default: svg,png)");
 
   bool json = false;
   CLI::App* pl = app.add_subcommand("plugins", "list the plugins found on the search path");
@@ -156,6 +171,7 @@ int main(int argc, char** argv) {
   mp->add_option("--duration", mpc.duration, "simulated seconds (default: the scenario's)");
   mp->add_option("--out", mpc.out, "output folder (default: results/<scenario>)");
   mp->add_flag("--quiet,-q", mpc.quiet, "no live status line");
+  mp->add_flag("--plot", mpc.plot, "then plot the outputs into OUT/plots (galileo plot)");
 #endif
 
   try {
@@ -167,6 +183,7 @@ int main(int argc, char** argv) {
   try {
     if (s->parsed()) return run_solve(solve);
     if (pl->parsed()) return run_plugins(json);
+    if (pt->parsed()) return galileo::app::run_plot(plot);
     if (b->parsed()) return galileo::app::run_bench(bench);
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) return galileo::app::run_mpc(mpc);

@@ -9,6 +9,7 @@
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
 #include "legged_simulation.hpp"
+#include "plot_command.hpp"
 
 namespace galileo::app {
 namespace {
@@ -212,6 +213,11 @@ int run_mpc(const MpcArgs& args) {
               name.c_str(), s.fell ? "fell" : "standing", s.sim_time, s.distance_m,
               s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_failures,
               s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
+  if (args.plot) {
+    PlotArgs figures;
+    figures.dir = out;
+    if (run_plot(figures) != 0) return 2;
+  }
   return s.fell ? 1 : 0;
 }
 

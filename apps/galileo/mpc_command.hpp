@@ -9,6 +9,7 @@ struct MpcArgs {
   double duration = -1;  // s; negative: the scenario's
   std::string out;       // output folder; empty: results/<scenario name>
   bool quiet = false;
+  bool plot = false;     // then `galileo plot` the outputs
 };
 
 /// `galileo mpc`: runs a scenario closed-loop (MPC, whole-body controller, MuJoCo), prints a

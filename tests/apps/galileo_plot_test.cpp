@@ -1,0 +1,182 @@
+// `galileo plot` end to end: figures of a solve and of an mpc run, and a clear message with
+// exit code 2 for each kind of bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "testing/testing.hpp"
+
+namespace galileo {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string output;
+};
+
+// `env` goes before the command: VAR=value settings for this run only.
+CliRun run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + testing::GalileoExecutable() + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string read(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+class Plot : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("galileo_plot_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  // Each figure as SVG and PNG, neither trivial; the SVG names its panels (matplotlib writes
+  // each text as a comment beside its glyphs).
+  void expect_figure(const fs::path& plots, const std::string& stem, const std::vector<std::string>& panels,
+                     bool png = true) {
+    const std::string svg = read(plots / (stem + ".svg"));
+    EXPECT_GT(svg.size(), 10000u) << stem;
+    EXPECT_TRUE(contains(svg, "<svg")) << stem;
+    for (const std::string& title : panels) EXPECT_TRUE(contains(svg, "<!-- " + title + " -->")) << stem << ": " << title;
+    if (!png) return;
+    const std::string image = read(plots / (stem + ".png"));
+    EXPECT_GT(image.size(), 10000u) << stem;
+    EXPECT_EQ(image.substr(0, 4), "\x89PNG") << stem;
+  }
+  void expect_no_temporaries(const fs::path& plots) {
+    for (const auto& e : fs::directory_iterator(plots))
+      EXPECT_FALSE(contains(e.path().filename().string(), ".tmp.")) << e.path();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Plot, SolveGivesStatesControlsAndConstraintsAgainstTheirBounds) {
+  // Bryson-Denham with its state bound as a path constraint, and a control bound.
+  std::string text = read(testing::SourcePath("examples/bryson_denham.yaml"));
+  const std::string bound = "    state_bounds:\n      upper: [0.1111111111111111, null, null]\n";
+  ASSERT_NE(text.find(bound), std::string::npos);
+  text.replace(text.find(bound), bound.size(),
+               "    control_bounds: {lower: [-10]}\n    path_constraints:\n"
+               "      - {type: linear, state: [[1, 0, 0]], upper: [0.1111111111111111]}\n");
+  const std::string out = (dir_ / "bd").string();
+  CliRun r = run("solve " + write("path.yaml", text) + " --out " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("plot " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path plots = fs::path(out) / "plots";
+  EXPECT_TRUE(contains(r.output, "wrote " + (plots / "constraints.png").string())) << r.output;
+  const auto term = text.find("      - {type: linear");
+  const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + term, '\n'));
+  expect_figure(plots, "states", {"x1", "x2", "cost", "bryson_denham: states", "collocation points"});
+  expect_figure(plots, "controls", {"u", "bound"});
+  expect_figure(plots, "constraints", {"linear (path.yaml:" + line + ") row 0", "value", "bound"});
+  expect_no_temporaries(plots);
+}
+
+TEST_F(Plot, FormatAndOutputFolderCanBeChosen) {
+  const std::string out = (dir_ / "brach").string(), figures = (dir_ / "figures").string();
+  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("plot " + out + " --out " + figures + " --format svg");
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_figure(figures, "states", {"x", "y", "v"}, false);
+  expect_figure(figures, "controls", {"theta"}, false);
+  EXPECT_FALSE(fs::exists(fs::path(figures) / "states.png"));
+  EXPECT_FALSE(fs::exists(fs::path(figures) / "constraints.svg")) << "the brachistochrone has no path constraint";
+  EXPECT_FALSE(fs::exists(fs::path(out) / "plots"));
+}
+
+#ifdef GALILEO_HAVE_MPC
+TEST_F(Plot, MpcRunGivesBaseForcesFeetAndTimes) {
+  const std::string out = (dir_ / "stand").string();
+  const CliRun r = run("mpc " + testing::SourcePath("examples/scenarios/go1_stand.yaml") +
+                       " --duration 0.3 -q --plot --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const fs::path plots = fs::path(out) / "plots";
+  expect_figure(plots, "base", {"base height [m]", "forward velocity [m/s]", "yaw rate [rad/s]", "command"});
+  expect_figure(plots, "forces", {"FR_foot [N]", "RL_foot [N]", "planned stance", "fz"});
+  expect_figure(plots, "feet", {"FL_foot z [m]", "plan"});
+  expect_figure(plots, "timing", {"MPC solve [ms] (the last one)", "WBC tick [ms]"});
+  expect_no_temporaries(plots);
+}
+
+TEST_F(Plot, MalformedLogNamesItsLine) {
+  const std::string out = (dir_ / "run").string();
+  fs::create_directories(out);
+  write("run/log.csv", "t,base_z\n0.0,0.3\n0.01\n");
+  const CliRun r = run("plot " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "log.csv:3: 1 fields, the header has 2")) << r.output;
+}
+#endif
+
+TEST_F(Plot, MissingFolder) {
+  const CliRun r = run("plot " + (dir_ / "nope").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "run folder '" + (dir_ / "nope").string() + "' does not exist")) << r.output;
+}
+
+TEST_F(Plot, FolderWithoutKnownOutputs) {
+  write("notes.txt", "not a run");
+  const CliRun r = run("plot " + dir_.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "holds no known outputs: expected trajectory.csv (galileo solve --out) or "
+                                 "log.csv (galileo mpc --out)")) << r.output;
+}
+
+TEST_F(Plot, MissingPythonOrMatplotlibIsAMessage) {
+  const std::string out = (dir_ / "brach").string();
+  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("plot " + out, "GALILEO_PYTHON=" + (dir_ / "no_python").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "no python3 with matplotlib to plot with (tried " + (dir_ / "no_python").string() +
+                                     " (not found))")) << r.output;
+  // A matplotlib that does not import, ahead of the real one on every interpreter's path.
+  fs::create_directories(dir_ / "shadow" / "matplotlib");
+  write("shadow/matplotlib/__init__.py", "raise ImportError('hidden by the test')\n");
+  r = run("plot " + out, "PYTHONPATH=" + (dir_ / "shadow").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "python3 (no matplotlib)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "install Debian's python3-matplotlib")) << r.output;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "plots" / "states.svg"));
+}
+
+TEST_F(Plot, UnknownFormat) {
+  const std::string out = (dir_ / "brach").string();
+  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out + " -q");
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("plot " + out + " --format svg,gif");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "--format: unknown format 'gif' (svg, png or pdf)")) << r.output;
+}
+
+}  // namespace
+}  // namespace galileo
