@@ -16,7 +16,8 @@ cmake --build "$work/plugin" > "$work/build.log"
 export GALILEO_PLUGIN_PATH="$work/plugin"
 galileo="$work/prefix/bin/galileo"
 
-fail() { echo "FAIL: $*"; exit 1; }
+# To stderr: solve's output is captured.
+fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$galileo" plugins --json > "$work/plugins.json"
 for name in pendulum circle_pendulum circle ipopt; do
@@ -25,7 +26,8 @@ done
 
 # Solves examples/plugins/NAME.yaml; prints its objective after checking that it converged.
 solve() {
-  "$galileo" solve "$project/$1.yaml" --out "$work/$1" --quiet > "$work/$1.log"
+  "$galileo" solve "$project/$1.yaml" --out "$work/$1" --quiet > "$work/$1.log" 2>&1 ||
+    fail "$1: galileo solve failed: $(cat "$work/$1.log")"
   grep -q '"status": "success"' "$work/$1/summary.json" || fail "$1 did not converge"
   sed -n 's/^  "objective": \([^,]*\),$/\1/p' "$work/$1/summary.json"
 }
