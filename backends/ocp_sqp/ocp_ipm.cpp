@@ -1,0 +1,399 @@
+#include "ocp_ipm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace galileo::ocp {
+
+namespace {
+
+// Slacks and multipliers are kept off zero (as HPIPM does, at 1e-16).
+constexpr double kTiny = 1e-16;
+// Steps stop short of the boundary by this fraction [Nocedal & Wright, eq. 16.66].
+constexpr double kFractionToBoundary = 0.995;
+
+double inf_norm(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+
+// Largest alpha in (0, 1] with x + alpha dx >= 0 on the masked entries.
+double step_to_boundary(const Eigen::VectorXd& x, const Eigen::VectorXd& dx,
+                        const Eigen::VectorXd& mask, double alpha) {
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (mask[i] > 0.0 && dx[i] < 0.0) alpha = std::min(alpha, -x[i] / dx[i]);
+  return alpha;
+}
+
+}  // namespace
+
+OcpIpm::OcpIpm(const OcpQp& qp) : OcpIpm(qp, Options()) {}
+
+OcpIpm::OcpIpm(const OcpQp& qp, Options options)
+    : options_(options), riccati_(qp, options.riccati) {
+  const std::size_t n = qp.stages.size();
+  st_.resize(n);
+  Hbar_.resize(n);
+  gbar_.resize(n);
+  rb_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const OcpQpStage& q = qp.stages[k];
+    Stage& s = st_[k];
+    s.nu = q.nu();
+    s.nx = q.nx();
+    s.ng = q.ng();
+    const int nz = s.nu + s.nx, nc = nz + s.ng;
+    s.H.resize(nz, nz);
+    Hbar_[k].resize(nz, nz);
+    gbar_[k].resize(nz);
+    rb_[k].resize(q.b.size());
+    for (auto* v : {&s.lo, &s.hi, &s.ml, &s.mu, &s.me, &s.y, &s.dy, &s.re, &s.v, &s.tl, &s.tu, &s.ll, &s.lu, &s.rl, &s.ru,
+                    &s.w, &s.dv, &s.dtl, &s.dtu, &s.dll, &s.dlu})
+      v->resize(nc);
+    s.rg.resize(nz);
+    s.gbar.resize(nz);
+  }
+  step_.resize(qp);
+  correction_.resize(qp);
+  res_g_ = gbar_;
+  res_b_ = rb_;
+}
+
+void OcpIpm::row_values(const OcpQpStage& q, const Eigen::VectorXd& u, const Eigen::VectorXd& x,
+                        Eigen::VectorXd* v) const {
+  const int nu = q.nu(), nx = q.nx(), ng = q.ng();
+  v->head(nu) = u;
+  v->segment(nu, nx) = x;
+  auto g = v->tail(ng);
+  g.noalias() = q.C * x;
+  g.noalias() += q.D * u;
+}
+
+void OcpIpm::add_rows_transposed(const OcpQpStage& q, const Eigen::VectorXd& y,
+                                 Eigen::VectorXd* out) const {
+  const int nu = q.nu(), nx = q.nx(), ng = q.ng();
+  *out += y.head(nu + nx);
+  out->head(nu).noalias() += q.D.transpose() * y.tail(ng);
+  out->tail(nx).noalias() += q.C.transpose() * y.tail(ng);
+}
+
+void OcpIpm::residuals(const OcpQp& qp, const OcpQpSolution& z) {
+  const int N = qp.horizon();
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& q = qp.stages[k];
+    Stage& s = st_[k];
+    const int nu = s.nu, nx = s.nx;
+    s.rg.head(nu) = q.r;
+    s.rg.head(nu).noalias() += q.R * z.u[k];
+    s.rg.head(nu).noalias() += q.S * z.x[k];
+    s.rg.tail(nx) = q.q;
+    s.rg.tail(nx).noalias() += q.S.transpose() * z.u[k];
+    s.rg.tail(nx).noalias() += q.Q * z.x[k];
+    if (k < N) {
+      s.rg.head(nu).noalias() += q.B.transpose() * z.pi[k];
+      s.rg.tail(nx).noalias() += q.A.transpose() * z.pi[k];
+      rb_[k] = q.b - z.x[k + 1];
+      rb_[k].noalias() += q.A * z.x[k];
+      rb_[k].noalias() += q.B * z.u[k];
+    }
+    if (k > 0) s.rg.tail(nx) -= z.pi[k - 1];
+    s.w = s.lu - s.ll + s.y;
+    add_rows_transposed(q, s.w, &s.rg);
+    row_values(q, z.u[k], z.x[k], &s.v);
+    s.rl = (s.v - s.lo - s.tl).cwiseProduct(s.ml);
+    s.ru = (s.hi - s.v - s.tu).cwiseProduct(s.mu);
+    s.re = (s.v - s.lo).cwiseProduct(s.me);
+  }
+}
+
+double OcpIpm::complementarity() const {
+  if (n_ineq_ == 0) return 0.0;
+  double sum = 0.0;
+  for (const Stage& s : st_)
+    sum += s.tl.cwiseProduct(s.ll).dot(s.ml) + s.tu.cwiseProduct(s.lu).dot(s.mu);
+  return sum / n_ineq_;
+}
+
+double OcpIpm::complementarity_after(double a) const {
+  if (n_ineq_ == 0) return 0.0;
+  double sum = 0.0;
+  for (const Stage& s : st_)
+    sum += (s.tl + a * s.dtl).cwiseProduct(s.ll + a * s.dll).dot(s.ml) +
+           (s.tu + a * s.dtu).cwiseProduct(s.lu + a * s.dlu).dot(s.mu);
+  return sum / n_ineq_;
+}
+
+double OcpIpm::max_step() const {
+  double a = 1e300;
+  for (const Stage& s : st_) {
+    a = step_to_boundary(s.tl, s.dtl, s.ml, a);
+    a = step_to_boundary(s.tu, s.dtu, s.mu, a);
+    a = step_to_boundary(s.ll, s.dll, s.ml, a);
+    a = step_to_boundary(s.lu, s.dlu, s.mu, a);
+  }
+  return a;
+}
+
+// The reduced Newton system [Rao, Wright & Rawlings 1998; HPIPM eq. 6]: with complementarity residuals
+// r_m = t lambda - sigma mu (+ dt_aff dlambda_aff), the row steps are eliminated through
+// dt_l = V dz + r_l, dt_u = r_u - V dz, dlambda = -(r_m + lambda dt) / t, leaving the LQ
+// with gradient r_g - V^T w, w = (r_mu + lambda_u r_u) / t_u - (r_ml + lambda_l r_l) / t_l.
+void OcpIpm::direction(const OcpQp& qp, double sigma_mu, bool with_correction) {
+  const int N = qp.horizon();
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st_[k];
+    // w holds the complementarity residuals first (dtl, dll: the affine step, if used).
+    for (Eigen::Index i = 0; i < s.w.size(); ++i) {
+      double rml = s.tl[i] * s.ll[i] - sigma_mu, rmu = s.tu[i] * s.lu[i] - sigma_mu;
+      if (with_correction) {
+        rml += s.dtl[i] * s.dll[i];
+        rmu += s.dtu[i] * s.dlu[i];
+      }
+      s.dtl[i] = rml * s.ml[i];  // kept for the back-substitution below
+      s.dtu[i] = rmu * s.mu[i];
+      s.w[i] = s.mu[i] * (rmu + s.lu[i] * s.ru[i]) / s.tu[i] -
+               s.ml[i] * (rml + s.ll[i] * s.rl[i]) / s.tl[i] -
+               s.me[i] * s.re[i] / options_.equality_regularization;
+    }
+    gbar_[k] = s.rg;
+    gbar_[k] -= s.w.head(s.nu + s.nx);
+    const OcpQpStage& q = qp.stages[k];
+    gbar_[k].head(s.nu).noalias() -= q.D.transpose() * s.w.tail(s.ng);
+    gbar_[k].tail(s.nx).noalias() -= q.C.transpose() * s.w.tail(s.ng);
+  }
+  riccati_.solve(qp, gbar_, rb_, &step_);
+  for (int r = 0; r < options_.refinement_steps; ++r) refine(qp);
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st_[k];
+    row_values(qp.stages[k], step_.u[k], step_.x[k], &s.dv);
+    for (Eigen::Index i = 0; i < s.w.size(); ++i) {
+      const double rml = s.dtl[i], rmu = s.dtu[i];
+      s.dtl[i] = s.ml[i] * (s.dv[i] + s.rl[i]);
+      s.dtu[i] = s.mu[i] * (s.ru[i] - s.dv[i]);
+      s.dll[i] = -s.ml[i] * (rml + s.ll[i] * s.dtl[i]) / s.tl[i];
+      s.dlu[i] = -s.mu[i] * (rmu + s.lu[i] * s.dtu[i]) / s.tu[i];
+      s.dy[i] = s.me[i] * (s.dv[i] + s.re[i]) / options_.equality_regularization;
+    }
+  }
+}
+
+// One step of iterative refinement on the reduced LQ: its residual, solved with the same
+// factors, corrects the step. Under a Sigma of 1e12 and more the recursion alone loses
+// digits in the directions the large entries do not cover.
+void OcpIpm::refine(const OcpQp& qp) {
+  const int N = qp.horizon();
+  for (int k = 0; k <= N; ++k) {
+    const Stage& s = st_[k];
+    const OcpQpStage& q = qp.stages[k];
+    Eigen::VectorXd& rz = res_g_[k];
+    rz = gbar_[k];
+    rz.head(s.nu).noalias() += Hbar_[k].topLeftCorner(s.nu, s.nu) * step_.u[k];
+    rz.head(s.nu).noalias() += Hbar_[k].topRightCorner(s.nu, s.nx) * step_.x[k];
+    rz.tail(s.nx).noalias() += Hbar_[k].bottomLeftCorner(s.nx, s.nu) * step_.u[k];
+    rz.tail(s.nx).noalias() += Hbar_[k].bottomRightCorner(s.nx, s.nx) * step_.x[k];
+    if (k < N) {
+      rz.head(s.nu).noalias() += q.B.transpose() * step_.pi[k];
+      rz.tail(s.nx).noalias() += q.A.transpose() * step_.pi[k];
+      res_b_[k] = rb_[k] - step_.x[k + 1];
+      res_b_[k].noalias() += q.A * step_.x[k];
+      res_b_[k].noalias() += q.B * step_.u[k];
+    }
+    if (k > 0) rz.tail(s.nx) -= step_.pi[k - 1];
+  }
+  riccati_.solve(qp, res_g_, res_b_, &correction_);
+  for (int k = 0; k <= N; ++k) {
+    step_.u[k] += correction_.u[k];
+    step_.x[k] += correction_.x[k];
+    if (k < N) step_.pi[k] += correction_.pi[k];
+  }
+}
+
+OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
+  Summary sum;
+  if (std::string e = qp.check(); !e.empty()) {
+    sum.message = "invalid QP: " + e;
+    return sum;
+  }
+  if (qp.stages.size() != st_.size()) {
+    sum.message = "invalid QP: sizes differ from the ones the solver was made for";
+    return sum;
+  }
+  const int N = qp.horizon();
+  for (int k = 0; k <= N; ++k) {
+    const Stage& s = st_[k];
+    const OcpQpStage& q = qp.stages[k];
+    if (q.nu() != s.nu || q.nx() != s.nx || q.ng() != s.ng) {
+      sum.message = "invalid QP: stage " + std::to_string(k) + " sizes differ from the solver's";
+      return sum;
+    }
+  }
+  z->resize(qp);
+
+  // Cold start: z = 0, pi = 0, slacks at least initial_slack, lambda = mu0 / t.
+  n_ineq_ = 0;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& q = qp.stages[k];
+    Stage& s = st_[k];
+    const int nu = s.nu, nx = s.nx, ng = s.ng;
+    s.lo.head(nu) = q.lbu;
+    s.lo.segment(nu, nx) = q.lbx;
+    s.lo.tail(ng) = q.lg;
+    s.hi.head(nu) = q.ubu;
+    s.hi.segment(nu, nx) = q.ubx;
+    s.hi.tail(ng) = q.ug;
+    for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
+      s.me[i] = s.lo[i] == s.hi[i] ? 1.0 : 0.0;
+      s.ml[i] = std::isfinite(s.lo[i]) && s.me[i] == 0.0 ? 1.0 : 0.0;
+      s.mu[i] = std::isfinite(s.hi[i]) && s.me[i] == 0.0 ? 1.0 : 0.0;
+      if (!std::isfinite(s.lo[i])) s.lo[i] = 0.0;
+      if (!std::isfinite(s.hi[i])) s.hi[i] = 0.0;
+    }
+    n_ineq_ += static_cast<int>(s.ml.sum() + s.mu.sum());
+    row_values(q, z->u[k], z->x[k], &s.v);
+    for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
+      s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], options_.initial_slack) : 1.0;
+      s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], options_.initial_slack) : 1.0;
+      s.ll[i] = s.ml[i] * options_.initial_mu / s.tl[i];
+      s.lu[i] = s.mu[i] * options_.initial_mu / s.tu[i];
+      s.y[i] = 0.0;
+    }
+    s.H.topLeftCorner(nu, nu) = q.R;
+    s.H.topRightCorner(nu, nx) = q.S;
+    s.H.bottomLeftCorner(nx, nu) = q.S.transpose();
+    s.H.bottomRightCorner(nx, nx) = q.Q;
+  }
+
+  sum.status = Status::kMaxIterations;
+  for (int it = 0;; ++it) {
+    residuals(qp, *z);
+    sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.max_multiplier = 0.0;
+    for (int k = 0; k <= N; ++k) {
+      const Stage& s = st_[k];
+      sum.res_stationarity = std::max(sum.res_stationarity, inf_norm(s.rg));
+      if (k < N) sum.res_dynamics = std::max(sum.res_dynamics, inf_norm(rb_[k]));
+      sum.res_rows = std::max({sum.res_rows, inf_norm(s.rl), inf_norm(s.ru), inf_norm(s.re)});
+      sum.max_multiplier =
+          std::max({sum.max_multiplier, inf_norm(s.ll), inf_norm(s.lu), inf_norm(s.y)});
+    }
+    sum.mu = complementarity();
+    sum.iterations = it;
+    const bool feasible = sum.res_dynamics <= options_.tol_feasibility &&
+                          sum.res_rows <= options_.tol_feasibility;
+    if (!std::isfinite(sum.res_stationarity + sum.res_dynamics + sum.res_rows + sum.mu)) {
+      sum.status = Status::kNumerical;
+      sum.message = "a non-finite number appeared in the iterates";
+      break;
+    }
+    if (feasible && sum.res_stationarity <= options_.tol_stationarity &&
+        sum.mu <= options_.tol_complementarity) {
+      sum.status = Status::kSolved;
+      break;
+    }
+    if (!feasible && sum.max_multiplier > options_.divergence_multiplier) {
+      sum.status = Status::kInfeasible;
+      break;
+    }
+    if (it >= options_.max_iterations) {
+      // Rows still violated at the end while multipliers grew large: the IPM's symptom of
+      // an infeasible QP (there is no certificate).
+      if (!feasible && sum.max_multiplier > options_.infeasible_multiplier)
+        sum.status = Status::kInfeasible;
+      break;
+    }
+
+    for (int k = 0; k <= N; ++k) {
+      const OcpQpStage& q = qp.stages[k];
+      Stage& s = st_[k];
+      const int nu = s.nu, nx = s.nx, ng = s.ng;
+      Hbar_[k] = s.H;
+      s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
+             s.me / options_.equality_regularization;
+      Hbar_[k].diagonal() += s.dv.head(nu + nx);
+      if (ng > 0) {
+        const auto sig = s.dv.tail(ng).asDiagonal();
+        Hbar_[k].topLeftCorner(nu, nu).noalias() += q.D.transpose() * sig * q.D;
+        Hbar_[k].topRightCorner(nu, nx).noalias() += q.D.transpose() * sig * q.C;
+        Hbar_[k].bottomRightCorner(nx, nx).noalias() += q.C.transpose() * sig * q.C;
+        Hbar_[k].bottomLeftCorner(nx, nu) = Hbar_[k].topRightCorner(nu, nx).transpose();
+      }
+    }
+    const Riccati::Summary f = riccati_.factorize(qp, Hbar_);
+    if (f.status == Riccati::Status::kSingular) {
+      // Sigma overflowing the recursion while the rows stay violated: infeasible.
+      sum.status = !feasible && sum.max_multiplier > options_.infeasible_multiplier
+                       ? Status::kInfeasible
+                       : Status::kSingular;
+      std::ostringstream m;
+      m << "iteration " << it << " (mu " << sum.mu << ", largest multiplier " << sum.max_multiplier
+        << "): " << f.message;
+      sum.message = m.str();
+      break;
+    }
+    sum.regularized = sum.regularized || f.status == Riccati::Status::kRegularized;
+
+    // Predictor (affine scaling), then Mehrotra's centring and corrector on the same factors.
+    const double mu = sum.mu;
+    direction(qp, 0.0, false);
+    const double a_aff = std::min(1.0, max_step());
+    const double mu_aff = complementarity_after(a_aff);
+    const double sigma = mu > 0.0 ? std::pow(mu_aff / mu, 3) : 0.0;
+    // The centring target stays above a tenth of the tolerance: a smaller mu only inflates
+    // Sigma = lambda / t and costs the recursion its accuracy on the other rows.
+    direction(qp, std::max(std::min(sigma, 1.0) * mu, 0.1 * options_.tol_complementarity), true);
+    const double a_max = max_step();
+    if (a_max < options_.min_step) {
+      // Blocked while the rows are still violated: the symptom of an infeasible QP.
+      sum.status = feasible ? Status::kMinStep : Status::kInfeasible;
+      break;
+    }
+    const double a = std::min(1.0, kFractionToBoundary * a_max);
+    for (int k = 0; k <= N; ++k) {
+      Stage& s = st_[k];
+      z->u[k] += a * step_.u[k];
+      z->x[k] += a * step_.x[k];
+      if (k < N) z->pi[k] += a * step_.pi[k];
+      s.tl = (s.tl + a * s.dtl).cwiseMax(kTiny).cwiseProduct(s.ml) + (1.0 - s.ml.array()).matrix();
+      s.tu = (s.tu + a * s.dtu).cwiseMax(kTiny).cwiseProduct(s.mu) + (1.0 - s.mu.array()).matrix();
+      s.ll = (s.ll + a * s.dll).cwiseMax(kTiny).cwiseProduct(s.ml);
+      s.lu = (s.lu + a * s.dlu).cwiseMax(kTiny).cwiseProduct(s.mu);
+      s.y += a * s.dy;
+    }
+  }
+
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st_[k];
+    s.w = s.lu - s.ll + s.y;
+    z->lam_u[k] = s.w.head(s.nu);
+    z->lam_x[k] = s.w.segment(s.nu, s.nx);
+    z->lam_g[k] = s.w.tail(s.ng);
+  }
+  sum.objective = objective(qp, *z);
+  if (sum.message.empty()) {
+    std::ostringstream m;
+    m << to_string(sum.status) << " after " << sum.iterations << " iterations (stationarity "
+      << sum.res_stationarity << ", dynamics " << sum.res_dynamics << ", rows " << sum.res_rows
+      << ", mu " << sum.mu << ", largest multiplier " << sum.max_multiplier << ")";
+    sum.message = m.str();
+  }
+  return sum;
+}
+
+std::string OcpIpm::to_string(Status s) {
+  switch (s) {
+    case Status::kSolved:
+      return "solved";
+    case Status::kMaxIterations:
+      return "max_iterations";
+    case Status::kMinStep:
+      return "min_step";
+    case Status::kInfeasible:
+      return "infeasible";
+    case Status::kSingular:
+      return "singular";
+    case Status::kNumerical:
+      return "numerical_error";
+    case Status::kInvalid:
+      return "invalid";
+  }
+  return "unknown";
+}
+
+}  // namespace galileo::ocp

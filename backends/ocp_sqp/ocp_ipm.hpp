@@ -1,0 +1,110 @@
+#pragma once
+
+// A primal-dual interior-point solver for the stage QP (ocp_qp.hpp): Mehrotra's
+// predictor-corrector [Nocedal & Wright, 2nd ed., section 16.6], each Newton system reduced
+// to the equality-constrained stage LQ and solved by the Riccati recursion [Rao, Wright & Rawlings,
+// JOTA 99(3), 1998; Frison & Diehl, HPIPM, IFAC 2020]. Every bound and general row is a pair of one-sided rows with slacks t
+// and multipliers lambda >= 0; sides at +-infinity are masked out; rows with equal bounds
+// are regularized equalities (Options::equality_regularization). Cold start (z = 0,
+// pi = 0), one step length for primal and dual. Workspaces are sized at construction and the
+// iterations work in them (a no-allocation check under EIGEN_RUNTIME_NO_MALLOC is to come).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "ocp_qp.hpp"
+#include "riccati.hpp"
+
+namespace galileo::ocp {
+
+class OcpIpm {
+ public:
+  struct Options {
+    int max_iterations = 50;
+    double tol_stationarity = 1e-8;   ///< |H z + g + A^T pi + V^T lambda|_inf
+    double tol_feasibility = 1e-8;    ///< dynamics and row residuals, inf-norm
+    double tol_complementarity = 1e-8;  ///< mean of t_i lambda_i
+    double initial_mu = 10.0;         ///< lambda = initial_mu / t at the start
+    double initial_slack = 0.1;       ///< smallest starting slack
+    double min_step = 1e-12;
+    /// A multiplier above this while the rows stay violated: reported as infeasible
+    /// (an interior-point method has no certificate of infeasibility).
+    double divergence_multiplier = 1e10;
+    /// At the iteration limit, rows still violated and a multiplier above this: infeasible.
+    double infeasible_multiplier = 1e6;
+    /// Rows with equal bounds are equalities with one multiplier y, regularized as in the
+    /// proximal method of multipliers: V dz - delta dy = -(V z - bound). Their Sigma stays
+    /// 1 / delta (a pair of one-sided rows would drive it to infinity and take the
+    /// recursion's accuracy with it), and duplicated equalities share their multiplier.
+    double equality_regularization = 1e-8;
+    /// Iterative-refinement steps on each Newton system (as HPIPM's robust modes).
+    int refinement_steps = 1;
+    Riccati::Options riccati;
+  };
+  enum class Status {
+    kSolved,
+    kMaxIterations,
+    kMinStep,      ///< the step to the boundary became too short
+    kInfeasible,   ///< multipliers diverged while the constraints stayed violated
+    kSingular,     ///< the Riccati recursion failed even with regularization
+    kNumerical,    ///< a non-finite number appeared
+    kInvalid,      ///< the QP was refused (OcpQp::check)
+  };
+  struct Summary {
+    Status status = Status::kInvalid;
+    int iterations = 0;
+    double objective = 0.0;
+    double res_stationarity = 0.0, res_dynamics = 0.0, res_rows = 0.0, mu = 0.0;
+    double max_multiplier = 0.0;
+    bool regularized = false;  ///< some Newton system was solved with regularization
+    std::string message;
+  };
+
+  /// Sizes from qp (which later solves must share).
+  explicit OcpIpm(const OcpQp& qp);
+  OcpIpm(const OcpQp& qp, Options options);
+
+  /// Solves qp into *solution (resized if needed). Multipliers of the rows come back in
+  /// solution->lam_* as lambda_upper - lambda_lower, so that at the solution
+  /// H z + g + [B^T; A^T] pi_k - [0; pi_{k-1}] + [I; 0] lam_u + [0; I] lam_x + [D C]^T lam_g = 0.
+  Summary solve(const OcpQp& qp, OcpQpSolution* solution);
+
+  Options& options() { return options_; }
+  static std::string to_string(Status s);
+
+ private:
+  struct Stage {
+    int nu = 0, nx = 0, ng = 0;
+    Eigen::MatrixXd H;                // [R S; S^T Q] + V^T Sigma V
+    Eigen::VectorXd lo, hi, ml, mu, me;  // row bounds over v = (u, x, D u + C x); masks 1/0
+    Eigen::VectorXd y, dy, re;           // equality rows: multiplier, step, residual
+    Eigen::VectorXd v, tl, tu, ll, lu;  // row values, slacks, multipliers
+    Eigen::VectorXd rl, ru, rg, gbar, w, dv, dtl, dtu, dll, dlu;
+    Eigen::VectorXd rb;               // dynamics residual to the next stage
+  };
+
+  void residuals(const OcpQp& qp, const OcpQpSolution& s);
+  void row_values(const OcpQpStage& q, const Eigen::VectorXd& u, const Eigen::VectorXd& x,
+                  Eigen::VectorXd* v) const;
+  // V^T y added to out (size nu + nx).
+  void add_rows_transposed(const OcpQpStage& q, const Eigen::VectorXd& y, Eigen::VectorXd* out) const;
+  // Newton direction into step_ for the complementarity targets (affine: sigma_mu = 0,
+  // with_correction: Mehrotra's second-order term from the last affine step).
+  void direction(const OcpQp& qp, double sigma_mu, bool with_correction);
+  void refine(const OcpQp& qp);
+  double max_step() const;
+  double complementarity_after(double alpha) const;
+  double complementarity() const;
+
+  Options options_;
+  Riccati riccati_;
+  std::vector<Stage> st_;
+  std::vector<Eigen::MatrixXd> Hbar_;
+  std::vector<Eigen::VectorXd> gbar_, rb_;
+  std::vector<Eigen::VectorXd> res_g_, res_b_;
+  OcpQpSolution step_, correction_;
+  int n_ineq_ = 0;
+};
+
+}  // namespace galileo::ocp

@@ -1,0 +1,111 @@
+#include "ocp_qp.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace galileo::ocp {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+
+std::string sized(const char* name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
+                  Eigen::Index want_cols) {
+  if (rows == want_rows && cols == want_cols) return {};
+  return std::string(name) + " is " + std::to_string(rows) + "x" + std::to_string(cols) +
+         ", expected " + std::to_string(want_rows) + "x" + std::to_string(want_cols);
+}
+
+std::string check_bounds(const char* name, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                         Eigen::Index n) {
+  if (lo.size() != n || hi.size() != n)
+    return std::string(name) + " bounds have sizes " + std::to_string(lo.size()) + " and " +
+           std::to_string(hi.size()) + ", expected " + std::to_string(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (std::isnan(lo[i]) || std::isnan(hi[i]) || lo[i] == kInf || hi[i] == -kInf)
+      return std::string(name) + " bound " + std::to_string(i) + " is NaN or on the wrong side";
+    if (lo[i] > hi[i])
+      return std::string(name) + " bound " + std::to_string(i) + ": lower " + std::to_string(lo[i]) +
+             " > upper " + std::to_string(hi[i]);
+  }
+  return {};
+}
+
+}  // namespace
+
+OcpQpStage OcpQpStage::zero(int nx, int nu, int nx_next, int ng) {
+  OcpQpStage s;
+  s.Q = Eigen::MatrixXd::Zero(nx, nx);
+  s.S = Eigen::MatrixXd::Zero(nu, nx);
+  s.R = Eigen::MatrixXd::Zero(nu, nu);
+  s.q = Eigen::VectorXd::Zero(nx);
+  s.r = Eigen::VectorXd::Zero(nu);
+  s.A = Eigen::MatrixXd::Zero(nx_next, nx);
+  s.B = Eigen::MatrixXd::Zero(nx_next, nu);
+  s.b = Eigen::VectorXd::Zero(nx_next);
+  s.lbx = Eigen::VectorXd::Constant(nx, -kInf);
+  s.ubx = Eigen::VectorXd::Constant(nx, kInf);
+  s.lbu = Eigen::VectorXd::Constant(nu, -kInf);
+  s.ubu = Eigen::VectorXd::Constant(nu, kInf);
+  s.C = Eigen::MatrixXd::Zero(ng, nx);
+  s.D = Eigen::MatrixXd::Zero(ng, nu);
+  s.lg = Eigen::VectorXd::Constant(ng, -kInf);
+  s.ug = Eigen::VectorXd::Constant(ng, kInf);
+  return s;
+}
+
+std::string OcpQp::check() const {
+  if (stages.empty()) return "the QP has no stages";
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const OcpQpStage& s = stages[k];
+    const Eigen::Index nx = s.nx(), nu = s.nu(), ng = s.ng();
+    const Eigen::Index nn = k + 1 < stages.size() ? stages[k + 1].nx() : 0;
+    std::string e;
+    for (const std::string& m :
+         {sized("Q", s.Q.rows(), s.Q.cols(), nx, nx), sized("S", s.S.rows(), s.S.cols(), nu, nx),
+          sized("R", s.R.rows(), s.R.cols(), nu, nu), sized("A", s.A.rows(), s.A.cols(), nn, nx),
+          sized("B", s.B.rows(), s.B.cols(), nn, nu), sized("b", s.b.size(), 1, nn, 1),
+          sized("C", s.C.rows(), s.C.cols(), ng, nx), sized("D", s.D.rows(), s.D.cols(), ng, nu),
+          check_bounds("x", s.lbx, s.ubx, nx), check_bounds("u", s.lbu, s.ubu, nu),
+          check_bounds("general row", s.lg, s.ug, ng)}) {
+      if (e.empty()) e = m;
+    }
+    if (e.empty() && !(finite(s.Q) && finite(s.S) && finite(s.R) && finite(s.q) && finite(s.r) &&
+                       finite(s.A) && finite(s.B) && finite(s.b) && finite(s.C) && finite(s.D)))
+      e = "a matrix or vector holds a non-finite number";
+    if (!e.empty()) return "stage " + std::to_string(k) + ": " + e;
+  }
+  return {};
+}
+
+void OcpQpSolution::resize(const OcpQp& qp) {
+  const std::size_t n = qp.stages.size();
+  u.resize(n);
+  x.resize(n);
+  pi.resize(n);
+  lam_u.resize(n);
+  lam_x.resize(n);
+  lam_g.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const OcpQpStage& s = qp.stages[k];
+    u[k] = lam_u[k] = Eigen::VectorXd::Zero(s.nu());
+    x[k] = lam_x[k] = Eigen::VectorXd::Zero(s.nx());
+    pi[k] = Eigen::VectorXd::Zero(s.b.size());
+    lam_g[k] = Eigen::VectorXd::Zero(s.ng());
+  }
+}
+
+double objective(const OcpQp& qp, const OcpQpSolution& s) {
+  double f = 0.0;
+  for (std::size_t k = 0; k < qp.stages.size(); ++k) {
+    const OcpQpStage& st = qp.stages[k];
+    const Eigen::VectorXd& u = s.u[k];
+    const Eigen::VectorXd& x = s.x[k];
+    f += 0.5 * u.dot(st.R * u) + u.dot(st.S * x) + 0.5 * x.dot(st.Q * x) + st.r.dot(u) + st.q.dot(x);
+  }
+  return f;
+}
+
+}  // namespace galileo::ocp

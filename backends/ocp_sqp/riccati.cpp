@@ -1,0 +1,184 @@
+#include "riccati.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace galileo::ocp {
+
+Riccati::Riccati(const OcpQp& qp) : Riccati(qp, Options()) {}
+
+Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
+  const std::size_t n = qp.stages.size();
+  nx_.resize(n);
+  nu_.resize(n);
+  llt_.resize(n);
+  for (auto* v : {&K_, &P_, &Re_, &Se_, &Qe_, &PA_, &PB_}) v->resize(n);
+  for (auto* v : {&p_, &k_, &h_, &se_, &qe_}) v->resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int nx = qp.stages[k].nx(), nu = qp.stages[k].nu();
+    const int nn = k + 1 < n ? qp.stages[k + 1].nx() : 0;
+    nx_[k] = nx;
+    nu_[k] = nu;
+    llt_[k] = Eigen::LLT<Eigen::MatrixXd>(nu);
+    K_[k].resize(nu, nx);
+    P_[k].resize(nx, nx);
+    Re_[k].resize(nu, nu);
+    Se_[k].resize(nu, nx);
+    Qe_[k].resize(nx, nx);
+    PA_[k].resize(nn, nx);
+    PB_[k].resize(nn, nu);
+    p_[k].resize(nx);
+    k_[k].resize(nu);
+    h_[k].resize(nn);
+    se_[k].resize(nu);
+    qe_[k].resize(nx);
+  }
+  llt_p0_ = Eigen::LLT<Eigen::MatrixXd>(n > 0 ? nx_[0] : 0);
+}
+
+bool Riccati::cholesky(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>* llt,
+                       double* ratio) const {
+  *ratio = 1.0;
+  if (M.rows() == 0) return true;
+  llt->compute(M);
+  if (llt->info() != Eigen::Success) {
+    *ratio = 0.0;
+    return false;
+  }
+  // Each pivot against its own diagonal entry: the cancellation a near-dependent row
+  // causes, independent of how rows are scaled (the IPM's Sigma spans many decades).
+  const Eigen::MatrixXd& L = llt->matrixLLT();
+  for (Eigen::Index i = 0; i < L.rows(); ++i)
+    *ratio = std::min(*ratio, L(i, i) * L(i, i) / std::max(M(i, i), 1e-300));
+  return std::isfinite(*ratio) && *ratio > 0.0;
+}
+
+bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, double delta,
+                             Summary* summary) {
+  const int N = static_cast<int>(nx_.size()) - 1;
+  summary->pivot_ratio = 1.0;
+  for (int k = N; k >= 0; --k) {
+    const int nu = nu_[k], nx = nx_[k];
+    const Eigen::MatrixXd& Hk = H[k];
+    Re_[k] = Hk.topLeftCorner(nu, nu);
+    Se_[k] = Hk.topRightCorner(nu, nx);
+    Qe_[k] = Hk.bottomRightCorner(nx, nx);
+    if (k < N) {
+      const OcpQpStage& s = qp.stages[k];
+      PA_[k].noalias() = P_[k + 1] * s.A;
+      PB_[k].noalias() = P_[k + 1] * s.B;
+      Re_[k].noalias() += s.B.transpose() * PB_[k];
+      Se_[k].noalias() += s.B.transpose() * PA_[k];
+      Qe_[k].noalias() += s.A.transpose() * PA_[k];
+    }
+    Re_[k].diagonal().array() += delta;
+    double ratio = 1.0;
+    if (!cholesky(Re_[k], &llt_[k], &ratio)) {
+      summary->stage = k;
+      summary->pivot_ratio = ratio;
+      return false;
+    }
+    summary->pivot_ratio = std::min(summary->pivot_ratio, ratio);
+    K_[k] = -Se_[k];
+    if (nu > 0) llt_[k].solveInPlace(K_[k]);
+    P_[k] = Qe_[k];
+    P_[k].noalias() += Se_[k].transpose() * K_[k];
+    P_[k] = 0.5 * (P_[k] + P_[k].transpose());
+  }
+  if (nx_[0] > 0) {
+    Qe_[0] = P_[0];
+    Qe_[0].diagonal().array() += delta;
+    double ratio = 1.0;
+    if (!cholesky(Qe_[0], &llt_p0_, &ratio)) {
+      summary->stage = 0;
+      summary->pivot_ratio = ratio;
+      return false;
+    }
+    summary->pivot_ratio = std::min(summary->pivot_ratio, ratio);
+  }
+  return true;
+}
+
+Riccati::Summary Riccati::factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H) {
+  Summary s;
+  if (factorize_once(qp, H, 0.0, &s)) {
+    s.status = s.pivot_ratio < options_.ill_conditioned_pivot ? Status::kIllConditioned
+                                                               : Status::kOk;
+    return s;
+  }
+  const int failed_at = s.stage;
+  double delta = options_.initial_regularization;
+  for (int attempt = 0; options_.regularize && attempt < options_.max_attempts; ++attempt) {
+    Summary r;
+    if (factorize_once(qp, H, delta, &r)) {
+      r.status = Status::kRegularized;
+      r.regularization = delta;
+      r.stage = failed_at;
+      std::ostringstream m;
+      m << "pivot failed at stage " << failed_at << "; solved with regularization " << delta;
+      r.message = m.str();
+      return r;
+    }
+    delta *= options_.growth;
+  }
+  s.status = Status::kSingular;
+  std::ostringstream m;
+  m << "singular stage system: the Cholesky pivot at stage " << failed_at << " failed (ratio "
+    << s.pivot_ratio << ")" << (options_.regularize ? " even with regularization" : "");
+  s.message = m.str();
+  return s;
+}
+
+void Riccati::solve(const OcpQp& qp, const std::vector<Eigen::VectorXd>& g,
+                    const std::vector<Eigen::VectorXd>& b, OcpQpSolution* out) {
+  const int N = static_cast<int>(nx_.size()) - 1;
+  for (int k = N; k >= 0; --k) {
+    const int nu = nu_[k], nx = nx_[k];
+    se_[k] = g[k].head(nu);
+    qe_[k] = g[k].tail(nx);
+    if (k < N) {
+      const OcpQpStage& s = qp.stages[k];
+      h_[k] = p_[k + 1];
+      h_[k].noalias() += P_[k + 1] * b[k];
+      se_[k].noalias() += s.B.transpose() * h_[k];
+      qe_[k].noalias() += s.A.transpose() * h_[k];
+    }
+    k_[k] = -se_[k];
+    if (nu > 0) llt_[k].solveInPlace(k_[k]);
+    p_[k] = qe_[k];
+    p_[k].noalias() += K_[k].transpose() * se_[k];
+  }
+  if (nx_[0] > 0) {
+    out->x[0] = -p_[0];
+    llt_p0_.solveInPlace(out->x[0]);
+  }
+  for (int k = 0; k <= N; ++k) {
+    out->u[k] = k_[k];
+    out->u[k].noalias() += K_[k] * out->x[k];
+    if (k < N) {
+      const OcpQpStage& s = qp.stages[k];
+      out->x[k + 1] = b[k];
+      out->x[k + 1].noalias() += s.A * out->x[k];
+      out->x[k + 1].noalias() += s.B * out->u[k];
+      out->pi[k] = p_[k + 1];
+      out->pi[k].noalias() += P_[k + 1] * out->x[k + 1];
+    }
+  }
+}
+
+std::string Riccati::to_string(Status s) {
+  switch (s) {
+    case Status::kOk:
+      return "ok";
+    case Status::kIllConditioned:
+      return "ill_conditioned";
+    case Status::kRegularized:
+      return "regularized";
+    case Status::kSingular:
+      return "singular";
+  }
+  return "unknown";
+}
+
+}  // namespace galileo::ocp

@@ -1,0 +1,353 @@
+// The stage-QP interior-point solver against Ipopt on a few hundred random feasible stage
+// QPs (bounds on states and controls, general rows, fixed initial states, equal bounds,
+// duplicated rows) and on infeasible ones (both must say so), plus its own KKT conditions,
+// the unconstrained case (one Newton step) and refused input.
+#include "ocp_ipm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "galileo/core/plugin_host.hpp"
+#include "ocp_qp_fixtures.hpp"
+#include "testing/test_nlps.hpp"
+
+namespace galileo::ocp {
+namespace {
+
+using testing::kInf;
+using testing::Sizes;
+
+// The stage QP as a dense Nlp for Ipopt: variables w with the stage bounds, constraints the
+// dynamics (E w = -b) and then the general rows.
+std::unique_ptr<Nlp> as_nlp(const OcpQp& qp) {
+  Eigen::MatrixXd H, E, G;
+  Eigen::VectorXd g, e, glo, ghi;
+  testing::dense_cost(qp, &H, &g);
+  testing::dense_dynamics(qp, &E, &e);
+  testing::dense_rows(qp, &G, &glo, &ghi);
+  const int n = static_cast<int>(H.rows()), me = static_cast<int>(E.rows()),
+            mg = static_cast<int>(G.rows());
+  Eigen::MatrixXd J(me + mg, n);
+  J << E, G;
+  std::vector<double> xl, xu, gl(me + mg), gu(me + mg);
+  for (const OcpQpStage& s : qp.stages) {
+    for (int i = 0; i < s.nu(); ++i) xl.push_back(s.lbu[i]), xu.push_back(s.ubu[i]);
+    for (int i = 0; i < s.nx(); ++i) xl.push_back(s.lbx[i]), xu.push_back(s.ubx[i]);
+  }
+  for (int i = 0; i < me; ++i) gl[i] = gu[i] = e[i];
+  for (int i = 0; i < mg; ++i) gl[me + i] = glo[i], gu[me + i] = ghi[i];
+  std::vector<double> x0(n);
+  for (int i = 0; i < n; ++i)
+    x0[i] = std::isfinite(xl[i]) ? (std::isfinite(xu[i]) ? 0.5 * (xl[i] + xu[i]) : xl[i]) : 0.0;
+  ::galileo::testing::SmallNlp::Functions f;
+  f.f = [H, g, n](const double* x) {
+    const Eigen::Map<const Eigen::VectorXd> v(x, n);
+    return 0.5 * v.dot(H * v) + g.dot(v);
+  };
+  f.grad = [H, g, n](const double* x, double* out) {
+    Eigen::Map<Eigen::VectorXd>(out, n) = H * Eigen::Map<const Eigen::VectorXd>(x, n) + g;
+  };
+  f.g = [J, n](const double* x, double* out) {
+    Eigen::Map<Eigen::VectorXd>(out, J.rows()) = J * Eigen::Map<const Eigen::VectorXd>(x, n);
+  };
+  f.jac = [J](const double*, double* out) {
+    for (int r = 0; r < J.rows(); ++r)
+      for (int c = 0; c < J.cols(); ++c) out[r * J.cols() + c] = J(r, c);
+  };
+  f.hess = [H, n](const double*, double sigma, const double*, double* out) {
+    Eigen::Map<Eigen::MatrixXd>(out, n, n) = sigma * H;
+  };
+  return std::make_unique<::galileo::testing::SmallNlp>(n, me + mg, xl, xu, gl, gu, x0, f);
+}
+
+// Bounds around a value: none, one side or both, some tight (active at the optimum likely).
+void bounds_around(std::mt19937& rng, double v, double* lo, double* hi) {
+  std::uniform_real_distribution<double> unif(0, 1);
+  const double kind = unif(rng);
+  *lo = kind < 0.3 ? -kInf : v - (kind < 0.45 ? 0.0 : unif(rng));
+  *hi = kind > 0.8 ? kInf : v + (kind > 0.65 ? 0.0 : unif(rng));
+}
+
+// A random stage QP with a known feasible trajectory inside its bounds and rows.
+OcpQp random_feasible_qp(std::mt19937& rng, bool fix_x0) {
+  Sizes z;
+  z.N = std::uniform_int_distribution<int>(1, 10)(rng);
+  z.nx_max = 5;
+  z.nu_min = 1;
+  z.nu_max = 4;
+  z.ng_max = 3;
+  z.no_last_control = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+  OcpQp qp = testing::random_lq(rng, z);
+  OcpQpSolution f;
+  f.resize(qp);
+  f.x[0] = testing::random_matrix(rng, qp.stages[0].nx(), 1);
+  for (int k = 0; k <= qp.horizon(); ++k) {
+    OcpQpStage& s = qp.stages[k];
+    f.u[k] = testing::random_matrix(rng, s.nu(), 1);
+    if (k < qp.horizon()) f.x[k + 1] = s.A * f.x[k] + s.B * f.u[k] + s.b;
+    for (int i = 0; i < s.nu(); ++i) bounds_around(rng, f.u[k][i], &s.lbu[i], &s.ubu[i]);
+    for (int i = 0; i < s.nx(); ++i) bounds_around(rng, f.x[k][i], &s.lbx[i], &s.ubx[i]);
+    const Eigen::VectorXd rows = s.C * f.x[k] + s.D * f.u[k];
+    for (int i = 0; i < s.ng(); ++i) bounds_around(rng, rows[i], &s.lg[i], &s.ug[i]);
+  }
+  if (fix_x0) qp.stages[0].lbx = qp.stages[0].ubx = f.x[0];
+  return qp;
+}
+
+SolverOptions ipopt_options(double tolerance) {
+  SolverOptions o;
+  o.tolerance = tolerance;
+  o.constraint_tolerance = tolerance;
+  o.backend_options = Config::from_yaml_string("{bound_relax_factor: 0}");
+  return o;
+}
+
+OcpIpm::Options tight() {
+  OcpIpm::Options o;
+  o.tol_stationarity = 1e-9;
+  o.tol_feasibility = o.tol_complementarity = 1e-10;
+  return o;
+}
+
+// The solver's own KKT conditions in the dense layout, as the largest violation.
+double kkt_violation(const OcpQp& qp, const OcpQpSolution& s) {
+  Eigen::MatrixXd H, E, G;
+  Eigen::VectorXd g, e, glo, ghi;
+  testing::dense_cost(qp, &H, &g);
+  testing::dense_dynamics(qp, &E, &e);
+  testing::dense_rows(qp, &G, &glo, &ghi);
+  const Eigen::VectorXd w = testing::stack(s);
+  Eigen::VectorXd pi(E.rows()), lw(w.size()), lg(G.rows());
+  Eigen::Index o = 0, ow = 0, og = 0;
+  for (int k = 0; k <= qp.horizon(); ++k) {
+    if (k < qp.horizon()) pi.segment(o, s.pi[k].size()) = s.pi[k], o += s.pi[k].size();
+    lw.segment(ow, s.lam_u[k].size()) = s.lam_u[k], ow += s.lam_u[k].size();
+    lw.segment(ow, s.lam_x[k].size()) = s.lam_x[k], ow += s.lam_x[k].size();
+    lg.segment(og, s.lam_g[k].size()) = s.lam_g[k], og += s.lam_g[k].size();
+  }
+  double v = (H * w + g + E.transpose() * pi + lw + G.transpose() * lg).lpNorm<Eigen::Infinity>();
+  v = std::max(v, (E * w - e).lpNorm<Eigen::Infinity>());
+  // Signs: an upper side's multiplier is >= 0, a lower side's <= 0, zero off an active side.
+  std::vector<double> lo, hi;
+  for (const OcpQpStage& st : qp.stages) {
+    for (int i = 0; i < st.nu(); ++i) lo.push_back(st.lbu[i]), hi.push_back(st.ubu[i]);
+    for (int i = 0; i < st.nx(); ++i) lo.push_back(st.lbx[i]), hi.push_back(st.ubx[i]);
+  }
+  auto side = [&v](double val, double lam, double l, double h) {
+    v = std::max({v, l - val, val - h});
+    if (lam > 0) v = std::max(v, lam * std::fabs(h - val));  // complementarity
+    if (lam < 0) v = std::max(v, -lam * std::fabs(val - l));
+  };
+  for (Eigen::Index i = 0; i < w.size(); ++i) side(w[i], lw[i], lo[i], hi[i]);
+  const Eigen::VectorXd gw = G * w;
+  for (Eigen::Index i = 0; i < gw.size(); ++i) side(gw[i], lg[i], glo[i], ghi[i]);
+  return v;
+}
+
+TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
+  PluginHost host;
+  auto ipopt = host.make_backend("ipopt", Config::map());
+  const SolverOptions io = ipopt_options(1e-11);
+  std::mt19937 rng(17);
+  int max_iterations = 0, total_iterations = 0, active = 0, unsolved = 0, disagreements = 0;
+  const int count = 300;
+  for (int c = 0; c < count; ++c) {
+    const OcpQp qp = random_feasible_qp(rng, c % 3 == 0);
+    OcpIpm ipm(qp, tight());
+    OcpQpSolution sol;
+    const OcpIpm::Summary r = ipm.solve(qp, &sol);
+    if (r.status != OcpIpm::Status::kSolved) {
+      // Allowed rarely (degenerate vertices with multipliers near 1e6), as a status.
+      std::printf("QP %d not solved: %s\n", c, r.message.c_str());
+      EXPECT_NE(r.status, OcpIpm::Status::kInfeasible) << c;
+      ++unsolved;
+      continue;
+    }
+    max_iterations = std::max(max_iterations, r.iterations);
+    total_iterations += r.iterations;
+    EXPECT_LT(kkt_violation(qp, sol), 1e-8) << c;
+    for (int k = 0; k <= qp.horizon(); ++k)
+      active += static_cast<int>((sol.lam_u[k].array().abs() > 1e-6).count() +
+                                 (sol.lam_x[k].array().abs() > 1e-6).count() +
+                                 (sol.lam_g[k].array().abs() > 1e-6).count());
+    auto nlp = as_nlp(qp);
+    NlpSolution ip;
+    const SolverSummary is = ipopt->solve(*nlp, io, &ip);
+    ASSERT_TRUE(is.converged()) << "Ipopt on QP " << c << ": " << is.message;
+    // Our point is feasible (checked above), so it may cost less than Ipopt's, never more.
+    const double scale = 1e-6 * (1 + std::fabs(is.objective));
+    EXPECT_LE(r.objective, is.objective + scale) << c;
+    const Eigen::VectorXd w = testing::stack(sol);
+    const Eigen::Map<const Eigen::VectorXd> wi(ip.x.data(), w.size());
+    if (std::fabs(r.objective - is.objective) > scale ||
+        (w - wi).lpNorm<Eigen::Infinity>() > 1e-6 * (1 + wi.lpNorm<Eigen::Infinity>())) {
+      std::printf("QP %d differs from Ipopt (%s): objective %.12g vs %.12g, solution by %.2e\n", c,
+                  is.message.c_str(), r.objective, is.objective, (w - wi).lpNorm<Eigen::Infinity>());
+      ++disagreements;
+    }
+  }
+  // Ipopt's scaled stopping test leaves 1e-5 and more on a few degenerate instances, where
+  // ours has the lower cost; all others agree within 1e-6.
+  EXPECT_LE(disagreements, 5);
+  EXPECT_LE(unsolved, 3);
+  EXPECT_GT(active, count) << "too few active constraints to exercise the solver";
+  EXPECT_LE(max_iterations, 40);
+  std::printf("OcpIpm: %d QPs, %d solved in %.1f iterations on average, at most %d; %d active rows\n",
+              count, count - unsolved, static_cast<double>(total_iterations) / (count - unsolved),
+              max_iterations, active);
+}
+
+TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
+  // x_0 fixed by equal bounds, a control fixed by equal bounds, one equality row on u_0
+  // given twice (dependent constraint gradients: LICQ fails), and an inequality row that
+  // touches the point the equality forces (active with a zero multiplier, likely).
+  PluginHost host;
+  auto ipopt = host.make_backend("ipopt", Config::map());
+  std::mt19937 rng(19);
+  int disagreements = 0;
+  for (int c = 0; c < 30; ++c) {
+    Sizes z;
+    z.N = std::uniform_int_distribution<int>(3, 8)(rng);
+    z.nx_max = 4;
+    z.nu_min = 2;
+    OcpQp qp = testing::random_lq(rng, z);
+    const Eigen::VectorXd x0 = testing::random_matrix(rng, qp.stages[0].nx(), 1);
+    qp.stages[0].lbx = qp.stages[0].ubx = x0;
+    for (int k = 0; k < qp.horizon(); ++k) {
+      OcpQpStage& s = qp.stages[k];
+      s.lbu = Eigen::VectorXd::Constant(s.nu(), -2.0);
+      s.ubu = Eigen::VectorXd::Constant(s.nu(), 2.0);
+    }
+    qp.stages[1].lbu[0] = qp.stages[1].ubu[0] = 0.5;
+    OcpQpStage& s0 = qp.stages[0];
+    const Eigen::RowVectorXd row = testing::random_matrix(rng, 1, s0.nu());
+    const double val = 0.3 * row.cwiseAbs().sum();  // reachable inside the box
+    s0.C = Eigen::MatrixXd::Zero(3, s0.nx());
+    s0.D.resize(3, s0.nu());
+    s0.D << row, row, row;
+    s0.lg = Eigen::Vector3d(val, val, val);
+    s0.ug = Eigen::Vector3d(val, val, kInf);
+    ASSERT_EQ(qp.check(), "") << c;
+    auto nlp = as_nlp(qp);
+    NlpSolution ip;
+    const SolverSummary is = ipopt->solve(*nlp, ipopt_options(1e-10), &ip);
+    ASSERT_TRUE(is.converged()) << "Ipopt on QP " << c << ": " << is.message;
+    OcpIpm ipm(qp, tight());
+    OcpQpSolution sol;
+    const OcpIpm::Summary r = ipm.solve(qp, &sol);
+    ASSERT_EQ(r.status, OcpIpm::Status::kSolved) << "QP " << c << ": " << r.message;
+    // With dependent rows Ipopt often stops at its "acceptable" level: the interior-point
+    // solution, feasible by the KKT check below, must cost no more; it agrees where Ipopt
+    // reports an optimum.
+    const double scale = 1e-6 * (1 + std::fabs(is.objective));
+    EXPECT_LE(r.objective, is.objective + scale) << c;
+    if (is.status == SolverStatus::kSuccess && std::fabs(r.objective - is.objective) > scale) {
+      std::printf("QP %d differs from Ipopt: objective %.12g vs %.12g\n", c, r.objective, is.objective);
+      ++disagreements;
+    }
+    EXPECT_NEAR(row.dot(sol.u[0]), val, 1e-8) << c;
+    EXPECT_NEAR(sol.u[1][0], 0.5, 1e-8) << c;
+    EXPECT_LT(kkt_violation(qp, sol), 1e-8) << c;
+  }
+  EXPECT_LE(disagreements, 2);
+}
+
+// Infeasible by construction: x_0 fixed, u_0 in [-1, 1], and a bound on x_1 beyond reach.
+OcpQp unreachable_qp(std::mt19937& rng) {
+  OcpQp qp = random_feasible_qp(rng, true);
+  while (qp.horizon() < 1) qp = random_feasible_qp(rng, true);
+  OcpQpStage& s = qp.stages[0];
+  s.lbu = Eigen::VectorXd::Constant(s.nu(), -1.0);
+  s.ubu = Eigen::VectorXd::Constant(s.nu(), 1.0);
+  s.C.resize(0, s.nx());
+  s.D.resize(0, s.nu());
+  s.lg.resize(0);
+  s.ug.resize(0);
+  const Eigen::VectorXd free = s.A * s.lbx + s.b;
+  const double reach = free[0] + s.B.row(0).cwiseAbs().sum();
+  OcpQpStage& n = qp.stages[1];
+  n.lbx[0] = reach + 0.5;
+  n.ubx[0] = std::max(n.ubx[0], n.lbx[0] + 1.0);
+  return qp;
+}
+
+// Infeasible by Farkas: rows c_i z >= l_i of one stage and their negated positive
+// combination above the negated combination of the bounds.
+OcpQp contradictory_rows_qp(std::mt19937& rng) {
+  OcpQp qp = random_feasible_qp(rng, false);
+  OcpQpStage& s = qp.stages[0];
+  const int k = std::uniform_int_distribution<int>(1, 3)(rng);
+  std::uniform_real_distribution<double> unif(0.1, 1);
+  const Eigen::MatrixXd C = testing::random_matrix(rng, k, s.nx()),
+                        D = testing::random_matrix(rng, k, s.nu());
+  const Eigen::VectorXd l = testing::random_matrix(rng, k, 1);
+  const Eigen::VectorXd wts = Eigen::VectorXd::NullaryExpr(k, [&] { return unif(rng); });
+  s.C.resize(k + 1, s.nx());
+  s.D.resize(k + 1, s.nu());
+  s.C << C, -(wts.transpose() * C);
+  s.D << D, -(wts.transpose() * D);
+  s.lg.resize(k + 1);
+  s.lg << l, -wts.dot(l) + 0.5;
+  s.ug = Eigen::VectorXd::Constant(k + 1, kInf);
+  return qp;
+}
+
+TEST(OcpIpm, ReportsInfeasibleQpsAsIpoptDoes) {
+  PluginHost host;
+  auto ipopt = host.make_backend("ipopt", Config::map());
+  std::mt19937 rng(23);
+  int max_iterations = 0;
+  for (int c = 0; c < 60; ++c) {
+    const OcpQp qp = c % 2 == 0 ? unreachable_qp(rng) : contradictory_rows_qp(rng);
+    ASSERT_EQ(qp.check(), "");
+    OcpIpm ipm(qp);
+    OcpQpSolution sol;
+    const OcpIpm::Summary r = ipm.solve(qp, &sol);
+    EXPECT_EQ(r.status, OcpIpm::Status::kInfeasible) << "QP " << c << ": " << r.message;
+    max_iterations = std::max(max_iterations, r.iterations);
+    auto nlp = as_nlp(qp);
+    NlpSolution ip;
+    EXPECT_FALSE(ipopt->solve(*nlp, ipopt_options(1e-9), &ip).converged()) << c;
+  }
+  std::printf("OcpIpm: infeasible QPs reported after at most %d iterations\n", max_iterations);
+}
+
+TEST(OcpIpm, SolvesAnUnconstrainedQpInOneNewtonStep) {
+  std::mt19937 rng(29);
+  Sizes z;
+  z.N = 8;
+  const OcpQp qp = testing::random_lq(rng, z);
+  OcpIpm ipm(qp, tight());
+  OcpQpSolution sol;
+  const OcpIpm::Summary r = ipm.solve(qp, &sol);
+  ASSERT_EQ(r.status, OcpIpm::Status::kSolved) << r.message;
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_LT(kkt_violation(qp, sol), 1e-10);
+}
+
+TEST(OcpIpm, RefusesAnInvalidQpAndSaysWhere) {
+  std::mt19937 rng(31);
+  Sizes z;
+  z.N = 3;
+  z.nx_min = 2;
+  OcpQp qp = testing::random_lq(rng, z);
+  qp.stages[2].lbx[1] = 1.0;
+  qp.stages[2].ubx[1] = 0.0;
+  OcpIpm ipm(qp);
+  OcpQpSolution sol;
+  OcpIpm::Summary r = ipm.solve(qp, &sol);
+  EXPECT_EQ(r.status, OcpIpm::Status::kInvalid);
+  EXPECT_NE(r.message.find("stage 2"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("lower"), std::string::npos) << r.message;
+  qp.stages[2].ubx[1] = 2.0;
+  qp.stages[1].Q(0, 0) = std::nan("");
+  r = ipm.solve(qp, &sol);
+  EXPECT_EQ(r.status, OcpIpm::Status::kInvalid);
+  EXPECT_NE(r.message.find("non-finite"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace galileo::ocp

@@ -1,0 +1,155 @@
+#pragma once
+
+// Random stage QPs and their dense assembly, shared by the Riccati and interior-point tests.
+// The dense layout stacks w = (u_0, x_0, u_1, x_1, ..., u_N, x_N) and, for the KKT system,
+// the dynamics multipliers pi_0..pi_{N-1} after it.
+
+#include <Eigen/Core>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "ocp_qp.hpp"
+
+namespace galileo::ocp::testing {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Sizes {
+  int N = 5;
+  int nx_min = 1, nx_max = 6;
+  int nu_min = 0, nu_max = 4;
+  bool eliminate_x0 = false;  ///< nx_0 = 0
+  bool no_last_control = true;  ///< nu_N = 0
+  int ng_max = 0;
+};
+
+inline Eigen::MatrixXd random_matrix(std::mt19937& rng, int rows, int cols) {
+  std::normal_distribution<double> normal;
+  return Eigen::MatrixXd::NullaryExpr(rows, cols, [&] { return normal(rng); });
+}
+
+inline Eigen::MatrixXd random_spd(std::mt19937& rng, int n, double shift = 0.1) {
+  const Eigen::MatrixXd M = random_matrix(rng, n, n);
+  return M * M.transpose() / std::max(n, 1) + shift * Eigen::MatrixXd::Identity(n, n);
+}
+
+/// A random unconstrained stage LQ with a positive definite stage Hessian [R S; S^T Q]
+/// (S != 0), random dynamics scaled to be about stable, and random linear terms.
+inline OcpQp random_lq(std::mt19937& rng, const Sizes& z) {
+  std::uniform_int_distribution<int> nx_d(z.nx_min, z.nx_max), nu_d(z.nu_min, z.nu_max),
+      ng_d(0, z.ng_max);
+  std::vector<int> nx(z.N + 1), nu(z.N + 1), ng(z.N + 1);
+  for (int k = 0; k <= z.N; ++k) {
+    nx[k] = nx_d(rng);
+    nu[k] = nu_d(rng);
+    ng[k] = ng_d(rng);
+  }
+  if (z.eliminate_x0) nx[0] = 0;
+  if (z.no_last_control) nu[z.N] = 0;
+  OcpQp qp;
+  for (int k = 0; k <= z.N; ++k) {
+    const int nn = k < z.N ? nx[k + 1] : 0;
+    OcpQpStage s = OcpQpStage::zero(nx[k], nu[k], nn, ng[k]);
+    const Eigen::MatrixXd H = random_spd(rng, nu[k] + nx[k]);
+    s.R = H.topLeftCorner(nu[k], nu[k]);
+    s.S = H.topRightCorner(nu[k], nx[k]);
+    s.Q = H.bottomRightCorner(nx[k], nx[k]);
+    s.r = random_matrix(rng, nu[k], 1);
+    s.q = random_matrix(rng, nx[k], 1);
+    s.A = random_matrix(rng, nn, nx[k]) / std::sqrt(std::max(nx[k], 1));
+    s.B = random_matrix(rng, nn, nu[k]);
+    s.b = random_matrix(rng, nn, 1);
+    s.C = random_matrix(rng, ng[k], nx[k]);
+    s.D = random_matrix(rng, ng[k], nu[k]);
+    qp.stages.push_back(std::move(s));
+  }
+  return qp;
+}
+
+/// Offsets of each stage's (u, x) in the dense layout, and the total.
+inline std::vector<int> offsets(const OcpQp& qp, int* total) {
+  std::vector<int> off;
+  int n = 0;
+  for (const OcpQpStage& s : qp.stages) {
+    off.push_back(n);
+    n += s.nu() + s.nx();
+  }
+  *total = n;
+  return off;
+}
+
+/// The dense Hessian and gradient of the cost over w.
+inline void dense_cost(const OcpQp& qp, Eigen::MatrixXd* H, Eigen::VectorXd* g) {
+  int n = 0;
+  const std::vector<int> off = offsets(qp, &n);
+  *H = Eigen::MatrixXd::Zero(n, n);
+  *g = Eigen::VectorXd::Zero(n);
+  for (std::size_t k = 0; k < qp.stages.size(); ++k) {
+    const OcpQpStage& s = qp.stages[k];
+    const int o = off[k], nu = s.nu(), nx = s.nx();
+    H->block(o, o, nu, nu) = s.R;
+    H->block(o, o + nu, nu, nx) = s.S;
+    H->block(o + nu, o, nx, nu) = s.S.transpose();
+    H->block(o + nu, o + nu, nx, nx) = s.Q;
+    g->segment(o, nu) = s.r;
+    g->segment(o + nu, nx) = s.q;
+  }
+}
+
+/// The dynamics as dense rows E w = -b: A x_k + B u_k - x_{k+1} = -b_k.
+inline void dense_dynamics(const OcpQp& qp, Eigen::MatrixXd* E, Eigen::VectorXd* rhs) {
+  int n = 0;
+  const std::vector<int> off = offsets(qp, &n);
+  int m = 0;
+  for (int k = 0; k < qp.horizon(); ++k) m += qp.stages[k + 1].nx();
+  *E = Eigen::MatrixXd::Zero(m, n);
+  *rhs = Eigen::VectorXd::Zero(m);
+  int row = 0;
+  for (int k = 0; k < qp.horizon(); ++k) {
+    const OcpQpStage& s = qp.stages[k];
+    const int nn = qp.stages[k + 1].nx();
+    E->block(row, off[k], nn, s.nu()) = s.B;
+    E->block(row, off[k] + s.nu(), nn, s.nx()) = s.A;
+    E->block(row, off[k + 1] + qp.stages[k + 1].nu(), nn, nn) = -Eigen::MatrixXd::Identity(nn, nn);
+    rhs->segment(row, nn) = -s.b;
+    row += nn;
+  }
+}
+
+/// The general rows as dense rows over w.
+inline void dense_rows(const OcpQp& qp, Eigen::MatrixXd* G, Eigen::VectorXd* lo, Eigen::VectorXd* hi) {
+  int n = 0;
+  const std::vector<int> off = offsets(qp, &n);
+  int m = 0;
+  for (const OcpQpStage& s : qp.stages) m += s.ng();
+  *G = Eigen::MatrixXd::Zero(m, n);
+  lo->resize(m);
+  hi->resize(m);
+  int row = 0;
+  for (std::size_t k = 0; k < qp.stages.size(); ++k) {
+    const OcpQpStage& s = qp.stages[k];
+    G->block(row, off[k], s.ng(), s.nu()) = s.D;
+    G->block(row, off[k] + s.nu(), s.ng(), s.nx()) = s.C;
+    lo->segment(row, s.ng()) = s.lg;
+    hi->segment(row, s.ng()) = s.ug;
+    row += s.ng();
+  }
+}
+
+/// Stacks (u, x) of a solution into w.
+inline Eigen::VectorXd stack(const OcpQpSolution& s) {
+  Eigen::Index n = 0;
+  for (std::size_t k = 0; k < s.u.size(); ++k) n += s.u[k].size() + s.x[k].size();
+  Eigen::VectorXd w(n);
+  Eigen::Index o = 0;
+  for (std::size_t k = 0; k < s.u.size(); ++k) {
+    w.segment(o, s.u[k].size()) = s.u[k];
+    o += s.u[k].size();
+    w.segment(o, s.x[k].size()) = s.x[k];
+    o += s.x[k].size();
+  }
+  return w;
+}
+
+}  // namespace galileo::ocp::testing
