@@ -10,10 +10,10 @@ endif()
 
 add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
 if(GALILEO_HAVE_MUJOCO)
-  target_sources(galileo PRIVATE galileo/mpc_command.cpp)
+  target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
 endif()
-target_link_libraries(galileo PRIVATE galileo_core galileo_mpc CLI11::CLI11)
+target_link_libraries(galileo PRIVATE galileo_core galileo_mpc CLI11::CLI11 nlohmann_json::nlohmann_json)
 galileo_warnings(galileo)
 install(TARGETS galileo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -38,3 +38,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATA
 set(GALILEO_SHARE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/share/galileo)
 configure_file(galileo/plot/galileo_plot.py ${GALILEO_SHARE_OUTPUT_DIR}/plot/galileo_plot.py COPYONLY)
 install(FILES galileo/plot/galileo_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/plot)
+
+# `galileo view` inlines share/galileo/viewer/{viewer.html, three.js}; three.js comes from npm
+# (apps/galileo/view/package.json, installed into GALILEO_NPM_DIR by scripts/setup).
+set(GALILEO_NPM_DIR ${PROJECT_BINARY_DIR}/npm CACHE PATH "node_modules of apps/galileo/view/package.json")
+add_custom_target(galileo_viewer_files ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/galileo/view -DNPM_DIR=${GALILEO_NPM_DIR}
+          -DOUT_DIR=${GALILEO_SHARE_OUTPUT_DIR}/viewer -P ${CMAKE_CURRENT_SOURCE_DIR}/galileo/view/copy_assets.cmake
+  COMMENT "Copying the viewer's page and three.js")
+install(DIRECTORY ${GALILEO_SHARE_OUTPUT_DIR}/viewer/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/viewer)

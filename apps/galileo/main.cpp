@@ -15,6 +15,7 @@
 #include "constraint_outputs.hpp"
 #include "mpc_command.hpp"
 #include "plot_command.hpp"
+#include "view_command.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
 #include "galileo/core/plugin_host.hpp"
@@ -172,6 +173,12 @@ int main(int argc, char** argv) {
   mp->add_option("--out", mpc.out, "output folder (default: results/<scenario>)");
   mp->add_flag("--quiet,-q", mpc.quiet, "no live status line");
   mp->add_flag("--plot", mpc.plot, "then plot the outputs into OUT/plots (galileo plot)");
+
+  galileo::app::ViewArgs view;
+  CLI::App* vw = app.add_subcommand("view", "write a self-contained 3-D replay (HTML) of an mpc run");
+  vw->add_option("dir", view.dir, "a galileo mpc --out folder")->required();
+  vw->add_option("--out", view.out, "the HTML file (default: DIR/replay.html)");
+  vw->add_option("--rate", view.rate, "frames per second of simulated time kept from the log (default 50)");
 #endif
 
   try {
@@ -187,6 +194,7 @@ int main(int argc, char** argv) {
     if (b->parsed()) return galileo::app::run_bench(bench);
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) return galileo::app::run_mpc(mpc);
+    if (vw->parsed()) return galileo::app::run_view(view);
 #endif
   } catch (const galileo::Error& e) {
     std::fprintf(stderr, "galileo: error: %s\n", e.what());
