@@ -84,6 +84,16 @@ if(GALILEO_HAVE_MUJOCO)
   galileo_test(apps/galileo_view_test.cpp)
   target_link_libraries(apps_galileo_view_test PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(apps_galileo_view_test galileo galileo_examples galileo_viewer_files)
+  # The replay in headless Chromium; it skips (77) only where Chromium is missing or cannot start.
+  find_program(GALILEO_NODE node)
+  if(NOT GALILEO_NODE)
+    set(GALILEO_NODE node)
+  endif()
+  add_test(NAME Browser.ViewerReplay
+    COMMAND ${GALILEO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_browser_test.mjs $<TARGET_FILE:galileo>
+            ${PROJECT_SOURCE_DIR}/examples/scenarios/go1_trot_turn.yaml ${GALILEO_NPM_DIR}
+            ${PROJECT_BINARY_DIR}/tests/viewer_browser_scratch)
+  set_tests_properties(Browser.ViewerReplay PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
 galileo_test(backends/ipopt_backend_test.cpp)
 
