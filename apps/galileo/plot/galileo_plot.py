@@ -159,9 +159,7 @@ def short_name(term):
     return f"{kind} ({parts[0]}:{parts[1]})" if len(parts) >= 2 else kind
 
 
-def plot_constraints(plt, path):
-    c = columns(path, text_columns=("constraint",))
-    require(c, path, ("t", "constraint", "row", "value", "lower", "upper"), "not a galileo solve constraints.csv")
+def plot_constraints(plt, c):
     # A panel per term and row; a schedule's terms (one per phase) share theirs, each phase's
     # points against that phase's bounds.
     panels = {}
@@ -192,7 +190,8 @@ def plot_constraints(plt, path):
     return fig
 
 
-def plot_solve(plt, run_dir, out_dir, formats, written):
+def solve_figures(run_dir):
+    """The figures of a solve folder, as (name, draw(plt) -> figure), its files read and checked."""
     coll = columns(os.path.join(run_dir, "trajectory.csv"))
     require(coll, os.path.join(run_dir, "trajectory.csv"), ("phase", "t"), "not a galileo solve trajectory")
     dense_path = os.path.join(run_dir, "trajectory_dense.csv")
@@ -209,15 +208,17 @@ def plot_solve(plt, run_dir, out_dir, formats, written):
         kinds = {c: k for (_, c), (k, _, _) in bounds.items()}
         groups = [("states", [n for n in names if kinds.get(n) == "state"]),
                   ("controls", [n for n in names if kinds.get(n) == "control"])]
-    for stem, group in groups:
-        if group:
-            fig = plot_variables(plt, group[:MAX_PANELS], coll, dense, bounds, f"{problem}: {stem}")
-            save(plt, fig, out_dir, stem, formats, written)
+    figures = [(stem, lambda plt, g=group, stem=stem: plot_variables(plt, g[:MAX_PANELS], coll, dense, bounds,
+                                                                   f"{problem}: {stem}"))
+               for stem, group in groups if group]
     cpath = os.path.join(run_dir, "constraints.csv")
     if os.path.exists(cpath):
-        _, rows = read_csv(cpath)
-        if rows:
-            save(plt, plot_constraints(plt, cpath), out_dir, "constraints", formats, written)
+        c = columns(cpath, text_columns=("constraint",))
+        require(c, cpath, ("phase", "t", "constraint", "row", "value", "lower", "upper"),
+                "not a galileo solve constraints.csv")
+        if c["t"]:
+            figures.append(("constraints", lambda plt: plot_constraints(plt, c)))
+    return figures
 
 
 # ---- galileo mpc --out ----
@@ -346,7 +347,8 @@ def load_json(path):
         raise BadInput(f"{path}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
 
 
-def plot_mpc(plt, run_dir, out_dir, formats, written):
+def mpc_figures(run_dir):
+    """The figures of an mpc folder, as (name, draw(plt) -> figure), its files read and checked."""
     path = os.path.join(run_dir, "log.csv")
     log = columns(path, text_columns=("stance", "contact"))
     require(log, path, ("t", "base_z", "qw", "qx", "qy", "qz", "vx", "vy", "wx", "wy", "wz", "plan_base_z",
@@ -357,11 +359,14 @@ def plot_mpc(plt, run_dir, out_dir, formats, written):
     summary = load_json(summary_path) if os.path.exists(summary_path) else {}
     name = summary.get("scenario") or os.path.basename(os.path.abspath(run_dir))
     feet = feet_of(list(log))
-    save(plt, plot_base(plt, log, name), out_dir, "base", formats, written)
+    for foot in feet:
+        require(log, path, [f"{p}{foot}_{a}" for p in ("", "plan_") for a in ("x", "y", "z")], "not a galileo mpc log")
+    figures = [("base", lambda plt: plot_base(plt, log, name))]
     if feet:
-        save(plt, plot_forces(plt, log, feet, name), out_dir, "forces", formats, written)
-        save(plt, plot_feet(plt, log, feet, name), out_dir, "feet", formats, written)
-    save(plt, plot_timing(plt, log, summary, name), out_dir, "timing", formats, written)
+        figures.append(("forces", lambda plt: plot_forces(plt, log, feet, name)))
+        figures.append(("feet", lambda plt: plot_feet(plt, log, feet, name)))
+    figures.append(("timing", lambda plt: plot_timing(plt, log, summary, name)))
+    return figures
 
 
 def main(argv):
@@ -370,18 +375,9 @@ def main(argv):
     parser.add_argument("--out", help="where the figures go (default: DIR/plots)")
     parser.add_argument("--format", default="svg,png", help="comma-separated: svg, png, pdf (default svg,png)")
     args = parser.parse_args(argv)
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as e:
-        if not os.environ.get("GALILEO_PLOT_QUIET_PROBE"):
-            print(f"galileo plot: error: matplotlib cannot be imported by {sys.executable}: {e}"
-                  " (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
-        return EXIT_NO_MATPLOTLIB
-    matplotlib.rcParams["svg.hashsalt"] = "galileo"  # the same figure gives the same file
     formats = [f.strip() for f in args.format.split(",") if f.strip()]
     try:
+        # Everything read and checked before matplotlib loads, which takes most of a second.
         for f in formats:
             if f not in ("svg", "png", "pdf"):
                 raise BadInput(f"--format: unknown format '{f}' (svg, png or pdf)")
@@ -393,19 +389,29 @@ def main(argv):
         if not (is_solve or is_mpc):
             raise BadInput(f"'{run_dir}' holds no known outputs: expected trajectory.csv (galileo solve --out)"
                            " or log.csv (galileo mpc --out)")
-        out_dir = args.out or os.path.join(run_dir, "plots")
-        try:
-            os.makedirs(out_dir, exist_ok=True)
-        except OSError as e:
-            raise BadInput(f"output folder '{out_dir}' cannot be created: {e.strerror}") from None
-        written = []
-        if is_solve:
-            plot_solve(plt, run_dir, out_dir, formats, written)
-        if is_mpc:
-            plot_mpc(plt, run_dir, out_dir, formats, written)
+        figures = (solve_figures(run_dir) if is_solve else []) + (mpc_figures(run_dir) if is_mpc else [])
     except BadInput as e:
         print(f"galileo plot: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        if not os.environ.get("GALILEO_PLOT_QUIET_PROBE"):
+            print(f"galileo plot: error: matplotlib cannot be imported by {sys.executable}: {e}"
+                  " (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
+        return EXIT_NO_MATPLOTLIB
+    matplotlib.rcParams["svg.hashsalt"] = "galileo"  # the same figure gives the same file
+    out_dir = args.out or os.path.join(run_dir, "plots")
+    try:
+        os.makedirs(out_dir, exist_ok=True)
+    except OSError as e:
+        print(f"galileo plot: error: output folder '{out_dir}' cannot be created: {e.strerror}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    written = []
+    for stem, draw in figures:
+        save(plt, draw(plt), out_dir, stem, formats, written)
     for path in written:
         print(f"wrote {path}")
     return 0
