@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <unordered_map>
 #include <utility>
 
 namespace galileo {
@@ -14,21 +14,41 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : ForwardingNlp(wrapped) {
   // Entries of each residual row, then every pair of them (lower triangle) is one product.
   std::vector<std::vector<int>> by_row(inner().num_residuals());
   for (int k = 0; k < nnz; ++k) by_row[r[k]].push_back(k);
-  std::map<std::pair<int, int>, int> index;
-  for (const auto& entries : by_row) {
-    for (int a : entries) {
-      for (int b : entries) {
-        if (c[a] < c[b]) continue;
-        const auto key = std::make_pair(c[a], c[b]);
+  // Rows of one collocation point share their columns: the Hessian entries of each run of
+  // rows with equal columns are looked up once, not once per row (the MPC rebuilds this
+  // structure every cycle).
+  std::unordered_map<long long, int> index;
+  std::vector<int> pair_index;  // per (i, j) of the current run's columns, -1 below the diagonal
+  for (std::size_t row = 0; row < by_row.size();) {
+    const std::vector<int>& first = by_row[row];
+    auto same_columns = [&](const std::vector<int>& e) {
+      if (e.size() != first.size()) return false;
+      for (std::size_t i = 0; i < e.size(); ++i)
+        if (c[e[i]] != c[first[i]]) return false;
+      return true;
+    };
+    std::size_t end = row + 1;
+    while (end < by_row.size() && same_columns(by_row[end])) ++end;
+    const std::size_t s = first.size();
+    pair_index.assign(s * s, -1);
+    for (std::size_t i = 0; i < s; ++i) {
+      for (std::size_t j = 0; j < s; ++j) {
+        if (c[first[i]] < c[first[j]]) continue;
+        const long long key = (static_cast<long long>(c[first[i]]) << 32) | static_cast<unsigned>(c[first[j]]);
         auto it = index.find(key);
         if (it == index.end()) {
           it = index.emplace(key, static_cast<int>(rows_.size())).first;
-          rows_.push_back(c[a]);
-          cols_.push_back(c[b]);
+          rows_.push_back(c[first[i]]);
+          cols_.push_back(c[first[j]]);
         }
-        products_.push_back({it->second, a, b});
+        pair_index[i * s + j] = it->second;
       }
     }
+    for (std::size_t r = row; r < end; ++r)
+      for (std::size_t i = 0; i < s; ++i)
+        for (std::size_t j = 0; j < s; ++j)
+          if (pair_index[i * s + j] >= 0) products_.push_back({pair_index[i * s + j], by_row[r][i], by_row[r][j]});
+    row = end;
   }
   jac_.resize(nnz);
   res_.resize(inner().num_residuals());
