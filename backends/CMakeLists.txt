@@ -21,11 +21,14 @@ else()
   message(WARNING "Ceres not found: the ceres backend is not built")
 endif()
 
-# The structure-exploiting QP pieces of the ocp_sqp backend (issue 9): the stage QP, its
-# Riccati recursion and the interior-point solver. Static and PIC so that the plugin and
-# the tests share them.
-add_library(galileo_ocp_qp STATIC ocp_sqp/ocp_qp.cpp ocp_sqp/riccati.cpp ocp_sqp/ocp_ipm.cpp)
+# The structure-exploiting pieces of the ocp_sqp backend: the stage QP, its Riccati
+# recursion, the interior-point solver and the condensing of an Nlp's stages into it. Static
+# and PIC so that the plugin and the tests share them.
+add_library(galileo_ocp_qp STATIC ocp_sqp/ocp_qp.cpp ocp_sqp/riccati.cpp ocp_sqp/ocp_ipm.cpp
+                                  ocp_sqp/stage_condenser.cpp)
 set_target_properties(galileo_ocp_qp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(galileo_ocp_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ocp_sqp)
-target_link_libraries(galileo_ocp_qp PUBLIC Eigen3::Eigen)
+target_link_libraries(galileo_ocp_qp PUBLIC Eigen3::Eigen galileo_core)
 galileo_warnings(galileo_ocp_qp)
+galileo_add_plugin(galileo_backend_ocp_sqp SOURCES ocp_sqp/ocp_sqp_backend.cpp LINK galileo_ocp_qp)
+galileo_warnings(galileo_backend_ocp_sqp)

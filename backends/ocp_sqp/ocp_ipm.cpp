@@ -49,6 +49,8 @@ OcpIpm::OcpIpm(const OcpQp& qp, Options options)
                     &s.w, &s.dv, &s.dtl, &s.dtu, &s.dll, &s.dlu})
       v->resize(nc);
     s.rg.resize(nz);
+    s.SD.resize(s.ng, s.nu);
+    s.SC.resize(s.ng, s.nx);
     s.gbar.resize(nz);
   }
   step_.resize(qp);
@@ -206,6 +208,18 @@ void OcpIpm::refine(const OcpQp& qp) {
   }
 }
 
+// A downhill step from a near-singular or regularized system, unblocked and enormous against
+// the iterate: no curvature along a feasible ray.
+bool OcpIpm::unbounded_ray(const OcpQp& qp, const OcpQpSolution& z) const {
+  double step = 0.0, size = 0.0, slope = 0.0;
+  for (int k = 0; k <= qp.horizon(); ++k) {
+    step = std::max({step, inf_norm(step_.u[k]), inf_norm(step_.x[k])});
+    size = std::max({size, inf_norm(z.u[k]), inf_norm(z.x[k])});
+    slope += st_[k].rg.head(st_[k].nu).dot(step_.u[k]) + st_[k].rg.tail(st_[k].nx).dot(step_.x[k]);
+  }
+  return slope < 0.0 && step > options_.unbounded_step * (1.0 + size);
+}
+
 OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
   Summary sum;
   if (std::string e = qp.check(); !e.empty()) {
@@ -300,18 +314,21 @@ OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
     }
 
     for (int k = 0; k <= N; ++k) {
-      const OcpQpStage& q = qp.stages[k];
       Stage& s = st_[k];
       const int nu = s.nu, nx = s.nx, ng = s.ng;
       Hbar_[k] = s.H;
       s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
              s.me / options_.equality_regularization;
       Hbar_[k].diagonal() += s.dv.head(nu + nx);
+      // [D C]^T Sigma [D C] by dense products: the condensed rows are dense enough that
+      // BLAS-3 beats a sparse loop (measured on the Go1's MPC stages).
       if (ng > 0) {
-        const auto sig = s.dv.tail(ng).asDiagonal();
-        Hbar_[k].topLeftCorner(nu, nu).noalias() += q.D.transpose() * sig * q.D;
-        Hbar_[k].topRightCorner(nu, nx).noalias() += q.D.transpose() * sig * q.C;
-        Hbar_[k].bottomRightCorner(nx, nx).noalias() += q.C.transpose() * sig * q.C;
+        const OcpQpStage& q = qp.stages[k];
+        s.SD = s.dv.tail(ng).asDiagonal() * q.D;
+        s.SC = s.dv.tail(ng).asDiagonal() * q.C;
+        Hbar_[k].topLeftCorner(nu, nu).noalias() += q.D.transpose() * s.SD;
+        Hbar_[k].topRightCorner(nu, nx).noalias() += q.D.transpose() * s.SC;
+        Hbar_[k].bottomRightCorner(nx, nx).noalias() += q.C.transpose() * s.SC;
         Hbar_[k].bottomLeftCorner(nx, nu) = Hbar_[k].topRightCorner(nu, nx).transpose();
       }
     }
@@ -339,6 +356,11 @@ OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
     // Sigma = lambda / t and costs the recursion its accuracy on the other rows.
     direction(qp, std::max(std::min(sigma, 1.0) * mu, 0.1 * options_.tol_complementarity), true);
     const double a_max = max_step();
+    // A full step satisfies the linear rows, so the ray starts from a feasible point.
+    if (f.status != Riccati::Status::kOk && a_max >= 1.0 && unbounded_ray(qp, *z)) {
+      sum.status = Status::kUnbounded;
+      break;
+    }
     if (a_max < options_.min_step) {
       // Blocked while the rows are still violated: the symptom of an infeasible QP.
       sum.status = feasible ? Status::kMinStep : Status::kInfeasible;
@@ -388,6 +410,8 @@ std::string OcpIpm::to_string(Status s) {
       return "infeasible";
     case Status::kSingular:
       return "singular";
+    case Status::kUnbounded:
+      return "unbounded";
     case Status::kNumerical:
       return "numerical_error";
     case Status::kInvalid:

@@ -33,6 +33,9 @@ class OcpIpm {
     double divergence_multiplier = 1e10;
     /// At the iteration limit, rows still violated and a multiplier above this: infeasible.
     double infeasible_multiplier = 1e6;
+    /// An unblocked (full), downhill Newton step of a near-singular or regularized system
+    /// longer than this times (1 + |z|): unbounded (no curvature along a feasible ray).
+    double unbounded_step = 1e6;
     /// Rows with equal bounds are equalities with one multiplier y, regularized as in the
     /// proximal method of multipliers: V dz - delta dy = -(V z - bound). Their Sigma stays
     /// 1 / delta (a pair of one-sided rows would drive it to infinity and take the
@@ -48,6 +51,7 @@ class OcpIpm {
     kMinStep,      ///< the step to the boundary became too short
     kInfeasible,   ///< multipliers diverged while the constraints stayed violated
     kSingular,     ///< the Riccati recursion failed even with regularization
+    kUnbounded,    ///< a feasible downhill ray without curvature (Options::unbounded_step)
     kNumerical,    ///< a non-finite number appeared
     kInvalid,      ///< the QP was refused (OcpQp::check)
   };
@@ -82,6 +86,7 @@ class OcpIpm {
     Eigen::VectorXd v, tl, tu, ll, lu;  // row values, slacks, multipliers
     Eigen::VectorXd rl, ru, rg, gbar, w, dv, dtl, dtu, dll, dlu;
     Eigen::VectorXd rb;               // dynamics residual to the next stage
+    Eigen::MatrixXd SD, SC;           // Sigma D, Sigma C of the general rows
   };
 
   void residuals(const OcpQp& qp, const OcpQpSolution& s);
@@ -93,6 +98,7 @@ class OcpIpm {
   // with_correction: Mehrotra's second-order term from the last affine step).
   void direction(const OcpQp& qp, double sigma_mu, bool with_correction);
   void refine(const OcpQp& qp);
+  bool unbounded_ray(const OcpQp& qp, const OcpQpSolution& z) const;
   double max_step() const;
   double complementarity_after(double alpha) const;
   double complementarity() const;

@@ -1158,6 +1158,56 @@ bool LgrTranscription::residual_jacobian(const double* x, double* values) {
   return true;
 }
 
+bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not) const {
+  out->stages.clear();
+  for (const PhaseData& pd : impl_->P) {
+    std::string reason;
+    if (pd.T_index >= 0) reason = "its duration is free";
+    else if (pd.du != pd.d) reason = "its control_degree is below its degree";
+    else if (pd.ambient) reason = "it is normalized";
+    if (!reason.empty()) {
+      *why_not = pd.label + " has no stage structure: " + reason;
+      out->stages.clear();
+      return false;
+    }
+  }
+  auto node = [](const PhaseData& pd, int g) {
+    std::vector<int> v(pd.nv);
+    for (int i = 0; i < pd.nv; ++i) v[i] = pd.state_var[g] + i;
+    return v;
+  };
+  const int np = static_cast<int>(impl_->P.size());
+  std::vector<int> segment_stage;  // first stage of each phase
+  for (int p = 0; p < np; ++p) {
+    const PhaseData& pd = impl_->P[p];
+    segment_stage.push_back(static_cast<int>(out->stages.size()));
+    for (int k = 0; k < pd.N; ++k) {
+      StageStructure::Stage st;
+      st.state = node(pd, k * pd.d);
+      for (int i = 1; i <= pd.du; ++i)
+        for (int c = 0; c < pd.nu; ++c) st.controls.push_back(pd.control_var[k * pd.du + i] + c);
+      for (int i = 1; i < pd.d; ++i)
+        for (int v : node(pd, k * pd.d + i)) st.interior.push_back(v);
+      out->stages.push_back(std::move(st));
+    }
+    StageStructure::Stage end;
+    end.state = node(pd, pd.N * pd.d);
+    out->stages.push_back(std::move(end));
+  }
+  // Transition rows: the defects of each collocation block, and the linkages.
+  for (const Block& b : impl_->blocks) {
+    const PhaseData& pd = impl_->P[b.phase];
+    if (b.kind == BlockKind::kCollocation) {
+      auto& t = out->stages[segment_stage[b.phase] + b.segment].transition;
+      t.insert(t.end(), b.row.begin(), b.row.begin() + pd.nv);
+    } else if (b.kind == BlockKind::kLinkage) {
+      auto& t = out->stages[segment_stage[b.phase] + pd.N].transition;
+      t.insert(t.end(), b.row.begin(), b.row.end());
+    }
+  }
+  return true;
+}
+
 std::string LgrTranscription::failure_message() const { return impl_->failure; }
 
 std::string LgrTranscription::variable_name(int i) const {

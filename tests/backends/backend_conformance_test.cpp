@@ -50,6 +50,15 @@ const std::map<std::string, std::map<std::string, Expectation>> kExpected = {
       {"bryson_denham", {SolverStatus::kSuccess, 1e-6}},
       {"infeasible", {SolverStatus::kInfeasible, 0}},
       {"unbounded", {SolverStatus::kUnbounded, 0}}}},
+    {"ocp_sqp",  // the problems without a stage structure are one dense stage
+     {{"linear_program", {SolverStatus::kSuccess, 1e-8}},
+      {"convex_qp", {SolverStatus::kSuccess, 1e-8}},
+      {"hs071", {SolverStatus::kSuccess, 1e-8}},
+      {"bounded_least_squares", {SolverStatus::kSuccess, 1e-8}},
+      {"brachistochrone", {SolverStatus::kSuccess, 1e-8}},
+      {"bryson_denham", {SolverStatus::kSuccess, 1e-8}},
+      {"infeasible", {SolverStatus::kInfeasible, 0}},
+      {"unbounded", {SolverStatus::kUnbounded, 0}}}},
 };
 
 struct Case {
@@ -60,7 +69,7 @@ struct Case {
 
 std::vector<Case> all_cases() {
   std::vector<Case> out;
-  for (const char* b : {"ipopt", "nlopt", "ceres"})
+  for (const char* b : {"ipopt", "nlopt", "ceres", "ocp_sqp"})
     for (const char* p : {"linear_program", "convex_qp", "hs071", "bounded_least_squares",
                           "brachistochrone", "bryson_denham", "infeasible", "unbounded"})
       out.push_back({b, p});

@@ -100,7 +100,10 @@ TEST(GaussNewton, BackendsWithTheirOwnCurvatureRefuseTheOtherStrategies) {
       o.hessian = h;
       std::string why;
       const bool ok = backend->validate(o, &why);
-      EXPECT_EQ(ok, name == "ipopt") << name << ", " << to_string(h) << ": " << why;
+      // Ipopt has both; ocp_sqp takes the Gauss-Newton matrix as its Hessian, the others
+      // build their own curvature.
+      const bool accepts = name == "ipopt" || (name == "ocp_sqp" && h == HessianStrategy::kGaussNewton);
+      EXPECT_EQ(ok, accepts) << name << ", " << to_string(h) << ": " << why;
       if (!ok) EXPECT_NE(why.find(to_string(h)), std::string::npos) << why;
     }
     ++checked;

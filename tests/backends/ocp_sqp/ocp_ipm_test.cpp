@@ -328,6 +328,31 @@ TEST(OcpIpm, SolvesAnUnconstrainedQpInOneNewtonStep) {
   EXPECT_LT(kkt_violation(qp, sol), 1e-10);
 }
 
+TEST(OcpIpm, ReportsAQpUnboundedAlongAFeasibleRay) {
+  // Stage 1's second control costs nothing quadratically, falls linearly and moves nothing:
+  // the cost decreases without limit along it; a lower bound on it makes the QP bounded.
+  std::mt19937 rng(37);
+  Sizes z;
+  z.N = 3;
+  z.nu_min = 2;
+  OcpQp qp = testing::random_lq(rng, z);
+  OcpQpStage& s = qp.stages[1];
+  s.R.row(1).setZero();
+  s.R.col(1).setZero();
+  s.S.row(1).setZero();
+  s.B.col(1).setZero();
+  s.r[1] = -1.0;
+  s.ubu[1] = 5.0;
+  OcpIpm ipm(qp);
+  OcpQpSolution sol;
+  OcpIpm::Summary r = ipm.solve(qp, &sol);
+  EXPECT_EQ(r.status, OcpIpm::Status::kSolved) << r.message;  // bounded above: u = 5
+  EXPECT_NEAR(sol.u[1][1], 5.0, 1e-6);
+  qp.stages[1].ubu[1] = kInf;
+  r = ipm.solve(qp, &sol);
+  EXPECT_EQ(r.status, OcpIpm::Status::kUnbounded) << r.message;
+}
+
 TEST(OcpIpm, RefusesAnInvalidQpAndSaysWhere) {
   std::mt19937 rng(31);
   Sizes z;

@@ -8,6 +8,20 @@
 
 namespace galileo {
 
+/// The time structure of an Nlp, for backends that exploit it (ocp_sqp); others ignore it.
+/// Stages come in time order. Stage k owns its `state` variables (a knot), its `controls` and
+/// `interior` variables (a segment's collocation states); its `transition` rows, as many as
+/// its interior variables plus stage k+1's state, determine both from the stage's state and
+/// controls (a segment's collocation defects, or the linkage into the next phase). The last
+/// stage has no transition. Every other row, objective term and Hessian entry involves the
+/// variables of one stage and at most the next stage's state.
+struct StageStructure {
+  struct Stage {
+    std::vector<int> state, controls, interior, transition;
+  };
+  std::vector<Stage> stages;
+};
+
 /// A backend-neutral sparse nonlinear program (what a transcription hands to a solver):
 ///
 ///   minimize f(x)  subject to  x_L <= x <= x_U,  g_L <= g(x) <= g_U,
@@ -54,6 +68,12 @@ class GALILEO_API Nlp {
   virtual void residual_jacobian_structure(int* rows, int* cols) const {}
   virtual bool residual_jacobian(const double* x, double* values) { return false; }
 
+  /// The stage structure, if the NLP has one; else false and why not in *why_not.
+  virtual bool stage_structure(StageStructure* out, std::string* why_not) const {
+    *why_not = "this NLP does not describe its stages";
+    return false;
+  }
+
   virtual std::string failure_message() const { return {}; }
   /// Names for diagnostics, e.g. "descent.state[3].v".
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
@@ -90,6 +110,9 @@ class GALILEO_API ForwardingNlp : public Nlp {
     inner_.residual_jacobian_structure(r, c);
   }
   bool residual_jacobian(const double* x, double* v) override { return inner_.residual_jacobian(x, v); }
+  bool stage_structure(StageStructure* out, std::string* why_not) const override {
+    return inner_.stage_structure(out, why_not);
+  }
   std::string failure_message() const override { return inner_.failure_message(); }
   std::string variable_name(int i) const override { return inner_.variable_name(i); }
   std::string constraint_name(int j) const override { return inner_.constraint_name(j); }

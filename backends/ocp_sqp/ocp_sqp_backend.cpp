@@ -1,0 +1,391 @@
+// ocp_sqp: sequential quadratic programming on NLPs with a stage structure (an LGR
+// transcription with fixed durations and control_degree = degree; any other NLP is one
+// dense stage, which is correct but only fast when small). Each iteration condenses
+// the linearized NLP stage by stage (stage_condenser.hpp) and solves the stage QP with the
+// Riccati-based interior-point method (ocp_ipm.hpp); an l1 merit function with Armijo
+// backtracking globalizes the step [Nocedal & Wright, 2nd ed., section 18.3].
+//
+// The Hessian is the Nlp's: exact (with the QP's multipliers), or Gauss-Newton when the
+// options ask for it (solve_problem wraps the Nlp). limited-memory is refused.
+//
+// backend_options (all optional; anything else is refused):
+//   qp_max_iterations   interior-point iterations per QP (default 50)
+//   qp_tolerance        the QP's stationarity, feasibility and complementarity tolerance
+//                       (default: a tenth of the SQP's tolerances)
+//   armijo              sufficient-decrease factor (default 1e-4)
+//   min_step            smallest line-search step before the step is taken anyway (1e-4)
+//
+// Convergence: the NLP's constraint violation below constraint_tolerance and its
+// stationarity |grad f + J^T lambda + bound multipliers|_inf below tolerance, scaled like
+// Ipopt's by max(1, mean |multiplier| / 100).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <galileo/plugin/plugin.hpp>
+#include <memory>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "galileo/core/backend.hpp"
+#include "galileo/core/error.hpp"
+#include "ocp_ipm.hpp"
+#include "stage_condenser.hpp"
+
+namespace {
+
+using galileo::Config;
+using galileo::IterationInfo;
+using galileo::Nlp;
+using galileo::NlpSolution;
+using galileo::SolverOptions;
+using galileo::SolverStatus;
+using galileo::SolverSummary;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kInconsistentMultiplier = 1e5;
+constexpr double kInexactQpStationarity = 1e-6;
+
+struct SqpSettings {
+  int qp_max_iterations = 50;
+  double qp_tolerance = 0.0;  // 0: a tenth of the SQP's
+  double armijo = 1e-4;
+  double min_step = 1e-4;
+};
+
+bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
+  if (!o.is_valid(error)) return false;
+  if (o.hessian == galileo::HessianStrategy::kLimitedMemory) {
+    *error = "ocp_sqp has no limited-memory Hessian (use exact or gauss-newton)";
+    return false;
+  }
+  const Config& bo = o.backend_options;
+  if (bo.is_null()) return true;
+  if (!bo.is_map()) {
+    *error = "backend_options must be a map";
+    return false;
+  }
+  const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo", "min_step"};
+  try {
+    for (const std::string& key : bo.keys()) {
+      const Config& v = *bo.find(key);
+      if (key == "qp_max_iterations") {
+        s->qp_max_iterations = v.as_int();
+        if (s->qp_max_iterations < 1) v.fail("qp_max_iterations must be at least 1");
+      } else if (key == "qp_tolerance") {
+        s->qp_tolerance = v.as_double();
+        if (!(s->qp_tolerance > 0)) v.fail("qp_tolerance must be positive");
+      } else if (key == "armijo") {
+        s->armijo = v.as_double();
+        if (!(s->armijo > 0 && s->armijo < 0.5)) v.fail("armijo must be in (0, 0.5)");
+      } else if (key == "min_step") {
+        s->min_step = v.as_double();
+        if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
+      } else {
+        v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
+               " (known: qp_max_iterations, qp_tolerance, armijo, min_step)");
+      }
+    }
+  } catch (const galileo::Error& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
+// An exact Hessian may be indefinite: each stage block [R S; S^T Q] that is not positive
+// definite gets its eigenvalues projected onto [eps, inf) (acados' "project"), which keeps
+// the QP convex and the step a descent direction of the merit function.
+void convexify(galileo::ocp::OcpQp* qp) {
+  for (galileo::ocp::OcpQpStage& s : qp->stages) {
+    const int nu = s.nu(), nx = s.nx(), nz = nu + nx;
+    if (nz == 0) continue;
+    Eigen::MatrixXd M(nz, nz);
+    M.topLeftCorner(nu, nu) = s.R;
+    M.topRightCorner(nu, nx) = s.S;
+    M.bottomLeftCorner(nx, nu) = s.S.transpose();
+    M.bottomRightCorner(nx, nx) = s.Q;
+    const double eps = 1e-8 * std::max(1.0, M.diagonal().cwiseAbs().maxCoeff());
+    Eigen::LLT<Eigen::MatrixXd> llt(M);
+    if (llt.info() == Eigen::Success && (llt.matrixLLT().diagonal().array().square() > eps).all()) continue;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
+    const Eigen::VectorXd lam = es.eigenvalues().cwiseMax(eps);
+    M = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
+    s.R = M.topLeftCorner(nu, nu);
+    s.S = M.topRightCorner(nu, nx);
+    s.Q = M.bottomRightCorner(nx, nx);
+  }
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+class Sqp {
+ public:
+  Sqp(galileo::TimedNlp& nlp, const SolverOptions& o, const SqpSettings& s)
+      : nlp_(nlp), o_(o), s_(s), n_(nlp.num_variables()), m_(nlp.num_constraints()) {
+    xl_.resize(n_);
+    xu_.resize(n_);
+    gl_.resize(m_);
+    gu_.resize(m_);
+    nlp.bounds(xl_.data(), xu_.data(), gl_.data(), gu_.data());
+    jr_.resize(nlp.jacobian_nonzeros());
+    jc_.resize(jr_.size());
+    nlp.jacobian_structure(jr_.data(), jc_.data());
+  }
+
+  SolverStatus run(galileo::ocp::StageCondenser& cond, std::string* message) {
+    const Clock::time_point start = Clock::now();
+    x_.resize(n_);
+    nlp_.initial_point(x_.data());
+    for (int i = 0; i < n_; ++i) x_[i] = std::min(std::max(x_[i], xl_[i]), xu_[i]);
+    std::vector<double> grad(n_), g(m_), jac(jr_.size()), hess(nlp_.hessian_nonzeros());
+    std::vector<double> dx(n_), lam_new(m_), blam_new(n_), x_try(n_), g_try(m_);
+    lambda_.assign(m_, 0.0);
+    bound_lambda_.assign(n_, 0.0);
+    galileo::ocp::OcpQp qp;
+    galileo::ocp::OcpQpSolution qs;
+    std::unique_ptr<galileo::ocp::OcpIpm> ipm;
+    double penalty = 1.0, alpha = 0.0;
+    for (iterations_ = 0;; ++iterations_) {
+      double f = 0.0;
+      if (!nlp_.objective(x_.data(), &f) || !nlp_.gradient(x_.data(), grad.data()) ||
+          !nlp_.constraints(x_.data(), g.data()) || !nlp_.jacobian(x_.data(), jac.data())) {
+        *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
+                   nlp_.failure_message();
+        return SolverStatus::kEvaluationError;
+      }
+      const double viol = violation(g.data(), false);
+      const double stat = stationarity(grad, jac);
+      if (o_.on_iteration) {
+        const IterationInfo info{iterations_, f, viol, stat, std::nan(""), alpha, seconds_since(start)};
+        if (!o_.on_iteration(info)) {
+          *message = "stopped by the iteration callback";
+          return SolverStatus::kInterrupted;
+        }
+      }
+      if (iterations_ > 0 && viol <= o_.constraint_tolerance && stat <= o_.tolerance * dual_scale()) {
+        *message = "converged: stationarity " + fmt(stat) + ", constraint violation " + fmt(viol);
+        return SolverStatus::kSuccess;
+      }
+      if (o_.interrupt != nullptr && o_.interrupt->load()) {
+        *message = "interrupted";
+        return SolverStatus::kInterrupted;
+      }
+      if (seconds_since(start) > o_.time_limit_s) {
+        *message = "time limit reached";
+        return SolverStatus::kTimeLimit;
+      }
+      if (iterations_ >= o_.max_iterations) {
+        *message = "iteration limit reached (stationarity " + fmt(stat) + ", violation " + fmt(viol) + ")";
+        return SolverStatus::kMaxIterations;
+      }
+      if (!nlp_.hessian(x_.data(), 1.0, lambda_.data(), hess.data())) {
+        *message = "the Hessian failed at iteration " + std::to_string(iterations_) + ": " +
+                   nlp_.failure_message();
+        return SolverStatus::kEvaluationError;
+      }
+      std::string why;
+      if (!cond.condense(x_.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why)) {
+        *message = why;
+        return SolverStatus::kNumericalError;
+      }
+      if (!ipm) {
+        galileo::ocp::OcpIpm::Options io;
+        io.max_iterations = s_.qp_max_iterations;
+        const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
+        io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
+        ipm = std::make_unique<galileo::ocp::OcpIpm>(qp, io);
+      }
+      galileo::ocp::OcpIpm::Summary qr = ipm->solve(qp, &qs);
+      qp_iterations_ += qr.iterations;
+      // An exact Hessian whose QP needed regularization or failed is not convex on the
+      // constraints' null space: solve again on the convexified stage blocks.
+      using QpStatus = galileo::ocp::OcpIpm::Status;
+      const bool qp_verdict = qr.status == QpStatus::kUnbounded || qr.status == QpStatus::kInfeasible;
+      if (o_.hessian == galileo::HessianStrategy::kExact && !qp_verdict &&
+          (qr.regularized || qr.status != QpStatus::kSolved)) {
+        convexify(&qp);
+        ++convexified_;
+        qr = ipm->solve(qp, &qs);
+        qp_iterations_ += qr.iterations;
+      }
+      // A QP stopped at its limit with feasible rows and a small stationarity residual still
+      // gives a usable step: SQP tolerates inexact subproblems.
+      const bool usable = (qr.status == QpStatus::kMaxIterations || qr.status == QpStatus::kMinStep) &&
+                          qr.res_dynamics <= o_.constraint_tolerance &&
+                          qr.res_rows <= o_.constraint_tolerance &&
+                          qr.res_stationarity <= kInexactQpStationarity;
+      if (usable) ++inexact_qps_;
+      if (qr.status != QpStatus::kSolved && !usable) {
+        *message = "the QP of iteration " + std::to_string(iterations_) + " failed: " + qr.message;
+        if (qr.status == QpStatus::kUnbounded) return SolverStatus::kUnbounded;
+        if (qr.status == QpStatus::kInfeasible) return SolverStatus::kInfeasible;
+        // Multipliers this large at a QP that cannot be solved: its linearized constraints
+        // are (nearly) inconsistent, the symptom of an infeasible NLP near x.
+        if (qr.max_multiplier > kInconsistentMultiplier) {
+          *message += "; the constraints are nearly inconsistent here: the problem may be infeasible";
+          return SolverStatus::kInfeasible;
+        }
+        return SolverStatus::kNumericalError;
+      }
+      cond.expand(qp, qs, dx.data(), lam_new.data(), blam_new.data());
+
+      // l1 merit: phi = f + penalty |violation|_1, penalty above the largest multiplier.
+      double lam_max = 0.0;
+      for (double l : lam_new) lam_max = std::max(lam_max, std::fabs(l));
+      penalty = std::max(penalty, 1.1 * lam_max + 1e-8);
+      const double viol1 = violation(g.data(), true);
+      const double phi = f + penalty * viol1;
+      double slope = -penalty * viol1;
+      for (int i = 0; i < n_; ++i) slope += grad[i] * dx[i];
+      alpha = 1.0;
+      for (;;) {
+        for (int i = 0; i < n_; ++i)
+          x_try[i] = std::min(std::max(x_[i] + alpha * dx[i], xl_[i]), xu_[i]);
+        double f_try = 0.0;
+        const bool ok = nlp_.objective(x_try.data(), &f_try) && nlp_.constraints(x_try.data(), g_try.data());
+        if (ok && f_try + penalty * violation(g_try.data(), true) <= phi + s_.armijo * alpha * std::min(slope, 0.0))
+          break;
+        if (alpha * 0.5 < s_.min_step) break;  // take the short step: progress over stalling
+        alpha *= 0.5;
+      }
+      x_.swap(x_try);
+      for (int j = 0; j < m_; ++j) lambda_[j] += alpha * (lam_new[j] - lambda_[j]);
+      for (int i = 0; i < n_; ++i) bound_lambda_[i] += alpha * (blam_new[i] - bound_lambda_[i]);
+    }
+  }
+
+  const std::vector<double>& x() const { return x_; }
+  const std::vector<double>& lambda() const { return lambda_; }
+  const std::vector<double>& bound_lambda() const { return bound_lambda_; }
+  int iterations() const { return iterations_; }
+  int qp_iterations() const { return qp_iterations_; }
+  int inexact_qps() const { return inexact_qps_; }
+  int convexified() const { return convexified_; }
+
+ private:
+  static std::string fmt(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  }
+
+  // Largest (or, with l1, summed) violation of the rows.
+  double violation(const double* g, bool l1) const {
+    double v = 0.0;
+    for (int j = 0; j < m_; ++j) {
+      const double e = std::max({gl_[j] - g[j], g[j] - gu_[j], 0.0});
+      v = l1 ? v + e : std::max(v, e);
+    }
+    return v;
+  }
+
+  double stationarity(const std::vector<double>& grad, const std::vector<double>& jac) const {
+    std::vector<double> r(grad);
+    for (std::size_t t = 0; t < jac.size(); ++t) r[jc_[t]] += jac[t] * lambda_[jr_[t]];
+    double s = 0.0;
+    for (int i = 0; i < n_; ++i) s = std::max(s, std::fabs(r[i] + bound_lambda_[i]));
+    return s;
+  }
+
+  // Ipopt's s_d: multipliers of mean size above 100 scale the stationarity test.
+  double dual_scale() const {
+    double sum = 0.0;
+    for (double l : lambda_) sum += std::fabs(l);
+    for (double l : bound_lambda_) sum += std::fabs(l);
+    return std::max(1.0, sum / std::max(1, n_ + m_) / 100.0);
+  }
+
+  galileo::TimedNlp& nlp_;
+  const SolverOptions& o_;
+  SqpSettings s_;
+  int n_, m_;
+  std::vector<double> xl_, xu_, gl_, gu_, x_, lambda_, bound_lambda_;
+  std::vector<int> jr_, jc_;
+  int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0;
+};
+
+class OcpSqpBackend final : public galileo::NlpBackend {
+ public:
+  std::string name() const override { return "ocp_sqp"; }
+
+  bool validate(const SolverOptions& options, std::string* error) const override {
+    SqpSettings s;
+    return read_settings(options, &s, error);
+  }
+
+  SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
+    const Clock::time_point start = Clock::now();
+    SolverSummary sum;
+    sum.backend = name();
+    sum.n_variables = nlp.num_variables();
+    sum.n_constraints = nlp.num_constraints();
+    SqpSettings settings;
+    std::string error;
+    if (!read_settings(options, &settings, &error)) {
+      sum.status = SolverStatus::kInvalidProblem;
+      sum.message = error;
+      return sum;
+    }
+    // Without a stage structure the whole NLP is one stage: a dense QP, still correct.
+    galileo::StageStructure structure;
+    std::string no_stages;
+    if (!nlp.stage_structure(&structure, &no_stages)) {
+      structure.stages.assign(1, {});
+      structure.stages[0].controls.resize(nlp.num_variables());
+      std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
+    }
+    galileo::TimedNlp timed(nlp);
+    std::unique_ptr<galileo::ocp::StageCondenser> cond;
+    try {
+      cond = std::make_unique<galileo::ocp::StageCondenser>(nlp, structure);
+    } catch (const galileo::Error& e) {
+      sum.status = SolverStatus::kInvalidProblem;
+      sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
+      return sum;
+    }
+    Sqp sqp(timed, options, settings);
+    sum.status = sqp.run(*cond, &sum.message);
+    sum.iterations = sqp.iterations();
+    sum.message += " (" + std::to_string(sqp.iterations()) + " SQP iterations, " +
+                   std::to_string(sqp.qp_iterations()) + " interior-point iterations, " +
+                   (sqp.inexact_qps() > 0 ? std::to_string(sqp.inexact_qps()) + " QPs inexact, " : "") +
+                   (sqp.convexified() > 0 ? std::to_string(sqp.convexified()) + " convexified, " : "") +
+                   std::to_string(cond->num_stages()) + " stages" +
+                   (no_stages.empty() ? "" : "; one dense stage: " + no_stages) + ")";
+    sum.wall_time_s = seconds_since(start);
+    sum.evaluation_time_s = timed.evaluation_seconds();
+    sum.solver_time_s = std::max(0.0, sum.wall_time_s - sum.evaluation_time_s);
+    const std::vector<double>& x = sqp.x();
+    if (!x.empty()) {
+      double f = std::nan("");
+      if (nlp.objective(x.data(), &f)) sum.objective = f;
+      sum.max_constraint_violation = galileo::max_constraint_violation(nlp, x.data());
+    }
+    if (solution != nullptr) {
+      solution->x = x;
+      solution->constraint_multipliers = sqp.lambda();
+      solution->lower_bound_multipliers.assign(x.size(), 0.0);
+      solution->upper_bound_multipliers.assign(x.size(), 0.0);
+      for (std::size_t i = 0; i < sqp.bound_lambda().size(); ++i) {
+        const double l = sqp.bound_lambda()[i];
+        (l > 0 ? solution->upper_bound_multipliers : solution->lower_bound_multipliers)[i] = std::fabs(l);
+      }
+    }
+    return sum;
+  }
+};
+
+}  // namespace
+
+GALILEO_PLUGIN(registrar) {
+  registrar.add_backend("ocp_sqp", "0.1",
+                        "SQP on the stage structure: condensed LGR segments, Riccati interior-point QP",
+                        [](const Config&) { return std::make_shared<OcpSqpBackend>(); });
+}

@@ -1,0 +1,317 @@
+#include "stage_condenser.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+#include "galileo/core/error.hpp"
+
+namespace galileo::ocp {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Bounds at or beyond this magnitude mean none (Ipopt's convention, which models may use).
+constexpr double kNoBound = 1e20;
+// A transition Jacobian with a reciprocal condition number below this counts as singular.
+constexpr double kSingularRcond = 1e-14;
+
+double lower(double b) { return b <= -kNoBound ? -kInf : b; }
+double upper(double b) { return b >= kNoBound ? kInf : b; }
+bool bounded(double lo, double hi) { return lo > -kNoBound || hi < kNoBound; }
+
+}  // namespace
+
+StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) {
+  n_ = nlp.num_variables();
+  m_ = nlp.num_constraints();
+  xl_.resize(n_);
+  xu_.resize(n_);
+  gl_.resize(m_);
+  gu_.resize(m_);
+  nlp.bounds(xl_.data(), xu_.data(), gl_.data(), gu_.data());
+  const int N = static_cast<int>(structure.stages.size());
+  if (N == 0) throw Error("the stage structure has no stages");
+
+  // Owner stage and role (0 state, 1 control, 2 interior) of every variable.
+  std::vector<int> owner(n_, -1), role(n_, -1);
+  for (int k = 0; k < N; ++k) {
+    const StageStructure::Stage& s = structure.stages[k];
+    int r = 0;
+    for (const auto* list : {&s.state, &s.controls, &s.interior}) {
+      for (int v : *list) {
+        if (v < 0 || v >= n_) throw Error("stage " + std::to_string(k) + " names variable " + std::to_string(v) + ", which does not exist");
+        if (owner[v] >= 0)
+          throw Error("variable " + nlp.variable_name(v) + " belongs to stages " +
+                      std::to_string(owner[v]) + " and " + std::to_string(k));
+        owner[v] = k;
+        role[v] = r;
+      }
+      ++r;
+    }
+  }
+  for (int v = 0; v < n_; ++v)
+    if (owner[v] < 0) throw Error("variable " + nlp.variable_name(v) + " belongs to no stage");
+
+  st_.resize(N);
+  std::vector<std::unordered_map<int, int>> local(N);
+  std::vector<int> row_stage(m_, -1), row_local(m_, -1);
+  std::vector<char> is_transition(m_, 0);
+  for (int k = 0; k < N; ++k) {
+    const StageStructure::Stage& s = structure.stages[k];
+    Stage& st = st_[k];
+    st.ns = static_cast<int>(s.state.size());
+    st.nc = static_cast<int>(s.controls.size());
+    st.ni = static_cast<int>(s.interior.size());
+    st.nn = k + 1 < N ? static_cast<int>(structure.stages[k + 1].state.size()) : 0;
+    st.vars = s.state;
+    st.vars.insert(st.vars.end(), s.controls.begin(), s.controls.end());
+    st.vars.insert(st.vars.end(), s.interior.begin(), s.interior.end());
+    if (k + 1 < N)
+      st.vars.insert(st.vars.end(), structure.stages[k + 1].state.begin(),
+                     structure.stages[k + 1].state.end());
+    for (int i = 0; i < static_cast<int>(st.vars.size()); ++i) local[k][st.vars[i]] = i;
+    if (static_cast<int>(s.transition.size()) != st.ni + st.nn)
+      throw Error("stage " + std::to_string(k) + " has " + std::to_string(s.transition.size()) +
+                  " transition rows for " + std::to_string(st.ni + st.nn) +
+                  " interior and next-stage state variables");
+    st.transition = s.transition;
+    for (int i = 0; i < static_cast<int>(s.transition.size()); ++i) {
+      const int r = s.transition[i];
+      if (gl_[r] != gu_[r])
+        throw Error("transition row " + nlp.constraint_name(r) + " is not an equality");
+      row_stage[r] = k;
+      row_local[r] = i;
+      is_transition[r] = 1;
+    }
+    for (int i = 0; i < st.ni; ++i) {
+      const int v = s.interior[i];
+      if (bounded(xl_[v], xu_[v])) st.bounded_interior.push_back(st.ns + st.nc + i);
+    }
+  }
+  auto contains = [&](int k, int v) { return local[k].count(v) > 0; };
+  // The earliest stage holding all of vs, or -1.
+  auto stage_of = [&](const std::vector<int>& vs) {
+    if (vs.empty()) return 0;
+    const int v0 = vs.front();
+    for (int k : {owner[v0] - 1, owner[v0]}) {
+      if (k < 0) continue;
+      bool all = true;
+      for (int v : vs) all = all && contains(k, v);
+      if (all) return k;
+    }
+    return -1;
+  };
+
+  const int nnz = nlp.jacobian_nonzeros();
+  std::vector<int> jr(nnz), jc(nnz);
+  nlp.jacobian_structure(jr.data(), jc.data());
+  std::vector<std::vector<int>> cols_of_row(m_);
+  for (int t = 0; t < nnz; ++t) cols_of_row[jr[t]].push_back(jc[t]);
+  for (int r = 0; r < m_; ++r) {
+    if (is_transition[r]) continue;
+    const int k = stage_of(cols_of_row[r]);
+    if (k < 0)
+      throw Error("constraint " + nlp.constraint_name(r) +
+                  " couples variables of stages that are not neighbours (ocp_sqp needs every "
+                  "row within one stage and the next stage's state)");
+    row_stage[r] = k;
+    row_local[r] = static_cast<int>(st_[k].rows.size());
+    st_[k].rows.push_back(r);
+  }
+  jac_.resize(nnz);
+  jac_is_transition_.resize(nnz);
+  for (int t = 0; t < nnz; ++t) {
+    const int r = jr[t], k = row_stage[r];
+    auto it = local[k].find(jc[t]);
+    if (it == local[k].end())
+      throw Error("transition row " + nlp.constraint_name(r) + " depends on " +
+                  nlp.variable_name(jc[t]) + ", outside its stage");
+    jac_[t] = {k, row_local[r], it->second};
+    jac_is_transition_[t] = is_transition[r];
+  }
+  const int nh = nlp.hessian_nonzeros();
+  std::vector<int> hr(nh), hc(nh);
+  nlp.hessian_structure(hr.data(), hc.data());
+  hess_.resize(nh);
+  for (int t = 0; t < nh; ++t) {
+    const int k = stage_of({hr[t], hc[t]});
+    if (k < 0)
+      throw Error("the Hessian couples " + nlp.variable_name(hr[t]) + " and " +
+                  nlp.variable_name(hc[t]) + ", which are in no common stage");
+    hess_[t] = {k, local[k].at(hr[t]), local[k].at(hc[t])};
+  }
+  grad_stage_.resize(n_);
+  grad_local_.resize(n_);
+  for (int v = 0; v < n_; ++v) {
+    const int k = stage_of({v});
+    grad_stage_[v] = k;
+    grad_local_[v] = local[k].at(v);
+  }
+  for (Stage& st : st_) {
+    const int nw = static_cast<int>(st.vars.size()), nv = st.ns + st.nc, nt = st.ni + st.nn;
+    st.J = Eigen::MatrixXd::Zero(nt, nw);
+    st.H = Eigen::MatrixXd::Zero(nw, nw);
+    st.E = Eigen::MatrixXd::Zero(st.rows.size(), nw);
+    st.grad = Eigen::VectorXd::Zero(nw);
+    st.c = Eigen::VectorXd::Zero(nt);
+    st.Gamma = Eigen::MatrixXd::Zero(nt, nv);
+    st.gamma = Eigen::VectorXd::Zero(nt);
+    st.T = Eigen::MatrixXd::Zero(nw, nv);
+    st.T.topRows(nv).setIdentity();
+    st.w0 = Eigen::VectorXd::Zero(nw);
+    st.HT = Eigen::MatrixXd::Zero(nw, nv);
+    st.Ht = Eigen::MatrixXd::Zero(nv, nv);
+    st.ET = Eigen::MatrixXd::Zero(st.rows.size(), nv);
+    st.gw = Eigen::VectorXd::Zero(nw);
+    st.gt = Eigen::VectorXd::Zero(nv);
+    st.shift = Eigen::VectorXd::Zero(st.rows.size());
+    st.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(nt);
+  }
+}
+
+bool StageCondenser::condense(const double* x, const double* grad, const double* g,
+                              const double* jac, const double* hess, OcpQp* qp,
+                              std::string* error) {
+  for (Stage& st : st_) {
+    st.J.setZero();
+    st.H.setZero();
+    st.E.setZero();
+    st.grad.setZero();
+  }
+  for (std::size_t t = 0; t < jac_.size(); ++t) {
+    const Entry& e = jac_[t];
+    (jac_is_transition_[t] ? st_[e.stage].J : st_[e.stage].E)(e.a, e.b) += jac[t];
+  }
+  for (std::size_t t = 0; t < hess_.size(); ++t) {
+    const Entry& e = hess_[t];
+    st_[e.stage].H(e.a, e.b) += hess[t];
+    if (e.a != e.b) st_[e.stage].H(e.b, e.a) += hess[t];
+  }
+  for (int v = 0; v < n_; ++v) st_[grad_stage_[v]].grad[grad_local_[v]] += grad[v];
+
+  const int N = num_stages();
+  if (static_cast<int>(qp->stages.size()) != N) {
+    qp->stages.clear();
+    for (int k = 0; k < N; ++k) {
+      const Stage& st = st_[k];
+      qp->stages.push_back(OcpQpStage::zero(st.ns, st.nc, st.nn,
+                                            static_cast<int>(st.rows.size() + st.bounded_interior.size())));
+    }
+  }
+  for (int k = 0; k < N; ++k) {
+    Stage& st = st_[k];
+    OcpQpStage& q = qp->stages[k];
+    const int nv = st.ns + st.nc, nt = st.ni + st.nn;
+    if (nt > 0) {
+      for (int i = 0; i < nt; ++i) st.c[i] = g[st.transition[i]] - gl_[st.transition[i]];
+      st.lu.compute(st.J.rightCols(nt));
+      const double rcond = st.lu.rcond();
+      if (!(rcond > kSingularRcond)) {
+        std::ostringstream m;
+        m << "the transition Jacobian of stage " << k << " (row " << st.transition[0]
+          << " on) is singular (reciprocal condition " << rcond << ")";
+        *error = m.str();
+        return false;
+      }
+      st.Gamma = -st.lu.solve(st.J.leftCols(nv));
+      st.gamma = -st.lu.solve(st.c);
+      st.T.bottomRows(nt) = st.Gamma;
+      st.w0.tail(nt) = st.gamma;
+    }
+    // T = [I; Gamma]: multiply by its blocks, not by the identity.
+    st.HT = st.H.leftCols(nv);
+    if (nt > 0) st.HT.noalias() += st.H.rightCols(nt) * st.Gamma;
+    st.Ht = st.HT.topRows(nv);
+    if (nt > 0) st.Ht.noalias() += st.Gamma.transpose() * st.HT.bottomRows(nt);
+    st.gw = st.grad;
+    if (nt > 0) st.gw.noalias() += st.H.rightCols(nt) * st.gamma;
+    st.gt = st.gw.head(nv);
+    if (nt > 0) st.gt.noalias() += st.Gamma.transpose() * st.gw.tail(nt);
+    const Eigen::MatrixXd& Ht = st.Ht;
+    const Eigen::VectorXd& gt = st.gt;
+    q.Q = Ht.topLeftCorner(st.ns, st.ns);
+    q.S = Ht.bottomLeftCorner(st.nc, st.ns);
+    q.R = Ht.bottomRightCorner(st.nc, st.nc);
+    q.q = gt.head(st.ns);
+    q.r = gt.tail(st.nc);
+    if (st.nn > 0) {
+      q.A = st.Gamma.bottomRows(st.nn).leftCols(st.ns);
+      q.B = st.Gamma.bottomRows(st.nn).rightCols(st.nc);
+      q.b = st.gamma.tail(st.nn);
+    }
+    for (int i = 0; i < st.ns; ++i) {
+      const int v = st.vars[i];
+      q.lbx[i] = lower(xl_[v]) - x[v];
+      q.ubx[i] = upper(xu_[v]) - x[v];
+    }
+    for (int i = 0; i < st.nc; ++i) {
+      const int v = st.vars[st.ns + i];
+      q.lbu[i] = lower(xl_[v]) - x[v];
+      q.ubu[i] = upper(xu_[v]) - x[v];
+    }
+    const int nr = static_cast<int>(st.rows.size());
+    if (nr > 0) {
+      st.ET = st.E.leftCols(nv);
+      st.shift.setZero();
+      if (nt > 0) {
+        st.ET.noalias() += st.E.rightCols(nt) * st.Gamma;
+        st.shift.noalias() = st.E.rightCols(nt) * st.gamma;
+      }
+      q.C.topRows(nr) = st.ET.leftCols(st.ns);
+      q.D.topRows(nr) = st.ET.rightCols(st.nc);
+      for (int i = 0; i < nr; ++i) {
+        const int r = st.rows[i];
+        q.lg[i] = lower(gl_[r]) - g[r] - st.shift[i];
+        q.ug[i] = upper(gu_[r]) - g[r] - st.shift[i];
+      }
+    }
+    for (std::size_t j = 0; j < st.bounded_interior.size(); ++j) {
+      const int l = st.bounded_interior[j], v = st.vars[l], row = nr + static_cast<int>(j);
+      q.C.row(row) = st.T.row(l).head(st.ns);
+      q.D.row(row) = st.T.row(l).tail(st.nc);
+      q.lg[row] = lower(xl_[v]) - x[v] - st.w0[l];
+      q.ug[row] = upper(xu_[v]) - x[v] - st.w0[l];
+    }
+  }
+  return true;
+}
+
+void StageCondenser::expand(const OcpQp& qp, const OcpQpSolution& s, double* dx, double* lambda,
+                            double* bound_lambda) {
+  const int N = num_stages();
+  for (int k = 0; k < N; ++k) {
+    Stage& st = st_[k];
+    const int nv = st.ns + st.nc, nt = st.ni + st.nn, nr = static_cast<int>(st.rows.size());
+    Eigen::VectorXd dv(nv);
+    dv.head(st.ns) = s.x[k];
+    dv.tail(st.nc) = s.u[k];
+    const Eigen::VectorXd dw = st.T * dv + st.w0;
+    for (int i = 0; i < nv + st.ni; ++i) dx[st.vars[i]] = dw[i];
+    for (int i = 0; i < st.ns; ++i) bound_lambda[st.vars[i]] = s.lam_x[k][i];
+    for (int i = 0; i < st.nc; ++i) bound_lambda[st.vars[st.ns + i]] = s.lam_u[k][i];
+    for (int i = 0; i < nr; ++i) lambda[st.rows[i]] = s.lam_g[k][i];
+    Eigen::VectorXd force = st.H * dw + st.grad;
+    if (nr > 0) force.noalias() += st.E.transpose() * s.lam_g[k].head(nr);
+    for (std::size_t j = 0; j < st.bounded_interior.size(); ++j) {
+      const int l = st.bounded_interior[j];
+      const double lam = s.lam_g[k][nr + static_cast<int>(j)];
+      bound_lambda[st.vars[l]] = lam;
+      force[l] += lam;
+    }
+    if (nt == 0) continue;
+    Eigen::VectorXd rhs = force.tail(nt);
+    if (st.nn > 0) rhs.tail(st.nn) += s.pi[k];
+    // J_s^-T rhs from P J_s = L U: U^T L^T P y = rhs.
+    const Eigen::MatrixXd& LU = st.lu.matrixLU();
+    Eigen::VectorXd y = LU.triangularView<Eigen::Upper>().transpose().solve(rhs);
+    y = LU.triangularView<Eigen::UnitLower>().transpose().solve(y);
+    const Eigen::VectorXd mu = -(st.lu.permutationP().transpose() * y);
+    for (int i = 0; i < nt; ++i) lambda[st.transition[i]] = mu[i];
+  }
+  (void)qp;
+}
+
+}  // namespace galileo::ocp

@@ -1,0 +1,73 @@
+#pragma once
+
+// From an Nlp with a StageStructure to the stage QP of its SQP subproblem, and back.
+//
+// Each stage's transition rows (a segment's collocation defects, or a phase linkage) are
+// solved for its interior variables and the next stage's state with one LU of their square
+// Jacobian ("lifted collocation", Quirynen, Gros, Houska & Diehl, Math. Prog. Comp. 9(4),
+// 2017): with v = (state, controls) and s = (interior, next state),
+//   J_v dv + J_s ds + c = 0  =>  ds = Gamma dv + gamma,  Gamma = -J_s^-1 J_v, gamma = -J_s^-1 c,
+// and the rows of Gamma for the next state are the stage's A and B. The Hessian and rows of
+// the stage are condensed through T = [I; Gamma]: H~ = T^T H T, g~ = T^T (g + H [0; gamma]).
+// Bounds on interior variables become general rows. After the QP, the multipliers of the
+// transition rows come back from the transposed LU:
+//   mu = -J_s^-T (H dw + g + E^T lambda)_s - J_s^-T [0; pi_k].
+// Every objective term, Hessian entry and row goes to the earliest stage whose variables
+// (state, controls, interior, next state) hold all of its variables.
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <string>
+#include <vector>
+
+#include "galileo/core/nlp.hpp"
+#include "ocp_qp.hpp"
+
+namespace galileo::ocp {
+
+class StageCondenser {
+ public:
+  /// Analyses the structure against nlp's sparsity and bounds; throws galileo::Error naming
+  /// the row or entry that fits no stage, or a transition that is not square.
+  StageCondenser(const Nlp& nlp, const StageStructure& structure);
+
+  /// Builds *qp (sized by the first call) at x from the gradient, the constraint values g,
+  /// and the Jacobian and Hessian values in nlp's triplet order. False (and *error) if a
+  /// transition Jacobian is singular.
+  bool condense(const double* x, const double* grad, const double* g, const double* jac,
+                const double* hess, OcpQp* qp, std::string* error);
+
+  /// The full step dx (n) from the QP's solution, the multipliers of every constraint
+  /// (m, in the Lagrangian f + lambda^T g) and the signed bound multipliers (n: > 0 at an
+  /// upper bound, < 0 at a lower one).
+  void expand(const OcpQp& qp, const OcpQpSolution& s, double* dx, double* lambda,
+              double* bound_lambda);
+
+  int num_stages() const { return static_cast<int>(st_.size()); }
+
+ private:
+  struct Entry {
+    int stage, a, b;  // Jacobian: local row, local column; Hessian: local pair
+  };
+  struct Stage {
+    std::vector<int> vars;        // state, controls, interior, next state
+    int ns = 0, nc = 0, ni = 0, nn = 0;
+    std::vector<int> transition;  // rows
+    std::vector<int> rows;        // other rows assigned here
+    std::vector<int> bounded_interior;  // local indices of interior variables with bounds
+    Eigen::MatrixXd J, H, Gamma, T;  // transition Jacobian, Hessian, ds/dv, [I; Gamma]
+    Eigen::MatrixXd HT, Ht, ET;      // H T, T^T H T, E T
+    Eigen::VectorXd grad, c, gamma, w0, gw, gt, shift;
+    Eigen::MatrixXd E;            // rows x vars
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  };
+
+  int n_ = 0, m_ = 0;
+  std::vector<double> xl_, xu_, gl_, gu_;
+  std::vector<Stage> st_;
+  std::vector<Entry> jac_, hess_;   // per triplet; stage -1: not used (a row of no stage)
+  std::vector<int> jac_is_transition_;  // per Jacobian triplet: 1 if into J, 0 if into E
+  std::vector<int> grad_stage_, grad_local_;
+};
+
+}  // namespace galileo::ocp

@@ -1,0 +1,145 @@
+// The ocp_sqp backend: options checked before a solve, transcribed problems solved to
+// Ipopt's optima (exact and Gauss-Newton Hessians), limits, interrupts and failed
+// evaluations reported as statuses, multipliers that satisfy the NLP's KKT conditions.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+
+#include "galileo/core/gauss_newton.hpp"
+#include "galileo/core/transcription.hpp"
+#include "testing/testing.hpp"
+
+namespace galileo {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+class OcpSqpBackendTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    backend_ = host_.make_backend("ocp_sqp", Config::map());
+    ipopt_ = host_.make_backend("ipopt", Config::map());
+  }
+  std::string validate(const std::string& yaml, HessianStrategy h = HessianStrategy::kExact) {
+    SolverOptions o;
+    o.hessian = h;
+    o.backend_options = Config::from_yaml_string(yaml, "opts.yaml");
+    std::string why;
+    return backend_->validate(o, &why) ? "" : why;
+  }
+  ProblemFile example(const std::string& name) {
+    return load_problem_file(testing::SourcePath("examples/" + name + ".yaml"), host_);
+  }
+  PluginHost host_;
+  std::shared_ptr<NlpBackend> backend_, ipopt_;
+};
+
+TEST_F(OcpSqpBackendTest, ChecksItsOptions) {
+  EXPECT_EQ(validate("{qp_max_iterations: 20, qp_tolerance: 1e-9, armijo: 1e-3, min_step: 0.01}"), "");
+  std::string e = validate("{qp_max_iteratons: 20}");
+  EXPECT_TRUE(contains(e, "unknown ocp_sqp option 'qp_max_iteratons'")) << e;
+  EXPECT_TRUE(contains(e, "did you mean 'qp_max_iterations'")) << e;
+  e = validate("{armijo: 0.7}");
+  EXPECT_TRUE(contains(e, "armijo must be in (0, 0.5)")) << e;
+  e = validate("{qp_max_iterations: 0}");
+  EXPECT_TRUE(contains(e, "at least 1")) << e;
+  e = validate("{}", HessianStrategy::kLimitedMemory);
+  EXPECT_TRUE(contains(e, "limited-memory")) << e;
+  EXPECT_EQ(validate("{}", HessianStrategy::kGaussNewton), "");
+}
+
+TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaOnTranscribedProblems) {
+  for (const char* name : {"van_der_pol", "hypersensitive", "bryson_denham", "lqr_fixed_end"}) {
+    SCOPED_TRACE(name);
+    ProblemFile pf = example(name);
+    const SolveResult ours = solve_problem(pf.problem, *backend_, pf.solver);
+    ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
+    EXPECT_TRUE(contains(ours.summary.message, "stages")) << ours.summary.message;
+    EXPECT_FALSE(contains(ours.summary.message, "one dense stage")) << ours.summary.message;
+    const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
+    ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
+    // Bryson-Denham's state bound: Ipopt relaxes bounds by 1e-8 of their size.
+    EXPECT_NEAR(ours.summary.objective, theirs.summary.objective,
+                1e-7 * std::max(1.0, std::fabs(theirs.summary.objective)));
+    EXPECT_LT(ours.summary.max_constraint_violation, 1e-8);
+  }
+}
+
+TEST_F(OcpSqpBackendTest, SolvesWithTheGaussNewtonMatrixAsItsHessian) {
+  ProblemFile pf = example("hypersensitive");
+  SolverOptions o = pf.solver;
+  o.hessian = HessianStrategy::kGaussNewton;
+  const SolveResult gn = solve_problem(pf.problem, *backend_, o);
+  ASSERT_EQ(gn.summary.status, SolverStatus::kSuccess) << gn.summary.message;
+  const SolveResult exact = solve_problem(pf.problem, *backend_, pf.solver);
+  EXPECT_NEAR(gn.summary.objective, exact.summary.objective, 1e-8 * exact.summary.objective);
+}
+
+// At the solution, grad f + J^T lambda + bound multipliers = 0, with the multipliers returned.
+TEST_F(OcpSqpBackendTest, ReturnsMultipliersThatSatisfyTheKktConditions) {
+  ProblemFile pf = example("van_der_pol");
+  LgrTranscription nlp(pf.problem);
+  SolverOptions o = pf.solver;
+  o.tolerance = 1e-10;
+  NlpSolution sol;
+  const SolverSummary s = backend_->solve(nlp, o, &sol);
+  ASSERT_EQ(s.status, SolverStatus::kSuccess) << s.message;
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  ASSERT_EQ(sol.constraint_multipliers.size(), std::size_t(m));
+  std::vector<double> grad(n), jac(nlp.jacobian_nonzeros());
+  std::vector<int> r(jac.size()), c(jac.size());
+  ASSERT_TRUE(nlp.gradient(sol.x.data(), grad.data()));
+  ASSERT_TRUE(nlp.jacobian(sol.x.data(), jac.data()));
+  nlp.jacobian_structure(r.data(), c.data());
+  for (std::size_t t = 0; t < jac.size(); ++t) grad[c[t]] += jac[t] * sol.constraint_multipliers[r[t]];
+  double worst = 0.0, size = 0.0;
+  for (int i = 0; i < n; ++i)
+    worst = std::max(worst, std::fabs(grad[i] + sol.upper_bound_multipliers[i] - sol.lower_bound_multipliers[i]));
+  for (double l : sol.constraint_multipliers) size = std::max(size, std::fabs(l));
+  EXPECT_GT(size, 1e-3);
+  EXPECT_LT(worst, 1e-8);
+}
+
+TEST_F(OcpSqpBackendTest, LimitsAndInterruptsAreStatuses) {
+  ProblemFile pf = example("van_der_pol");
+  SolverOptions o = pf.solver;
+  o.max_iterations = 1;
+  EXPECT_EQ(solve_problem(pf.problem, *backend_, o).summary.status, SolverStatus::kMaxIterations);
+  o = pf.solver;
+  o.time_limit_s = 1e-9;
+  EXPECT_EQ(solve_problem(pf.problem, *backend_, o).summary.status, SolverStatus::kTimeLimit);
+  o = pf.solver;
+  std::atomic<bool> stop{true};
+  o.interrupt = &stop;
+  EXPECT_EQ(solve_problem(pf.problem, *backend_, o).summary.status, SolverStatus::kInterrupted);
+  o = pf.solver;
+  int calls = 0;
+  o.on_iteration = [&calls](const IterationInfo& info) { return ++calls < 2 && info.iteration >= 0; };
+  EXPECT_EQ(solve_problem(pf.problem, *backend_, o).summary.status, SolverStatus::kInterrupted);
+  EXPECT_EQ(calls, 2);
+}
+
+// A model that cannot be evaluated at the start: a status naming the model's message.
+class FailingNlp final : public ForwardingNlp {
+ public:
+  using ForwardingNlp::ForwardingNlp;
+  bool objective(const double*, double*) override { return false; }
+  std::string failure_message() const override { return "the test's model failed here"; }
+};
+
+TEST_F(OcpSqpBackendTest, AFailedEvaluationIsAStatus) {
+  ProblemFile pf = example("van_der_pol");
+  LgrTranscription nlp(pf.problem);
+  FailingNlp failing(nlp);
+  NlpSolution sol;
+  const SolverSummary s = backend_->solve(failing, pf.solver, &sol);
+  EXPECT_EQ(s.status, SolverStatus::kEvaluationError);
+  EXPECT_TRUE(contains(s.message, "the test's model failed here")) << s.message;
+  EXPECT_EQ(sol.x.size(), std::size_t(nlp.num_variables()));
+}
+
+}  // namespace
+}  // namespace galileo

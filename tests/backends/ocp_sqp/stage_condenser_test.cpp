@@ -1,0 +1,200 @@
+// The LGR transcription's stage structure, and one SQP subproblem condensed stage by stage,
+// solved by the interior-point method and expanded, against the same Newton-KKT system
+// assembled densely over all variables and constraints and solved by LU.
+#include "stage_condenser.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <set>
+
+#include "galileo/core/transcription.hpp"
+#include "ocp_ipm.hpp"
+#include "testing/testing.hpp"
+
+namespace galileo::ocp {
+namespace {
+
+// Two phases of fixed duration joined by a jump, with a path constraint and state bounds
+// that stay inactive, so that the subproblem is an equality-constrained QP.
+const char* kTwoPhases = R"(
+name: two_phases
+phases:
+  - name: a
+    dynamics: {type: van_der_pol, mu: 0.7}
+    segments: 3
+    degree: 4
+    segment_fractions: [1, 2, 1.5]
+    duration: 1.3
+    initial_state: [1.0, 0.0]
+    state_bounds: {lower: [-30, -30], upper: [30, 30]}
+    running_cost: {type: quadratic, state_weights: [1, 0.5], control_weights: [0.1]}
+    path_constraints:
+      - {type: linear, state: [[1, 1]], control: [[0.5]], lower: [-40], upper: [40]}
+    jump: {type: affine, matrix: [[1, 0.2], [0, 0.9]], offset: [0.1, 0]}
+  - name: b
+    dynamics: {type: van_der_pol, mu: 1.1}
+    segments: 2
+    degree: 3
+    duration: 0.8
+    final_state: [0.2, -0.1]
+    running_cost: {type: quadratic, state_weights: [1, 1], control_weights: [1]}
+)";
+
+struct Loaded {
+  PluginHost host;
+  ProblemFile pf;
+  std::unique_ptr<LgrTranscription> nlp;
+  explicit Loaded(const std::string& yaml) : pf(testing::LoadProblem(yaml, host)) {
+    nlp = std::make_unique<LgrTranscription>(pf.problem);
+  }
+};
+
+TEST(StageStructure, CoversEveryVariableOnceInTimeOrder) {
+  Loaded l(kTwoPhases);
+  StageStructure s;
+  std::string why;
+  ASSERT_TRUE(l.nlp->stage_structure(&s, &why)) << why;
+  // Segments 3 + 2, a linkage stage after phase a and the final knot.
+  ASSERT_EQ(s.stages.size(), 7u);
+  const int ndx = 2, nu = 1;
+  for (int k : {0, 1, 2, 4, 5}) {
+    const int d = k < 3 ? 4 : 3;
+    EXPECT_EQ(s.stages[k].state.size(), std::size_t(ndx)) << k;
+    EXPECT_EQ(s.stages[k].controls.size(), std::size_t(d * nu)) << k;
+    EXPECT_EQ(s.stages[k].interior.size(), std::size_t((d - 1) * ndx)) << k;
+    EXPECT_EQ(s.stages[k].transition.size(), std::size_t(d * ndx)) << k;
+  }
+  EXPECT_TRUE(s.stages[3].controls.empty());
+  EXPECT_EQ(s.stages[3].transition.size(), std::size_t(ndx));  // the jump into phase b
+  EXPECT_TRUE(s.stages[6].transition.empty());
+  std::set<int> vars;
+  int last = -1;
+  for (const auto& st : s.stages) {
+    for (const auto* list : {&st.state, &st.controls, &st.interior})
+      for (int v : *list) EXPECT_TRUE(vars.insert(v).second) << "variable " << v << " twice";
+    EXPECT_GT(st.state.front(), last) << "stages out of time order";
+    last = st.state.front();
+  }
+  EXPECT_EQ(static_cast<int>(vars.size()), l.nlp->num_variables());
+  // Transition rows are the defects and the linkage: equalities.
+  std::vector<double> xl(l.nlp->num_variables()), xu(xl.size()), gl(l.nlp->num_constraints()),
+      gu(gl.size());
+  l.nlp->bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  for (const auto& st : s.stages)
+    for (int r : st.transition) EXPECT_EQ(gl[r], gu[r]) << l.nlp->constraint_name(r);
+}
+
+TEST(StageStructure, IsRefusedWhereStagesWouldCouple) {
+  for (const char* file : {"examples/brachistochrone.yaml", "examples/two_phase_jump.yaml"}) {
+    PluginHost host;
+    ProblemFile pf = load_problem_file(testing::SourcePath(file), host);
+    LgrTranscription nlp(pf.problem);
+    StageStructure s;
+    std::string why;
+    EXPECT_FALSE(nlp.stage_structure(&s, &why)) << file;
+    EXPECT_NE(why.find("duration is free"), std::string::npos) << why;
+  }
+  std::string yaml = kTwoPhases;
+  yaml.replace(yaml.find("    degree: 3\n"), 14, "    degree: 3\n    control_degree: 2\n");
+  Loaded l(yaml);
+  StageStructure s;
+  std::string why;
+  EXPECT_FALSE(l.nlp->stage_structure(&s, &why));
+  EXPECT_NE(why.find("phase 'b'"), std::string::npos) << why;
+  EXPECT_NE(why.find("control_degree"), std::string::npos) << why;
+}
+
+// At a perturbed initial point, the Newton-KKT system of the NLP with the exact Hessian at
+// multipliers lambda0: [H A^T; A 0] (dx, lambda) = -(grad, g - target), with A the rows of
+// the equalities (every constraint here, and the fixed variables).
+TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
+  Loaded l(kTwoPhases);
+  Nlp& nlp = *l.nlp;
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  std::vector<double> x(n), xl(n), xu(n), gl(m), gu(m);
+  nlp.initial_point(x.data());
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  for (int i = 0; i < n; ++i)
+    if (xl[i] != xu[i]) x[i] += 0.05 * std::sin(1.0 + i);
+  std::vector<double> lambda0(m);
+  for (int j = 0; j < m; ++j) lambda0[j] = 0.1 * std::cos(0.3 * j);
+  std::vector<double> grad(n), g(m), jac(nlp.jacobian_nonzeros()), hess(nlp.hessian_nonzeros());
+  ASSERT_TRUE(nlp.gradient(x.data(), grad.data()));
+  ASSERT_TRUE(nlp.constraints(x.data(), g.data()));
+  ASSERT_TRUE(nlp.jacobian(x.data(), jac.data()));
+  ASSERT_TRUE(nlp.hessian(x.data(), 1.0, lambda0.data(), hess.data()));
+
+  StageStructure s;
+  std::string why;
+  ASSERT_TRUE(nlp.stage_structure(&s, &why)) << why;
+  StageCondenser cond(nlp, s);
+  OcpQp qp;
+  ASSERT_TRUE(cond.condense(x.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why)) << why;
+  OcpIpm::Options o;
+  o.tol_stationarity = o.tol_feasibility = o.tol_complementarity = 1e-12;
+  OcpIpm ipm(qp, o);
+  OcpQpSolution qs;
+  const OcpIpm::Summary r = ipm.solve(qp, &qs);
+  ASSERT_EQ(r.status, OcpIpm::Status::kSolved) << r.message;
+  std::vector<double> dx(n), lam(m), blam(n);
+  cond.expand(qp, qs, dx.data(), lam.data(), blam.data());
+
+  // Dense reference. Only the fixed variables' bounds are active; the path rows are not.
+  std::vector<int> rows, cols;
+  rows.resize(jac.size());
+  cols.resize(jac.size());
+  nlp.jacobian_structure(rows.data(), cols.data());
+  std::vector<int> hr(hess.size()), hc(hess.size());
+  nlp.hessian_structure(hr.data(), hc.data());
+  std::vector<int> eq_rows, fixed;
+  for (int j = 0; j < m; ++j)
+    if (gl[j] == gu[j]) eq_rows.push_back(j);
+  for (int i = 0; i < n; ++i)
+    if (xl[i] == xu[i]) fixed.push_back(i);
+  const int me = static_cast<int>(eq_rows.size()), mf = static_cast<int>(fixed.size());
+  ASSERT_LT(me, m) << "the path constraint rows are missing";
+  std::vector<int> eq_index(m, -1);
+  for (int e = 0; e < me; ++e) eq_index[eq_rows[e]] = e;
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(n + me + mf, n + me + mf);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n + me + mf);
+  for (std::size_t t = 0; t < hess.size(); ++t) {
+    K(hr[t], hc[t]) += hess[t];
+    if (hr[t] != hc[t]) K(hc[t], hr[t]) += hess[t];
+  }
+  for (std::size_t t = 0; t < jac.size(); ++t) {
+    const int e = eq_index[rows[t]];
+    if (e < 0) continue;
+    K(n + e, cols[t]) += jac[t];
+    K(cols[t], n + e) += jac[t];
+  }
+  for (int f = 0; f < mf; ++f) K(n + me + f, fixed[f]) = K(fixed[f], n + me + f) = 1.0;
+  for (int i = 0; i < n; ++i) rhs[i] = -grad[i];
+  for (int e = 0; e < me; ++e) rhs[n + e] = -(g[eq_rows[e]] - gl[eq_rows[e]]);
+  for (int f = 0; f < mf; ++f) rhs[n + me + f] = xl[fixed[f]] - x[fixed[f]];
+  const Eigen::VectorXd ref = K.fullPivLu().solve(rhs);
+  ASSERT_LT((K * ref - rhs).lpNorm<Eigen::Infinity>(), 1e-9);
+
+  double step_err = 0.0, step_size = 0.0, lam_err = 0.0, lam_size = 0.0;
+  for (int i = 0; i < n; ++i) {
+    step_err = std::max(step_err, std::fabs(dx[i] - ref[i]));
+    step_size = std::max(step_size, std::fabs(ref[i]));
+  }
+  for (int e = 0; e < me; ++e) {
+    lam_err = std::max(lam_err, std::fabs(lam[eq_rows[e]] - ref[n + e]));
+    lam_size = std::max(lam_size, std::fabs(ref[n + e]));
+  }
+  for (int j = 0; j < m; ++j)
+    if (eq_index[j] < 0) EXPECT_NEAR(lam[j], 0.0, 1e-9) << "inactive " << nlp.constraint_name(j);
+  for (int f = 0; f < mf; ++f) {
+    lam_err = std::max(lam_err, std::fabs(blam[fixed[f]] - ref[n + me + f]));
+  }
+  EXPECT_GT(step_size, 1e-3);
+  EXPECT_GT(lam_size, 1e-3);
+  // The IPM holds fixed variables as equalities regularized by 1e-8 (ocp_ipm.hpp).
+  EXPECT_LT(step_err, 1e-7 * (1 + step_size)) << "step size " << step_size;
+  EXPECT_LT(lam_err, 1e-6 * (1 + lam_size)) << "multiplier size " << lam_size;
+}
+
+}  // namespace
+}  // namespace galileo::ocp
