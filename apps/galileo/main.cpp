@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
   mp->add_option("scenario", mpc.scenario, "scenario file (YAML, docs/mpc.md)")->required();
   mp->add_option("--duration", mpc.duration, "simulated seconds (default: the scenario's)");
   mp->add_option("--out", mpc.out, "output folder (default: results/<scenario>)");
+  mp->add_option("--backend", mpc.backend, "NLP backend of the MPC (overrides the scenario's mpc.backend)");
   mp->add_flag("--quiet,-q", mpc.quiet, "no live status line");
   mp->add_flag("--plot", mpc.plot, "then plot the outputs into OUT/plots (galileo plot)");
 

@@ -49,6 +49,7 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
     o.compute_delay = m->get("compute_delay", o.compute_delay);
     o.solver.max_iterations = m->get("max_iterations", o.solver.max_iterations);
     o.solver.tolerance = m->get("tolerance", o.solver.tolerance);
+    o.backend = m->get("backend", o.backend);
     if (const Config* t = m->find("time_limit")) o.solver.time_limit_s = t->as_double();
     if (const Config* h = m->find("hessian")) {
       try {
@@ -189,9 +190,20 @@ int run_mpc(const MpcArgs& args) {
   const Config root = Config::from_yaml_file(args.scenario);
   SimulationOptions o = read_scenario(args.scenario, root);
   if (args.duration > 0) o.duration = args.duration;
+  if (!args.backend.empty()) o.backend = args.backend;
   const std::string name = fs::path(args.scenario).stem().string();
   const std::string out = args.out.empty() ? (fs::path("results") / name).string() : args.out;
   PluginHost host;
+  // A scenario's backend that does not exist is refused at its place in the file.
+  const Config* mpc = root.find("mpc");
+  const Config* backend = mpc != nullptr && args.backend.empty() ? mpc->find("backend") : nullptr;
+  if (backend != nullptr && !host.has(PluginKind::kBackend, o.backend)) {
+    const std::vector<std::string> known = host.available(PluginKind::kBackend);
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    backend->fail("unknown backend '" + o.backend + "'" + did_you_mean(o.backend, known) +
+                  "; available: " + list);
+  }
   mpc::LeggedSimulation sim(host, o);
   root.check_all_used();
   make_output_dir(out);

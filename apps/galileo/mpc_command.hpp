@@ -10,6 +10,7 @@ struct MpcArgs {
   std::string out;       // output folder; empty: results/<scenario name>
   bool quiet = false;
   bool plot = false;     // then `galileo plot` the outputs
+  std::string backend;   // NLP backend; empty: the scenario's (default ipopt)
 };
 
 /// `galileo mpc`: runs a scenario closed-loop (MPC, whole-body controller, MuJoCo), prints a

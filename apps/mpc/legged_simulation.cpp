@@ -227,6 +227,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   merge_defaults(options_.schedule, SimulationOptions::default_schedule());
   o.schedule = options_.schedule;
   o.solver = options_.solver;
+  o.backend = options_.backend;
   if (options_.planner != "single_rigid_body")
     throw Error("the closed loop plans on 'single_rigid_body' so far, not '" + options_.planner + "'");
   mpc_ = std::make_unique<Mpc>(host_, std::move(o));
@@ -382,7 +383,9 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       const Mpc::Summary s = mpc_->update(t, measure(), command);
       if (!s.skipped) {
         ++sum.mpc_updates;
-        last_mpc_ms = 1e3 * (s.solver.wall_time_s + s.build_s);
+        last_mpc_ms = 1e3 * s.total_s;
+        sum.mpc_iterations += s.solver.iterations;
+        sum.mpc_backend_s += s.solver.wall_time_s;
         mpc_ms.push_back(last_mpc_ms);
         if (options_.compute_delay) busy_until = t + 1e-3 * last_mpc_ms;
       }

@@ -32,6 +32,7 @@ struct SimulationOptions {
   double mpc_rate = 50.0;  ///< Hz of simulated time
   bool compute_delay = true;
   SolverOptions solver;
+  std::string backend = "ocp_sqp";  ///< the MPC's NLP backend (mpc.backend)
   /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from default_schedule().
   Config schedule = Config::map();
   /// The rigid body's feet within a box around their hips, weighted towards their footholds.
@@ -86,6 +87,8 @@ struct SimulationSummary {
   double mean_forward_velocity = 0.0;  ///< along the start's heading
   Distribution mpc_solve_ms, wbc_solve_ms;
   int mpc_updates = 0, mpc_failures = 0;
+  int mpc_iterations = 0;      ///< the backend's iterations over all updates
+  double mpc_backend_s = 0.0;  ///< the backend's wall time over all updates
   int wbc_failures = 0, wbc_relaxed = 0;  ///< QPs without a solution; torque limits relaxed
   double real_time_factor = 0.0;          ///< simulated time / wall time
   double min_base_height = 0.0, max_tilt = 0.0;  ///< m; rad of the base's z axis from vertical

@@ -43,7 +43,7 @@ void merge_defaults(Config into, const Config& defaults) {
 }
 
 Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(options)) {
-  backend_ = host_.make_backend("ipopt", Config::map());
+  backend_ = host_.make_backend(options_.backend, Config::map());
   std::string why;
   if (!backend_->validate(options_.solver, &why)) throw Error("MPC solver options: " + why);
   const Config& feet = options_.dynamics.at("feet");
@@ -176,6 +176,7 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
 
   const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10);
   sum.solver = r.summary;
+  sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   const bool at_bound = r.summary.status == SolverStatus::kMaxIterations ||
                         r.summary.status == SolverStatus::kTimeLimit;
   if (r.summary.converged() ||

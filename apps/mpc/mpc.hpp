@@ -45,6 +45,7 @@ class Mpc {
     /// reported against the user's file.
     Config schedule = Config::map();
     SolverOptions solver;
+    std::string backend = "ocp_sqp";  ///< the NLP backend, by name (ocp_sqp, ipopt, ...)
     /// An iterate at the work bound is used if its constraint violation is below this.
     double usable_violation = 1e-3;
   };
@@ -67,6 +68,9 @@ class Mpc {
     bool used = false;     ///< the plan was replaced
     bool skipped = false;  ///< not solved: the current phase ends too soon; the plan holds
     double build_s = 0.0;  ///< writing the problem and the warm start
+    /// The whole update: building, transcribing, solving, sampling the plan. This is the
+    /// cycle time (solver.wall_time_s is the backend's share of it).
+    double total_s = 0.0;
   };
 
   /// Without a terminal state the costs alone pull the plan back: the pose weighs more than

@@ -13,7 +13,10 @@ mpc:
   segments: 2
   degree: 3
   rate: 50
-  max_iterations: 30
+  backend: ocp_sqp
+  # A work bound of 10 SQP iterations: the solves after a phase switch that take 20-30 come
+  # out 0.3 s late with the compute delay, and the robot fell at 2 s.
+  max_iterations: 10
 duration: 10.0
 commands:
   - {time: 0.0, forward: 0.0}

@@ -389,6 +389,22 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
   EXPECT_TRUE(contains(r.output, "'segments' is set by the MPC")) << r.output;
 }
 
+TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
+  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
+                           "mpc: {backend: ocp_sqq}\n";
+  CliRun r = mpc_refuses("backend.yaml", text);
+  EXPECT_TRUE(contains(r.output, "backend.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "did you mean 'ocp_sqp'")) << r.output;
+  EXPECT_TRUE(contains(r.output, "available: ")) << r.output;
+  // The command line's --backend is checked as well (no file position to give).
+  r = run("mpc " + write("ok.yaml", text.substr(0, text.find("mpc:"))) + " --backend nope --out " +
+          (dir_ / "out_ok").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "unknown backend 'nope'")) << r.output;
+}
+
 TEST_F(Cli, MpcRefusesARobotWithoutContacts) {
   const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") + "}\n"
                            "gait: {cycle: [[FR_foot]]}\n";
