@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test helpers (derivative conformance, problem fixtures).
-add_library(galileo_testing STATIC testing/testing.cpp testing/test_nlps.cpp)
+add_library(galileo_testing STATIC testing/testing.cpp testing/test_nlps.cpp testing/cli.cpp)
 target_include_directories(galileo_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(galileo_testing PUBLIC galileo_core GTest::gtest)
 target_compile_definitions(galileo_testing PUBLIC

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -20,43 +21,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string output;
-};
+using testing::CliRun;
 
-CliRun run(const std::string& args) {
-  const std::string cmd = testing::GalileoExecutable() + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+CliRun run(const std::string& args) { return testing::RunGalileo(args); }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
-class Cli : public ::testing::Test {
+class Cli : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("galileo_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
+  Cli() : ScratchTest("galileo_cli_") {}
   // A valid problem with one line replaced, for bad-input cases.
   std::string variant(const std::string& from, const std::string& to) {
     std::string text = read(testing::SourcePath("examples/brachistochrone.yaml"));
@@ -77,7 +50,6 @@ class Cli : public ::testing::Test {
     return "variant.yaml:" + std::to_string(variant_line_) + ":" + std::to_string(column);
   }
   int variant_line_ = 0;
-  fs::path dir_;
 };
 
 bool contains(const std::string& s, const std::string& part) {

@@ -1,7 +1,6 @@
 // `galileo plot` end to end: figures of a solve and of an mpc run, and a clear message with
 // exit code 2 for each kind of bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -17,46 +17,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string output;
-};
+using testing::CliRun;
 
 // `env` goes before the command: VAR=value settings for this run only.
-CliRun run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + testing::GalileoExecutable() + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+CliRun run(const std::string& args, const std::string& env = "") { return testing::RunGalileo(args, env); }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
-class Plot : public ::testing::Test {
+class Plot : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("galileo_plot_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p) << text;
-    return p.string();
-  }
+  Plot() : ScratchTest("galileo_plot_") {}
   // Each figure as SVG and PNG, neither trivial; the SVG names its panels (matplotlib writes
   // each text as a comment beside its glyphs).
   void expect_figure(const fs::path& plots, const std::string& stem, const std::vector<std::string>& panels,
@@ -74,7 +46,6 @@ class Plot : public ::testing::Test {
     for (const auto& e : fs::directory_iterator(plots))
       EXPECT_FALSE(contains(e.path().filename().string(), ".tmp.")) << e.path();
   }
-  fs::path dir_;
 };
 
 TEST_F(Plot, SolveGivesStatesControlsAndConstraintsAgainstTheirBounds) {

@@ -2,7 +2,6 @@
 // the replay poses the run's model and world, and bad input gets exit code 2 and a message.
 // tests/apps/viewer_browser_test.mjs (label browser) checks that the page renders.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -19,28 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct CliRun {
-  int code;
-  std::string output;
-};
+using testing::CliRun;
 
-CliRun run(const std::string& args, const std::string& executable = testing::GalileoExecutable()) {
-  const std::string cmd = executable + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+CliRun run(const std::string& args, const std::string& executable = "") {
+  return testing::RunGalileo(args, "", executable);
 }
 
-std::string read(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
 bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
@@ -59,21 +44,9 @@ json replay_of(const std::string& page) {
   return json::parse(page.substr(from + open.size(), to - from - open.size()));
 }
 
-class View : public ::testing::Test {
+class View : public testing::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("galileo_view_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
-  }
+  View() : ScratchTest("galileo_view_") {}
   // A short `galileo mpc` run of a bundled scenario.
   std::string mpc(const std::string& scenario, double duration) {
     const std::string out = (dir_ / fs::path(scenario).stem()).string();
@@ -82,7 +55,6 @@ class View : public ::testing::Test {
     EXPECT_EQ(r.code, 0) << r.output;
     return out;
   }
-  fs::path dir_;
 };
 
 TEST_F(View, WritesOneSelfContainedPageThatPosesTheRun) {

@@ -352,4 +352,12 @@ std::string SourcePath(const std::string& relative) {
 
 std::string GalileoExecutable() { return std::string(GALILEO_BINARY_DIR) + "/bin/galileo"; }
 
+SolverOptions StrictIpoptOptions(double tolerance) {
+  SolverOptions o;
+  o.tolerance = tolerance;
+  o.constraint_tolerance = tolerance;
+  o.backend_options = Config::from_yaml_string("{bound_relax_factor: 0}");
+  return o;
+}
+
 }  // namespace galileo::testing

@@ -49,4 +49,8 @@ std::string SourcePath(const std::string& relative);
 /// Path of the built galileo executable.
 std::string GalileoExecutable();
 
+/// Ipopt as the reference of a QP solver's tests: `tolerance` for optimality and the
+/// constraints, bounds not relaxed (bound_relax_factor 0).
+SolverOptions StrictIpoptOptions(double tolerance);
+
 }  // namespace galileo::testing

@@ -114,15 +114,6 @@ Qp infeasible_qp(std::mt19937& rng) {
   return qp;
 }
 
-// Ipopt at a tight tolerance, bounds not relaxed.
-SolverOptions ipopt_options(double tolerance) {
-  SolverOptions o;
-  o.tolerance = tolerance;
-  o.constraint_tolerance = tolerance;
-  o.backend_options = Config::from_yaml_string("{bound_relax_factor: 0}");
-  return o;
-}
-
 TEST(DenseQp, SolvesSmallProblemsByHand) {
   // min 1/2 |x|^2  s.t.  x1 + x2 = 1: x = (1/2, 1/2), y = 1/2; with x1 >= 0.7: (0.7, 0.3).
   Qp qp;
@@ -187,7 +178,7 @@ TEST(DenseQp, RefusesWhatItCannotSolve) {
 TEST(DenseQp, AgreesWithIpoptOnRandomFeasibleQps) {
   PluginHost host;
   auto ipopt = host.make_backend("ipopt", Config::map());
-  const SolverOptions o = ipopt_options(1e-11);
+  const SolverOptions o = testing::StrictIpoptOptions(1e-11);
   std::mt19937 rng(11);
   int active_total = 0;
   for (int k = 0; k < 300; ++k) {
@@ -225,7 +216,7 @@ TEST(DenseQp, AgreesWithIpoptOnRandomFeasibleQps) {
 TEST(DenseQp, ReportsInfeasibleQpsAsIpoptDoes) {
   PluginHost host;
   auto ipopt = host.make_backend("ipopt", Config::map());
-  const SolverOptions o = ipopt_options(1e-9);
+  const SolverOptions o = testing::StrictIpoptOptions(1e-9);
   std::mt19937 rng(13);
   for (int k = 0; k < 60; ++k) {
     const Qp qp = infeasible_qp(rng);

@@ -13,6 +13,7 @@
 #include "galileo/core/plugin_host.hpp"
 #include "ocp_qp_fixtures.hpp"
 #include "testing/test_nlps.hpp"
+#include "testing/testing.hpp"
 
 namespace galileo::ocp {
 namespace {
@@ -97,14 +98,6 @@ OcpQp random_feasible_qp(std::mt19937& rng, bool fix_x0) {
   return qp;
 }
 
-SolverOptions ipopt_options(double tolerance) {
-  SolverOptions o;
-  o.tolerance = tolerance;
-  o.constraint_tolerance = tolerance;
-  o.backend_options = Config::from_yaml_string("{bound_relax_factor: 0}");
-  return o;
-}
-
 OcpIpm::Options tight() {
   OcpIpm::Options o;
   o.tol_stationarity = 1e-9;
@@ -150,7 +143,7 @@ double kkt_violation(const OcpQp& qp, const OcpQpSolution& s) {
 TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
   PluginHost host;
   auto ipopt = host.make_backend("ipopt", Config::map());
-  const SolverOptions io = ipopt_options(1e-11);
+  const SolverOptions io = ::galileo::testing::StrictIpoptOptions(1e-11);
   std::mt19937 rng(17);
   int max_iterations = 0, total_iterations = 0, active = 0, unsolved = 0, disagreements = 0;
   const int count = 300;
@@ -233,7 +226,7 @@ TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
     ASSERT_EQ(qp.check(), "") << c;
     auto nlp = as_nlp(qp);
     NlpSolution ip;
-    const SolverSummary is = ipopt->solve(*nlp, ipopt_options(1e-10), &ip);
+    const SolverSummary is = ipopt->solve(*nlp, ::galileo::testing::StrictIpoptOptions(1e-10), &ip);
     ASSERT_TRUE(is.converged()) << "Ipopt on QP " << c << ": " << is.message;
     OcpIpm ipm(qp, tight());
     OcpQpSolution sol;
@@ -310,7 +303,7 @@ TEST(OcpIpm, ReportsInfeasibleQpsAsIpoptDoes) {
     max_iterations = std::max(max_iterations, r.iterations);
     auto nlp = as_nlp(qp);
     NlpSolution ip;
-    EXPECT_FALSE(ipopt->solve(*nlp, ipopt_options(1e-9), &ip).converged()) << c;
+    EXPECT_FALSE(ipopt->solve(*nlp, ::galileo::testing::StrictIpoptOptions(1e-9), &ip).converged()) << c;
   }
   std::printf("OcpIpm: infeasible QPs reported after at most %d iterations\n", max_iterations);
 }
