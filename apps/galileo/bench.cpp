@@ -375,7 +375,9 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
       o.backend = backend;
       mpc::Mpc::Command forward;  // the demo's trot
       forward.forward = 0.5;
-      o.commands.push_back({0.0, forward});
+      mpc::SimulationOptions::CommandAt at;
+      at.command = forward;
+      o.commands.push_back(at);
       PluginHost host;
       mpc::LeggedSimulation sim(host, o);
       const mpc::SimulationSummary s = sim.run(nullptr, nullptr);

@@ -71,6 +71,18 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
       at.command.lateral = c.get("lateral", 0.0);
       at.command.yaw_rate = c.get("yaw_rate", 0.0);
       if (const Config* h = c.find("height")) at.command.height = h->as_double();
+      if (const Config* g = c.find("gait")) {
+        at.gait = stance_sets(g->at("cycle"));
+        for (std::size_t k = 0; k < at.gait.size(); ++k)
+          for (const std::string& name : at.gait[k])
+            if (std::find(o.feet.begin(), o.feet.end(), name) == o.feet.end() &&
+                std::find(o.soles.begin(), o.soles.end(), name) == o.soles.end())
+              g->at("cycle")[k].fail("'" + name + "' is not one of the robot's feet or soles");
+        if (const Config* d = g->find("phase_duration")) {
+          at.phase_duration = d->as_double();
+          if (!(at.phase_duration > 0)) d->fail("phase_duration must be positive");
+        }
+      }
       o.commands.push_back(at);
     }
   }

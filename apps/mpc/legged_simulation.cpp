@@ -361,13 +361,22 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     *log += ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading\n";
   }
   Mpc::Command command;
+  std::size_t gaits_applied = 0;  // commands whose gait change has been handed to the MPC
   double commanded_heading = std::atan2(heading.y(), heading.x());  // the yaw rate's integral
   sum.min_base_height = d_->qpos[2];
   sum.max_foot_lift.assign(nf, 0.0);
   for (int i = 0; i < steps; ++i) {
     const double t = d_->time;
-    for (const auto& c : options_.commands)
-      if (c.time <= t + 1e-12) command = c.command;
+    for (std::size_t c = 0; c < options_.commands.size(); ++c) {
+      const SimulationOptions::CommandAt& at = options_.commands[c];
+      if (at.time > t + 1e-12) continue;
+      command = at.command;
+      if (c >= gaits_applied && !at.gait.empty()) {
+        mpc_->set_gait(at.time, at.gait,
+                       std::isfinite(at.phase_duration) ? at.phase_duration : options_.phase_duration);
+      }
+      gaits_applied = std::max(gaits_applied, c + 1);
+    }
     commanded_heading += command.yaw_rate * dt;
     command.heading = commanded_heading;
     const int base_body = base_;

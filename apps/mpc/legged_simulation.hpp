@@ -42,6 +42,10 @@ struct SimulationOptions {
   struct CommandAt {
     double time = 0.0;
     Mpc::Command command;
+    /// A new gait from this command on (empty: keep the running one), taking over at the
+    /// next phase boundary; its phase duration (NaN: the scenario's).
+    std::vector<std::vector<std::string>> gait;
+    double phase_duration = std::numeric_limits<double>::quiet_NaN();
   };
   std::vector<CommandAt> commands;  ///< each holds from its time on
   struct Push {

@@ -54,9 +54,8 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
     else feet_.push_back(f.get("name", f.at("body").as_string()));
   }
   rigid_body_ = options_.dynamics.at("type").as_string() == "single_rigid_body";
-  if (options_.gait.empty()) throw Error("the MPC needs a gait (stance sets of one cycle)");
-  if (!(options_.phase_duration > 0) || options_.horizon_phases < 1)
-    throw Error("the MPC needs a positive phase duration and at least one horizon phase");
+  if (options_.horizon_phases < 1) throw Error("the MPC needs at least one horizon phase");
+  set_gait(0.0, options_.gait, options_.phase_duration);
   if (!options_.schedule.is_map()) options_.schedule.fail("the MPC's schedule keys must be a map");
   for (const char* key : {"type", "dynamics", "gait", "phase_duration", "settle", "finish",
                           "first_phase_elapsed", "segments", "degree", "start", "goal", "height"})
@@ -67,30 +66,63 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
   write_problem(horizon(0.0), 0.0, nullptr, Command{});
 }
 
+void Mpc::set_gait(double t, const std::vector<std::vector<std::string>>& gait, double phase_duration) {
+  if (gait.empty()) throw Error("the MPC needs a gait (stance sets of one cycle)");
+  if (!(phase_duration > 0)) throw Error("the MPC needs a positive phase duration");
+  GaitSpan span;
+  span.duration = phase_duration;
+  for (const auto& set : gait) {
+    std::vector<bool> mask(feet_.size(), false);
+    for (const std::string& name : set) {
+      const auto it = std::find(feet_.begin(), feet_.end(), name);
+      if (it == feet_.end())
+        throw Error("gait: '" + name + "' is not one of the contacts" + did_you_mean(name, feet_));
+      mask[it - feet_.begin()] = true;
+    }
+    span.stance.push_back(mask);
+  }
+  if (gaits_.empty()) {
+    gaits_.push_back(std::move(span));
+    return;
+  }
+  const std::size_t s = span_at(t);
+  const GaitSpan& g = gaits_[s];
+  // The first boundary of the running gait at or after t (a phase is never cut short).
+  const double k = std::ceil((t - g.start) / g.duration - 1e-9);
+  span.start = g.start + std::max(0.0, k) * g.duration;
+  gaits_.resize(s + 1);
+  if (span.start <= g.start + 1e-12) gaits_[s] = std::move(span);
+  else gaits_.push_back(std::move(span));
+}
+
+std::size_t Mpc::span_at(double t) const {
+  std::size_t s = 0;
+  while (s + 1 < gaits_.size() && gaits_[s + 1].start <= t + 1e-12) ++s;
+  return s;
+}
+
 Mpc::Plan Mpc::horizon(double t) const {
   // The gait clock: the contact phase t is in, and what is left of it.
-  const double T = options_.phase_duration;
-  long k = static_cast<long>(std::floor(t / T));
-  double remaining = (k + 1) * T - t;
-  if (remaining < 1e-9 * T) {  // on a boundary, up to rounding
+  std::size_t s = span_at(t);
+  const GaitSpan* g = &gaits_[s];
+  long k = static_cast<long>(std::floor((t - g->start) / g->duration));
+  double remaining = g->start + (k + 1) * g->duration - t;
+  if (remaining < 1e-9 * g->duration) {  // on a boundary, up to rounding
     ++k;
-    remaining += T;
+    remaining += g->duration;
   }
-  const long cycle = static_cast<long>(options_.gait.size());
   Plan next;
   next.t0 = t;
   double start = t;
   for (int p = 0; p < options_.horizon_phases; ++p) {
-    const auto& set = options_.gait[static_cast<std::size_t>((k + p) % cycle)];
-    std::vector<bool> mask(feet_.size(), false);
-    for (const std::string& name : set) {
-      const auto it = std::find(feet_.begin(), feet_.end(), name);
-      if (it == feet_.end()) throw Error("gait: '" + name + "' is not one of the feet");
-      mask[it - feet_.begin()] = true;
-    }
     next.phase_start.push_back(start);
-    next.stance.push_back(mask);
-    start += p == 0 ? remaining : T;
+    next.stance.push_back(g->stance[static_cast<std::size_t>(k) % g->stance.size()]);
+    start += p == 0 ? remaining : g->duration;
+    ++k;
+    if (s + 1 < gaits_.size() && start >= gaits_[s + 1].start - 1e-9) {
+      g = &gaits_[++s];
+      k = 0;
+    }
   }
   next.phase_start.push_back(start);
   return next;
@@ -150,7 +182,7 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
     sum.skipped = true;
     return sum;
   }
-  const double elapsed = std::max(0.0, options_.phase_duration - (next.phase_start[1] - t));
+  const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
   ProblemFile pf = write_problem(next, elapsed, &x_measured, command);
 
   // Warm start: the previous plan at the new phases' times (held at its end beyond it).

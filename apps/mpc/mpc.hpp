@@ -94,9 +94,23 @@ class Mpc {
   Options& options() { return options_; }
   int num_feet() const { return static_cast<int>(feet_.size()); }
 
- private:
-  /// The phases from t on: the gait clock's current phase's remainder, then whole phases.
+  /// Changes the gait at run time: from the first phase boundary at or after t, plan with
+  /// these stance sets (one cycle, by contact name) and phase duration. A change already
+  /// scheduled after that boundary is replaced. Throws Error for an empty gait, a name that
+  /// is not one of the contacts, or a duration that is not positive.
+  void set_gait(double t, const std::vector<std::vector<std::string>>& gait, double phase_duration);
+  /// The phases from t on: the current phase's remainder, then whole phases, following the
+  /// gait changes (set_gait).
   Plan horizon(double t) const;
+
+ private:
+  // A gait from `start` on: its stance masks (one cycle) and phase duration.
+  struct GaitSpan {
+    double start = 0.0;
+    std::vector<std::vector<bool>> stance;
+    double duration = 0.0;
+  };
+  std::size_t span_at(double t) const;
   ProblemFile write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
                             const Command& command);
 
@@ -107,6 +121,7 @@ class Mpc {
   bool rigid_body_ = false;  // the feet are states: measured ones in stance are put down
   Plan plan_;
   int failures_ = 0;
+  std::vector<GaitSpan> gaits_;  // in time order; the first starts at 0
 };
 
 }  // namespace galileo::mpc

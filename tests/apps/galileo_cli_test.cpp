@@ -377,6 +377,21 @@ TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
   EXPECT_TRUE(contains(r.output, "unknown backend 'nope'")) << r.output;
 }
 
+TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
+  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
+                           "commands:\n"
+                           "  - {time: 1.0, gait: {cycle: [[FL_foot, RR_fot], [FR_foot, RL_foot]]}}\n";
+  CliRun r = mpc_refuses("gait.yaml", text);
+  EXPECT_TRUE(contains(r.output, "gait.yaml:4:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "'RR_fot' is not one of the robot's feet or soles")) << r.output;
+  r = mpc_refuses("duration.yaml", text.substr(0, text.find("commands:")) +
+                                       "commands: [{time: 1.0, gait: {cycle: [[FR_foot]], phase_duration: 0}}]\n");
+  EXPECT_TRUE(contains(r.output, "duration.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "phase_duration must be positive")) << r.output;
+}
+
 TEST_F(Cli, MpcRefusesARobotWithoutContacts) {
   const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") + "}\n"
                            "gait: {cycle: [[FR_foot]]}\n";

@@ -8,6 +8,9 @@
 // machine.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <sstream>
+
 #include <cmath>
 
 #include "legged_simulation.hpp"
@@ -70,7 +73,9 @@ struct Commanded {
 Commanded trot_with(const Mpc::Command& command, const char* name) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 3.0);
-  o.commands.push_back({0.0, command});
+  SimulationOptions::CommandAt at;
+  at.command = command;
+  o.commands.push_back(at);
   LeggedSimulation sim(host, o);
   Commanded r{sim.run(nullptr, nullptr)};
   print(name, r.summary);
@@ -103,13 +108,71 @@ TEST(Go1ClosedLoop, TurnsInPlaceAtTheCommandedYawRate) {
   EXPECT_LT(r.summary.distance_m, 0.1);
 }
 
+// The plan's stance mask (the log's `stance` column) at each logged time.
+std::vector<std::pair<double, std::string>> stance_log(const std::string& log) {
+  std::istringstream in(log);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::istringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+  const auto col = std::find(header.begin(), header.end(), "stance") - header.begin();
+  std::vector<std::pair<double, std::string>> out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::istringstream c(line); std::getline(c, line, ',');) cells.push_back(line);
+    if (col < static_cast<long>(cells.size())) out.emplace_back(std::stod(cells[0]), cells[col]);
+  }
+  return out;
+}
+
+TEST(Go1ClosedLoop, ChangesItsGaitAtRunTime) {
+  // Stand, trot from 0.6 s, stand again from 2.0 s: each change takes over at the next phase
+  // boundary (0.6 s and 2.1 s with 0.3 s phases). Feet: FR, FL, RR, RL.
+  PluginHost host;
+  SimulationOptions o = go1({{"FR_foot", "FL_foot", "RR_foot", "RL_foot"}}, 3.0);
+  SimulationOptions::CommandAt trot, stand;
+  trot.time = 0.6;
+  trot.gait = kTrot;
+  stand.time = 2.0;
+  stand.gait = {{"FR_foot", "FL_foot", "RR_foot", "RL_foot"}};
+  o.commands = {trot, stand};
+  LeggedSimulation sim(host, o);
+  std::string log;
+  const SimulationSummary s = sim.run(nullptr, &log);
+  print("gait change", s);
+  EXPECT_FALSE(s.fell);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
+  int before = 0, trotting = 0, after = 0, wrong = 0;
+  for (const auto& [t, mask] : stance_log(log)) {
+    if (t < 0.59) {
+      ++before;
+      wrong += mask != "1111";
+    } else if (t > 0.61 && t < 2.09) {
+      ++trotting;
+      wrong += mask != "0110" && mask != "1001";
+    } else if (t > 2.11) {
+      ++after;
+      wrong += mask != "1111";
+    }
+  }
+  EXPECT_GT(before, 0);
+  EXPECT_GT(trotting, 0);
+  EXPECT_GT(after, 0);
+  EXPECT_EQ(wrong, 0) << "plans out of step with the gait changes";
+  for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.03) << "foot " << f << " never lifted";
+  EXPECT_LT(std::fabs(sim.data()->qvel[0]), 0.1) << "still moving after it stood again";
+}
+
 TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 4.0);
   o.steps.at = {{0.45, 0.08}, {0.85, 0.16}};
   Mpc::Command forward;
   forward.forward = 0.4;
-  o.commands.push_back({0.0, forward});
+  SimulationOptions::CommandAt at;
+  at.command = forward;
+  o.commands.push_back(at);
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
   print("steps", s);

@@ -90,6 +90,36 @@ TEST(Mpc, ATrotPlanLiftsItsSwingFeetAndHoldsItsStanceFeet) {
   EXPECT_GT(xe[0] / 12.74, 0.1) << "not moving forward at the commanded 0.2 m/s";
 }
 
+TEST(Mpc, ChangesTheGaitAtTheNextPhaseBoundary) {
+  PluginHost host;
+  Mpc::Options o = go1_options(kTrot);
+  o.horizon_phases = 4;
+  Mpc mpc(host, std::move(o));
+  // Asked at 0.35 s, inside the trot's second phase: the stand (0.5 s phases) starts at 0.6 s.
+  mpc.set_gait(0.35, kStand, 0.5);
+  const std::vector<bool> fl_rr = {false, true, true, false}, fr_rl = {true, false, false, true},
+                          all = {true, true, true, true};
+  Mpc::Plan p = mpc.horizon(0.4);
+  ASSERT_EQ(p.phase_start.size(), 5u);
+  const std::vector<double> starts = {0.4, 0.6, 1.1, 1.6, 2.1};
+  for (int k = 0; k < 5; ++k) EXPECT_NEAR(p.phase_start[k], starts[k], 1e-12) << k;
+  EXPECT_EQ(p.stance[0], fr_rl);
+  for (int k = 1; k < 4; ++k) EXPECT_EQ(p.stance[k], all) << k;
+  // Before the change: trot phases up to 0.6 s, then the stand.
+  p = mpc.horizon(0.1);
+  EXPECT_EQ(p.stance[0], fl_rr);
+  EXPECT_EQ(p.stance[1], fr_rl);
+  EXPECT_EQ(p.stance[2], all);
+  EXPECT_NEAR(p.phase_start[3], 1.1, 1e-12);
+  // A later change replaces the earlier one; a change on a boundary starts there.
+  mpc.set_gait(0.3, kTrot, 0.25);
+  p = mpc.horizon(0.3);
+  EXPECT_EQ(p.stance[0], fl_rr);
+  EXPECT_NEAR(p.phase_start[1], 0.55, 1e-12);
+  EXPECT_THROW(mpc.set_gait(1.0, {{"FR_foot", "FL_fot"}}, 0.3), Error);
+  EXPECT_THROW(mpc.set_gait(1.0, kStand, 0.0), Error);
+}
+
 TEST(Mpc, AFailedUpdateKeepsTheLastPlanAndIsCounted) {
   PluginHost host;
   Mpc mpc(host, go1_options(kStand));
