@@ -7,8 +7,8 @@
 // sampled at the new phases' times, and solves within a work bound. A solve that fails, or
 // stops at its bound without a usable iterate, keeps the last good plan and is counted.
 //
-// This version rebuilds the problem every update (3-15 ms for a short horizon) and
-// warm-starts the primal variables only.
+// This version rebuilds the problem and its transcription every update (15-50 ms of a
+// forward-trot cycle here outside the backend) and warm-starts the primal variables only.
 
 #include <limits>
 #include <memory>
