@@ -228,6 +228,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.schedule = options_.schedule;
   o.solver = options_.solver;
   o.backend = options_.backend;
+  o.backend_instance = options_.backend_instance;
   if (options_.planner != "single_rigid_body")
     throw Error("the closed loop plans on 'single_rigid_body' so far, not '" + options_.planner + "'");
   mpc_ = std::make_unique<Mpc>(host_, std::move(o));

@@ -33,6 +33,7 @@ struct SimulationOptions {
   bool compute_delay = true;
   SolverOptions solver;
   std::string backend = "ocp_sqp";  ///< the MPC's NLP backend (mpc.backend)
+  std::shared_ptr<NlpBackend> backend_instance;  ///< instead of `backend`, when set
   /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from default_schedule().
   Config schedule = Config::map();
   /// The rigid body's feet within a box around their hips, weighted towards their footholds.

@@ -43,7 +43,8 @@ void merge_defaults(Config into, const Config& defaults) {
 }
 
 Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(options)) {
-  backend_ = host_.make_backend(options_.backend, Config::map());
+  backend_ = options_.backend_instance ? options_.backend_instance
+                                       : host_.make_backend(options_.backend, Config::map());
   std::string why;
   if (!backend_->validate(options_.solver, &why)) throw Error("MPC solver options: " + why);
   const Config& feet = options_.dynamics.at("feet");

@@ -46,6 +46,8 @@ class Mpc {
     Config schedule = Config::map();
     SolverOptions solver;
     std::string backend = "ocp_sqp";  ///< the NLP backend, by name (ocp_sqp, ipopt, ...)
+    /// A backend object to use instead of the named one (e.g. a test's fault injector).
+    std::shared_ptr<NlpBackend> backend_instance;
     /// An iterate at the work bound is used if its constraint violation is below this.
     double usable_violation = 1e-3;
   };

@@ -164,6 +164,73 @@ TEST(Go1ClosedLoop, ChangesItsGaitAtRunTime) {
   EXPECT_LT(std::fabs(sim.data()->qvel[0]), 0.1) << "still moving after it stood again";
 }
 
+// Every `every`-th solve goes wrong, in turn: the backend fails, the solve times out, the
+// model gives a non-finite number. The others go to the real backend.
+class FaultyBackend final : public NlpBackend {
+ public:
+  FaultyBackend(std::shared_ptr<NlpBackend> inner, int every) : inner_(std::move(inner)), every_(every) {}
+  std::string name() const override { return inner_->name(); }
+  bool validate(const SolverOptions& o, std::string* why) const override { return inner_->validate(o, why); }
+  SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
+    if (++calls_ % every_ != 0) return inner_->solve(nlp, options, solution);
+    switch ((calls_ / every_) % 3) {
+      case 0: {
+        ++failed_;
+        SolverSummary s;
+        s.status = SolverStatus::kNumericalError;
+        s.message = "injected failure";
+        s.backend = name();
+        return s;
+      }
+      case 1: {
+        ++timed_out_;
+        SolverOptions o = options;
+        o.time_limit_s = 1e-9;
+        return inner_->solve(nlp, o, solution);
+      }
+      default: {
+        ++non_finite_;
+        NonFiniteNlp bad(nlp);
+        return inner_->solve(bad, options, solution);
+      }
+    }
+  }
+  int failed_ = 0, timed_out_ = 0, non_finite_ = 0;
+
+ private:
+  class NonFiniteNlp final : public ForwardingNlp {
+   public:
+    using ForwardingNlp::ForwardingNlp;
+    bool jacobian(const double*, double*) override { return false; }
+    std::string failure_message() const override { return "injected: the model returned NaN"; }
+  };
+  std::shared_ptr<NlpBackend> inner_;
+  int every_, calls_ = 0;
+};
+
+TEST(Go1ClosedLoop, KeepsTrottingThroughFailedLateAndNonFiniteSolves) {
+  PluginHost host;
+  SimulationOptions o = go1(kTrot, 3.0);
+  auto faulty = std::make_shared<FaultyBackend>(host.make_backend("ocp_sqp", Config::map()), 4);
+  o.backend_instance = faulty;
+  SimulationOptions::CommandAt at;
+  at.command.forward = 0.5;
+  o.commands.push_back(at);
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  print("faults", s);
+  std::printf("faults: %d failed, %d timed out, %d non-finite of %d updates; %d counted\n", faulty->failed_,
+              faulty->timed_out_, faulty->non_finite_, s.mpc_updates, s.mpc_failures);
+  EXPECT_FALSE(s.fell);
+  EXPECT_GE(s.mpc_updates, 40);
+  EXPECT_GE(faulty->failed_ + faulty->timed_out_ + faulty->non_finite_, s.mpc_updates / 4 - 1);
+  // A failure and a non-finite model leave no plan: the last good one holds and is counted.
+  // A time-out returns the warm start, which is used where its violation is small enough.
+  EXPECT_GE(s.mpc_failures, faulty->failed_ + faulty->non_finite_);
+  EXPECT_LE(s.mpc_failures, faulty->failed_ + faulty->timed_out_ + faulty->non_finite_);
+  EXPECT_GE(s.mean_forward_velocity, 0.8 * at.command.forward);
+}
+
 TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 4.0);
