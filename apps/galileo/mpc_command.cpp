@@ -182,6 +182,8 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
                          const SimulationOptions& o, const SimulationSummary& s) {
   return "{\n  \"scenario\": " + quoted(scenario) + ",\n  \"scenario_file\": " + quoted(scenario_file) +
          ",\n  \"model\": " + quoted(o.model) + ",\n  \"terrain\": " + terrain_json(o.steps) +
+         ",\n  \"backend\": " + quoted(o.backend) +
+         ",\n  \"mpc_iterations\": " + std::to_string(s.mpc_iterations) +
          ",\n  \"fell\": " + (s.fell ? "true" : "false") +
          ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +

@@ -313,7 +313,8 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   const std::vector<std::string> keys = {
       "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
       "\"wbc_solve_ms\": {\"median\"", "\"mpc_failures\": 0", "\"real_time_factor\"", "\"terrain\": null",
-      "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\""};
+      "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\"", "\"backend\": \"ocp_sqp\"",
+      "\"mpc_iterations\": "};
   for (const std::string& key : keys)
     EXPECT_TRUE(contains(json, key)) << key << " in " << json;
   std::ifstream log(fs::path(out) / "log.csv");
