@@ -12,7 +12,7 @@ Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
   const std::size_t n = qp.stages.size();
   nx_.resize(n);
   nu_.resize(n);
-  llt_.resize(n);
+  llt_.resize(n);  // default-constructed: an LLT copy reads its unset status (UBSan)
   for (auto* v : {&K_, &P_, &Re_, &Se_, &Qe_, &PA_, &PB_}) v->resize(n);
   for (auto* v : {&p_, &k_, &h_, &se_, &qe_}) v->resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -20,7 +20,6 @@ Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
     const int nn = k + 1 < n ? qp.stages[k + 1].nx() : 0;
     nx_[k] = nx;
     nu_[k] = nu;
-    llt_[k] = Eigen::LLT<Eigen::MatrixXd>(nu);
     K_[k].resize(nu, nx);
     P_[k].resize(nx, nx);
     Re_[k].resize(nu, nu);
@@ -34,7 +33,6 @@ Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
     se_[k].resize(nu);
     qe_[k].resize(nx);
   }
-  llt_p0_ = Eigen::LLT<Eigen::MatrixXd>(n > 0 ? nx_[0] : 0);
 }
 
 bool Riccati::cholesky(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>* llt,
@@ -81,7 +79,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
     }
     summary->pivot_ratio = std::min(summary->pivot_ratio, ratio);
     K_[k] = -Se_[k];
-    if (nu > 0) llt_[k].solveInPlace(K_[k]);
+    if (nu > 0 && nx > 0) llt_[k].solveInPlace(K_[k]);  // Eigen's solve binds into empty data
     P_[k] = Qe_[k];
     P_[k].noalias() += Se_[k].transpose() * K_[k];
     P_[k] = 0.5 * (P_[k] + P_[k].transpose());
