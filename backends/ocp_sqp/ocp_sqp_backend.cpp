@@ -234,7 +234,7 @@ class Sqp {
         }
         return SolverStatus::kNumericalError;
       }
-      cond.expand(qp, qs, dx.data(), lam_new.data(), blam_new.data());
+      cond.expand(qs, dx.data(), lam_new.data(), blam_new.data());
 
       // l1 merit: phi = f + penalty |violation|_1, penalty above the largest multiplier.
       double lam_max = 0.0;
@@ -286,8 +286,9 @@ class Sqp {
     return v;
   }
 
-  double stationarity(const std::vector<double>& grad, const std::vector<double>& jac) const {
-    std::vector<double> r(grad);
+  double stationarity(const std::vector<double>& grad, const std::vector<double>& jac) {
+    std::vector<double>& r = residual_;
+    r = grad;
     for (std::size_t t = 0; t < jac.size(); ++t) r[jc_[t]] += jac[t] * lambda_[jr_[t]];
     double s = 0.0;
     for (int i = 0; i < n_; ++i) s = std::max(s, std::fabs(r[i] + bound_lambda_[i]));
@@ -306,7 +307,7 @@ class Sqp {
   const SolverOptions& o_;
   SqpSettings s_;
   int n_, m_;
-  std::vector<double> xl_, xu_, gl_, gu_, x_, lambda_, bound_lambda_;
+  std::vector<double> xl_, xu_, gl_, gu_, x_, lambda_, bound_lambda_, residual_;
   std::vector<int> jr_, jc_;
   int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0;
 };

@@ -168,6 +168,9 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     st.gw = Eigen::VectorXd::Zero(nw);
     st.gt = Eigen::VectorXd::Zero(nv);
     st.shift = Eigen::VectorXd::Zero(st.rows.size());
+    st.dv = Eigen::VectorXd::Zero(nv);
+    st.dw = st.force = Eigen::VectorXd::Zero(nw);
+    st.rhs = Eigen::VectorXd::Zero(nt);
     st.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(nt);
   }
 }
@@ -279,21 +282,22 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
   return true;
 }
 
-void StageCondenser::expand(const OcpQp& qp, const OcpQpSolution& s, double* dx, double* lambda,
-                            double* bound_lambda) {
+void StageCondenser::expand(const OcpQpSolution& s, double* dx, double* lambda, double* bound_lambda) {
   const int N = num_stages();
   for (int k = 0; k < N; ++k) {
     Stage& st = st_[k];
     const int nv = st.ns + st.nc, nt = st.ni + st.nn, nr = static_cast<int>(st.rows.size());
-    Eigen::VectorXd dv(nv);
-    dv.head(st.ns) = s.x[k];
-    dv.tail(st.nc) = s.u[k];
-    const Eigen::VectorXd dw = st.T * dv + st.w0;
-    for (int i = 0; i < nv + st.ni; ++i) dx[st.vars[i]] = dw[i];
+    st.dv.head(st.ns) = s.x[k];
+    st.dv.tail(st.nc) = s.u[k];
+    st.dw = st.w0;
+    st.dw.noalias() += st.T * st.dv;
+    for (int i = 0; i < nv + st.ni; ++i) dx[st.vars[i]] = st.dw[i];
     for (int i = 0; i < st.ns; ++i) bound_lambda[st.vars[i]] = s.lam_x[k][i];
     for (int i = 0; i < st.nc; ++i) bound_lambda[st.vars[st.ns + i]] = s.lam_u[k][i];
     for (int i = 0; i < nr; ++i) lambda[st.rows[i]] = s.lam_g[k][i];
-    Eigen::VectorXd force = st.H * dw + st.grad;
+    Eigen::VectorXd& force = st.force;
+    force = st.grad;
+    force.noalias() += st.H * st.dw;
     if (nr > 0) force.noalias() += st.E.transpose() * s.lam_g[k].head(nr);
     for (std::size_t j = 0; j < st.bounded_interior.size(); ++j) {
       const int l = st.bounded_interior[j];
@@ -302,16 +306,16 @@ void StageCondenser::expand(const OcpQp& qp, const OcpQpSolution& s, double* dx,
       force[l] += lam;
     }
     if (nt == 0) continue;
-    Eigen::VectorXd rhs = force.tail(nt);
-    if (st.nn > 0) rhs.tail(st.nn) += s.pi[k];
-    // J_s^-T rhs from P J_s = L U: U^T L^T P y = rhs.
+    Eigen::VectorXd& y = st.rhs;
+    y = force.tail(nt);
+    if (st.nn > 0) y.tail(st.nn) += s.pi[k];
+    // mu = -J_s^-T rhs, from P J_s = L U: U^T L^T P y = rhs.
     const Eigen::MatrixXd& LU = st.lu.matrixLU();
-    Eigen::VectorXd y = LU.triangularView<Eigen::Upper>().transpose().solve(rhs);
-    y = LU.triangularView<Eigen::UnitLower>().transpose().solve(y);
-    const Eigen::VectorXd mu = -(st.lu.permutationP().transpose() * y);
-    for (int i = 0; i < nt; ++i) lambda[st.transition[i]] = mu[i];
+    LU.triangularView<Eigen::Upper>().transpose().solveInPlace(y);
+    LU.triangularView<Eigen::UnitLower>().transpose().solveInPlace(y);
+    const auto& perm = st.lu.permutationP().indices();
+    for (int i = 0; i < nt; ++i) lambda[st.transition[i]] = -y[perm[i]];
   }
-  (void)qp;
 }
 
 }  // namespace galileo::ocp

@@ -40,8 +40,7 @@ class StageCondenser {
   /// The full step dx (n) from the QP's solution, the multipliers of every constraint
   /// (m, in the Lagrangian f + lambda^T g) and the signed bound multipliers (n: > 0 at an
   /// upper bound, < 0 at a lower one).
-  void expand(const OcpQp& qp, const OcpQpSolution& s, double* dx, double* lambda,
-              double* bound_lambda);
+  void expand(const OcpQpSolution& s, double* dx, double* lambda, double* bound_lambda);
 
   int num_stages() const { return static_cast<int>(st_.size()); }
 
@@ -58,6 +57,7 @@ class StageCondenser {
     Eigen::MatrixXd J, H, Gamma, T;  // transition Jacobian, Hessian, ds/dv, [I; Gamma]
     Eigen::MatrixXd HT, Ht, ET;      // H T, T^T H T, E T
     Eigen::VectorXd grad, c, gamma, w0, gw, gt, shift;
+    Eigen::VectorXd dv, dw, force, rhs;  // expand()'s workspace
     Eigen::MatrixXd E;            // rows x vars
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   };

@@ -81,6 +81,18 @@ def grid(plt, count, title, width=4.2, height=2.5):
     return fig, flat[:count]
 
 
+def time_axes(ax):
+    """The look every time panel shares."""
+    ax.set_xlabel("t [s]", fontsize=8)
+    ax.tick_params(labelsize=8)
+    ax.grid(alpha=0.3)
+
+
+def mask_of(log, column, k):
+    """Contact k of a log column of per-contact '0'/'1' strings, as booleans."""
+    return [m[k] == "1" if k < len(m) else False for m in log[column]]
+
+
 def figure_legend(fig, axes):
     """One legend for the figure, each label once, from whichever panels have it."""
     handles = {}
@@ -144,9 +156,7 @@ def plot_variables(plt, names, coll, dense, bounds, title):
         for t in starts:
             ax.axvline(t, color="0.6", ls=":", lw=1)
         ax.set_title(name, fontsize=10)
-        ax.set_xlabel("t [s]", fontsize=8)
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
+        time_axes(ax)
     figure_legend(fig, axes)
     return fig
 
@@ -183,9 +193,7 @@ def plot_constraints(plt, c):
                 if any(math.isfinite(x) for x in v):
                     ax.plot(t, v, "--", color="C3", lw=1, label="bound")
         ax.set_title(f"{key[0]} row {key[1]}", fontsize=9)
-        ax.set_xlabel("t [s]", fontsize=8)
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
+        time_axes(ax)
     figure_legend(fig, axes)
     return fig
 
@@ -277,9 +285,7 @@ def plot_base(plt, log, name):
             ax.plot(t, log[key], ":", color="k", lw=1.5, label="command")
         ax.set_title(title, fontsize=10)
     for ax in axes:
-        ax.set_xlabel("t [s]", fontsize=8)
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
+        time_axes(ax)
         ax.legend(fontsize=7)
     return fig
 
@@ -288,17 +294,15 @@ def plot_forces(plt, log, feet, name):
     t = log["t"]
     fig, axes = grid(plt, len(feet), f"{name}: planned contact forces, planned stance shaded", width=5, height=2.6)
     for k, (ax, foot) in enumerate(zip(axes, feet)):
-        stance = [m[k] == "1" if k < len(m) else False for m in log["stance"]]
+        stance = mask_of(log, "stance", k)
         shade(ax, t, stance, "C2", 0.15, "planned stance")
         if "contact" in log:
-            touch = [m[k] == "1" if k < len(m) else False for m in log["contact"]]
+            touch = mask_of(log, "contact", k)
             shade(ax, t, touch, "k", 0.5, "touching (MuJoCo)", band=(0.96, 1.0))
         for axis, color in (("fx", "C0"), ("fy", "C1"), ("fz", "C3")):
             ax.plot(t, log[f"plan_{foot}_{axis}"], color=color, lw=1.2, label=axis)
         ax.set_title(f"{foot} [N]", fontsize=10)
-        ax.set_xlabel("t [s]", fontsize=8)
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
+        time_axes(ax)
     figure_legend(fig, axes)
     return fig
 
@@ -307,14 +311,12 @@ def plot_feet(plt, log, feet, name):
     t = log["t"]
     fig, axes = grid(plt, len(feet), f"{name}: foot heights", width=5, height=2.4)
     for k, (ax, foot) in enumerate(zip(axes, feet)):
-        stance = [m[k] == "1" if k < len(m) else False for m in log["stance"]]
+        stance = mask_of(log, "stance", k)
         shade(ax, t, stance, "C2", 0.15, "planned stance")
         ax.plot(t, log[f"{foot}_z"], label="measured")
         ax.plot(t, log[f"plan_{foot}_z"], "--", label="plan")
         ax.set_title(f"{foot} z [m]", fontsize=10)
-        ax.set_xlabel("t [s]", fontsize=8)
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
+        time_axes(ax)
     figure_legend(fig, axes)
     return fig
 
@@ -330,9 +332,7 @@ def plot_timing(plt, log, summary, name):
             if isinstance(s.get(stat), (int, float)):
                 ax.axhline(s[stat], color="C3", ls=style, lw=1, label=f"{stat} {s[stat]:.3g} ms")
         ax.set_title(title, fontsize=10)
-        ax.set_xlabel("t [s]", fontsize=8)
-        ax.tick_params(labelsize=8)
-        ax.grid(alpha=0.3)
+        time_axes(ax)
         ax.legend(fontsize=7)
     return fig
 

@@ -138,7 +138,7 @@ TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
   const OcpIpm::Summary r = ipm.solve(qp, &qs);
   ASSERT_EQ(r.status, OcpIpm::Status::kSolved) << r.message;
   std::vector<double> dx(n), lam(m), blam(n);
-  cond.expand(qp, qs, dx.data(), lam.data(), blam.data());
+  cond.expand(qs, dx.data(), lam.data(), blam.data());
 
   // Dense reference. Only the fixed variables' bounds are active; the path rows are not.
   std::vector<int> rows, cols;
