@@ -64,6 +64,7 @@ endforeach()
 
 galileo_test(core/plugin_host_test.cpp)
 galileo_test(core/config_test.cpp)
+galileo_test(docs/errors_table_test.cpp)
 galileo_test(apps/galileo_cli_test.cpp)
 if(GALILEO_HAVE_MUJOCO)
   target_compile_definitions(apps_galileo_cli_test PRIVATE GALILEO_HAVE_MPC=1)

@@ -2,6 +2,7 @@
 // that remember file, line and column of every node.
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -85,8 +86,13 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
 }
 
 Config Config::from_yaml_file(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(st)) throw Error("cannot open '" + path + "': no such file");
+  // An ifstream opens a folder without complaint and reads nothing from it.
+  if (!std::filesystem::is_regular_file(st)) throw Error("cannot open '" + path + "': not a regular file");
   std::ifstream in(path);
-  if (!in) throw Error("cannot open '" + path + "': no such file or not readable");
+  if (!in) throw Error("cannot open '" + path + "': not readable");
   std::stringstream buffer;
   buffer << in.rdbuf();
   if (in.bad()) throw Error("cannot read '" + path + "'");

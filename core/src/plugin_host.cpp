@@ -74,7 +74,13 @@ struct PluginHost::Impl {
       lib = std::make_shared<boost::dll::shared_library>(
           file, boost::dll::load_mode::rtld_lazy | boost::dll::load_mode::rtld_local);
     } catch (const std::exception& e) {
-      throw Error("'" + file + "' cannot be loaded as a shared library: " + e.what());
+      // Boost wraps dlerror()'s text, the useful part, between errno noise.
+      std::string why = e.what();
+      const std::string tag = "dlerror system message: ";
+      const auto from = why.find(tag), to = why.rfind(')');
+      if (from != std::string::npos && to != std::string::npos && to > from)
+        why = why.substr(from + tag.size(), to - from - tag.size());
+      throw Error("'" + file + "' cannot be loaded as a shared library: " + why);
     }
     if (!lib->has("galileo_plugin_abi_version"))
       throw Error("'" + file + "' is not a Galileo plugin (no galileo_plugin_abi_version symbol)");

@@ -175,8 +175,16 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     for (auto d = dirs.rbegin(); d != dirs.rend(); ++d)
       host.prepend_search_path(resolve(base_dir, *d));
   }
-  if (const Config* c = root.find("plugins"))
-    for (const auto& f : c->as_strings()) host.load_library(resolve(base_dir, f));
+  if (const Config* c = root.find("plugins")) {
+    const std::vector<std::string> files = c->as_strings();
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      try {
+        host.load_library(resolve(base_dir, files[i]));
+      } catch (const Error& e) {
+        (c->is_sequence() ? (*c)[i] : *c).fail(e.what());
+      }
+    }
+  }
 
   prob.name = root.get("name", fs::path(pf.path).stem().string());
   prob.start_time = root.get("start_time", 0.0);

@@ -303,6 +303,141 @@ TEST_F(Cli, UnknownBenchSuite) {
   EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, qp")) << r.output;
 }
 
+TEST_F(Cli, AFolderGivenAsTheProblemFile) {
+  fs::create_directories(dir_ / "folder.yaml");
+  const CliRun r = run("solve " + (dir_ / "folder.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "folder.yaml': not a regular file")) << r.output;
+}
+
+TEST_F(Cli, NonFiniteNumbersNameTheirKey) {
+  CliRun r = run("solve " + variant("g: 9.8", "g: .nan"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "phases[0].dynamics.g: expected a finite number, got '.nan'")) << r.output;
+  r = run("solve " + variant("final_state: [2, 2, null]", "final_state: [2, .inf, null]"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "phases[0].final_state[1]: expected a finite number, got '.inf'")) << r.output;
+}
+
+TEST_F(Cli, LowerBoundAboveUpperBoundNamesTheIndex) {
+  const CliRun r = run("solve " + variant("{lower: [-3.2], upper: [3.2]}", "{lower: [3.2], upper: [-3.2]}"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, at(21))) << r.output;
+  EXPECT_TRUE(contains(r.output, "control_bounds: lower bound 3.2")) << r.output;
+  EXPECT_TRUE(contains(r.output, "exceeds upper bound -3.2")) << r.output;
+  EXPECT_TRUE(contains(r.output, "at index 0")) << r.output;
+}
+
+TEST_F(Cli, ZeroSegmentsOrDegreeZeroAreRefused) {
+  CliRun r = run("solve " + variant("segments: 4", "segments: 0"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "phases[0].segments: segments must be at least 1")) << r.output;
+  r = run("solve " + variant("degree: 8", "degree: 0"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "phases[0].degree: degree must be in [1, 40]")) << r.output;
+}
+
+TEST_F(Cli, AGuessOfTheWrongSizeNamesTheRow) {
+  CliRun r = run("solve " + variant("state: [[0, 0, 0], [2, 2, 6]]", "state: [[0, 0], [2, 2]]"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "phases[0].guess.state[0]: expected 3 numbers, got 2")) << r.output;
+  r = run("solve " + variant("control: [[1.5], [0.5]]", "control: [[1.5], [0.5], [1]]"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "guess.control: expected 2 rows (one per guess time), got 3")) << r.output;
+}
+
+TEST_F(Cli, PluginFilesThatAreNotPluginsAreRefusedAtTheirPlace) {
+  const std::string dir = GALILEO_TEST_PLUGIN_DIR;
+  const auto problem = [&](const std::string& library) {
+    return write("plugin.yaml", "plugins: [" + library + "]\nphases:\n  - dynamics: brachistochrone\n");
+  };
+  CliRun r = run("solve " + problem(dir + "/test_wrong_abi.so"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "plugin.yaml:1:11: plugins[0]:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "built against plugin ABI version 999")) << r.output;
+  EXPECT_TRUE(contains(r.output, "rebuild the plugin")) << r.output;
+  r = run("solve " + problem(dir + "/test_not_a_plugin.so"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "is not a Galileo plugin (no galileo_plugin_abi_version symbol)")) << r.output;
+  r = run("solve " + problem(testing::SourcePath("README.md")));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "cannot be loaded as a shared library")) << r.output;
+  EXPECT_TRUE(contains(r.output, "invalid ELF header")) << r.output;
+}
+
+TEST_F(Cli, NonFiniteDynamicsIsAStatusNamingPhaseSegmentAndPoint) {
+  const std::string yaml = "plugin_paths: [" + std::string(GALILEO_TEST_PLUGIN_DIR) + R"(]
+phases:
+  - name: ramp
+    dynamics: {type: nan_above, threshold: 0.5}
+    segments: 4
+    degree: 3
+    duration: 1.0
+    initial_state: [0]
+    final_state: [1]
+    running_cost: {type: quadratic, control_weights: [1]}
+)";
+  const std::string out = (dir_ / "out").string();
+  const CliRun r = run("solve " + write("nan.yaml", yaml) + " -q --out " + out);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "evaluation_error")) << r.output;
+  EXPECT_TRUE(contains(r.output, "phase 'ramp', segment 2, collocation point 1")) << r.output;
+  EXPECT_TRUE(contains(r.output, "dynamics 'nan_above'")) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(read(fs::path(out) / "summary.json"));
+  EXPECT_EQ(j["status"], "evaluation_error");
+}
+
+TEST_F(Cli, UnboundedProblemIsAStatusNotASuccess) {
+  // min of the integral of u with u unbounded and the final state free.
+  const std::string file = write("unbounded.yaml", R"(
+phases:
+  - dynamics: integrator
+    segments: 2
+    degree: 2
+    duration: 1.0
+    initial_state: [0]
+    running_cost: {type: linear, control_coefficients: [1]}
+)");
+  for (const char* backend : {"ipopt", "ocp_sqp"}) {
+    const std::string out = (dir_ / backend).string();
+    const CliRun r = run("solve " + file + " -q --backend " + backend + " --out " + out);
+    EXPECT_EQ(r.code, 1) << backend << ": " << r.output;
+    const nlohmann::json j = nlohmann::json::parse(read(fs::path(out) / "summary.json"));
+    EXPECT_EQ(j["status"], "unbounded") << backend;
+  }
+}
+
+TEST_F(Cli, ARobotModelThatDoesNotLoadIsNamedAtItsKey) {
+  std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
+  const std::string model = "model: ../models/go1/go1.xml";
+  const auto pos = text.find(model);
+  ASSERT_NE(pos, std::string::npos);
+  const auto with_model = [&](const std::string& path) {
+    std::string t = text;
+    t.replace(pos, model.size(), "model: " + path);
+    return write("legged.yaml", t);
+  };
+  CliRun r = run("solve " + with_model("missing.xml"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "legged.yaml:13:12: schedule.dynamics.model: robot model")) << r.output;
+  EXPECT_TRUE(contains(r.output, "missing.xml' does not exist")) << r.output;
+  write("broken.xml", "<mujoco><worldbody></mujoco>");
+  r = run("solve " + with_model("broken.xml"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "broken.xml' does not load: XML parse error")) << r.output;
+}
+
+TEST_F(Cli, AFootNotInTheModelListsTheSites) {
+  std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
+  text.replace(text.find("../models/go1/go1.xml"), 21, testing::SourcePath("models/go1/go1.xml"));
+  text.replace(text.find("site: RL_foot"), 13, "site: RL_fot");
+  const CliRun r = run("solve " + write("feet.yaml", text));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, "feet.yaml:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "has no site 'RL_fot' (sites: imu, FR_foot, FL_foot, RR_foot, RL_foot)"))
+      << r.output;
+}
+
 #ifdef GALILEO_HAVE_MPC
 TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   const std::string out = (dir_ / "stand").string();
