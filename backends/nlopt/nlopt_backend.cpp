@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <Eigen/Dense>
 #include <galileo/plugin/plugin.hpp>
 #include <limits>
 #include <nlopt.hpp>
@@ -551,6 +552,47 @@ bool objective_stalled(const std::vector<double>& recent, double f, const Settin
                      [&](double r) { return std::fabs(r - f) <= slack; });
 }
 
+// SLSQP's ftol and xtol tests compare successive iterates: on an unbounded problem they
+// fire at a point where the objective is still falling. A success is therefore checked for
+// first-order stationarity: the least-squares residual of grad f + J_A^T lambda + mu over
+// the equalities and the active rows and bounds (signs left free, so this is a necessary
+// condition), relative to max(1, |grad f|). NaN when it cannot be computed (too large).
+double stationarity_residual(Nlp& nlp, const std::vector<double>& x, double active_tol) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints(), nnz = nlp.jacobian_nonzeros();
+  if (n == 0) return 0;
+  if (static_cast<double>(n) * (n + m) > 4e6) return kNan;  // dense check only
+  std::vector<double> xl(n), xu(n), gl(m), gu(m), g(m), grad(n), values(nnz);
+  std::vector<int> rows(nnz), cols(nnz);
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  if (!nlp.gradient(x.data(), grad.data()) || !nlp.constraints(x.data(), g.data()) ||
+      !nlp.jacobian(x.data(), values.data()))
+    return kNan;
+  nlp.jacobian_structure(rows.data(), cols.data());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, n);
+  for (int k = 0; k < nnz; ++k) J(rows[k], cols[k]) += values[k];
+  std::vector<int> active_rows, active_vars;
+  for (int j = 0; j < m; ++j)
+    if (g[j] - gl[j] <= active_tol || gu[j] - g[j] <= active_tol) active_rows.push_back(j);
+  for (int i = 0; i < n; ++i)
+    if (x[i] - xl[i] <= active_tol || xu[i] - x[i] <= active_tol) active_vars.push_back(i);
+  const int k = static_cast<int>(active_rows.size() + active_vars.size());
+  const Eigen::Map<const Eigen::VectorXd> gf(grad.data(), n);
+  Eigen::VectorXd r = gf;
+  if (k > 0) {
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, k);
+    for (std::size_t c = 0; c < active_rows.size(); ++c) A.col(c) = J.row(active_rows[c]).transpose();
+    for (std::size_t c = 0; c < active_vars.size(); ++c) A(active_vars[c], active_rows.size() + c) = 1;
+    const Eigen::VectorXd lambda = A.colPivHouseholderQr().solve(-gf);
+    r = gf + A * lambda;
+  }
+  return r.lpNorm<Eigen::Infinity>() / std::max(1.0, gf.lpNorm<Eigen::Infinity>());
+}
+
+// Above this relative residual a "converged" stop is no optimum.
+double stationarity_threshold(const SolverOptions& options) {
+  return std::max(1e-4, std::sqrt(options.tolerance));
+}
+
 std::string format_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -729,12 +771,22 @@ class NloptBackend final : public galileo::NlpBackend {
                  nlopt_result_to_string(static_cast<nlopt_result>(out.rc)) + ": " +
                  describe(out, ev, options);
     if (!out.why.empty()) s->message += ": " + out.why;
+    bool not_stationary = false;
+    if (s->status == SolverStatus::kSuccess) {
+      const double residual = stationarity_residual(nlp, x, feasibility_threshold(options));
+      if (residual > stationarity_threshold(options)) {
+        s->status = SolverStatus::kNumericalError;
+        not_stationary = true;
+        s->message += "; but the point is not stationary (relative KKT residual " + format_number(residual) +
+                      "): the objective may still decrease, or the problem be unbounded";
+      }
+    }
     if (s->status == SolverStatus::kEvaluationError && !ev.failure_message().empty())
       s->message += ": " + ev.failure_message();
     if (s->status == SolverStatus::kInfeasible)
       s->message += "; stopped at a point violating the constraints by " +
                     format_number(s->max_constraint_violation) + ": the problem may be infeasible";
-    if (s->status == SolverStatus::kNumericalError)
+    if (s->status == SolverStatus::kNumericalError && !not_stationary)
       s->message += "; the final point is feasible (violation " +
                     format_number(s->max_constraint_violation) +
                     ") but the objective had not settled";

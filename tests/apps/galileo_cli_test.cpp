@@ -405,6 +405,14 @@ phases:
     const nlohmann::json j = nlohmann::json::parse(read(fs::path(out) / "summary.json"));
     EXPECT_EQ(j["status"], "unbounded") << backend;
   }
+  // NLopt's SLSQP stops on its objective-change test there; the stationarity check of a
+  // success catches it.
+  const std::string out = (dir_ / "nlopt").string();
+  const CliRun r = run("solve " + file + " -q --backend nlopt --out " + out);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "the point is not stationary")) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(read(fs::path(out) / "summary.json"));
+  EXPECT_EQ(j["status"], "numerical_error");
 }
 
 TEST_F(Cli, ARobotModelThatDoesNotLoadIsNamedAtItsKey) {
