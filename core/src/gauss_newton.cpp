@@ -9,49 +9,52 @@ namespace galileo {
 
 GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : ForwardingNlp(wrapped) {
   const int nnz = inner().residual_jacobian_nonzeros();
+  const int m = inner().num_residuals();
   std::vector<int> r(nnz), c(nnz);
   if (nnz > 0) inner().residual_jacobian_structure(r.data(), c.data());
-  // Entries of each residual row, then every pair of them (lower triangle) is one product.
-  std::vector<std::vector<int>> by_row(inner().num_residuals());
-  for (int k = 0; k < nnz; ++k) by_row[r[k]].push_back(k);
-  // Rows of one collocation point share their columns: the Hessian entries of each run of
-  // rows with equal columns are looked up once, not once per row (the MPC rebuilds this
+  // The entries of each residual row, in their order (a counting sort by row).
+  row_start_.assign(m + 1, 0);
+  for (int k = 0; k < nnz; ++k) ++row_start_[r[k] + 1];
+  for (int row = 0; row < m; ++row) row_start_[row + 1] += row_start_[row];
+  row_entries_.resize(nnz);
+  std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
+  for (int k = 0; k < nnz; ++k) row_entries_[fill[r[k]]++] = k;
+  const auto column = [&](int row, int i) { return c[row_entries_[row_start_[row] + i]]; };
+  const auto width = [&](int row) { return row_start_[row + 1] - row_start_[row]; };
+  // Each pair (lower triangle) of a run's columns is looked up once (the MPC rebuilds this
   // structure every cycle).
   std::unordered_map<long long, int> index;
-  std::vector<int> pair_index;  // per (i, j) of the current run's columns, -1 below the diagonal
-  for (std::size_t row = 0; row < by_row.size();) {
-    const std::vector<int>& first = by_row[row];
-    auto same_columns = [&](const std::vector<int>& e) {
-      if (e.size() != first.size()) return false;
-      for (std::size_t i = 0; i < e.size(); ++i)
-        if (c[e[i]] != c[first[i]]) return false;
+  for (int row = 0; row < m;) {
+    const int w = width(row);
+    auto same_columns = [&](int other) {
+      if (width(other) != w) return false;
+      for (int i = 0; i < w; ++i)
+        if (column(other, i) != column(row, i)) return false;
       return true;
     };
-    std::size_t end = row + 1;
-    while (end < by_row.size() && same_columns(by_row[end])) ++end;
-    const std::size_t s = first.size();
-    pair_index.assign(s * s, -1);
-    for (std::size_t i = 0; i < s; ++i) {
-      for (std::size_t j = 0; j < s; ++j) {
-        if (c[first[i]] < c[first[j]]) continue;
-        const long long key = (static_cast<long long>(c[first[i]]) << 32) | static_cast<unsigned>(c[first[j]]);
+    int end = row + 1;
+    while (end < m && same_columns(end)) ++end;
+    Run run{row, end, static_cast<int>(pairs_.size()), 0};
+    for (int i = 0; i < w; ++i) {
+      for (int j = 0; j < w; ++j) {
+        const int ci = column(row, i), cj = column(row, j);
+        if (ci < cj) continue;
+        const long long key = (static_cast<long long>(ci) << 32) | static_cast<unsigned>(cj);
         auto it = index.find(key);
         if (it == index.end()) {
           it = index.emplace(key, static_cast<int>(rows_.size())).first;
-          rows_.push_back(c[first[i]]);
-          cols_.push_back(c[first[j]]);
+          rows_.push_back(ci);
+          cols_.push_back(cj);
         }
-        pair_index[i * s + j] = it->second;
+        pairs_.push_back({i, j, it->second});
       }
     }
-    for (std::size_t r = row; r < end; ++r)
-      for (std::size_t i = 0; i < s; ++i)
-        for (std::size_t j = 0; j < s; ++j)
-          if (pair_index[i * s + j] >= 0) products_.push_back({pair_index[i * s + j], by_row[r][i], by_row[r][j]});
+    run.end_pair = static_cast<int>(pairs_.size());
+    runs_.push_back(run);
     row = end;
   }
   jac_.resize(nnz);
-  res_.resize(inner().num_residuals());
+  res_.resize(m);
 }
 
 bool GaussNewtonNlp::objective_mismatch(const double* x, double* mismatch) {
@@ -73,7 +76,15 @@ bool GaussNewtonNlp::hessian(const double* x, double objective_factor, const dou
   std::fill(values, values + rows_.size(), 0.0);
   if (jac_.empty()) return true;
   if (!inner().residual_jacobian(x, jac_.data())) return false;
-  for (const Product& p : products_) values[p.hessian] += objective_factor * jac_[p.left] * jac_[p.right];
+  for (const Run& run : runs_) {
+    for (int row = run.first_row; row < run.end_row; ++row) {
+      const int* e = row_entries_.data() + row_start_[row];
+      for (int k = run.first_pair; k < run.end_pair; ++k) {
+        const Pair& p = pairs_[k];
+        values[p.hessian] += objective_factor * jac_[e[p.i]] * jac_[e[p.j]];
+      }
+    }
+  }
   return true;
 }
 

@@ -29,12 +29,21 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
                double* values) override;
 
  private:
-  struct Product {
-    int hessian;     // index into the Hessian's values
-    int left, right;  // indices into the residual Jacobian's values
+  // One product J_r(row, i) J_r(row, j) of a row's i-th and j-th entries into a Hessian value.
+  struct Pair {
+    int i, j;
+    int hessian;
+  };
+  // Consecutive residual rows with the same columns (the rows of one collocation point) share
+  // their pairs: the structure is O(nnz + pairs per run), not O(rows x width^2).
+  struct Run {
+    int first_row, end_row;
+    int first_pair, end_pair;
   };
   std::vector<int> rows_, cols_;
-  std::vector<Product> products_;
+  std::vector<int> row_start_, row_entries_;  // CSR: each residual row's Jacobian value indices
+  std::vector<Run> runs_;
+  std::vector<Pair> pairs_;
   std::vector<double> jac_, res_;
 };
 
