@@ -17,6 +17,21 @@ if(GALILEO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# scripts/fuzz builds with this on, with clang, in a build folder of its own: the libFuzzer
+# targets of fuzz/, all code instrumented for coverage and under ASan and UBSan.
+option(GALILEO_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(GALILEO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GALILEO_FUZZ needs clang's libFuzzer: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  # clang links the sanitizer runtime into executables only: the plugins find its symbols in
+  # the fuzz executable when loaded, so their link's --no-undefined cannot hold. This flag
+  # comes after it on CMake's link line for shared libraries and modules, and wins.
+  string(APPEND CMAKE_SHARED_LIBRARY_CREATE_CXX_FLAGS " -Wl,-z,undefs")
+endif()
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
@@ -51,6 +66,9 @@ add_subdirectory(manifolds)
 add_subdirectory(dynamics)
 add_subdirectory(backends)
 add_subdirectory(apps)
+if(GALILEO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GALILEO_BUILD_TESTS)
   enable_testing()

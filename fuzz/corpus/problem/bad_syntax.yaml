@@ -1,0 +1,1 @@
+phases: [ {dynamics: {type: brachistochrone

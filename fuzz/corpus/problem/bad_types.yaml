@@ -1,0 +1,4 @@
+phases:
+  - dynamics: integrator
+    segments: many
+    duration: -1

@@ -1,0 +1,1 @@
+gait: {cycle: [[FL_foot]]}

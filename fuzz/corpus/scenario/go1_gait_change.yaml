@@ -1,0 +1,14 @@
+robot:
+  model: ../../models/go1/go1.xml
+  feet: [FR_foot, FL_foot, RR_foot, RL_foot]
+  foot_radius: 0.023
+gait:
+  cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]
+  phase_duration: 0.3
+mpc:
+  max_iterations: 10
+duration: 5.0
+commands:
+  - {time: 0.0, forward: 0.0}
+  - {time: 1.0, forward: 0.4, gait: {cycle: [[FL_foot, RR_foot], [FR_foot, RL_foot]]}}
+  - {time: 3.5, forward: 0.0, gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]], phase_duration: 0.5}}
