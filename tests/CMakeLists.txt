@@ -64,6 +64,12 @@ endforeach()
 
 galileo_test(core/plugin_host_test.cpp)
 galileo_test(core/config_test.cpp)
+# The fuzz targets' seeds and the inputs they crashed on (fuzz/, docs/fuzzing.md).
+galileo_test(core/fuzz_regressions_test.cpp)
+if(TARGET galileo_scenario)
+  target_link_libraries(core_fuzz_regressions_test PRIVATE galileo_scenario)
+  target_compile_definitions(core_fuzz_regressions_test PRIVATE GALILEO_HAVE_SCENARIO=1)
+endif()
 galileo_test(docs/errors_table_test.cpp)
 galileo_test(apps/galileo_cli_test.cpp)
 if(GALILEO_HAVE_MUJOCO)

@@ -38,10 +38,16 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
   }
 
   // Recursive conversion; duplicate keys are refused (yaml-cpp would keep both silently).
+  // Aliases copy the node they name: one inside that node (&a [*a]) would recurse until the
+  // stack overflows, and aliases of aliases expand exponentially, hence both limits.
   struct Convert {
     const YamlReader& reader;
-    Config operator()(const YAML::Node& n, const std::string& path) const {
+    std::size_t& nodes;
+    Config operator()(const YAML::Node& n, const std::string& path, int depth = 0) const {
       const SourceLocation loc = reader.where(n.Mark(), path);
+      if (depth > 200)
+        throw Error(loc, "nested more than 200 levels deep (an alias inside the node it names?)");
+      if (++nodes > 100000) throw Error(loc, "more than 100000 nodes (aliases expanding?)");
       switch (n.Type()) {
         case YAML::NodeType::Undefined:
         case YAML::NodeType::Null: {
@@ -55,7 +61,7 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
           Config c = Config::sequence(loc);
           std::size_t i = 0;
           for (const auto& item : n) {
-            Config child = (*this)(item, path + "[" + std::to_string(i++) + "]");
+            Config child = (*this)(item, path + "[" + std::to_string(i++) + "]", depth + 1);
             c.node_->items.push_back(child);
           }
           return c;
@@ -70,7 +76,7 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
             const std::string child_path = path.empty() ? key : path + "." + key;
             if (!seen.insert(key).second)
               throw Error(reader.where(kv.first.Mark(), path), "duplicate key '" + key + "'");
-            Config child = (*this)(kv.second, child_path);
+            Config child = (*this)(kv.second, child_path, depth + 1);
             child.node_->key_where = reader.where(kv.first.Mark(), child_path);
             c.node_->entries.emplace_back(key, child);
           }
@@ -80,7 +86,8 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
       return Config();
     }
   };
-  Config out = Convert{reader}(root, "");
+  std::size_t nodes = 0;
+  Config out = Convert{reader, nodes}(root, "");
   out.node_->where.file = name;
   return out;
 }
