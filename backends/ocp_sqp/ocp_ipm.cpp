@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 namespace galileo::ocp {
 
@@ -52,11 +52,30 @@ OcpIpm::OcpIpm(const OcpQp& qp, Options options)
     s.SD.resize(s.ng, s.nu);
     s.SC.resize(s.ng, s.nx);
     s.gbar.resize(nz);
+    s.Ru.resize(s.nu);
+    s.Sx.resize(s.nu);
+    s.Qx.resize(s.nx);
   }
   step_.resize(qp);
   correction_.resize(qp);
   res_g_ = gbar_;
   res_b_ = rb_;
+  factorization_.message.reserve(Riccati::kMessageCapacity);
+}
+
+double OcpIpm::objective_of(const OcpQp& qp, const OcpQpSolution& z) {
+  double f = 0.0;
+  for (std::size_t k = 0; k < qp.stages.size(); ++k) {
+    const OcpQpStage& q = qp.stages[k];
+    Stage& s = st_[k];
+    const Eigen::VectorXd& u = z.u[k];
+    const Eigen::VectorXd& x = z.x[k];
+    s.Ru.noalias() = q.R * u;
+    s.Sx.noalias() = q.S * x;
+    s.Qx.noalias() = q.Q * x;
+    f += 0.5 * u.dot(s.Ru) + u.dot(s.Sx) + 0.5 * x.dot(s.Qx) + q.r.dot(u) + q.q.dot(x);
+  }
+  return f;
 }
 
 void OcpIpm::row_values(const OcpQpStage& q, const Eigen::VectorXd& u, const Eigen::VectorXd& x,
@@ -222,13 +241,25 @@ bool OcpIpm::unbounded_ray(const OcpQp& qp, const OcpQpSolution& z) const {
 
 OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
   Summary sum;
+  solve(qp, z, &sum);
+  return sum;
+}
+
+void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
+  Summary& sum = *out;
+  sum.status = Status::kInvalid;
+  sum.iterations = 0;
+  sum.objective = sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.mu = 0.0;
+  sum.max_multiplier = 0.0;
+  sum.regularized = false;
+  sum.message.clear();
   if (std::string e = qp.check(); !e.empty()) {
     sum.message = "invalid QP: " + e;
-    return sum;
+    return;
   }
   if (qp.stages.size() != st_.size()) {
     sum.message = "invalid QP: sizes differ from the ones the solver was made for";
-    return sum;
+    return;
   }
   const int N = qp.horizon();
   for (int k = 0; k <= N; ++k) {
@@ -236,7 +267,7 @@ OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
     const OcpQpStage& q = qp.stages[k];
     if (q.nu() != s.nu || q.nx() != s.nx || q.ng() != s.ng) {
       sum.message = "invalid QP: stage " + std::to_string(k) + " sizes differ from the solver's";
-      return sum;
+      return;
     }
   }
   z->resize(qp);
@@ -332,16 +363,17 @@ OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
         Hbar_[k].bottomLeftCorner(nx, nu) = Hbar_[k].topRightCorner(nu, nx).transpose();
       }
     }
-    const Riccati::Summary f = riccati_.factorize(qp, Hbar_);
+    riccati_.factorize(qp, Hbar_, &factorization_);
+    const Riccati::Summary& f = factorization_;
     if (f.status == Riccati::Status::kSingular) {
       // Sigma overflowing the recursion while the rows stay violated: infeasible.
       sum.status = !feasible && sum.max_multiplier > options_.infeasible_multiplier
                        ? Status::kInfeasible
                        : Status::kSingular;
-      std::ostringstream m;
-      m << "iteration " << it << " (mu " << sum.mu << ", largest multiplier " << sum.max_multiplier
-        << "): " << f.message;
-      sum.message = m.str();
+      char m[kMessageCapacity];
+      std::snprintf(m, sizeof m, "iteration %d (mu %g, largest multiplier %g): %s", it, sum.mu,
+                    sum.max_multiplier, f.message.c_str());
+      sum.message.assign(m);
       break;
     }
     sum.regularized = sum.regularized || f.status == Riccati::Status::kRegularized;
@@ -387,18 +419,21 @@ OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
     z->lam_x[k] = s.w.segment(s.nu, s.nx);
     z->lam_g[k] = s.w.tail(s.ng);
   }
-  sum.objective = objective(qp, *z);
+  sum.objective = objective_of(qp, *z);
   if (sum.message.empty()) {
-    std::ostringstream m;
-    m << to_string(sum.status) << " after " << sum.iterations << " iterations (stationarity "
-      << sum.res_stationarity << ", dynamics " << sum.res_dynamics << ", rows " << sum.res_rows
-      << ", mu " << sum.mu << ", largest multiplier " << sum.max_multiplier << ")";
-    sum.message = m.str();
+    char m[kMessageCapacity];
+    std::snprintf(m, sizeof m,
+                  "%s after %d iterations (stationarity %g, dynamics %g, rows %g, mu %g, largest "
+                  "multiplier %g)",
+                  name(sum.status), sum.iterations, sum.res_stationarity, sum.res_dynamics,
+                  sum.res_rows, sum.mu, sum.max_multiplier);
+    sum.message.assign(m);
   }
-  return sum;
 }
 
-std::string OcpIpm::to_string(Status s) {
+std::string OcpIpm::to_string(Status s) { return name(s); }
+
+const char* OcpIpm::name(Status s) {
   switch (s) {
     case Status::kSolved:
       return "solved";

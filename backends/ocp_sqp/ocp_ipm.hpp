@@ -6,8 +6,9 @@
 // JOTA 99(3), 1998; Frison & Diehl, HPIPM, IFAC 2020]. Every bound and general row is a pair of one-sided rows with slacks t
 // and multipliers lambda >= 0; sides at +-infinity are masked out; rows with equal bounds
 // are regularized equalities (Options::equality_regularization). Cold start (z = 0,
-// pi = 0), one step length for primal and dual. Workspaces are sized at construction and the
-// iterations work in them (a no-allocation check under EIGEN_RUNTIME_NO_MALLOC is to come).
+// pi = 0), one step length for primal and dual. Workspaces are sized at construction and a
+// solve into a solution already sized for the QP allocates nothing (solve(qp, z, summary);
+// tests/backends/ocp_sqp/no_allocation_test.cpp checks it under EIGEN_RUNTIME_NO_MALLOC).
 
 #include <Eigen/Core>
 #include <string>
@@ -73,11 +74,17 @@ class OcpIpm {
   /// solution->lam_* as lambda_upper - lambda_lower, so that at the solution
   /// H z + g + [B^T; A^T] pi_k - [0; pi_{k-1}] + [I; 0] lam_u + [0; I] lam_x + [D C]^T lam_g = 0.
   Summary solve(const OcpQp& qp, OcpQpSolution* solution);
+  /// The same into *summary, whose message keeps its capacity: with kMessageCapacity
+  /// reserved there and *solution sized for qp, the solve allocates nothing (except to
+  /// describe a QP that check() refuses).
+  void solve(const OcpQp& qp, OcpQpSolution* solution, Summary* summary);
+  static constexpr std::size_t kMessageCapacity = 512;
 
   Options& options() { return options_; }
   static std::string to_string(Status s);
 
  private:
+  static const char* name(Status s);
   struct Stage {
     int nu = 0, nx = 0, ng = 0;
     Eigen::MatrixXd H;                // [R S; S^T Q] + V^T Sigma V
@@ -87,6 +94,7 @@ class OcpIpm {
     Eigen::VectorXd rl, ru, rg, gbar, w, dv, dtl, dtu, dll, dlu;
     Eigen::VectorXd rb;               // dynamics residual to the next stage
     Eigen::MatrixXd SD, SC;           // Sigma D, Sigma C of the general rows
+    Eigen::VectorXd Ru, Sx, Qx;       // objective_of's products
   };
 
   void residuals(const OcpQp& qp, const OcpQpSolution& s);
@@ -99,12 +107,15 @@ class OcpIpm {
   void direction(const OcpQp& qp, double sigma_mu, bool with_correction);
   void refine(const OcpQp& qp);
   bool unbounded_ray(const OcpQp& qp, const OcpQpSolution& z) const;
+  // objective(qp, z) with the products in st_'s buffers instead of temporaries.
+  double objective_of(const OcpQp& qp, const OcpQpSolution& z);
   double max_step() const;
   double complementarity_after(double alpha) const;
   double complementarity() const;
 
   Options options_;
   Riccati riccati_;
+  Riccati::Summary factorization_;  // its message has room reserved: no allocation
   std::vector<Stage> st_;
   std::vector<Eigen::MatrixXd> Hbar_;
   std::vector<Eigen::VectorXd> gbar_, rb_;

@@ -9,7 +9,9 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+// A template, not const MatrixXd&: a vector bound to that would be copied into a matrix.
+template <class Derived>
+bool finite(const Eigen::DenseBase<Derived>& m) { return m.allFinite(); }
 
 std::string sized(const char* name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
                   Eigen::Index want_cols) {

@@ -57,7 +57,7 @@ struct OcpQpSolution {
   void resize(const OcpQp& qp);
 };
 
-/// The cost of (u, x) in qp.
+/// The cost of (u, x) in qp. Its products are temporaries: not for inner loops.
 double objective(const OcpQp& qp, const OcpQpSolution& s);
 
 }  // namespace galileo::ocp

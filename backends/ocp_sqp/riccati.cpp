@@ -2,17 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 
 namespace galileo::ocp {
 
 Riccati::Riccati(const OcpQp& qp) : Riccati(qp, Options()) {}
 
-Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
+Riccati::Riccati(const OcpQp& qp, Options options)
+    : options_(options), llt_p0_(qp.stages.empty() ? 0 : qp.stages[0].nx()) {
   const std::size_t n = qp.stages.size();
   nx_.resize(n);
   nu_.resize(n);
-  llt_.resize(n);  // default-constructed: an LLT copy reads its unset status (UBSan)
+  // Sized here so that compute() reuses their storage; built in place because copying an
+  // LLT reads its unset status (UBSan).
+  llt_.reserve(n);
   for (auto* v : {&K_, &P_, &Re_, &Se_, &Qe_, &PA_, &PB_}) v->resize(n);
   for (auto* v : {&p_, &k_, &h_, &se_, &qe_}) v->resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -20,6 +23,7 @@ Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
     const int nn = k + 1 < n ? qp.stages[k + 1].nx() : 0;
     nx_[k] = nx;
     nu_[k] = nu;
+    llt_.emplace_back(nu);
     K_[k].resize(nu, nx);
     P_[k].resize(nx, nx);
     Re_[k].resize(nu, nu);
@@ -100,32 +104,45 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
 
 Riccati::Summary Riccati::factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H) {
   Summary s;
-  if (factorize_once(qp, H, 0.0, &s)) {
-    s.status = s.pivot_ratio < options_.ill_conditioned_pivot ? Status::kIllConditioned
-                                                               : Status::kOk;
-    return s;
+  factorize(qp, H, &s);
+  return s;
+}
+
+void Riccati::factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, Summary* s) {
+  s->status = Status::kSingular;
+  s->regularization = 0.0;
+  s->stage = -1;
+  s->message.clear();
+  if (factorize_once(qp, H, 0.0, s)) {
+    s->status = s->pivot_ratio < options_.ill_conditioned_pivot ? Status::kIllConditioned
+                                                                 : Status::kOk;
+    return;
   }
-  const int failed_at = s.stage;
+  // Formatted into a fixed buffer and assigned: no allocation when message has the room.
+  char m[kMessageCapacity];
+  const int failed_at = s->stage;
+  const double failed_ratio = s->pivot_ratio;
   double delta = options_.initial_regularization;
   for (int attempt = 0; options_.regularize && attempt < options_.max_attempts; ++attempt) {
-    Summary r;
-    if (factorize_once(qp, H, delta, &r)) {
-      r.status = Status::kRegularized;
-      r.regularization = delta;
-      r.stage = failed_at;
-      std::ostringstream m;
-      m << "pivot failed at stage " << failed_at << "; solved with regularization " << delta;
-      r.message = m.str();
-      return r;
+    s->stage = -1;
+    if (factorize_once(qp, H, delta, s)) {
+      s->status = Status::kRegularized;
+      s->regularization = delta;
+      s->stage = failed_at;
+      std::snprintf(m, sizeof m, "pivot failed at stage %d; solved with regularization %g",
+                    failed_at, delta);
+      s->message.assign(m);
+      return;
     }
     delta *= options_.growth;
   }
-  s.status = Status::kSingular;
-  std::ostringstream m;
-  m << "singular stage system: the Cholesky pivot at stage " << failed_at << " failed (ratio "
-    << s.pivot_ratio << ")" << (options_.regularize ? " even with regularization" : "");
-  s.message = m.str();
-  return s;
+  s->status = Status::kSingular;
+  s->stage = failed_at;
+  s->pivot_ratio = failed_ratio;
+  std::snprintf(m, sizeof m,
+                "singular stage system: the Cholesky pivot at stage %d failed (ratio %g)%s",
+                failed_at, failed_ratio, options_.regularize ? " even with regularization" : "");
+  s->message.assign(m);
 }
 
 void Riccati::solve(const OcpQp& qp, const std::vector<Eigen::VectorXd>& g,

@@ -9,7 +9,8 @@
 // with H_k = [R S; S^T Q] over (u, x). This is the Newton system of the interior-point QP
 // solver once its inequalities are folded into H and g (ocp_ipm.hpp). A free initial
 // state (nx_0 > 0) is solved from P_0 x_0 = -p_0. Cost per factorization is linear in N:
-// one nu x nu Cholesky per stage. Workspaces are sized at construction.
+// one nu x nu Cholesky per stage. Workspaces (the Cholesky factors included) are sized at
+// construction: factorize() and solve() allocate nothing.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -54,6 +55,10 @@ class Riccati {
 
   /// Factorizes with the stage Hessians H[k] ((nu+nx) square, symmetric) and qp's dynamics.
   Summary factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H);
+  /// The same into *summary, whose message keeps its capacity: with room reserved for it
+  /// (kMessageCapacity), a regularized or failed factorization allocates nothing either.
+  void factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, Summary* summary);
+  static constexpr std::size_t kMessageCapacity = 256;
   /// Solves with gradients g[k] (nu+nx) and dynamics offsets b[k] after a successful
   /// factorize(); out must be sized for qp (OcpQpSolution::resize).
   void solve(const OcpQp& qp, const std::vector<Eigen::VectorXd>& g,
