@@ -22,7 +22,64 @@ double lower(double b) { return b <= -kNoBound ? -kInf : b; }
 double upper(double b) { return b >= kNoBound ? kInf : b; }
 bool bounded(double lo, double hi) { return lo > -kNoBound || hi < kNoBound; }
 
+// x = A^-1 b and x = A^-T b (y: scratch) from P A = L U, as Eigen's solve() computes them but
+// into a vector other than b: Eigen permutes an aliased right-hand side through an allocated
+// mask.
+void lu_solve(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
+              Eigen::VectorXd* x) {
+  *x = lu.permutationP() * b;
+  lu.matrixLU().triangularView<Eigen::UnitLower>().solveInPlace(*x);
+  lu.matrixLU().triangularView<Eigen::Upper>().solveInPlace(*x);
+}
+
+void lu_solve_transposed(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const Eigen::VectorXd& b,
+                         Eigen::VectorXd* y, Eigen::VectorXd* x) {
+  *y = b;
+  lu.matrixLU().triangularView<Eigen::Upper>().transpose().solveInPlace(*y);
+  lu.matrixLU().triangularView<Eigen::UnitLower>().transpose().solveInPlace(*y);
+  *x = lu.permutationP().transpose() * *y;
+}
+
 }  // namespace
+
+// Eigen 3.4's rcond_estimate_helper and rcond_invmatrix_L1_norm_estimate (Hager's estimate
+// of |A^-1|_1 with Higham's alternating-sign check), step for step.
+double StageCondenser::rcond(Stage& st, double norm_1) {
+  const Eigen::PartialPivLU<Eigen::MatrixXd>& lu = st.lu;
+  const Eigen::Index n = st.Js.rows();
+  if (n == 0) return kInf;
+  if (norm_1 == 0.0) return 0.0;
+  if (n == 1) return 1.0;
+  Eigen::VectorXd &v = st.rc_v, &t = st.rc_t, &sign = st.rc_sign, &old_sign = st.rc_old;
+  t.setConstant(1.0 / static_cast<double>(n));
+  lu_solve(lu, t, &v);
+  double lower_bound = v.lpNorm<1>(), old_lower_bound = lower_bound;
+  Eigen::Index v_max_abs_index = -1, old_v_max_abs_index = -1;
+  for (int k = 0; k < 4; ++k) {
+    for (Eigen::Index i = 0; i < n; ++i) sign[i] = v[i] < 0.0 ? -1.0 : 1.0;
+    if (k > 0 && sign == old_sign) break;
+    lu_solve_transposed(lu, sign, &st.rc_y, &v);
+    v.cwiseAbs().maxCoeff(&v_max_abs_index);
+    if (v_max_abs_index == old_v_max_abs_index) break;
+    t.setZero();
+    t[v_max_abs_index] = 1.0;
+    lu_solve(lu, t, &v);
+    lower_bound = v.lpNorm<1>();
+    if (lower_bound <= old_lower_bound) break;
+    old_sign = sign;
+    old_v_max_abs_index = v_max_abs_index;
+    old_lower_bound = lower_bound;
+  }
+  double alternating_sign = 1.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    t[i] = alternating_sign * (1.0 + static_cast<double>(i) / static_cast<double>(n - 1));
+    alternating_sign = -alternating_sign;
+  }
+  lu_solve(lu, t, &v);
+  const double alternate_lower_bound = (2 * v.lpNorm<1>()) / (3 * static_cast<double>(n));
+  const double inverse_norm = std::max(lower_bound, alternate_lower_bound);
+  return inverse_norm == 0.0 ? 0.0 : (1.0 / inverse_norm) / norm_1;
+}
 
 StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) {
   n_ = nlp.num_variables();
@@ -171,7 +228,10 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     st.dv = Eigen::VectorXd::Zero(nv);
     st.dw = st.force = Eigen::VectorXd::Zero(nw);
     st.rhs = Eigen::VectorXd::Zero(nt);
+    st.Js = Eigen::MatrixXd::Zero(nt, nt);
     st.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(nt);
+    for (auto* v : {&st.rc_v, &st.rc_t, &st.rc_y, &st.rc_sign, &st.rc_old})
+      *v = Eigen::VectorXd::Zero(nt);
   }
 }
 
@@ -210,8 +270,12 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
     const int nv = st.ns + st.nc, nt = st.ni + st.nn;
     if (nt > 0) {
       for (int i = 0; i < nt; ++i) st.c[i] = g[st.transition[i]] - gl_[st.transition[i]];
-      st.lu.compute(st.J.rightCols(nt));
-      const double rcond = st.lu.rcond();
+      // Factorized from a matrix of its own so that its 1-norm is summed as Eigen's
+      // rcond() would sum it.
+      st.Js = st.J.rightCols(nt);
+      const double norm_1 = st.Js.cwiseAbs().colwise().sum().maxCoeff();
+      st.lu.compute(st.Js);
+      const double rcond = StageCondenser::rcond(st, norm_1);
       if (!(rcond > kSingularRcond)) {
         std::ostringstream m;
         m << "the transition Jacobian of stage " << k << " (row " << st.transition[0]
@@ -219,8 +283,11 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
         *error = m.str();
         return false;
       }
-      st.Gamma = -st.lu.solve(st.J.leftCols(nv));
-      st.gamma = -st.lu.solve(st.c);
+      // Solved into Gamma and gamma, then negated: -solve() would solve into a temporary.
+      st.Gamma = st.lu.solve(st.J.leftCols(nv));
+      st.Gamma = -st.Gamma;
+      st.gamma = st.lu.solve(st.c);
+      st.gamma = -st.gamma;
       st.T.bottomRows(nt) = st.Gamma;
       st.w0.tail(nt) = st.gamma;
     }

@@ -33,13 +33,14 @@ class StageCondenser {
 
   /// Builds *qp (sized by the first call) at x from the gradient, the constraint values g,
   /// and the Jacobian and Hessian values in nlp's triplet order. False (and *error) if a
-  /// transition Jacobian is singular.
+  /// transition Jacobian is singular. Works in buffers sized by the constructor: allocates
+  /// nothing once *qp has its sizes (except to describe a singular stage).
   bool condense(const double* x, const double* grad, const double* g, const double* jac,
                 const double* hess, OcpQp* qp, std::string* error);
 
   /// The full step dx (n) from the QP's solution, the multipliers of every constraint
   /// (m, in the Lagrangian f + lambda^T g) and the signed bound multipliers (n: > 0 at an
-  /// upper bound, < 0 at a lower one).
+  /// upper bound, < 0 at a lower one). Allocates nothing.
   void expand(const OcpQpSolution& s, double* dx, double* lambda, double* bound_lambda);
 
   int num_stages() const { return static_cast<int>(st_.size()); }
@@ -59,8 +60,13 @@ class StageCondenser {
     Eigen::VectorXd grad, c, gamma, w0, gw, gt, shift;
     Eigen::VectorXd dv, dw, force, rhs;  // expand()'s workspace
     Eigen::MatrixXd E;            // rows x vars
+    Eigen::MatrixXd Js;           // J's square part, the one lu factorizes
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    Eigen::VectorXd rc_v, rc_t, rc_y, rc_sign, rc_old;  // rcond()'s workspace
   };
+
+  // Eigen's PartialPivLU::rcond() of st.lu (which allocates) in st's buffers.
+  static double rcond(Stage& st, double norm_1);
 
   int n_ = 0, m_ = 0;
   std::vector<double> xl_, xu_, gl_, gu_;
