@@ -99,27 +99,50 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
 
 // An exact Hessian may be indefinite: each stage block [R S; S^T Q] that is not positive
 // definite gets its eigenvalues projected onto [eps, inf) (acados' "project"), which keeps
-// the QP convex and the step a descent direction of the merit function.
-void convexify(galileo::ocp::OcpQp* qp) {
-  for (galileo::ocp::OcpQpStage& s : qp->stages) {
-    const int nu = s.nu(), nx = s.nx(), nz = nu + nx;
-    if (nz == 0) continue;
-    Eigen::MatrixXd M(nz, nz);
-    M.topLeftCorner(nu, nu) = s.R;
-    M.topRightCorner(nu, nx) = s.S;
-    M.bottomLeftCorner(nx, nu) = s.S.transpose();
-    M.bottomRightCorner(nx, nx) = s.Q;
-    const double eps = 1e-8 * std::max(1.0, M.diagonal().cwiseAbs().maxCoeff());
-    Eigen::LLT<Eigen::MatrixXd> llt(M);
-    if (llt.info() == Eigen::Success && (llt.matrixLLT().diagonal().array().square() > eps).all()) continue;
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
-    const Eigen::VectorXd lam = es.eigenvalues().cwiseMax(eps);
-    M = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
-    s.R = M.topLeftCorner(nu, nu);
-    s.S = M.topRightCorner(nu, nx);
-    s.Q = M.bottomRightCorner(nx, nx);
+// the QP convex and the step a descent direction of the merit function. The buffers are made
+// on the first call; Eigen's eigensolver still allocates a vector per projected block.
+class Convexifier {
+ public:
+  void operator()(galileo::ocp::OcpQp* qp) {
+    if (st_.size() != qp->stages.size()) {
+      st_.clear();
+      st_.reserve(qp->stages.size());  // built in place: an LLT copy reads its unset status
+      for (const galileo::ocp::OcpQpStage& s : qp->stages) st_.emplace_back(s.nu() + s.nx());
+    }
+    for (std::size_t k = 0; k < qp->stages.size(); ++k) {
+      galileo::ocp::OcpQpStage& s = qp->stages[k];
+      Block& b = st_[k];
+      const int nu = s.nu(), nx = s.nx(), nz = nu + nx;
+      if (nz == 0) continue;
+      Eigen::MatrixXd& M = b.M;
+      M.topLeftCorner(nu, nu) = s.R;
+      M.topRightCorner(nu, nx) = s.S;
+      M.bottomLeftCorner(nx, nu) = s.S.transpose();
+      M.bottomRightCorner(nx, nx) = s.Q;
+      const double eps = 1e-8 * std::max(1.0, M.diagonal().cwiseAbs().maxCoeff());
+      b.llt.compute(M);
+      if (b.llt.info() == Eigen::Success && (b.llt.matrixLLT().diagonal().array().square() > eps).all())
+        continue;
+      b.es.compute(M);
+      b.lam = b.es.eigenvalues().cwiseMax(eps);
+      b.VL.noalias() = b.es.eigenvectors() * b.lam.asDiagonal();
+      M.noalias() = b.VL * b.es.eigenvectors().transpose();
+      s.R = M.topLeftCorner(nu, nu);
+      s.S = M.topRightCorner(nu, nx);
+      s.Q = M.bottomRightCorner(nx, nx);
+    }
   }
-}
+
+ private:
+  struct Block {
+    explicit Block(int nz) : M(nz, nz), VL(nz, nz), lam(nz), llt(nz), es(nz) {}
+    Eigen::MatrixXd M, VL;
+    Eigen::VectorXd lam;
+    Eigen::LLT<Eigen::MatrixXd> llt;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es;
+  };
+  std::vector<Block> st_;
+};
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -151,6 +174,10 @@ class Sqp {
     galileo::ocp::OcpQp qp;
     galileo::ocp::OcpQpSolution qs;
     std::unique_ptr<galileo::ocp::OcpIpm> ipm;
+    // One summary for every QP, its message's room reserved: the solves allocate nothing.
+    galileo::ocp::OcpIpm::Summary qr;
+    qr.message.reserve(galileo::ocp::OcpIpm::kMessageCapacity);
+    Convexifier convexify;
     double penalty = 1.0, alpha = 0.0;
     for (iterations_ = 0;; ++iterations_) {
       double f = 0.0;
@@ -202,7 +229,7 @@ class Sqp {
         io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
         ipm = std::make_unique<galileo::ocp::OcpIpm>(qp, io);
       }
-      galileo::ocp::OcpIpm::Summary qr = ipm->solve(qp, &qs);
+      ipm->solve(qp, &qs, &qr);
       qp_iterations_ += qr.iterations;
       // An exact Hessian whose QP needed regularization or failed is not convex on the
       // constraints' null space: solve again on the convexified stage blocks.
@@ -212,7 +239,7 @@ class Sqp {
           (qr.regularized || qr.status != QpStatus::kSolved)) {
         convexify(&qp);
         ++convexified_;
-        qr = ipm->solve(qp, &qs);
+        ipm->solve(qp, &qs, &qr);
         qp_iterations_ += qr.iterations;
       }
       // A QP stopped at its limit with feasible rows and a small stationarity residual still
