@@ -132,6 +132,18 @@ target_link_libraries(backends_ocp_sqp_ocp_ipm_test PRIVATE galileo_ocp_qp)
 galileo_test(backends/ocp_sqp/stage_condenser_test.cpp)
 target_link_libraries(backends_ocp_sqp_stage_condenser_test PRIVATE galileo_ocp_qp)
 galileo_test(backends/ocp_sqp/ocp_sqp_backend_test.cpp)
+# No allocation inside an iteration: the backend's sources (the plugin's too) compiled into
+# the test with EIGEN_RUNTIME_NO_MALLOC, whose heap check is an assertion (so no NDEBUG).
+galileo_test(backends/ocp_sqp/no_allocation_test.cpp)
+set(ocp_sqp_dir ${PROJECT_SOURCE_DIR}/backends/ocp_sqp)
+target_sources(backends_ocp_sqp_no_allocation_test PRIVATE ${ocp_sqp_dir}/ocp_qp.cpp
+  ${ocp_sqp_dir}/riccati.cpp ${ocp_sqp_dir}/ocp_ipm.cpp ${ocp_sqp_dir}/stage_condenser.cpp
+  ${ocp_sqp_dir}/ocp_sqp_backend.cpp)
+target_include_directories(backends_ocp_sqp_no_allocation_test PRIVATE ${ocp_sqp_dir})
+target_link_libraries(backends_ocp_sqp_no_allocation_test PRIVATE galileo_plugin_sdk)
+target_compile_definitions(backends_ocp_sqp_no_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(backends_ocp_sqp_no_allocation_test PRIVATE
+  $<IF:$<CXX_COMPILER_ID:MSVC>,/UNDEBUG,-UNDEBUG>)
 if(GALILEO_HAVE_MUJOCO)
   galileo_test(apps/mpc/wbc_test.cpp)
   target_link_libraries(apps_mpc_wbc_test PRIVATE galileo_mpc)
