@@ -194,7 +194,13 @@ int main(int argc, char** argv) {
     if (pt->parsed()) return galileo::app::run_plot(plot);
     if (b->parsed()) return galileo::app::run_bench(bench);
 #ifdef GALILEO_HAVE_MPC
-    if (mp->parsed()) return galileo::app::run_mpc(mpc);
+    if (mp->parsed()) {
+      mpc.interrupt = &g_interrupt;
+      std::signal(SIGINT, on_sigint);
+      const int rc = galileo::app::run_mpc(mpc);
+      std::signal(SIGINT, SIG_DFL);
+      return rc;
+    }
     if (vw->parsed()) return galileo::app::run_view(view);
 #endif
   } catch (const galileo::Error& e) {

@@ -57,12 +57,18 @@ std::string terrain_json(const SimulationOptions::Steps& steps) {
          number(steps.clearance) + ", \"margin\": " + number(steps.margin) + "}";
 }
 
+// How the run ended: "completed" (its whole duration), "fell" or "interrupted" (Ctrl-C).
+const char* run_status(const SimulationSummary& s) {
+  return s.fell ? "fell" : (s.interrupted ? "interrupted" : "completed");
+}
+
 std::string summary_json(const std::string& scenario, const std::string& scenario_file,
                          const SimulationOptions& o, const SimulationSummary& s) {
   return "{\n  \"scenario\": " + quoted(scenario) + ",\n  \"scenario_file\": " + quoted(scenario_file) +
          ",\n  \"model\": " + quoted(o.model) + ",\n  \"terrain\": " + terrain_json(o.steps) +
          ",\n  \"backend\": " + quoted(o.backend) +
          ",\n  \"mpc_iterations\": " + std::to_string(s.mpc_iterations) +
+         ",\n  \"status\": " + quoted(run_status(s)) +
          ",\n  \"fell\": " + (s.fell ? "true" : "false") +
          ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
@@ -97,6 +103,7 @@ int run_mpc(const MpcArgs& args) {
     backend->fail("unknown backend '" + o.backend + "'" + did_you_mean(o.backend, known) +
                   "; available: " + list);
   }
+  o.interrupt = args.interrupt;
   mpc::LeggedSimulation sim(host, o);
   root.check_all_used();
   make_output_dir(out);
@@ -115,7 +122,7 @@ int run_mpc(const MpcArgs& args) {
   write_file_atomically((fs::path(out) / "summary.json").string(), summary_json(name, scenario_file, o, s));
   std::printf("%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f), "
               "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
-              name.c_str(), s.fell ? "fell" : "standing", s.sim_time, s.distance_m,
+              name.c_str(), s.fell ? "fell" : (s.interrupted ? "interrupted, standing," : "standing"), s.sim_time, s.distance_m,
               s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_failures,
               s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
   if (args.plot) {
@@ -123,7 +130,8 @@ int run_mpc(const MpcArgs& args) {
     figures.dir = out;
     if (run_plot(figures) != 0) return 2;
   }
-  return s.fell ? 1 : 0;
+  if (s.fell) return 1;
+  return s.interrupted ? 130 : 0;
 }
 
 }  // namespace galileo::app

@@ -367,6 +367,10 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   sum.min_base_height = d_->qpos[2];
   sum.max_foot_lift.assign(nf, 0.0);
   for (int i = 0; i < steps; ++i) {
+    if (options_.interrupt != nullptr && options_.interrupt->load()) {
+      sum.interrupted = true;
+      break;
+    }
     const double t = d_->time;
     for (std::size_t c = 0; c < options_.commands.size(); ++c) {
       const SimulationOptions::CommandAt& at = options_.commands[c];

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -67,6 +68,8 @@ struct SimulationOptions {
     double margin = 0.02;     ///< m footholds keep inside their region
   } steps;
   int log_every = 10;  ///< control steps between log rows
+  /// When set and true (Ctrl-C), the run stops before its next control step, as a result.
+  const std::atomic<bool>* interrupt = nullptr;
   SimulationOptions();
 };
 
@@ -87,6 +90,7 @@ struct Distribution {
 
 struct SimulationSummary {
   bool fell = false;
+  bool interrupted = false;  ///< stopped by SimulationOptions::interrupt before its duration
   double sim_time = 0.0;
   double distance_m = 0.0;             ///< horizontal, start to end
   double mean_forward_velocity = 0.0;  ///< along the start's heading

@@ -222,35 +222,45 @@ phases:
   EXPECT_EQ(j["status"], "infeasible");
 }
 
-TEST_F(Cli, CtrlCStopsTheSolveAndStillWritesTheOutputs) {
-  // A solve of a few seconds (1500 segments); SIGINT once two progress lines are out.
-  std::string text = read(testing::SourcePath("examples/van_der_pol.yaml"));
-  text.replace(text.find("segments: 10"), 12, "segments: 1500");
-  const std::string file = write("long.yaml", text), out = (dir_ / "out").string();
+// Runs galileo with args, sends SIGINT once `marker` has appeared `count` times in its
+// output, and returns its exit code (-1 if it did not exit normally).
+int interrupted_exit_code(const std::vector<std::string>& args, const std::string& marker, int count) {
   int pipefd[2];
-  ASSERT_EQ(pipe(pipefd), 0);
+  if (pipe(pipefd) != 0) return -1;
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(pipefd[1], 1);
     close(pipefd[0]);
-    execl(testing::GalileoExecutable().c_str(), "galileo", "solve", file.c_str(), "--out",
-          out.c_str(), static_cast<char*>(nullptr));
+    std::vector<char*> argv{const_cast<char*>("galileo")};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(testing::GalileoExecutable().c_str(), argv.data());
     _exit(127);
   }
   close(pipefd[1]);
   FILE* child = fdopen(pipefd[0], "r");
-  char line[512];
-  int progress = 0;
-  while (progress < 3 && fgets(line, sizeof line, child) != nullptr)
-    if (std::string(line).find("e+") != std::string::npos) ++progress;  // an iteration line
+  std::string seen;
+  int found = 0;
+  for (int ch; found < count && (ch = fgetc(child)) != EOF;) {
+    seen += static_cast<char>(ch);
+    if (seen.size() >= marker.size() && seen.compare(seen.size() - marker.size(), marker.size(), marker) == 0)
+      ++found;
+  }
   kill(pid, SIGINT);
-  while (fgets(line, sizeof line, child) != nullptr) {
+  while (fgetc(child) != EOF) {
   }
   fclose(child);
   int status = 0;
   waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST_F(Cli, CtrlCStopsTheSolveAndStillWritesTheOutputs) {
+  // A solve of a few seconds (1500 segments); SIGINT once three iteration lines are out.
+  std::string text = read(testing::SourcePath("examples/van_der_pol.yaml"));
+  text.replace(text.find("segments: 10"), 12, "segments: 1500");
+  const std::string file = write("long.yaml", text), out = (dir_ / "out").string();
+  EXPECT_EQ(interrupted_exit_code({"solve", file, "--out", out}, "e+", 3), 130);
   std::ifstream js(out + "/summary.json");
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j["status"], "interrupted");
@@ -454,7 +464,7 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string json = read(fs::path(out) / "summary.json");
   const std::vector<std::string> keys = {
-      "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
+      "\"status\": \"completed\"", "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
       "\"wbc_solve_ms\": {\"median\"", "\"mpc_failures\": 0", "\"real_time_factor\"", "\"terrain\": null",
       "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\"", "\"backend\": \"ocp_sqp\"",
       "\"mpc_iterations\": "};
@@ -469,6 +479,23 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   int rows = 0;
   while (std::getline(log, line)) ++rows;
   EXPECT_EQ(rows, 30);  // every 10 ms for 0.3 s
+}
+
+TEST_F(Cli, CtrlCStopsAnMpcRunAndStillWritesItsOutputs) {
+  // SIGINT after the second status line (0.1 s of simulated time) of a 10 s stand.
+  const std::string out = (dir_ / "stand").string();
+  EXPECT_EQ(interrupted_exit_code({"mpc", testing::SourcePath("examples/scenarios/go1_stand.yaml"), "--out", out},
+                                  "failures", 2),
+            130);
+  const nlohmann::json j = nlohmann::json::parse(read(fs::path(out) / "summary.json"));
+  EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_EQ(j["fell"], false);
+  EXPECT_GT(j["sim_time_s"].get<double>(), 0.05);
+  EXPECT_LT(j["sim_time_s"].get<double>(), 9.0);
+  // The log ends with a whole row.
+  const std::string log = read(fs::path(out) / "log.csv");
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back(), '\n');
 }
 
 TEST_F(Cli, BundledLeggedExamplesFindTheirModelsWhereGalileoFindsTheExamples) {
