@@ -1,0 +1,3 @@
+phases:
+  - &c {dynamics: integrator, duration: 1, segments: 2}
+  - *c
