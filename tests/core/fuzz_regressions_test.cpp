@@ -72,14 +72,20 @@ std::string outcome(Load load, const std::string& text) {
   return "";
 }
 
+// The seeds: fuzz/corpus/<kind> and the bundled examples, which the fuzz script adds.
 template <class Load>
-void check_seeds(Load load, const std::string& kind) {
-  const std::vector<fs::path> seeds = files_in(kSource + "/fuzz/corpus/" + kind);
+void check_seeds(Load load, const std::string& kind, const std::string& examples) {
+  std::vector<fs::path> seeds = files_in(kSource + "/fuzz/corpus/" + kind);
   ASSERT_FALSE(seeds.empty());
+  std::vector<fs::path> bundled;
+  for (const fs::path& p : files_in(kSource + "/" + examples))
+    if (p.extension() == ".yaml") bundled.push_back(p);
+  ASSERT_FALSE(bundled.empty());
+  seeds.insert(seeds.end(), bundled.begin(), bundled.end());
   for (const fs::path& p : seeds) {
     SCOPED_TRACE(p.string());
     const std::string e = outcome(load, read(p));
-    // The copies of the examples load; the bad_ seeds are refused with a message.
+    // The examples and good seeds load; the bad_ seeds are refused with a message.
     if (p.filename().string().rfind("bad_", 0) == 0) EXPECT_NE(e, "") << "loaded";
     else EXPECT_EQ(e, "");
   }
@@ -98,11 +104,11 @@ void check_regressions(Load load, const std::string& kind) {
   }
 }
 
-TEST(FuzzRegressions, ProblemSeedsLoadOrAreRefused) { check_seeds(load_as_problem, "problem"); }
+TEST(FuzzRegressions, ProblemSeedsLoadOrAreRefused) { check_seeds(load_as_problem, "problem", "examples"); }
 TEST(FuzzRegressions, ProblemCrashesAreErrors) { check_regressions(load_as_problem, "problem"); }
 
 #ifdef GALILEO_HAVE_SCENARIO
-TEST(FuzzRegressions, ScenarioSeedsLoadOrAreRefused) { check_seeds(load_as_scenario, "scenario"); }
+TEST(FuzzRegressions, ScenarioSeedsLoadOrAreRefused) { check_seeds(load_as_scenario, "scenario", "examples/scenarios"); }
 TEST(FuzzRegressions, ScenarioCrashesAreErrors) { check_regressions(load_as_scenario, "scenario"); }
 #endif
 
