@@ -14,6 +14,10 @@
 //                       (default: a tenth of the SQP's tolerances)
 //   armijo              sufficient-decrease factor (default 1e-4)
 //   min_step            smallest line-search step before the step is taken anyway (1e-4)
+//   line_search         true (default) | false: full steps. With max_iterations 1 this is
+//                       the real-time iteration [Diehl, Bock, Schloeder 2005]: one QP per
+//                       MPC cycle from the shifted previous solution, its initial value fixed
+//                       by the bounds (initial-value embedding)
 //
 // Convergence: the NLP's constraint violation below constraint_tolerance and its
 // stationarity |grad f + J^T lambda + bound multipliers|_inf below tolerance, scaled like
@@ -55,6 +59,7 @@ struct SqpSettings {
   double qp_tolerance = 0.0;  // 0: a tenth of the SQP's
   double armijo = 1e-4;
   double min_step = 1e-4;
+  bool line_search = true;
 };
 
 bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
@@ -69,7 +74,8 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
     *error = "backend_options must be a map";
     return false;
   }
-  const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo", "min_step"};
+  const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo", "min_step",
+                                           "line_search"};
   try {
     for (const std::string& key : bo.keys()) {
       const Config& v = *bo.find(key);
@@ -85,9 +91,11 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
       } else if (key == "min_step") {
         s->min_step = v.as_double();
         if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
+      } else if (key == "line_search") {
+        s->line_search = v.as_bool();
       } else {
         v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
-               " (known: qp_max_iterations, qp_tolerance, armijo, min_step)");
+               " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search)");
       }
     }
   } catch (const galileo::Error& e) {
@@ -275,6 +283,7 @@ class Sqp {
       for (;;) {
         for (int i = 0; i < n_; ++i)
           x_try[i] = std::min(std::max(x_[i] + alpha * dx[i], xl_[i]), xu_[i]);
+        if (!s_.line_search) break;  // the full step, even where the merit function rises
         double f_try = 0.0;
         const bool ok = nlp_.objective(x_try.data(), &f_try) && nlp_.constraints(x_try.data(), g_try.data());
         if (ok && f_try + penalty * violation(g_try.data(), true) <= phi + s_.armijo * alpha * std::min(slope, 0.0))

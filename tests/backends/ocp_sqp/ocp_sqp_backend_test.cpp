@@ -49,6 +49,36 @@ TEST_F(OcpSqpBackendTest, ChecksItsOptions) {
   e = validate("{}", HessianStrategy::kLimitedMemory);
   EXPECT_TRUE(contains(e, "limited-memory")) << e;
   EXPECT_EQ(validate("{}", HessianStrategy::kGaussNewton), "");
+  EXPECT_EQ(validate("{line_search: false}"), "");
+  e = validate("{line_search: maybe}");
+  EXPECT_TRUE(contains(e, "line_search")) << e;
+  EXPECT_TRUE(contains(e, "expected true or false")) << e;
+}
+
+// The real-time iteration's step: one full step on a linear-quadratic problem is the QP's
+// solution, which is the problem's (the optimum Ipopt converges to); on a nonlinear one,
+// full steps still converge.
+TEST_F(OcpSqpBackendTest, FullStepsWithoutALineSearch) {
+  ProblemFile pf = example("lqr_fixed_end");
+  SolverOptions o = pf.solver;
+  o.max_iterations = 1;
+  o.backend_options = Config::from_yaml_string("{line_search: false}");
+  const SolveResult one = solve_problem(pf.problem, *backend_, o);
+  // Converged after the one step it was allowed, so a success.
+  EXPECT_EQ(one.summary.status, SolverStatus::kSuccess) << one.summary.message;
+  EXPECT_EQ(one.summary.iterations, 1);
+  const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
+  ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
+  EXPECT_NEAR(one.summary.objective, theirs.summary.objective, 1e-8 * std::max(1.0, theirs.summary.objective));
+  EXPECT_LT(one.summary.max_constraint_violation, 1e-9);
+
+  ProblemFile vdp = example("van_der_pol");
+  SolverOptions full = vdp.solver;
+  full.backend_options = Config::from_yaml_string("{line_search: false}");
+  const SolveResult ours = solve_problem(vdp.problem, *backend_, full);
+  ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
+  const SolveResult ref = solve_problem(vdp.problem, *ipopt_, vdp.solver);
+  EXPECT_NEAR(ours.summary.objective, ref.summary.objective, 1e-7 * std::max(1.0, ref.summary.objective));
 }
 
 TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaOnTranscribedProblems) {
