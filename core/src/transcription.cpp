@@ -18,24 +18,54 @@ namespace {
 
 using Eigen::MatrixXd;
 
-// Deduplicating (row, col) -> position map for triplet structures.
+// Deduplicating (row, col) -> position map for triplet structures: open addressing with
+// linear probing in one flat table. The MPC transcribes a new problem every cycle; a node-
+// based std::unordered_map spent a third of that cycle allocating and freeing its nodes.
 class TripletIndex {
  public:
   int get(int r, int c) {
-    const long long key = (static_cast<long long>(r) << 32) | static_cast<unsigned>(c);
-    auto it = map_.find(key);
-    if (it != map_.end()) return it->second;
-    const int idx = static_cast<int>(rows.size());
-    map_.emplace(key, idx);
-    rows.push_back(r);
-    cols.push_back(c);
-    return idx;
+    if (2 * (rows.size() + 1) > slots_.size()) grow();
+    const unsigned long long key = pack(r, c);
+    for (std::size_t i = slot_of(key);; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& s = slots_[i];
+      if (s.index < 0) {
+        s = {key, static_cast<int>(rows.size())};
+        rows.push_back(r);
+        cols.push_back(c);
+        return s.index;
+      }
+      if (s.key == key) return s.index;
+    }
   }
   int lower(int r, int c) { return get(std::max(r, c), std::min(r, c)); }
   std::vector<int> rows, cols;
 
  private:
-  std::unordered_map<long long, int> map_;
+  struct Slot {
+    unsigned long long key = 0;
+    int index = -1;
+  };
+  static unsigned long long pack(int r, int c) {
+    return (static_cast<unsigned long long>(static_cast<unsigned>(r)) << 32) | static_cast<unsigned>(c);
+  }
+  // Fibonacci hashing: the product's top bits depend on every bit of the key.
+  std::size_t slot_of(unsigned long long key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
+  }
+  // Doubles the table (a power of two, at most half full) and re-inserts every entry.
+  void grow() {
+    slots_.assign(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{});
+    shift_ = 64;
+    for (std::size_t n = slots_.size(); n > 1; n >>= 1) --shift_;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const unsigned long long key = pack(rows[k], cols[k]);
+      std::size_t i = slot_of(key);
+      while (slots_[i].index >= 0) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = {key, static_cast<int>(k)};
+    }
+  }
+  std::vector<Slot> slots_;
+  int shift_ = 64;
 };
 
 enum class BlockKind { kCollocation, kStartPath, kTerminal, kLinkage, kBoundary };
