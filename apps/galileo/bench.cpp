@@ -357,57 +357,64 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   const std::vector<Case> cases = {{2, 2}, {2, 3}, {4, 2}, {4, 3}};
   const double seconds = 1.0 * std::max(1, args.repeat);
   std::vector<JsonRecord> records;
-  std::printf("%-8s %-8s %-8s %5s %5s %6s %10s %8s %8s %8s %6s %9s %8s %6s\n", "backend", "horizon",
-              "segments", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max", "it/solve",
-              "ms/it", "wbc_med_ms", "failures", "rtf");
+  std::printf("%-8s %-4s %-8s %-8s %5s %5s %6s %10s %8s %8s %8s %6s %9s %8s %6s\n", "backend", "mode",
+              "horizon", "segments", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max",
+              "it/solve", "ms/it", "wbc_med_ms", "failures", "rtf");
   for (const std::string& backend : args.backends) {
-    for (const Case& c : cases) {
-      mpc::SimulationOptions o;
-      o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
-      o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
-      o.foot_radius = 0.023;
-      o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
-      o.phase_duration = 0.25;
-      o.horizon_phases = c.phases;
-      o.segments = c.segments;
-      o.compute_delay = false;
-      o.duration = seconds;
-      o.backend = backend;
-      mpc::Mpc::Command forward;  // the demo's trot
-      forward.forward = 0.5;
-      mpc::SimulationOptions::CommandAt at;
-      at.command = forward;
-      o.commands.push_back(at);
-      PluginHost host;
-      mpc::LeggedSimulation sim(host, o);
-      const mpc::SimulationSummary s = sim.run(nullptr, nullptr);
-      // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
-      const int vars = c.phases * c.segments * 3 * (24 + 24);
-      const double per_solve = s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;
-      const double ms_per_it = s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
-      std::printf("%-8s %-8.2f %-8d %5d %5s %6.3f %10.1f %8.1f %8.1f %8.1f %6.2f %9.4f %8d %6.3f\n",
-                  backend.c_str(), 0.25 * c.phases, c.segments, vars, s.fell ? "yes" : "no",
-                  s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95,
-                  s.mpc_solve_ms.max, per_solve, ms_per_it, s.wbc_solve_ms.median, s.mpc_failures,
-                  s.real_time_factor);
-      std::fflush(stdout);
-      records.push_back({{"backend", backend},
-                         {"horizon_s", 0.25 * c.phases},
-                         {"segments_per_phase", static_cast<long long>(c.segments)},
-                         {"approx_variables", static_cast<long long>(vars)},
-                         {"fell", std::string(s.fell ? "true" : "false")},
-                         {"mean_forward_velocity", s.mean_forward_velocity},
-                         {"mpc_median_ms", s.mpc_solve_ms.median},
-                         {"mpc_p95_ms", s.mpc_solve_ms.p95},
-                         {"mpc_max_ms", s.mpc_solve_ms.max},
-                         {"iterations_per_solve", per_solve},
-                         {"ms_per_iteration", ms_per_it},
-                         {"wbc_median_ms", s.wbc_solve_ms.median},
-                         {"wbc_p95_ms", s.wbc_solve_ms.p95},
-                         {"mpc_updates", static_cast<long long>(s.mpc_updates)},
-                         {"mpc_failures", static_cast<long long>(s.mpc_failures)},
-                         {"real_time_factor", s.real_time_factor},
-                         {"sim_time_s", s.sim_time}});
+    // Converged SQP solves ("sqp"), and for ocp_sqp also the real-time iteration ("rti").
+    std::vector<std::string> modes = {"sqp"};
+    if (backend == "ocp_sqp") modes.push_back("rti");
+    for (const std::string& mode : modes) {
+      for (const Case& c : cases) {
+        mpc::SimulationOptions o;
+        o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
+        o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
+        o.foot_radius = 0.023;
+        o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
+        o.phase_duration = 0.25;
+        o.horizon_phases = c.phases;
+        o.segments = c.segments;
+        o.compute_delay = false;
+        o.duration = seconds;
+        o.backend = backend;
+        if (mode == "rti") o.use_real_time_iteration();
+        mpc::Mpc::Command forward;  // the demo's trot
+        forward.forward = 0.5;
+        mpc::SimulationOptions::CommandAt at;
+        at.command = forward;
+        o.commands.push_back(at);
+        PluginHost host;
+        mpc::LeggedSimulation sim(host, o);
+        const mpc::SimulationSummary s = sim.run(nullptr, nullptr);
+        // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
+        const int vars = c.phases * c.segments * 3 * (24 + 24);
+        const double per_solve = s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;
+        const double ms_per_it = s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
+        std::printf("%-8s %-4s %-8.2f %-8d %5d %5s %6.3f %10.1f %8.1f %8.1f %8.1f %6.2f %9.4f %8d %6.3f\n",
+                    backend.c_str(), mode.c_str(), 0.25 * c.phases, c.segments, vars, s.fell ? "yes" : "no",
+                    s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95,
+                    s.mpc_solve_ms.max, per_solve, ms_per_it, s.wbc_solve_ms.median, s.mpc_failures,
+                    s.real_time_factor);
+        std::fflush(stdout);
+        records.push_back({{"backend", backend},
+                           {"mode", mode},
+                           {"horizon_s", 0.25 * c.phases},
+                           {"segments_per_phase", static_cast<long long>(c.segments)},
+                           {"approx_variables", static_cast<long long>(vars)},
+                           {"fell", std::string(s.fell ? "true" : "false")},
+                           {"mean_forward_velocity", s.mean_forward_velocity},
+                           {"mpc_median_ms", s.mpc_solve_ms.median},
+                           {"mpc_p95_ms", s.mpc_solve_ms.p95},
+                           {"mpc_max_ms", s.mpc_solve_ms.max},
+                           {"iterations_per_solve", per_solve},
+                           {"ms_per_iteration", ms_per_it},
+                           {"wbc_median_ms", s.wbc_solve_ms.median},
+                           {"wbc_p95_ms", s.wbc_solve_ms.p95},
+                           {"mpc_updates", static_cast<long long>(s.mpc_updates)},
+                           {"mpc_failures", static_cast<long long>(s.mpc_failures)},
+                           {"real_time_factor", s.real_time_factor},
+                           {"sim_time_s", s.sim_time}});
+      }
     }
   }
   if (!args.json.empty()) write_file_atomically(args.json, records_json(records));

@@ -103,6 +103,9 @@ int run_mpc(const MpcArgs& args) {
     backend->fail("unknown backend '" + o.backend + "'" + did_you_mean(o.backend, known) +
                   "; available: " + list);
   }
+  if (const Config* r = mpc != nullptr ? mpc->find("real_time_iteration") : nullptr;
+      r != nullptr && r->as_bool() && o.backend != "ocp_sqp")
+    r->fail("the real-time iteration is ocp_sqp's (line_search: false), not " + o.backend + "'s");
   o.interrupt = args.interrupt;
   mpc::LeggedSimulation sim(host, o);
   root.check_all_used();

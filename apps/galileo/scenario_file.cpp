@@ -55,6 +55,19 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
         h->fail(e.what());
       }
     }
+    if (const Config* r = m->find("real_time_iteration"); r != nullptr && r->as_bool()) {
+      for (const char* key : {"max_iterations", "backend_options", "usable_violation"})
+        if (m->has(key)) m->find(key)->fail(std::string("'") + key + "' is set by real_time_iteration");
+      o.use_real_time_iteration();
+    }
+    if (const Config* b = m->find("backend_options")) {
+      if (!b->is_map()) b->fail("backend_options: a map of the backend's options (docs/backends.md)");
+      o.solver.backend_options = *b;  // checked by the backend, at their places in this file
+    }
+    if (const Config* v = m->find("usable_violation")) {
+      o.usable_violation = v->as_double();
+      if (!(o.usable_violation > 0)) v->fail("usable_violation must be positive");
+    }
     if (!(o.mpc_rate > 0)) m->at("rate").fail("rate must be positive (Hz)");
   }
   o.duration = root.get("duration", o.duration);

@@ -109,6 +109,13 @@ SimulationOptions::SimulationOptions() {
   solver.hessian = HessianStrategy::kGaussNewton;
 }
 
+void SimulationOptions::use_real_time_iteration() {
+  solver.max_iterations = 1;
+  if (solver.backend_options.is_null()) solver.backend_options = Config::map();
+  solver.backend_options.set("line_search", "false");
+  usable_violation = 10.0;
+}
+
 Config SimulationOptions::default_schedule() {
   // Feet weighted towards their nominal footholds: at 1 (the offline default) the forward
   // trot's plans put them 0.26 m ahead of the hips and the base sank and fell in 2 s.
@@ -227,6 +234,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   merge_defaults(options_.schedule, SimulationOptions::default_schedule());
   o.schedule = options_.schedule;
   o.solver = options_.solver;
+  o.usable_violation = options_.usable_violation;
   o.backend = options_.backend;
   o.backend_instance = options_.backend_instance;
   if (options_.planner != "single_rigid_body")

@@ -33,6 +33,8 @@ struct SimulationOptions {
   double mpc_rate = 50.0;  ///< Hz of simulated time
   bool compute_delay = true;
   SolverOptions solver;
+  /// A plan stopped at the work bound is used below this violation (Mpc::Options).
+  double usable_violation = 1e-3;
   std::string backend = "ocp_sqp";  ///< the MPC's NLP backend (mpc.backend)
   std::shared_ptr<NlpBackend> backend_instance;  ///< instead of `backend`, when set
   /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from default_schedule().
@@ -67,6 +69,10 @@ struct SimulationOptions {
     double clearance = 0.04;  ///< m kept free on both sides of a riser
     double margin = 0.02;     ///< m footholds keep inside their region
   } steps;
+  /// The real-time iteration (with the ocp_sqp backend): one full-step SQP iteration per
+  /// cycle from the shifted previous plan, so a plan's violation is not yet small; only a
+  /// diverging or non-finite one (above 10) is refused.
+  void use_real_time_iteration();
   int log_every = 10;  ///< control steps between log rows
   /// When set and true (Ctrl-C), the run stops before its next control step, as a result.
   const std::atomic<bool>* interrupt = nullptr;

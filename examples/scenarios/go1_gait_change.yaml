@@ -9,7 +9,7 @@ gait:
   cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]
   phase_duration: 0.3
 mpc:
-  max_iterations: 10
+  real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 5.0
 commands:
   - {time: 0.0, forward: 0.0}

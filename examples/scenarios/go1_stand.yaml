@@ -12,6 +12,6 @@ mpc:
   segments: 2
   degree: 3
   rate: 50
-  max_iterations: 30
+  real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
   compute_delay: true
 duration: 10.0

@@ -14,9 +14,10 @@ mpc:
   degree: 3
   rate: 50
   backend: ocp_sqp
-  # A work bound of 10 SQP iterations: the solves after a phase switch that take 20-30 come
-  # out 0.3 s late with the compute delay, and the robot fell at 2 s.
-  max_iterations: 10
+  # The real-time iteration: one full-step QP per cycle from the shifted previous plan. Full
+  # SQP solves (4-5 iterations, 20-30 after a phase switch) came out up to 0.3 s late with
+  # the compute delay; bounded at 10 iterations it trotted at 0.45 m/s, at 49 ms per cycle.
+  real_time_iteration: true
 duration: 10.0
 commands:
   - {time: 0.0, forward: 0.0}

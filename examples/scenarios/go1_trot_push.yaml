@@ -13,7 +13,7 @@ mpc:
   segments: 2
   degree: 3
   rate: 50
-  max_iterations: 30
+  real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 4.0
 commands:
   - {time: 0.0, forward: 0.0}

@@ -7,6 +7,8 @@ robot:
 gait:
   cycle: [[FL_foot, RR_foot], [FR_foot, RL_foot]]
   phase_duration: 0.3
+mpc:
+  real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 6.0
 commands:
   - {time: 0.0, yaw_rate: 0.0}

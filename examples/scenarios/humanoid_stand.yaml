@@ -10,4 +10,6 @@ gait:
   phase_duration: 0.3
 planner:
   weights: {momentum: 100}
+mpc:
+  real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 10.0

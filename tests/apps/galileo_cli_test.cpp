@@ -548,6 +548,20 @@ TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
   EXPECT_TRUE(contains(r.output, "unknown backend 'nope'")) << r.output;
 }
 
+TEST_F(Cli, MpcRefusesARealTimeIterationItCannotRun) {
+  const std::string head = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
+  CliRun r = mpc_refuses("bound.yaml", head + "mpc: {real_time_iteration: true, max_iterations: 3}\n");
+  EXPECT_TRUE(contains(r.output, "bound.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "'max_iterations' is set by real_time_iteration")) << r.output;
+  r = run("mpc " + write("rti.yaml", head + "mpc: {real_time_iteration: true}\n") + " --backend ipopt --out " +
+          (dir_ / "out_rti").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "rti.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "the real-time iteration is ocp_sqp's")) << r.output;
+}
+
 TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
   const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
                            ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"

@@ -1,9 +1,9 @@
 // MPC and whole-body control closed-loop in MuJoCo on the Go1 (LeggedSimulation): the MPC
 // plans on the single rigid body at 50 Hz of simulated time from the measured state, the
 // WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
-// must stand, trot in place lifting every foot, trot forward at the commanded velocity, turn
-// in place at the commanded yaw rate, trot up two steps, and take a push, without falling;
-// the humanoid must stand.
+// must stand, trot in place lifting every foot, trot forward at the commanded velocity (also
+// with the real-time iteration, one QP per cycle), turn in place at the commanded yaw rate,
+// trot up two steps, and take a push, without falling; the humanoid must stand.
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
@@ -70,9 +70,10 @@ struct Commanded {
   SimulationSummary summary;
   double yaw = 0.0, lateral = 0.0;  ///< at the end: rad, m
 };
-Commanded trot_with(const Mpc::Command& command, const char* name) {
+Commanded trot_with(const Mpc::Command& command, const char* name, bool real_time_iteration = false) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 3.0);
+  if (real_time_iteration) o.use_real_time_iteration();
   SimulationOptions::CommandAt at;
   at.command = command;
   o.commands.push_back(at);
@@ -92,6 +93,19 @@ TEST(Go1ClosedLoop, TrotsForwardAtTheCommandedVelocity) {
   forward.forward = 0.5;
   const Commanded r = trot_with(forward, "forward");
   // From standing, including the start: measured 0.48 m/s.
+  EXPECT_GE(r.summary.mean_forward_velocity, 0.8 * forward.forward);
+  EXPECT_LT(r.summary.mean_forward_velocity, 1.2 * forward.forward);
+  EXPECT_LT(std::fabs(r.lateral), 0.15) << "drifted sideways";
+  EXPECT_LT(std::fabs(r.yaw), 0.1) << "the heading was not held";
+  EXPECT_GT(r.summary.min_base_height, 0.25);
+}
+
+TEST(Go1ClosedLoop, TrotsForwardWithOneQpPerCycle) {
+  Mpc::Command forward;
+  forward.forward = 0.5;
+  const Commanded r = trot_with(forward, "forward, real-time iteration", true);
+  EXPECT_EQ(r.summary.mpc_iterations, r.summary.mpc_updates) << "not one SQP iteration per update";
+  // Measured 0.47 m/s.
   EXPECT_GE(r.summary.mean_forward_velocity, 0.8 * forward.forward);
   EXPECT_LT(r.summary.mean_forward_velocity, 1.2 * forward.forward);
   EXPECT_LT(std::fabs(r.lateral), 0.15) << "drifted sideways";
