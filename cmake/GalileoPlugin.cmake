@@ -26,5 +26,6 @@ function(galileo_add_plugin target)
       LIBRARY_OUTPUT_DIRECTORY ${GALILEO_PLUGIN_OUTPUT_DIR}
       INSTALL_RPATH "$ORIGIN/../..")
     install(TARGETS ${target} LIBRARY DESTINATION ${GALILEO_PLUGIN_INSTALL_DIR})
+    set_property(GLOBAL APPEND PROPERTY GALILEO_IN_TREE_PLUGINS ${target})
   endif()
 endfunction()

@@ -9,6 +9,15 @@ target_compile_definitions(galileo_testing PUBLIC
   GALILEO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GALILEO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# The tests scripts/test also runs under ASan and UBSan (scripts/sanitize --subset, label
+# `sanitize`): parsers, plugin host, transcription, every backend and the QP solvers, which a
+# sanitizer build of only what they need can finish within CI's time.
+set(GALILEO_SANITIZE_SUBSET core_config_test core_lgr_test core_plugin_host_test
+    core_transcription_test core_gauss_newton_test manifolds_manifold_invariants_test
+    manifolds_lie_groups_test backends_backend_conformance_test backends_ocp_sqp_riccati_test
+    backends_ocp_sqp_ocp_ipm_test backends_ocp_sqp_stage_condenser_test
+    backends_ocp_sqp_ocp_sqp_backend_test apps_mpc_dense_qp_test)
+
 # galileo_test(<dir/name_test.cpp> [LABELS ...]): one test file, one executable.
 function(galileo_test source)
   cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
@@ -23,6 +32,13 @@ function(galileo_test source)
     set(ARG_LABELS unit)
   endif()
   gtest_discover_tests(${target} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+  # A second label cannot pass through the discovery script (it flattens the list), so the
+  # subset's label is set on the discovered tests (${target}_TESTS) after they are read.
+  if(target IN_LIST GALILEO_SANITIZE_SUBSET)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${target}_sanitize_label.cmake)
+    file(WRITE ${labels_file} "if(${target}_TESTS)\n  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${ARG_LABELS};sanitize\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
 endfunction()
 
 galileo_test(core/lgr_test.cpp)
@@ -166,3 +182,17 @@ if(TARGET galileo_dynamics_centroidal)
   galileo_test(accuracy/legged_offline_test.cpp LABELS legged)
   target_link_libraries(accuracy_legged_offline_test PRIVATE galileo_legged)
 endif()
+
+# What the sanitize subset needs: its tests, the plugins they load, the test plugins.
+get_property(galileo_plugins GLOBAL PROPERTY GALILEO_IN_TREE_PLUGINS)
+# No test of the subset loads the legged model, the slowest plugin to build.
+list(REMOVE_ITEM galileo_plugins galileo_dynamics_centroidal)
+add_custom_target(galileo_sanitize_subset)
+foreach(t ${GALILEO_SANITIZE_SUBSET})
+  if(NOT TARGET ${t})
+    message(FATAL_ERROR "GALILEO_SANITIZE_SUBSET names ${t}, which is no test target")
+  endif()
+  add_dependencies(galileo_sanitize_subset ${t})
+endforeach()
+add_dependencies(galileo_sanitize_subset ${galileo_plugins} test_nan_dynamics test_wrong_abi
+                 test_not_a_plugin example_pendulum example_circle)
