@@ -3,7 +3,8 @@
 // WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
 // must stand, trot in place lifting every foot, trot forward at the commanded velocity (also
 // with the real-time iteration, one QP per cycle), turn in place at the commanded yaw rate,
-// trot up two steps, and take a push, without falling; the humanoid must stand.
+// trot up two steps, and take a push, without falling; the humanoid must stand and step in
+// place.
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
@@ -289,6 +290,35 @@ TEST(HumanoidClosedLoop, Stands) {
   EXPECT_LT(s.max_tilt, 0.02);
   EXPECT_LT(s.distance_m, 0.01);
   EXPECT_GT(s.min_base_height, 0.85);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
+}
+
+// The humanoid stepping in place: double support, left sole only, double, right sole only,
+// 0.4 s each, on the real-time iteration. A horizon of four phases (1.6 s) sees the next
+// single support coming; with two or three it fell in the second.
+TEST(HumanoidClosedLoop, StepsInPlace) {
+  PluginHost host;
+  SimulationOptions o;
+  o.model = testing::SourcePath("models/humanoid/humanoid.xml");
+  o.soles = {"l_sole", "r_sole"};
+  o.gait = {o.soles, {"l_sole"}, o.soles, {"r_sole"}};
+  o.phase_duration = 0.4;
+  o.horizon_phases = 4;
+  o.compute_delay = false;
+  o.duration = 3.4;  // two steps of each sole
+  o.schedule = Config::from_yaml_string("{weights: {momentum: 100}}");
+  o.use_real_time_iteration();
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  std::printf("humanoid steps: lowest base %.3f m, tilt %.4f rad, drift %.4f m, lifts %.3f %.3f m, MPC median %.0f ms\n",
+              s.min_base_height, s.max_tilt, s.distance_m, s.max_foot_lift[0], s.max_foot_lift[1],
+              s.mpc_solve_ms.median);
+  EXPECT_FALSE(s.fell);
+  EXPECT_GT(s.max_foot_lift[0], 0.04) << "the left sole never lifted";
+  EXPECT_GT(s.max_foot_lift[1], 0.04) << "the right sole never lifted";
+  EXPECT_LT(s.max_tilt, 0.1);
+  EXPECT_LT(s.distance_m, 0.05);
   EXPECT_EQ(s.mpc_failures, 0);
   EXPECT_EQ(s.wbc_failures, 0);
 }
