@@ -189,14 +189,24 @@ class Sqp {
     double penalty = 1.0, alpha = 0.0;
     for (iterations_ = 0;; ++iterations_) {
       double f = 0.0;
-      if (!nlp_.objective(x_.data(), &f) || !nlp_.gradient(x_.data(), grad.data()) ||
-          !nlp_.constraints(x_.data(), g.data()) || !nlp_.jacobian(x_.data(), jac.data())) {
+      if (!nlp_.objective(x_.data(), &f) || !nlp_.constraints(x_.data(), g.data())) {
         *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
                    nlp_.failure_message();
         return SolverStatus::kEvaluationError;
       }
       const double viol = violation(g.data(), false);
-      const double stat = stationarity(grad, jac);
+      // At the iteration limit the derivatives are needed only to test convergence, which a
+      // violation above the tolerance already rules out (the real-time iteration's case).
+      const bool last = iterations_ >= o_.max_iterations;
+      double stat = std::nan("");
+      if (!last || (iterations_ > 0 && viol <= o_.constraint_tolerance)) {
+        if (!nlp_.gradient(x_.data(), grad.data()) || !nlp_.jacobian(x_.data(), jac.data())) {
+          *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
+                     nlp_.failure_message();
+          return SolverStatus::kEvaluationError;
+        }
+        stat = stationarity(grad, jac);
+      }
       if (o_.on_iteration) {
         const IterationInfo info{iterations_, f, viol, stat, std::nan(""), alpha, seconds_since(start)};
         if (!o_.on_iteration(info)) {
@@ -216,8 +226,9 @@ class Sqp {
         *message = "time limit reached";
         return SolverStatus::kTimeLimit;
       }
-      if (iterations_ >= o_.max_iterations) {
-        *message = "iteration limit reached (stationarity " + fmt(stat) + ", violation " + fmt(viol) + ")";
+      if (last) {
+        *message = "iteration limit reached (" + (std::isnan(stat) ? std::string() : "stationarity " + fmt(stat) + ", ") +
+                   "violation " + fmt(viol) + ")";
         return SolverStatus::kMaxIterations;
       }
       if (!nlp_.hessian(x_.data(), 1.0, lambda_.data(), hess.data())) {
