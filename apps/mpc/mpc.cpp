@@ -207,7 +207,7 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   }
   sum.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
 
-  const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10);
+  const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10, &workspace_);
   sum.solver = r.summary;
   sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   const bool at_bound = r.summary.status == SolverStatus::kMaxIterations ||

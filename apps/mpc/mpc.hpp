@@ -19,6 +19,7 @@
 #include "galileo/core/config.hpp"
 #include "galileo/core/plugin_host.hpp"
 #include "galileo/core/problem_file.hpp"
+#include "galileo/core/solve.hpp"
 #include "galileo/core/transcription.hpp"
 
 namespace galileo::mpc {
@@ -123,6 +124,8 @@ class Mpc {
   bool rigid_body_ = false;  // the feet are states: measured ones in stance are put down
   Plan plan_;
   int failures_ = 0;
+  /// The last cycle's transcription: the next one, mostly of the same shape, reuses its sparsity.
+  SolveWorkspace workspace_;
   std::vector<GaitSpan> gaits_;  // in time order; the first starts at 0
 };
 

@@ -7,11 +7,29 @@
 
 namespace galileo {
 
-GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : ForwardingNlp(wrapped) {
+GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : GaussNewtonNlp(wrapped, nullptr) {}
+
+GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : ForwardingNlp(wrapped) {
   const int nnz = inner().residual_jacobian_nonzeros();
   const int m = inner().num_residuals();
-  std::vector<int> r(nnz), c(nnz);
-  if (nnz > 0) inner().residual_jacobian_structure(r.data(), c.data());
+  res_rows_.resize(nnz);
+  res_cols_.resize(nnz);
+  if (nnz > 0) inner().residual_jacobian_structure(res_rows_.data(), res_cols_.data());
+  jac_.resize(nnz);
+  res_.resize(m);
+  if (like != nullptr && like->res_.size() == res_.size() && like->res_rows_ == res_rows_ &&
+      like->res_cols_ == res_cols_) {
+    rows_ = like->rows_;
+    cols_ = like->cols_;
+    row_start_ = like->row_start_;
+    row_entries_ = like->row_entries_;
+    runs_ = like->runs_;
+    pairs_ = like->pairs_;
+    reused_ = true;
+    return;
+  }
+  const std::vector<int>& r = res_rows_;
+  const std::vector<int>& c = res_cols_;
   // The entries of each residual row, in their order (a counting sort by row).
   row_start_.assign(m + 1, 0);
   for (int k = 0; k < nnz; ++k) ++row_start_[r[k] + 1];
@@ -53,8 +71,6 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : ForwardingNlp(wrapped) {
     runs_.push_back(run);
     row = end;
   }
-  jac_.resize(nnz);
-  res_.resize(m);
 }
 
 bool GaussNewtonNlp::objective_mismatch(const double* x, double* mismatch) {

@@ -6,13 +6,18 @@
 namespace galileo {
 
 SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
-                          const SolverOptions& options, int dense_samples) {
-  LgrTranscription nlp(problem);
+                          const SolverOptions& options, int dense_samples, SolveWorkspace* workspace) {
+  SolveWorkspace local;
+  SolveWorkspace& ws = workspace != nullptr ? *workspace : local;
+  auto owned = std::make_unique<LgrTranscription>(problem, ws.transcription.get());
+  LgrTranscription& nlp = *owned;
+  std::unique_ptr<GaussNewtonNlp> owned_gn;
   SolveResult r;
   r.counts = nlp.counts();
   if (options.hessian == HessianStrategy::kGaussNewton) {
     // Gauss-Newton drops every cost that is not a sum of squares: refuse such problems.
-    GaussNewtonNlp gn(nlp);
+    owned_gn = std::make_unique<GaussNewtonNlp>(nlp, ws.gauss_newton.get());
+    GaussNewtonNlp& gn = *owned_gn;
     std::vector<double> x0(nlp.num_variables());
     nlp.initial_point(x0.data());
     double mismatch = 0;
@@ -32,6 +37,10 @@ SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
   r.durations = nlp.durations(x.data());
   r.trajectory = nlp.collocation_trajectory(x.data());
   r.dense = nlp.dense_trajectory(x.data(), dense_samples);
+  // Kept only after a whole solve; the old Gauss-Newton structure, which refers to the old
+  // transcription, goes first.
+  ws.gauss_newton = std::move(owned_gn);
+  ws.transcription = std::move(owned);
   return r;
 }
 

@@ -38,6 +38,12 @@ class TripletIndex {
     }
   }
   int lower(int r, int c) { return get(std::max(r, c), std::min(r, c)); }
+  // The entries of `other`; the lookup table is rebuilt from them if get() is called again.
+  void adopt(const TripletIndex& other) {
+    rows = other.rows;
+    cols = other.cols;
+    slots_.clear();
+  }
   std::vector<int> rows, cols;
 
  private:
@@ -177,7 +183,8 @@ struct LgrTranscription::Impl {
   std::vector<const Jet1*> ptr_1;
   std::vector<const Jet2*> ptr_2;
 
-  explicit Impl(const Problem& prob);
+  Impl(const Problem& prob, const Impl* like);
+  bool reused = false;
 
   template <class T>
   std::vector<T>& pool() {
@@ -205,7 +212,8 @@ struct LgrTranscription::Impl {
   void load_z(Block& b, const double* x) const;
   std::string describe_block(const Block& b, int output) const;
 
-  void layout();
+  void layout(const Impl* like);
+  bool same_shape(const Impl& o) const;
   void make_block(Block& b, const std::vector<std::vector<std::pair<int, double>>>& comps);
   void index_block(Block& b);
   void build_guess(PhaseData& pd);
@@ -327,9 +335,29 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
 // ---------------------------------------------------------------------------------------
 // Layout.
 
-LgrTranscription::Impl::Impl(const Problem& prob) : problem(prob) {
+LgrTranscription::Impl::Impl(const Problem& prob, const Impl* like) : problem(prob) {
   problem.validate();
-  layout();
+  layout(like);
+}
+
+// Everything the sparsity indices below are computed from (index_block and the linear
+// parts): equal here means equal indices.
+bool LgrTranscription::Impl::same_shape(const Impl& o) const {
+  if (n != o.n || m != o.m || P.size() != o.P.size() || blocks.size() != o.blocks.size()) return false;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    const PhaseData &a = P[p], &b = o.P[p];
+    if (a.nv != b.nv || a.d != b.d || a.N != b.N || a.T_index != b.T_index || a.state_var != b.state_var ||
+        a.control_var != b.control_var)
+      return false;
+  }
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    const Block &a = blocks[i], &b = o.blocks[i];
+    if (a.kind != b.kind || a.phase != b.phase || a.segment != b.segment || a.point != b.point ||
+        a.other != b.other || a.nout != b.nout || a.n_res != b.n_res || a.res_out != b.res_out ||
+        a.vars != b.vars || a.row != b.row)
+      return false;
+  }
+  return true;
 }
 
 void LgrTranscription::Impl::make_block(
@@ -364,7 +392,7 @@ void LgrTranscription::Impl::index_block(Block& b) {
     for (int c = 0; c <= a; ++c) b.hess_idx[a * (a + 1) / 2 + c] = hess.lower(b.vars[a], b.vars[c]);
 }
 
-void LgrTranscription::Impl::layout() {
+void LgrTranscription::Impl::layout(const Impl* like) {
   const int np = static_cast<int>(problem.phases.size());
   P.resize(np);
   std::size_t pool_size = 0;
@@ -648,6 +676,29 @@ void LgrTranscription::Impl::layout() {
   }
   m = row;
 
+  pool_d.resize(pool_size);
+  pool_1.resize(pool_size);
+  pool_2.resize(pool_size);
+  if (like != nullptr && same_shape(*like)) {
+    reused = true;
+    jac.adopt(like->jac);
+    hess.adopt(like->hess);
+    res_jac.adopt(like->res_jac);
+    n_res = like->n_res;
+    row_block = like->row_block;
+    for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+      Block& b = blocks[bi];
+      const Block& o = like->blocks[bi];
+      b.jac_idx = o.jac_idx;
+      b.hess_idx = o.hess_idx;
+      b.jac_extra = o.jac_extra;
+      b.jac_T = o.jac_T;
+      b.hess_T = o.hess_T;
+      b.res_begin = o.res_begin;
+      b.res_jac_idx = o.res_jac_idx;
+    }
+    return;
+  }
   // Sparsity: block parts, then the kind-specific linear parts.
   row_block.assign(m, -1);
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
@@ -679,9 +730,6 @@ void LgrTranscription::Impl::layout() {
       n_res += b.n_res;
     }
   }
-  pool_d.resize(pool_size);
-  pool_1.resize(pool_size);
-  pool_2.resize(pool_size);
 }
 
 void LgrTranscription::Impl::build_guess(PhaseData& pd) {
@@ -953,7 +1001,10 @@ bool LgrTranscription::Impl::ensure_first(const double* x) {
 // ---------------------------------------------------------------------------------------
 
 LgrTranscription::LgrTranscription(const Problem& problem)
-    : impl_(std::make_unique<Impl>(problem)) {}
+    : impl_(std::make_unique<Impl>(problem, nullptr)) {}
+LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like)
+    : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr)) {}
+bool LgrTranscription::reused_structure() const { return impl_->reused; }
 LgrTranscription::~LgrTranscription() = default;
 
 int LgrTranscription::num_variables() const { return impl_->n; }

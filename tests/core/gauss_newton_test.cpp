@@ -6,6 +6,7 @@
 #include <random>
 
 #include "galileo/core/gauss_newton.hpp"
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -42,6 +43,38 @@ TEST(GaussNewton, EqualsTheExactHessianOnALinearQuadraticProblem) {
   const Eigen::MatrixXd exact = dense(nlp, x.data(), lambda), approx = dense(gn, x.data(), lambda);
   EXPECT_GT(exact.norm(), 0.1);  // not trivially zero
   EXPECT_LT((exact - approx).norm(), 1e-12 * exact.norm());
+}
+
+// An MPC's next cycle: the residual structure of an earlier Gauss-Newton NLP of the same
+// shape is reused and gives the matrix a fresh one gives; another shape is built anew.
+TEST(GaussNewton, ReusesTheStructureOfAnEarlierNlpOfTheSameShape) {
+  PluginHost host;
+  std::string text = testing::ReadFile(testing::SourcePath("examples/lqr_fixed_end.yaml"));
+  const auto load = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return testing::LoadProblem(t, host);
+  };
+  const ProblemFile first = testing::LoadProblem(text, host);
+  LgrTranscription first_nlp(first.problem);
+  const GaussNewtonNlp like(first_nlp);
+  const ProblemFile same = load("state_weights: [1]", "state_weights: [3]");
+  LgrTranscription nlp(same.problem);
+  GaussNewtonNlp reused(nlp, &like), fresh(nlp);
+  EXPECT_TRUE(reused.reused_structure());
+  EXPECT_FALSE(fresh.reused_structure());
+  std::vector<double> x(nlp.num_variables()), lambda(nlp.num_constraints(), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::cos(static_cast<double>(i));
+  const Eigen::MatrixXd a = dense(reused, x.data(), lambda), b = dense(fresh, x.data(), lambda);
+  EXPECT_GT(b.norm(), 0.1);
+  EXPECT_EQ((a - b).norm(), 0.0);
+
+  const ProblemFile other = load("segments: 1", "segments: 2");
+  LgrTranscription other_nlp(other.problem);
+  GaussNewtonNlp built(other_nlp, &like), alone(other_nlp);
+  EXPECT_FALSE(built.reused_structure());
+  std::vector<double> y(other_nlp.num_variables(), 0.5), mu(other_nlp.num_constraints(), 0.0);
+  EXPECT_EQ((dense(built, y.data(), mu) - dense(alone, y.data(), mu)).norm(), 0.0);
 }
 
 TEST(GaussNewton, ReachesTheExactHessiansOptimumOnANonlinearProblem) {

@@ -107,6 +107,74 @@ void expect_derivatives_near_the_guess(const std::string& yaml) {
 
 TEST(Transcription, DerivativesMatchFiniteDifferences) { expect_derivatives_near_the_guess(kRichProblem); }
 
+// Everything a backend reads from an Nlp at x, so that two transcriptions can be compared.
+struct NlpSnapshot {
+  std::vector<int> jr, jc, hr, hc, rr, rc;
+  std::vector<double> xl, xu, gl, gu, x0, g, jac, grad, hess, res, res_jac;
+  double f = 0;
+  bool operator==(const NlpSnapshot& o) const {
+    return jr == o.jr && jc == o.jc && hr == o.hr && hc == o.hc && xl == o.xl && xu == o.xu &&
+           gl == o.gl && gu == o.gu && x0 == o.x0 && g == o.g && jac == o.jac && grad == o.grad &&
+           hess == o.hess && f == o.f && rr == o.rr && rc == o.rc && res == o.res && res_jac == o.res_jac;
+  }
+};
+NlpSnapshot snapshot(Nlp& nlp) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  NlpSnapshot s;
+  s.jr.resize(nlp.jacobian_nonzeros());
+  s.jc.resize(s.jr.size());
+  s.hr.resize(nlp.hessian_nonzeros());
+  s.hc.resize(s.hr.size());
+  nlp.jacobian_structure(s.jr.data(), s.jc.data());
+  nlp.hessian_structure(s.hr.data(), s.hc.data());
+  s.xl.resize(n), s.xu.resize(n), s.gl.resize(m), s.gu.resize(m), s.x0.resize(n);
+  nlp.bounds(s.xl.data(), s.xu.data(), s.gl.data(), s.gu.data());
+  nlp.initial_point(s.x0.data());
+  std::vector<double> x = s.x0, lambda(m, 0.3);
+  for (int i = 0; i < n; ++i) x[i] += 0.01 * std::sin(i);
+  s.g.resize(m), s.jac.resize(s.jr.size()), s.grad.resize(n), s.hess.resize(s.hr.size());
+  EXPECT_TRUE(nlp.objective(x.data(), &s.f) && nlp.constraints(x.data(), s.g.data()) &&
+              nlp.gradient(x.data(), s.grad.data()) && nlp.jacobian(x.data(), s.jac.data()) &&
+              nlp.hessian(x.data(), 0.7, lambda.data(), s.hess.data()));
+  s.rr.resize(nlp.residual_jacobian_nonzeros());
+  s.rc.resize(s.rr.size());
+  nlp.residual_jacobian_structure(s.rr.data(), s.rc.data());
+  s.res.resize(nlp.num_residuals());
+  s.res_jac.resize(s.rr.size());
+  EXPECT_TRUE(nlp.residuals(x.data(), s.res.data()) && nlp.residual_jacobian(x.data(), s.res_jac.data()));
+  EXPECT_FALSE(s.res.empty());
+  return s;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return text.replace(pos, from.size(), to);
+}
+
+// The MPC's case: a new problem of the same shape with other values (start, duration,
+// weights) reuses the last one's sparsity and is the NLP a fresh transcription makes; a
+// problem of another shape is analysed anew.
+TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
+  PluginHost host;
+  const ProblemFile first = testing::LoadProblem(kRichProblem, host);
+  const LgrTranscription like(first.problem);
+  std::string text = replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
+  text = replaced(text, "duration: 0.8", "duration: 0.65");
+  text = replaced(text, "state_weights: [1, 0.5]", "state_weights: [2, 0.25]");
+  const ProblemFile same = testing::LoadProblem(text, host);
+  LgrTranscription reused(same.problem, &like), fresh(same.problem);
+  EXPECT_TRUE(reused.reused_structure());
+  EXPECT_FALSE(fresh.reused_structure());
+  EXPECT_TRUE(snapshot(reused) == snapshot(fresh));
+  EXPECT_FALSE(snapshot(reused) == snapshot(const_cast<LgrTranscription&>(like))) << "the values did not change";
+
+  const ProblemFile other = testing::LoadProblem(replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
+  LgrTranscription analysed(other.problem, &like), alone(other.problem);
+  EXPECT_FALSE(analysed.reused_structure());
+  EXPECT_TRUE(snapshot(analysed) == snapshot(alone));
+}
+
 // A Lie-group problem in each formulation: two phases on SO(3) x R^3 and SE(3) x R^6.
 std::string lie_problem(const std::string& ode) {
   return R"(

@@ -18,6 +18,12 @@ namespace galileo {
 class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
  public:
   explicit GaussNewtonNlp(Nlp& inner);
+  /// The same, reusing the structure of `like` when its residual Jacobian has the same
+  /// structure as inner's (an MPC's next cycle); otherwise building it. `like` may be null
+  /// and need not outlive this object.
+  GaussNewtonNlp(Nlp& inner, const GaussNewtonNlp* like);
+  /// Whether the structure came from `like`.
+  bool reused_structure() const { return reused_; }
 
   /// |f(x) - 1/2 |r(x)|^2| / max(1, |f(x)|): zero when the objective is all least squares.
   /// False if an evaluation fails.
@@ -40,11 +46,13 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
     int first_row, end_row;
     int first_pair, end_pair;
   };
+  std::vector<int> res_rows_, res_cols_;  // the residual Jacobian's structure it was built for
   std::vector<int> rows_, cols_;
   std::vector<int> row_start_, row_entries_;  // CSR: each residual row's Jacobian value indices
   std::vector<Run> runs_;
   std::vector<Pair> pairs_;
   std::vector<double> jac_, res_;
+  bool reused_ = false;
 };
 
 }  // namespace galileo

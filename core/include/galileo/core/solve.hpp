@@ -1,10 +1,12 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "galileo/core/backend.hpp"
 #include "galileo/core/export.hpp"
+#include "galileo/core/gauss_newton.hpp"
 #include "galileo/core/problem.hpp"
 #include "galileo/core/transcription.hpp"
 
@@ -19,9 +21,20 @@ struct SolveResult {
   LgrTranscription::Counts counts;
 };
 
+/// What solve_problem keeps from one solve to the next, owned by the caller (an MPC): the
+/// last transcription and Gauss-Newton structure, whose sparsity analysis a problem of the
+/// same shape reuses (LgrTranscription's `like`). Empty at first.
+struct SolveWorkspace {
+  std::unique_ptr<LgrTranscription> transcription;
+  std::unique_ptr<GaussNewtonNlp> gauss_newton;
+};
+
 /// Transcribes `problem` with LGR collocation and solves it with `backend`. Solver
-/// failures are reported in the summary; bad input throws Error before solving.
+/// failures are reported in the summary; bad input throws Error before solving. With a
+/// workspace, the structure of its last problem is reused where the shapes match, and this
+/// solve's is kept in it.
 GALILEO_API SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
-                                      const SolverOptions& options, int dense_samples = 10);
+                                      const SolverOptions& options, int dense_samples = 10,
+                                      SolveWorkspace* workspace = nullptr);
 
 }  // namespace galileo

@@ -54,6 +54,14 @@ class GALILEO_API LgrTranscription final : public Nlp {
  public:
   /// Validates the problem and lays out the NLP; throws Error on bad input.
   explicit LgrTranscription(const Problem& problem);
+  /// The same, reusing the sparsity analysis of `like` (a transcription of an earlier problem)
+  /// when the new one has the same shape: the same variables, constraint rows and blocks in
+  /// the same order. An MPC transcribes a problem of one shape cycle after cycle, with only
+  /// values changed. Another shape is analysed anew. `like` may be null and need not outlive
+  /// this object.
+  LgrTranscription(const Problem& problem, const LgrTranscription* like);
+  /// Whether the sparsity came from `like`.
+  bool reused_structure() const;
   ~LgrTranscription() override;
   LgrTranscription(const LgrTranscription&) = delete;
   LgrTranscription& operator=(const LgrTranscription&) = delete;
