@@ -390,9 +390,9 @@ class OcpSqpBackend final : public galileo::NlpBackend {
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
     }
     galileo::TimedNlp timed(nlp);
-    std::unique_ptr<galileo::ocp::StageCondenser> cond;
+    galileo::ocp::StageCondenser* cond = nullptr;
     try {
-      cond = std::make_unique<galileo::ocp::StageCondenser>(nlp, structure);
+      cond = condenser_for(nlp, structure);
     } catch (const galileo::Error& e) {
       sum.status = SolverStatus::kInvalidProblem;
       sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
@@ -428,6 +428,40 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     return sum;
   }
+
+ private:
+  // The condenser of the last NLP, reused when the next has the same stages and sparsity and
+  // bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a real-time
+  // iteration. A backend object is therefore not for concurrent solves.
+  galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp, const galileo::StageStructure& structure) {
+    std::vector<int> jr(nlp.jacobian_nonzeros()), jc(jr.size()), hr(nlp.hessian_nonzeros()), hc(hr.size());
+    nlp.jacobian_structure(jr.data(), jc.data());
+    nlp.hessian_structure(hr.data(), hc.data());
+    const bool same = cached_ && same_stages(structure, cached_structure_) && jr == cached_jr_ && jc == cached_jc_ &&
+                      hr == cached_hr_ && hc == cached_hc_;
+    if (!same || !cached_->rebind(nlp)) {
+      cached_.reset();  // a failed analysis leaves nothing behind
+      cached_ = std::make_unique<galileo::ocp::StageCondenser>(nlp, structure);
+      cached_structure_ = structure;
+      cached_jr_.swap(jr);
+      cached_jc_.swap(jc);
+      cached_hr_.swap(hr);
+      cached_hc_.swap(hc);
+    }
+    return cached_.get();
+  }
+  static bool same_stages(const galileo::StageStructure& a, const galileo::StageStructure& b) {
+    if (a.stages.size() != b.stages.size()) return false;
+    for (std::size_t k = 0; k < a.stages.size(); ++k) {
+      const auto &x = a.stages[k], &y = b.stages[k];
+      if (x.state != y.state || x.controls != y.controls || x.interior != y.interior || x.transition != y.transition)
+        return false;
+    }
+    return true;
+  }
+  std::unique_ptr<galileo::ocp::StageCondenser> cached_;
+  galileo::StageStructure cached_structure_;
+  std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
 };
 
 }  // namespace

@@ -235,6 +235,28 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
   }
 }
 
+bool StageCondenser::rebind(const Nlp& nlp) {
+  if (nlp.num_variables() != n_ || nlp.num_constraints() != m_) return false;
+  std::vector<double> xl(n_), xu(n_), gl(m_), gu(m_);
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  for (const Stage& st : st_) {
+    for (int r : st.transition)
+      if (gl[r] != gu[r]) return false;
+    std::size_t b = 0;
+    for (int i = 0; i < st.ni; ++i) {
+      const int v = st.vars[st.ns + st.nc + i];
+      const bool was = b < st.bounded_interior.size() && st.bounded_interior[b] == st.ns + st.nc + i;
+      if (bounded(xl[v], xu[v]) != was) return false;
+      if (was) ++b;
+    }
+  }
+  xl_.swap(xl);
+  xu_.swap(xu);
+  gl_.swap(gl);
+  gu_.swap(gu);
+  return true;
+}
+
 bool StageCondenser::condense(const double* x, const double* grad, const double* g,
                               const double* jac, const double* hess, OcpQp* qp,
                               std::string* error) {

@@ -31,6 +31,12 @@ class StageCondenser {
   /// the row or entry that fits no stage, or a transition that is not square.
   StageCondenser(const Nlp& nlp, const StageStructure& structure);
 
+  /// Takes the bounds of nlp, an NLP with the structure (stages, sparsity) this condenser
+  /// was built for, which the caller checks. False if the new bounds change what the
+  /// analysis depends on (a transition row no longer an equality, an interior variable that
+  /// gains or loses a bound): the condenser must then be built anew.
+  bool rebind(const Nlp& nlp);
+
   /// Builds *qp (sized by the first call) at x from the gradient, the constraint values g,
   /// and the Jacobian and Hessian values in nlp's triplet order. False (and *error) if a
   /// transition Jacobian is singular. Works in buffers sized by the constructor: allocates

@@ -8,6 +8,7 @@
 
 #include "galileo/core/gauss_newton.hpp"
 #include "galileo/core/transcription.hpp"
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -106,6 +107,36 @@ TEST_F(OcpSqpBackendTest, SolvesWithTheGaussNewtonMatrixAsItsHessian) {
   ASSERT_EQ(gn.summary.status, SolverStatus::kSuccess) << gn.summary.message;
   const SolveResult exact = solve_problem(pf.problem, *backend_, pf.solver);
   EXPECT_NEAR(gn.summary.objective, exact.summary.objective, 1e-8 * exact.summary.objective);
+}
+
+// An MPC's cycles: the backend keeps the last NLP's condenser and reuses it for the next of
+// the same structure (here another start and control bounds), which must solve exactly as a
+// fresh backend does; a problem of another structure between them is analysed anew.
+TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
+  const std::string text = testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml"));
+  const auto variant = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    t.replace(t.find(from), from.size(), to);
+    return testing::LoadProblem(t, host_);
+  };
+  const ProblemFile first = example("van_der_pol");
+  const ProblemFile moved = variant("initial_state: [1.0, 0.0]\n    control_bounds: {lower: [-1], upper: [1]}",
+                                    "initial_state: [0.8, 0.3]\n    control_bounds: {lower: [-0.4], upper: [0.4]}");
+  const ProblemFile finer = variant("segments: 10", "segments: 12");
+  const SolveResult a = solve_problem(first.problem, *backend_, first.solver);
+  ASSERT_EQ(a.summary.status, SolverStatus::kSuccess) << a.summary.message;
+  const SolveResult b = solve_problem(moved.problem, *backend_, moved.solver);  // reused
+  const SolveResult c = solve_problem(finer.problem, *backend_, finer.solver);  // analysed anew
+  const SolveResult d = solve_problem(moved.problem, *backend_, moved.solver);  // analysed anew
+  auto fresh = host_.make_backend("ocp_sqp", Config::map());
+  const SolveResult b_fresh = solve_problem(moved.problem, *fresh, moved.solver);
+  const SolveResult c_fresh = solve_problem(finer.problem, *fresh, finer.solver);
+  ASSERT_EQ(b_fresh.summary.status, SolverStatus::kSuccess) << b_fresh.summary.message;
+  EXPECT_NE(a.solution.x, b.solution.x) << "the start did not change the solution";
+  EXPECT_EQ(b.solution.x, b_fresh.solution.x);
+  EXPECT_EQ(b.solution.constraint_multipliers, b_fresh.solution.constraint_multipliers);
+  EXPECT_EQ(c.solution.x, c_fresh.solution.x);
+  EXPECT_EQ(d.solution.x, b_fresh.solution.x);
 }
 
 // At the solution, grad f + J^T lambda + bound multipliers = 0, with the multipliers returned.
