@@ -49,8 +49,8 @@ OcpIpm::OcpIpm(const OcpQp& qp, Options options)
                     &s.w, &s.dv, &s.dtl, &s.dtu, &s.dll, &s.dlu})
       v->resize(nc);
     s.rg.resize(nz);
-    s.SD.resize(s.ng, s.nu);
-    s.SC.resize(s.ng, s.nx);
+    s.W.resize(s.ng, s.nu + s.nx);
+    s.sqrt_sigma.resize(s.ng);
     s.gbar.resize(nz);
     s.Ru.resize(s.nu);
     s.Sx.resize(s.nu);
@@ -351,16 +351,20 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
       s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
              s.me / options_.equality_regularization;
       Hbar_[k].diagonal() += s.dv.head(nu + nx);
-      // [D C]^T Sigma [D C] by dense products: the condensed rows are dense enough that
-      // BLAS-3 beats a sparse loop (measured on the Go1's MPC stages).
+      // [D C]^T Sigma [D C] as one symmetric rank-ng update W^T W, W = Sigma^(1/2) [D C]:
+      // the condensed rows are dense enough that BLAS-3 beats a sparse loop (measured on the
+      // Go1's MPC stages, 66 rows on 96 variables, where these products were most of an
+      // interior-point iteration), and the symmetric product needs half the flops of the
+      // general one. Its lower triangle is then mirrored.
       if (ng > 0) {
         const OcpQpStage& q = qp.stages[k];
-        s.SD = s.dv.tail(ng).asDiagonal() * q.D;
-        s.SC = s.dv.tail(ng).asDiagonal() * q.C;
-        Hbar_[k].topLeftCorner(nu, nu).noalias() += q.D.transpose() * s.SD;
-        Hbar_[k].topRightCorner(nu, nx).noalias() += q.D.transpose() * s.SC;
-        Hbar_[k].bottomRightCorner(nx, nx).noalias() += q.C.transpose() * s.SC;
-        Hbar_[k].bottomLeftCorner(nx, nu) = Hbar_[k].topRightCorner(nu, nx).transpose();
+        s.sqrt_sigma = s.dv.tail(ng).cwiseSqrt();
+        s.W.leftCols(nu).noalias() = s.sqrt_sigma.asDiagonal() * q.D;
+        s.W.rightCols(nx).noalias() = s.sqrt_sigma.asDiagonal() * q.C;
+        Hbar_[k].selfadjointView<Eigen::Lower>().rankUpdate(s.W.transpose());
+        const int nz = nu + nx;
+        for (int j = 0; j + 1 < nz; ++j)
+          Hbar_[k].row(j).tail(nz - j - 1) = Hbar_[k].col(j).tail(nz - j - 1).transpose();
       }
     }
     riccati_.factorize(qp, Hbar_, &factorization_);

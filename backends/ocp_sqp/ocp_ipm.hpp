@@ -93,7 +93,8 @@ class OcpIpm {
     Eigen::VectorXd v, tl, tu, ll, lu;  // row values, slacks, multipliers
     Eigen::VectorXd rl, ru, rg, gbar, w, dv, dtl, dtu, dll, dlu;
     Eigen::VectorXd rb;               // dynamics residual to the next stage
-    Eigen::MatrixXd SD, SC;           // Sigma D, Sigma C of the general rows
+    Eigen::MatrixXd W;                // Sigma^(1/2) [D C] of the general rows
+    Eigen::VectorXd sqrt_sigma;
     Eigen::VectorXd Ru, Sx, Qx;       // objective_of's products
   };
 
