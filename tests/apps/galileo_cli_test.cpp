@@ -376,17 +376,8 @@ TEST_F(Cli, PluginFilesThatAreNotPluginsAreRefusedAtTheirPlace) {
 }
 
 TEST_F(Cli, NonFiniteDynamicsIsAStatusNamingPhaseSegmentAndPoint) {
-  const std::string yaml = "plugin_paths: [" + std::string(GALILEO_TEST_PLUGIN_DIR) + R"(]
-phases:
-  - name: ramp
-    dynamics: {type: nan_above, threshold: 0.5}
-    segments: 4
-    degree: 3
-    duration: 1.0
-    initial_state: [0]
-    final_state: [1]
-    running_cost: {type: quadratic, control_weights: [1]}
-)";
+  const std::string yaml =
+      "plugin_paths: [" + std::string(GALILEO_TEST_PLUGIN_DIR) + "]\n" + testing::kNanRampPhases;
   const std::string out = (dir_ / "out").string();
   const CliRun r = run("solve " + write("nan.yaml", yaml) + " -q --out " + out);
   EXPECT_EQ(r.code, 1) << r.output;

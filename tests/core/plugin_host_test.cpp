@@ -130,18 +130,7 @@ TEST(PluginHost, PluginPathsAreSearchedInTheirOrderBeforeTheEnvironment) {
 TEST(PluginHost, NonFiniteDynamicsAreReportedWithTheirPlace) {
   PluginHost host;
   host.prepend_search_path(kTestPlugins);
-  const char* yaml = R"(
-phases:
-  - name: ramp
-    dynamics: {type: nan_above, threshold: 0.5}
-    segments: 4
-    degree: 3
-    duration: 1.0
-    initial_state: [0]
-    final_state: [1]
-    running_cost: {type: quadratic, control_weights: [1]}
-)";
-  const SolveResult r = testing::SolveYaml(yaml, host);
+  const SolveResult r = testing::SolveYaml(testing::kNanRampPhases, host);
   EXPECT_FALSE(r.summary.converged());
   EXPECT_EQ(r.summary.status, SolverStatus::kEvaluationError) << r.summary.message;
   EXPECT_TRUE(contains(r.summary.message, "phase 'ramp'")) << r.summary.message;

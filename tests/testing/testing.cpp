@@ -10,6 +10,18 @@
 
 namespace galileo::testing {
 
+const char* const kNanRampPhases = R"(
+phases:
+  - name: ramp
+    dynamics: {type: nan_above, threshold: 0.5}
+    segments: 4
+    degree: 3
+    duration: 1.0
+    initial_state: [0]
+    final_state: [1]
+    running_cost: {type: quadratic, control_weights: [1]}
+)";
+
 namespace {
 
 // f(z) = J_r(dx)^-1 xi(x0 (+) dx, u) for z = [dx, u]: exactly what the transcription

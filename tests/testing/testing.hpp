@@ -44,6 +44,10 @@ ProblemFile LoadProblem(const std::string& yaml, PluginHost& host);
 /// Solves a problem file text with its backend; fails the test on bad input.
 SolveResult SolveYaml(const std::string& yaml, PluginHost& host);
 
+/// A phase 'ramp' (x' = u from 0 to 1, segments 4, degree 3) on the test plugin nan_above
+/// with threshold 0.5, whose derivative turns NaN on the way: a model's non-finite output.
+extern const char* const kNanRampPhases;
+
 /// Path of a file in the source tree (e.g. "examples/brachistochrone.yaml").
 std::string SourcePath(const std::string& relative);
 /// Path of the built galileo executable.

@@ -142,16 +142,6 @@ class UnguardedNlp final : public ForwardingNlp {
   std::function<void()> before_hessian;
 };
 
-std::vector<Eigen::MatrixXd> hessians(const OcpQp& qp) {
-  std::vector<Eigen::MatrixXd> H;
-  for (const OcpQpStage& s : qp.stages) {
-    Eigen::MatrixXd h(s.nu() + s.nx(), s.nu() + s.nx());
-    h << s.R, s.S, s.S.transpose(), s.Q;
-    H.push_back(h);
-  }
-  return H;
-}
-
 // Stage 2's second control enters nothing: its Riccati pivot is zero.
 void idle_control(OcpQp* qp) {
   OcpQpStage& s = qp->stages[2];
@@ -204,7 +194,7 @@ TEST(NoAllocation, InTheRiccatiFactorizationAndSolve) {
   for (bool eliminate_x0 : {false, true}) {
     SCOPED_TRACE(eliminate_x0 ? "x0 eliminated" : "x0 free");
     OcpQp qp = random_lq(rng, eliminate_x0, 0);
-    const std::vector<Eigen::MatrixXd> H = hessians(qp);
+    const std::vector<Eigen::MatrixXd> H = testing::hessians(qp);
     std::vector<Eigen::VectorXd> g, b;
     for (const OcpQpStage& s : qp.stages) {
       g.emplace_back(s.nu() + s.nx());
@@ -230,7 +220,7 @@ TEST(NoAllocation, InTheRiccatiFactorizationAndSolve) {
   // A failed pivot: the regularized attempts and their message, in the room reserved for it.
   OcpQp qp = random_lq(rng, false, 0);
   idle_control(&qp);
-  const std::vector<Eigen::MatrixXd> H = hessians(qp);
+  const std::vector<Eigen::MatrixXd> H = testing::hessians(qp);
   Riccati riccati(qp);
   Riccati::Summary sum;
   sum.message.reserve(Riccati::kMessageCapacity);
@@ -324,34 +314,9 @@ TEST(NoAllocation, InInteriorPointSolvesAfterTheFirst) {
   }
 }
 
-// Two phases of fixed duration joined by a jump (stage_condenser_test's problem).
-const char* kTwoPhases = R"(
-name: two_phases
-phases:
-  - name: a
-    dynamics: {type: van_der_pol, mu: 0.7}
-    segments: 3
-    degree: 4
-    segment_fractions: [1, 2, 1.5]
-    duration: 1.3
-    initial_state: [1.0, 0.0]
-    state_bounds: {lower: [-30, -30], upper: [30, 30]}
-    running_cost: {type: quadratic, state_weights: [1, 0.5], control_weights: [0.1]}
-    path_constraints:
-      - {type: linear, state: [[1, 1]], control: [[0.5]], lower: [-40], upper: [40]}
-    jump: {type: affine, matrix: [[1, 0.2], [0, 0.9]], offset: [0.1, 0]}
-  - name: b
-    dynamics: {type: van_der_pol, mu: 1.1}
-    segments: 2
-    degree: 3
-    duration: 0.8
-    final_state: [0.2, -0.1]
-    running_cost: {type: quadratic, state_weights: [1, 1], control_weights: [1]}
-)";
-
 TEST(NoAllocation, InTheCondensingAndExpansionAfterTheFirst) {
   PluginHost host;
-  ProblemFile pf = ::galileo::testing::LoadProblem(kTwoPhases, host);
+  ProblemFile pf = ::galileo::testing::LoadProblem(testing::kTwoPhases, host);
   LgrTranscription nlp(pf.problem);
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::vector<double> x(n), lambda0(m);

@@ -1,6 +1,7 @@
 #pragma once
 
-// Random stage QPs and their dense assembly, shared by the Riccati and interior-point tests.
+// Random stage QPs and their dense assembly, shared by the Riccati and interior-point tests,
+// and the transcribed two-phase problem the condenser tests use.
 // The dense layout stacks w = (u_0, x_0, u_1, x_1, ..., u_N, x_N) and, for the KKT system,
 // the dynamics multipliers pi_0..pi_{N-1} after it.
 
@@ -138,6 +139,43 @@ inline void dense_rows(const OcpQp& qp, Eigen::MatrixXd* G, Eigen::VectorXd* lo,
 }
 
 /// Stacks (u, x) of a solution into w.
+// The stage blocks [R S; S^T Q] of qp, as the Riccati recursion takes them.
+inline std::vector<Eigen::MatrixXd> hessians(const OcpQp& qp) {
+  std::vector<Eigen::MatrixXd> H;
+  for (const OcpQpStage& s : qp.stages) {
+    Eigen::MatrixXd h(s.nu() + s.nx(), s.nu() + s.nx());
+    h << s.R, s.S, s.S.transpose(), s.Q;
+    H.push_back(h);
+  }
+  return H;
+}
+
+// Two phases of fixed duration joined by a jump, with a path constraint and state bounds
+// that stay inactive, so that the subproblem is an equality-constrained QP.
+inline const char* const kTwoPhases = R"(
+name: two_phases
+phases:
+  - name: a
+    dynamics: {type: van_der_pol, mu: 0.7}
+    segments: 3
+    degree: 4
+    segment_fractions: [1, 2, 1.5]
+    duration: 1.3
+    initial_state: [1.0, 0.0]
+    state_bounds: {lower: [-30, -30], upper: [30, 30]}
+    running_cost: {type: quadratic, state_weights: [1, 0.5], control_weights: [0.1]}
+    path_constraints:
+      - {type: linear, state: [[1, 1]], control: [[0.5]], lower: [-40], upper: [40]}
+    jump: {type: affine, matrix: [[1, 0.2], [0, 0.9]], offset: [0.1, 0]}
+  - name: b
+    dynamics: {type: van_der_pol, mu: 1.1}
+    segments: 2
+    degree: 3
+    duration: 0.8
+    final_state: [0.2, -0.1]
+    running_cost: {type: quadratic, state_weights: [1, 1], control_weights: [1]}
+)";
+
 inline Eigen::VectorXd stack(const OcpQpSolution& s) {
   Eigen::Index n = 0;
   for (std::size_t k = 0; k < s.u.size(); ++k) n += s.u[k].size() + s.x[k].size();

@@ -89,16 +89,6 @@ Kkt assemble(const OcpQp& qp) {
   return k;
 }
 
-std::vector<Eigen::MatrixXd> hessians(const OcpQp& qp) {
-  std::vector<Eigen::MatrixXd> H;
-  for (const OcpQpStage& s : qp.stages) {
-    Eigen::MatrixXd h(s.nu() + s.nx(), s.nu() + s.nx());
-    h << s.R, s.S, s.S.transpose(), s.Q;
-    H.push_back(h);
-  }
-  return H;
-}
-
 std::vector<Eigen::VectorXd> gradients(const OcpQp& qp) {
   std::vector<Eigen::VectorXd> g;
   for (const OcpQpStage& s : qp.stages) {
@@ -135,7 +125,7 @@ struct Solved {
 Solved riccati(const OcpQp& qp, Riccati::Options o = Riccati::Options()) {
   Solved r;
   Riccati ric(qp, o);
-  r.summary = ric.factorize(qp, hessians(qp));
+  r.summary = ric.factorize(qp, testing::hessians(qp));
   r.solution.resize(qp);
   if (r.summary.status != Riccati::Status::kSingular)
     ric.solve(qp, gradients(qp), offsets_b(qp), &r.solution);
@@ -311,7 +301,7 @@ TEST(Riccati, GivesTheLqrGainWithTheRiccatiEquationsSolutionAsTerminalCost) {
     qp.stages.push_back(s);
   }
   Riccati ric(qp);
-  ASSERT_EQ(ric.factorize(qp, hessians(qp)).status, Riccati::Status::kOk);
+  ASSERT_EQ(ric.factorize(qp, testing::hessians(qp)).status, Riccati::Status::kOk);
   OcpQpSolution sol;
   sol.resize(qp);
   std::vector<Eigen::VectorXd> g = gradients(qp);

@@ -10,48 +10,23 @@
 
 #include "galileo/core/transcription.hpp"
 #include "ocp_ipm.hpp"
+#include "ocp_qp_fixtures.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo::ocp {
 namespace {
 
-// Two phases of fixed duration joined by a jump, with a path constraint and state bounds
-// that stay inactive, so that the subproblem is an equality-constrained QP.
-const char* kTwoPhases = R"(
-name: two_phases
-phases:
-  - name: a
-    dynamics: {type: van_der_pol, mu: 0.7}
-    segments: 3
-    degree: 4
-    segment_fractions: [1, 2, 1.5]
-    duration: 1.3
-    initial_state: [1.0, 0.0]
-    state_bounds: {lower: [-30, -30], upper: [30, 30]}
-    running_cost: {type: quadratic, state_weights: [1, 0.5], control_weights: [0.1]}
-    path_constraints:
-      - {type: linear, state: [[1, 1]], control: [[0.5]], lower: [-40], upper: [40]}
-    jump: {type: affine, matrix: [[1, 0.2], [0, 0.9]], offset: [0.1, 0]}
-  - name: b
-    dynamics: {type: van_der_pol, mu: 1.1}
-    segments: 2
-    degree: 3
-    duration: 0.8
-    final_state: [0.2, -0.1]
-    running_cost: {type: quadratic, state_weights: [1, 1], control_weights: [1]}
-)";
-
 struct Loaded {
   PluginHost host;
   ProblemFile pf;
   std::unique_ptr<LgrTranscription> nlp;
-  explicit Loaded(const std::string& yaml) : pf(testing::LoadProblem(yaml, host)) {
+  explicit Loaded(const std::string& yaml) : pf(::galileo::testing::LoadProblem(yaml, host)) {
     nlp = std::make_unique<LgrTranscription>(pf.problem);
   }
 };
 
 TEST(StageStructure, CoversEveryVariableOnceInTimeOrder) {
-  Loaded l(kTwoPhases);
+  Loaded l(ocp::testing::kTwoPhases);
   StageStructure s;
   std::string why;
   ASSERT_TRUE(l.nlp->stage_structure(&s, &why)) << why;
@@ -88,14 +63,14 @@ TEST(StageStructure, CoversEveryVariableOnceInTimeOrder) {
 TEST(StageStructure, IsRefusedWhereStagesWouldCouple) {
   for (const char* file : {"examples/brachistochrone.yaml", "examples/two_phase_jump.yaml"}) {
     PluginHost host;
-    ProblemFile pf = load_problem_file(testing::SourcePath(file), host);
+    ProblemFile pf = load_problem_file(::galileo::testing::SourcePath(file), host);
     LgrTranscription nlp(pf.problem);
     StageStructure s;
     std::string why;
     EXPECT_FALSE(nlp.stage_structure(&s, &why)) << file;
     EXPECT_NE(why.find("duration is free"), std::string::npos) << why;
   }
-  std::string yaml = kTwoPhases;
+  std::string yaml = ocp::testing::kTwoPhases;
   yaml.replace(yaml.find("    degree: 3\n"), 14, "    degree: 3\n    control_degree: 2\n");
   Loaded l(yaml);
   StageStructure s;
@@ -109,7 +84,7 @@ TEST(StageStructure, IsRefusedWhereStagesWouldCouple) {
 // multipliers lambda0: [H A^T; A 0] (dx, lambda) = -(grad, g - target), with A the rows of
 // the equalities (every constraint here, and the fixed variables).
 TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
-  Loaded l(kTwoPhases);
+  Loaded l(ocp::testing::kTwoPhases);
   Nlp& nlp = *l.nlp;
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::vector<double> x(n), xl(n), xu(n), gl(m), gu(m);
