@@ -30,6 +30,9 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   const Config& robot = root.at("robot");
   const fs::path model = robot.at("model").as_string();
   o.model = (model.is_absolute() ? model : dir / model).lexically_normal().string();
+  // Here, where the key's place is known; the simulation loads (and checks) it later.
+  std::error_code ec;
+  if (!fs::is_regular_file(o.model, ec)) robot.at("model").fail("robot model '" + o.model + "' does not exist");
   if (const Config* f = robot.find("feet")) o.feet = f->as_strings();
   o.foot_radius = robot.get("foot_radius", 0.0);
   if (const Config* s = robot.find("soles")) o.soles = s->as_strings();

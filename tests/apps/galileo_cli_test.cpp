@@ -568,6 +568,14 @@ TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
   EXPECT_TRUE(contains(r.output, "phase_duration must be positive")) << r.output;
 }
 
+TEST_F(Cli, MpcRefusesARobotModelThatDoesNotExistAtItsKey) {
+  const CliRun r = mpc_refuses("model.yaml", "robot: {model: missing.xml, feet: [FR_foot]}\n"
+                                             "gait: {cycle: [[FR_foot]]}\n");
+  EXPECT_TRUE(contains(r.output, "model.yaml:1:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "robot.model: robot model '")) << r.output;
+  EXPECT_TRUE(contains(r.output, "missing.xml' does not exist")) << r.output;
+}
+
 TEST_F(Cli, MpcRefusesARobotWithoutContacts) {
   const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") + "}\n"
                            "gait: {cycle: [[FR_foot]]}\n";
