@@ -417,14 +417,9 @@ phases:
 }
 
 TEST_F(Cli, ARobotModelThatDoesNotLoadIsNamedAtItsKey) {
-  std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
-  const std::string model = "model: ../models/go1/go1.xml";
-  const auto pos = text.find(model);
-  ASSERT_NE(pos, std::string::npos);
+  const std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
   const auto with_model = [&](const std::string& path) {
-    std::string t = text;
-    t.replace(pos, model.size(), "model: " + path);
-    return write("legged.yaml", t);
+    return write("legged.yaml", testing::Replaced(text, "model: ../models/go1/go1.xml", "model: " + path));
   };
   CliRun r = run("solve " + with_model("missing.xml"));
   EXPECT_EQ(r.code, 2);
@@ -438,8 +433,8 @@ TEST_F(Cli, ARobotModelThatDoesNotLoadIsNamedAtItsKey) {
 
 TEST_F(Cli, AFootNotInTheModelListsTheSites) {
   std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
-  text.replace(text.find("../models/go1/go1.xml"), 21, testing::SourcePath("models/go1/go1.xml"));
-  text.replace(text.find("site: RL_foot"), 13, "site: RL_fot");
+  text = testing::Replaced(text, "../models/go1/go1.xml", testing::SourcePath("models/go1/go1.xml"));
+  text = testing::Replaced(text, "site: RL_foot", "site: RL_fot");
   const CliRun r = run("solve " + write("feet.yaml", text));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "feet.yaml:")) << r.output;

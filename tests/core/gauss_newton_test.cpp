@@ -51,9 +51,7 @@ TEST(GaussNewton, ReusesTheStructureOfAnEarlierNlpOfTheSameShape) {
   PluginHost host;
   std::string text = testing::ReadFile(testing::SourcePath("examples/lqr_fixed_end.yaml"));
   const auto load = [&](const std::string& from, const std::string& to) {
-    std::string t = text;
-    t.replace(t.find(from), from.size(), to);
-    return testing::LoadProblem(t, host);
+    return testing::LoadProblem(testing::Replaced(text, from, to), host);
   };
   const ProblemFile first = testing::LoadProblem(text, host);
   LgrTranscription first_nlp(first.problem);

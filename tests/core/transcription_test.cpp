@@ -146,12 +146,6 @@ NlpSnapshot snapshot(Nlp& nlp) {
   return s;
 }
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  return text.replace(pos, from.size(), to);
-}
-
 // The MPC's case: a new problem of the same shape with other values (start, duration,
 // weights) reuses the last one's sparsity and is the NLP a fresh transcription makes; a
 // problem of another shape is analysed anew.
@@ -159,9 +153,9 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   PluginHost host;
   const ProblemFile first = testing::LoadProblem(kRichProblem, host);
   const LgrTranscription like(first.problem);
-  std::string text = replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
-  text = replaced(text, "duration: 0.8", "duration: 0.65");
-  text = replaced(text, "state_weights: [1, 0.5]", "state_weights: [2, 0.25]");
+  std::string text = testing::Replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
+  text = testing::Replaced(text, "duration: 0.8", "duration: 0.65");
+  text = testing::Replaced(text, "state_weights: [1, 0.5]", "state_weights: [2, 0.25]");
   const ProblemFile same = testing::LoadProblem(text, host);
   LgrTranscription reused(same.problem, &like), fresh(same.problem);
   EXPECT_TRUE(reused.reused_structure());
@@ -169,7 +163,7 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   EXPECT_TRUE(snapshot(reused) == snapshot(fresh));
   EXPECT_FALSE(snapshot(reused) == snapshot(const_cast<LgrTranscription&>(like))) << "the values did not change";
 
-  const ProblemFile other = testing::LoadProblem(replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
+  const ProblemFile other = testing::LoadProblem(testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
   LgrTranscription analysed(other.problem, &like), alone(other.problem);
   EXPECT_FALSE(analysed.reused_structure());
   EXPECT_TRUE(snapshot(analysed) == snapshot(alone));

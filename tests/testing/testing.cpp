@@ -10,6 +10,12 @@
 
 namespace galileo::testing {
 
+std::string Replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return pos == std::string::npos ? text : text.replace(pos, from.size(), to);
+}
+
 const char* const kNanRampPhases = R"(
 phases:
   - name: ramp

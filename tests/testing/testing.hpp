@@ -48,6 +48,10 @@ SolveResult SolveYaml(const std::string& yaml, PluginHost& host);
 /// with threshold 0.5, whose derivative turns NaN on the way: a model's non-finite output.
 extern const char* const kNanRampPhases;
 
+/// text with its first `from` replaced by `to` (a problem file's variant); fails the test
+/// if `from` is not there.
+std::string Replaced(std::string text, const std::string& from, const std::string& to);
+
 /// Path of a file in the source tree (e.g. "examples/brachistochrone.yaml").
 std::string SourcePath(const std::string& relative);
 /// Path of the built galileo executable.

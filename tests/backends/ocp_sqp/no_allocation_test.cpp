@@ -319,15 +319,9 @@ TEST(NoAllocation, InTheCondensingAndExpansionAfterTheFirst) {
   ProblemFile pf = ::galileo::testing::LoadProblem(testing::kTwoPhases, host);
   LgrTranscription nlp(pf.problem);
   const int n = nlp.num_variables(), m = nlp.num_constraints();
-  std::vector<double> x(n), lambda0(m);
-  nlp.initial_point(x.data());
-  for (int i = 0; i < n; ++i) x[i] += 0.05 * std::sin(1.0 + i);
-  for (int j = 0; j < m; ++j) lambda0[j] = 0.1 * std::cos(0.3 * j);
-  std::vector<double> grad(n), g(m), jac(nlp.jacobian_nonzeros()), hess(nlp.hessian_nonzeros());
-  ASSERT_TRUE(nlp.gradient(x.data(), grad.data()));
-  ASSERT_TRUE(nlp.constraints(x.data(), g.data()));
-  ASSERT_TRUE(nlp.jacobian(x.data(), jac.data()));
-  ASSERT_TRUE(nlp.hessian(x.data(), 1.0, lambda0.data(), hess.data()));
+  testing::Linearization lin;
+  ASSERT_TRUE(testing::linearize(nlp, false, &lin));
+  const std::vector<double> &x = lin.x, &grad = lin.grad, &g = lin.g, &jac = lin.jac, &hess = lin.hess;
   StageStructure structure;
   std::string why;
   ASSERT_TRUE(nlp.stage_structure(&structure, &why)) << why;

@@ -6,10 +6,12 @@
 // the dynamics multipliers pi_0..pi_{N-1} after it.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "galileo/core/nlp.hpp"
 #include "ocp_qp.hpp"
 
 namespace galileo::ocp::testing {
@@ -175,6 +177,31 @@ phases:
     final_state: [0.2, -0.1]
     running_cost: {type: quadratic, state_weights: [1, 1], control_weights: [1]}
 )";
+
+// What the condenser takes: an NLP's derivatives at its initial point moved by
+// 0.05 sin(1 + i) (bound-fixed variables left where they are if keep_fixed), with the
+// Hessian at the multipliers 0.1 cos(0.3 j). False if an evaluation fails.
+struct Linearization {
+  std::vector<double> x, lambda0, grad, g, jac, hess;
+};
+inline bool linearize(Nlp& nlp, bool keep_fixed, Linearization* out) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  Linearization& l = *out;
+  std::vector<double> xl(n), xu(n), gl(m), gu(m);
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  l.x.resize(n);
+  nlp.initial_point(l.x.data());
+  for (int i = 0; i < n; ++i)
+    if (!keep_fixed || xl[i] != xu[i]) l.x[i] += 0.05 * std::sin(1.0 + i);
+  l.lambda0.resize(m);
+  for (int j = 0; j < m; ++j) l.lambda0[j] = 0.1 * std::cos(0.3 * j);
+  l.grad.resize(n);
+  l.g.resize(m);
+  l.jac.resize(nlp.jacobian_nonzeros());
+  l.hess.resize(nlp.hessian_nonzeros());
+  return nlp.gradient(l.x.data(), l.grad.data()) && nlp.constraints(l.x.data(), l.g.data()) &&
+         nlp.jacobian(l.x.data(), l.jac.data()) && nlp.hessian(l.x.data(), 1.0, l.lambda0.data(), l.hess.data());
+}
 
 inline Eigen::VectorXd stack(const OcpQpSolution& s) {
   Eigen::Index n = 0;

@@ -115,9 +115,7 @@ TEST_F(OcpSqpBackendTest, SolvesWithTheGaussNewtonMatrixAsItsHessian) {
 TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
   const std::string text = testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml"));
   const auto variant = [&](const std::string& from, const std::string& to) {
-    std::string t = text;
-    t.replace(t.find(from), from.size(), to);
-    return testing::LoadProblem(t, host_);
+    return testing::LoadProblem(testing::Replaced(text, from, to), host_);
   };
   const ProblemFile first = example("van_der_pol");
   const ProblemFile moved = variant("initial_state: [1.0, 0.0]\n    control_bounds: {lower: [-1], upper: [1]}",

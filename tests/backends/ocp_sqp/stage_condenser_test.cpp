@@ -87,18 +87,11 @@ TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
   Loaded l(ocp::testing::kTwoPhases);
   Nlp& nlp = *l.nlp;
   const int n = nlp.num_variables(), m = nlp.num_constraints();
-  std::vector<double> x(n), xl(n), xu(n), gl(m), gu(m);
-  nlp.initial_point(x.data());
+  std::vector<double> xl(n), xu(n), gl(m), gu(m);
   nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  for (int i = 0; i < n; ++i)
-    if (xl[i] != xu[i]) x[i] += 0.05 * std::sin(1.0 + i);
-  std::vector<double> lambda0(m);
-  for (int j = 0; j < m; ++j) lambda0[j] = 0.1 * std::cos(0.3 * j);
-  std::vector<double> grad(n), g(m), jac(nlp.jacobian_nonzeros()), hess(nlp.hessian_nonzeros());
-  ASSERT_TRUE(nlp.gradient(x.data(), grad.data()));
-  ASSERT_TRUE(nlp.constraints(x.data(), g.data()));
-  ASSERT_TRUE(nlp.jacobian(x.data(), jac.data()));
-  ASSERT_TRUE(nlp.hessian(x.data(), 1.0, lambda0.data(), hess.data()));
+  testing::Linearization lin;
+  ASSERT_TRUE(testing::linearize(nlp, true, &lin));
+  const std::vector<double> &x = lin.x, &grad = lin.grad, &g = lin.g, &jac = lin.jac, &hess = lin.hess;
 
   StageStructure s;
   std::string why;
