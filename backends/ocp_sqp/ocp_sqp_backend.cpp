@@ -168,52 +168,38 @@ class Sqp {
     jr_.resize(nlp.jacobian_nonzeros());
     jc_.resize(jr_.size());
     nlp.jacobian_structure(jr_.data(), jc_.data());
+    x_.resize(n_);
+    grad_.resize(n_);
+    g_.resize(m_);
+    jac_.resize(jr_.size());
+    hess_.resize(nlp.hessian_nonzeros());
+    dx_.resize(n_);
+    lam_new_.resize(m_);
+    blam_new_.resize(n_);
+    x_try_.resize(n_);
+    g_try_.resize(m_);
+    lambda_.assign(m_, 0.0);
+    bound_lambda_.assign(n_, 0.0);
+    qr_.message.reserve(galileo::ocp::OcpIpm::kMessageCapacity);
   }
 
   SolverStatus run(galileo::ocp::StageCondenser& cond, std::string* message) {
-    const Clock::time_point start = Clock::now();
-    x_.resize(n_);
-    nlp_.initial_point(x_.data());
-    for (int i = 0; i < n_; ++i) x_[i] = std::min(std::max(x_[i], xl_[i]), xu_[i]);
-    std::vector<double> grad(n_), g(m_), jac(jr_.size()), hess(nlp_.hessian_nonzeros());
-    std::vector<double> dx(n_), lam_new(m_), blam_new(n_), x_try(n_), g_try(m_);
-    lambda_.assign(m_, 0.0);
-    bound_lambda_.assign(n_, 0.0);
-    galileo::ocp::OcpQp qp;
-    galileo::ocp::OcpQpSolution qs;
-    std::unique_ptr<galileo::ocp::OcpIpm> ipm;
-    // One summary for every QP, its message's room reserved: the solves allocate nothing.
-    galileo::ocp::OcpIpm::Summary qr;
-    qr.message.reserve(galileo::ocp::OcpIpm::kMessageCapacity);
-    Convexifier convexify;
-    double penalty = 1.0, alpha = 0.0;
+    start_ = Clock::now();
+    start_point();
+    double alpha = 0.0;
     for (iterations_ = 0;; ++iterations_) {
       double f = 0.0;
-      if (!nlp_.objective(x_.data(), &f) || !nlp_.constraints(x_.data(), g.data())) {
-        *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
-                   nlp_.failure_message();
-        return SolverStatus::kEvaluationError;
-      }
-      const double viol = violation(g.data(), false);
+      if (!evaluate(&f, message)) return SolverStatus::kEvaluationError;
+      const double viol = violation(g_.data(), false);
       // At the iteration limit the derivatives are needed only to test convergence, which a
       // violation above the tolerance already rules out (the real-time iteration's case).
       const bool last = iterations_ >= o_.max_iterations;
       double stat = std::nan("");
       if (!last || (iterations_ > 0 && viol <= o_.constraint_tolerance)) {
-        if (!nlp_.gradient(x_.data(), grad.data()) || !nlp_.jacobian(x_.data(), jac.data())) {
-          *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
-                     nlp_.failure_message();
-          return SolverStatus::kEvaluationError;
-        }
-        stat = stationarity(grad, jac);
+        if (!differentiate(message)) return SolverStatus::kEvaluationError;
+        stat = stationarity();
       }
-      if (o_.on_iteration) {
-        const IterationInfo info{iterations_, f, viol, stat, std::nan(""), alpha, seconds_since(start)};
-        if (!o_.on_iteration(info)) {
-          *message = "stopped by the iteration callback";
-          return SolverStatus::kInterrupted;
-        }
-      }
+      if (!report(f, viol, stat, alpha, message)) return SolverStatus::kInterrupted;
       if (iterations_ > 0 && viol <= o_.constraint_tolerance && stat <= o_.tolerance * dual_scale()) {
         *message = "converged: stationarity " + fmt(stat) + ", constraint violation " + fmt(viol);
         return SolverStatus::kSuccess;
@@ -222,7 +208,7 @@ class Sqp {
         *message = "interrupted";
         return SolverStatus::kInterrupted;
       }
-      if (seconds_since(start) > o_.time_limit_s) {
+      if (seconds_since(start_) > o_.time_limit_s) {
         *message = "time limit reached";
         return SolverStatus::kTimeLimit;
       }
@@ -231,81 +217,49 @@ class Sqp {
                    "violation " + fmt(viol) + ")";
         return SolverStatus::kMaxIterations;
       }
-      if (!nlp_.hessian(x_.data(), 1.0, lambda_.data(), hess.data())) {
-        *message = "the Hessian failed at iteration " + std::to_string(iterations_) + ": " +
-                   nlp_.failure_message();
-        return SolverStatus::kEvaluationError;
-      }
-      std::string why;
-      if (!cond.condense(x_.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why)) {
-        *message = why;
-        return SolverStatus::kNumericalError;
-      }
-      if (!ipm) {
-        galileo::ocp::OcpIpm::Options io;
-        io.max_iterations = s_.qp_max_iterations;
-        const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
-        io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
-        ipm = std::make_unique<galileo::ocp::OcpIpm>(qp, io);
-      }
-      ipm->solve(qp, &qs, &qr);
-      qp_iterations_ += qr.iterations;
-      // An exact Hessian whose QP needed regularization or failed is not convex on the
-      // constraints' null space: solve again on the convexified stage blocks.
-      using QpStatus = galileo::ocp::OcpIpm::Status;
-      const bool qp_verdict = qr.status == QpStatus::kUnbounded || qr.status == QpStatus::kInfeasible;
-      if (o_.hessian == galileo::HessianStrategy::kExact && !qp_verdict &&
-          (qr.regularized || qr.status != QpStatus::kSolved)) {
-        convexify(&qp);
-        ++convexified_;
-        ipm->solve(qp, &qs, &qr);
-        qp_iterations_ += qr.iterations;
-      }
-      // A QP stopped at its limit with feasible rows and a small stationarity residual still
-      // gives a usable step: SQP tolerates inexact subproblems.
-      const bool usable = (qr.status == QpStatus::kMaxIterations || qr.status == QpStatus::kMinStep) &&
-                          qr.res_dynamics <= o_.constraint_tolerance &&
-                          qr.res_rows <= o_.constraint_tolerance &&
-                          qr.res_stationarity <= kInexactQpStationarity;
-      if (usable) ++inexact_qps_;
-      if (qr.status != QpStatus::kSolved && !usable) {
-        *message = "the QP of iteration " + std::to_string(iterations_) + " failed: " + qr.message;
-        if (qr.status == QpStatus::kUnbounded) return SolverStatus::kUnbounded;
-        if (qr.status == QpStatus::kInfeasible) return SolverStatus::kInfeasible;
-        // Multipliers this large at a QP that cannot be solved: its linearized constraints
-        // are (nearly) inconsistent, the symptom of an infeasible NLP near x.
-        if (qr.max_multiplier > kInconsistentMultiplier) {
-          *message += "; the constraints are nearly inconsistent here: the problem may be infeasible";
-          return SolverStatus::kInfeasible;
-        }
-        return SolverStatus::kNumericalError;
-      }
-      cond.expand(qs, dx.data(), lam_new.data(), blam_new.data());
-
-      // l1 merit: phi = f + penalty |violation|_1, penalty above the largest multiplier.
-      double lam_max = 0.0;
-      for (double l : lam_new) lam_max = std::max(lam_max, std::fabs(l));
-      penalty = std::max(penalty, 1.1 * lam_max + 1e-8);
-      const double viol1 = violation(g.data(), true);
-      const double phi = f + penalty * viol1;
-      double slope = -penalty * viol1;
-      for (int i = 0; i < n_; ++i) slope += grad[i] * dx[i];
-      alpha = 1.0;
-      for (;;) {
-        for (int i = 0; i < n_; ++i)
-          x_try[i] = std::min(std::max(x_[i] + alpha * dx[i], xl_[i]), xu_[i]);
-        if (!s_.line_search) break;  // the full step, even where the merit function rises
-        double f_try = 0.0;
-        const bool ok = nlp_.objective(x_try.data(), &f_try) && nlp_.constraints(x_try.data(), g_try.data());
-        if (ok && f_try + penalty * violation(g_try.data(), true) <= phi + s_.armijo * alpha * std::min(slope, 0.0))
-          break;
-        if (alpha * 0.5 < s_.min_step) break;  // take the short step: progress over stalling
-        alpha *= 0.5;
-      }
-      x_.swap(x_try);
-      for (int j = 0; j < m_; ++j) lambda_[j] += alpha * (lam_new[j] - lambda_[j]);
-      for (int i = 0; i < n_; ++i) bound_lambda_[i] += alpha * (blam_new[i] - bound_lambda_[i]);
+      if (const SolverStatus st = linearize(cond, message); st != SolverStatus::kSuccess) return st;
+      if (const SolverStatus st = solve_qp(cond, message); st != SolverStatus::kSuccess) return st;
+      alpha = step(f);
     }
+  }
+
+  /// The real-time iteration's first half: everything of iteration 0 up to its QP.
+  SolverStatus prepare(galileo::ocp::StageCondenser& cond, std::string* message) {
+    start_ = Clock::now();
+    start_point();
+    iterations_ = 0;
+    double f = 0.0;
+    if (!evaluate(&f, message) || !differentiate(message)) return SolverStatus::kEvaluationError;
+    if (!report(f, violation(g_.data(), false), stationarity(), 0.0, message)) return SolverStatus::kInterrupted;
+    prepared_f_ = f;
+    return linearize(cond, message);
+  }
+
+  /// Its second half, with the nlp's new variable bounds: the QP and the full step.
+  SolverStatus feedback(galileo::ocp::StageCondenser& cond, std::string* message) {
+    start_ = Clock::now();
+    std::vector<double> gl(m_), gu(m_);
+    nlp_.bounds(xl_.data(), xu_.data(), gl.data(), gu.data());
+    if (gl != gl_ || gu != gu_) {
+      *message = "the constraint bounds changed between prepare and feedback (only variable bounds may)";
+      return SolverStatus::kInvalidProblem;
+    }
+    if (!cond.rebind(nlp_) || !cond.update_bounds(x_.data(), &qp_)) {
+      *message = "the variable bounds changed kind between prepare and feedback (a bound gained or lost)";
+      return SolverStatus::kInvalidProblem;
+    }
+    if (const SolverStatus st = solve_qp(cond, message); st != SolverStatus::kSuccess) return st;
+    const bool line_search = s_.line_search;
+    s_.line_search = false;  // the real-time iteration's full step
+    const double alpha = step(prepared_f_);
+    s_.line_search = line_search;
+    iterations_ = 1;
+    double f = 0.0;
+    if (!evaluate(&f, message)) return SolverStatus::kEvaluationError;
+    const double viol = violation(g_.data(), false);
+    if (!report(f, viol, std::nan(""), alpha, message)) return SolverStatus::kInterrupted;
+    *message = "real-time iteration: one full step (violation " + fmt(viol) + ")";
+    return SolverStatus::kMaxIterations;
   }
 
   const std::vector<double>& x() const { return x_; }
@@ -323,6 +277,119 @@ class Sqp {
     return s.str();
   }
 
+  void start_point() {
+    nlp_.initial_point(x_.data());
+    for (int i = 0; i < n_; ++i) x_[i] = std::min(std::max(x_[i], xl_[i]), xu_[i]);
+  }
+
+  bool evaluate(double* f, std::string* message) {
+    if (nlp_.objective(x_.data(), f) && nlp_.constraints(x_.data(), g_.data())) return true;
+    *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
+    return false;
+  }
+
+  bool differentiate(std::string* message) {
+    if (nlp_.gradient(x_.data(), grad_.data()) && nlp_.jacobian(x_.data(), jac_.data())) return true;
+    *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
+    return false;
+  }
+
+  // The iteration callback; false when it stops the solve.
+  bool report(double f, double viol, double stat, double alpha, std::string* message) {
+    if (!o_.on_iteration) return true;
+    const IterationInfo info{iterations_, f, viol, stat, std::nan(""), alpha, seconds_since(start_)};
+    if (o_.on_iteration(info)) return true;
+    *message = "stopped by the iteration callback";
+    return false;
+  }
+
+  // The Hessian at x_ and the condensed QP of the linearization there.
+  SolverStatus linearize(galileo::ocp::StageCondenser& cond, std::string* message) {
+    if (!nlp_.hessian(x_.data(), 1.0, lambda_.data(), hess_.data())) {
+      *message = "the Hessian failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
+      return SolverStatus::kEvaluationError;
+    }
+    std::string why;
+    if (!cond.condense(x_.data(), grad_.data(), g_.data(), jac_.data(), hess_.data(), &qp_, &why)) {
+      *message = why;
+      return SolverStatus::kNumericalError;
+    }
+    return SolverStatus::kSuccess;
+  }
+
+  // Solves the QP into dx_, lam_new_ and blam_new_; kSuccess, or the status of its failure.
+  SolverStatus solve_qp(galileo::ocp::StageCondenser& cond, std::string* message) {
+    if (!ipm_) {
+      galileo::ocp::OcpIpm::Options io;
+      io.max_iterations = s_.qp_max_iterations;
+      const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
+      io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
+      ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
+    }
+    galileo::ocp::OcpIpm::Summary& qr = qr_;
+    ipm_->solve(qp_, &qs_, &qr);
+    qp_iterations_ += qr.iterations;
+    // An exact Hessian whose QP needed regularization or failed is not convex on the
+    // constraints' null space: solve again on the convexified stage blocks.
+    using QpStatus = galileo::ocp::OcpIpm::Status;
+    const bool qp_verdict = qr.status == QpStatus::kUnbounded || qr.status == QpStatus::kInfeasible;
+    if (o_.hessian == galileo::HessianStrategy::kExact && !qp_verdict &&
+        (qr.regularized || qr.status != QpStatus::kSolved)) {
+      convexify_(&qp_);
+      ++convexified_;
+      ipm_->solve(qp_, &qs_, &qr);
+      qp_iterations_ += qr.iterations;
+    }
+    // A QP stopped at its limit with feasible rows and a small stationarity residual still
+    // gives a usable step: SQP tolerates inexact subproblems.
+    const bool usable = (qr.status == QpStatus::kMaxIterations || qr.status == QpStatus::kMinStep) &&
+                        qr.res_dynamics <= o_.constraint_tolerance && qr.res_rows <= o_.constraint_tolerance &&
+                        qr.res_stationarity <= kInexactQpStationarity;
+    if (usable) ++inexact_qps_;
+    if (qr.status != QpStatus::kSolved && !usable) {
+      *message = "the QP of iteration " + std::to_string(iterations_) + " failed: " + qr.message;
+      if (qr.status == QpStatus::kUnbounded) return SolverStatus::kUnbounded;
+      if (qr.status == QpStatus::kInfeasible) return SolverStatus::kInfeasible;
+      // Multipliers this large at a QP that cannot be solved: its linearized constraints
+      // are (nearly) inconsistent, the symptom of an infeasible NLP near x.
+      if (qr.max_multiplier > kInconsistentMultiplier) {
+        *message += "; the constraints are nearly inconsistent here: the problem may be infeasible";
+        return SolverStatus::kInfeasible;
+      }
+      return SolverStatus::kNumericalError;
+    }
+    cond.expand(qs_, dx_.data(), lam_new_.data(), blam_new_.data());
+    return SolverStatus::kSuccess;
+  }
+
+  // Moves x_ along dx_ from the iterate of objective f, g_: the l1 merit function's Armijo
+  // step, or the full step without a line search. Returns the step length.
+  double step(double f) {
+    // l1 merit: phi = f + penalty |violation|_1, penalty above the largest multiplier.
+    double lam_max = 0.0;
+    for (double l : lam_new_) lam_max = std::max(lam_max, std::fabs(l));
+    penalty_ = std::max(penalty_, 1.1 * lam_max + 1e-8);
+    const double viol1 = violation(g_.data(), true);
+    const double phi = f + penalty_ * viol1;
+    double slope = -penalty_ * viol1;
+    for (int i = 0; i < n_; ++i) slope += grad_[i] * dx_[i];
+    double alpha = 1.0;
+    for (;;) {
+      for (int i = 0; i < n_; ++i) x_try_[i] = std::min(std::max(x_[i] + alpha * dx_[i], xl_[i]), xu_[i]);
+      if (!s_.line_search) break;  // the full step, even where the merit function rises
+      double f_try = 0.0;
+      const bool ok = nlp_.objective(x_try_.data(), &f_try) && nlp_.constraints(x_try_.data(), g_try_.data());
+      if (ok && f_try + penalty_ * violation(g_try_.data(), true) <= phi + s_.armijo * alpha * std::min(slope, 0.0))
+        break;
+      if (alpha * 0.5 < s_.min_step) break;  // take the short step: progress over stalling
+      alpha *= 0.5;
+    }
+    x_.swap(x_try_);
+    for (int j = 0; j < m_; ++j) lambda_[j] += alpha * (lam_new_[j] - lambda_[j]);
+    for (int i = 0; i < n_; ++i) bound_lambda_[i] += alpha * (blam_new_[i] - bound_lambda_[i]);
+    return alpha;
+  }
+
   // Largest (or, with l1, summed) violation of the rows.
   double violation(const double* g, bool l1) const {
     double v = 0.0;
@@ -333,10 +400,10 @@ class Sqp {
     return v;
   }
 
-  double stationarity(const std::vector<double>& grad, const std::vector<double>& jac) {
+  double stationarity() {
     std::vector<double>& r = residual_;
-    r = grad;
-    for (std::size_t t = 0; t < jac.size(); ++t) r[jc_[t]] += jac[t] * lambda_[jr_[t]];
+    r = grad_;
+    for (std::size_t t = 0; t < jac_.size(); ++t) r[jc_[t]] += jac_[t] * lambda_[jr_[t]];
     double s = 0.0;
     for (int i = 0; i < n_; ++i) s = std::max(s, std::fabs(r[i] + bound_lambda_[i]));
     return s;
@@ -356,6 +423,15 @@ class Sqp {
   int n_, m_;
   std::vector<double> xl_, xu_, gl_, gu_, x_, lambda_, bound_lambda_, residual_;
   std::vector<int> jr_, jc_;
+  std::vector<double> grad_, g_, jac_, hess_, dx_, lam_new_, blam_new_, x_try_, g_try_;
+  galileo::ocp::OcpQp qp_;
+  galileo::ocp::OcpQpSolution qs_;
+  std::unique_ptr<galileo::ocp::OcpIpm> ipm_;
+  // One summary for every QP, its message's room reserved: the solves allocate nothing.
+  galileo::ocp::OcpIpm::Summary qr_;
+  Convexifier convexify_;
+  Clock::time_point start_;
+  double penalty_ = 1.0, prepared_f_ = 0.0;
   int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0;
 };
 
@@ -370,51 +446,119 @@ class OcpSqpBackend final : public galileo::NlpBackend {
 
   SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
     const Clock::time_point start = Clock::now();
+    prepared_.reset();  // a solve may replace the condenser a preparation refers to
+    Setup set;
+    SolverSummary sum = begin(nlp, options, &set);
+    if (sum.status == SolverStatus::kInvalidProblem) return sum;
+    galileo::TimedNlp timed(nlp);
+    Sqp sqp(timed, options, set.settings);
+    sum.status = sqp.run(*set.cond, &sum.message);
+    finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
+    return sum;
+  }
+
+  bool prepare(Nlp& nlp, const SolverOptions& options, std::string* why_not) override {
+    prepared_.reset();
+    auto p = std::make_unique<Prepared>();
+    p->nlp = &nlp;
+    p->options = options;  // feedback's options may be another object
+    p->start = Clock::now();
+    p->summary = begin(nlp, p->options, &p->set);
+    if (p->summary.status == SolverStatus::kInvalidProblem) {
+      *why_not = p->summary.message;
+      return false;
+    }
+    p->timed = std::make_unique<galileo::TimedNlp>(nlp);
+    p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
+    p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
+    p->prepare_s = seconds_since(p->start);
+    prepared_ = std::move(p);  // a failed preparation is reported by its feedback
+    return true;
+  }
+
+  SolverSummary feedback(Nlp& nlp, const SolverOptions&, NlpSolution* solution) override {
+    const Clock::time_point start = Clock::now();
+    std::unique_ptr<Prepared> p = std::move(prepared_);
+    if (!p || p->nlp != &nlp) {
+      SolverSummary sum = NlpBackend::feedback(nlp, SolverOptions(), solution);
+      sum.message = "ocp_sqp: feedback on an NLP that was not prepared (prepare it first)";
+      return sum;
+    }
+    SolverSummary& sum = p->summary;
+    if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &sum.message);
+    sum.status = p->status;
+    finish(nlp, *p->timed, *p->sqp, p->set, start, p->prepare_s, &sum, solution);
+    return sum;
+  }
+
+ private:
+  struct Setup {
+    SqpSettings settings;
+    galileo::ocp::StageCondenser* cond = nullptr;
+    std::string no_stages;  // why the NLP is one dense stage, if it is
+  };
+  struct Prepared {
+    const Nlp* nlp = nullptr;
+    SolverOptions options;
+    Setup set;
+    SolverSummary summary;
+    SolverStatus status = SolverStatus::kFailure;  // the preparation's (kSuccess: ready)
+    std::unique_ptr<galileo::TimedNlp> timed;
+    std::unique_ptr<Sqp> sqp;
+    Clock::time_point start;
+    double prepare_s = 0.0;
+  };
+
+  // The settings, the stages and their condenser; status kInvalidProblem if refused.
+  SolverSummary begin(Nlp& nlp, const SolverOptions& options, Setup* set) {
     SolverSummary sum;
     sum.backend = name();
     sum.n_variables = nlp.num_variables();
     sum.n_constraints = nlp.num_constraints();
-    SqpSettings settings;
     std::string error;
-    if (!read_settings(options, &settings, &error)) {
+    if (!read_settings(options, &set->settings, &error)) {
       sum.status = SolverStatus::kInvalidProblem;
       sum.message = error;
       return sum;
     }
     // Without a stage structure the whole NLP is one stage: a dense QP, still correct.
     galileo::StageStructure structure;
-    std::string no_stages;
-    if (!nlp.stage_structure(&structure, &no_stages)) {
+    if (!nlp.stage_structure(&structure, &set->no_stages)) {
       structure.stages.assign(1, {});
       structure.stages[0].controls.resize(nlp.num_variables());
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
     }
-    galileo::TimedNlp timed(nlp);
-    galileo::ocp::StageCondenser* cond = nullptr;
     try {
-      cond = condenser_for(nlp, structure);
+      set->cond = condenser_for(nlp, structure);
     } catch (const galileo::Error& e) {
       sum.status = SolverStatus::kInvalidProblem;
       sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
-      return sum;
     }
-    Sqp sqp(timed, options, settings);
-    sum.status = sqp.run(*cond, &sum.message);
-    sum.iterations = sqp.iterations();
-    sum.message += " (" + std::to_string(sqp.iterations()) + " SQP iterations, " +
-                   std::to_string(sqp.qp_iterations()) + " interior-point iterations, " +
-                   (sqp.inexact_qps() > 0 ? std::to_string(sqp.inexact_qps()) + " QPs inexact, " : "") +
-                   (sqp.convexified() > 0 ? std::to_string(sqp.convexified()) + " convexified, " : "") +
-                   std::to_string(cond->num_stages()) + " stages" +
-                   (no_stages.empty() ? "" : "; one dense stage: " + no_stages) + ")";
-    sum.wall_time_s = seconds_since(start);
-    sum.evaluation_time_s = timed.evaluation_seconds();
-    sum.solver_time_s = std::max(0.0, sum.wall_time_s - sum.evaluation_time_s);
+    return sum;
+  }
+
+  // The summary's counts, times and final point, and the solution. A feedback's wall time
+  // is its own; prepare_s, the preparation's, is named in the message.
+  void finish(Nlp& nlp, const galileo::TimedNlp& timed, const Sqp& sqp, const Setup& set,
+              Clock::time_point start, double prepare_s, SolverSummary* sum, NlpSolution* solution) const {
+    sum->iterations = sqp.iterations();
+    std::ostringstream m;
+    m << " (" << sqp.iterations() << " SQP iterations, " << sqp.qp_iterations() << " interior-point iterations, ";
+    if (sqp.inexact_qps() > 0) m << sqp.inexact_qps() << " QPs inexact, ";
+    if (sqp.convexified() > 0) m << sqp.convexified() << " convexified, ";
+    m << set.cond->num_stages() << " stages";
+    if (prepare_s > 0) m << "; prepared in " << 1e3 * prepare_s << " ms";
+    if (!set.no_stages.empty()) m << "; one dense stage: " << set.no_stages;
+    m << ")";
+    sum->message += m.str();
+    sum->wall_time_s = seconds_since(start);
+    sum->evaluation_time_s = timed.evaluation_seconds();
+    sum->solver_time_s = std::max(0.0, sum->wall_time_s + prepare_s - sum->evaluation_time_s);
     const std::vector<double>& x = sqp.x();
     if (!x.empty()) {
       double f = std::nan("");
-      if (nlp.objective(x.data(), &f)) sum.objective = f;
-      sum.max_constraint_violation = galileo::max_constraint_violation(nlp, x.data());
+      if (nlp.objective(x.data(), &f)) sum->objective = f;
+      sum->max_constraint_violation = galileo::max_constraint_violation(nlp, x.data());
     }
     if (solution != nullptr) {
       solution->x = x;
@@ -426,10 +570,8 @@ class OcpSqpBackend final : public galileo::NlpBackend {
         (l > 0 ? solution->upper_bound_multipliers : solution->lower_bound_multipliers)[i] = std::fabs(l);
       }
     }
-    return sum;
   }
 
- private:
   // The condenser of the last NLP, reused when the next has the same stages and sparsity and
   // bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a real-time
   // iteration. A backend object is therefore not for concurrent solves.
@@ -462,6 +604,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   std::unique_ptr<galileo::ocp::StageCondenser> cached_;
   galileo::StageStructure cached_structure_;
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
+  std::unique_ptr<Prepared> prepared_;
 };
 
 }  // namespace

@@ -334,16 +334,6 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
       q.B = st.Gamma.bottomRows(st.nn).rightCols(st.nc);
       q.b = st.gamma.tail(st.nn);
     }
-    for (int i = 0; i < st.ns; ++i) {
-      const int v = st.vars[i];
-      q.lbx[i] = lower(xl_[v]) - x[v];
-      q.ubx[i] = upper(xu_[v]) - x[v];
-    }
-    for (int i = 0; i < st.nc; ++i) {
-      const int v = st.vars[st.ns + i];
-      q.lbu[i] = lower(xl_[v]) - x[v];
-      q.ubu[i] = upper(xu_[v]) - x[v];
-    }
     const int nr = static_cast<int>(st.rows.size());
     if (nr > 0) {
       st.ET = st.E.leftCols(nv);
@@ -361,9 +351,32 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
       }
     }
     for (std::size_t j = 0; j < st.bounded_interior.size(); ++j) {
-      const int l = st.bounded_interior[j], v = st.vars[l], row = nr + static_cast<int>(j);
+      const int l = st.bounded_interior[j], row = nr + static_cast<int>(j);
       q.C.row(row) = st.T.row(l).head(st.ns);
       q.D.row(row) = st.T.row(l).tail(st.nc);
+    }
+  }
+  return update_bounds(x, qp);
+}
+
+bool StageCondenser::update_bounds(const double* x, OcpQp* qp) const {
+  if (static_cast<int>(qp->stages.size()) != num_stages()) return false;
+  for (int k = 0; k < num_stages(); ++k) {
+    const Stage& st = st_[k];
+    OcpQpStage& q = qp->stages[k];
+    for (int i = 0; i < st.ns; ++i) {
+      const int v = st.vars[i];
+      q.lbx[i] = lower(xl_[v]) - x[v];
+      q.ubx[i] = upper(xu_[v]) - x[v];
+    }
+    for (int i = 0; i < st.nc; ++i) {
+      const int v = st.vars[st.ns + i];
+      q.lbu[i] = lower(xl_[v]) - x[v];
+      q.ubu[i] = upper(xu_[v]) - x[v];
+    }
+    const int nr = static_cast<int>(st.rows.size());
+    for (std::size_t j = 0; j < st.bounded_interior.size(); ++j) {
+      const int l = st.bounded_interior[j], v = st.vars[l], row = nr + static_cast<int>(j);
       q.lg[row] = lower(xl_[v]) - x[v] - st.w0[l];
       q.ug[row] = upper(xu_[v]) - x[v] - st.w0[l];
     }

@@ -44,6 +44,11 @@ class StageCondenser {
   bool condense(const double* x, const double* grad, const double* g, const double* jac,
                 const double* hess, OcpQp* qp, std::string* error);
 
+  /// Rewrites the bounds of *qp, built by condense() at x, from the variable bounds taken
+  /// last (rebind): the real-time iteration's feedback, where only they change. Everything
+  /// else in *qp stays. False if *qp has another stage count. Allocates nothing.
+  bool update_bounds(const double* x, OcpQp* qp) const;
+
   /// The full step dx (n) from the QP's solution, the multipliers of every constraint
   /// (m, in the Lagrangian f + lambda^T g) and the signed bound multipliers (n: > 0 at an
   /// upper bound, < 0 at a lower one). Allocates nothing.

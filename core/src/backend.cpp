@@ -99,4 +99,19 @@ std::string SolverSummary::full_report() const {
   return buf;
 }
 
+bool NlpBackend::prepare(Nlp&, const SolverOptions&, std::string* why_not) {
+  if (why_not != nullptr) *why_not = name() + " has no preparation/feedback split (solve instead)";
+  return false;
+}
+
+SolverSummary NlpBackend::feedback(Nlp& nlp, const SolverOptions&, NlpSolution*) {
+  SolverSummary s;
+  s.backend = name();
+  s.status = SolverStatus::kInvalidProblem;
+  s.message = name() + " has no preparation/feedback split: nothing was prepared";
+  s.n_variables = nlp.num_variables();
+  s.n_constraints = nlp.num_constraints();
+  return s;
+}
+
 }  // namespace galileo

@@ -219,6 +219,9 @@ struct LgrTranscription::Impl {
   void build_guess(PhaseData& pd);
   void guess_state(const PhaseData& pd, double s, double* vars) const;
   void fixed_node_values(const PhaseData& pd, const FixedState& f, std::vector<double>* out) const;
+  // Bounds (and the initial point) of f's node: its value where given. `lo` and `hi` hold the
+  // node's bounds without it (the state bounds), which the value must respect.
+  void fix_state(const FixedState& f, const std::vector<double>& lo, const std::vector<double>& hi);
   void guess_control(const PhaseData& pd, double s, double* u) const;
   void segment_controls(const PhaseData& pd, const double* x, int k, MatrixXd* U) const;
   PhaseTrajectory sample(int p, const double* x, bool dense, int samples) const;
@@ -530,20 +533,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   }
 
   // Fixed states become bounds on the variables of their node.
-  for (const FixedState& f : problem.fixed_states) {
-    const PhaseData& pd = P[f.point.phase];
-    const int g = f.point.side == EventSide::kStart ? 0 : pd.N * pd.d;
-    std::vector<double> fixed;  // per variable of the node; NaN = free
-    fixed_node_values(pd, f, &fixed);
-    for (int i = 0; i < pd.nv; ++i) {
-      if (std::isnan(fixed[i])) continue;
-      const int var = pd.state_var[g] + i;
-      if (fixed[i] < xl[var] - 1e-12 || fixed[i] > xu[var] + 1e-12)
-        throw Error("fixed state '" + f.name + "' violates the state bounds of " + pd.label +
-                    " (variable " + std::to_string(i) + ")");
-      xl[var] = xu[var] = x_init[var] = fixed[i];
-    }
-  }
+  for (const FixedState& f : problem.fixed_states) fix_state(f, xl, xu);
   for (int i = 0; i < n; ++i) x_init[i] = std::min(std::max(x_init[i], xl[i]), xu[i]);
 
   // Blocks and constraint rows, in time order.
@@ -778,6 +768,22 @@ void LgrTranscription::Impl::build_guess(PhaseData& pd) {
     }
   }
   if (!g.u.empty()) pd.guess_u = g.u;
+}
+
+void LgrTranscription::Impl::fix_state(const FixedState& f, const std::vector<double>& lo,
+                                       const std::vector<double>& hi) {
+  const PhaseData& pd = P[f.point.phase];
+  const int g = f.point.side == EventSide::kStart ? 0 : pd.N * pd.d;
+  std::vector<double> fixed;  // per variable of the node; NaN = free
+  fixed_node_values(pd, f, &fixed);
+  for (int i = 0; i < pd.nv; ++i) {
+    if (std::isnan(fixed[i])) continue;
+    const int var = pd.state_var[g] + i;
+    if (fixed[i] < lo[var] - 1e-12 || fixed[i] > hi[var] + 1e-12)
+      throw Error("fixed state '" + f.name + "' violates the state bounds of " + pd.label +
+                  " (variable " + std::to_string(i) + ")");
+    xl[var] = xu[var] = x_init[var] = fixed[i];
+  }
 }
 
 void LgrTranscription::Impl::fixed_node_values(const PhaseData& pd, const FixedState& f,
@@ -1347,6 +1353,43 @@ std::vector<double> LgrTranscription::durations(const double* x) const {
 }
 
 const Problem& LgrTranscription::problem() const { return impl_->problem; }
+
+void LgrTranscription::set_fixed_state(std::size_t index, const std::vector<double>& value) {
+  Impl& m = *impl_;
+  const std::size_t count = m.problem.fixed_states.size();
+  if (index >= count)
+    throw Error("set_fixed_state: there is no fixed state " + std::to_string(index) + " (the problem has " +
+                std::to_string(count) + ")");
+  FixedState f = m.problem.fixed_states[index];
+  if (value.size() != f.value.size())
+    throw Error("set_fixed_state: '" + f.name + "' has " + std::to_string(f.value.size()) + " entries, got " +
+                std::to_string(value.size()));
+  for (std::size_t i = 0; i < value.size(); ++i)
+    if (std::isnan(value[i]) != std::isnan(f.value[i]))
+      throw Error("set_fixed_state: entry " + std::to_string(i) + " of '" + f.name +
+                  "' would change between free and fixed, which changes the NLP's structure");
+  f.value = value;
+  // The node's bounds without the fixed state: the state bounds in the reference chart.
+  const PhaseData& pd = m.P[f.point.phase];
+  const int g = f.point.side == EventSide::kStart ? 0 : pd.N * pd.d;
+  std::vector<double> lo = m.xl, hi = m.xu;
+  for (int i = 0; i < pd.nv; ++i) {
+    const int var = pd.state_var[g] + i;
+    lo[var] = -kInfinity;
+    hi[var] = kInfinity;
+  }
+  const Phase& ph = *pd.ph;
+  for (int i = 0; i < pd.ndx; ++i) {
+    const int a = ph.manifold->euclidean_coordinate(i);
+    if (a < 0) continue;
+    const int var = pd.state_var[g] + (pd.ambient ? a : i);
+    const double shift = pd.ambient ? 0.0 : pd.x0[a];
+    if (!ph.state_lower.empty()) lo[var] = ph.state_lower[a] - shift;
+    if (!ph.state_upper.empty()) hi[var] = ph.state_upper[a] - shift;
+  }
+  m.fix_state(f, lo, hi);
+  m.problem.fixed_states[index].value = value;
+}
 
 void LgrTranscription::Impl::segment_controls(const PhaseData& pd, const double* x, int k,
                                               MatrixXd* U) const {

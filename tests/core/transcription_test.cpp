@@ -284,6 +284,74 @@ TEST(Transcription, FixedStatesBecomeBoundsAndTheGuessInterpolatesThem) {
   EXPECT_EQ(nlp.counts().boundary_constraints, 0);  // no equality rows needed on R^n
 }
 
+// The message of the Error f throws, or "" if it returns.
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::size_t start_state_index(const Problem& p) {
+  for (std::size_t i = 0; i < p.fixed_states.size(); ++i)
+    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart) return i;
+  ADD_FAILURE() << "no fixed start state";
+  return 0;
+}
+
+// An MPC's feedback: a new measured start changes the bounds of the first knot exactly as a
+// transcription of the changed problem would have them, in the same reference chart.
+TEST(Transcription, SetFixedStateGivesTheBoundsOfTheChangedProblem) {
+  PluginHost host;
+  ProblemFile pf = testing::LoadProblem(lie_problem("exact"), host);
+  // One chart for both: without a reference the guess at the start, so the start, sets it.
+  pf.problem.phases[0].reference = {1, 0, 0, 0, 0.1, 0.2, 0.3};
+  const std::size_t i = start_state_index(pf.problem);
+  const std::vector<double> value = {std::cos(0.3), 0, 0, std::sin(0.3), -0.2, 0.4, 0.1};
+  Problem moved = pf.problem;
+  moved.fixed_states[i].value = value;
+  LgrTranscription before(pf.problem), changed(pf.problem), fresh(moved);
+  changed.set_fixed_state(i, value);
+  const int n = fresh.num_variables(), m = fresh.num_constraints();
+  auto bounds_of = [&](const LgrTranscription& t) {
+    std::vector<double> b(2 * n + 2 * m);
+    t.bounds(b.data(), b.data() + n, b.data() + 2 * n, b.data() + 2 * n + m);
+    return b;
+  };
+  const std::vector<double> b = bounds_of(changed), b_fresh = bounds_of(fresh);
+  ASSERT_EQ(b.size(), b_fresh.size());
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (b[k] != b_fresh[k]) EXPECT_NEAR(b[k], b_fresh[k], 1e-15) << "bound " << k;  // infinities equal
+  EXPECT_NE(b, bounds_of(before)) << "the bounds did not change";
+  std::vector<double> x(n);
+  changed.initial_point(x.data());
+  int fixed = 0;
+  for (int k = 0; k < n; ++k)
+    if (b[k] == b[n + k]) {
+      EXPECT_EQ(x[k], b[k]) << "variable " << k;
+      ++fixed;
+    }
+  EXPECT_EQ(fixed, 6);  // the start's tangent: rotation and angular velocity
+  EXPECT_EQ(changed.problem().fixed_states[i].value, value);
+
+  const auto refused = [&](LgrTranscription& t, std::size_t index, const std::vector<double>& v,
+                           const std::string& part) {
+    const std::string e = error_of([&] { t.set_fixed_state(index, v); });
+    EXPECT_NE(e.find(part), std::string::npos) << "'" << e << "' lacks '" << part << "'";
+  };
+  refused(changed, pf.problem.fixed_states.size(), value, "there is no fixed state");
+  refused(changed, i, {1, 0, 0}, "has 7 entries, got 3");
+  std::vector<double> freed = value;
+  freed[4] = std::nan("");
+  refused(changed, i, freed, "would change between free and fixed");
+  const ProblemFile rich = testing::LoadProblem(kRichProblem, host);
+  LgrTranscription bounded(rich.problem);
+  refused(bounded, start_state_index(rich.problem), {5.0, 0.0}, "violates the state bounds");
+}
+
 struct ClockCost : RunningCostT<ClockCost> {
   bool time_varying() const override { return true; }
   template <class T>

@@ -1,10 +1,12 @@
 // The ocp_sqp backend: options checked before a solve, transcribed problems solved to
 // Ipopt's optima (exact and Gauss-Newton Hessians), limits, interrupts and failed
-// evaluations reported as statuses, multipliers that satisfy the NLP's KKT conditions.
+// evaluations reported as statuses, multipliers that satisfy the NLP's KKT conditions, and
+// the real-time iteration's preparation/feedback split.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "galileo/core/gauss_newton.hpp"
 #include "galileo/core/transcription.hpp"
@@ -198,6 +200,116 @@ TEST_F(OcpSqpBackendTest, AFailedEvaluationIsAStatus) {
   EXPECT_EQ(s.status, SolverStatus::kEvaluationError);
   EXPECT_TRUE(contains(s.message, "the test's model failed here")) << s.message;
   EXPECT_EQ(sol.x.size(), std::size_t(nlp.num_variables()));
+}
+
+std::size_t start_state_index(const Problem& p) {
+  for (std::size_t i = 0; i < p.fixed_states.size(); ++i)
+    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart) return i;
+  ADD_FAILURE() << "no fixed start state";
+  return 0;
+}
+
+// On a linear-quadratic problem one full step is the QP's solution: prepared at one start and
+// fed back another, it is the optimum (Ipopt's) of the problem from the other start. The
+// feedback therefore reads the new bounds, and only it depends on them.
+TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
+  ProblemFile pf = example("lqr_fixed_end");
+  const std::size_t i = start_state_index(pf.problem);
+  ASSERT_EQ(pf.problem.fixed_states[i].value, std::vector<double>{1.0});
+  pf.problem.phases[0].reference = {1.0};  // the chart of both problems
+  SolverOptions o = pf.solver;
+  SolveWorkspace ws;
+  std::string why;
+  ASSERT_TRUE(prepare_problem(pf.problem, *backend_, o, &ws, &why)) << why;
+  ws.transcription->set_fixed_state(i, {0.3});
+  const SolveResult fb = feedback_problem(*backend_, o, &ws);
+  EXPECT_EQ(fb.summary.status, SolverStatus::kMaxIterations) << fb.summary.message;
+  EXPECT_EQ(fb.summary.iterations, 1);
+  EXPECT_TRUE(contains(fb.summary.message, "real-time iteration")) << fb.summary.message;
+  EXPECT_TRUE(contains(fb.summary.message, "prepared in")) << fb.summary.message;
+  Problem moved = pf.problem;
+  moved.fixed_states[i].value = {0.3};
+  const SolveResult theirs = solve_problem(moved, *ipopt_, pf.solver);
+  ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
+  EXPECT_NEAR(fb.summary.objective, theirs.summary.objective, 1e-8 * std::max(1.0, theirs.summary.objective));
+  EXPECT_LT(fb.summary.max_constraint_violation, 1e-9);
+  EXPECT_NEAR(fb.trajectory.phases[0].x.front()[0], 0.3, 1e-12);
+  const SolveResult from_one = solve_problem(pf.problem, *ipopt_, pf.solver);
+  EXPECT_GT(std::fabs(from_one.summary.objective - theirs.summary.objective), 1e-3) << "the start does not matter";
+}
+
+// With the bounds unchanged, the split is the real-time iteration's solve (one full step),
+// bit for bit, on a nonlinear problem and with either Hessian.
+TEST_F(OcpSqpBackendTest, APreparedIterationIsTheRealTimeIterationsStep) {
+  for (const HessianStrategy h : {HessianStrategy::kExact, HessianStrategy::kGaussNewton}) {
+    SCOPED_TRACE(to_string(h));
+    ProblemFile pf = example(h == HessianStrategy::kExact ? "van_der_pol" : "hypersensitive");
+    SolverOptions o = pf.solver;
+    o.hessian = h;
+    o.max_iterations = 1;
+    o.backend_options = Config::from_yaml_string("{line_search: false}");
+    const SolveResult one = solve_problem(pf.problem, *backend_, o);
+    ASSERT_EQ(one.summary.status, SolverStatus::kMaxIterations) << one.summary.message;
+    SolveWorkspace ws;
+    std::string why;
+    ASSERT_TRUE(prepare_problem(pf.problem, *backend_, o, &ws, &why)) << why;
+    const SolveResult fb = feedback_problem(*backend_, o, &ws);
+    ASSERT_EQ(fb.summary.status, SolverStatus::kMaxIterations) << fb.summary.message;
+    EXPECT_EQ(fb.solution.x, one.solution.x);
+    EXPECT_EQ(fb.solution.constraint_multipliers, one.solution.constraint_multipliers);
+    EXPECT_EQ(fb.summary.objective, one.summary.objective);
+  }
+}
+
+// Changes the bounds the wrapped NLP reports.
+class EditedBounds final : public ForwardingNlp {
+ public:
+  using ForwardingNlp::ForwardingNlp;
+  void bounds(double* xl, double* xu, double* gl, double* gu) const override {
+    inner().bounds(xl, xu, gl, gu);
+    for (int i = 0; i < num_variables(); ++i) xl[i] = std::max(xl[i], variable_floor);
+    if (widen_row) gu[0] += 1.0;
+  }
+  double variable_floor = -std::numeric_limits<double>::infinity();
+  bool widen_row = false;
+};
+
+TEST_F(OcpSqpBackendTest, AFeedbackNeedsItsPreparation) {
+  ProblemFile pf = example("van_der_pol");
+  LgrTranscription nlp(pf.problem), other(pf.problem);
+  NlpSolution sol;
+  SolverSummary s = backend_->feedback(nlp, pf.solver, &sol);
+  EXPECT_EQ(s.status, SolverStatus::kInvalidProblem);
+  EXPECT_TRUE(contains(s.message, "not prepared")) << s.message;
+  std::string why;
+  ASSERT_TRUE(backend_->prepare(nlp, pf.solver, &why)) << why;
+  s = backend_->feedback(other, pf.solver, &sol);
+  EXPECT_EQ(s.status, SolverStatus::kInvalidProblem) << "fed back another NLP";
+  ASSERT_TRUE(backend_->prepare(nlp, pf.solver, &why)) << why;
+  EXPECT_EQ(backend_->feedback(nlp, pf.solver, &sol).status, SolverStatus::kMaxIterations);
+  EXPECT_EQ(backend_->feedback(nlp, pf.solver, &sol).status, SolverStatus::kInvalidProblem)
+      << "a feedback uses up its preparation";
+
+  // Only the values of variable bounds may change in between.
+  EditedBounds edited(nlp);
+  ASSERT_TRUE(backend_->prepare(edited, pf.solver, &why)) << why;
+  edited.widen_row = true;
+  s = backend_->feedback(edited, pf.solver, &sol);
+  EXPECT_EQ(s.status, SolverStatus::kInvalidProblem);
+  EXPECT_TRUE(contains(s.message, "constraint bounds changed")) << s.message;
+  edited.widen_row = false;
+  ASSERT_TRUE(backend_->prepare(edited, pf.solver, &why)) << why;
+  edited.variable_floor = -1e3;  // every interior state gains a bound
+  s = backend_->feedback(edited, pf.solver, &sol);
+  EXPECT_EQ(s.status, SolverStatus::kInvalidProblem);
+  EXPECT_TRUE(contains(s.message, "changed kind")) << s.message;
+
+  // A backend without the split says so; the problem-level call then reports it.
+  SolveWorkspace ws;
+  EXPECT_FALSE(prepare_problem(pf.problem, *ipopt_, pf.solver, &ws, &why));
+  EXPECT_TRUE(contains(why, "ipopt has no preparation/feedback split")) << why;
+  EXPECT_EQ(feedback_problem(*ipopt_, pf.solver, &ws).summary.status, SolverStatus::kInvalidProblem);
+  EXPECT_TRUE(ws.transcription != nullptr) << "the transcription is kept for a solve";
 }
 
 }  // namespace

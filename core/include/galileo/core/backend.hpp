@@ -107,6 +107,22 @@ class GALILEO_API NlpBackend {
   virtual bool validate(const SolverOptions& options, std::string* error) const = 0;
   /// Solves from nlp.initial_point(). Never throws for solver failures: they are statuses.
   virtual SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) = 0;
+
+  /// The real-time iteration in two halves [Diehl, Bock & Schloeder, SIAM J. Control Optim.
+  /// 43(5), 2005], for backends that have it (ocp_sqp). prepare() does the part of one
+  /// full-step SQP iteration from nlp.initial_point() that does not depend on the variables'
+  /// bounds: evaluations, derivatives and their factorizations. feedback() then reads the
+  /// bounds again and finishes that iteration: an MPC's measured initial state arrives in
+  /// between, as the bounds of the fixed first knot (the initial-value embedding). Between
+  /// the two calls only the variables' bounds of the same nlp object may change, and only in
+  /// value: a variable fixed or bounded stays so. Backends without the split return false
+  /// and say why; the caller then solves as usual.
+  virtual bool prepare(Nlp& nlp, const SolverOptions& options, std::string* why_not);
+  /// Finishes what prepare() began on the same nlp: one full step, status kMaxIterations
+  /// (the iteration bound of the real-time iteration) or the failure's; kInvalidProblem if
+  /// nothing was prepared for this nlp or its bounds changed kind. A feedback uses up its
+  /// preparation.
+  virtual SolverSummary feedback(Nlp& nlp, const SolverOptions& options, NlpSolution* solution);
 };
 
 }  // namespace galileo

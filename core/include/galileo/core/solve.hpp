@@ -27,6 +27,8 @@ struct SolveResult {
 struct SolveWorkspace {
   std::unique_ptr<LgrTranscription> transcription;
   std::unique_ptr<GaussNewtonNlp> gauss_newton;
+  /// The transcription was handed to NlpBackend::prepare and awaits feedback_problem.
+  bool prepared = false;
 };
 
 /// Transcribes `problem` with LGR collocation and solves it with `backend`. Solver
@@ -36,5 +38,17 @@ struct SolveWorkspace {
 GALILEO_API SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
                                       const SolverOptions& options, int dense_samples = 10,
                                       SolveWorkspace* workspace = nullptr);
+
+/// The real-time iteration's preparation (NlpBackend::prepare) on `problem`, transcribed into
+/// *workspace. Between it and feedback_problem the caller may change the values of fixed
+/// states through workspace->transcription->set_fixed_state. False (and why_not) when the
+/// backend has no split; the workspace keeps the transcription either way. Bad input
+/// throws Error, as for solve_problem.
+GALILEO_API bool prepare_problem(const Problem& problem, NlpBackend& backend, const SolverOptions& options,
+                                 SolveWorkspace* workspace, std::string* why_not);
+/// Finishes the prepared iteration (NlpBackend::feedback) and samples its result as
+/// solve_problem does. Without a preparation: status kInvalidProblem.
+GALILEO_API SolveResult feedback_problem(NlpBackend& backend, const SolverOptions& options,
+                                         SolveWorkspace* workspace, int dense_samples = 10);
 
 }  // namespace galileo

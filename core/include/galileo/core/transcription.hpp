@@ -121,6 +121,13 @@ class GALILEO_API LgrTranscription final : public Nlp {
 
   const Problem& problem() const;
 
+  /// Gives problem().fixed_states[index] a new value with the same free (NaN) entries: the
+  /// bounds and initial point of its node become those a transcription of the changed problem
+  /// has, and nothing else changes (an MPC's measured initial state between the preparation
+  /// and the feedback of a real-time iteration, NlpBackend::feedback). Throws Error for
+  /// another index, size or free pattern, or a value outside the state bounds.
+  void set_fixed_state(std::size_t index, const std::vector<double>& value);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
