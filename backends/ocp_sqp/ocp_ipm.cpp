@@ -12,6 +12,8 @@ namespace {
 constexpr double kTiny = 1e-16;
 // Steps stop short of the boundary by this fraction [Nocedal & Wright, eq. 16.66].
 constexpr double kFractionToBoundary = 0.995;
+// A general row with at most this many entries adds its outer product entry by entry.
+constexpr int kSparseRow = 8;
 
 double inf_norm(const Eigen::VectorXd& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
 
@@ -50,7 +52,11 @@ OcpIpm::OcpIpm(const OcpQp& qp, Options options)
       v->resize(nc);
     s.rg.resize(nz);
     s.W.resize(s.ng, s.nu + s.nx);
-    s.sqrt_sigma.resize(s.ng);
+    s.dense_rows.resize(s.ng);
+    s.sparse_rows.resize(s.ng);
+    s.sparse_start.resize(s.ng + 1);
+    s.sparse_col.resize(s.ng * kSparseRow);
+    s.sparse_val.resize(s.ng * kSparseRow);
     s.gbar.resize(nz);
     s.Ru.resize(s.nu);
     s.Sx.resize(s.nu);
@@ -61,6 +67,52 @@ OcpIpm::OcpIpm(const OcpQp& qp, Options options)
   res_g_ = gbar_;
   res_b_ = rb_;
   factorization_.message.reserve(Riccati::kMessageCapacity);
+}
+
+void OcpIpm::sort_rows(const OcpQpStage& q, Stage* s) const {
+  const int nu = s->nu, nx = s->nx;
+  s->n_dense = s->n_sparse = 0;
+  int e = 0;
+  s->sparse_start[0] = 0;
+  for (int r = 0; r < s->ng; ++r) {
+    int count = 0;
+    for (int j = 0; j < nu && count <= kSparseRow; ++j) count += q.D(r, j) != 0.0;
+    for (int j = 0; j < nx && count <= kSparseRow; ++j) count += q.C(r, j) != 0.0;
+    if (count > kSparseRow) {
+      s->dense_rows[s->n_dense++] = r;
+      continue;
+    }
+    for (int j = 0; j < nu + nx; ++j) {
+      const double v = j < nu ? q.D(r, j) : q.C(r, j - nu);
+      if (v == 0.0) continue;
+      s->sparse_col[e] = j;
+      s->sparse_val[e++] = v;
+    }
+    s->sparse_rows[s->n_sparse++] = r;
+    s->sparse_start[s->n_sparse] = e;
+  }
+}
+
+// Dense rows as one symmetric rank update W^T W, W = Sigma^(1/2) [D C] (BLAS-3, half the
+// flops of the general product); the sparse ones entry by entry. On the Go1's MPC stages (66
+// rows on 96 variables, 30 of them friction cones of about 3 entries) the dense update of
+// all rows was most of an interior-point iteration.
+void OcpIpm::add_rows_term(const OcpQpStage& q, Stage& s, Eigen::MatrixXd* Hbar) const {
+  const int nu = s.nu, nx = s.nx;
+  const auto sigma = s.dv.tail(s.ng);
+  for (int i = 0; i < s.n_dense; ++i) {
+    const int r = s.dense_rows[i];
+    const double w = std::sqrt(sigma[r]);
+    s.W.row(i).head(nu) = w * q.D.row(r);
+    s.W.row(i).tail(nx) = w * q.C.row(r);
+  }
+  if (s.n_dense > 0) Hbar->selfadjointView<Eigen::Lower>().rankUpdate(s.W.topRows(s.n_dense).transpose());
+  for (int i = 0; i < s.n_sparse; ++i) {
+    const double sg = sigma[s.sparse_rows[i]];
+    for (int a = s.sparse_start[i]; a < s.sparse_start[i + 1]; ++a)
+      for (int b = s.sparse_start[i]; b <= a; ++b)  // columns ascend: (a, b) is in the lower triangle
+        (*Hbar)(s.sparse_col[a], s.sparse_col[b]) += sg * s.sparse_val[a] * s.sparse_val[b];
+  }
 }
 
 double OcpIpm::objective_of(const OcpQp& qp, const OcpQpSolution& z) {
@@ -292,6 +344,7 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
       if (!std::isfinite(s.hi[i])) s.hi[i] = 0.0;
     }
     n_ineq_ += static_cast<int>(s.ml.sum() + s.mu.sum());
+    sort_rows(q, &s);
     row_values(q, z->u[k], z->x[k], &s.v);
     for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
       s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], options_.initial_slack) : 1.0;
@@ -351,17 +404,9 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
       s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
              s.me / options_.equality_regularization;
       Hbar_[k].diagonal() += s.dv.head(nu + nx);
-      // [D C]^T Sigma [D C] as one symmetric rank-ng update W^T W, W = Sigma^(1/2) [D C]:
-      // the condensed rows are dense enough that BLAS-3 beats a sparse loop (measured on the
-      // Go1's MPC stages, 66 rows on 96 variables, where these products were most of an
-      // interior-point iteration), and the symmetric product needs half the flops of the
-      // general one. Its lower triangle is then mirrored.
+      // [D C]^T Sigma [D C] into the lower triangle, which is then mirrored.
       if (ng > 0) {
-        const OcpQpStage& q = qp.stages[k];
-        s.sqrt_sigma = s.dv.tail(ng).cwiseSqrt();
-        s.W.leftCols(nu).noalias() = s.sqrt_sigma.asDiagonal() * q.D;
-        s.W.rightCols(nx).noalias() = s.sqrt_sigma.asDiagonal() * q.C;
-        Hbar_[k].selfadjointView<Eigen::Lower>().rankUpdate(s.W.transpose());
+        add_rows_term(qp.stages[k], s, &Hbar_[k]);
         const int nz = nu + nx;
         for (int j = 0; j + 1 < nz; ++j)
           Hbar_[k].row(j).tail(nz - j - 1) = Hbar_[k].col(j).tail(nz - j - 1).transpose();

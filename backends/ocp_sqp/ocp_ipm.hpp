@@ -93,11 +93,18 @@ class OcpIpm {
     Eigen::VectorXd v, tl, tu, ll, lu;  // row values, slacks, multipliers
     Eigen::VectorXd rl, ru, rg, gbar, w, dv, dtl, dtu, dll, dlu;
     Eigen::VectorXd rb;               // dynamics residual to the next stage
-    Eigen::MatrixXd W;                // Sigma^(1/2) [D C] of the general rows
-    Eigen::VectorXd sqrt_sigma;
+    Eigen::MatrixXd W;                // Sigma^(1/2) [D C] of the dense general rows
+    // The general rows by density, sorted once per solve: dense ones go into W, sparse ones
+    // (kSparseRow entries or fewer, e.g. a friction cone on one force) by their entries.
+    Eigen::VectorXi dense_rows, sparse_rows, sparse_start, sparse_col;
+    Eigen::VectorXd sparse_val;
+    int n_dense = 0, n_sparse = 0;
     Eigen::VectorXd Ru, Sx, Qx;       // objective_of's products
   };
 
+  void sort_rows(const OcpQpStage& q, Stage* s) const;
+  // Hbar += [D C]^T Sigma [D C] (lower triangle), Sigma the rows' entries of s.dv.
+  void add_rows_term(const OcpQpStage& q, Stage& s, Eigen::MatrixXd* Hbar) const;
   void residuals(const OcpQp& qp, const OcpQpSolution& s);
   void row_values(const OcpQpStage& q, const Eigen::VectorXd& u, const Eigen::VectorXd& x,
                   Eigen::VectorXd* v) const;
