@@ -73,6 +73,8 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
          ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
          ",\n  \"mpc_solve_ms\": " + distribution(s.mpc_solve_ms) +
+         ",\n  \"mpc_prepare_ms\": " + distribution(s.mpc_prepare_ms) +
+         ",\n  \"mpc_prepared\": " + std::to_string(s.mpc_prepared) +
          ",\n  \"wbc_solve_ms\": " + distribution(s.wbc_solve_ms) +
          ",\n  \"mpc_updates\": " + std::to_string(s.mpc_updates) +
          ",\n  \"mpc_failures\": " + std::to_string(s.mpc_failures) +
@@ -123,10 +125,14 @@ int run_mpc(const MpcArgs& args) {
   write_file_atomically((fs::path(out) / "log.csv").string(), log);
   const std::string scenario_file = fs::absolute(args.scenario).lexically_normal().string();
   write_file_atomically((fs::path(out) / "summary.json").string(), summary_json(name, scenario_file, o, s));
-  std::printf("%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f), "
+  char prepared[96] = "";
+  if (s.mpc_prepared > 0)
+    std::snprintf(prepared, sizeof prepared, " after %.1f ms of preparation (%d of %d updates)",
+                  s.mpc_prepare_ms.median, s.mpc_prepared, s.mpc_updates);
+  std::printf("%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f)%s, "
               "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
               name.c_str(), s.fell ? "fell" : (s.interrupted ? "interrupted, standing," : "standing"), s.sim_time, s.distance_m,
-              s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_failures,
+              s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, prepared, s.mpc_failures,
               s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
   if (args.plot) {
     PlotArgs figures;

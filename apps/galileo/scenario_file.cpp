@@ -47,6 +47,7 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
     o.degree = m->get("degree", o.degree);
     o.mpc_rate = m->get("rate", o.mpc_rate);
     o.compute_delay = m->get("compute_delay", o.compute_delay);
+    o.prepare_ahead = m->get("prepare_ahead", o.prepare_ahead);
     o.solver.max_iterations = m->get("max_iterations", o.solver.max_iterations);
     o.solver.tolerance = m->get("tolerance", o.solver.tolerance);
     o.backend = m->get("backend", o.backend);

@@ -348,7 +348,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   const Eigen::Vector3d start(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
   const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
   const Eigen::Vector3d heading = q0.normalized() * Eigen::Vector3d::UnitX();
-  std::vector<double> mpc_ms, wbc_ms;
+  std::vector<double> mpc_ms, prepare_ms, wbc_ms;
   Mpc::Plan active;            // the plan in use
   Mpc::Plan pending;           // a newer one, waiting out its compute delay
   double pending_from = 0.0, busy_until = 0.0;
@@ -402,15 +402,30 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     // With compute delay the MPC is busy until its plan is out, as on a robot: it starts its
     // next update at the first scheduled tick after that.
     if (i % mpc_every == 0 && t >= busy_until) {
-      const Mpc::Summary s = mpc_->update(t, measure(), command);
+      const Mpc::Summary s = options_.prepare_ahead ? mpc_->feedback(t, measure(), command)
+                                                    : mpc_->update(t, measure(), command);
+      double busy_s = s.skipped ? 0.0 : s.total_s;
+      if (options_.prepare_ahead) {
+        // The next tick's update, prepared once this one's plan is out; the heading it starts
+        // from is the command's there.
+        Mpc::Command next = command;
+        next.heading += command.yaw_rate * mpc_every * dt;
+        const auto p0 = Clock::now();
+        mpc_->prepare(t + mpc_every * dt, next);
+        busy_s += seconds_since(p0);
+      }
       if (!s.skipped) {
         ++sum.mpc_updates;
         last_mpc_ms = 1e3 * s.total_s;
         sum.mpc_iterations += s.solver.iterations;
         sum.mpc_backend_s += s.solver.wall_time_s;
         mpc_ms.push_back(last_mpc_ms);
-        if (options_.compute_delay) busy_until = t + 1e-3 * last_mpc_ms;
+        if (s.prepared) {
+          ++sum.mpc_prepared;
+          prepare_ms.push_back(1e3 * s.prepare_s);
+        }
       }
+      if (options_.compute_delay) busy_until = t + busy_s;
       if (s.used) {
         if (!active.valid || !options_.compute_delay) {
           active = mpc_->plan();
@@ -490,6 +505,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   sum.distance_m = (end - start).head<2>().norm();
   sum.mean_forward_velocity = sum.sim_time > 0 ? (end - start).dot(heading) / sum.sim_time : 0.0;
   sum.mpc_solve_ms = Distribution::of(mpc_ms);
+  sum.mpc_prepare_ms = Distribution::of(prepare_ms);
   sum.wbc_solve_ms = Distribution::of(wbc_ms);
   sum.mpc_failures = mpc_->failures();
   const double wall = seconds_since(wall0);

@@ -32,6 +32,10 @@ struct SimulationOptions {
   int horizon_phases = 2, segments = 2, degree = 3;
   double mpc_rate = 50.0;  ///< Hz of simulated time
   bool compute_delay = true;
+  /// With the real-time iteration: each update is prepared right after the last one, from
+  /// its plan's predicted state (Mpc::prepare), and the measurement only fed back; the
+  /// compute delay then charges the feedback, the MPC stays busy for both.
+  bool prepare_ahead = true;
   SolverOptions solver;
   /// A plan stopped at the work bound is used below this violation (Mpc::Options).
   double usable_violation = 1e-3;
@@ -100,8 +104,11 @@ struct SimulationSummary {
   double sim_time = 0.0;
   double distance_m = 0.0;             ///< horizontal, start to end
   double mean_forward_velocity = 0.0;  ///< along the start's heading
-  Distribution mpc_solve_ms, wbc_solve_ms;
+  /// mpc_solve_ms: from measurement to plan (a prepared update's feedback alone);
+  /// mpc_prepare_ms: the preparations those feedbacks used.
+  Distribution mpc_solve_ms, mpc_prepare_ms, wbc_solve_ms;
   int mpc_updates = 0, mpc_failures = 0;
+  int mpc_prepared = 0;  ///< updates that were feedbacks on a preparation
   int mpc_iterations = 0;      ///< the backend's iterations over all updates
   double mpc_backend_s = 0.0;  ///< the backend's wall time over all updates
   int wbc_failures = 0, wbc_relaxed = 0;  ///< QPs without a solution; torque limits relaxed

@@ -172,20 +172,16 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   return load_problem(root, host_, ".");
 }
 
-Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const Command& command) {
-  const auto t_build = std::chrono::steady_clock::now();
-  Summary sum;
-  Plan next = horizon(t);
+bool Mpc::skip(double t, const Plan& next) const {
   // The last moments of a phase are not replanned: the current plan holds them, and merging
   // them into the next phase would put its stance feet down early, wherever they are.
-  if (plan_.valid && next.phase_start[1] - t < options_.min_first_phase &&
-      plan_.phase_start.back() > next.phase_start[1]) {
-    sum.skipped = true;
-    return sum;
-  }
-  const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
-  ProblemFile pf = write_problem(next, elapsed, &x_measured, command);
+  return plan_.valid && next.phase_start[1] - t < options_.min_first_phase &&
+         plan_.phase_start.back() > next.phase_start[1];
+}
 
+ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double>& x_start, const Command& command) {
+  const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
+  ProblemFile pf = write_problem(next, elapsed, &x_start, command);
   // Warm start: the previous plan at the new phases' times (held at its end beyond it).
   if (plan_.valid) {
     constexpr int kGuessPoints = 9;
@@ -205,24 +201,113 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
       }
     }
   }
-  sum.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+  return pf;
+}
 
-  const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10, &workspace_);
-  sum.solver = r.summary;
-  sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+void Mpc::accept(const SolveResult& r, double t, Plan next, Summary* sum) {
+  sum->solver = r.summary;
   const bool at_bound = r.summary.status == SolverStatus::kMaxIterations ||
                         r.summary.status == SolverStatus::kTimeLimit;
-  if (r.summary.converged() ||
-      (at_bound && r.summary.max_constraint_violation < options_.usable_violation)) {
+  if (r.summary.converged() || (at_bound && r.summary.max_constraint_violation < options_.usable_violation)) {
     next.dense = r.dense;
     for (std::size_t p = 0; p < next.dense.phases.size(); ++p)
       for (double& ti : next.dense.phases[p].t) ti += t;
     next.valid = true;
     plan_ = std::move(next);
-    sum.used = true;
+    sum->used = true;
   } else {
     ++failures_;
   }
+}
+
+Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const Command& command) {
+  const auto t_build = std::chrono::steady_clock::now();
+  prepared_.valid = false;
+  Summary sum;
+  Plan next = horizon(t);
+  if (skip(t, next)) {
+    sum.skipped = true;
+    return sum;
+  }
+  ProblemFile pf = problem_at(t, next, x_measured, command);
+  sum.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+  const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10, &workspace_);
+  sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+  accept(r, t, std::move(next), &sum);
+  return sum;
+}
+
+bool Mpc::prepare(double t, const Command& command, std::string* why_not) {
+  const auto t0 = std::chrono::steady_clock::now();
+  prepared_ = Prepared();
+  std::string why;
+  auto refuse = [&](const std::string& reason) {
+    if (why_not != nullptr) *why_not = reason;
+    return false;
+  };
+  if (!plan_.valid) return refuse("no plan yet to predict the state from");
+  if (options_.solver.max_iterations != 1)
+    return refuse("the split is the real-time iteration's: max_iterations must be 1");
+  if (!backend_split_) return refuse(options_.backend + " has no preparation/feedback split");
+  Prepared p;
+  p.t = t;
+  p.next = horizon(t);
+  if (skip(t, p.next)) {
+    p.skipped = p.valid = true;
+    prepared_ = std::move(p);
+    return true;
+  }
+  std::vector<double> x_predicted, u;
+  std::vector<bool> stance;
+  sample(t, &x_predicted, &u, &stance);
+  ProblemFile pf = problem_at(t, p.next, x_predicted, command);
+  const std::vector<FixedState>& fixed = pf.problem.fixed_states;
+  const auto start = std::find_if(fixed.begin(), fixed.end(), [](const FixedState& f) {
+    return f.point.phase == 0 && f.point.side == EventSide::kStart && !f.tangent;
+  });
+  if (start == fixed.end()) return refuse("the problem has no fixed start state to feed the measurement into");
+  p.start_index = static_cast<std::size_t>(start - fixed.begin());
+  if (start->value.size() != x_predicted.size()) return refuse("the start state is not the whole state");
+  p.start_value = start->value;
+  if (!prepare_problem(pf.problem, *backend_, options_.solver, &workspace_, &why)) {
+    backend_split_ = false;  // not asked again
+    return refuse(why);
+  }
+  p.valid = true;
+  p.prepare_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  prepared_ = std::move(p);
+  return true;
+}
+
+Mpc::Summary Mpc::feedback(double t, const std::vector<double>& x_measured, const Command& command) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Prepared p = std::move(prepared_);
+  prepared_ = Prepared();
+  // Prepared for another time, or the gait changed since (set_gait): a whole update.
+  const Plan now = horizon(t);
+  bool same = p.valid && std::fabs(p.t - t) < 1e-9 && now.stance == p.next.stance &&
+              now.phase_start.size() == p.next.phase_start.size();
+  for (std::size_t k = 0; same && k < now.phase_start.size(); ++k)
+    same = std::fabs(now.phase_start[k] - p.next.phase_start[k]) < 1e-9;
+  if (!same) return update(t, x_measured, command);
+  Summary sum;
+  sum.prepared = true;
+  sum.prepare_s = p.prepare_s;
+  if (p.skipped) {
+    sum.skipped = true;
+    return sum;
+  }
+  std::vector<double> start = x_measured;
+  // The schedule puts the rigid body's measured stance feet down on their ground where they
+  // are above it (feet_on_ground; foot f's height is state 15 + 3 f). The prepared start
+  // has them there, the plan's stance feet being on it: the lower of the two heights.
+  if (rigid_body_)
+    for (std::size_t f = 0; f < feet_.size(); ++f)
+      if (p.next.stance[0][f]) start[15 + 3 * f] = std::min(start[15 + 3 * f], p.start_value[15 + 3 * f]);
+  workspace_.transcription->set_fixed_state(p.start_index, start);
+  const SolveResult r = feedback_problem(*backend_, options_.solver, &workspace_);
+  sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  accept(r, t, std::move(p.next), &sum);
   return sum;
 }
 

@@ -7,8 +7,13 @@
 // sampled at the new phases' times, and solves within a work bound. A solve that fails, or
 // stops at its bound without a usable iterate, keeps the last good plan and is counted.
 //
-// This version rebuilds the problem and its transcription every update (15-50 ms of a
-// forward-trot cycle here outside the backend) and warm-starts the primal variables only.
+// Each update writes the problem anew; its transcription and the backend's analysis reuse
+// the last cycle's sparsity (SolveWorkspace). Only the primal variables are warm-started.
+//
+// With a backend that has the real-time iteration's split (NlpBackend::prepare, ocp_sqp),
+// prepare() does the work of the next update before its measurement arrives, from the plan's
+// predicted state; feedback() then only takes the measured state as the first knot's bounds
+// and solves the prepared QP.
 
 #include <limits>
 #include <memory>
@@ -72,8 +77,13 @@ class Mpc {
     bool skipped = false;  ///< not solved: the current phase ends too soon; the plan holds
     double build_s = 0.0;  ///< writing the problem and the warm start
     /// The whole update: building, transcribing, solving, sampling the plan. This is the
-    /// cycle time (solver.wall_time_s is the backend's share of it).
+    /// cycle time (solver.wall_time_s is the backend's share of it). For a prepared
+    /// feedback, the feedback's alone: the time from the measurement to the plan.
     double total_s = 0.0;
+    /// A feedback on a preparation (prepare()); false for a whole update.
+    bool prepared = false;
+    /// s: the preparation this feedback used, done before the measurement.
+    double prepare_s = 0.0;
   };
 
   /// Without a terminal state the costs alone pull the plan back: the pose weighs more than
@@ -84,6 +94,13 @@ class Mpc {
   Mpc(PluginHost& host, Options options);
 
   Summary update(double t, const std::vector<double>& x_measured, const Command& command);
+  /// Prepares the update at time t (the next cycle's) from the current plan's state at t.
+  /// Returns whether it did (else why in *why_not): only for the real-time iteration
+  /// (max_iterations 1) on a backend with the split, after a first plan.
+  bool prepare(double t, const Command& command, std::string* why_not = nullptr);
+  /// The update at time t with the measured state: the prepared one's feedback when prepare()
+  /// was called for this t and the gait schedule gives the same phases, else update().
+  Summary feedback(double t, const std::vector<double>& x_measured, const Command& command);
   const Plan& plan() const { return plan_; }
   /// The plan at time t (clamped to its span): state, control and the feet in stance.
   bool sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const {
@@ -116,6 +133,19 @@ class Mpc {
   std::size_t span_at(double t) const;
   ProblemFile write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
                             const Command& command);
+  // Whether the update at t is skipped (the end of a phase), and else its problem, with the
+  // previous plan as its guess.
+  bool skip(double t, const Plan& next) const;
+  ProblemFile problem_at(double t, const Plan& next, const std::vector<double>& x_start, const Command& command);
+  // Takes a solve's result as the plan if it is usable, else counts a failure.
+  void accept(const SolveResult& r, double t, Plan next, Summary* sum);
+  struct Prepared {
+    bool valid = false, skipped = false;
+    double t = 0.0, prepare_s = 0.0;
+    Plan next;
+    std::size_t start_index = 0;      // the fixed start state in the prepared problem
+    std::vector<double> start_value;  // its value there, from the predicted state
+  };
 
   PluginHost& host_;
   Options options_;
@@ -127,6 +157,8 @@ class Mpc {
   /// The last cycle's transcription: the next one, mostly of the same shape, reuses its sparsity.
   SolveWorkspace workspace_;
   std::vector<GaitSpan> gaits_;  // in time order; the first starts at 0
+  Prepared prepared_;
+  bool backend_split_ = true;  // until the backend refuses a preparation
 };
 
 }  // namespace galileo::mpc

@@ -106,6 +106,8 @@ TEST(Go1ClosedLoop, TrotsForwardWithOneQpPerCycle) {
   forward.forward = 0.5;
   const Commanded r = trot_with(forward, "forward, real-time iteration", true);
   EXPECT_EQ(r.summary.mpc_iterations, r.summary.mpc_updates) << "not one SQP iteration per update";
+  // Each prepared after the last (Mpc::prepare) but the first and the ones after a skip.
+  EXPECT_GT(r.summary.mpc_prepared, 0.9 * r.summary.mpc_updates);
   // Measured 0.47 m/s.
   EXPECT_GE(r.summary.mean_forward_velocity, 0.8 * forward.forward);
   EXPECT_LT(r.summary.mean_forward_velocity, 1.2 * forward.forward);

@@ -1,7 +1,7 @@
 // The receding-horizon MPC on the Go1's single rigid body: it replans from a disturbed
 // state, a warm start from its own plan costs fewer iterations than a cold one and agrees
 // with it where they overlap, a trot plan lifts its swing feet, and a failed update keeps the
-// last good plan and is counted.
+// last good plan and is counted; the real-time iteration's preparation and feedback.
 #include "mpc.hpp"
 
 #include <gtest/gtest.h>
@@ -133,6 +133,92 @@ TEST(Mpc, AFailedUpdateKeepsTheLastPlanAndIsCounted) {
   EXPECT_EQ(mpc.failures(), 1);
   ASSERT_TRUE(mpc.plan().valid);
   EXPECT_EQ(mpc.plan().t0, 0.0) << "the failed update replaced the plan";
+}
+
+// The real-time iteration as the simulation runs it (SimulationOptions::use_real_time_iteration).
+Mpc::Options rti_options(std::vector<std::vector<std::string>> gait) {
+  Mpc::Options o = go1_options(std::move(gait));
+  o.solver.max_iterations = 1;
+  o.solver.hessian = HessianStrategy::kGaussNewton;
+  o.solver.backend_options = Config::from_yaml_string("{line_search: false}");
+  o.usable_violation = 10.0;
+  return o;
+}
+
+// Perfect prediction: a prepared update fed the predicted state is the whole update from it,
+// bit for bit; fed another state, its plan starts there.
+TEST(Mpc, APreparedUpdateIsTheWholeOneAndStartsAtTheMeasuredState) {
+  PluginHost host;
+  const std::vector<double> x = home_state(host);
+  Mpc split(host, rti_options(kTrot)), whole(host, rti_options(kTrot));
+  const Mpc::Command command{0.3, 0.0, 0.0};
+  for (Mpc* m : {&split, &whole}) {
+    ASSERT_TRUE(m->update(0.0, x, command).used);
+    ASSERT_TRUE(m->update(0.02, x, command).used);
+  }
+  std::string why;
+  ASSERT_TRUE(split.prepare(0.04, command, &why)) << why;
+  std::vector<double> predicted, u;
+  std::vector<bool> stance;
+  ASSERT_TRUE(whole.sample(0.04, &predicted, &u, &stance));
+  const Mpc::Summary fb = split.feedback(0.04, predicted, command);
+  ASSERT_TRUE(fb.used) << fb.solver.message;
+  EXPECT_TRUE(fb.prepared);
+  EXPECT_GT(fb.prepare_s, 0.0);
+  const Mpc::Summary up = whole.update(0.04, predicted, command);
+  ASSERT_TRUE(up.used) << up.solver.message;
+  EXPECT_FALSE(up.prepared);
+  ASSERT_EQ(split.plan().dense.phases.size(), whole.plan().dense.phases.size());
+  for (std::size_t p = 0; p < split.plan().dense.phases.size(); ++p) {
+    EXPECT_EQ(split.plan().dense.phases[p].x, whole.plan().dense.phases[p].x) << "phase " << p;
+    EXPECT_EQ(split.plan().dense.phases[p].u, whole.plan().dense.phases[p].u) << "phase " << p;
+  }
+
+  // The next update, measured 1 cm lower and slower than predicted.
+  ASSERT_TRUE(split.prepare(0.06, command, &why)) << why;
+  ASSERT_TRUE(split.sample(0.06, &predicted, &u, &stance));
+  std::vector<double> measured = predicted;
+  measured[8] -= 0.01;
+  measured[0] -= 0.5;
+  const Mpc::Summary moved = split.feedback(0.06, measured, command);
+  ASSERT_TRUE(moved.used) << moved.solver.message;
+  EXPECT_TRUE(moved.prepared);
+  std::vector<double> start;
+  ASSERT_TRUE(split.sample(0.06, &start, &u, &stance));
+  for (std::size_t i = 0; i < start.size(); ++i) EXPECT_NEAR(start[i], measured[i], 1e-9) << "state " << i;
+}
+
+// What cannot be prepared is a whole update, and says why.
+TEST(Mpc, WhatIsNotPreparedIsAWholeUpdate) {
+  PluginHost host;
+  const std::vector<double> x = home_state(host);
+  Mpc mpc(host, rti_options(kTrot));
+  std::string why;
+  EXPECT_FALSE(mpc.prepare(0.0, {}, &why));
+  EXPECT_NE(why.find("no plan yet"), std::string::npos) << why;
+  EXPECT_FALSE(mpc.feedback(0.0, x, {}).prepared);
+  ASSERT_TRUE(mpc.plan().valid);
+  ASSERT_TRUE(mpc.prepare(0.02, {}, &why)) << why;
+  EXPECT_FALSE(mpc.feedback(0.04, x, {}).prepared) << "fed back at another time";
+  // A gait change after the preparation changes the horizon's phases.
+  ASSERT_TRUE(mpc.prepare(0.06, {}, &why)) << why;
+  mpc.set_gait(0.06, kStand, 0.3);
+  EXPECT_FALSE(mpc.feedback(0.06, x, {}).prepared) << "the gait changed since";
+
+  Mpc full_sqp(host, go1_options(kStand));
+  ASSERT_TRUE(full_sqp.update(0.0, x, {}).used);
+  EXPECT_FALSE(full_sqp.prepare(0.02, {}, &why));
+  EXPECT_NE(why.find("max_iterations must be 1"), std::string::npos) << why;
+  Mpc::Options o = rti_options(kStand);
+  o.backend = "ipopt";
+  o.solver.backend_options = Config::map();
+  Mpc ipopt(host, std::move(o));
+  ipopt.update(0.0, x, {});
+  ASSERT_TRUE(ipopt.plan().valid);
+  EXPECT_FALSE(ipopt.prepare(0.02, {}, &why));
+  EXPECT_NE(why.find("ipopt has no preparation/feedback split"), std::string::npos) << why;
+  EXPECT_FALSE(ipopt.prepare(0.04, {}, &why));
+  EXPECT_NE(why.find("ipopt has no preparation/feedback split"), std::string::npos) << "asked again: " << why;
 }
 
 }  // namespace
