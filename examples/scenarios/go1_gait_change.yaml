@@ -9,6 +9,7 @@ gait:
   cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]
   phase_duration: 0.3
 mpc:
+  degree: 2  # as go1_trot_forward.yaml
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 5.0
 commands:

@@ -11,7 +11,10 @@ gait:
 mpc:
   horizon_phases: 2
   segments: 2
-  degree: 3
+  # Degree 2: each plan 3.4-3.9 ms after its measurement (median) with 2.4-2.9 ms of
+  # preparation before it, against 6-7 ms after 4-5 ms at degree 3, trotting at 0.48 m/s
+  # instead of 0.50.
+  degree: 2
   rate: 50
   backend: ocp_sqp
   # The real-time iteration: one full-step QP per cycle from the shifted previous plan. Full

@@ -11,7 +11,7 @@ gait:
 mpc:
   horizon_phases: 2
   segments: 2
-  degree: 3
+  degree: 2  # as go1_trot_forward.yaml
   rate: 50
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 4.0

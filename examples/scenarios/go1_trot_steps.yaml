@@ -11,6 +11,7 @@ gait:
   cycle: [[FL_foot, RR_foot], [FR_foot, RL_foot]]
   phase_duration: 0.3
 mpc:
+  degree: 3  # at degree 2 it fell at the first riser (2.1 s)
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 6.0
 terrain:

@@ -8,6 +8,7 @@ gait:
   cycle: [[FL_foot, RR_foot], [FR_foot, RL_foot]]
   phase_duration: 0.3
 mpc:
+  degree: 2  # as go1_trot_forward.yaml
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 6.0
 commands:
