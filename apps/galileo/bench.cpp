@@ -351,19 +351,24 @@ int run_qp(const BenchArgs& args) {
 #ifdef GALILEO_HAVE_MPC
 int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   struct Case {
-    int phases, segments;
+    int phases, segments, degree;
   };
-  // Phases of 0.25 s: horizons of 0.5 s and 1.0 s; 2 or 3 segments of degree 3 per phase.
-  const std::vector<Case> cases = {{2, 2}, {2, 3}, {4, 2}, {4, 3}};
+  // Phases of 0.25 s: horizons of 0.5 s and 1.0 s; 2 or 3 segments of degree 3 per phase,
+  // and the scenarios' mesh (2 segments of degree 2).
+  const std::vector<Case> cases = {{2, 2, 3}, {2, 3, 3}, {4, 2, 3}, {4, 3, 3}, {2, 2, 2}};
   const double seconds = 1.0 * std::max(1, args.repeat);
   std::vector<JsonRecord> records;
-  std::printf("%-8s %-4s %-8s %-8s %5s %5s %6s %10s %8s %8s %8s %6s %9s %8s %6s\n", "backend", "mode",
-              "horizon", "segments", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max",
-              "it/solve", "ms/it", "wbc_med_ms", "failures", "rtf");
+  // mpc_*: from the measurement to the plan; prep_ms: the preparation before it (rti);
+  // ms/kkt: the backend's time per Newton system (Ipopt's iterations, ocp_sqp's
+  // interior-point iterations).
+  std::printf("%-8s %-9s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %9s %8s %6s\n", "backend",
+              "mode", "horizon", "seg", "deg", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max",
+              "prep_ms", "it/solve", "ms/it", "ms/kkt", "wbc_med_ms", "failures", "rtf");
   for (const std::string& backend : args.backends) {
-    // Converged SQP solves ("sqp"), and for ocp_sqp also the real-time iteration ("rti").
+    // Converged SQP solves ("sqp"); for ocp_sqp also the real-time iteration, prepared
+    // ahead of its measurement ("rti") and whole after it ("rti-whole").
     std::vector<std::string> modes = {"sqp"};
-    if (backend == "ocp_sqp") modes.push_back("rti");
+    if (backend == "ocp_sqp") modes.insert(modes.end(), {"rti", "rti-whole"});
     for (const std::string& mode : modes) {
       for (const Case& c : cases) {
         mpc::SimulationOptions o;
@@ -374,10 +379,12 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         o.phase_duration = 0.25;
         o.horizon_phases = c.phases;
         o.segments = c.segments;
+        o.degree = c.degree;
         o.compute_delay = false;
         o.duration = seconds;
         o.backend = backend;
-        if (mode == "rti") o.use_real_time_iteration();
+        if (mode != "sqp") o.use_real_time_iteration();
+        o.prepare_ahead = mode == "rti";
         mpc::Mpc::Command forward;  // the demo's trot
         forward.forward = 0.5;
         mpc::SimulationOptions::CommandAt at;
@@ -387,19 +394,22 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         mpc::LeggedSimulation sim(host, o);
         const mpc::SimulationSummary s = sim.run(nullptr, nullptr);
         // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
-        const int vars = c.phases * c.segments * 3 * (24 + 24);
+        const int vars = c.phases * c.segments * c.degree * (24 + 24);
         const double per_solve = s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;
         const double ms_per_it = s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
-        std::printf("%-8s %-4s %-8.2f %-8d %5d %5s %6.3f %10.1f %8.1f %8.1f %8.1f %6.2f %9.4f %8d %6.3f\n",
-                    backend.c_str(), mode.c_str(), 0.25 * c.phases, c.segments, vars, s.fell ? "yes" : "no",
-                    s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95,
-                    s.mpc_solve_ms.max, per_solve, ms_per_it, s.wbc_solve_ms.median, s.mpc_failures,
+        const int kkt = s.mpc_inner_iterations > 0 ? s.mpc_inner_iterations : s.mpc_iterations;
+        const double ms_per_kkt = kkt > 0 ? 1e3 * s.mpc_backend_s / kkt : 0.0;
+        std::printf("%-8s %-9s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f %6.3f %9.4f %8d %6.3f\n",
+                    backend.c_str(), mode.c_str(), 0.25 * c.phases, c.segments, c.degree, vars, s.fell ? "yes" : "no",
+                    s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_solve_ms.max,
+                    s.mpc_prepare_ms.median, per_solve, ms_per_it, ms_per_kkt, s.wbc_solve_ms.median, s.mpc_failures,
                     s.real_time_factor);
         std::fflush(stdout);
         records.push_back({{"backend", backend},
                            {"mode", mode},
                            {"horizon_s", 0.25 * c.phases},
                            {"segments_per_phase", static_cast<long long>(c.segments)},
+                           {"degree", static_cast<long long>(c.degree)},
                            {"approx_variables", static_cast<long long>(vars)},
                            {"fell", std::string(s.fell ? "true" : "false")},
                            {"mean_forward_velocity", s.mean_forward_velocity},
@@ -408,6 +418,9 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
                            {"mpc_max_ms", s.mpc_solve_ms.max},
                            {"iterations_per_solve", per_solve},
                            {"ms_per_iteration", ms_per_it},
+                           {"ms_per_kkt_system", ms_per_kkt},
+                           {"mpc_prepare_median_ms", s.mpc_prepare_ms.median},
+                           {"mpc_prepared", static_cast<long long>(s.mpc_prepared)},
                            {"wbc_median_ms", s.wbc_solve_ms.median},
                            {"wbc_p95_ms", s.wbc_solve_ms.p95},
                            {"mpc_updates", static_cast<long long>(s.mpc_updates)},

@@ -418,7 +418,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
         ++sum.mpc_updates;
         last_mpc_ms = 1e3 * s.total_s;
         sum.mpc_iterations += s.solver.iterations;
-        sum.mpc_backend_s += s.solver.wall_time_s;
+        sum.mpc_inner_iterations += s.solver.inner_iterations;
+        sum.mpc_backend_s += s.solver.wall_time_s + s.solver.prepare_time_s;
         mpc_ms.push_back(last_mpc_ms);
         if (s.prepared) {
           ++sum.mpc_prepared;

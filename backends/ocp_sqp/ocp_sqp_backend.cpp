@@ -542,6 +542,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   void finish(Nlp& nlp, const galileo::TimedNlp& timed, const Sqp& sqp, const Setup& set,
               Clock::time_point start, double prepare_s, SolverSummary* sum, NlpSolution* solution) const {
     sum->iterations = sqp.iterations();
+    sum->inner_iterations = sqp.qp_iterations();
     std::ostringstream m;
     m << " (" << sqp.iterations() << " SQP iterations, " << sqp.qp_iterations() << " interior-point iterations, ";
     if (sqp.inexact_qps() > 0) m << sqp.inexact_qps() << " QPs inexact, ";
@@ -552,6 +553,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     m << ")";
     sum->message += m.str();
     sum->wall_time_s = seconds_since(start);
+    sum->prepare_time_s = prepare_s;
     sum->evaluation_time_s = timed.evaluation_seconds();
     sum->solver_time_s = std::max(0.0, sum->wall_time_s + prepare_s - sum->evaluation_time_s);
     const std::vector<double>& x = sqp.x();

@@ -75,11 +75,17 @@ struct GALILEO_API SolverSummary {
   std::string message;
   std::string backend;
   int iterations = 0;
+  /// Iterations of an inner solver, where there is one: ocp_sqp's interior-point iterations
+  /// over its QPs (each a Newton system, as each of Ipopt's iterations is). 0 otherwise.
+  int inner_iterations = 0;
   double objective = std::numeric_limits<double>::quiet_NaN();
   double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
   double wall_time_s = 0.0;
+  /// A feedback's preparation (NlpBackend::prepare), which wall_time_s leaves out.
+  double prepare_time_s = 0.0;
   double evaluation_time_s = 0.0;  ///< In our NLP evaluations (models, AD, assembly).
-  double solver_time_s = 0.0;      ///< The rest: the solver's own linear algebra and logic.
+  /// The rest of wall_time_s + prepare_time_s: the solver's own linear algebra and logic.
+  double solver_time_s = 0.0;
   int n_variables = 0;
   int n_constraints = 0;
 
