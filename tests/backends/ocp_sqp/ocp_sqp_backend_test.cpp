@@ -227,6 +227,8 @@ TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
   EXPECT_EQ(fb.summary.iterations, 1);
   EXPECT_TRUE(contains(fb.summary.message, "real-time iteration")) << fb.summary.message;
   EXPECT_TRUE(contains(fb.summary.message, "prepared in")) << fb.summary.message;
+  EXPECT_GT(fb.summary.prepare_time_s, 0.0);
+  EXPECT_GE(fb.summary.inner_iterations, 1) << "the QP's interior-point iterations";
   Problem moved = pf.problem;
   moved.fixed_states[i].value = {0.3};
   const SolveResult theirs = solve_problem(moved, *ipopt_, pf.solver);
