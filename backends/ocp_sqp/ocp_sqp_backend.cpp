@@ -178,6 +178,8 @@ class Sqp {
     blam_new_.resize(n_);
     x_try_.resize(n_);
     g_try_.resize(m_);
+    gl_new_.resize(m_);
+    gu_new_.resize(m_);
     lambda_.assign(m_, 0.0);
     bound_lambda_.assign(n_, 0.0);
     qr_.message.reserve(galileo::ocp::OcpIpm::kMessageCapacity);
@@ -232,15 +234,16 @@ class Sqp {
     if (!evaluate(&f, message) || !differentiate(message)) return SolverStatus::kEvaluationError;
     if (!report(f, violation(g_.data(), false), stationarity(), 0.0, message)) return SolverStatus::kInterrupted;
     prepared_f_ = f;
-    return linearize(cond, message);
+    const SolverStatus st = linearize(cond, message);
+    if (st == SolverStatus::kSuccess) ensure_ipm();  // the feedback then allocates nothing
+    return st;
   }
 
   /// Its second half, with the nlp's new variable bounds: the QP and the full step.
   SolverStatus feedback(galileo::ocp::StageCondenser& cond, std::string* message) {
     start_ = Clock::now();
-    std::vector<double> gl(m_), gu(m_);
-    nlp_.bounds(xl_.data(), xu_.data(), gl.data(), gu.data());
-    if (gl != gl_ || gu != gu_) {
+    nlp_.bounds(xl_.data(), xu_.data(), gl_new_.data(), gu_new_.data());
+    if (gl_new_ != gl_ || gu_new_ != gu_) {
       *message = "the constraint bounds changed between prepare and feedback (only variable bounds may)";
       return SolverStatus::kInvalidProblem;
     }
@@ -317,15 +320,20 @@ class Sqp {
     return SolverStatus::kSuccess;
   }
 
+  // The interior-point solver, sized by the first condensed QP.
+  void ensure_ipm() {
+    if (ipm_) return;
+    galileo::ocp::OcpIpm::Options io;
+    io.max_iterations = s_.qp_max_iterations;
+    const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
+    io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
+    ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
+    qs_.resize(qp_);
+  }
+
   // Solves the QP into dx_, lam_new_ and blam_new_; kSuccess, or the status of its failure.
   SolverStatus solve_qp(galileo::ocp::StageCondenser& cond, std::string* message) {
-    if (!ipm_) {
-      galileo::ocp::OcpIpm::Options io;
-      io.max_iterations = s_.qp_max_iterations;
-      const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
-      io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
-      ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
-    }
+    ensure_ipm();
     galileo::ocp::OcpIpm::Summary& qr = qr_;
     ipm_->solve(qp_, &qs_, &qr);
     qp_iterations_ += qr.iterations;
@@ -424,6 +432,7 @@ class Sqp {
   std::vector<double> xl_, xu_, gl_, gu_, x_, lambda_, bound_lambda_, residual_;
   std::vector<int> jr_, jc_;
   std::vector<double> grad_, g_, jac_, hess_, dx_, lam_new_, blam_new_, x_try_, g_try_;
+  std::vector<double> gl_new_, gu_new_;  // the feedback's constraint bounds, to compare
   galileo::ocp::OcpQp qp_;
   galileo::ocp::OcpQpSolution qs_;
   std::unique_ptr<galileo::ocp::OcpIpm> ipm_;

@@ -89,6 +89,10 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
   gl_.resize(m_);
   gu_.resize(m_);
   nlp.bounds(xl_.data(), xu_.data(), gl_.data(), gu_.data());
+  new_xl_.resize(n_);
+  new_xu_.resize(n_);
+  new_gl_.resize(m_);
+  new_gu_.resize(m_);
   const int N = static_cast<int>(structure.stages.size());
   if (N == 0) throw Error("the stage structure has no stages");
 
@@ -237,7 +241,8 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
 
 bool StageCondenser::rebind(const Nlp& nlp) {
   if (nlp.num_variables() != n_ || nlp.num_constraints() != m_) return false;
-  std::vector<double> xl(n_), xu(n_), gl(m_), gu(m_);
+  // Into buffers sized by the constructor, swapped in: nothing allocates.
+  std::vector<double>&xl = new_xl_, &xu = new_xu_, &gl = new_gl_, &gu = new_gu_;
   nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
   for (const Stage& st : st_) {
     for (int r : st.transition)

@@ -34,7 +34,7 @@ class StageCondenser {
   /// Takes the bounds of nlp, an NLP with the structure (stages, sparsity) this condenser
   /// was built for, which the caller checks. False if the new bounds change what the
   /// analysis depends on (a transition row no longer an equality, an interior variable that
-  /// gains or loses a bound): the condenser must then be built anew.
+  /// gains or loses a bound): the condenser must then be built anew. Allocates nothing.
   bool rebind(const Nlp& nlp);
 
   /// Builds *qp (sized by the first call) at x from the gradient, the constraint values g,
@@ -81,6 +81,7 @@ class StageCondenser {
 
   int n_ = 0, m_ = 0;
   std::vector<double> xl_, xu_, gl_, gu_;
+  std::vector<double> new_xl_, new_xu_, new_gl_, new_gu_;  // rebind()'s, swapped with the above
   std::vector<Stage> st_;
   std::vector<Entry> jac_, hess_;   // per triplet; stage -1: not used (a row of no stage)
   std::vector<int> jac_is_transition_;  // per Jacobian triplet: 1 if into J, 0 if into E

@@ -139,7 +139,11 @@ class UnguardedNlp final : public ForwardingNlp {
     Unguarded u;
     return ForwardingNlp::hessian(x, s, l, v);
   }
-  std::function<void()> before_hessian;
+  void bounds(double* xl, double* xu, double* gl, double* gu) const override {
+    if (before_bounds) before_bounds();
+    ForwardingNlp::bounds(xl, xu, gl, gu);
+  }
+  std::function<void()> before_hessian, before_bounds;
 };
 
 // Stage 2's second control enters nothing: its Riccati pivot is zero.
@@ -410,6 +414,47 @@ TEST(NoAllocation, InSqpIterationsAfterTheFirst) {
     EXPECT_GE(news.size(), 2u) << s.message;
     for (std::size_t i = 0; i < news.size(); ++i)
       EXPECT_EQ(news[i], 0) << "operator new in SQP iteration " << i + 1;
+  }
+}
+
+// The real-time iteration's feedback, from reading the new bounds to the step (the first
+// thing it does, and the iteration callback after it): no allocation, every time.
+TEST(NoAllocation, InAFeedbackOnItsPreparation) {
+  const std::shared_ptr<NlpBackend> backend = compiled_in_backend();
+  ASSERT_TRUE(backend);
+  for (const HessianStrategy h : {HessianStrategy::kExact, HessianStrategy::kGaussNewton}) {
+    SCOPED_TRACE(to_string(h));
+    PluginHost host;
+    ProblemFile pf = load_problem_file(::galileo::testing::SourcePath("examples/hypersensitive.yaml"), host);
+    LgrTranscription transcription(pf.problem);
+    std::unique_ptr<GaussNewtonNlp> gauss_newton;
+    if (h == HessianStrategy::kGaussNewton) gauss_newton = std::make_unique<GaussNewtonNlp>(transcription);
+    UnguardedNlp nlp(gauss_newton ? *gauss_newton : static_cast<Nlp&>(transcription));
+    SolverOptions o = pf.solver;
+    o.hessian = h;
+    std::unique_ptr<Forbidden> region;
+    long news = -1;
+    bool armed = false;
+    nlp.before_bounds = [&] {
+      if (armed) region = std::make_unique<Forbidden>("a feedback");
+      armed = false;
+    };
+    o.on_iteration = [&](const IterationInfo&) {
+      if (region) news = region->stop();
+      region.reset();
+      return true;
+    };
+    for (int cycle = 0; cycle < 2; ++cycle) {
+      std::string why;
+      ASSERT_TRUE(backend->prepare(nlp, o, &why)) << why;
+      armed = true;
+      news = -1;
+      NlpSolution sol;
+      const SolverSummary s = backend->feedback(nlp, o, &sol);
+      region.reset();
+      ASSERT_EQ(s.status, SolverStatus::kMaxIterations) << s.message;
+      EXPECT_EQ(news, 0) << "operator new in the feedback of cycle " << cycle;
+    }
   }
 }
 
