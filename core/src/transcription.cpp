@@ -219,6 +219,8 @@ struct LgrTranscription::Impl {
   void build_guess(PhaseData& pd);
   void guess_state(const PhaseData& pd, double s, double* vars) const;
   void fixed_node_values(const PhaseData& pd, const FixedState& f, std::vector<double>* out) const;
+  // The phase's state bounds on the variables of state node g, in its reference chart.
+  void state_bounds(const PhaseData& pd, int g, std::vector<double>* lo, std::vector<double>* hi) const;
   // Bounds (and the initial point) of f's node: its value where given. `lo` and `hi` hold the
   // node's bounds without it (the state bounds), which the value must respect.
   void fix_state(const FixedState& f, const std::vector<double>& lo, const std::vector<double>& hi);
@@ -506,14 +508,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
       const double tau = pd.seg.nodes[g - k * pd.d];
       const double s = pd.cum[k] + pd.frac[k] * tau;
       guess_state(pd, s, &x_init[pd.state_var[g]]);
-      for (int i = 0; i < pd.ndx; ++i) {
-        const int a = ph.manifold->euclidean_coordinate(i);
-        if (a < 0) continue;
-        const int var = pd.state_var[g] + (pd.ambient ? a : i);
-        const double shift = pd.ambient ? 0.0 : pd.x0[a];
-        if (!ph.state_lower.empty()) xl[var] = ph.state_lower[a] - shift;
-        if (!ph.state_upper.empty()) xu[var] = ph.state_upper[a] - shift;
-      }
+      state_bounds(pd, g, &xl, &xu);
     }
     for (int c = 0; c <= pd.N * pd.du; ++c) {
       if (pd.control_var[c] < 0) continue;
@@ -768,6 +763,19 @@ void LgrTranscription::Impl::build_guess(PhaseData& pd) {
     }
   }
   if (!g.u.empty()) pd.guess_u = g.u;
+}
+
+void LgrTranscription::Impl::state_bounds(const PhaseData& pd, int g, std::vector<double>* lo,
+                                          std::vector<double>* hi) const {
+  const Phase& ph = *pd.ph;
+  for (int i = 0; i < pd.ndx; ++i) {
+    const int a = ph.manifold->euclidean_coordinate(i);
+    if (a < 0) continue;
+    const int var = pd.state_var[g] + (pd.ambient ? a : i);
+    const double shift = pd.ambient ? 0.0 : pd.x0[a];
+    if (!ph.state_lower.empty()) (*lo)[var] = ph.state_lower[a] - shift;
+    if (!ph.state_upper.empty()) (*hi)[var] = ph.state_upper[a] - shift;
+  }
 }
 
 void LgrTranscription::Impl::fix_state(const FixedState& f, const std::vector<double>& lo,
@@ -1378,15 +1386,7 @@ void LgrTranscription::set_fixed_state(std::size_t index, const std::vector<doub
     lo[var] = -kInfinity;
     hi[var] = kInfinity;
   }
-  const Phase& ph = *pd.ph;
-  for (int i = 0; i < pd.ndx; ++i) {
-    const int a = ph.manifold->euclidean_coordinate(i);
-    if (a < 0) continue;
-    const int var = pd.state_var[g] + (pd.ambient ? a : i);
-    const double shift = pd.ambient ? 0.0 : pd.x0[a];
-    if (!ph.state_lower.empty()) lo[var] = ph.state_lower[a] - shift;
-    if (!ph.state_upper.empty()) hi[var] = ph.state_upper[a] - shift;
-  }
+  m.state_bounds(pd, g, &lo, &hi);
   m.fix_state(f, lo, hi);
   m.problem.fixed_states[index].value = value;
 }

@@ -295,13 +295,6 @@ std::string error_of(F&& f) {
   return "";
 }
 
-std::size_t start_state_index(const Problem& p) {
-  for (std::size_t i = 0; i < p.fixed_states.size(); ++i)
-    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart) return i;
-  ADD_FAILURE() << "no fixed start state";
-  return 0;
-}
-
 // An MPC's feedback: a new measured start changes the bounds of the first knot exactly as a
 // transcription of the changed problem would have them, in the same reference chart.
 TEST(Transcription, SetFixedStateGivesTheBoundsOfTheChangedProblem) {
@@ -309,7 +302,7 @@ TEST(Transcription, SetFixedStateGivesTheBoundsOfTheChangedProblem) {
   ProblemFile pf = testing::LoadProblem(lie_problem("exact"), host);
   // One chart for both: without a reference the guess at the start, so the start, sets it.
   pf.problem.phases[0].reference = {1, 0, 0, 0, 0.1, 0.2, 0.3};
-  const std::size_t i = start_state_index(pf.problem);
+  const std::size_t i = testing::StartStateIndex(pf.problem);
   const std::vector<double> value = {std::cos(0.3), 0, 0, std::sin(0.3), -0.2, 0.4, 0.1};
   Problem moved = pf.problem;
   moved.fixed_states[i].value = value;
@@ -349,7 +342,7 @@ TEST(Transcription, SetFixedStateGivesTheBoundsOfTheChangedProblem) {
   refused(changed, i, freed, "would change between free and fixed");
   const ProblemFile rich = testing::LoadProblem(kRichProblem, host);
   LgrTranscription bounded(rich.problem);
-  refused(bounded, start_state_index(rich.problem), {5.0, 0.0}, "violates the state bounds");
+  refused(bounded, testing::StartStateIndex(rich.problem), {5.0, 0.0}, "violates the state bounds");
 }
 
 struct ClockCost : RunningCostT<ClockCost> {

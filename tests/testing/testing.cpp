@@ -16,6 +16,13 @@ std::string Replaced(std::string text, const std::string& from, const std::strin
   return pos == std::string::npos ? text : text.replace(pos, from.size(), to);
 }
 
+std::size_t StartStateIndex(const Problem& p) {
+  for (std::size_t i = 0; i < p.fixed_states.size(); ++i)
+    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart) return i;
+  ADD_FAILURE() << "no fixed start state";
+  return 0;
+}
+
 const char* const kNanRampPhases = R"(
 phases:
   - name: ramp

@@ -52,6 +52,9 @@ extern const char* const kNanRampPhases;
 /// if `from` is not there.
 std::string Replaced(std::string text, const std::string& from, const std::string& to);
 
+/// The index in p.fixed_states of the first phase's start state; fails the test if none.
+std::size_t StartStateIndex(const Problem& p);
+
 /// Path of a file in the source tree (e.g. "examples/brachistochrone.yaml").
 std::string SourcePath(const std::string& relative);
 /// Path of the built galileo executable.

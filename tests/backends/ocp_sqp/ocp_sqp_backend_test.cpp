@@ -202,19 +202,12 @@ TEST_F(OcpSqpBackendTest, AFailedEvaluationIsAStatus) {
   EXPECT_EQ(sol.x.size(), std::size_t(nlp.num_variables()));
 }
 
-std::size_t start_state_index(const Problem& p) {
-  for (std::size_t i = 0; i < p.fixed_states.size(); ++i)
-    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart) return i;
-  ADD_FAILURE() << "no fixed start state";
-  return 0;
-}
-
 // On a linear-quadratic problem one full step is the QP's solution: prepared at one start and
 // fed back another, it is the optimum (Ipopt's) of the problem from the other start. The
 // feedback therefore reads the new bounds, and only it depends on them.
 TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
   ProblemFile pf = example("lqr_fixed_end");
-  const std::size_t i = start_state_index(pf.problem);
+  const std::size_t i = testing::StartStateIndex(pf.problem);
   ASSERT_EQ(pf.problem.fixed_states[i].value, std::vector<double>{1.0});
   pf.problem.phases[0].reference = {1.0};  // the chart of both problems
   SolverOptions o = pf.solver;
