@@ -19,6 +19,10 @@
 //                       MPC cycle from the shifted previous solution, its initial value fixed
 //                       by the bounds (initial-value embedding)
 //
+// prepare() and feedback() split one full-step iteration around the new variable bounds
+// (NlpBackend); the feedback rewrites only the condensed QP's bounds (StageCondenser::
+// update_bounds) and allocates nothing until its step is taken.
+//
 // Convergence: the NLP's constraint violation below constraint_tolerance and its
 // stationarity |grad f + J^T lambda + bound multipliers|_inf below tolerance, scaled like
 // Ipopt's by max(1, mean |multiplier| / 100).
@@ -470,11 +474,11 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     prepared_.reset();
     auto p = std::make_unique<Prepared>();
     p->nlp = &nlp;
-    p->options = options;  // feedback's options may be another object
+    p->options = options;
     p->start = Clock::now();
     p->summary = begin(nlp, p->options, &p->set);
     if (p->summary.status == SolverStatus::kInvalidProblem) {
-      *why_not = p->summary.message;
+      if (why_not != nullptr) *why_not = p->summary.message;
       return false;
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
@@ -485,6 +489,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     return true;
   }
 
+  // The preparation's options hold for its feedback (a copy: the caller's may be gone).
   SolverSummary feedback(Nlp& nlp, const SolverOptions&, NlpSolution* solution) override {
     const Clock::time_point start = Clock::now();
     std::unique_ptr<Prepared> p = std::move(prepared_);
