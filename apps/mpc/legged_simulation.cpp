@@ -352,6 +352,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   Mpc::Plan active;            // the plan in use
   Mpc::Plan pending;           // a newer one, waiting out its compute delay
   double pending_from = 0.0, busy_until = 0.0;
+  double last_prepare_s = 0.0;  // wall time of the last preparation
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
   std::vector<double> x, u;
   std::vector<bool> stance;
@@ -405,14 +406,20 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       const Mpc::Summary s = options_.prepare_ahead ? mpc_->feedback(t, measure(), command)
                                                     : mpc_->update(t, measure(), command);
       double busy_s = s.skipped ? 0.0 : s.total_s;
+      double t_next = t;  // the tick prepared for, if any
       if (options_.prepare_ahead) {
-        // The next tick's update, prepared once this one's plan is out; the heading it starts
-        // from is the command's there.
+        // The update of the first tick the MPC will be free at (with the compute delay, after
+        // this feedback and a preparation as long as the last), prepared once this one's plan
+        // is out; the heading it starts from is the command's there.
+        const double period = mpc_every * dt;
+        const double ticks = options_.compute_delay ? std::ceil((busy_s + last_prepare_s) / period - 1e-9) : 1.0;
+        t_next = t + std::max(1.0, ticks) * period;
         Mpc::Command next = command;
-        next.heading += command.yaw_rate * mpc_every * dt;
+        next.heading += command.yaw_rate * (t_next - t);
         const auto p0 = Clock::now();
-        mpc_->prepare(t + mpc_every * dt, next);
-        busy_s += seconds_since(p0);
+        mpc_->prepare(t_next, next);
+        last_prepare_s = seconds_since(p0);
+        busy_s += last_prepare_s;
       }
       if (!s.skipped) {
         ++sum.mpc_updates;
@@ -426,7 +433,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
           prepare_ms.push_back(1e3 * s.prepare_s);
         }
       }
-      if (options_.compute_delay) busy_until = t + busy_s;
+      // A preparation for a later tick than the first free one waits for it.
+      if (options_.compute_delay) busy_until = std::max(t + busy_s, t_next - 0.5 * dt);
       if (s.used) {
         if (!active.valid || !options_.compute_delay) {
           active = mpc_->plan();

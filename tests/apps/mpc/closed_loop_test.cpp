@@ -116,6 +116,26 @@ TEST(Go1ClosedLoop, TrotsForwardWithOneQpPerCycle) {
   EXPECT_GT(r.summary.min_base_height, 0.25);
 }
 
+// With the compute delay at 200 Hz: each update is prepared for the tick its MPC will be free
+// at, so that the preparations are used (at one tick ahead they were wasted whenever a
+// feedback and a preparation took longer than the 5 ms period, here nearly always).
+TEST(Go1ClosedLoop, PreparesEachUpdateForTheTickItWillBeFreeAt) {
+  PluginHost host;
+  SimulationOptions o = go1(kTrot, 1.5);
+  o.use_real_time_iteration();
+  o.compute_delay = true;
+  o.mpc_rate = 200;
+  SimulationOptions::CommandAt at;
+  at.command.forward = 0.5;
+  o.commands.push_back(at);
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  print("prepared at 200 Hz", s);
+  EXPECT_FALSE(s.fell);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_GT(s.mpc_prepared, 0.9 * s.mpc_updates) << s.mpc_prepared << " of " << s.mpc_updates;
+}
+
 TEST(Go1ClosedLoop, TurnsInPlaceAtTheCommandedYawRate) {
   Mpc::Command turn;
   turn.yaw_rate = 0.5;
