@@ -15,7 +15,9 @@ mpc:
   # preparation before it, against 6-7 ms after 4-5 ms at degree 3, trotting at 0.48 m/s
   # instead of 0.50.
   degree: 2
-  rate: 50
+  # 100 Hz: a prepared feedback (3.5 ms) and the next preparation (2.8 ms) fit in its 10 ms;
+  # at 50 Hz it trotted at 0.48 m/s, here 0.49.
+  rate: 100
   backend: ocp_sqp
   # The real-time iteration: one full-step QP per cycle from the shifted previous plan. Full
   # SQP solves (4-5 iterations, 20-30 after a phase switch) came out up to 0.3 s late with
