@@ -453,9 +453,20 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
       "\"status\": \"completed\"", "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
       "\"wbc_solve_ms\": {\"median\"", "\"mpc_failures\": 0", "\"real_time_factor\"", "\"terrain\": null",
       "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\"", "\"backend\": \"ocp_sqp\"",
-      "\"mpc_iterations\": "};
+      "\"mpc_iterations\": ", "\"mpc_prepare_ms\": {\"median\": "};
   for (const std::string& key : keys)
     EXPECT_TRUE(contains(json, key)) << key << " in " << json;
+  // The first update is whole, most later ones prepared (the stand's real-time iteration,
+  // mpc.prepare_ahead by default; with the compute delay, ticks while busy are skipped).
+  const auto count = [&json](const std::string& key) {
+    const std::size_t at = json.find("\"" + key + "\": ");
+    EXPECT_NE(at, std::string::npos) << key << " in " << json;
+    return at == std::string::npos ? -1 : std::stoi(json.substr(at + key.size() + 4));
+  };
+  const int prepared = count("mpc_prepared"), updates = count("mpc_updates");
+  EXPECT_GE(prepared, 5) << json;
+  EXPECT_LT(prepared, updates) << json;
+  EXPECT_FALSE(contains(json, "\"mpc_prepare_ms\": {\"median\": null")) << json;
   std::ifstream log(fs::path(out) / "log.csv");
   std::string header, line;
   std::getline(log, header);
