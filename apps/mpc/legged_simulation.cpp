@@ -353,6 +353,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   Mpc::Plan pending;           // a newer one, waiting out its compute delay
   double pending_from = 0.0, busy_until = 0.0;
   double last_prepare_s = 0.0;  // wall time of the last preparation
+  double prepared_for = -1.0;   // the tick a preparation waits for (with the compute delay)
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
   std::vector<double> x, u;
   std::vector<bool> stance;
@@ -401,25 +402,30 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
 
     mj_step1(m_, d_);
     // With compute delay the MPC is busy until its plan is out, as on a robot: it starts its
-    // next update at the first scheduled tick after that.
-    if (i % mpc_every == 0 && t >= busy_until) {
+    // next update at the first scheduled tick after that. A prepared update is measured at
+    // the tick it was prepared for, and its feedback starts once the preparation is done.
+    const bool tick = i % mpc_every == 0;
+    const bool awaited = prepared_for >= 0.0;
+    if (tick && (awaited ? std::fabs(t - prepared_for) < 0.5 * dt : t >= busy_until)) {
+      const double begin = options_.compute_delay ? std::max(t, busy_until) : t;
+      prepared_for = -1.0;
       const Mpc::Summary s = options_.prepare_ahead ? mpc_->feedback(t, measure(), command)
                                                     : mpc_->update(t, measure(), command);
-      double busy_s = s.skipped ? 0.0 : s.total_s;
-      double t_next = t;  // the tick prepared for, if any
+      const double plan_out = begin + (s.skipped ? 0.0 : s.total_s);
+      busy_until = plan_out;
       if (options_.prepare_ahead) {
-        // The update of the first tick the MPC will be free at (with the compute delay, after
-        // this feedback and a preparation as long as the last), prepared once this one's plan
-        // is out; the heading it starts from is the command's there.
+        // The update of the first tick after this plan and a preparation as long as the last,
+        // prepared once this plan is out; the heading it starts from is the command's there.
         const double period = mpc_every * dt;
-        const double ticks = options_.compute_delay ? std::ceil((busy_s + last_prepare_s) / period - 1e-9) : 1.0;
-        t_next = t + std::max(1.0, ticks) * period;
+        const double ticks = options_.compute_delay ? std::ceil((plan_out + last_prepare_s - t) / period - 1e-9) : 1.0;
+        const double t_next = t + std::max(1.0, ticks) * period;
         Mpc::Command next = command;
         next.heading += command.yaw_rate * (t_next - t);
         const auto p0 = Clock::now();
-        mpc_->prepare(t_next, next);
+        const bool prepared = mpc_->prepare(t_next, next);
         last_prepare_s = seconds_since(p0);
-        busy_s += last_prepare_s;
+        busy_until += last_prepare_s;
+        if (prepared && options_.compute_delay) prepared_for = t_next;
       }
       if (!s.skipped) {
         ++sum.mpc_updates;
@@ -433,14 +439,13 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
           prepare_ms.push_back(1e3 * s.prepare_s);
         }
       }
-      // A preparation for a later tick than the first free one waits for it.
-      if (options_.compute_delay) busy_until = std::max(t + busy_s, t_next - 0.5 * dt);
+      if (!options_.compute_delay) busy_until = t;
       if (s.used) {
         if (!active.valid || !options_.compute_delay) {
           active = mpc_->plan();
         } else {
           pending = mpc_->plan();
-          pending_from = t + 1e-3 * last_mpc_ms;
+          pending_from = plan_out;
         }
       }
     }
