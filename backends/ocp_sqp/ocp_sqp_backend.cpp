@@ -225,7 +225,7 @@ class Sqp {
       }
       if (const SolverStatus st = linearize(cond, message); st != SolverStatus::kSuccess) return st;
       if (const SolverStatus st = solve_qp(cond, message); st != SolverStatus::kSuccess) return st;
-      alpha = step(f);
+      alpha = step(f, s_.line_search);
     }
   }
 
@@ -251,15 +251,12 @@ class Sqp {
       *message = "the constraint bounds changed between prepare and feedback (only variable bounds may)";
       return SolverStatus::kInvalidProblem;
     }
-    if (!cond.rebind(nlp_) || !cond.update_bounds(x_.data(), &qp_)) {
+    if (!cond.rebind(xl_.data(), xu_.data(), gl_new_.data(), gu_new_.data()) || !cond.update_bounds(x_.data(), &qp_)) {
       *message = "the variable bounds changed kind between prepare and feedback (a bound gained or lost)";
       return SolverStatus::kInvalidProblem;
     }
     if (const SolverStatus st = solve_qp(cond, message); st != SolverStatus::kSuccess) return st;
-    const bool line_search = s_.line_search;
-    s_.line_search = false;  // the real-time iteration's full step
-    const double alpha = step(prepared_f_);
-    s_.line_search = line_search;
+    const double alpha = step(prepared_f_, false);  // the real-time iteration's full step
     iterations_ = 1;
     double f = 0.0;
     if (!evaluate(&f, message)) return SolverStatus::kEvaluationError;
@@ -270,6 +267,11 @@ class Sqp {
   }
 
   const std::vector<double>& x() const { return x_; }
+  /// The objective and the largest violation at x() (x stays within its bounds), if the
+  /// last evaluation was there.
+  bool evaluated() const { return evaluated_; }
+  double objective() const { return f_; }
+  double max_violation() const { return violation(g_.data(), false); }
   const std::vector<double>& lambda() const { return lambda_; }
   const std::vector<double>& bound_lambda() const { return bound_lambda_; }
   int iterations() const { return iterations_; }
@@ -290,7 +292,11 @@ class Sqp {
   }
 
   bool evaluate(double* f, std::string* message) {
-    if (nlp_.objective(x_.data(), f) && nlp_.constraints(x_.data(), g_.data())) return true;
+    evaluated_ = nlp_.objective(x_.data(), f) && nlp_.constraints(x_.data(), g_.data());
+    if (evaluated_) {
+      f_ = *f;
+      return true;
+    }
     *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
     return false;
   }
@@ -376,7 +382,7 @@ class Sqp {
 
   // Moves x_ along dx_ from the iterate of objective f, g_: the l1 merit function's Armijo
   // step, or the full step without a line search. Returns the step length.
-  double step(double f) {
+  double step(double f, bool line_search) {
     // l1 merit: phi = f + penalty |violation|_1, penalty above the largest multiplier.
     double lam_max = 0.0;
     for (double l : lam_new_) lam_max = std::max(lam_max, std::fabs(l));
@@ -388,7 +394,7 @@ class Sqp {
     double alpha = 1.0;
     for (;;) {
       for (int i = 0; i < n_; ++i) x_try_[i] = std::min(std::max(x_[i] + alpha * dx_[i], xl_[i]), xu_[i]);
-      if (!s_.line_search) break;  // the full step, even where the merit function rises
+      if (!line_search) break;  // the full step, even where the merit function rises
       double f_try = 0.0;
       const bool ok = nlp_.objective(x_try_.data(), &f_try) && nlp_.constraints(x_try_.data(), g_try_.data());
       if (ok && f_try + penalty_ * violation(g_try_.data(), true) <= phi + s_.armijo * alpha * std::min(slope, 0.0))
@@ -397,6 +403,7 @@ class Sqp {
       alpha *= 0.5;
     }
     x_.swap(x_try_);
+    evaluated_ = false;
     for (int j = 0; j < m_; ++j) lambda_[j] += alpha * (lam_new_[j] - lambda_[j]);
     for (int i = 0; i < n_; ++i) bound_lambda_[i] += alpha * (blam_new_[i] - bound_lambda_[i]);
     return alpha;
@@ -444,7 +451,8 @@ class Sqp {
   galileo::ocp::OcpIpm::Summary qr_;
   Convexifier convexify_;
   Clock::time_point start_;
-  double penalty_ = 1.0, prepared_f_ = 0.0;
+  double penalty_ = 1.0, prepared_f_ = 0.0, f_ = 0.0;
+  bool evaluated_ = false;  // f_ and g_ are at x_
   int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0;
 };
 
@@ -571,7 +579,10 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     sum->evaluation_time_s = timed.evaluation_seconds();
     sum->solver_time_s = std::max(0.0, sum->wall_time_s + prepare_s - sum->evaluation_time_s);
     const std::vector<double>& x = sqp.x();
-    if (!x.empty()) {
+    if (sqp.evaluated()) {  // the last iterate's own evaluation: not twice
+      sum->objective = sqp.objective();
+      sum->max_constraint_violation = sqp.max_violation();
+    } else if (!x.empty()) {
       double f = std::nan("");
       if (nlp.objective(x.data(), &f)) sum->objective = f;
       sum->max_constraint_violation = galileo::max_constraint_violation(nlp, x.data());

@@ -241,9 +241,22 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
 
 bool StageCondenser::rebind(const Nlp& nlp) {
   if (nlp.num_variables() != n_ || nlp.num_constraints() != m_) return false;
-  // Into buffers sized by the constructor, swapped in: nothing allocates.
+  nlp.bounds(new_xl_.data(), new_xu_.data(), new_gl_.data(), new_gu_.data());
+  return take_bounds();
+}
+
+bool StageCondenser::rebind(const double* x_lower, const double* x_upper, const double* g_lower,
+                            const double* g_upper) {
+  std::copy(x_lower, x_lower + n_, new_xl_.begin());
+  std::copy(x_upper, x_upper + n_, new_xu_.begin());
+  std::copy(g_lower, g_lower + m_, new_gl_.begin());
+  std::copy(g_upper, g_upper + m_, new_gu_.begin());
+  return take_bounds();
+}
+
+bool StageCondenser::take_bounds() {
+  // From buffers sized by the constructor, swapped in: nothing allocates.
   std::vector<double>&xl = new_xl_, &xu = new_xu_, &gl = new_gl_, &gu = new_gu_;
-  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
   for (const Stage& st : st_) {
     for (int r : st.transition)
       if (gl[r] != gu[r]) return false;

@@ -36,6 +36,8 @@ class StageCondenser {
   /// analysis depends on (a transition row no longer an equality, an interior variable that
   /// gains or loses a bound): the condenser must then be built anew. Allocates nothing.
   bool rebind(const Nlp& nlp);
+  /// The same from bounds already read (n and m entries).
+  bool rebind(const double* x_lower, const double* x_upper, const double* g_lower, const double* g_upper);
 
   /// Builds *qp (sized by the first call) at x from the gradient, the constraint values g,
   /// and the Jacobian and Hessian values in nlp's triplet order. False (and *error) if a
@@ -78,6 +80,8 @@ class StageCondenser {
 
   // Eigen's PartialPivLU::rcond() of st.lu (which allocates) in st's buffers.
   static double rcond(Stage& st, double norm_1);
+  // rebind()'s check and swap of the bounds in new_xl_ ... new_gu_.
+  bool take_bounds();
 
   int n_ = 0, m_ = 0;
   std::vector<double> xl_, xu_, gl_, gu_;

@@ -30,6 +30,11 @@ Transcribed transcribe(const Problem& problem, const SolverOptions& options, con
   return t;
 }
 
+// What the backend solves in a workspace: its Gauss-Newton wrapper, or the transcription.
+Nlp& backend_nlp(SolveWorkspace& ws) {
+  return ws.gauss_newton ? static_cast<Nlp&>(*ws.gauss_newton) : *ws.transcription;
+}
+
 // The old Gauss-Newton structure refers to the old transcription: it goes first.
 void keep(Transcribed* t, SolveWorkspace* ws) {
   ws->gauss_newton = std::move(t->gn);
@@ -69,8 +74,7 @@ bool prepare_problem(const Problem& problem, NlpBackend& backend, const SolverOp
   Transcribed t = transcribe(problem, options, *workspace);
   workspace->prepared = false;
   keep(&t, workspace);
-  Nlp& nlp = workspace->gauss_newton ? static_cast<Nlp&>(*workspace->gauss_newton) : *workspace->transcription;
-  workspace->prepared = backend.prepare(nlp, options, why_not);
+  workspace->prepared = backend.prepare(backend_nlp(*workspace), options, why_not);
   return workspace->prepared;
 }
 
@@ -84,10 +88,8 @@ SolveResult feedback_problem(NlpBackend& backend, const SolverOptions& options, 
     return r;
   }
   workspace->prepared = false;
-  LgrTranscription& lgr = *workspace->transcription;
-  Nlp& nlp = workspace->gauss_newton ? static_cast<Nlp&>(*workspace->gauss_newton) : lgr;
-  r.summary = backend.feedback(nlp, options, &r.solution);
-  sample(lgr, dense_samples, &r);
+  r.summary = backend.feedback(backend_nlp(*workspace), options, &r.solution);
+  sample(*workspace->transcription, dense_samples, &r);
   return r;
 }
 

@@ -219,11 +219,15 @@ struct LgrTranscription::Impl {
   void build_guess(PhaseData& pd);
   void guess_state(const PhaseData& pd, double s, double* vars) const;
   void fixed_node_values(const PhaseData& pd, const FixedState& f, std::vector<double>* out) const;
-  // The phase's state bounds on the variables of state node g, in its reference chart.
-  void state_bounds(const PhaseData& pd, int g, std::vector<double>* lo, std::vector<double>* hi) const;
+  // The phase's state bounds on the nv variables of a state node (any: they are the same),
+  // in its reference chart; entries without a bound are left as they are.
+  void state_bounds(const PhaseData& pd, double* lo, double* hi) const;
+  // The first variable of f's node.
+  int node_variable(const FixedState& f) const;
   // Bounds (and the initial point) of f's node: its value where given. `lo` and `hi` hold the
-  // node's bounds without it (the state bounds), which the value must respect.
-  void fix_state(const FixedState& f, const std::vector<double>& lo, const std::vector<double>& hi);
+  // node's nv bounds without it (the state bounds), which the value must respect; they may
+  // be the node's own entries of xl and xu, each read before it is written.
+  void fix_state(const FixedState& f, const double* lo, const double* hi);
   void guess_control(const PhaseData& pd, double s, double* u) const;
   void segment_controls(const PhaseData& pd, const double* x, int k, MatrixXd* U) const;
   PhaseTrajectory sample(int p, const double* x, bool dense, int samples) const;
@@ -508,7 +512,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
       const double tau = pd.seg.nodes[g - k * pd.d];
       const double s = pd.cum[k] + pd.frac[k] * tau;
       guess_state(pd, s, &x_init[pd.state_var[g]]);
-      state_bounds(pd, g, &xl, &xu);
+      state_bounds(pd, &xl[pd.state_var[g]], &xu[pd.state_var[g]]);
     }
     for (int c = 0; c <= pd.N * pd.du; ++c) {
       if (pd.control_var[c] < 0) continue;
@@ -528,7 +532,10 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   }
 
   // Fixed states become bounds on the variables of their node.
-  for (const FixedState& f : problem.fixed_states) fix_state(f, xl, xu);
+  for (const FixedState& f : problem.fixed_states) {
+    const int v0 = node_variable(f);
+    fix_state(f, &xl[v0], &xu[v0]);
+  }
   for (int i = 0; i < n; ++i) x_init[i] = std::min(std::max(x_init[i], xl[i]), xu[i]);
 
   // Blocks and constraint rows, in time order.
@@ -765,29 +772,32 @@ void LgrTranscription::Impl::build_guess(PhaseData& pd) {
   if (!g.u.empty()) pd.guess_u = g.u;
 }
 
-void LgrTranscription::Impl::state_bounds(const PhaseData& pd, int g, std::vector<double>* lo,
-                                          std::vector<double>* hi) const {
+void LgrTranscription::Impl::state_bounds(const PhaseData& pd, double* lo, double* hi) const {
   const Phase& ph = *pd.ph;
   for (int i = 0; i < pd.ndx; ++i) {
     const int a = ph.manifold->euclidean_coordinate(i);
     if (a < 0) continue;
-    const int var = pd.state_var[g] + (pd.ambient ? a : i);
+    const int v = pd.ambient ? a : i;
     const double shift = pd.ambient ? 0.0 : pd.x0[a];
-    if (!ph.state_lower.empty()) (*lo)[var] = ph.state_lower[a] - shift;
-    if (!ph.state_upper.empty()) (*hi)[var] = ph.state_upper[a] - shift;
+    if (!ph.state_lower.empty()) lo[v] = ph.state_lower[a] - shift;
+    if (!ph.state_upper.empty()) hi[v] = ph.state_upper[a] - shift;
   }
 }
 
-void LgrTranscription::Impl::fix_state(const FixedState& f, const std::vector<double>& lo,
-                                       const std::vector<double>& hi) {
+int LgrTranscription::Impl::node_variable(const FixedState& f) const {
   const PhaseData& pd = P[f.point.phase];
-  const int g = f.point.side == EventSide::kStart ? 0 : pd.N * pd.d;
+  return pd.state_var[f.point.side == EventSide::kStart ? 0 : pd.N * pd.d];
+}
+
+void LgrTranscription::Impl::fix_state(const FixedState& f, const double* lo, const double* hi) {
+  const PhaseData& pd = P[f.point.phase];
+  const int v0 = node_variable(f);
   std::vector<double> fixed;  // per variable of the node; NaN = free
   fixed_node_values(pd, f, &fixed);
   for (int i = 0; i < pd.nv; ++i) {
     if (std::isnan(fixed[i])) continue;
-    const int var = pd.state_var[g] + i;
-    if (fixed[i] < lo[var] - 1e-12 || fixed[i] > hi[var] + 1e-12)
+    const int var = v0 + i;
+    if (fixed[i] < lo[i] - 1e-12 || fixed[i] > hi[i] + 1e-12)
       throw Error("fixed state '" + f.name + "' violates the state bounds of " + pd.label +
                   " (variable " + std::to_string(i) + ")");
     xl[var] = xu[var] = x_init[var] = fixed[i];
@@ -1379,15 +1389,9 @@ void LgrTranscription::set_fixed_state(std::size_t index, const std::vector<doub
   f.value = value;
   // The node's bounds without the fixed state: the state bounds in the reference chart.
   const PhaseData& pd = m.P[f.point.phase];
-  const int g = f.point.side == EventSide::kStart ? 0 : pd.N * pd.d;
-  std::vector<double> lo = m.xl, hi = m.xu;
-  for (int i = 0; i < pd.nv; ++i) {
-    const int var = pd.state_var[g] + i;
-    lo[var] = -kInfinity;
-    hi[var] = kInfinity;
-  }
-  m.state_bounds(pd, g, &lo, &hi);
-  m.fix_state(f, lo, hi);
+  std::vector<double> lo(pd.nv, -kInfinity), hi(pd.nv, kInfinity);
+  m.state_bounds(pd, lo.data(), hi.data());
+  m.fix_state(f, lo.data(), hi.data());
   m.problem.fixed_states[index].value = value;
 }
 

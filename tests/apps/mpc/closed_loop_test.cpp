@@ -33,6 +33,19 @@ SimulationOptions go1(std::vector<std::vector<std::string>> gait, double duratio
 
 const std::vector<std::vector<std::string>> kTrot = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
 
+// One command, held from the start.
+void command_from_start(SimulationOptions* o, const Mpc::Command& command) {
+  SimulationOptions::CommandAt at;
+  at.command = command;
+  o->commands.push_back(at);
+}
+
+Mpc::Command forward_at(double velocity) {
+  Mpc::Command c;
+  c.forward = velocity;
+  return c;
+}
+
 void print(const char* name, const SimulationSummary& s) {
   std::printf("%s: lowest base %.3f m, tilt %.3f rad, lifts %.3f %.3f %.3f %.3f m, MPC median %.0f ms, "
               "%d failures, WBC median %.3f ms\n",
@@ -75,9 +88,7 @@ Commanded trot_with(const Mpc::Command& command, const char* name, bool real_tim
   PluginHost host;
   SimulationOptions o = go1(kTrot, 3.0);
   if (real_time_iteration) o.use_real_time_iteration();
-  SimulationOptions::CommandAt at;
-  at.command = command;
-  o.commands.push_back(at);
+  command_from_start(&o, command);
   LeggedSimulation sim(host, o);
   Commanded r{sim.run(nullptr, nullptr)};
   print(name, r.summary);
@@ -125,9 +136,7 @@ TEST(Go1ClosedLoop, PreparesEachUpdateForTheTickItWillBeFreeAt) {
   o.use_real_time_iteration();
   o.compute_delay = true;
   o.mpc_rate = 200;
-  SimulationOptions::CommandAt at;
-  at.command.forward = 0.5;
-  o.commands.push_back(at);
+  command_from_start(&o, forward_at(0.5));
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
   print("prepared at 200 Hz", s);
@@ -250,9 +259,7 @@ TEST(Go1ClosedLoop, KeepsTrottingThroughFailedLateAndNonFiniteSolves) {
   SimulationOptions o = go1(kTrot, 3.0);
   auto faulty = std::make_shared<FaultyBackend>(host.make_backend("ocp_sqp", Config::map()), 4);
   o.backend_instance = faulty;
-  SimulationOptions::CommandAt at;
-  at.command.forward = 0.5;
-  o.commands.push_back(at);
+  command_from_start(&o, forward_at(0.5));
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
   print("faults", s);
@@ -265,18 +272,14 @@ TEST(Go1ClosedLoop, KeepsTrottingThroughFailedLateAndNonFiniteSolves) {
   // A time-out returns the warm start, which is used where its violation is small enough.
   EXPECT_GE(s.mpc_failures, faulty->failed_ + faulty->non_finite_);
   EXPECT_LE(s.mpc_failures, faulty->failed_ + faulty->timed_out_ + faulty->non_finite_);
-  EXPECT_GE(s.mean_forward_velocity, 0.8 * at.command.forward);
+  EXPECT_GE(s.mean_forward_velocity, 0.8 * o.commands[0].command.forward);
 }
 
 TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 4.0);
   o.steps.at = {{0.45, 0.08}, {0.85, 0.16}};
-  Mpc::Command forward;
-  forward.forward = 0.4;
-  SimulationOptions::CommandAt at;
-  at.command = forward;
-  o.commands.push_back(at);
+  command_from_start(&o, forward_at(0.4));
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
   print("steps", s);
