@@ -68,6 +68,7 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
          ",\n  \"model\": " + quoted(o.model) + ",\n  \"terrain\": " + terrain_json(o.steps) +
          ",\n  \"backend\": " + quoted(o.backend) +
          ",\n  \"mpc_iterations\": " + std::to_string(s.mpc_iterations) +
+         ",\n  \"mpc_inner_iterations\": " + std::to_string(s.mpc_inner_iterations) +
          ",\n  \"status\": " + quoted(run_status(s)) +
          ",\n  \"fell\": " + (s.fell ? "true" : "false") +
          ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +

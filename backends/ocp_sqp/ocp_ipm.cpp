@@ -115,6 +115,17 @@ void OcpIpm::add_rows_term(const OcpQpStage& q, Stage& s, Eigen::MatrixXd* Hbar)
   }
 }
 
+bool OcpIpm::take_multipliers(const OcpQp& qp, const OcpQpSolution& z) {
+  if (!z.fits(qp)) return false;
+  for (std::size_t k = 0; k < qp.stages.size(); ++k) {
+    Stage& s = st_[k];
+    s.w.head(s.nu) = z.lam_u[k];
+    s.w.segment(s.nu, s.nx) = z.lam_x[k];
+    s.w.tail(s.ng) = z.lam_g[k];
+  }
+  return true;
+}
+
 double OcpIpm::objective_of(const OcpQp& qp, const OcpQpSolution& z) {
   double f = 0.0;
   for (std::size_t k = 0; k < qp.stages.size(); ++k) {
@@ -303,7 +314,7 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
   sum.iterations = 0;
   sum.objective = sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.mu = 0.0;
   sum.max_multiplier = 0.0;
-  sum.regularized = false;
+  sum.regularized = sum.cold_restart = false;
   sum.message.clear();
   if (std::string e = qp.check(); !e.empty()) {
     sum.message = "invalid QP: " + e;
@@ -322,9 +333,37 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
       return;
     }
   }
-  z->resize(qp);
+  const bool warm = options_.warm_start && take_multipliers(qp, *z);
+  iterate(qp, z, &sum, warm);
+  if (warm && sum.status != Status::kSolved) {
+    // A warm start is a guess: from a poor one the multipliers can grow as they do on an
+    // infeasible QP. Only a cold start's verdict is reported.
+    const int warm_iterations = sum.iterations;
+    iterate(qp, z, &sum, false);
+    sum.iterations += warm_iterations;
+    sum.cold_restart = true;
+  }
+}
 
-  // Cold start: z = 0, pi = 0, slacks at least initial_slack, lambda = mu0 / t.
+void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm) {
+  Summary& sum = *out;
+  const int N = qp.horizon();
+  sum.status = Status::kInvalid;
+  sum.iterations = 0;
+  sum.objective = sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.mu = 0.0;
+  sum.max_multiplier = 0.0;
+  sum.regularized = false;
+  sum.message.clear();
+  if (warm) {
+    for (int k = 0; k <= N; ++k)
+      for (auto* v : {&z->u[k], &z->x[k], &z->pi[k], &z->lam_u[k], &z->lam_x[k], &z->lam_g[k]}) v->setZero();
+  } else {
+    z->resize(qp);
+  }
+
+  // z = 0, pi = 0. Cold: slacks at least initial_slack, lambda = mu0 / t. Warm: the given
+  // multipliers, each pair (t, lambda) centred at warm_start_mu (Options::warm_start).
+  const double mu_w = options_.warm_start_mu, lambda_floor = std::sqrt(mu_w);
   n_ineq_ = 0;
   for (int k = 0; k <= N; ++k) {
     const OcpQpStage& q = qp.stages[k];
@@ -347,6 +386,15 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
     sort_rows(q, &s);
     row_values(q, z->u[k], z->x[k], &s.v);
     for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
+      if (warm) {
+        const double l0 = std::max(-s.w[i], 0.0), u0 = std::max(s.w[i], 0.0);
+        s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], mu_w / std::max(l0, lambda_floor)) : 1.0;
+        s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], mu_w / std::max(u0, lambda_floor)) : 1.0;
+        s.ll[i] = s.ml[i] * std::max(l0, mu_w / s.tl[i]);
+        s.lu[i] = s.mu[i] * std::max(u0, mu_w / s.tu[i]);
+        s.y[i] = s.me[i] * s.w[i];
+        continue;
+      }
       s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], options_.initial_slack) : 1.0;
       s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], options_.initial_slack) : 1.0;
       s.ll[i] = s.ml[i] * options_.initial_mu / s.tl[i];

@@ -6,7 +6,8 @@
 // JOTA 99(3), 1998; Frison & Diehl, HPIPM, IFAC 2020]. Every bound and general row is a pair of one-sided rows with slacks t
 // and multipliers lambda >= 0; sides at +-infinity are masked out; rows with equal bounds
 // are regularized equalities (Options::equality_regularization). Cold start (z = 0,
-// pi = 0), one step length for primal and dual. Workspaces are sized at construction and a
+// pi = 0) or warm from given multipliers (Options::warm_start), one step length for primal
+// and dual. Workspaces are sized at construction and a
 // solve into a solution already sized for the QP allocates nothing (solve(qp, z, summary);
 // tests/backends/ocp_sqp/no_allocation_test.cpp checks it under EIGEN_RUNTIME_NO_MALLOC).
 
@@ -44,6 +45,18 @@ class OcpIpm {
     double equality_regularization = 1e-8;
     /// Iterative-refinement steps on each Newton system (as HPIPM's robust modes).
     int refinement_steps = 1;
+    /// Start from the row multipliers in *solution on entry (signed as solve() returns them,
+    /// e.g. the last cycle's QP of an MPC) instead of cold; a solution not sized for the QP
+    /// starts cold, and so does a second attempt when the warm one fails
+    /// (Summary::cold_restart). The primal point still starts at z = 0, pi = 0; each one-sided row's
+    /// slack t and multiplier lambda start centred at warm_start_mu:
+    ///   t = max(t0, mu_w / max(lambda0, sqrt(mu_w))),  lambda = max(lambda0, mu_w / t),
+    /// so t lambda >= mu_w, with t0 the row's slack at z = 0 and lambda0 its old multiplier.
+    /// On the Go1's MPC 0.1 took 7.9 iterations a QP against 10.7 cold (1: 7.6, 1e-3: 9.5,
+    /// pairs near their boundary blocking the first steps); on van der Pol's SQP, 63 in all
+    /// against 70 (1e-2: 57, 1: 70).
+    bool warm_start = false;
+    double warm_start_mu = 0.1;
     Riccati::Options riccati;
   };
   enum class Status {
@@ -63,6 +76,9 @@ class OcpIpm {
     double res_stationarity = 0.0, res_dynamics = 0.0, res_rows = 0.0, mu = 0.0;
     double max_multiplier = 0.0;
     bool regularized = false;  ///< some Newton system was solved with regularization
+    /// A warm start (Options::warm_start) did not solve it, a cold start followed: the
+    /// status is the cold start's, the iterations are both starts'.
+    bool cold_restart = false;
     std::string message;
   };
 
@@ -102,7 +118,12 @@ class OcpIpm {
     Eigen::VectorXd Ru, Sx, Qx;       // objective_of's products
   };
 
+  // The iterations from z = 0 and the cold or warm start of the slacks and multipliers
+  // (warm: from each stage's w, see take_multipliers).
+  void iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm);
   void sort_rows(const OcpQpStage& q, Stage* s) const;
+  // True if z has qp's sizes; then the signed multipliers of z's rows go into each stage's w.
+  bool take_multipliers(const OcpQp& qp, const OcpQpSolution& z);
   // Hbar += [D C]^T Sigma [D C] (lower triangle), Sigma the rows' entries of s.dv.
   void add_rows_term(const OcpQpStage& q, Stage& s, Eigen::MatrixXd* Hbar) const;
   void residuals(const OcpQp& qp, const OcpQpSolution& s);

@@ -99,6 +99,19 @@ void OcpQpSolution::resize(const OcpQp& qp) {
   }
 }
 
+bool OcpQpSolution::fits(const OcpQp& qp) const {
+  const std::size_t n = qp.stages.size();
+  for (const auto* v : {&u, &x, &pi, &lam_u, &lam_x, &lam_g})
+    if (v->size() != n) return false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const OcpQpStage& s = qp.stages[k];
+    if (u[k].size() != s.nu() || lam_u[k].size() != s.nu() || x[k].size() != s.nx() || lam_x[k].size() != s.nx() ||
+        pi[k].size() != s.b.size() || lam_g[k].size() != s.ng())
+      return false;
+  }
+  return true;
+}
+
 double objective(const OcpQp& qp, const OcpQpSolution& s) {
   double f = 0.0;
   for (std::size_t k = 0; k < qp.stages.size(); ++k) {

@@ -55,6 +55,8 @@ struct OcpQpSolution {
 
   /// Sized for qp, all zero.
   void resize(const OcpQp& qp);
+  /// Whether every vector has qp's sizes (as resize(qp) makes them).
+  bool fits(const OcpQp& qp) const;
 };
 
 /// The cost of (u, x) in qp. Its products are temporaries: not for inner loops.

@@ -18,6 +18,10 @@
 //                       the real-time iteration [Diehl, Bock, Schloeder 2005]: one QP per
 //                       MPC cycle from the shifted previous solution, its initial value fixed
 //                       by the bounds (initial-value embedding)
+//   qp_warm_start       true (default) | false: each QP starts from the multipliers of the
+//                       last one (OcpIpm::Options::warm_start): the solve's previous QP, or
+//                       the last solve's final QP when this NLP has its stages and sparsity
+//                       (an MPC's next cycle); a warm start that fails is restarted cold
 //
 // prepare() and feedback() split one full-step iteration around the new variable bounds
 // (NlpBackend); the feedback rewrites only the condensed QP's bounds (StageCondenser::
@@ -64,6 +68,7 @@ struct SqpSettings {
   double armijo = 1e-4;
   double min_step = 1e-4;
   bool line_search = true;
+  bool qp_warm_start = true;
 };
 
 bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
@@ -79,7 +84,7 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
     return false;
   }
   const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo", "min_step",
-                                           "line_search"};
+                                           "line_search", "qp_warm_start"};
   try {
     for (const std::string& key : bo.keys()) {
       const Config& v = *bo.find(key);
@@ -97,9 +102,11 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
         if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
       } else if (key == "line_search") {
         s->line_search = v.as_bool();
+      } else if (key == "qp_warm_start") {
+        s->qp_warm_start = v.as_bool();
       } else {
         v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
-               " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search)");
+               " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, qp_warm_start)");
       }
     }
   } catch (const galileo::Error& e) {
@@ -277,7 +284,14 @@ class Sqp {
   int iterations() const { return iterations_; }
   int qp_iterations() const { return qp_iterations_; }
   int inexact_qps() const { return inexact_qps_; }
+  /// The last QP's solution, whose multipliers start this one's first QP (qp_warm_start),
+  /// exchanged with *other: moved, not copied.
+  void swap_qp_solution(galileo::ocp::OcpQpSolution* other) {
+    std::swap(qs_, *other);
+    qs_warm_ = !qs_.u.empty();
+  }
   int convexified() const { return convexified_; }
+  int cold_restarts() const { return cold_restarts_; }
 
  private:
   static std::string fmt(double v) {
@@ -338,15 +352,27 @@ class Sqp {
     const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
     io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
     ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
-    qs_.resize(qp_);
+    if (!qs_warm_ || !qs_.fits(qp_)) {
+      qs_.resize(qp_);
+      qs_warm_ = false;
+    }
+  }
+
+  // One QP, from the last one's multipliers if so set (the IPM restarts cold if that fails).
+  void solve_ipm(galileo::ocp::OcpIpm::Summary* qr) {
+    using QpStatus = galileo::ocp::OcpIpm::Status;
+    ipm_->options().warm_start = s_.qp_warm_start && qs_warm_;
+    ipm_->solve(qp_, &qs_, qr);
+    qp_iterations_ += qr->iterations;
+    cold_restarts_ += qr->cold_restart ? 1 : 0;
+    qs_warm_ = qr->status == QpStatus::kSolved || qr->status == QpStatus::kMaxIterations;
   }
 
   // Solves the QP into dx_, lam_new_ and blam_new_; kSuccess, or the status of its failure.
   SolverStatus solve_qp(galileo::ocp::StageCondenser& cond, std::string* message) {
     ensure_ipm();
     galileo::ocp::OcpIpm::Summary& qr = qr_;
-    ipm_->solve(qp_, &qs_, &qr);
-    qp_iterations_ += qr.iterations;
+    solve_ipm(&qr);
     // An exact Hessian whose QP needed regularization or failed is not convex on the
     // constraints' null space: solve again on the convexified stage blocks.
     using QpStatus = galileo::ocp::OcpIpm::Status;
@@ -355,8 +381,7 @@ class Sqp {
         (qr.regularized || qr.status != QpStatus::kSolved)) {
       convexify_(&qp_);
       ++convexified_;
-      ipm_->solve(qp_, &qs_, &qr);
-      qp_iterations_ += qr.iterations;
+      solve_ipm(&qr);
     }
     // A QP stopped at its limit with feasible rows and a small stationarity residual still
     // gives a usable step: SQP tolerates inexact subproblems.
@@ -453,7 +478,8 @@ class Sqp {
   Clock::time_point start_;
   double penalty_ = 1.0, prepared_f_ = 0.0, f_ = 0.0;
   bool evaluated_ = false;  // f_ and g_ are at x_
-  int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0;
+  bool qs_warm_ = false;    // qs_ holds the multipliers of a QP of this NLP's shape
+  int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0, cold_restarts_ = 0;
 };
 
 class OcpSqpBackend final : public galileo::NlpBackend {
@@ -473,7 +499,9 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     if (sum.status == SolverStatus::kInvalidProblem) return sum;
     galileo::TimedNlp timed(nlp);
     Sqp sqp(timed, options, set.settings);
+    if (set.same_stages) sqp.swap_qp_solution(&last_qp_);
     sum.status = sqp.run(*set.cond, &sum.message);
+    sqp.swap_qp_solution(&last_qp_);
     finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
     return sum;
   }
@@ -491,6 +519,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
     p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
+    if (p->set.same_stages) p->sqp->swap_qp_solution(&last_qp_);
     p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
     p->prepare_s = seconds_since(p->start);
     prepared_ = std::move(p);  // a failed preparation is reported by its feedback
@@ -508,6 +537,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     SolverSummary& sum = p->summary;
     if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &sum.message);
+    p->sqp->swap_qp_solution(&last_qp_);
     sum.status = p->status;
     finish(nlp, *p->timed, *p->sqp, p->set, start, p->prepare_s, &sum, solution);
     return sum;
@@ -517,6 +547,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   struct Setup {
     SqpSettings settings;
     galileo::ocp::StageCondenser* cond = nullptr;
+    bool same_stages = false;  // cond is the last NLP's: its last QP may start this one's
     std::string no_stages;  // why the NLP is one dense stage, if it is
   };
   struct Prepared {
@@ -551,7 +582,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
     }
     try {
-      set->cond = condenser_for(nlp, structure);
+      set->cond = condenser_for(nlp, structure, &set->same_stages);
     } catch (const galileo::Error& e) {
       sum.status = SolverStatus::kInvalidProblem;
       sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
@@ -569,6 +600,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     m << " (" << sqp.iterations() << " SQP iterations, " << sqp.qp_iterations() << " interior-point iterations, ";
     if (sqp.inexact_qps() > 0) m << sqp.inexact_qps() << " QPs inexact, ";
     if (sqp.convexified() > 0) m << sqp.convexified() << " convexified, ";
+    if (sqp.cold_restarts() > 0) m << sqp.cold_restarts() << " warm starts restarted cold, ";
     m << set.cond->num_stages() << " stages";
     if (prepare_s > 0) m << "; prepared in " << 1e3 * prepare_s << " ms";
     if (!set.no_stages.empty()) m << "; one dense stage: " << set.no_stages;
@@ -602,13 +634,15 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   // The condenser of the last NLP, reused when the next has the same stages and sparsity and
   // bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a real-time
   // iteration. A backend object is therefore not for concurrent solves.
-  galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp, const galileo::StageStructure& structure) {
+  galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp, const galileo::StageStructure& structure,
+                                              bool* reused) {
     std::vector<int> jr(nlp.jacobian_nonzeros()), jc(jr.size()), hr(nlp.hessian_nonzeros()), hc(hr.size());
     nlp.jacobian_structure(jr.data(), jc.data());
     nlp.hessian_structure(hr.data(), hc.data());
     const bool same = cached_ && same_stages(structure, cached_structure_) && jr == cached_jr_ && jc == cached_jc_ &&
                       hr == cached_hr_ && hc == cached_hc_;
-    if (!same || !cached_->rebind(nlp)) {
+    *reused = same && cached_->rebind(nlp);
+    if (!*reused) {
       cached_.reset();  // a failed analysis leaves nothing behind
       cached_ = std::make_unique<galileo::ocp::StageCondenser>(nlp, structure);
       cached_structure_ = structure;
@@ -632,6 +666,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   galileo::StageStructure cached_structure_;
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
   std::unique_ptr<Prepared> prepared_;
+  galileo::ocp::OcpQpSolution last_qp_;  // the last solve's final QP (qp_warm_start)
 };
 
 }  // namespace

@@ -308,6 +308,68 @@ TEST(OcpIpm, ReportsInfeasibleQpsAsIpoptDoes) {
   std::printf("OcpIpm: infeasible QPs reported after at most %d iterations\n", max_iterations);
 }
 
+// An MPC's next QP is a nearby one: started from the multipliers of its neighbour's solution
+// it reaches the cold start's solution in fewer iterations; from multipliers that are
+// nonsense (large, either sign) it still reaches it, if need be by starting again cold (from
+// such a start the multipliers can diverge as on an infeasible QP).
+TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
+  std::mt19937 rng(41);
+  OcpIpm::Options warm_options = tight();
+  warm_options.warm_start = true;
+  int cold_total = 0, warm_total = 0, compared = 0, restarts = 0;
+  for (int c = 0; c < 100; ++c) {
+    const OcpQp qp = random_feasible_qp(rng, c % 3 == 0);
+    OcpQp nearby = qp;
+    for (OcpQpStage& s : nearby.stages) {
+      s.q += 0.05 * testing::random_matrix(rng, s.nx(), 1);
+      s.r += 0.05 * testing::random_matrix(rng, s.nu(), 1);
+    }
+    OcpIpm cold(qp, tight()), warm(qp, warm_options);
+    OcpQpSolution neighbour, from_cold;
+    if (cold.solve(qp, &neighbour).status != OcpIpm::Status::kSolved) continue;
+    const OcpIpm::Summary rc = cold.solve(nearby, &from_cold);
+    if (rc.status != OcpIpm::Status::kSolved) continue;
+    OcpQpSolution from_warm = neighbour, from_nonsense = neighbour;
+    const OcpIpm::Summary rw = warm.solve(nearby, &from_warm);
+    ASSERT_EQ(rw.status, OcpIpm::Status::kSolved) << c << ": " << rw.message;
+    EXPECT_NEAR(rw.objective, rc.objective, 1e-8 * (1 + std::fabs(rc.objective))) << c;
+    EXPECT_LT(kkt_violation(nearby, from_warm), 1e-7) << c;
+    for (int k = 0; k <= nearby.horizon(); ++k)
+      for (Eigen::VectorXd* l : {&from_nonsense.lam_u[k], &from_nonsense.lam_x[k], &from_nonsense.lam_g[k]})
+        *l = 1e3 * testing::random_matrix(rng, static_cast<int>(l->size()), 1);
+    const OcpIpm::Summary rn = warm.solve(nearby, &from_nonsense);
+    ASSERT_EQ(rn.status, OcpIpm::Status::kSolved) << c << ": " << rn.message;
+    EXPECT_NEAR(rn.objective, rc.objective, 1e-8 * (1 + std::fabs(rc.objective))) << c;
+    restarts += rn.cold_restart ? 1 : 0;
+    EXPECT_FALSE(rw.cold_restart) << c;
+    cold_total += rc.iterations;
+    warm_total += rw.iterations;
+    ++compared;
+  }
+  EXPECT_GE(compared, 90);
+  EXPECT_LT(warm_total, cold_total);
+  std::printf("OcpIpm: %d nearby QPs in %.1f iterations from the neighbour's multipliers, %.1f cold; %d of the "
+              "nonsense starts restarted cold\n",
+              compared, static_cast<double>(warm_total) / compared, static_cast<double>(cold_total) / compared,
+              restarts);
+}
+
+// Multipliers of another QP's shape are no start: the solve is the cold one, bit for bit.
+TEST(OcpIpm, AWarmStartOfAnotherShapeIsTheColdStart) {
+  std::mt19937 rng(43);
+  const OcpQp qp = random_feasible_qp(rng, true);
+  OcpIpm::Options warm_options = tight();
+  warm_options.warm_start = true;
+  OcpIpm cold(qp, tight()), warm(qp, warm_options);
+  OcpQpSolution a, b;
+  b.resize(qp);
+  b.lam_u.pop_back();
+  const OcpIpm::Summary ra = cold.solve(qp, &a), rb = warm.solve(qp, &b);
+  ASSERT_EQ(ra.status, OcpIpm::Status::kSolved) << ra.message;
+  EXPECT_EQ(rb.iterations, ra.iterations);
+  EXPECT_EQ(testing::stack(b), testing::stack(a));
+}
+
 TEST(OcpIpm, SolvesAnUnconstrainedQpInOneNewtonStep) {
   std::mt19937 rng(29);
   Sizes z;
