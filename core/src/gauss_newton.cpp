@@ -1,5 +1,6 @@
 #include "galileo/core/gauss_newton.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -25,6 +26,8 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
     row_entries_ = like->row_entries_;
     runs_ = like->runs_;
     pairs_ = like->pairs_;
+    block_.resize(like->block_.size());
+    gram_.resize(like->gram_.size());
     reused_ = true;
     return;
   }
@@ -42,6 +45,7 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
   // Each pair (lower triangle) of a run's columns is looked up once (the MPC rebuilds this
   // structure every cycle).
   std::unordered_map<long long, int> index;
+  std::size_t block_size = 0, gram_size = 0;
   for (int row = 0; row < m;) {
     const int w = width(row);
     auto same_columns = [&](int other) {
@@ -52,7 +56,7 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
     };
     int end = row + 1;
     while (end < m && same_columns(end)) ++end;
-    Run run{row, end, static_cast<int>(pairs_.size()), 0};
+    Run run{row, end, w, static_cast<int>(pairs_.size()), 0};
     for (int i = 0; i < w; ++i) {
       for (int j = 0; j < w; ++j) {
         const int ci = column(row, i), cj = column(row, j);
@@ -69,8 +73,12 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
     }
     run.end_pair = static_cast<int>(pairs_.size());
     runs_.push_back(run);
+    block_size = std::max(block_size, static_cast<std::size_t>(end - row) * w);
+    gram_size = std::max(gram_size, static_cast<std::size_t>(w) * w);
     row = end;
   }
+  block_.resize(block_size);
+  gram_.resize(gram_size);
 }
 
 bool GaussNewtonNlp::objective_mismatch(const double* x, double* mismatch) {
@@ -92,13 +100,21 @@ bool GaussNewtonNlp::hessian(const double* x, double objective_factor, const dou
   std::fill(values, values + rows_.size(), 0.0);
   if (jac_.empty()) return true;
   if (!inner().residual_jacobian(x, jac_.data())) return false;
+  // Per run, the Gram matrix G = J^T J of its dense block J (rows x width, BLAS-3), then
+  // one scatter of its lower triangle: on the Go1's MPC (8 runs of 48 rows by 48 columns)
+  // the products row by row through the pair indices took 0.45 ms of each cycle.
   for (const Run& run : runs_) {
-    for (int row = run.first_row; row < run.end_row; ++row) {
-      const int* e = row_entries_.data() + row_start_[row];
-      for (int k = run.first_pair; k < run.end_pair; ++k) {
-        const Pair& p = pairs_[k];
-        values[p.hessian] += objective_factor * jac_[e[p.i]] * jac_[e[p.j]];
-      }
+    const int rows = run.end_row - run.first_row, w = run.width;
+    Eigen::Map<Eigen::MatrixXd> J(block_.data(), rows, w), G(gram_.data(), w, w);
+    for (int r = 0; r < rows; ++r) {
+      const int* e = row_entries_.data() + row_start_[run.first_row + r];
+      for (int i = 0; i < w; ++i) J(r, i) = jac_[e[i]];
+    }
+    G.setZero();
+    G.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
+    for (int k = run.first_pair; k < run.end_pair; ++k) {
+      const Pair& p = pairs_[k];
+      values[p.hessian] += objective_factor * (p.i >= p.j ? G(p.i, p.j) : G(p.j, p.i));
     }
   }
   return true;

@@ -43,7 +43,7 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
   // Consecutive residual rows with the same columns (the rows of one collocation point) share
   // their pairs: the structure is O(nnz + pairs per run), not O(rows x width^2).
   struct Run {
-    int first_row, end_row;
+    int first_row, end_row, width;
     int first_pair, end_pair;
   };
   std::vector<int> res_rows_, res_cols_;  // the residual Jacobian's structure it was built for
@@ -52,6 +52,7 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
   std::vector<Run> runs_;
   std::vector<Pair> pairs_;
   std::vector<double> jac_, res_;
+  std::vector<double> block_, gram_;  // hessian()'s workspace: a run's Jacobian block, J^T J
   bool reused_ = false;
 };
 
