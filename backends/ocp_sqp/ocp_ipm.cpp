@@ -244,7 +244,9 @@ void OcpIpm::direction(const OcpQp& qp, double sigma_mu, bool with_correction) {
     gbar_[k].tail(s.nx).noalias() -= q.C.transpose() * s.w.tail(s.ng);
   }
   riccati_.solve(qp, gbar_, rb_, &step_);
-  for (int r = 0; r < options_.refinement_steps; ++r) refine(qp);
+  // The predictor sets only the centring and the corrector's second-order term: refining
+  // the step taken is enough (a tenth of an iteration saved on the Go1's MPC).
+  for (int r = 0; with_correction && r < options_.refinement_steps; ++r) refine(qp);
   for (int k = 0; k <= N; ++k) {
     Stage& s = st_[k];
     row_values(qp.stages[k], step_.u[k], step_.x[k], &s.dv);

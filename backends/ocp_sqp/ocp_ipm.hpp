@@ -43,7 +43,7 @@ class OcpIpm {
     /// 1 / delta (a pair of one-sided rows would drive it to infinity and take the
     /// recursion's accuracy with it), and duplicated equalities share their multiplier.
     double equality_regularization = 1e-8;
-    /// Iterative-refinement steps on each Newton system (as HPIPM's robust modes).
+    /// Iterative-refinement steps on each corrector's Newton system (as HPIPM's robust modes).
     int refinement_steps = 1;
     /// Start from the row multipliers in *solution on entry (signed as solve() returns them,
     /// e.g. the last cycle's QP of an MPC) instead of cold; a solution not sized for the QP
