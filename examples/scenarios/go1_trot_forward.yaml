@@ -11,13 +11,13 @@ gait:
 mpc:
   horizon_phases: 2
   segments: 2
-  # Degree 2: each plan 3.4-3.9 ms after its measurement (median) with 2.4-2.9 ms of
-  # preparation before it, against 6-7 ms after 4-5 ms at degree 3, trotting at 0.48 m/s
-  # instead of 0.50.
+  # Degree 2: each plan 2.5-3.1 ms after its measurement (median) with 2.2-3.1 ms of
+  # preparation before it, against 6-7 ms after 4-5 ms at degree 3.
   degree: 2
-  # 100 Hz: a prepared feedback (3.5 ms) and the next preparation (2.8 ms) fit in its 10 ms;
-  # at 50 Hz it trotted at 0.48 m/s, here 0.49.
-  rate: 100
+  # 200 Hz: a prepared feedback (2.5 ms) and the next preparation (2.2 ms) fit in its 5 ms
+  # in the median; the MPC updated at 71-77% of the ticks (the others came while it was
+  # busy). 5.05 m in the 10 s, against 4.94 m at 100 Hz and 4.79 m at 50 Hz.
+  rate: 200
   backend: ocp_sqp
   # The real-time iteration: one full-step QP per cycle from the shifted previous plan. Full
   # SQP solves (4-5 iterations, 20-30 after a phase switch) came out up to 0.3 s late with
