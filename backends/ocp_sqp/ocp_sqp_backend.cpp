@@ -18,10 +18,12 @@
 //                       the real-time iteration [Diehl, Bock, Schloeder 2005]: one QP per
 //                       MPC cycle from the shifted previous solution, its initial value fixed
 //                       by the bounds (initial-value embedding)
-//   qp_warm_start       true (default) | false: each QP starts from the multipliers of the
-//                       last one (OcpIpm::Options::warm_start): the solve's previous QP, or
-//                       the last solve's final QP when this NLP has its stages and sparsity
-//                       (an MPC's next cycle); a warm start that fails is restarted cold
+//   qp_warm_start       within (default) | across | none. within: each QP after a solve's
+//                       first starts from the multipliers of the QP before it
+//                       (OcpIpm::Options::warm_start; one that fails restarts cold). across:
+//                       a solve's first QP too, from the last solve's final one when this
+//                       NLP has its stages and sparsity (an MPC's next cycle); a result then
+//                       depends on the solve before. none: every QP starts cold
 //
 // prepare() and feedback() split one full-step iteration around the new variable bounds
 // (NlpBackend); the feedback rewrites only the condensed QP's bounds (StageCondenser::
@@ -68,7 +70,7 @@ struct SqpSettings {
   double armijo = 1e-4;
   double min_step = 1e-4;
   bool line_search = true;
-  bool qp_warm_start = true;
+  enum class WarmStart { kNone, kWithin, kAcross } qp_warm_start = WarmStart::kWithin;
 };
 
 bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
@@ -103,7 +105,11 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
       } else if (key == "line_search") {
         s->line_search = v.as_bool();
       } else if (key == "qp_warm_start") {
-        s->qp_warm_start = v.as_bool();
+        const std::string w = v.as_string();
+        if (w == "within") s->qp_warm_start = SqpSettings::WarmStart::kWithin;
+        else if (w == "across") s->qp_warm_start = SqpSettings::WarmStart::kAcross;
+        else if (w == "none") s->qp_warm_start = SqpSettings::WarmStart::kNone;
+        else v.fail("qp_warm_start is within, across or none, got '" + w + "'");
       } else {
         v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
                " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, qp_warm_start)");
@@ -361,7 +367,7 @@ class Sqp {
   // One QP, from the last one's multipliers if so set (the IPM restarts cold if that fails).
   void solve_ipm(galileo::ocp::OcpIpm::Summary* qr) {
     using QpStatus = galileo::ocp::OcpIpm::Status;
-    ipm_->options().warm_start = s_.qp_warm_start && qs_warm_;
+    ipm_->options().warm_start = s_.qp_warm_start != SqpSettings::WarmStart::kNone && qs_warm_;
     ipm_->solve(qp_, &qs_, qr);
     qp_iterations_ += qr->iterations;
     cold_restarts_ += qr->cold_restart ? 1 : 0;
@@ -499,7 +505,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     if (sum.status == SolverStatus::kInvalidProblem) return sum;
     galileo::TimedNlp timed(nlp);
     Sqp sqp(timed, options, set.settings);
-    if (set.same_stages) sqp.swap_qp_solution(&last_qp_);
+    if (set.warm_from_last) sqp.swap_qp_solution(&last_qp_);
     sum.status = sqp.run(*set.cond, &sum.message);
     sqp.swap_qp_solution(&last_qp_);
     finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
@@ -519,7 +525,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
     p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
-    if (p->set.same_stages) p->sqp->swap_qp_solution(&last_qp_);
+    if (p->set.warm_from_last) p->sqp->swap_qp_solution(&last_qp_);
     p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
     p->prepare_s = seconds_since(p->start);
     prepared_ = std::move(p);  // a failed preparation is reported by its feedback
@@ -547,7 +553,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   struct Setup {
     SqpSettings settings;
     galileo::ocp::StageCondenser* cond = nullptr;
-    bool same_stages = false;  // cond is the last NLP's: its last QP may start this one's
+    bool warm_from_last = false;  // qp_warm_start across and cond the last NLP's
     std::string no_stages;  // why the NLP is one dense stage, if it is
   };
   struct Prepared {
@@ -582,7 +588,9 @@ class OcpSqpBackend final : public galileo::NlpBackend {
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
     }
     try {
-      set->cond = condenser_for(nlp, structure, &set->same_stages);
+      bool reused = false;
+      set->cond = condenser_for(nlp, structure, &reused);
+      set->warm_from_last = reused && set->settings.qp_warm_start == SqpSettings::WarmStart::kAcross;
     } catch (const galileo::Error& e) {
       sum.status = SolverStatus::kInvalidProblem;
       sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
@@ -666,7 +674,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   galileo::StageStructure cached_structure_;
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
   std::unique_ptr<Prepared> prepared_;
-  galileo::ocp::OcpQpSolution last_qp_;  // the last solve's final QP (qp_warm_start)
+  galileo::ocp::OcpQpSolution last_qp_;  // the last solve's final QP (qp_warm_start across)
 };
 
 }  // namespace

@@ -52,7 +52,10 @@ TEST_F(OcpSqpBackendTest, ChecksItsOptions) {
   e = validate("{}", HessianStrategy::kLimitedMemory);
   EXPECT_TRUE(contains(e, "limited-memory")) << e;
   EXPECT_EQ(validate("{}", HessianStrategy::kGaussNewton), "");
-  EXPECT_EQ(validate("{line_search: false, qp_warm_start: false}"), "");
+  EXPECT_EQ(validate("{line_search: false, qp_warm_start: none}"), "");
+  EXPECT_EQ(validate("{qp_warm_start: across}"), "");
+  e = validate("{qp_warm_start: true}");
+  EXPECT_TRUE(contains(e, "qp_warm_start is within, across or none, got 'true'")) << e;
   e = validate("{line_search: maybe}");
   EXPECT_TRUE(contains(e, "line_search")) << e;
   EXPECT_TRUE(contains(e, "expected true or false")) << e;
@@ -122,17 +125,12 @@ ProblemFile moved_van_der_pol(PluginHost& host) {
 
 // An MPC's cycles: the backend keeps the last NLP's condenser and reuses it for the next of
 // the same structure (here another start and control bounds), which must solve exactly as a
-// fresh backend does; a problem of another structure between them is analysed anew. (The
-// QPs start cold: a warm start from the last solve is a different start.)
+// fresh backend does; a problem of another structure between them is analysed anew.
 TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
   const std::string text = testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml"));
-  const auto cold = [&](ProblemFile pf) {
-    pf.solver.backend_options = Config::from_yaml_string("{qp_warm_start: false}");
-    return pf;
-  };
-  const ProblemFile first = cold(example("van_der_pol"));
-  const ProblemFile moved = cold(moved_van_der_pol(host_));
-  const ProblemFile finer = cold(testing::LoadProblem(testing::Replaced(text, "segments: 10", "segments: 12"), host_));
+  const ProblemFile first = example("van_der_pol");
+  const ProblemFile moved = moved_van_der_pol(host_);
+  const ProblemFile finer = testing::LoadProblem(testing::Replaced(text, "segments: 10", "segments: 12"), host_);
   const SolveResult a = solve_problem(first.problem, *backend_, first.solver);
   ASSERT_EQ(a.summary.status, SolverStatus::kSuccess) << a.summary.message;
   const SolveResult b = solve_problem(moved.problem, *backend_, moved.solver);  // reused
@@ -149,26 +147,33 @@ TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
   EXPECT_EQ(d.solution.x, b_fresh.solution.x);
 }
 
-// The next solve of an NLP of the same structure starts its first QP from the last solve's
-// final multipliers (qp_warm_start, the default): the same optimum as from a cold start, in
-// fewer interior-point iterations.
-TEST_F(OcpSqpBackendTest, StartsTheNextSolvesQpsFromTheLastSolvesMultipliers) {
+// Warm starts: within a solve (the default) each QP starts from the one before it, and with
+// qp_warm_start across a solve's first QP starts from the last solve's final one (an NLP of
+// the same structure): the same optimum as from cold starts, in fewer interior-point
+// iterations each.
+TEST_F(OcpSqpBackendTest, StartsEachQpFromTheMultipliersOfTheLastOne) {
   const ProblemFile first = example("van_der_pol");
   const ProblemFile moved = moved_van_der_pol(host_);
+  const auto with = [&](const char* mode) {
+    SolverOptions o = moved.solver;
+    o.backend_options = Config::from_yaml_string(std::string("{qp_warm_start: ") + mode + "}");
+    return o;
+  };
   ASSERT_EQ(solve_problem(first.problem, *backend_, first.solver).summary.status, SolverStatus::kSuccess);
-  const SolveResult warm = solve_problem(moved.problem, *backend_, moved.solver);
-  SolverOptions cold_options = moved.solver;
-  cold_options.backend_options = Config::from_yaml_string("{qp_warm_start: false}");
-  auto fresh = host_.make_backend("ocp_sqp", Config::map());
-  const SolveResult cold = solve_problem(moved.problem, *fresh, cold_options);
-  ASSERT_EQ(warm.summary.status, SolverStatus::kSuccess) << warm.summary.message;
-  ASSERT_EQ(cold.summary.status, SolverStatus::kSuccess) << cold.summary.message;
-  EXPECT_NEAR(warm.summary.objective, cold.summary.objective, 1e-8 * std::max(1.0, cold.summary.objective));
-  EXPECT_LT(warm.summary.max_constraint_violation, 1e-8);
-  EXPECT_LT(warm.summary.inner_iterations, cold.summary.inner_iterations)
-      << warm.summary.message << " against " << cold.summary.message;
-  std::printf("van der Pol from the last solve's multipliers: %d interior-point iterations, cold %d\n",
-              warm.summary.inner_iterations, cold.summary.inner_iterations);
+  const SolveResult across = solve_problem(moved.problem, *backend_, with("across"));
+  const SolveResult within = solve_problem(moved.problem, *host_.make_backend("ocp_sqp", Config::map()), moved.solver);
+  const SolveResult cold = solve_problem(moved.problem, *host_.make_backend("ocp_sqp", Config::map()), with("none"));
+  for (const SolveResult* r : {&cold, &within, &across}) {
+    ASSERT_EQ(r->summary.status, SolverStatus::kSuccess) << r->summary.message;
+    EXPECT_NEAR(r->summary.objective, cold.summary.objective, 1e-8 * std::max(1.0, cold.summary.objective));
+    EXPECT_LT(r->summary.max_constraint_violation, 1e-8);
+  }
+  EXPECT_LT(within.summary.inner_iterations, cold.summary.inner_iterations);
+  EXPECT_LT(across.summary.inner_iterations, within.summary.inner_iterations)
+      << across.summary.message << " against " << within.summary.message;
+  std::printf("van der Pol, interior-point iterations: %d cold, %d warm within the solve, %d also from the last "
+              "solve\n",
+              cold.summary.inner_iterations, within.summary.inner_iterations, across.summary.inner_iterations);
 }
 
 // At the solution, grad f + J^T lambda + bound multipliers = 0, with the multipliers returned.
@@ -266,8 +271,7 @@ TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
 }
 
 // With the bounds unchanged, the split is the real-time iteration's solve (one full step),
-// bit for bit, on a nonlinear problem and with either Hessian (each on a fresh backend: a
-// backend's next QP starts from its last one's multipliers).
+// bit for bit, on a nonlinear problem and with either Hessian.
 TEST_F(OcpSqpBackendTest, APreparedIterationIsTheRealTimeIterationsStep) {
   for (const HessianStrategy h : {HessianStrategy::kExact, HessianStrategy::kGaussNewton}) {
     SCOPED_TRACE(to_string(h));
@@ -276,13 +280,12 @@ TEST_F(OcpSqpBackendTest, APreparedIterationIsTheRealTimeIterationsStep) {
     o.hessian = h;
     o.max_iterations = 1;
     o.backend_options = Config::from_yaml_string("{line_search: false}");
-    const SolveResult one = solve_problem(pf.problem, *host_.make_backend("ocp_sqp", Config::map()), o);
+    const SolveResult one = solve_problem(pf.problem, *backend_, o);
     ASSERT_EQ(one.summary.status, SolverStatus::kMaxIterations) << one.summary.message;
-    auto split = host_.make_backend("ocp_sqp", Config::map());
     SolveWorkspace ws;
     std::string why;
-    ASSERT_TRUE(prepare_problem(pf.problem, *split, o, &ws, &why)) << why;
-    const SolveResult fb = feedback_problem(*split, o, &ws);
+    ASSERT_TRUE(prepare_problem(pf.problem, *backend_, o, &ws, &why)) << why;
+    const SolveResult fb = feedback_problem(*backend_, o, &ws);
     ASSERT_EQ(fb.summary.status, SolverStatus::kMaxIterations) << fb.summary.message;
     EXPECT_EQ(fb.solution.x, one.solution.x);
     EXPECT_EQ(fb.solution.constraint_multipliers, one.solution.constraint_multipliers);
