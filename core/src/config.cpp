@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
@@ -86,9 +86,11 @@ Config Config::map(SourceLocation where) {
 Config Config::number(double value) {
   if (std::isinf(value)) return scalar(value > 0 ? ".inf" : "-.inf");
   if (std::isnan(value)) return scalar(".nan");
+  // The shortest text that reads back as the same double (snprintf's %.17g was a tenth of
+  // writing an MPC cycle's problem).
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", value);
-  return scalar(buf);
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, value);
+  return scalar(std::string(buf, r.ptr));
 }
 
 Config::Kind Config::kind() const { return node_->kind; }
