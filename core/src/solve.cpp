@@ -3,6 +3,8 @@
 #include "galileo/core/error.hpp"
 #include "galileo/core/gauss_newton.hpp"
 
+#include <algorithm>
+
 namespace galileo {
 namespace {
 
@@ -35,6 +37,28 @@ Nlp& backend_nlp(SolveWorkspace& ws) {
   return ws.gauss_newton ? static_cast<Nlp&>(*ws.gauss_newton) : *ws.transcription;
 }
 
+// An NLP whose solve starts from given multipliers (SolveWorkspace::warm_multipliers).
+class MultiplierStart final : public ForwardingNlp {
+ public:
+  MultiplierStart(Nlp& inner, const NlpSolution& from) : ForwardingNlp(inner), from_(from) {}
+  bool initial_multipliers(double* lambda, double* z_lower, double* z_upper) const override {
+    std::copy(from_.constraint_multipliers.begin(), from_.constraint_multipliers.end(), lambda);
+    std::copy(from_.lower_bound_multipliers.begin(), from_.lower_bound_multipliers.end(), z_lower);
+    std::copy(from_.upper_bound_multipliers.begin(), from_.upper_bound_multipliers.end(), z_upper);
+    return true;
+  }
+
+ private:
+  const NlpSolution& from_;
+};
+
+// The last solve's multipliers fit this NLP: the same structure and sizes.
+bool fits(const SolveWorkspace& ws, const LgrTranscription& lgr) {
+  const std::size_t n = lgr.num_variables(), m = lgr.num_constraints();
+  return lgr.reused_structure() && ws.last.constraint_multipliers.size() == m &&
+         ws.last.lower_bound_multipliers.size() == n && ws.last.upper_bound_multipliers.size() == n;
+}
+
 // The old Gauss-Newton structure refers to the old transcription: it goes first.
 void keep(Transcribed* t, SolveWorkspace* ws) {
   ws->gauss_newton = std::move(t->gn);
@@ -61,7 +85,21 @@ SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
   SolveWorkspace& ws = workspace != nullptr ? *workspace : local;
   Transcribed t = transcribe(problem, options, ws);
   SolveResult r;
-  r.summary = backend.solve(t.nlp(), options, &r.solution);
+  if (ws.warm_multipliers && fits(ws, *t.lgr)) {
+    MultiplierStart start(t.nlp(), ws.last);
+    r.summary = backend.solve(start, options, &r.solution);
+  } else {
+    r.summary = backend.solve(t.nlp(), options, &r.solution);
+  }
+  // A failed solve's multipliers are no start for the next.
+  const bool usable = r.summary.converged() || r.summary.status == SolverStatus::kMaxIterations ||
+                      r.summary.status == SolverStatus::kTimeLimit;
+  if (ws.warm_multipliers && !usable) ws.last = NlpSolution();
+  if (ws.warm_multipliers && usable) {
+    ws.last.constraint_multipliers = r.solution.constraint_multipliers;
+    ws.last.lower_bound_multipliers = r.solution.lower_bound_multipliers;
+    ws.last.upper_bound_multipliers = r.solution.upper_bound_multipliers;
+  }
   sample(*t.lgr, dense_samples, &r);
   // Kept only after a whole solve.
   keep(&t, &ws);

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstdio>
 
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -29,6 +32,29 @@ class IpoptBackendTest : public ::testing::Test {
   std::shared_ptr<NlpBackend> backend_;
   ProblemFile pf_;
 };
+
+// A workspace that keeps multipliers (an MPC's) starts the next solve of a problem of the same
+// structure from the last one's, with Ipopt's warm_start_init_point: the same optimum as a
+// cold start, in fewer iterations.
+TEST_F(IpoptBackendTest, StartsFromTheLastSolvesMultipliersInAWorkspace) {
+  const ProblemFile moved = testing::LoadProblem(
+      testing::Replaced(testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml")),
+                        "initial_state: [1.0, 0.0]", "initial_state: [0.95, 0.05]"),
+      host_);
+  SolveWorkspace ws;
+  ws.warm_multipliers = true;
+  const SolveResult first = solve_problem(pf_.problem, *backend_, pf_.solver, 10, &ws);
+  ASSERT_TRUE(first.summary.converged()) << first.summary.message;
+  ASSERT_EQ(ws.last.constraint_multipliers, first.solution.constraint_multipliers);
+  const SolveResult warm = solve_problem(moved.problem, *backend_, moved.solver, 10, &ws);
+  const SolveResult cold = solve_problem(moved.problem, *backend_, moved.solver);
+  ASSERT_TRUE(warm.summary.converged()) << warm.summary.message;
+  ASSERT_TRUE(cold.summary.converged()) << cold.summary.message;
+  EXPECT_NEAR(warm.summary.objective, cold.summary.objective, 1e-6 * std::max(1.0, std::fabs(cold.summary.objective)));
+  EXPECT_LT(warm.summary.iterations, cold.summary.iterations);
+  std::printf("van der Pol from a nearby start: %d Ipopt iterations from the last multipliers, %d cold\n",
+              warm.summary.iterations, cold.summary.iterations);
+}
 
 TEST_F(IpoptBackendTest, AcceptsValidOptionsOfEachType) {
   EXPECT_EQ(validate("{tol: 1e-6, max_iter: 20, mu_strategy: adaptive, linear_solver: mumps}"), "");

@@ -120,6 +120,43 @@ TEST(Mpc, ChangesTheGaitAtTheNextPhaseBoundary) {
   EXPECT_THROW(mpc.set_gait(1.0, kStand, 0.0), Error);
 }
 
+// The dual warm start: with Ipopt, each update after the first starts from the last one's
+// multipliers (and a small initial barrier) besides its shifted plan. Over the same updates
+// from the plans' own states it takes fewer iterations than the primal warm start alone, and
+// plans the same motion.
+TEST(Mpc, WithIpoptEachUpdateStartsFromTheLastOnesMultipliers) {
+  PluginHost host;
+  std::vector<double> x0 = home_state(host);
+  x0[1] = 12.74 * 0.1;  // drifting sideways at 0.1 m/s
+  struct Run {
+    int iterations = 0;
+    std::vector<double> com;
+  };
+  const auto run = [&](bool dual) {
+    Mpc::Options o = go1_options(kTrot);
+    o.backend = "ipopt";
+    o.solver.hessian = HessianStrategy::kGaussNewton;
+    o.dual_warm_start = dual;
+    Mpc mpc(host, o);
+    Run r;
+    std::vector<double> x = x0, u;
+    std::vector<bool> stance;
+    for (int k = 0; k < 5; ++k) {
+      const Mpc::Summary s = mpc.update(0.02 * k, x, {});
+      EXPECT_TRUE(s.used) << k << ": " << s.solver.message;
+      if (k > 0) r.iterations += s.solver.iterations;
+      EXPECT_TRUE(mpc.sample(0.02 * (k + 1), &x, &u, &stance));
+    }
+    EXPECT_TRUE(mpc.sample(0.3, &r.com, &u, &stance));
+    return r;
+  };
+  const Run dual = run(true), primal = run(false);
+  EXPECT_LT(dual.iterations, primal.iterations);
+  for (int i = 6; i < 9; ++i) EXPECT_NEAR(dual.com[i], primal.com[i], 2e-3) << "CoM coordinate " << i;
+  std::printf("Ipopt over 4 warm updates: %d iterations from the last multipliers too, %d from the plan alone\n",
+              dual.iterations, primal.iterations);
+}
+
 TEST(Mpc, AFailedUpdateKeepsTheLastPlanAndIsCounted) {
   PluginHost host;
   Mpc mpc(host, go1_options(kStand));

@@ -74,6 +74,13 @@ class GALILEO_API Nlp {
     return false;
   }
 
+  /// Multipliers to start from (a warm start, e.g. the last MPC cycle's), in NlpSolution's
+  /// layout: lambda (m) of the Lagrangian f + lambda^T g, and the bound multipliers (n
+  /// each, >= 0). False (the default): none, and a backend starts them its own way.
+  virtual bool initial_multipliers(double* lambda, double* z_lower, double* z_upper) const {
+    return false;
+  }
+
   virtual std::string failure_message() const { return {}; }
   /// Names for diagnostics, e.g. "descent.state[3].v".
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
@@ -112,6 +119,9 @@ class GALILEO_API ForwardingNlp : public Nlp {
   bool residual_jacobian(const double* x, double* v) override { return inner_.residual_jacobian(x, v); }
   bool stage_structure(StageStructure* out, std::string* why_not) const override {
     return inner_.stage_structure(out, why_not);
+  }
+  bool initial_multipliers(double* lambda, double* z_lower, double* z_upper) const override {
+    return inner_.initial_multipliers(lambda, z_lower, z_upper);
   }
   std::string failure_message() const override { return inner_.failure_message(); }
   std::string variable_name(int i) const override { return inner_.variable_name(i); }
