@@ -48,13 +48,13 @@ class OcpIpm {
     /// Start from the row multipliers in *solution on entry (signed as solve() returns them,
     /// e.g. the last cycle's QP of an MPC) instead of cold; a solution not sized for the QP
     /// starts cold, and so does a second attempt when the warm one fails
-    /// (Summary::cold_restart). The primal point still starts at z = 0, pi = 0; each one-sided row's
-    /// slack t and multiplier lambda start centred at warm_start_mu:
+    /// (Summary::cold_restart). The primal point still starts at z = 0, pi = 0; each
+    /// one-sided row's slack t and multiplier lambda start centred at warm_start_mu:
     ///   t = max(t0, mu_w / max(lambda0, sqrt(mu_w))),  lambda = max(lambda0, mu_w / t),
     /// so t lambda >= mu_w, with t0 the row's slack at z = 0 and lambda0 its old multiplier.
     /// On the Go1's MPC 0.1 took 7.9 iterations a QP against 10.7 cold (1: 7.6, 1e-3: 9.5,
-    /// pairs near their boundary blocking the first steps); on van der Pol's SQP, 63 in all
-    /// against 70 (1e-2: 57, 1: 70).
+    /// pairs near their boundary blocking the first steps); on van der Pol's SQP 65 in all
+    /// warm within the solve and 63 also across solves, against 70 cold.
     bool warm_start = false;
     double warm_start_mu = 0.1;
     Riccati::Options riccati;

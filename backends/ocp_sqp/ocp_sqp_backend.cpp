@@ -639,9 +639,9 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
   }
 
-  // The condenser of the last NLP, reused when the next has the same stages and sparsity and
-  // bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a real-time
-  // iteration. A backend object is therefore not for concurrent solves.
+  // The condenser of the last NLP, reused (*reused) when the next has the same stages and
+  // sparsity and bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a
+  // real-time iteration. A backend object is therefore not for concurrent solves.
   galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp, const galileo::StageStructure& structure,
                                               bool* reused) {
     std::vector<int> jr(nlp.jacobian_nonzeros()), jc(jr.size()), hr(nlp.hessian_nonzeros()), hc(hr.size());

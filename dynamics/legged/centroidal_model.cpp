@@ -73,8 +73,7 @@ CentroidalModel CentroidalModel::from_config(const Config& p) {
 }
 
 CentroidalModel::CentroidalModel(RobotModel robot, std::string base_manifold, Eigen::Vector3d gravity)
-    : robot_(std::move(robot)), base_(std::move(base_manifold)), gravity_(gravity),
-      shared_(std::make_unique<CentroidalData>(robot_)) {
+    : robot_(std::move(robot)), base_(std::move(base_manifold)), gravity_(gravity) {
   offsets_.push_back(0);
   for (int i = 0; i < num_contacts(); ++i) offsets_.push_back(offsets_.back() + contact_inputs(i));
 }

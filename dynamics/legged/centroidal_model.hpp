@@ -82,8 +82,13 @@ class CentroidalModel {
     return kd;
   }
   /// A data object shared by everything evaluated on this model in one thread (the dynamics
-  /// and the legged terms of a phase), so that they share the kinematics cache.
-  DynamicsData* shared_data() const { return shared_.get(); }
+  /// and the legged terms of a phase), so that they share the kinematics cache. Made on the
+  /// first call: a model only read for its layout (the single rigid body's, the gait
+  /// schedule's, three per MPC cycle) never sizes the kinematics buffers.
+  DynamicsData* shared_data() const {
+    if (!shared_) shared_ = std::make_unique<CentroidalData>(robot_);
+    return shared_.get();
+  }
 
   /// xi = (h', base twist (v_b, w_b), v_j), with the kinematics in `data` (nullptr: the
   /// model's shared data).
@@ -120,7 +125,7 @@ class CentroidalModel {
   std::string base_;
   Eigen::Vector3d gravity_;
   std::vector<int> offsets_;  // per contact, into u; the last entry is the total
-  std::unique_ptr<DynamicsData> shared_;
+  mutable std::unique_ptr<DynamicsData> shared_;
 };
 
 
