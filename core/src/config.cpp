@@ -94,7 +94,23 @@ Config Config::number(double value) {
 }
 
 Config::Kind Config::kind() const { return node_->kind; }
-const SourceLocation& Config::location() const { return node_->where; }
+void Config::Node::refresh_path() {
+  const std::shared_ptr<Node> p = parent.lock();
+  if (!p) return;
+  p->refresh_path();
+  where.path = index >= 0 ? item_path(p->where.path, static_cast<std::size_t>(index)) : child_path(p->where.path, key);
+}
+
+const SourceLocation& Config::location() const {
+  node_->refresh_path();
+  return node_->where;
+}
+
+void Config::adopt(const Config& c, const std::string& key, long index) const {
+  c.node_->parent = node_;
+  c.node_->key = key;
+  c.node_->index = index;
+}
 
 std::string Config::kind_name() const {
   switch (node_->kind) {
@@ -113,7 +129,7 @@ std::string Config::kind_name() const {
 Config& Config::set(const std::string& key, Config value) {
   if (node_->kind == Kind::kNull) node_->kind = Kind::kMap;
   if (node_->kind != Kind::kMap) fail("cannot set key '" + key + "' on " + kind_name());
-  rebase(value, child_path(node_->where.path, key));
+  adopt(value, key, -1);
   if (value.node_->where.file.empty()) value.node_->where.file = node_->where.file;
   for (auto& e : node_->entries) {
     if (e.first == key) {
@@ -141,16 +157,8 @@ Config& Config::set(const std::string& key, const std::vector<double>& values) {
 void Config::push_back(Config value) {
   if (node_->kind == Kind::kNull) node_->kind = Kind::kSequence;
   if (node_->kind != Kind::kSequence) fail("cannot append to " + kind_name());
-  rebase(value, item_path(node_->where.path, node_->items.size()));
+  adopt(value, std::string(), static_cast<long>(node_->items.size()));
   node_->items.push_back(std::move(value));
-}
-
-// Paths are only informative, but a subtree moved into a parent must report its new place.
-void Config::rebase(const Config& c, const std::string& path) {
-  c.node_->where.path = path;
-  for (const auto& e : c.node_->entries) rebase(e.second, child_path(path, e.first));
-  for (std::size_t i = 0; i < c.node_->items.size(); ++i)
-    rebase(c.node_->items[i], item_path(path, i));
 }
 
 bool Config::has(const std::string& key) const {
@@ -323,8 +331,8 @@ void Config::check_all_used() const {
   for (const auto& e : node_->entries) {
     if (!e.second.node_->used) {
       SourceLocation where = e.second.node_->key_where;
-      if (where.file.empty()) where = e.second.node_->where;
-      where.path = node_->where.path;
+      if (where.file.empty()) where = e.second.location();
+      where.path = location().path;
       throw Error(where, "unknown key '" + e.first + "'" + did_you_mean(e.first, node_->known));
     }
     e.second.check_all_used();
@@ -332,8 +340,8 @@ void Config::check_all_used() const {
   for (const auto& i : node_->items) i.check_all_used();
 }
 
-void Config::fail(const std::string& message) const { throw Error(node_->where, message); }
+void Config::fail(const std::string& message) const { throw Error(location(), message); }
 
-std::string Config::where() const { return node_->where.to_string(); }
+std::string Config::where() const { return location().to_string(); }
 
 }  // namespace galileo

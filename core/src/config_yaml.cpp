@@ -61,7 +61,8 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
           Config c = Config::sequence(loc);
           std::size_t i = 0;
           for (const auto& item : n) {
-            Config child = (*this)(item, path + "[" + std::to_string(i++) + "]", depth + 1);
+            Config child = (*this)(item, path + "[" + std::to_string(i) + "]", depth + 1);
+            c.adopt(child, std::string(), static_cast<long>(i++));
             c.node_->items.push_back(child);
           }
           return c;
@@ -78,6 +79,7 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
               throw Error(reader.where(kv.first.Mark(), path), "duplicate key '" + key + "'");
             Config child = (*this)(kv.second, child_path, depth + 1);
             child.node_->key_where = reader.where(kv.first.Mark(), child_path);
+            c.adopt(child, key, -1);
             c.node_->entries.emplace_back(key, child);
           }
           return c;

@@ -109,7 +109,8 @@ class GALILEO_API Config {
 
  private:
   explicit Config(std::shared_ptr<Node> node);
-  static void rebase(const Config& c, const std::string& path);
+  // Hangs c under this node at key (or, index >= 0, at that item): its path follows.
+  void adopt(const Config& c, const std::string& key, long index) const;
   std::shared_ptr<Node> node_;
 };
 
