@@ -113,12 +113,9 @@ void SimulationOptions::use_real_time_iteration() {
   solver.max_iterations = 1;
   if (solver.backend_options.is_null()) solver.backend_options = Config::map();
   solver.backend_options.set("line_search", "false");
-  // Each cycle's one QP need not be solved past the step's own error (its violation after
-  // the step has median 0.016): at 1e-4 instead of the SQP's 1e-6 a QP took 6.9
-  // interior-point iterations instead of 8.0 on the forward trot, which went as far.
-  solver.backend_options.set("qp_tolerance", 1e-4);
   // Each cycle's QP starts from the last cycle's multipliers (7.9 interior-point iterations
-  // a QP instead of 10.7 cold).
+  // a QP instead of 10.7 cold). Its tolerance stays the SQP's (1e-6): at 1e-4 it took 6.9,
+  // but the Go1 pitched up to 0.41 rad on the steps instead of 0.16.
   solver.backend_options.set("qp_warm_start", "across");
   usable_violation = 10.0;
 }

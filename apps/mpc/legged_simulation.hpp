@@ -74,8 +74,9 @@ struct SimulationOptions {
     double margin = 0.02;     ///< m footholds keep inside their region
   } steps;
   /// The real-time iteration (with the ocp_sqp backend): one full-step SQP iteration per
-  /// cycle from the shifted previous plan, its QP solved to 1e-4, so a plan's violation is
-  /// not yet small; only a diverging or non-finite one (above 10) is refused.
+  /// cycle from the shifted previous plan, its QP started from the last cycle's
+  /// multipliers, so a plan's violation is not yet small; only a diverging or non-finite
+  /// one (above 10) is refused.
   void use_real_time_iteration();
   int log_every = 10;  ///< control steps between log rows
   /// When set and true (Ctrl-C), the run stops before its next control step, as a result.

@@ -11,12 +11,12 @@ gait:
 mpc:
   horizon_phases: 2
   segments: 2
-  # Degree 2: each plan 2.2 ms after its measurement (median) with 1.8 ms of preparation
+  # Degree 2: each plan 2.5 ms after its measurement (median) with 1.9 ms of preparation
   # before it, against 6-7 ms after 4-5 ms at degree 3 (before the QP warm starts).
   degree: 2
-  # 200 Hz: a prepared feedback (2.2 ms, p95 2.6) and the next preparation (1.8 ms, p95 2.0)
-  # fit in its 5 ms: the MPC updated at every tick outside the phases' last 40 ms. 5.13 m
-  # in the 10 s, against 4.94 m at 100 Hz and 4.79 m at 50 Hz.
+  # 200 Hz: a prepared feedback (2.5 ms, p95 2.9) and the next preparation (1.9 ms, p95 2.0)
+  # fit in its 5 ms: the MPC updated at 1707 of the 1732 ticks outside the phases' last
+  # 40 ms. 5.10 m in the 10 s, against 4.94 m at 100 Hz and 4.79 m at 50 Hz.
   rate: 200
   backend: ocp_sqp
   # The real-time iteration: one full-step QP per cycle from the shifted previous plan. Full

@@ -3,8 +3,8 @@
 # sole at its corners and lifts the other. Its horizon is four phases (1.6 s), so that it
 # sees the next single support coming: with two or three the CoM was not over the stance
 # sole in time and the humanoid fell in the second. Plans apply at once: with the compute
-# delay the real-time iteration's plans diverged in a single support; it fell at 4.1 and
-# 8.0 s in two runs of three, even with the prepared feedback (median 10 ms).
+# delay the real-time iteration's plans diverged in a single support; it fell at 4.6 and
+# 4.7 s, even with the prepared feedback (median 8 ms).
 robot:
   model: ../../models/humanoid/humanoid.xml
   soles: [l_sole, r_sole]
