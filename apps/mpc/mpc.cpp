@@ -47,7 +47,8 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
                                        : host_.make_backend(options_.backend, Config::map());
   // Primal and dual warm start: the problem's guess is the last plan shifted, and each
   // solve starts from the last one's multipliers. On the Go1's trot Ipopt took 9.4
-  // iterations an update so (44 ms median), 13.9 at its default mu_init, 15.7 cold.
+  // iterations an update so (44 ms median), 13.9 at its default mu_init, 15.7 from the
+  // shifted plan alone.
   workspace_.warm_multipliers = options_.dual_warm_start;
   Config& bo = options_.solver.backend_options;
   if (options_.dual_warm_start && backend_->name() == "ipopt" && (bo.is_null() || bo.is_map()) &&

@@ -86,25 +86,27 @@ class IpoptAdapter final : public Ipopt::TNLP {
     return true;
   }
 
-  // Multipliers (warm_start_init_point) from the Nlp, or zeros where it has none (Ipopt
-  // then pushes the bound multipliers off zero, warm_start_mult_bound_push).
-  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
-                          Ipopt::Number* z_U, Ipopt::Index m, bool init_lambda, Ipopt::Number* lambda) override {
-    if (init_z || init_lambda) {
-      lambda_.resize(m);
-      z_lower_.resize(n);
-      z_upper_.resize(n);
-      if (!nlp_.initial_multipliers(lambda_.data(), z_lower_.data(), z_upper_.data())) {
-        std::fill(lambda_.begin(), lambda_.end(), 0.0);
-        std::fill(z_lower_.begin(), z_lower_.end(), 0.0);
-        std::fill(z_upper_.begin(), z_upper_.end(), 0.0);
-      }
-      if (init_z) {
-        std::copy(z_lower_.begin(), z_lower_.end(), z_L);
-        std::copy(z_upper_.begin(), z_upper_.end(), z_U);
-      }
-      if (init_lambda) std::copy(lambda_.begin(), lambda_.end(), lambda);
+  /// The Nlp's multipliers to start from (Nlp::initial_multipliers); false if it has none.
+  bool take_initial_multipliers() {
+    lambda_.assign(nlp_.num_constraints(), 0.0);
+    z_lower_.assign(nlp_.num_variables(), 0.0);
+    z_upper_.assign(nlp_.num_variables(), 0.0);
+    if (nlp_.initial_multipliers(lambda_.data(), z_lower_.data(), z_upper_.data())) return true;
+    std::fill(lambda_.begin(), lambda_.end(), 0.0);
+    std::fill(z_lower_.begin(), z_lower_.end(), 0.0);
+    std::fill(z_upper_.begin(), z_upper_.end(), 0.0);
+    return false;
+  }
+
+  // Multipliers (warm_start_init_point) as taken, zeros where the Nlp has none (Ipopt then
+  // pushes the bound multipliers off zero, warm_start_mult_bound_push).
+  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
+                          Ipopt::Number* z_U, Ipopt::Index, bool init_lambda, Ipopt::Number* lambda) override {
+    if (init_z) {
+      std::copy(z_lower_.begin(), z_lower_.end(), z_L);
+      std::copy(z_upper_.begin(), z_upper_.end(), z_U);
     }
+    if (init_lambda) std::copy(lambda_.begin(), lambda_.end(), lambda);
     if (init_x) nlp_.initial_point(x);
     return true;
   }
@@ -182,7 +184,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
   galileo::TimedNlp& nlp_;
   const SolverOptions& options_;
   Clock::time_point start_;
-  std::vector<double> lambda_, z_lower_, z_upper_;  // get_starting_point's
+  std::vector<double> lambda_, z_lower_, z_upper_;  // take_initial_multipliers
 };
 
 class IpoptBackend final : public galileo::NlpBackend {
@@ -207,14 +209,12 @@ class IpoptBackend final : public galileo::NlpBackend {
       s.message = why;
       return s;
     }
-    // An Nlp with multipliers to start from is warm-started (unless the options say otherwise).
-    std::vector<double> lambda(nlp.num_constraints()), z_lower(nlp.num_variables()), z_upper(z_lower.size());
-    const Config& bo = options.backend_options;
-    if ((bo.is_null() || bo.find("warm_start_init_point") == nullptr) &&
-        nlp.initial_multipliers(lambda.data(), z_lower.data(), z_upper.data()))
-      app->Options()->SetStringValue("warm_start_init_point", "yes");
     galileo::TimedNlp timed(nlp);
     Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(timed, options, start);
+    // An Nlp with multipliers to start from is warm-started (unless the options say otherwise).
+    const Config& bo = options.backend_options;
+    if (adapter->take_initial_multipliers() && (bo.is_null() || bo.find("warm_start_init_point") == nullptr))
+      app->Options()->SetStringValue("warm_start_init_point", "yes");
     Ipopt::ApplicationReturnStatus rc;
     try {
       rc = app->OptimizeTNLP(GetRawPtr(adapter));

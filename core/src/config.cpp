@@ -94,6 +94,7 @@ Config Config::number(double value) {
 }
 
 Config::Kind Config::kind() const { return node_->kind; }
+
 void Config::Node::refresh_path() {
   const std::shared_ptr<Node> p = parent.lock();
   if (!p) return;
