@@ -1,5 +1,6 @@
 // The Ipopt backend: options checked against Ipopt's registry before a solve, limits and
-// interrupts reported as statuses, time split between our evaluations and the solver.
+// interrupts reported as statuses, time split between our evaluations and the solver, and a
+// warm start from a workspace's multipliers.
 #include <gtest/gtest.h>
 
 #include <atomic>

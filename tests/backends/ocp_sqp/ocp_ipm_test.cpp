@@ -1,7 +1,8 @@
 // The stage-QP interior-point solver against Ipopt on a few hundred random feasible stage
 // QPs (bounds on states and controls, general rows, fixed initial states, equal bounds,
 // duplicated rows) and on infeasible ones (both must say so), plus its own KKT conditions,
-// the unconstrained case (one Newton step) and refused input.
+// warm starts from a nearby QP's multipliers, the unconstrained case (one Newton step) and
+// refused input.
 #include "ocp_ipm.hpp"
 
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // The ocp_sqp backend: options checked before a solve, transcribed problems solved to
 // Ipopt's optima (exact and Gauss-Newton Hessians), limits, interrupts and failed
-// evaluations reported as statuses, multipliers that satisfy the NLP's KKT conditions, and
-// the real-time iteration's preparation/feedback split.
+// evaluations reported as statuses, multipliers that satisfy the NLP's KKT conditions, QPs
+// warm-started from the last one, and the real-time iteration's preparation/feedback split.
 #include <gtest/gtest.h>
 
 #include <atomic>
