@@ -57,9 +57,8 @@ class Mpc {
     /// An iterate at the work bound is used if its constraint violation is below this.
     double usable_violation = 1e-3;
     /// Each solve starts from the last one's multipliers as well as its shifted plan
-    /// (SolveWorkspace::warm_multipliers; with Ipopt also mu_init 1e-3 unless the solver's
-    /// backend_options set it, since its default 0.1 pushes the warm point back off the
-    /// active bounds). ocp_sqp's real-time iteration warm-starts its QP on its own.
+    /// (SolveWorkspace::warm_multipliers). ocp_sqp's real-time iteration warm-starts its QP
+    /// on its own.
     bool dual_warm_start = true;
   };
   struct Command {

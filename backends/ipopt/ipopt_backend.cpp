@@ -211,10 +211,16 @@ class IpoptBackend final : public galileo::NlpBackend {
     }
     galileo::TimedNlp timed(nlp);
     Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(timed, options, start);
-    // An Nlp with multipliers to start from is warm-started (unless the options say otherwise).
+    // An Nlp with multipliers to start from is warm-started, with a small initial barrier
+    // (unless the options say otherwise): at Ipopt's default mu_init 0.1 the barrier pushes
+    // the warm point back off its active bounds (on the Go1's MPC 13.9 iterations an update
+    // against 9.4 at 1e-3).
     const Config& bo = options.backend_options;
-    if (adapter->take_initial_multipliers() && (bo.is_null() || bo.find("warm_start_init_point") == nullptr))
-      app->Options()->SetStringValue("warm_start_init_point", "yes");
+    const auto unset = [&](const char* key) { return bo.is_null() || bo.find(key) == nullptr; };
+    if (adapter->take_initial_multipliers()) {
+      if (unset("warm_start_init_point")) app->Options()->SetStringValue("warm_start_init_point", "yes");
+      if (unset("mu_init")) app->Options()->SetNumericValue("mu_init", 1e-3);
+    }
     Ipopt::ApplicationReturnStatus rc;
     try {
       rc = app->OptimizeTNLP(GetRawPtr(adapter));

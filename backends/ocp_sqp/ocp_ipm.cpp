@@ -115,6 +115,16 @@ void OcpIpm::add_rows_term(const OcpQpStage& q, Stage& s, Eigen::MatrixXd* Hbar)
   }
 }
 
+// Everything but cold_restart back to an unsolved summary; the message keeps its capacity.
+void OcpIpm::clear(Summary* sum) {
+  sum->status = Status::kInvalid;
+  sum->iterations = 0;
+  sum->objective = sum->res_stationarity = sum->res_dynamics = sum->res_rows = sum->mu = 0.0;
+  sum->max_multiplier = 0.0;
+  sum->regularized = false;
+  sum->message.clear();
+}
+
 bool OcpIpm::take_multipliers(const OcpQp& qp, const OcpQpSolution& z) {
   if (!z.fits(qp)) return false;
   for (std::size_t k = 0; k < qp.stages.size(); ++k) {
@@ -312,12 +322,8 @@ OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
 
 void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
   Summary& sum = *out;
-  sum.status = Status::kInvalid;
-  sum.iterations = 0;
-  sum.objective = sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.mu = 0.0;
-  sum.max_multiplier = 0.0;
-  sum.regularized = sum.cold_restart = false;
-  sum.message.clear();
+  clear(&sum);
+  sum.cold_restart = false;
   if (std::string e = qp.check(); !e.empty()) {
     sum.message = "invalid QP: " + e;
     return;
@@ -350,12 +356,7 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
 void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm) {
   Summary& sum = *out;
   const int N = qp.horizon();
-  sum.status = Status::kInvalid;
-  sum.iterations = 0;
-  sum.objective = sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.mu = 0.0;
-  sum.max_multiplier = 0.0;
-  sum.regularized = false;
-  sum.message.clear();
+  clear(&sum);
   if (warm) {
     for (int k = 0; k <= N; ++k)
       for (auto* v : {&z->u[k], &z->x[k], &z->pi[k], &z->lam_u[k], &z->lam_x[k], &z->lam_g[k]}) v->setZero();

@@ -121,6 +121,7 @@ class OcpIpm {
   // The iterations from z = 0 and the cold or warm start of the slacks and multipliers
   // (warm: from each stage's w, see take_multipliers).
   void iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm);
+  static void clear(Summary* sum);
   void sort_rows(const OcpQpStage& q, Stage* s) const;
   // True if z has qp's sizes; then the signed multipliers of z's rows go into each stage's w.
   bool take_multipliers(const OcpQp& qp, const OcpQpSolution& z);
