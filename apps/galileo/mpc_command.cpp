@@ -83,7 +83,8 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
          ",\n  \"wbc_torque_limits_relaxed\": " + std::to_string(s.wbc_relaxed) +
          ",\n  \"real_time_factor\": " + number(s.real_time_factor) +
          ",\n  \"min_base_height_m\": " + number(s.min_base_height) +
-         ",\n  \"max_tilt_rad\": " + number(s.max_tilt) + "\n}\n";
+         ",\n  \"max_tilt_rad\": " + number(s.max_tilt) +
+         ",\n  \"min_foot_separation_m\": " + number(s.min_foot_separation) + "\n}\n";
 }
 
 }  // namespace

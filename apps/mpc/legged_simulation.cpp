@@ -471,8 +471,14 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     if (d_->qpos[2] < 0.5 * start.z() || tilt > 1.0) sum.fell = true;
     sum.min_base_height = std::min(sum.min_base_height, d_->qpos[2]);
     sum.max_tilt = std::max(sum.max_tilt, tilt);
-    for (int f = 0; f < nf; ++f)
-      sum.max_foot_lift[f] = std::max(sum.max_foot_lift[f], d_->site_xpos[3 * contacts_[f].site + 2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
+    for (int f = 0; f < nf; ++f) {
+      const double* pf = d_->site_xpos + 3 * contacts_[f].site;
+      sum.max_foot_lift[f] = std::max(sum.max_foot_lift[f], pf[2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
+      for (int g = f + 1; g < nf; ++g) {
+        const double* pg = d_->site_xpos + 3 * contacts_[g].site;
+        sum.min_foot_separation = std::min(sum.min_foot_separation, std::hypot(pf[0] - pg[0], pf[1] - pg[1]));
+      }
+    }
     if (log != nullptr && i % options_.log_every == 0) {
       char buf[64];
       auto put = [&](double v) {

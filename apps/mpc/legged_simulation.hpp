@@ -117,6 +117,9 @@ struct SimulationSummary {
   double real_time_factor = 0.0;          ///< simulated time / wall time
   double min_base_height = 0.0, max_tilt = 0.0;  ///< m; rad of the base's z axis from vertical
   std::vector<double> max_foot_lift;             ///< per foot, m above its radius
+  /// m: the least horizontal distance between two feet's sites (infinite with one foot). Soles
+  /// closer than their width overlap: the robot's own geoms pass through each other.
+  double min_foot_separation = std::numeric_limits<double>::infinity();
 };
 
 class LeggedSimulation {

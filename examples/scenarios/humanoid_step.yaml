@@ -2,9 +2,11 @@
 # right sole only, 0.4 s each. The MPC plans a wrench on each sole, the WBC holds a stance
 # sole at its corners and lifts the other. Its horizon is four phases (1.6 s), so that it
 # sees the next single support coming: with two or three the CoM was not over the stance
-# sole in time and the humanoid fell in the second. Plans apply at once: with the compute
-# delay the real-time iteration's plans diverged in a single support; it fell at 4.6 and
-# 4.7 s, even with the prepared feedback (median 8 ms).
+# sole in time and the humanoid fell in the second. Footholds weigh 1e4 and momentum 1: with
+# both at 100, moving a swing sole under the CoM cost less than moving the CoM over the sole,
+# the soles stepped inwards until they overlapped, and with the compute delay the plans
+# drifted sideways until it fell. Orientation at 1e4: at 1e3 it fell in 2 of 6 runs with the
+# delay, the body pitching forward as it crept forward.
 robot:
   model: ../../models/humanoid/humanoid.xml
   soles: [l_sole, r_sole]
@@ -12,9 +14,8 @@ gait:
   cycle: [[l_sole, r_sole], [l_sole], [l_sole, r_sole], [r_sole]]
   phase_duration: 0.4
 planner:
-  weights: {momentum: 100}
+  weights: {momentum: 1, feet: 1.0e4, orientation: 1.0e4}
 mpc:
   horizon_phases: 4
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
-  compute_delay: false
 duration: 10.0

@@ -321,7 +321,8 @@ TEST(HumanoidClosedLoop, Stands) {
 
 // The humanoid stepping in place: double support, left sole only, double, right sole only,
 // 0.4 s each, on the real-time iteration. A horizon of four phases (1.6 s) sees the next
-// single support coming; with two or three it fell in the second.
+// single support coming; with two or three it fell in the second. With the footholds'
+// weight at 100 the soles stepped inwards until they overlapped (0.043 m apart).
 TEST(HumanoidClosedLoop, StepsInPlace) {
   PluginHost host;
   SimulationOptions o;
@@ -332,16 +333,17 @@ TEST(HumanoidClosedLoop, StepsInPlace) {
   o.horizon_phases = 4;
   o.compute_delay = false;
   o.duration = 3.4;  // two steps of each sole
-  o.schedule = Config::from_yaml_string("{weights: {momentum: 100}}");
+  o.schedule = Config::from_yaml_string("{weights: {momentum: 1, feet: 1.0e4, orientation: 1.0e4}}");
   o.use_real_time_iteration();
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
-  std::printf("humanoid steps: lowest base %.3f m, tilt %.4f rad, drift %.4f m, lifts %.3f %.3f m, MPC median %.0f ms\n",
+  std::printf("humanoid steps: lowest base %.3f m, tilt %.4f rad, drift %.4f m, lifts %.3f %.3f m, soles %.3f m apart, MPC median %.0f ms\n",
               s.min_base_height, s.max_tilt, s.distance_m, s.max_foot_lift[0], s.max_foot_lift[1],
-              s.mpc_solve_ms.median);
+              s.min_foot_separation, s.mpc_solve_ms.median);
   EXPECT_FALSE(s.fell);
   EXPECT_GT(s.max_foot_lift[0], 0.04) << "the left sole never lifted";
   EXPECT_GT(s.max_foot_lift[1], 0.04) << "the right sole never lifted";
+  EXPECT_GT(s.min_foot_separation, 0.13) << "the soles (0.1286 m wide) overlapped";
   EXPECT_LT(s.max_tilt, 0.1);
   EXPECT_LT(s.distance_m, 0.05);
   EXPECT_EQ(s.mpc_failures, 0);
