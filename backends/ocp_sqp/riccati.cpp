@@ -16,7 +16,7 @@ Riccati::Riccati(const OcpQp& qp, Options options)
   // Sized here so that compute() reuses their storage; built in place because copying an
   // LLT reads its unset status (UBSan).
   llt_.reserve(n);
-  for (auto* v : {&K_, &P_, &Re_, &Se_, &Qe_, &PA_, &PB_}) v->resize(n);
+  for (auto* v : {&P_, &Re_, &Se_, &Qe_, &PA_, &PB_}) v->resize(n);
   for (auto* v : {&p_, &k_, &h_, &se_, &qe_}) v->resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const int nx = qp.stages[k].nx(), nu = qp.stages[k].nu();
@@ -24,7 +24,6 @@ Riccati::Riccati(const OcpQp& qp, Options options)
     nx_[k] = nx;
     nu_[k] = nu;
     llt_.emplace_back(nu);
-    K_[k].resize(nu, nx);
     P_[k].resize(nx, nx);
     Re_[k].resize(nu, nu);
     Se_[k].resize(nu, nx);
@@ -70,9 +69,10 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
       const OcpQpStage& s = qp.stages[k];
       PA_[k].noalias() = P_[k + 1] * s.A;
       PB_[k].noalias() = P_[k + 1] * s.B;
-      Re_[k].noalias() += s.B.transpose() * PB_[k];
+      // Lower triangles alone: the Cholesky and P below read no other.
+      Re_[k].triangularView<Eigen::Lower>() += s.B.transpose() * PB_[k];
       Se_[k].noalias() += s.B.transpose() * PA_[k];
-      Qe_[k].noalias() += s.A.transpose() * PA_[k];
+      Qe_[k].triangularView<Eigen::Lower>() += s.A.transpose() * PA_[k];
     }
     Re_[k].diagonal().array() += delta;
     double ratio = 1.0;
@@ -82,11 +82,15 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
       return false;
     }
     summary->pivot_ratio = std::min(summary->pivot_ratio, ratio);
-    K_[k] = -Se_[k];
-    if (nu > 0 && nx > 0) llt_[k].solveInPlace(K_[k]);  // Eigen's solve binds into empty data
+    // Y = L^-1 S_e in place of S_e: P = Q_e - Y^T Y, and solve() applies the gain
+    // K = -L^-T Y to vectors. One triangular solve of nx columns instead of R_e^-1 S_e's two.
     P_[k] = Qe_[k];
-    P_[k].noalias() += Se_[k].transpose() * K_[k];
-    P_[k] = 0.5 * (P_[k] + P_[k].transpose());
+    if (nu > 0 && nx > 0) {  // Eigen's solve binds into empty data
+      llt_[k].matrixL().solveInPlace(Se_[k]);
+      P_[k].triangularView<Eigen::Lower>() -= Se_[k].transpose() * Se_[k];
+    }
+    for (int j = 0; j + 1 < nx; ++j)  // mirrored: exactly symmetric
+      P_[k].row(j).tail(nx - j - 1) = P_[k].col(j).tail(nx - j - 1).transpose();
   }
   if (nx_[0] > 0) {
     Qe_[0] = P_[0];
@@ -159,18 +163,20 @@ void Riccati::solve(const OcpQp& qp, const std::vector<Eigen::VectorXd>& g,
       se_[k].noalias() += s.B.transpose() * h_[k];
       qe_[k].noalias() += s.A.transpose() * h_[k];
     }
-    k_[k] = -se_[k];
-    if (nu > 0) llt_[k].solveInPlace(k_[k]);
+    k_[k] = -se_[k];  // w = -L^-1 s_e
+    if (nu > 0) llt_[k].matrixL().solveInPlace(k_[k]);
     p_[k] = qe_[k];
-    p_[k].noalias() += K_[k].transpose() * se_[k];
+    if (nu > 0 && nx > 0) p_[k].noalias() += Se_[k].transpose() * k_[k];
   }
   if (nx_[0] > 0) {
     out->x[0] = -p_[0];
     llt_p0_.solveInPlace(out->x[0]);
   }
   for (int k = 0; k <= N; ++k) {
-    out->u[k] = k_[k];
-    out->u[k].noalias() += K_[k] * out->x[k];
+    const int nu = nu_[k], nx = nx_[k];
+    out->u[k] = k_[k];  // u = -R_e^-1 (S_e x + s_e) = L^-T (w - Y x)
+    if (nu > 0 && nx > 0) out->u[k].noalias() -= Se_[k] * out->x[k];
+    if (nu > 0) llt_[k].matrixU().solveInPlace(out->u[k]);
     if (k < N) {
       const OcpQpStage& s = qp.stages[k];
       out->x[k + 1] = b[k];

@@ -76,7 +76,9 @@ class Riccati {
   std::vector<int> nx_, nu_;
   std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // of R_e per stage
   Eigen::LLT<Eigen::MatrixXd> llt_p0_;            // of P_0 when nx_0 > 0
-  std::vector<Eigen::MatrixXd> K_, P_, Re_, Se_, Qe_, PA_, PB_;
+  // After factorize(), Se_ holds Y = L^-1 S_e; after solve()'s backward pass, k_ holds
+  // w = -L^-1 s_e.
+  std::vector<Eigen::MatrixXd> P_, Re_, Se_, Qe_, PA_, PB_;
   std::vector<Eigen::VectorXd> p_, k_, h_, se_, qe_;
 };
 
