@@ -9,13 +9,10 @@ namespace galileo::ocp {
 Riccati::Riccati(const OcpQp& qp) : Riccati(qp, Options()) {}
 
 Riccati::Riccati(const OcpQp& qp, Options options)
-    : options_(options), llt_p0_(qp.stages.empty() ? 0 : qp.stages[0].nx()) {
+    : options_(options) {
   const std::size_t n = qp.stages.size();
   nx_.resize(n);
   nu_.resize(n);
-  // Sized here so that compute() reuses their storage; built in place because copying an
-  // LLT reads its unset status (UBSan).
-  llt_.reserve(n);
   for (auto* v : {&P_, &Re_, &Se_, &Qe_, &PA_, &PB_}) v->resize(n);
   for (auto* v : {&p_, &k_, &h_, &se_, &qe_}) v->resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -23,7 +20,6 @@ Riccati::Riccati(const OcpQp& qp, Options options)
     const int nn = k + 1 < n ? qp.stages[k + 1].nx() : 0;
     nx_[k] = nx;
     nu_[k] = nu;
-    llt_.emplace_back(nu);
     P_[k].resize(nx, nx);
     Re_[k].resize(nu, nu);
     Se_[k].resize(nu, nx);
@@ -38,21 +34,26 @@ Riccati::Riccati(const OcpQp& qp, Options options)
   }
 }
 
-bool Riccati::cholesky(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>* llt,
-                       double* ratio) const {
+bool Riccati::cholesky(Eigen::MatrixXd* M, double* ratio) {
+  Eigen::MatrixXd& A = *M;
+  const Eigen::Index n = A.rows();
   *ratio = 1.0;
-  if (M.rows() == 0) return true;
-  llt->compute(M);
-  if (llt->info() != Eigen::Success) {
-    *ratio = 0.0;
-    return false;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double before = A(j, j);
+    if (j > 0) A.col(j).tail(n - j).noalias() -= A.block(j, 0, n - j, j) * A.row(j).head(j).transpose();
+    const double d = A(j, j);
+    // Each pivot against its own diagonal entry: the cancellation a near-dependent row
+    // causes, independent of how rows are scaled (the IPM's Sigma spans many decades).
+    *ratio = std::min(*ratio, d / std::max(before, 1e-300));
+    if (!(d > 0.0) || !std::isfinite(*ratio)) {
+      *ratio = 0.0;
+      return false;
+    }
+    const double s = std::sqrt(d);
+    A(j, j) = s;
+    A.col(j).tail(n - j - 1) /= s;
   }
-  // Each pivot against its own diagonal entry: the cancellation a near-dependent row
-  // causes, independent of how rows are scaled (the IPM's Sigma spans many decades).
-  const Eigen::MatrixXd& L = llt->matrixLLT();
-  for (Eigen::Index i = 0; i < L.rows(); ++i)
-    *ratio = std::min(*ratio, L(i, i) * L(i, i) / std::max(M(i, i), 1e-300));
-  return std::isfinite(*ratio) && *ratio > 0.0;
+  return true;
 }
 
 bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, double delta,
@@ -76,7 +77,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
     }
     Re_[k].diagonal().array() += delta;
     double ratio = 1.0;
-    if (!cholesky(Re_[k], &llt_[k], &ratio)) {
+    if (!cholesky(&Re_[k], &ratio)) {
       summary->stage = k;
       summary->pivot_ratio = ratio;
       return false;
@@ -86,7 +87,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
     // K = -L^-T Y to vectors. One triangular solve of nx columns instead of R_e^-1 S_e's two.
     P_[k] = Qe_[k];
     if (nu > 0 && nx > 0) {  // Eigen's solve binds into empty data
-      llt_[k].matrixL().solveInPlace(Se_[k]);
+      Re_[k].triangularView<Eigen::Lower>().solveInPlace(Se_[k]);
       P_[k].triangularView<Eigen::Lower>() -= Se_[k].transpose() * Se_[k];
     }
     for (int j = 0; j + 1 < nx; ++j)  // mirrored: exactly symmetric
@@ -96,7 +97,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
     Qe_[0] = P_[0];
     Qe_[0].diagonal().array() += delta;
     double ratio = 1.0;
-    if (!cholesky(Qe_[0], &llt_p0_, &ratio)) {
+    if (!cholesky(&Qe_[0], &ratio)) {
       summary->stage = 0;
       summary->pivot_ratio = ratio;
       return false;
@@ -164,19 +165,20 @@ void Riccati::solve(const OcpQp& qp, const std::vector<Eigen::VectorXd>& g,
       qe_[k].noalias() += s.A.transpose() * h_[k];
     }
     k_[k] = -se_[k];  // w = -L^-1 s_e
-    if (nu > 0) llt_[k].matrixL().solveInPlace(k_[k]);
+    if (nu > 0) Re_[k].triangularView<Eigen::Lower>().solveInPlace(k_[k]);
     p_[k] = qe_[k];
     if (nu > 0 && nx > 0) p_[k].noalias() += Se_[k].transpose() * k_[k];
   }
   if (nx_[0] > 0) {
     out->x[0] = -p_[0];
-    llt_p0_.solveInPlace(out->x[0]);
+    Qe_[0].triangularView<Eigen::Lower>().solveInPlace(out->x[0]);
+    Qe_[0].triangularView<Eigen::Lower>().transpose().solveInPlace(out->x[0]);
   }
   for (int k = 0; k <= N; ++k) {
     const int nu = nu_[k], nx = nx_[k];
     out->u[k] = k_[k];  // u = -R_e^-1 (S_e x + s_e) = L^-T (w - Y x)
     if (nu > 0 && nx > 0) out->u[k].noalias() -= Se_[k] * out->x[k];
-    if (nu > 0) llt_[k].matrixU().solveInPlace(out->u[k]);
+    if (nu > 0) Re_[k].triangularView<Eigen::Lower>().transpose().solveInPlace(out->u[k]);
     if (k < N) {
       const OcpQpStage& s = qp.stages[k];
       out->x[k + 1] = b[k];

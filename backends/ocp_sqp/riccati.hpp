@@ -12,7 +12,6 @@
 // one nu x nu Cholesky per stage. Workspaces (the Cholesky factors included) are sized at
 // construction: factorize() and solve() allocate nothing.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -69,15 +68,16 @@ class Riccati {
  private:
   bool factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, double delta,
                       Summary* summary);
-  // Cholesky of M into llt; pivot ratio into *ratio; false if it failed.
-  bool cholesky(const Eigen::MatrixXd& M, Eigen::LLT<Eigen::MatrixXd>* llt, double* ratio) const;
+  // The Cholesky factor L of M's lower triangle (the rest is neither read nor written), in
+  // place, left-looking: at 48 controls 3.5 us against Eigen's blocked LLT's 5.8 (whose block
+  // updates, copy and l1 norm cost more than they save at this size). *ratio: the least pivot
+  // over the diagonal entry it started from. False if a pivot is not positive.
+  static bool cholesky(Eigen::MatrixXd* M, double* ratio);
 
   Options options_;
   std::vector<int> nx_, nu_;
-  std::vector<Eigen::LLT<Eigen::MatrixXd>> llt_;  // of R_e per stage
-  Eigen::LLT<Eigen::MatrixXd> llt_p0_;            // of P_0 when nx_0 > 0
-  // After factorize(), Se_ holds Y = L^-1 S_e; after solve()'s backward pass, k_ holds
-  // w = -L^-1 s_e.
+  // After factorize(), Re_[k]'s lower triangle holds L (R_e = L L^T), Qe_[0]'s that of P_0
+  // when nx_0 > 0, and Se_ Y = L^-1 S_e; after solve()'s backward pass, k_ holds w = -L^-1 s_e.
   std::vector<Eigen::MatrixXd> P_, Re_, Se_, Qe_, PA_, PB_;
   std::vector<Eigen::VectorXd> p_, k_, h_, se_, qe_;
 };
