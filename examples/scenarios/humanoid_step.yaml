@@ -5,8 +5,8 @@
 # sole in time and the humanoid fell in the second. Footholds weigh 1e4 and momentum 1: with
 # both at 100, moving a swing sole under the CoM cost less than moving the CoM over the sole,
 # the soles stepped inwards until they overlapped, and with the compute delay the plans
-# drifted sideways until it fell. Orientation at 1e4: at 1e3 it fell in 2 of 6 runs with the
-# delay, the body pitching forward as it crept forward.
+# drifted sideways until it fell. Orientation at 1e4: at 1e3, in a stretch of runs where it
+# crept forward (docs/mpc.md), it fell once in 6.
 robot:
   model: ../../models/humanoid/humanoid.xml
   soles: [l_sole, r_sole]

@@ -322,7 +322,8 @@ TEST(HumanoidClosedLoop, Stands) {
 // The humanoid stepping in place: double support, left sole only, double, right sole only,
 // 0.4 s each, on the real-time iteration. A horizon of four phases (1.6 s) sees the next
 // single support coming; with two or three it fell in the second. With the footholds'
-// weight at 100 the soles stepped inwards until they overlapped (0.043 m apart).
+// weight at 100 the soles stepped inwards until they overlapped (0.043 m apart). With the
+// compute delay, as the scenario: with the earlier weights it fell at 4.5-4.7 s.
 TEST(HumanoidClosedLoop, StepsInPlace) {
   PluginHost host;
   SimulationOptions o;
@@ -331,8 +332,7 @@ TEST(HumanoidClosedLoop, StepsInPlace) {
   o.gait = {o.soles, {"l_sole"}, o.soles, {"r_sole"}};
   o.phase_duration = 0.4;
   o.horizon_phases = 4;
-  o.compute_delay = false;
-  o.duration = 3.4;  // two steps of each sole
+  o.duration = 5.0;  // three steps of each sole
   o.schedule = Config::from_yaml_string("{weights: {momentum: 1, feet: 1.0e4, orientation: 1.0e4}}");
   o.use_real_time_iteration();
   LeggedSimulation sim(host, o);
