@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <map>
 
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
@@ -364,13 +365,21 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   std::printf("%-8s %-9s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %9s %8s %6s\n", "backend",
               "mode", "horizon", "seg", "deg", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max",
               "prep_ms", "it/solve", "ms/it", "ms/kkt", "wbc_med_ms", "failures", "rtf");
-  for (const std::string& backend : args.backends) {
-    // Converged SQP solves ("sqp"); for ocp_sqp also the real-time iteration, prepared
-    // ahead of its measurement ("rti") and whole after it ("rti-whole").
-    std::vector<std::string> modes = {"sqp"};
-    if (backend == "ocp_sqp") modes.insert(modes.end(), {"rti", "rti-whole"});
-    for (const std::string& mode : modes) {
-      for (const Case& c : cases) {
+  // Per case, each backend's sqp row: the ratios printed at the end.
+  struct Row {
+    double ms_per_it = 0.0, ms_per_kkt = 0.0, median_ms = 0.0;
+  };
+  std::vector<std::map<std::string, Row>> sqp_rows(cases.size());
+  // Case by case, every backend and mode back to back: the machine's slow and fast spells
+  // last tens of seconds, and rows compared with each other should share one.
+  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+    const Case& c = cases[ci];
+    for (const std::string& backend : args.backends) {
+      // Converged SQP solves ("sqp"); for ocp_sqp also the real-time iteration, prepared
+      // ahead of its measurement ("rti") and whole after it ("rti-whole").
+      std::vector<std::string> modes = {"sqp"};
+      if (backend == "ocp_sqp") modes.insert(modes.end(), {"rti", "rti-whole"});
+      for (const std::string& mode : modes) {
         mpc::SimulationOptions o;
         o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
         o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
@@ -399,6 +408,7 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         const double ms_per_it = s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
         const int kkt = s.mpc_inner_iterations > 0 ? s.mpc_inner_iterations : s.mpc_iterations;
         const double ms_per_kkt = kkt > 0 ? 1e3 * s.mpc_backend_s / kkt : 0.0;
+        if (mode == "sqp") sqp_rows[ci][backend] = {ms_per_it, ms_per_kkt, s.mpc_solve_ms.median};
         std::printf("%-8s %-9s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f %6.3f %9.4f %8d %6.3f\n",
                     backend.c_str(), mode.c_str(), 0.25 * c.phases, c.segments, c.degree, vars, s.fell ? "yes" : "no",
                     s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_solve_ms.max,
@@ -428,6 +438,21 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
                            {"real_time_factor", s.real_time_factor},
                            {"sim_time_s", s.sim_time}});
       }
+    }
+  }
+  // Ipopt's time over ocp_sqp's on the same case, converged SQP solves.
+  const bool both = std::find(args.backends.begin(), args.backends.end(), "ipopt") != args.backends.end() &&
+                    std::find(args.backends.begin(), args.backends.end(), "ocp_sqp") != args.backends.end();
+  if (both) {
+    std::printf("\nipopt / ocp_sqp (sqp), case by case:\n%-7s %-4s %-3s %11s %12s %13s\n", "horizon", "seg", "deg",
+                "per_kkt", "per_iteration", "median_cycle");
+    for (std::size_t ci = 0; ci < cases.size(); ++ci) {
+      const Row& ip = sqp_rows[ci]["ipopt"];
+      const Row& oc = sqp_rows[ci]["ocp_sqp"];
+      auto ratio = [](double a, double b) { return b > 0 ? a / b : std::nan(""); };
+      std::printf("%-7.2f %-4d %-3d %11.2f %12.2f %13.2f\n", 0.25 * cases[ci].phases, cases[ci].segments,
+                  cases[ci].degree, ratio(ip.ms_per_kkt, oc.ms_per_kkt), ratio(ip.ms_per_it, oc.ms_per_it),
+                  ratio(ip.median_ms, oc.median_ms));
     }
   }
   if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
