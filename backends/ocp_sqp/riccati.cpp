@@ -70,10 +70,12 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
       const OcpQpStage& s = qp.stages[k];
       PA_[k].noalias() = P_[k + 1] * s.A;
       PB_[k].noalias() = P_[k + 1] * s.B;
-      // Lower triangles alone: the Cholesky and P below read no other.
-      Re_[k].triangularView<Eigen::Lower>() += s.B.transpose() * PB_[k];
+      // Lower triangles alone: the Cholesky and P below read no other. Eigen's triangular
+      // product binds a reference into an empty operand's null data (UBSan): skipped then.
+      const bool next = s.A.rows() > 0;
+      if (next && nu > 0) Re_[k].triangularView<Eigen::Lower>() += s.B.transpose() * PB_[k];
       Se_[k].noalias() += s.B.transpose() * PA_[k];
-      Qe_[k].triangularView<Eigen::Lower>() += s.A.transpose() * PA_[k];
+      if (next && nx > 0) Qe_[k].triangularView<Eigen::Lower>() += s.A.transpose() * PA_[k];
     }
     Re_[k].diagonal().array() += delta;
     double ratio = 1.0;
@@ -86,7 +88,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
     // Y = L^-1 S_e in place of S_e: P = Q_e - Y^T Y, and solve() applies the gain
     // K = -L^-T Y to vectors. One triangular solve of nx columns instead of R_e^-1 S_e's two.
     P_[k] = Qe_[k];
-    if (nu > 0 && nx > 0) {  // Eigen's solve binds into empty data
+    if (nu > 0 && nx > 0) {  // as above
       Re_[k].triangularView<Eigen::Lower>().solveInPlace(Se_[k]);
       P_[k].triangularView<Eigen::Lower>() -= Se_[k].transpose() * Se_[k];
     }
