@@ -91,14 +91,17 @@ SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
   } else {
     r.summary = backend.solve(t.nlp(), options, &r.solution);
   }
-  // A failed solve's multipliers are no start for the next.
-  const bool usable = r.summary.converged() || r.summary.status == SolverStatus::kMaxIterations ||
-                      r.summary.status == SolverStatus::kTimeLimit;
-  if (ws.warm_multipliers && !usable) ws.last = NlpSolution();
-  if (ws.warm_multipliers && usable) {
-    ws.last.constraint_multipliers = r.solution.constraint_multipliers;
-    ws.last.lower_bound_multipliers = r.solution.lower_bound_multipliers;
-    ws.last.upper_bound_multipliers = r.solution.upper_bound_multipliers;
+  if (ws.warm_multipliers) {
+    // A failed solve's multipliers are no start for the next.
+    const bool usable = r.summary.converged() || r.summary.status == SolverStatus::kMaxIterations ||
+                        r.summary.status == SolverStatus::kTimeLimit;
+    if (!usable) {
+      ws.last = NlpSolution();
+    } else {
+      ws.last.constraint_multipliers = r.solution.constraint_multipliers;
+      ws.last.lower_bound_multipliers = r.solution.lower_bound_multipliers;
+      ws.last.upper_bound_multipliers = r.solution.upper_bound_multipliers;
+    }
   }
   sample(*t.lgr, dense_samples, &r);
   // Kept only after a whole solve.

@@ -335,13 +335,14 @@ Config make_gait_schedule(const Config& params) {
     return u;
   };
 
-  Config out = Config::map(params.location());
-  Config phases = Config::sequence(params.location());
-  Config boundary = Config::sequence(params.location());
+  const SourceLocation& here = params.location();  // worked out from the parents once
+  Config out = Config::map(here);
+  Config phases = Config::sequence(here);
+  Config boundary = Config::sequence(here);
   double t = 0.0;
   for (std::size_t k = 0; k < stances.size(); ++k) {
     const std::vector<int>& stance = stances[k];
-    Config ph = Config::map(params.location());
+    Config ph = Config::map(here);
     ph.set("name", "phase" + std::to_string(k));
     ph.set("dynamics", dyn_spec);
     ph.set("segments", static_cast<double>(segments));

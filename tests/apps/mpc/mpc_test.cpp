@@ -1,8 +1,8 @@
 // The receding-horizon MPC on the Go1's single rigid body: it replans from a disturbed
 // state, a warm start from its own plan costs fewer iterations than a cold one and agrees
-// with it where they overlap, and with Ipopt the last multipliers save more, a trot plan
-// lifts its swing feet, and a failed update keeps the
-// last good plan and is counted; the real-time iteration's preparation and feedback.
+// with it where they overlap (with Ipopt the last multipliers save more), a trot plan lifts
+// its swing feet, and a failed update keeps the last good plan and is counted; the
+// real-time iteration's preparation and feedback.
 #include "mpc.hpp"
 
 #include <gtest/gtest.h>
