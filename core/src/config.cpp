@@ -162,6 +162,27 @@ void Config::push_back(Config value) {
   node_->items.push_back(std::move(value));
 }
 
+Config Config::clone() const {
+  auto n = std::make_shared<Node>();
+  n->kind = node_->kind;
+  n->text = node_->text;
+  node_->refresh_path();
+  n->where = node_->where;
+  n->key_where = node_->key_where;
+  Config out(n);
+  for (const auto& [key, value] : node_->entries) {
+    Config c = value.clone();
+    out.adopt(c, key, -1);
+    n->entries.emplace_back(key, std::move(c));
+  }
+  for (const Config& item : node_->items) {
+    Config c = item.clone();
+    out.adopt(c, std::string(), static_cast<long>(n->items.size()));
+    n->items.push_back(std::move(c));
+  }
+  return out;
+}
+
 bool Config::has(const std::string& key) const {
   if (node_->kind != Kind::kMap) return false;
   for (const auto& e : node_->entries)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "galileo/core/error.hpp"
 
@@ -161,6 +163,20 @@ TangentOde read_tangent_ode(const Config& c) {
   c.fail("tangent_ode must be exact, first_order or normalized, got '" + v + "'");
 }
 
+// A dynamics' default manifold, parsed once per text: an MPC loads a problem of several
+// phases every cycle, and parsing the YAML was a sixth of loading it. Each caller gets a
+// clone, whose reads mark its own nodes.
+Config default_manifold(const std::string& text, const std::string& dynamics_type) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::string>, Config> parsed;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto key = std::make_pair(dynamics_type, text);
+  auto it = parsed.find(key);
+  if (it == parsed.end())
+    it = parsed.emplace(key, Config::from_yaml_string(text, "default manifold of " + dynamics_type)).first;
+  return it->second.clone();
+}
+
 }  // namespace
 
 ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir) {
@@ -248,8 +264,7 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     if (const Config* m = pc.find("manifold")) {
       ph.manifold = host.make_manifold(*m, mctx);
     } else {
-      const Config dflt = Config::from_yaml_string(ph.dynamics->default_manifold(),
-                                                   "default manifold of " + dyn.type);
+      const Config dflt = default_manifold(ph.dynamics->default_manifold(), dyn.type);
       ph.manifold = host.make_manifold(dflt, mctx);
     }
     if (ph.manifold->nx() != ph.dynamics->nx() || ph.manifold->ndx() != ph.dynamics->ndx())

@@ -89,5 +89,25 @@ TEST(Config, BuiltTreesReportTheirPaths) {
   EXPECT_TRUE(contains(e, "outer.k")) << e;
 }
 
+TEST(Config, ClonesAreDeepAndUnread) {
+  const Config c = Config::from_yaml_string("a: {b: [1, 2]}\nc: 3\n", "f.yaml");
+  Config copy = c.clone();
+  EXPECT_EQ(copy.at("a").at("b").as_vector(), (std::vector<double>{1, 2}));
+  copy.set("c", 4.0);
+  EXPECT_EQ(c.get("c", 0), 3);
+  // The clone's reads marked only its own nodes: the original still finds 'a' unread.
+  Config fresh = Config::from_yaml_string("a: {b: [1, 2]}\nc: 3\n", "f.yaml");
+  Config read = fresh.clone();
+  read.at("a").at("b");
+  read.get("c", 0);
+  EXPECT_NO_THROW(read.check_all_used());
+  fresh.get("c", 0);
+  EXPECT_TRUE(contains(error_of([&] { fresh.check_all_used(); }), "unknown key 'a'"));
+  // Nested nodes keep their file positions and paths.
+  const std::string e = error_of([&] { c.clone().at("a").at("b")[1].as_bool(); });
+  EXPECT_TRUE(contains(e, "f.yaml:1:12: a.b[1]: expected true or false")) << e;
+  EXPECT_EQ(e, error_of([&] { c.at("a").at("b")[1].as_bool(); }));
+}
+
 }  // namespace
 }  // namespace galileo

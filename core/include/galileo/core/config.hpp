@@ -54,6 +54,9 @@ class GALILEO_API Config {
   Config& set(const std::string& key, const std::vector<double>& values);
   /// Appends to a sequence.
   void push_back(Config value);
+  /// A deep copy, with its own nodes and nothing marked as read: for a tree kept as a
+  /// template (e.g. parsed once) and handed out to readers, which mark what they read.
+  Config clone() const;
 
   // ---- Maps ----
   bool has(const std::string& key) const;
