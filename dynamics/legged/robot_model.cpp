@@ -41,12 +41,51 @@ std::shared_ptr<const mjModel> compiled(const std::string& path) {
   return model;
 }
 
+RobotModel build(const mjModel* m, const std::string& path, const std::vector<ContactSpec>& contacts);
+
+bool same_contacts(const std::vector<ContactSpec>& a, const std::vector<ContactSpec>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].site != b[i].site || a[i].type != b[i].type || a[i].radius != b[i].radius ||
+        a[i].half_length != b[i].half_length || a[i].half_width != b[i].half_width ||
+        a[i].body != b[i].body || a[i].offset != b[i].offset)
+      return false;
+  return true;
+}
+
 }  // namespace
 
+// Built models are kept too, per compiled model and contacts: a legged MPC loads the same
+// one several times a cycle, and building it was half of load(). The last few are kept;
+// each holds its compiled model, so that a pointer is never that of a newer one.
 RobotModel RobotModel::load(const std::string& path, const std::vector<ContactSpec>& contacts) {
+  struct Built {
+    std::shared_ptr<const mjModel> model;
+    std::vector<ContactSpec> contacts;
+    RobotModel robot;
+  };
+  static std::mutex mutex;
+  static std::vector<Built> built;
+  constexpr std::size_t kKept = 8;
   const std::shared_ptr<const mjModel> owner = compiled(path);
-  const mjModel* m = owner.get();
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const Built& b : built)
+      if (b.model == owner && b.robot.path == path && same_contacts(b.contacts, contacts)) return b.robot;
+  }
+  RobotModel r = build(owner.get(), path, contacts);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (built.size() == kKept) built.erase(built.begin());
+  built.push_back({owner, contacts, r});
+  return r;
+}
 
+namespace {
+
+RobotModel build(const mjModel* m, const std::string& path, const std::vector<ContactSpec>& contacts) {
+  using Body = RobotModel::Body;
+  using Joint = RobotModel::Joint;
+  using Contact = RobotModel::Contact;
   RobotModel r;
   r.path = path;
   // The floating base: the one child of the world with a free joint.
@@ -154,4 +193,5 @@ RobotModel RobotModel::load(const std::string& path, const std::vector<ContactSp
   return r;
 }
 
+}  // namespace
 }  // namespace galileo::legged
