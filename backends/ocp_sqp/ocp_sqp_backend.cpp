@@ -298,6 +298,17 @@ class Sqp {
   }
   int convexified() const { return convexified_; }
   int cold_restarts() const { return cold_restarts_; }
+  /// The condensed QP's and the interior-point solver's buffers, exchanged with *other, so
+  /// that the next solve on the same stages (an MPC's next cycle) sizes nothing: the
+  /// workspaces of a real-time iteration were a tenth of its preparation.
+  struct Workspace {
+    galileo::ocp::OcpQp qp;
+    std::unique_ptr<galileo::ocp::OcpIpm> ipm;
+  };
+  void swap_workspace(Workspace* other) {
+    std::swap(qp_, other->qp);
+    std::swap(ipm_, other->ipm);
+  }
 
  private:
   static std::string fmt(double v) {
@@ -350,14 +361,15 @@ class Sqp {
     return SolverStatus::kSuccess;
   }
 
-  // The interior-point solver, sized by the first condensed QP.
+  // The interior-point solver, sized by the first condensed QP (or adopted, see
+  // swap_workspace), with this solve's settings.
   void ensure_ipm() {
-    if (ipm_) return;
-    galileo::ocp::OcpIpm::Options io;
+    galileo::ocp::OcpIpm::Options io = ipm_ ? ipm_->options() : galileo::ocp::OcpIpm::Options();
     io.max_iterations = s_.qp_max_iterations;
     const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
     io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
-    ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
+    if (ipm_) ipm_->options() = io;
+    else ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
     if (!qs_warm_ || !qs_.fits(qp_)) {
       qs_.resize(qp_);
       qs_warm_ = false;
@@ -506,8 +518,10 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     galileo::TimedNlp timed(nlp);
     Sqp sqp(timed, options, set.settings);
     if (set.warm_from_last) sqp.swap_qp_solution(&last_qp_);
+    if (set.reused) sqp.swap_workspace(&workspace_);
     sum.status = sqp.run(*set.cond, &sum.message);
     sqp.swap_qp_solution(&last_qp_);
+    sqp.swap_workspace(&workspace_);
     finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
     return sum;
   }
@@ -526,6 +540,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
     p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
     if (p->set.warm_from_last) p->sqp->swap_qp_solution(&last_qp_);
+    if (p->set.reused) p->sqp->swap_workspace(&workspace_);
     p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
     p->prepare_s = seconds_since(p->start);
     prepared_ = std::move(p);  // a failed preparation is reported by its feedback
@@ -544,6 +559,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     SolverSummary& sum = p->summary;
     if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &sum.message);
     p->sqp->swap_qp_solution(&last_qp_);
+    p->sqp->swap_workspace(&workspace_);
     sum.status = p->status;
     finish(nlp, *p->timed, *p->sqp, p->set, start, p->prepare_s, &sum, solution);
     return sum;
@@ -553,6 +569,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   struct Setup {
     SqpSettings settings;
     galileo::ocp::StageCondenser* cond = nullptr;
+    bool reused = false;          // cond is the last NLP's: so are the QP's sizes
     bool warm_from_last = false;  // qp_warm_start across and cond the last NLP's
     std::string no_stages;  // why the NLP is one dense stage, if it is
   };
@@ -590,6 +607,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     try {
       bool reused = false;
       set->cond = condenser_for(nlp, structure, &reused);
+      set->reused = reused;
       set->warm_from_last = reused && set->settings.qp_warm_start == SqpSettings::WarmStart::kAcross;
     } catch (const galileo::Error& e) {
       sum.status = SolverStatus::kInvalidProblem;
@@ -675,6 +693,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
   std::unique_ptr<Prepared> prepared_;
   galileo::ocp::OcpQpSolution last_qp_;  // the last solve's final QP (qp_warm_start across)
+  Sqp::Workspace workspace_;             // the last solve's, for the next on cached_
 };
 
 }  // namespace
