@@ -13,39 +13,40 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : GaussNewtonNlp(wrapped, nullptr) 
 GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : ForwardingNlp(wrapped) {
   const int nnz = inner().residual_jacobian_nonzeros();
   const int m = inner().num_residuals();
-  res_rows_.resize(nnz);
-  res_cols_.resize(nnz);
-  if (nnz > 0) inner().residual_jacobian_structure(res_rows_.data(), res_cols_.data());
+  std::vector<int> res_rows(nnz), res_cols(nnz);
+  if (nnz > 0) inner().residual_jacobian_structure(res_rows.data(), res_cols.data());
   jac_.resize(nnz);
   res_.resize(m);
-  if (like != nullptr && like->res_.size() == res_.size() && like->res_rows_ == res_rows_ &&
-      like->res_cols_ == res_cols_) {
-    rows_ = like->rows_;
-    cols_ = like->cols_;
-    row_start_ = like->row_start_;
-    row_entries_ = like->row_entries_;
-    runs_ = like->runs_;
-    pairs_ = like->pairs_;
-    block_.resize(like->block_.size());
-    gram_.resize(like->gram_.size());
+  if (like != nullptr && like->res_.size() == res_.size() && like->pattern_->res_rows == res_rows &&
+      like->pattern_->res_cols == res_cols) {
+    pattern_ = like->pattern_;
     reused_ = true;
-    return;
+  } else {
+    pattern_ = make_pattern(std::move(res_rows), std::move(res_cols), m);
   }
-  const std::vector<int>& r = res_rows_;
-  const std::vector<int>& c = res_cols_;
+  block_.resize(pattern_->block_size);
+  gram_.resize(pattern_->gram_size);
+}
+
+std::shared_ptr<const GaussNewtonNlp::Pattern> GaussNewtonNlp::make_pattern(std::vector<int> res_rows,
+                                                                            std::vector<int> res_cols, int m) {
+  auto p = std::make_shared<Pattern>();
+  p->res_rows = std::move(res_rows);
+  p->res_cols = std::move(res_cols);
+  const std::vector<int>& r = p->res_rows;
+  const std::vector<int>& c = p->res_cols;
+  const int nnz = static_cast<int>(r.size());
   // The entries of each residual row, in their order (a counting sort by row).
-  row_start_.assign(m + 1, 0);
-  for (int k = 0; k < nnz; ++k) ++row_start_[r[k] + 1];
-  for (int row = 0; row < m; ++row) row_start_[row + 1] += row_start_[row];
-  row_entries_.resize(nnz);
-  std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
-  for (int k = 0; k < nnz; ++k) row_entries_[fill[r[k]]++] = k;
-  const auto column = [&](int row, int i) { return c[row_entries_[row_start_[row] + i]]; };
-  const auto width = [&](int row) { return row_start_[row + 1] - row_start_[row]; };
-  // Each pair (lower triangle) of a run's columns is looked up once (the MPC rebuilds this
-  // structure every cycle).
+  p->row_start.assign(m + 1, 0);
+  for (int k = 0; k < nnz; ++k) ++p->row_start[r[k] + 1];
+  for (int row = 0; row < m; ++row) p->row_start[row + 1] += p->row_start[row];
+  p->row_entries.resize(nnz);
+  std::vector<int> fill(p->row_start.begin(), p->row_start.end() - 1);
+  for (int k = 0; k < nnz; ++k) p->row_entries[fill[r[k]]++] = k;
+  const auto column = [&](int row, int i) { return c[p->row_entries[p->row_start[row] + i]]; };
+  const auto width = [&](int row) { return p->row_start[row + 1] - p->row_start[row]; };
+  // Each pair (lower triangle) of a run's columns is looked up once.
   std::unordered_map<long long, int> index;
-  std::size_t block_size = 0, gram_size = 0;
   for (int row = 0; row < m;) {
     const int w = width(row);
     auto same_columns = [&](int other) {
@@ -56,7 +57,7 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
     };
     int end = row + 1;
     while (end < m && same_columns(end)) ++end;
-    Run run{row, end, w, static_cast<int>(pairs_.size()), 0};
+    Run run{row, end, w, static_cast<int>(p->pairs.size()), 0};
     for (int i = 0; i < w; ++i) {
       for (int j = 0; j < w; ++j) {
         const int ci = column(row, i), cj = column(row, j);
@@ -64,21 +65,20 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
         const long long key = (static_cast<long long>(ci) << 32) | static_cast<unsigned>(cj);
         auto it = index.find(key);
         if (it == index.end()) {
-          it = index.emplace(key, static_cast<int>(rows_.size())).first;
-          rows_.push_back(ci);
-          cols_.push_back(cj);
+          it = index.emplace(key, static_cast<int>(p->rows.size())).first;
+          p->rows.push_back(ci);
+          p->cols.push_back(cj);
         }
-        pairs_.push_back({i, j, it->second});
+        p->pairs.push_back({i, j, it->second});
       }
     }
-    run.end_pair = static_cast<int>(pairs_.size());
-    runs_.push_back(run);
-    block_size = std::max(block_size, static_cast<std::size_t>(end - row) * w);
-    gram_size = std::max(gram_size, static_cast<std::size_t>(w) * w);
+    run.end_pair = static_cast<int>(p->pairs.size());
+    p->runs.push_back(run);
+    p->block_size = std::max(p->block_size, static_cast<std::size_t>(end - row) * w);
+    p->gram_size = std::max(p->gram_size, static_cast<std::size_t>(w) * w);
     row = end;
   }
-  block_.resize(block_size);
-  gram_.resize(gram_size);
+  return p;
 }
 
 bool GaussNewtonNlp::objective_mismatch(const double* x, double* mismatch) {
@@ -91,29 +91,30 @@ bool GaussNewtonNlp::objective_mismatch(const double* x, double* mismatch) {
 }
 
 void GaussNewtonNlp::hessian_structure(int* rows, int* cols) const {
-  std::copy(rows_.begin(), rows_.end(), rows);
-  std::copy(cols_.begin(), cols_.end(), cols);
+  std::copy(pattern_->rows.begin(), pattern_->rows.end(), rows);
+  std::copy(pattern_->cols.begin(), pattern_->cols.end(), cols);
 }
 
 bool GaussNewtonNlp::hessian(const double* x, double objective_factor, const double*,
                              double* values) {
-  std::fill(values, values + rows_.size(), 0.0);
+  const Pattern& pat = *pattern_;
+  std::fill(values, values + pat.rows.size(), 0.0);
   if (jac_.empty()) return true;
   if (!inner().residual_jacobian(x, jac_.data())) return false;
   // Per run, the Gram matrix G = J^T J of its dense block J (rows x width, BLAS-3), then
   // one scatter of its lower triangle: on the Go1's MPC (8 runs of 48 rows by 48 columns)
   // the products row by row through the pair indices took 0.45 ms of each cycle.
-  for (const Run& run : runs_) {
+  for (const Run& run : pat.runs) {
     const int rows = run.end_row - run.first_row, w = run.width;
     Eigen::Map<Eigen::MatrixXd> J(block_.data(), rows, w), G(gram_.data(), w, w);
     for (int r = 0; r < rows; ++r) {
-      const int* e = row_entries_.data() + row_start_[run.first_row + r];
+      const int* e = pat.row_entries.data() + pat.row_start[run.first_row + r];
       for (int i = 0; i < w; ++i) J(r, i) = jac_[e[i]];
     }
     G.setZero();
     G.selfadjointView<Eigen::Lower>().rankUpdate(J.transpose());
     for (int k = run.first_pair; k < run.end_pair; ++k) {
-      const Pair& p = pairs_[k];
+      const Pair& p = pat.pairs[k];
       values[p.hessian] += objective_factor * (p.i >= p.j ? G(p.i, p.j) : G(p.j, p.i));
     }
   }

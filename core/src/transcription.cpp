@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <type_traits>
 #include <unordered_map>
@@ -24,6 +25,9 @@ using Eigen::MatrixXd;
 class TripletIndex {
  public:
   int get(int r, int c) {
+    if (e_.use_count() > 1) e_ = std::make_shared<Entries>(*e_);  // adopted: copy on write
+    std::vector<int>& rows = e_->rows;
+    std::vector<int>& cols = e_->cols;
     if (2 * (rows.size() + 1) > slots_.size()) grow();
     const unsigned long long key = pack(r, c);
     for (std::size_t i = slot_of(key);; i = (i + 1) & (slots_.size() - 1)) {
@@ -38,13 +42,15 @@ class TripletIndex {
     }
   }
   int lower(int r, int c) { return get(std::max(r, c), std::min(r, c)); }
-  // The entries of `other`; the lookup table is rebuilt from them if get() is called again.
+  // The entries of `other`, shared (an MPC's next transcription of the same shape); the
+  // lookup table is rebuilt from them if get() is called again.
   void adopt(const TripletIndex& other) {
-    rows = other.rows;
-    cols = other.cols;
+    e_ = other.e_;
     slots_.clear();
   }
-  std::vector<int> rows, cols;
+  const std::vector<int>& rows() const { return e_->rows; }
+  const std::vector<int>& cols() const { return e_->cols; }
+  std::size_t size() const { return e_->rows.size(); }
 
  private:
   struct Slot {
@@ -63,13 +69,17 @@ class TripletIndex {
     slots_.assign(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{});
     shift_ = 64;
     for (std::size_t n = slots_.size(); n > 1; n >>= 1) --shift_;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      const unsigned long long key = pack(rows[k], cols[k]);
+    for (std::size_t k = 0; k < e_->rows.size(); ++k) {
+      const unsigned long long key = pack(e_->rows[k], e_->cols[k]);
       std::size_t i = slot_of(key);
       while (slots_[i].index >= 0) i = (i + 1) & (slots_.size() - 1);
       slots_[i] = {key, static_cast<int>(k)};
     }
   }
+  struct Entries {
+    std::vector<int> rows, cols;
+  };
+  std::shared_ptr<Entries> e_ = std::make_shared<Entries>();
   std::vector<Slot> slots_;
   int shift_ = 64;
 };
@@ -85,17 +95,22 @@ struct Block {
   std::vector<int> vars;
   MatrixXd Z;
   std::vector<int> row;       // per output: constraint row, or -1 (objective terms)
-  std::vector<int> jac_idx;   // nout x nvars, row-major; -1 for non-constraint outputs
-  std::vector<int> hess_idx;  // lower triangle over vars: a * (a + 1) / 2 + b
-  // Kind-specific.
-  int other = -1;                 // linkage: next phase; boundary: index
-  std::vector<int> jac_extra;     // defects: (d + 1) x nv for D terms; linkage: nv for -I
-  std::vector<int> jac_T;         // defects: nv entries in the duration column
-  std::vector<int> hess_T;        // collocation: nvars entries (T, var)
-  int res_begin = -1;             // first objective residual of this block, if any
-  int res_out = 0;                // its first output
+  int other = -1;   // linkage: next phase; boundary: index
+  int res_out = 0;  // the first objective residual's output
   int n_res = 0;
-  std::vector<int> res_jac_idx;   // n_res x nvars, then n_res for T (collocation, free T)
+  // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
+  // with the block of a transcription of the same shape (an MPC's last cycle), not copied.
+  struct Index {
+    std::vector<int> jac_idx;      // nout x nvars, row-major; -1 for non-constraint outputs
+    std::vector<int> hess_idx;     // lower triangle over vars: a * (a + 1) / 2 + b
+    // Kind-specific.
+    std::vector<int> jac_extra;    // defects: (d + 1) x nv for D terms; linkage: nv for -I
+    std::vector<int> jac_T;        // defects: nv entries in the duration column
+    std::vector<int> hess_T;       // collocation: nvars entries (T, var)
+    int res_begin = -1;            // first objective residual of this block, if any
+    std::vector<int> res_jac_idx;  // n_res x nvars, then n_res for T (collocation, free T)
+  };
+  std::shared_ptr<Index> ix;
   // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point.
   std::vector<double> z, Fv, F1, Jz, Jv;
 };
@@ -391,14 +406,14 @@ void LgrTranscription::Impl::make_block(
 
 void LgrTranscription::Impl::index_block(Block& b) {
   const int nv = static_cast<int>(b.vars.size());
-  b.jac_idx.assign(static_cast<std::size_t>(b.nout) * nv, -1);
+  b.ix->jac_idx.assign(static_cast<std::size_t>(b.nout) * nv, -1);
   for (int r = 0; r < b.nout; ++r) {
     if (b.row[r] < 0) continue;
-    for (int c = 0; c < nv; ++c) b.jac_idx[r * nv + c] = jac.get(b.row[r], b.vars[c]);
+    for (int c = 0; c < nv; ++c) b.ix->jac_idx[r * nv + c] = jac.get(b.row[r], b.vars[c]);
   }
-  b.hess_idx.assign(static_cast<std::size_t>(nv) * (nv + 1) / 2, -1);
+  b.ix->hess_idx.assign(static_cast<std::size_t>(nv) * (nv + 1) / 2, -1);
   for (int a = 0; a < nv; ++a)
-    for (int c = 0; c <= a; ++c) b.hess_idx[a * (a + 1) / 2 + c] = hess.lower(b.vars[a], b.vars[c]);
+    for (int c = 0; c <= a; ++c) b.ix->hess_idx[a * (a + 1) / 2 + c] = hess.lower(b.vars[a], b.vars[c]);
 }
 
 void LgrTranscription::Impl::layout(const Impl* like) {
@@ -681,13 +696,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
       Block& b = blocks[bi];
       const Block& o = like->blocks[bi];
-      b.jac_idx = o.jac_idx;
-      b.hess_idx = o.hess_idx;
-      b.jac_extra = o.jac_extra;
-      b.jac_T = o.jac_T;
-      b.hess_T = o.hess_T;
-      b.res_begin = o.res_begin;
-      b.res_jac_idx = o.res_jac_idx;
+      b.ix = o.ix;
     }
     return;
   }
@@ -695,30 +704,31 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   row_block.assign(m, -1);
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block& b = blocks[bi];
+    b.ix = std::make_shared<Block::Index>();
     index_block(b);
     for (int r : b.row)
       if (r >= 0) row_block[r] = static_cast<int>(bi);
     const PhaseData& pd = P[b.phase];
     const int nv = static_cast<int>(b.vars.size());
     if (b.kind == BlockKind::kCollocation) {
-      b.jac_extra.assign((pd.d + 1) * pd.nv, -1);
+      b.ix->jac_extra.assign((pd.d + 1) * pd.nv, -1);
       for (int i = 0; i <= pd.d; ++i)
         for (int r = 0; r < pd.nv; ++r)
-          b.jac_extra[i * pd.nv + r] = jac.get(b.row[r], pd.state_var[b.segment * pd.d + i] + r);
+          b.ix->jac_extra[i * pd.nv + r] = jac.get(b.row[r], pd.state_var[b.segment * pd.d + i] + r);
       if (pd.T_index >= 0) {
-        for (int r = 0; r < pd.nv; ++r) b.jac_T.push_back(jac.get(b.row[r], pd.T_index));
-        for (int c = 0; c < nv; ++c) b.hess_T.push_back(hess.lower(pd.T_index, b.vars[c]));
+        for (int r = 0; r < pd.nv; ++r) b.ix->jac_T.push_back(jac.get(b.row[r], pd.T_index));
+        for (int c = 0; c < nv; ++c) b.ix->hess_T.push_back(hess.lower(pd.T_index, b.vars[c]));
       }
     } else if (b.kind == BlockKind::kLinkage) {
       const PhaseData& next = P[b.other];
-      for (int r = 0; r < next.nv; ++r) b.jac_extra.push_back(jac.get(b.row[r], next.state_var[0] + r));
+      for (int r = 0; r < next.nv; ++r) b.ix->jac_extra.push_back(jac.get(b.row[r], next.state_var[0] + r));
     }
     if (b.n_res > 0) {
-      b.res_begin = n_res;
+      b.ix->res_begin = n_res;
       for (int r = 0; r < b.n_res; ++r)
-        for (int c = 0; c < nv; ++c) b.res_jac_idx.push_back(res_jac.get(n_res + r, b.vars[c]));
+        for (int c = 0; c < nv; ++c) b.ix->res_jac_idx.push_back(res_jac.get(n_res + r, b.vars[c]));
       if (b.kind == BlockKind::kCollocation && pd.T_index >= 0)
-        for (int r = 0; r < b.n_res; ++r) b.res_jac_idx.push_back(res_jac.get(n_res + r, pd.T_index));
+        for (int r = 0; r < b.n_res; ++r) b.ix->res_jac_idx.push_back(res_jac.get(n_res + r, pd.T_index));
       n_res += b.n_res;
     }
   }
@@ -1114,18 +1124,18 @@ bool LgrTranscription::constraints(const double* x, double* g) {
   return true;
 }
 
-int LgrTranscription::jacobian_nonzeros() const { return static_cast<int>(impl_->jac.rows.size()); }
+int LgrTranscription::jacobian_nonzeros() const { return static_cast<int>(impl_->jac.size()); }
 
 void LgrTranscription::jacobian_structure(int* rows, int* cols) const {
-  std::copy(impl_->jac.rows.begin(), impl_->jac.rows.end(), rows);
-  std::copy(impl_->jac.cols.begin(), impl_->jac.cols.end(), cols);
+  std::copy(impl_->jac.rows().begin(), impl_->jac.rows().end(), rows);
+  std::copy(impl_->jac.cols().begin(), impl_->jac.cols().end(), cols);
 }
 
 bool LgrTranscription::jacobian(const double* x, double* values) {
   Impl& I = *impl_;
   if (!I.ensure_first(x)) return false;
   I.refresh_times(x);
-  std::fill(values, values + I.jac.rows.size(), 0.0);
+  std::fill(values, values + I.jac.size(), 0.0);
   for (const Block& b : I.blocks) {
     const PhaseData& pd = I.P[b.phase];
     const int nv = static_cast<int>(b.vars.size());
@@ -1136,26 +1146,26 @@ bool LgrTranscription::jacobian(const double* x, double* values) {
       scaled_rows = pd.nv;
       for (int i = 0; i <= pd.d; ++i)
         for (int r = 0; r < pd.nv; ++r)
-          values[b.jac_extra[i * pd.nv + r]] += pd.seg.D(b.point - 1, i);
-      for (std::size_t r = 0; r < b.jac_T.size(); ++r)
-        values[b.jac_T[r]] += -pd.frac[b.segment] * b.F1[r];
+          values[b.ix->jac_extra[i * pd.nv + r]] += pd.seg.D(b.point - 1, i);
+      for (std::size_t r = 0; r < b.ix->jac_T.size(); ++r)
+        values[b.ix->jac_T[r]] += -pd.frac[b.segment] * b.F1[r];
     } else if (b.kind == BlockKind::kLinkage) {
-      for (int idx : b.jac_extra) values[idx] += -1.0;
+      for (int idx : b.ix->jac_extra) values[idx] += -1.0;
     }
     for (int r = 0; r < b.nout; ++r) {
       if (b.row[r] < 0) continue;
       const double s = r < scaled_rows ? scale : 1.0;
-      for (int c = 0; c < nv; ++c) values[b.jac_idx[r * nv + c]] += s * b.Jv[r * nv + c];
+      for (int c = 0; c < nv; ++c) values[b.ix->jac_idx[r * nv + c]] += s * b.Jv[r * nv + c];
     }
   }
   return true;
 }
 
-int LgrTranscription::hessian_nonzeros() const { return static_cast<int>(impl_->hess.rows.size()); }
+int LgrTranscription::hessian_nonzeros() const { return static_cast<int>(impl_->hess.size()); }
 
 void LgrTranscription::hessian_structure(int* rows, int* cols) const {
-  std::copy(impl_->hess.rows.begin(), impl_->hess.rows.end(), rows);
-  std::copy(impl_->hess.cols.begin(), impl_->hess.cols.end(), cols);
+  std::copy(impl_->hess.rows().begin(), impl_->hess.rows().end(), rows);
+  std::copy(impl_->hess.cols().begin(), impl_->hess.cols().end(), cols);
 }
 
 bool LgrTranscription::hessian(const double* x, double sigma, const double* lambda,
@@ -1163,7 +1173,7 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
   Impl& I = *impl_;
   if (!I.ensure_first(x)) return false;
   I.refresh_times(x);
-  std::fill(values, values + I.hess.rows.size(), 0.0);
+  std::fill(values, values + I.hess.size(), 0.0);
   for (Block& b : I.blocks) {
     const PhaseData& pd = I.P[b.phase];
     const int nv = static_cast<int>(b.vars.size());
@@ -1176,10 +1186,10 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
       w[pd.nv] = sigma * h * wq;
       for (int q = pd.nv + 1; q < b.nout; ++q) w[q] = b.row[q] >= 0 ? lambda[b.row[q]] : 0.0;
       // d^2/dT d(var): the defects and the cost are linear in T = h / frac.
-      for (int c = 0; c < static_cast<int>(b.hess_T.size()); ++c) {
+      for (int c = 0; c < static_cast<int>(b.ix->hess_T.size()); ++c) {
         double s = sigma * wq * b.Jv[pd.nv * nv + c];
         for (int r = 0; r < pd.nv; ++r) s -= lambda[b.row[r]] * b.Jv[r * nv + c];
-        values[b.hess_T[c]] += pd.frac[b.segment] * s;
+        values[b.ix->hess_T[c]] += pd.frac[b.segment] * s;
       }
     } else if (b.kind == BlockKind::kTerminal) {
       w[0] = sigma;
@@ -1205,7 +1215,7 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
     HzZ.noalias() = Hz * b.Z;
     Hv.noalias() = b.Z.transpose() * HzZ;
     for (int a = 0; a < nv; ++a)
-      for (int c = 0; c <= a; ++c) values[b.hess_idx[a * (a + 1) / 2 + c]] += Hv(a, c);
+      for (int c = 0; c <= a; ++c) values[b.ix->hess_idx[a * (a + 1) / 2 + c]] += Hv(a, c);
   }
   return true;
 }
@@ -1224,25 +1234,25 @@ bool LgrTranscription::residuals(const double* x, double* r) {
         b.kind == BlockKind::kCollocation
             ? std::sqrt(pd.T * pd.frac[b.segment] * pd.seg.weights[b.point - 1])
             : 1.0;
-    for (int i = 0; i < b.n_res; ++i) r[b.res_begin + i] = scale * b.Fv[b.res_out + i];
+    for (int i = 0; i < b.n_res; ++i) r[b.ix->res_begin + i] = scale * b.Fv[b.res_out + i];
   }
   return true;
 }
 
 int LgrTranscription::residual_jacobian_nonzeros() const {
-  return static_cast<int>(impl_->res_jac.rows.size());
+  return static_cast<int>(impl_->res_jac.size());
 }
 
 void LgrTranscription::residual_jacobian_structure(int* rows, int* cols) const {
-  std::copy(impl_->res_jac.rows.begin(), impl_->res_jac.rows.end(), rows);
-  std::copy(impl_->res_jac.cols.begin(), impl_->res_jac.cols.end(), cols);
+  std::copy(impl_->res_jac.rows().begin(), impl_->res_jac.rows().end(), rows);
+  std::copy(impl_->res_jac.cols().begin(), impl_->res_jac.cols().end(), cols);
 }
 
 bool LgrTranscription::residual_jacobian(const double* x, double* values) {
   Impl& I = *impl_;
   if (!I.ensure_first(x)) return false;
   I.refresh_times(x);
-  std::fill(values, values + I.res_jac.rows.size(), 0.0);
+  std::fill(values, values + I.res_jac.size(), 0.0);
   for (const Block& b : I.blocks) {
     if (b.n_res == 0) continue;
     const PhaseData& pd = I.P[b.phase];
@@ -1252,12 +1262,12 @@ bool LgrTranscription::residual_jacobian(const double* x, double* values) {
     const double scale = colloc ? std::sqrt(pd.T * fw) : 1.0;
     for (int i = 0; i < b.n_res; ++i)
       for (int c = 0; c < nv; ++c)
-        values[b.res_jac_idx[i * nv + c]] += scale * b.Jv[(b.res_out + i) * nv + c];
+        values[b.ix->res_jac_idx[i * nv + c]] += scale * b.Jv[(b.res_out + i) * nv + c];
     if (colloc && pd.T_index >= 0) {
       // d/dT sqrt(T f w) r = sqrt(f w) / (2 sqrt(T)) r
       const double dscale = 0.5 * std::sqrt(fw / pd.T);
       for (int i = 0; i < b.n_res; ++i)
-        values[b.res_jac_idx[b.n_res * nv + i]] += dscale * b.F1[b.res_out + i];
+        values[b.ix->res_jac_idx[b.n_res * nv + i]] += dscale * b.F1[b.res_out + i];
     }
   }
   return true;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "galileo/core/export.hpp"
@@ -29,7 +30,7 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
   /// False if an evaluation fails.
   bool objective_mismatch(const double* x, double* mismatch);
 
-  int hessian_nonzeros() const override { return static_cast<int>(rows_.size()); }
+  int hessian_nonzeros() const override { return static_cast<int>(pattern_->rows.size()); }
   void hessian_structure(int* rows, int* cols) const override;
   bool hessian(const double* x, double objective_factor, const double* multipliers,
                double* values) override;
@@ -46,11 +47,18 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
     int first_row, end_row, width;
     int first_pair, end_pair;
   };
-  std::vector<int> res_rows_, res_cols_;  // the residual Jacobian's structure it was built for
-  std::vector<int> rows_, cols_;
-  std::vector<int> row_start_, row_entries_;  // CSR: each residual row's Jacobian value indices
-  std::vector<Run> runs_;
-  std::vector<Pair> pairs_;
+  // The Hessian's structure from the residual Jacobian's: made once, then shared by the
+  // wrappers of later NLPs of the same structure (an MPC's cycles), not copied.
+  struct Pattern {
+    std::vector<int> res_rows, res_cols;  // the residual Jacobian's structure it was built for
+    std::vector<int> rows, cols;
+    std::vector<int> row_start, row_entries;  // CSR: each residual row's Jacobian value indices
+    std::vector<Run> runs;
+    std::vector<Pair> pairs;
+    std::size_t block_size = 0, gram_size = 0;
+  };
+  static std::shared_ptr<const Pattern> make_pattern(std::vector<int> res_rows, std::vector<int> res_cols, int m);
+  std::shared_ptr<const Pattern> pattern_;
   std::vector<double> jac_, res_;
   std::vector<double> block_, gram_;  // hessian()'s workspace: a run's Jacobian block, J^T J
   bool reused_ = false;
