@@ -112,7 +112,10 @@ struct Block {
   };
   std::shared_ptr<Index> ix;
   // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point.
-  std::vector<double> z, Fv, F1, Jz, Jv;
+  std::vector<double> z, Fv, F1;
+  // Sized, not zeroed: every evaluation writes them whole (zeroing them was a quarter of
+  // laying out an MPC cycle's transcription).
+  Eigen::VectorXd Jz, Jv;
 };
 
 struct PhaseData {
@@ -400,8 +403,8 @@ void LgrTranscription::Impl::make_block(
   b.z.assign(b.nz, 0.0);
   b.Fv.assign(b.nout, 0.0);
   b.F1.assign(b.nout, 0.0);
-  b.Jz.assign(static_cast<std::size_t>(b.nout) * b.nz, 0.0);
-  b.Jv.assign(static_cast<std::size_t>(b.nout) * b.vars.size(), 0.0);
+  b.Jz.resize(static_cast<Eigen::Index>(b.nout) * b.nz);
+  b.Jv.resize(static_cast<Eigen::Index>(b.nout) * static_cast<Eigen::Index>(b.vars.size()));
 }
 
 void LgrTranscription::Impl::index_block(Block& b) {
