@@ -9,6 +9,7 @@ add_library(galileo_core SHARED
   src/error.cpp
   src/gauss_newton.cpp
   src/lgr.cpp
+  src/nlp.cpp
   src/output.cpp
   src/plugin_host.cpp
   src/plugin_registry.cpp

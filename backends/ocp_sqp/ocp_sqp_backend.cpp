@@ -659,24 +659,37 @@ class OcpSqpBackend final : public galileo::NlpBackend {
 
   // The condenser of the last NLP, reused (*reused) when the next has the same stages and
   // sparsity and bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a
-  // real-time iteration. A backend object is therefore not for concurrent solves.
+  // real-time iteration. The sparsity is compared only if the NLPs' structure ids do not
+  // tell. A backend object is therefore not for concurrent solves.
   galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp, const galileo::StageStructure& structure,
                                               bool* reused) {
-    std::vector<int> jr(nlp.jacobian_nonzeros()), jc(jr.size()), hr(nlp.hessian_nonzeros()), hc(hr.size());
-    nlp.jacobian_structure(jr.data(), jc.data());
-    nlp.hessian_structure(hr.data(), hc.data());
-    const bool same = cached_ && same_stages(structure, cached_structure_) && jr == cached_jr_ && jc == cached_jc_ &&
-                      hr == cached_hr_ && hc == cached_hc_;
+    const std::uint64_t id = nlp.structure_id();
+    std::vector<int> jr, jc, hr, hc;
+    const auto fetch = [&] {
+      jr.resize(nlp.jacobian_nonzeros());
+      jc.resize(jr.size());
+      hr.resize(nlp.hessian_nonzeros());
+      hc.resize(hr.size());
+      nlp.jacobian_structure(jr.data(), jc.data());
+      nlp.hessian_structure(hr.data(), hc.data());
+    };
+    bool same = cached_ && same_stages(structure, cached_structure_);
+    if (same && (id == 0 || id != cached_id_)) {
+      fetch();
+      same = jr == cached_jr_ && jc == cached_jc_ && hr == cached_hr_ && hc == cached_hc_;
+    }
     *reused = same && cached_->rebind(nlp);
     if (!*reused) {
       cached_.reset();  // a failed analysis leaves nothing behind
       cached_ = std::make_unique<galileo::ocp::StageCondenser>(nlp, structure);
       cached_structure_ = structure;
+      if (jr.empty()) fetch();
       cached_jr_.swap(jr);
       cached_jc_.swap(jc);
       cached_hr_.swap(hr);
       cached_hc_.swap(hc);
     }
+    cached_id_ = id;
     return cached_.get();
   }
   static bool same_stages(const galileo::StageStructure& a, const galileo::StageStructure& b) {
@@ -691,6 +704,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   std::unique_ptr<galileo::ocp::StageCondenser> cached_;
   galileo::StageStructure cached_structure_;
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
+  std::uint64_t cached_id_ = 0;  // the cached NLP's structure_id (0: unknown)
   std::unique_ptr<Prepared> prepared_;
   galileo::ocp::OcpQpSolution last_qp_;  // the last solve's final QP (qp_warm_start across)
   Sqp::Workspace workspace_;             // the last solve's, for the next on cached_

@@ -13,16 +13,25 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped) : GaussNewtonNlp(wrapped, nullptr) 
 GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : ForwardingNlp(wrapped) {
   const int nnz = inner().residual_jacobian_nonzeros();
   const int m = inner().num_residuals();
-  std::vector<int> res_rows(nnz), res_cols(nnz);
-  if (nnz > 0) inner().residual_jacobian_structure(res_rows.data(), res_cols.data());
   jac_.resize(nnz);
   res_.resize(m);
-  if (like != nullptr && like->res_.size() == res_.size() && like->pattern_->res_rows == res_rows &&
-      like->pattern_->res_cols == res_cols) {
+  inner_id_ = inner().structure_id();
+  if (like != nullptr && inner_id_ != 0 && like->inner_id_ == inner_id_) {
     pattern_ = like->pattern_;
     reused_ = true;
+    id_ = like->id_;
   } else {
-    pattern_ = make_pattern(std::move(res_rows), std::move(res_cols), m);
+    std::vector<int> res_rows(nnz), res_cols(nnz);
+    if (nnz > 0) inner().residual_jacobian_structure(res_rows.data(), res_cols.data());
+    if (like != nullptr && like->res_.size() == res_.size() && like->pattern_->res_rows == res_rows &&
+        like->pattern_->res_cols == res_cols) {
+      pattern_ = like->pattern_;
+      reused_ = true;
+    } else {
+      pattern_ = make_pattern(std::move(res_rows), std::move(res_cols), m);
+    }
+    // The Jacobian is inner's: an id of its own only when inner has one to pair it with.
+    id_ = inner_id_ != 0 ? Nlp::new_structure_id() : 0;
   }
   block_.resize(pattern_->block_size);
   gram_.resize(pattern_->gram_size);

@@ -41,6 +41,7 @@ Nlp& backend_nlp(SolveWorkspace& ws) {
 class MultiplierStart final : public ForwardingNlp {
  public:
   MultiplierStart(Nlp& inner, const NlpSolution& from) : ForwardingNlp(inner), from_(from) {}
+  std::uint64_t structure_id() const override { return inner().structure_id(); }
   bool initial_multipliers(double* lambda, double* z_lower, double* z_upper) const override {
     std::copy(from_.constraint_multipliers.begin(), from_.constraint_multipliers.end(), lambda);
     std::copy(from_.lower_bound_multipliers.begin(), from_.lower_bound_multipliers.end(), z_lower);

@@ -203,6 +203,7 @@ struct LgrTranscription::Impl {
 
   Impl(const Problem& prob, const Impl* like);
   bool reused = false;
+  std::uint64_t structure_id = 0;
 
   template <class T>
   std::vector<T>& pool() {
@@ -691,6 +692,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   pool_2.resize(pool_size);
   if (like != nullptr && same_shape(*like)) {
     reused = true;
+    structure_id = like->structure_id;
     jac.adopt(like->jac);
     hess.adopt(like->hess);
     res_jac.adopt(like->res_jac);
@@ -704,6 +706,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     return;
   }
   // Sparsity: block parts, then the kind-specific linear parts.
+  structure_id = Nlp::new_structure_id();
   row_block.assign(m, -1);
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block& b = blocks[bi];
@@ -1042,6 +1045,7 @@ LgrTranscription::LgrTranscription(const Problem& problem)
 LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like)
     : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr)) {}
 bool LgrTranscription::reused_structure() const { return impl_->reused; }
+std::uint64_t LgrTranscription::structure_id() const { return impl_->structure_id; }
 LgrTranscription::~LgrTranscription() = default;
 
 int LgrTranscription::num_variables() const { return impl_->n; }

@@ -66,11 +66,21 @@ TEST(GaussNewton, ReusesTheStructureOfAnEarlierNlpOfTheSameShape) {
   const Eigen::MatrixXd a = dense(reused, x.data(), lambda), b = dense(fresh, x.data(), lambda);
   EXPECT_GT(b.norm(), 0.1);
   EXPECT_EQ((a - b).norm(), 0.0);
+  // Compared, the structure is reused, but the inner NLPs' ids differ: so does its own.
+  EXPECT_NE(reused.structure_id(), like.structure_id());
+  // Over a transcription that reused first_nlp's sparsity the ids tell, and agree.
+  LgrTranscription nlp_like(same.problem, &first_nlp);
+  GaussNewtonNlp by_id(nlp_like, &like);
+  EXPECT_TRUE(by_id.reused_structure());
+  EXPECT_NE(like.structure_id(), 0u);
+  EXPECT_EQ(by_id.structure_id(), like.structure_id());
+  EXPECT_EQ((dense(by_id, x.data(), lambda) - b).norm(), 0.0);
 
   const ProblemFile other = load("segments: 1", "segments: 2");
   LgrTranscription other_nlp(other.problem);
   GaussNewtonNlp built(other_nlp, &like), alone(other_nlp);
   EXPECT_FALSE(built.reused_structure());
+  EXPECT_NE(built.structure_id(), like.structure_id());
   std::vector<double> y(other_nlp.num_variables(), 0.5), mu(other_nlp.num_constraints(), 0.0);
   EXPECT_EQ((dense(built, y.data(), mu) - dense(alone, y.data(), mu)).norm(), 0.0);
 }

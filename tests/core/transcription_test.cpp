@@ -160,12 +160,18 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   LgrTranscription reused(same.problem, &like), fresh(same.problem);
   EXPECT_TRUE(reused.reused_structure());
   EXPECT_FALSE(fresh.reused_structure());
+  // The structure id tells a backend the same without comparing (Nlp::structure_id).
+  EXPECT_NE(like.structure_id(), 0u);
+  EXPECT_EQ(reused.structure_id(), like.structure_id());
+  EXPECT_NE(fresh.structure_id(), like.structure_id());
   EXPECT_TRUE(snapshot(reused) == snapshot(fresh));
   EXPECT_FALSE(snapshot(reused) == snapshot(const_cast<LgrTranscription&>(like))) << "the values did not change";
 
   const ProblemFile other = testing::LoadProblem(testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
   LgrTranscription analysed(other.problem, &like), alone(other.problem);
   EXPECT_FALSE(analysed.reused_structure());
+  EXPECT_NE(analysed.structure_id(), like.structure_id());
+  EXPECT_NE(analysed.structure_id(), alone.structure_id());
   EXPECT_TRUE(snapshot(analysed) == snapshot(alone));
 }
 

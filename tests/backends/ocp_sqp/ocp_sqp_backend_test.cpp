@@ -145,6 +145,16 @@ TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
   EXPECT_EQ(b.solution.constraint_multipliers, b_fresh.solution.constraint_multipliers);
   EXPECT_EQ(c.solution.x, c_fresh.solution.x);
   EXPECT_EQ(d.solution.x, b_fresh.solution.x);
+  // Through a workspace (as the MPC solves) the transcriptions share a structure id and the
+  // analysis is reused without comparing the sparsity: still the fresh backend's solve.
+  auto kept = host_.make_backend("ocp_sqp", Config::map());
+  SolveWorkspace ws;
+  ASSERT_EQ(solve_problem(first.problem, *kept, first.solver, 10, &ws).summary.status, SolverStatus::kSuccess);
+  const std::uint64_t id = ws.transcription->structure_id();
+  const SolveResult e = solve_problem(moved.problem, *kept, moved.solver, 10, &ws);
+  EXPECT_EQ(ws.transcription->structure_id(), id);
+  EXPECT_EQ(e.solution.x, b_fresh.solution.x);
+  EXPECT_EQ(e.solution.constraint_multipliers, b_fresh.solution.constraint_multipliers);
 }
 
 // Warm starts: within a solve (the default) each QP starts from the one before it, and with

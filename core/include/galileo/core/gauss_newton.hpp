@@ -25,6 +25,9 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
   GaussNewtonNlp(Nlp& inner, const GaussNewtonNlp* like);
   /// Whether the structure came from `like`.
   bool reused_structure() const { return reused_; }
+  /// Its own: the Hessian's structure is not inner's. Shared with `like` when inner's id
+  /// is like's inner's (then the residual Jacobian is not compared either).
+  std::uint64_t structure_id() const override { return id_; }
 
   /// |f(x) - 1/2 |r(x)|^2| / max(1, |f(x)|): zero when the objective is all least squares.
   /// False if an evaluation fails.
@@ -62,6 +65,7 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
   std::vector<double> jac_, res_;
   std::vector<double> block_, gram_;  // hessian()'s workspace: a run's Jacobian block, J^T J
   bool reused_ = false;
+  std::uint64_t inner_id_ = 0, id_ = 0;
 };
 
 }  // namespace galileo

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,13 @@ class GALILEO_API Nlp {
   }
 
   virtual std::string failure_message() const { return {}; }
+  /// An identifier of the structures (Jacobian, Hessian, residual Jacobian, stages): NLPs
+  /// with the same nonzero id have the same ones, so that a backend may keep its analysis
+  /// without comparing them (an MPC's cycles). 0, the default: unknown. ForwardingNlp says
+  /// 0 too; a wrapper that keeps its inner NLP's structures may forward it.
+  virtual std::uint64_t structure_id() const { return 0; }
+  /// A fresh id for structure_id(), never handed out before in this process.
+  static std::uint64_t new_structure_id();
   /// Names for diagnostics, e.g. "descent.state[3].v".
   virtual std::string variable_name(int i) const { return "x[" + std::to_string(i) + "]"; }
   virtual std::string constraint_name(int j) const { return "g[" + std::to_string(j) + "]"; }
@@ -139,6 +147,7 @@ class GALILEO_API ForwardingNlp : public Nlp {
 class GALILEO_API TimedNlp final : public ForwardingNlp {
  public:
   explicit TimedNlp(Nlp& inner) : ForwardingNlp(inner) {}
+  std::uint64_t structure_id() const override { return inner().structure_id(); }
   double evaluation_seconds() const { return seconds_; }
   int evaluations() const { return count_; }
 

@@ -62,6 +62,8 @@ class GALILEO_API LgrTranscription final : public Nlp {
   LgrTranscription(const Problem& problem, const LgrTranscription* like);
   /// Whether the sparsity came from `like`.
   bool reused_structure() const;
+  /// Shared with `like` when its sparsity was reused, else new.
+  std::uint64_t structure_id() const override;
   ~LgrTranscription() override;
   LgrTranscription(const LgrTranscription&) = delete;
   LgrTranscription& operator=(const LgrTranscription&) = delete;
