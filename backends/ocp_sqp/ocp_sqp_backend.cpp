@@ -35,10 +35,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <galileo/plugin/plugin.hpp>
 #include <memory>
 #include <numeric>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -168,6 +168,14 @@ class Convexifier {
   };
   std::vector<Block> st_;
 };
+
+// A number as an ostream prints it (%g): without the stream, whose set-up was a tenth of a
+// real-time iteration's bookkeeping.
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -311,11 +319,6 @@ class Sqp {
   }
 
  private:
-  static std::string fmt(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-  }
 
   void start_point() {
     nlp_.initial_point(x_.data());
@@ -622,16 +625,16 @@ class OcpSqpBackend final : public galileo::NlpBackend {
               Clock::time_point start, double prepare_s, SolverSummary* sum, NlpSolution* solution) const {
     sum->iterations = sqp.iterations();
     sum->inner_iterations = sqp.qp_iterations();
-    std::ostringstream m;
-    m << " (" << sqp.iterations() << " SQP iterations, " << sqp.qp_iterations() << " interior-point iterations, ";
-    if (sqp.inexact_qps() > 0) m << sqp.inexact_qps() << " QPs inexact, ";
-    if (sqp.convexified() > 0) m << sqp.convexified() << " convexified, ";
-    if (sqp.cold_restarts() > 0) m << sqp.cold_restarts() << " warm starts restarted cold, ";
-    m << set.cond->num_stages() << " stages";
-    if (prepare_s > 0) m << "; prepared in " << 1e3 * prepare_s << " ms";
-    if (!set.no_stages.empty()) m << "; one dense stage: " << set.no_stages;
-    m << ")";
-    sum->message += m.str();
+    std::string& m = sum->message;
+    m += " (" + std::to_string(sqp.iterations()) + " SQP iterations, " + std::to_string(sqp.qp_iterations()) +
+         " interior-point iterations, ";
+    if (sqp.inexact_qps() > 0) m += std::to_string(sqp.inexact_qps()) + " QPs inexact, ";
+    if (sqp.convexified() > 0) m += std::to_string(sqp.convexified()) + " convexified, ";
+    if (sqp.cold_restarts() > 0) m += std::to_string(sqp.cold_restarts()) + " warm starts restarted cold, ";
+    m += std::to_string(set.cond->num_stages()) + " stages";
+    if (prepare_s > 0) m += "; prepared in " + fmt(1e3 * prepare_s) + " ms";
+    if (!set.no_stages.empty()) m += "; one dense stage: " + set.no_stages;
+    m += ")";
     sum->wall_time_s = seconds_since(start);
     sum->prepare_time_s = prepare_s;
     sum->evaluation_time_s = timed.evaluation_seconds();
