@@ -294,6 +294,16 @@ void OcpIpm::refine(const OcpQp& qp) {
     }
     if (k > 0) rz.tail(s.nx) -= step_.pi[k - 1];
   }
+  double r = 0.0, scale = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    r = std::max(r, inf_norm(res_g_[k]));
+    scale = std::max(scale, inf_norm(gbar_[k]));
+    if (k < N) {
+      r = std::max(r, inf_norm(res_b_[k]));
+      scale = std::max(scale, inf_norm(rb_[k]));
+    }
+  }
+  if (r <= options_.refinement_tolerance * std::max(1.0, scale)) return;
   riccati_.solve(qp, res_g_, res_b_, &correction_);
   for (int k = 0; k <= N; ++k) {
     step_.u[k] += correction_.u[k];
