@@ -186,7 +186,10 @@ bool Mpc::skip(double t, const Plan& next) const {
 ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double>& x_start, const Command& command) {
   const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
   ProblemFile pf = write_problem(next, elapsed, &x_start, command);
-  // Warm start: the previous plan at the new phases' times (held at its end beyond it).
+  // Warm start: the previous plan at the new phases' times (held at its end beyond it). A
+  // phase's last point takes the plan's left limit there: the phase's own forces. The next
+  // phase's (other feet in stance) had each cycle's QP move the stance feet's forces there
+  // from zero to their load, which blocked its steps (3 of 8 interior-point iterations).
   if (plan_.valid) {
     constexpr int kGuessPoints = 9;
     for (std::size_t p = 0; p < pf.problem.phases.size(); ++p) {
@@ -198,7 +201,8 @@ ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double
         const double s = static_cast<double>(j) / (kGuessPoints - 1);
         std::vector<double> x, u;
         std::vector<bool> ignored;
-        sample(next.phase_start[p] + s * (next.phase_start[p + 1] - next.phase_start[p]), &x, &u, &ignored);
+        sample(plan_, next.phase_start[p] + s * (next.phase_start[p + 1] - next.phase_start[p]), &x, &u, &ignored,
+               j == kGuessPoints - 1);
         g.s.push_back(s);
         g.x.push_back(x);
         g.u.push_back(u);
@@ -316,11 +320,11 @@ Mpc::Summary Mpc::feedback(double t, const std::vector<double>& x_measured, cons
 }
 
 bool Mpc::sample(const Plan& plan, double t, std::vector<double>* x, std::vector<double>* u,
-                 std::vector<bool>* stance) {
+                 std::vector<bool>* stance, bool left_limit) {
   if (!plan.valid) return false;
   const std::size_t n = plan.dense.phases.size();
   std::size_t p = 0;
-  while (p + 1 < n && t >= plan.phase_start[p + 1]) ++p;
+  while (p + 1 < n && (left_limit ? t > plan.phase_start[p + 1] : t >= plan.phase_start[p + 1])) ++p;
   interpolate(plan.dense.phases[p], t, x, u);
   *stance = plan.stance[p];
   return true;

@@ -110,9 +110,11 @@ class Mpc {
   bool sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const {
     return sample(plan_, t, x, u, stance);
   }
-  /// The same on any plan (e.g. one kept while a newer one waits out its compute delay).
+  /// The same on any plan (e.g. one kept while a newer one waits out its compute delay). At
+  /// a phase boundary t is the start of the next phase, or with left_limit the end of the one
+  /// before: its controls (the forces of its stance), not the next phase's.
   static bool sample(const Plan& plan, double t, std::vector<double>* x, std::vector<double>* u,
-                     std::vector<bool>* stance);
+                     std::vector<bool>* stance, bool left_limit = false);
   int failures() const { return failures_; }
   /// The options, e.g. to change the work bound between updates.
   Options& options() { return options_; }

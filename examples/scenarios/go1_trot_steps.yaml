@@ -10,6 +10,11 @@ robot:
 gait:
   cycle: [[FL_foot, RR_foot], [FR_foot, RL_foot]]
   phase_duration: 0.3
+# The base's orientation weighed 10x the MPC's default: with each plan's guess taking a
+# phase's own forces at its end (docs/mpc.md), the default let it pitch 0.32-0.47 rad at the
+# second riser in 6 of 6 runs; at 1e4 it stayed within 0.11 rad in 4 of 4, at 0.39 m/s.
+planner:
+  weights: {orientation: 1.0e4}
 mpc:
   degree: 3  # at degree 2 it fell at the first riser (2.1 s)
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)

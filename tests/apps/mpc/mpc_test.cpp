@@ -91,6 +91,30 @@ TEST(Mpc, ATrotPlanLiftsItsSwingFeetAndHoldsItsStanceFeet) {
   EXPECT_GT(xe[0] / 12.74, 0.1) << "not moving forward at the commanded 0.2 m/s";
 }
 
+// At a phase boundary a plan is the next phase's, and its left limit the ending phase's: the
+// forces of that phase's stance. The warm start of the next update takes each phase's end
+// from the left limit; from the next phase's (stance feet unloaded) each real-time QP had to
+// load them again, in 8 interior-point iterations instead of 5.
+TEST(Mpc, APlanAtAPhaseBoundaryIsTheNextPhaseAndItsLeftLimitTheLast) {
+  PluginHost host;
+  Mpc mpc(host, go1_options(kTrot));
+  ASSERT_TRUE(mpc.update(0.0, home_state(host), {0.2, 0.0, 0.0}).used);
+  const double boundary = mpc.plan().phase_start[1];
+  std::vector<double> x, u, x_left, u_left;
+  std::vector<bool> stance, stance_left;
+  ASSERT_TRUE(Mpc::sample(mpc.plan(), boundary, &x, &u, &stance));
+  ASSERT_TRUE(Mpc::sample(mpc.plan(), boundary, &x_left, &u_left, &stance_left, true));
+  EXPECT_EQ(stance_left, (std::vector<bool>{false, true, true, false}));
+  EXPECT_EQ(stance, (std::vector<bool>{true, false, false, true}));
+  // Forces first (3 per foot): the ending phase's stance feet carry the body at its end.
+  for (int f = 0; f < 4; ++f) {
+    if (stance_left[f]) EXPECT_GT(u_left[3 * f + 2], 20.0) << "foot " << f;
+    else EXPECT_EQ(u_left[3 * f + 2], 0.0) << "foot " << f;
+    if (stance[f]) EXPECT_GT(u[3 * f + 2], 20.0) << "foot " << f;
+    else EXPECT_EQ(u[3 * f + 2], 0.0) << "foot " << f;
+  }
+}
+
 TEST(Mpc, ChangesTheGaitAtTheNextPhaseBoundary) {
   PluginHost host;
   Mpc::Options o = go1_options(kTrot);
