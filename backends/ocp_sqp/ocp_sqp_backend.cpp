@@ -319,7 +319,6 @@ class Sqp {
   }
 
  private:
-
   void start_point() {
     nlp_.initial_point(x_.data());
     for (int i = 0; i < n_; ++i) x_[i] = std::min(std::max(x_[i], xl_[i]), xu_[i]);
