@@ -468,9 +468,7 @@ void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm)
       // [D C]^T Sigma [D C] into the lower triangle, which is then mirrored.
       if (ng > 0) {
         add_rows_term(qp.stages[k], s, &Hbar_[k]);
-        const int nz = nu + nx;
-        for (int j = 0; j + 1 < nz; ++j)
-          Hbar_[k].row(j).tail(nz - j - 1) = Hbar_[k].col(j).tail(nz - j - 1).transpose();
+        Riccati::mirror_lower(&Hbar_[k]);
       }
     }
     riccati_.factorize(qp, Hbar_, &factorization_);

@@ -298,24 +298,23 @@ class Sqp {
   int iterations() const { return iterations_; }
   int qp_iterations() const { return qp_iterations_; }
   int inexact_qps() const { return inexact_qps_; }
-  /// The last QP's solution, whose multipliers start this one's first QP (qp_warm_start),
-  /// exchanged with *other: moved, not copied.
-  void swap_qp_solution(galileo::ocp::OcpQpSolution* other) {
-    std::swap(qs_, *other);
-    qs_warm_ = !qs_.u.empty();
-  }
   int convexified() const { return convexified_; }
   int cold_restarts() const { return cold_restarts_; }
-  /// The condensed QP's and the interior-point solver's buffers, exchanged with *other, so
-  /// that the next solve on the same stages (an MPC's next cycle) sizes nothing: the
-  /// workspaces of a real-time iteration were a tenth of its preparation.
+  /// The condensed QP's and the interior-point solver's buffers and the last QP's solution,
+  /// exchanged with *other (moved, not copied), so that the next solve on the same stages (an
+  /// MPC's next cycle) sizes nothing: the workspaces of a real-time iteration were a tenth of
+  /// its preparation. With warm_qp the solution's multipliers start the first QP
+  /// (qp_warm_start across).
   struct Workspace {
     galileo::ocp::OcpQp qp;
     std::unique_ptr<galileo::ocp::OcpIpm> ipm;
+    galileo::ocp::OcpQpSolution solution;
   };
-  void swap_workspace(Workspace* other) {
+  void swap_workspace(Workspace* other, bool warm_qp) {
     std::swap(qp_, other->qp);
     std::swap(ipm_, other->ipm);
+    std::swap(qs_, other->solution);
+    qs_warm_ = warm_qp && !qs_.u.empty();
   }
 
  private:
@@ -519,11 +518,9 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     if (sum.status == SolverStatus::kInvalidProblem) return sum;
     galileo::TimedNlp timed(nlp);
     Sqp sqp(timed, options, set.settings);
-    if (set.warm_from_last) sqp.swap_qp_solution(&last_qp_);
-    if (set.reused) sqp.swap_workspace(&workspace_);
+    if (set.reused) sqp.swap_workspace(&workspace_, set.warm_across());
     sum.status = sqp.run(*set.cond, &sum.message);
-    sqp.swap_qp_solution(&last_qp_);
-    sqp.swap_workspace(&workspace_);
+    sqp.swap_workspace(&workspace_, false);
     finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
     return sum;
   }
@@ -541,8 +538,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
     p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
-    if (p->set.warm_from_last) p->sqp->swap_qp_solution(&last_qp_);
-    if (p->set.reused) p->sqp->swap_workspace(&workspace_);
+    if (p->set.reused) p->sqp->swap_workspace(&workspace_, p->set.warm_across());
     p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
     p->prepare_s = seconds_since(p->start);
     prepared_ = std::move(p);  // a failed preparation is reported by its feedback
@@ -560,8 +556,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     SolverSummary& sum = p->summary;
     if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &sum.message);
-    p->sqp->swap_qp_solution(&last_qp_);
-    p->sqp->swap_workspace(&workspace_);
+    p->sqp->swap_workspace(&workspace_, false);
     sum.status = p->status;
     finish(nlp, *p->timed, *p->sqp, p->set, start, p->prepare_s, &sum, solution);
     return sum;
@@ -571,8 +566,8 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   struct Setup {
     SqpSettings settings;
     galileo::ocp::StageCondenser* cond = nullptr;
-    bool reused = false;          // cond is the last NLP's: so are the QP's sizes
-    bool warm_from_last = false;  // qp_warm_start across and cond the last NLP's
+    bool reused = false;  // cond is the last NLP's: so are the QP's sizes
+    bool warm_across() const { return settings.qp_warm_start == SqpSettings::WarmStart::kAcross; }
     std::string no_stages;  // why the NLP is one dense stage, if it is
   };
   struct Prepared {
@@ -607,10 +602,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
     }
     try {
-      bool reused = false;
-      set->cond = condenser_for(nlp, structure, &reused);
-      set->reused = reused;
-      set->warm_from_last = reused && set->settings.qp_warm_start == SqpSettings::WarmStart::kAcross;
+      set->cond = condenser_for(nlp, structure, &set->reused);
     } catch (const galileo::Error& e) {
       sum.status = SolverStatus::kInvalidProblem;
       sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
@@ -708,8 +700,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
   std::uint64_t cached_id_ = 0;  // the cached NLP's structure_id (0: unknown)
   std::unique_ptr<Prepared> prepared_;
-  galileo::ocp::OcpQpSolution last_qp_;  // the last solve's final QP (qp_warm_start across)
-  Sqp::Workspace workspace_;             // the last solve's, for the next on cached_
+  Sqp::Workspace workspace_;  // the last solve's, for the next on cached_
 };
 
 }  // namespace

@@ -34,6 +34,11 @@ Riccati::Riccati(const OcpQp& qp, Options options)
   }
 }
 
+void Riccati::mirror_lower(Eigen::MatrixXd* M) {
+  const Eigen::Index n = M->rows();
+  for (Eigen::Index j = 0; j + 1 < n; ++j) M->row(j).tail(n - j - 1) = M->col(j).tail(n - j - 1).transpose();
+}
+
 bool Riccati::cholesky(Eigen::MatrixXd* M, double* ratio) {
   Eigen::MatrixXd& A = *M;
   const Eigen::Index n = A.rows();
@@ -92,8 +97,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
       Re_[k].triangularView<Eigen::Lower>().solveInPlace(Se_[k]);
       P_[k].triangularView<Eigen::Lower>() -= Se_[k].transpose() * Se_[k];
     }
-    for (int j = 0; j + 1 < nx; ++j)  // mirrored: exactly symmetric
-      P_[k].row(j).tail(nx - j - 1) = P_[k].col(j).tail(nx - j - 1).transpose();
+    mirror_lower(&P_[k]);
   }
   if (nx_[0] > 0) {
     Qe_[0] = P_[0];

@@ -64,6 +64,9 @@ class Riccati {
              const std::vector<Eigen::VectorXd>& b, OcpQpSolution* out);
 
   static std::string to_string(Status s);
+  /// Copies the strict lower triangle of the square *M into its upper one: a block whose
+  /// lower triangle alone was computed becomes exactly symmetric.
+  static void mirror_lower(Eigen::MatrixXd* M);
 
  private:
   bool factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, double delta,

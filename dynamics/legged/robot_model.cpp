@@ -71,7 +71,7 @@ RobotModel RobotModel::load(const std::string& path, const std::vector<ContactSp
   {
     const std::lock_guard<std::mutex> lock(mutex);
     for (const Built& b : built)
-      if (b.model == owner && b.robot.path == path && same_contacts(b.contacts, contacts)) return b.robot;
+      if (b.model == owner && same_contacts(b.contacts, contacts)) return b.robot;
   }
   RobotModel r = build(owner.get(), path, contacts);
   const std::lock_guard<std::mutex> lock(mutex);
