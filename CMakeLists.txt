@@ -32,6 +32,21 @@ if(GALILEO_FUZZ)
   # comes after it on CMake's link line for shared libraries and modules, and wins.
   string(APPEND CMAKE_SHARED_LIBRARY_CREATE_CXX_FLAGS " -Wl,-z,undefs")
 endif()
+# The building machine's instruction set (AVX2, AVX-512 where it has them) for the dense
+# kernels of the ocp_sqp backend, its Riccati recursion and condensing (the targets that set
+# GALILEO_ARCH_FLAGS: backends/CMakeLists.txt; docs/backends.md has the measurements). Off
+# for binaries that must run on other x86-64 machines.
+option(GALILEO_NATIVE_ARCH "Build ocp_sqp's kernels for the building machine's CPU (-march=native)" ON)
+set(GALILEO_ARCH_FLAGS "")
+if(GALILEO_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native GALILEO_HAS_MARCH_NATIVE)
+  if(GALILEO_HAS_MARCH_NATIVE)
+    set(GALILEO_ARCH_FLAGS -march=native)
+  else()
+    message(STATUS "the compiler does not take -march=native: ocp_sqp is built for its default CPU")
+  endif()
+endif()
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})

@@ -30,5 +30,11 @@ set_target_properties(galileo_ocp_qp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(galileo_ocp_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ocp_sqp)
 target_link_libraries(galileo_ocp_qp PUBLIC Eigen3::Eigen galileo_core)
 galileo_warnings(galileo_ocp_qp)
+# PUBLIC: Eigen aligns heap blocks to the instruction set's vector width (64 bytes with
+# AVX-512, 16 without), so everything that shares the QP's Eigen objects (the plugin, the
+# tests) is built alike. The rest of Galileo shares only plain arrays with it. Not the whole
+# build: with FMA's other rounding, Ipopt's path on the go1_pronk example took 500
+# iterations instead of 37.
+target_compile_options(galileo_ocp_qp PUBLIC ${GALILEO_ARCH_FLAGS})
 galileo_add_plugin(galileo_backend_ocp_sqp SOURCES ocp_sqp/ocp_sqp_backend.cpp LINK galileo_ocp_qp)
 galileo_warnings(galileo_backend_ocp_sqp)

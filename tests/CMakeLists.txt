@@ -158,7 +158,8 @@ target_sources(backends_ocp_sqp_no_allocation_test PRIVATE ${ocp_sqp_dir}/ocp_qp
 target_include_directories(backends_ocp_sqp_no_allocation_test PRIVATE ${ocp_sqp_dir})
 target_link_libraries(backends_ocp_sqp_no_allocation_test PRIVATE galileo_plugin_sdk)
 target_compile_definitions(backends_ocp_sqp_no_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-target_compile_options(backends_ocp_sqp_no_allocation_test PRIVATE
+# Built for the CPU the plugin is built for (backends/CMakeLists.txt): the code it checks.
+target_compile_options(backends_ocp_sqp_no_allocation_test PRIVATE ${GALILEO_ARCH_FLAGS}
   $<IF:$<CXX_COMPILER_ID:MSVC>,/UNDEBUG,-UNDEBUG>)
 if(GALILEO_HAVE_MUJOCO)
   galileo_test(apps/mpc/wbc_test.cpp)
