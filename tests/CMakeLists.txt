@@ -141,6 +141,8 @@ if(TARGET galileo_backend_ceres)
 endif()
 # The ocp_sqp backend's QP pieces; the Riccati test factorizes densely with LAPACK's dsytrf.
 find_package(LAPACK REQUIRED)
+galileo_test(backends/ocp_sqp/ocp_qp_test.cpp)
+target_link_libraries(backends_ocp_sqp_ocp_qp_test PRIVATE galileo_ocp_qp)
 galileo_test(backends/ocp_sqp/riccati_test.cpp)
 target_link_libraries(backends_ocp_sqp_riccati_test PRIVATE galileo_ocp_qp LAPACK::LAPACK)
 galileo_test(backends/ocp_sqp/ocp_ipm_test.cpp)

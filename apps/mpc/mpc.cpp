@@ -63,7 +63,8 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
   set_gait(0.0, options_.gait, options_.phase_duration);
   if (!options_.schedule.is_map()) options_.schedule.fail("the MPC's schedule keys must be a map");
   for (const char* key : {"type", "dynamics", "gait", "phase_duration", "settle", "finish",
-                          "first_phase_elapsed", "segments", "degree", "start", "goal", "height"})
+                          "first_phase_elapsed", "first_phase_number", "segments", "degree", "start", "goal",
+                          "height"})
     if (options_.schedule.has(key))
       options_.schedule.find(key)->fail(std::string("'") + key +
                                         "' is set by the MPC (from the gait, the mesh, the measured state and the command)");
@@ -118,6 +119,9 @@ Mpc::Plan Mpc::horizon(double t) const {
   }
   Plan next;
   next.t0 = t;
+  next.first_number = k;
+  for (std::size_t i = 0; i < s; ++i)  // spans begin on their predecessors' boundaries
+    next.first_number += std::lround((gaits_[i + 1].start - gaits_[i].start) / gaits_[i].duration);
   double start = t;
   for (int p = 0; p < options_.horizon_phases; ++p) {
     next.phase_start.push_back(start);
@@ -151,6 +155,7 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   schedule.set("phase_duration", durations);
   schedule.set("settle", 0.0);
   schedule.set("first_phase_elapsed", elapsed);
+  schedule.set("first_phase_number", static_cast<double>(next.first_number));
   schedule.set("segments", static_cast<double>(options_.segments));
   schedule.set("degree", static_cast<double>(options_.degree));
   Config start_cfg = Config::map();

@@ -73,6 +73,9 @@ class Mpc {
     double t0 = 0.0;                          ///< when it was made
     std::vector<double> phase_start;          ///< absolute times, one per phase, and the end
     std::vector<std::vector<bool>> stance;    ///< per phase, per foot
+    /// The gait clock's number of the first phase (phases begun since t = 0): the problem's
+    /// phases are named by it (the gait schedule's first_phase_number).
+    long first_number = 0;
     Trajectory dense;                         ///< times are absolute
   };
   struct Summary {

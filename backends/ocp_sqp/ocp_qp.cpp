@@ -1,5 +1,6 @@
 #include "ocp_qp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -110,6 +111,22 @@ bool OcpQpSolution::fits(const OcpQp& qp) const {
       return false;
   }
   return true;
+}
+
+int OcpQpSolution::carry(const std::vector<int>& from) {
+  // Ascending k reads each source j > k before step j overwrites it.
+  int moved = 0;
+  const std::size_t n = std::min(from.size(), u.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const int j = from[k];
+    if (j <= static_cast<int>(k) || static_cast<std::size_t>(j) >= u.size()) continue;
+    bool same = true;
+    for (auto* v : {&u, &x, &pi, &lam_u, &lam_x, &lam_g}) same = same && (*v)[k].size() == (*v)[j].size();
+    if (!same) continue;
+    for (auto* v : {&u, &x, &pi, &lam_u, &lam_x, &lam_g}) (*v)[k] = (*v)[j];
+    ++moved;
+  }
+  return moved;
 }
 
 double objective(const OcpQp& qp, const OcpQpSolution& s) {

@@ -57,6 +57,10 @@ struct OcpQpSolution {
   void resize(const OcpQp& qp);
   /// Whether every vector has qp's sizes (as resize(qp) makes them).
   bool fits(const OcpQp& qp) const;
+  /// Stage k takes stage from[k]'s values where from[k] > k and their sizes agree (others
+  /// keep their own): the warm start of a horizon that moved on by from[k] - k stages. In
+  /// place, without allocating; returns how many stages moved.
+  int carry(const std::vector<int>& from);
 };
 
 /// The cost of (u, x) in qp. Its products are temporaries: not for inner loops.

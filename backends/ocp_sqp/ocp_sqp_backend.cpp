@@ -316,6 +316,9 @@ class Sqp {
     std::swap(qs_, other->solution);
     qs_warm_ = warm_qp && !qs_.u.empty();
   }
+  /// Moves the carried QP solution's stages (OcpQpSolution::carry) to where the same part of
+  /// the problem is now; how many moved.
+  int carry_qp_solution(const std::vector<int>& from) { return qs_warm_ ? qs_.carry(from) : 0; }
 
  private:
   void start_point() {
@@ -518,9 +521,13 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     if (sum.status == SolverStatus::kInvalidProblem) return sum;
     galileo::TimedNlp timed(nlp);
     Sqp sqp(timed, options, set.settings);
-    if (set.reused) sqp.swap_workspace(&workspace_, set.warm_across());
+    if (set.reused) {
+      sqp.swap_workspace(&workspace_, set.warm_across());
+      sqp.carry_qp_solution(set.carry_from);
+    }
     sum.status = sqp.run(*set.cond, &sum.message);
     sqp.swap_workspace(&workspace_, false);
+    last_labels_.swap(set.labels);
     finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
     return sum;
   }
@@ -538,7 +545,10 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
     p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
-    if (p->set.reused) p->sqp->swap_workspace(&workspace_, p->set.warm_across());
+    if (p->set.reused) {
+      p->sqp->swap_workspace(&workspace_, p->set.warm_across());
+      p->sqp->carry_qp_solution(p->set.carry_from);
+    }
     p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
     p->prepare_s = seconds_since(p->start);
     prepared_ = std::move(p);  // a failed preparation is reported by its feedback
@@ -557,6 +567,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     SolverSummary& sum = p->summary;
     if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &sum.message);
     p->sqp->swap_workspace(&workspace_, false);
+    last_labels_.swap(p->set.labels);
     sum.status = p->status;
     finish(nlp, *p->timed, *p->sqp, p->set, start, p->prepare_s, &sum, solution);
     return sum;
@@ -569,6 +580,10 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     bool reused = false;  // cond is the last NLP's: so are the QP's sizes
     bool warm_across() const { return settings.qp_warm_start == SqpSettings::WarmStart::kAcross; }
     std::string no_stages;  // why the NLP is one dense stage, if it is
+    std::vector<std::string> labels;  // the stages' (StageStructure::Stage::label)
+    // Per stage, the last NLP's stage of the same label (-1: none), whose QP solution the
+    // warm start takes: at an MPC's phase switch the same phase is some stages earlier.
+    std::vector<int> carry_from;
   };
   struct Prepared {
     const Nlp* nlp = nullptr;
@@ -600,6 +615,13 @@ class OcpSqpBackend final : public galileo::NlpBackend {
       structure.stages.assign(1, {});
       structure.stages[0].controls.resize(nlp.num_variables());
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
+    }
+    for (galileo::StageStructure::Stage& st : structure.stages) set->labels.push_back(std::move(st.label));
+    set->carry_from.assign(set->labels.size(), -1);
+    for (std::size_t k = 0; k < set->labels.size(); ++k) {
+      if (set->labels[k].empty() || (k < last_labels_.size() && last_labels_[k] == set->labels[k])) continue;
+      const auto it = std::find(last_labels_.begin(), last_labels_.end(), set->labels[k]);
+      if (it != last_labels_.end()) set->carry_from[k] = static_cast<int>(it - last_labels_.begin());
     }
     try {
       set->cond = condenser_for(nlp, structure, &set->reused);
@@ -697,6 +719,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   }
   std::unique_ptr<galileo::ocp::StageCondenser> cached_;
   galileo::StageStructure cached_structure_;
+  std::vector<std::string> last_labels_;  // the stage labels of the workspace's last QP
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;
   std::uint64_t cached_id_ = 0;  // the cached NLP's structure_id (0: unknown)
   std::unique_ptr<Prepared> prepared_;

@@ -1303,8 +1303,10 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
   for (int p = 0; p < np; ++p) {
     const PhaseData& pd = impl_->P[p];
     segment_stage.push_back(static_cast<int>(out->stages.size()));
+    const std::string name = pd.ph->name.empty() ? std::to_string(p) : pd.ph->name;
     for (int k = 0; k < pd.N; ++k) {
       StageStructure::Stage st;
+      st.label = name + "/" + std::to_string(k);
       st.state = node(pd, k * pd.d);
       for (int i = 1; i <= pd.du; ++i)
         for (int c = 0; c < pd.nu; ++c) st.controls.push_back(pd.control_var[k * pd.du + i] + c);
@@ -1313,6 +1315,7 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
       out->stages.push_back(std::move(st));
     }
     StageStructure::Stage end;
+    end.label = name + "/end";
     end.state = node(pd, pd.N * pd.d);
     out->stages.push_back(std::move(end));
   }

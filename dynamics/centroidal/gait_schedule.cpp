@@ -176,6 +176,11 @@ Config make_gait_schedule(const Config& params) {
 
   const double elapsed = params.get("first_phase_elapsed", 0.0);
   if (elapsed < 0) params.at("first_phase_elapsed").fail("first_phase_elapsed must not be negative");
+  // Phases are named phase<first_phase_number + k>: an MPC numbers them by its gait clock,
+  // so that a phase keeps its name from one horizon to the next (stage labels, warm starts).
+  const int first_number = params.get("first_phase_number", 0);
+  if (first_number < 0) params.at("first_phase_number").fail("first_phase_number must not be negative");
+  auto phase_name = [first_number](std::size_t k) { return "phase" + std::to_string(first_number + static_cast<int>(k)); };
   const double mu = params.get("friction", 0.7);
   const std::string cone = params.get("cone", "pyramid");
   const Terrain terrain = Terrain::from_config(params.find("terrain"));
@@ -343,7 +348,7 @@ Config make_gait_schedule(const Config& params) {
   for (std::size_t k = 0; k < stances.size(); ++k) {
     const std::vector<int>& stance = stances[k];
     Config ph = Config::map(here);
-    ph.set("name", "phase" + std::to_string(k));
+    ph.set("name", phase_name(k));
     ph.set("dynamics", dyn_spec);
     ph.set("segments", static_cast<double>(segments));
     ph.set("degree", static_cast<double>(degree));
@@ -487,7 +492,7 @@ Config make_gait_schedule(const Config& params) {
             if (robot.contacts[i].spec.site == site) heights.push_back(ground(region[k][i]));
         td.set("heights", heights);
         Config pt = Config::map();
-        pt.set("phase", "phase" + std::to_string(k));
+        pt.set("phase", phase_name(k));
         pt.set("at", "start");
         Config pts = Config::sequence();
         pts.push_back(pt);

@@ -175,6 +175,43 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   EXPECT_TRUE(snapshot(analysed) == snapshot(alone));
 }
 
+TEST(Transcription, StagesAreLabelledByPhaseAndSegmentAndRenamedPhasesKeepTheSparsity) {
+  const std::string text = R"(
+phases:
+  - name: stand
+    dynamics: double_integrator
+    segments: 2
+    degree: 3
+    duration: 0.5
+    initial_state: [0, 0]
+    running_cost: {type: quadratic, control_weights: [1]}
+  - name: walk
+    dynamics: double_integrator
+    segments: 1
+    degree: 3
+    duration: 0.4
+    final_state: [1, 0]
+)";
+  PluginHost host;
+  const ProblemFile first = testing::LoadProblem(text, host);
+  const LgrTranscription like(first.problem);
+  StageStructure st;
+  std::string why;
+  ASSERT_TRUE(like.stage_structure(&st, &why)) << why;
+  std::vector<std::string> labels;
+  for (const auto& s : st.stages) labels.push_back(s.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"stand/0", "stand/1", "stand/end", "walk/0", "walk/end"}));
+  // An MPC's next horizon names its phases anew; the NLP's shape, and so its sparsity, is
+  // the same.
+  const ProblemFile renamed = testing::LoadProblem(
+      testing::Replaced(testing::Replaced(text, "name: walk", "name: stand3"), "name: stand\n", "name: walk2\n"), host);
+  const LgrTranscription next(renamed.problem, &like);
+  EXPECT_TRUE(next.reused_structure());
+  ASSERT_TRUE(next.stage_structure(&st, &why)) << why;
+  EXPECT_EQ(st.stages.front().label, "walk2/0");
+  EXPECT_EQ(st.stages.back().label, "stand3/end");
+}
+
 // A Lie-group problem in each formulation: two phases on SO(3) x R^3 and SE(3) x R^6.
 std::string lie_problem(const std::string& ode) {
   return R"(

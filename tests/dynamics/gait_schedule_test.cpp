@@ -68,6 +68,18 @@ TEST(GaitSchedule, ExplicitListsAndDurationsCycle) {
   EXPECT_EQ(pf.problem.phases[2].duration.value, 0.2);
 }
 
+TEST(GaitSchedule, PhasesAreNamedFromTheFirstPhaseNumber) {
+  PluginHost host;
+  const ProblemFile pf = testing::LoadProblem(go1_schedule("  gait: trot\n  settle: 0\n  first_phase_number: 7\n"), host);
+  ASSERT_EQ(pf.problem.phases.size(), 2u);
+  EXPECT_EQ(pf.problem.phases[0].name, "phase7");
+  EXPECT_EQ(pf.problem.phases[1].name, "phase8");
+  // The feet that land at the second phase's start are put down there.
+  ASSERT_EQ(pf.problem.boundary.size(), 1u);
+  EXPECT_EQ(pf.problem.boundary[0].points[0].phase, 1);
+  EXPECT_THROW(testing::LoadProblem(go1_schedule("  gait: trot\n  first_phase_number: -1\n"), host), Error);
+}
+
 TEST(GaitSchedule, BadGaitsAreLocatedErrors) {
   PluginHost host;
   const auto expect = [&](const std::string& extra, const std::string& part) {

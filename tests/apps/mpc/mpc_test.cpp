@@ -130,6 +130,11 @@ TEST(Mpc, ChangesTheGaitAtTheNextPhaseBoundary) {
   for (int k = 0; k < 5; ++k) EXPECT_NEAR(p.phase_start[k], starts[k], 1e-12) << k;
   EXPECT_EQ(p.stance[0], fr_rl);
   for (int k = 1; k < 4; ++k) EXPECT_EQ(p.stance[k], all) << k;
+  // Phases are numbered by the gait clock (0.3 s trot phases 0 and 1 before 0.6 s): the
+  // problem's phase names, which keep the same phase's name from one horizon to the next.
+  EXPECT_EQ(p.first_number, 1);
+  EXPECT_EQ(mpc.horizon(0.7).first_number, 2);
+  EXPECT_EQ(mpc.horizon(1.15).first_number, 3);
   // Before the change: trot phases up to 0.6 s, then the stand.
   p = mpc.horizon(0.1);
   EXPECT_EQ(p.stance[0], fl_rr);

@@ -16,9 +16,15 @@ namespace galileo {
 /// controls (a segment's collocation defects, or the linkage into the next phase). The last
 /// stage has no transition. Every other row, objective term and Hessian entry involves the
 /// variables of one stage and at most the next stage's state.
+///
+/// A stage's `label` says which part of the problem it is, the same in every NLP of one
+/// family (an MPC's cycles, whose horizons drop phases at the front and add them at the
+/// back): a backend that carries a warm start to the next NLP matches stages by it. Empty
+/// means unknown; stages then match by position.
 struct StageStructure {
   struct Stage {
     std::vector<int> state, controls, interior, transition;
+    std::string label;
   };
   std::vector<Stage> stages;
 };
