@@ -195,9 +195,13 @@ ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double
   // phase's last point takes the plan's left limit there: the phase's own forces. The next
   // phase's (other feet in stance) had each cycle's QP move the stance feet's forces there
   // from zero to their load, which blocked its steps (3 of 8 interior-point iterations).
+  // A phase the plan does not reach (the one a phase switch appends) keeps the schedule's
+  // nominal guess: the plan's end state held over it, with the last phase's forces, took
+  // the Go1's trot 10-12 interior-point iterations at each switch instead of 5.
   if (plan_.valid) {
     constexpr int kGuessPoints = 9;
     for (std::size_t p = 0; p < pf.problem.phases.size(); ++p) {
+      if (next.phase_start[p] >= plan_.phase_start.back() - 1e-9) continue;
       PhaseGuess& g = pf.problem.phases[p].guess;
       g.s.clear();
       g.x.clear();
