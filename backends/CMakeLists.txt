@@ -37,10 +37,11 @@ galileo_warnings(galileo_ocp_qp)
 # iterations instead of 37.
 target_compile_options(galileo_ocp_qp PUBLIC ${GALILEO_ARCH_FLAGS})
 # GCC 12 takes the deliberately undefined vector of _mm512_extractf64x4_pd
-# (_mm256_undefined_pd, in its avx512fintrin.h) for a maybe-uninitialized one, in every
-# use of Eigen's AVX-512 reductions: twenty false warnings a build.
+# (_mm256_undefined_pd, in its avx512fintrin.h) for an uninitialized one, in every use of
+# Eigen's AVX-512 reductions: twenty false warnings a release build (maybe-uninitialized),
+# over two hundred in the sanitizer build (uninitialized).
 if(GALILEO_ARCH_FLAGS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  target_compile_options(galileo_ocp_qp PUBLIC -Wno-maybe-uninitialized)
+  target_compile_options(galileo_ocp_qp PUBLIC -Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 galileo_add_plugin(galileo_backend_ocp_sqp SOURCES ocp_sqp/ocp_sqp_backend.cpp LINK galileo_ocp_qp)
 galileo_warnings(galileo_backend_ocp_sqp)
