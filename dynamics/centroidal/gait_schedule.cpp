@@ -180,7 +180,9 @@ Config make_gait_schedule(const Config& params) {
   // so that a phase keeps its name from one horizon to the next (stage labels, warm starts).
   const int first_number = params.get("first_phase_number", 0);
   if (first_number < 0) params.at("first_phase_number").fail("first_phase_number must not be negative");
-  auto phase_name = [first_number](std::size_t k) { return "phase" + std::to_string(first_number + static_cast<int>(k)); };
+  auto phase_name = [first_number](std::size_t k) {
+    return "phase" + std::to_string(first_number + static_cast<int>(k));
+  };
   const double mu = params.get("friction", 0.7);
   const std::string cone = params.get("cone", "pyramid");
   const Terrain terrain = Terrain::from_config(params.find("terrain"));

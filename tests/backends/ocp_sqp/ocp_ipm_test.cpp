@@ -349,7 +349,8 @@ TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
     ASSERT_EQ(rn.status, OcpIpm::Status::kSolved) << c << ": " << rn.message;
     EXPECT_NEAR(rn.objective, rc.objective, 1e-8 * (1 + std::fabs(rc.objective))) << c;
     restarts += rn.cold_restart ? 1 : 0;
-    if (rw.cold_restart) std::printf("QP %d: the neighbour's start restarted cold (%d iterations in all)\n", c, rw.iterations);
+    if (rw.cold_restart)
+      std::printf("QP %d: the neighbour's start restarted cold (%d iterations in all)\n", c, rw.iterations);
     near_restarts += rw.cold_restart ? 1 : 0;
     cold_total += rc.iterations;
     warm_total += rw.iterations;

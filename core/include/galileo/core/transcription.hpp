@@ -91,10 +91,10 @@ class GALILEO_API LgrTranscription final : public Nlp {
   bool residual_jacobian(const double* x, double* values) override;
   /// Stage k is segment k of the phases in turn (knot state, the d control nodes of the
   /// segment, the d - 1 interior states, the d defects), a linkage stage at each phase end
-  /// but the last, and the final knot. Labels: "<phase name>/<segment>", and
-  /// "<phase name>/end" for its end (a linkage or the final knot). Refused for free durations (they couple all
-  /// segments), control_degree < degree (a knot control then enters two segments) and
-  /// normalized phases.
+  /// but the last, and the final knot; labelled "<phase name>/<segment>" and
+  /// "<phase name>/end". Refused for free durations (they couple all segments),
+  /// control_degree < degree (a knot control then enters two segments) and normalized
+  /// phases.
   bool stage_structure(StageStructure* out, std::string* why_not) const override;
   std::string failure_message() const override;
   std::string variable_name(int i) const override;
