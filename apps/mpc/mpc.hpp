@@ -8,7 +8,10 @@
 // stops at its bound without a usable iterate, keeps the last good plan and is counted.
 //
 // Each update writes the problem anew; its transcription and the backend's analysis reuse
-// the last cycle's sparsity (SolveWorkspace). Only the primal variables are warm-started.
+// the last cycle's sparsity (SolveWorkspace). The guess is the last plan; the multipliers
+// are the last solve's, carried to the same phases (named by the gait clock), so that a
+// phase switch does not shift them by a phase (SolveWorkspace::warm_multipliers; ocp_sqp's
+// QP warm start matches its stages by label).
 //
 // With a backend that has the real-time iteration's split (NlpBackend::prepare, ocp_sqp),
 // prepare() does the work of the next update before its measurement arrives, from the plan's

@@ -40,7 +40,7 @@ Nlp& backend_nlp(SolveWorkspace& ws) {
 // An NLP whose solve starts from given multipliers (SolveWorkspace::warm_multipliers).
 class MultiplierStart final : public ForwardingNlp {
  public:
-  MultiplierStart(Nlp& inner, const NlpSolution& from) : ForwardingNlp(inner), from_(from) {}
+  MultiplierStart(Nlp& inner, NlpSolution from) : ForwardingNlp(inner), from_(std::move(from)) {}
   std::uint64_t structure_id() const override { return inner().structure_id(); }
   bool initial_multipliers(double* lambda, double* z_lower, double* z_upper) const override {
     std::copy(from_.constraint_multipliers.begin(), from_.constraint_multipliers.end(), lambda);
@@ -50,14 +50,37 @@ class MultiplierStart final : public ForwardingNlp {
   }
 
  private:
-  const NlpSolution& from_;
+  NlpSolution from_;
 };
 
-// The last solve's multipliers fit this NLP: the same structure and sizes.
-bool fits(const SolveWorkspace& ws, const LgrTranscription& lgr) {
-  const std::size_t n = lgr.num_variables(), m = lgr.num_constraints();
-  return lgr.reused_structure() && ws.last.constraint_multipliers.size() == m &&
-         ws.last.lower_bound_multipliers.size() == n && ws.last.upper_bound_multipliers.size() == n;
+// The last solve's multipliers moved to `lgr`'s rows and variables (its correspondence with
+// the last transcription: at an MPC's phase switch row j is not the last NLP's row j), zero
+// where nothing corresponds. False when there is nothing to start from.
+bool carried_multipliers(const SolveWorkspace& ws, const LgrTranscription& lgr, NlpSolution* out) {
+  if (!ws.transcription) return false;
+  const LgrTranscription& old = *ws.transcription;
+  const std::size_t n = old.num_variables(), m = old.num_constraints();
+  const NlpSolution& last = ws.last;
+  if (last.constraint_multipliers.size() != m || last.lower_bound_multipliers.size() != n ||
+      last.upper_bound_multipliers.size() != n)
+    return false;
+  const LgrTranscription::Correspondence c = lgr.correspondence(old);
+  out->constraint_multipliers.assign(c.constraints.size(), 0.0);
+  out->lower_bound_multipliers.assign(c.variables.size(), 0.0);
+  out->upper_bound_multipliers.assign(c.variables.size(), 0.0);
+  bool any = false;
+  for (std::size_t j = 0; j < c.constraints.size(); ++j)
+    if (c.constraints[j] >= 0) {
+      out->constraint_multipliers[j] = last.constraint_multipliers[c.constraints[j]];
+      any = true;
+    }
+  for (std::size_t i = 0; i < c.variables.size(); ++i)
+    if (c.variables[i] >= 0) {
+      out->lower_bound_multipliers[i] = last.lower_bound_multipliers[c.variables[i]];
+      out->upper_bound_multipliers[i] = last.upper_bound_multipliers[c.variables[i]];
+      any = true;
+    }
+  return any;
 }
 
 // The old Gauss-Newton structure refers to the old transcription: it goes first.
@@ -86,8 +109,9 @@ SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
   SolveWorkspace& ws = workspace != nullptr ? *workspace : local;
   Transcribed t = transcribe(problem, options, ws);
   SolveResult r;
-  if (ws.warm_multipliers && fits(ws, *t.lgr)) {
-    MultiplierStart start(t.nlp(), ws.last);
+  NlpSolution carried;
+  if (ws.warm_multipliers && carried_multipliers(ws, *t.lgr, &carried)) {
+    MultiplierStart start(t.nlp(), std::move(carried));
     r.summary = backend.solve(start, options, &r.solution);
   } else {
     r.summary = backend.solve(t.nlp(), options, &r.solution);
@@ -116,6 +140,7 @@ bool prepare_problem(const Problem& problem, NlpBackend& backend, const SolverOp
   Transcribed t = transcribe(problem, options, *workspace);
   workspace->prepared = false;
   keep(&t, workspace);
+  workspace->last = NlpSolution();  // they were the replaced transcription's
   workspace->prepared = backend.prepare(backend_nlp(*workspace), options, why_not);
   return workspace->prepared;
 }

@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 #include <type_traits>
+#include <typeinfo>
 #include <unordered_map>
 
 #include "galileo/core/autodiff.hpp"
@@ -1331,6 +1332,77 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
     }
   }
   return true;
+}
+
+namespace {
+
+std::string phase_key(const Phase& ph, std::size_t p) { return ph.name.empty() ? "#" + std::to_string(p) : ph.name; }
+
+// Two phases whose variables and rows are laid out alike (layout()).
+bool alike(const PhaseData& a, const PhaseData& b) {
+  if (a.nx != b.nx || a.nv != b.nv || a.nu != b.nu || a.N != b.N || a.d != b.d || a.du != b.du ||
+      a.form != b.form || (a.T_index < 0) != (b.T_index < 0) || a.var_end - a.var_begin != b.var_end - b.var_begin ||
+      a.ph->path_constraints.size() != b.ph->path_constraints.size())
+    return false;
+  for (std::size_t i = 0; i < a.ph->path_constraints.size(); ++i) {
+    const PathConstraintEntry &x = a.ph->path_constraints[i], &y = b.ph->path_constraints[i];
+    if (typeid(*x.term) != typeid(*y.term) || x.include_start != y.include_start || x.term->size() != y.term->size())
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+LgrTranscription::Correspondence LgrTranscription::correspondence(const LgrTranscription& earlier) const {
+  const Impl &now = *impl_, &old = *earlier.impl_;
+  Correspondence c;
+  c.variables.assign(now.n, -1);
+  c.constraints.assign(now.m, -1);
+  // Phases: by name, where the earlier problem has exactly one of that name.
+  std::unordered_map<std::string, int> by_name;
+  for (std::size_t q = 0; q < old.P.size(); ++q) {
+    const auto [it, fresh] = by_name.emplace(phase_key(*old.P[q].ph, q), static_cast<int>(q));
+    if (!fresh) it->second = -1;
+  }
+  std::vector<int> phase(now.P.size(), -1);
+  for (std::size_t p = 0; p < now.P.size(); ++p) {
+    const auto it = by_name.find(phase_key(*now.P[p].ph, p));
+    if (it == by_name.end() || it->second < 0 || !alike(now.P[p], old.P[it->second])) continue;
+    phase[p] = it->second;
+    const PhaseData &a = now.P[p], &b = old.P[it->second];
+    for (int i = a.var_begin; i < a.var_end; ++i) c.variables[i] = b.var_begin + (i - a.var_begin);
+  }
+  // Blocks of corresponding phases (a linkage: both of its phases; a boundary constraint:
+  // its name and every point), row by row.
+  auto same_points = [&](const BoundaryEntry& x, const BoundaryEntry& y) {
+    if (typeid(*x.term) != typeid(*y.term) || x.term->size() != y.term->size() || x.points.size() != y.points.size())
+      return false;
+    for (std::size_t k = 0; k < x.points.size(); ++k)
+      if (phase[x.points[k].phase] != y.points[k].phase || x.points[k].side != y.points[k].side) return false;
+    return true;
+  };
+  auto matches = [&](const Block& b, const Block& o) {
+    if (b.kind != o.kind || phase[b.phase] != o.phase || b.segment != o.segment || b.point != o.point) return false;
+    if (b.kind == BlockKind::kLinkage) return phase[b.other] == o.other;
+    if (b.kind == BlockKind::kBoundary)
+      return same_points(now.problem.boundary[b.other], old.problem.boundary[o.other]);
+    return true;
+  };
+  std::size_t from = 0;  // blocks come in time order in both: search on from the last match
+  for (const Block& b : now.blocks) {
+    if (phase[b.phase] < 0) continue;
+    std::size_t k = 0;
+    for (; k < old.blocks.size(); ++k)
+      if (matches(b, old.blocks[(from + k) % old.blocks.size()])) break;
+    if (k == old.blocks.size()) continue;
+    from = (from + k) % old.blocks.size();
+    const Block& o = old.blocks[from];
+    if (o.row.size() != b.row.size()) continue;
+    for (std::size_t r = 0; r < b.row.size(); ++r)
+      if (b.row[r] >= 0 && o.row[r] >= 0) c.constraints[b.row[r]] = o.row[r];
+  }
+  return c;
 }
 
 std::string LgrTranscription::failure_message() const { return impl_->failure; }

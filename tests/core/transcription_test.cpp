@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
+#include <regex>
 #include <set>
 
 #include "testing/testing.hpp"
@@ -210,6 +211,65 @@ phases:
   ASSERT_TRUE(next.stage_structure(&st, &why)) << why;
   EXPECT_EQ(st.stages.front().label, "walk2/0");
   EXPECT_EQ(st.stages.back().label, "stand3/end");
+}
+
+// An MPC's next horizon drops its first phase and appends one: the phases it keeps
+// correspond by name, variable by variable and row by row (the same names in both NLPs),
+// and nothing else does: not the new phase, not a phase of the same name laid out otherwise.
+TEST(Transcription, CorrespondenceFollowsPhasesByNameAcrossAShiftedHorizon) {
+  const std::string phase = R"(
+  - name: NAME
+    dynamics: double_integrator
+    segments: SEG
+    degree: 3
+    duration: 0.5
+    running_cost: {type: quadratic, state_weights: [1, 1], control_weights: [1]}
+    path_constraints: [{type: linear, state: [[1, 0]], lower: [-2], upper: [2]}]
+)";
+  auto make = [&](const std::vector<std::pair<std::string, int>>& phases) {
+    std::string text = "phases:";
+    for (const auto& [name, seg] : phases)
+      text += testing::Replaced(testing::Replaced(phase, "NAME", name), "SEG", std::to_string(seg));
+    return text;
+  };
+  PluginHost host;
+  const ProblemFile a = testing::LoadProblem(make({{"p1", 2}, {"p2", 2}, {"p3", 1}}), host);
+  const ProblemFile b = testing::LoadProblem(make({{"p2", 2}, {"p3", 2}, {"p4", 2}}), host);
+  const LgrTranscription earlier(a.problem), now(b.problem, &earlier);
+  const LgrTranscription::Correspondence c = now.correspondence(earlier);
+  ASSERT_EQ(static_cast<int>(c.variables.size()), now.num_variables());
+  ASSERT_EQ(static_cast<int>(c.constraints.size()), now.num_constraints());
+  auto phase_of = [](const std::string& name) { return name.substr(0, name.find('\'', 7) + 1); };
+  // A row's name without its time (p2 starts at 0.5 s in the earlier horizon, at 0 now) and
+  // where its term was declared (another line of the file).
+  auto timeless = [](const std::string& name) {
+    return std::regex_replace(name, std::regex(R"( \(t = [^)]*\)| at [^']*)"), "");
+  };
+  int vars = 0, rows = 0;
+  for (int i = 0; i < now.num_variables(); ++i) {
+    // Only p2 is alike in both (p3 has another mesh, p4 is new).
+    EXPECT_EQ(c.variables[i] >= 0, phase_of(now.variable_name(i)) == "phase 'p2'") << now.variable_name(i);
+    if (c.variables[i] < 0) continue;
+    ++vars;
+    EXPECT_EQ(now.variable_name(i), earlier.variable_name(c.variables[i]));
+  }
+  for (int j = 0; j < now.num_constraints(); ++j) {
+    if (c.constraints[j] < 0) continue;
+    ++rows;
+    EXPECT_EQ(timeless(now.constraint_name(j)), timeless(earlier.constraint_name(c.constraints[j])));
+    EXPECT_EQ(phase_of(now.constraint_name(j)), "phase 'p2'") << now.constraint_name(j);
+  }
+  // p2's variables: 2 segments of degree 3 (6 more state nodes, 6 control nodes) and its
+  // start state; its rows: 6 collocation points of 2 defects and 1 path constraint. The
+  // linkage p2 -> p3 has no counterpart: p3 differs.
+  EXPECT_EQ(vars, 7 * 2 + 6 * 1);
+  EXPECT_EQ(rows, 6 * 3);
+
+  // The same problem again: everything corresponds, to itself.
+  const LgrTranscription same(b.problem, &now);
+  const LgrTranscription::Correspondence id = same.correspondence(now);
+  for (int i = 0; i < now.num_variables(); ++i) EXPECT_EQ(id.variables[i], i);
+  for (int j = 0; j < now.num_constraints(); ++j) EXPECT_EQ(id.constraints[j], j);
 }
 
 // A Lie-group problem in each formulation: two phases on SO(3) x R^3 and SE(3) x R^6.

@@ -29,12 +29,15 @@ struct SolveWorkspace {
   std::unique_ptr<GaussNewtonNlp> gauss_newton;
   /// The transcription was handed to NlpBackend::prepare and awaits feedback_problem.
   bool prepared = false;
-  /// Start each solve from the last whole solve's multipliers (Nlp::initial_multipliers)
-  /// when the transcription reused its structure (an MPC's cycles: row j is then the same
-  /// constraint of the same node). Ipopt takes them with warm_start_init_point; backends
-  /// that start their own way ignore them.
+  /// Start each solve from the last whole solve's multipliers (Nlp::initial_multipliers),
+  /// each moved to the row or variable that corresponds to its own in the new transcription
+  /// (LgrTranscription::correspondence: an MPC's phases by name, so that a phase switch
+  /// shifts them by a phase); zero where none does. Ipopt takes them with
+  /// warm_start_init_point; backends that start their own way ignore them.
   bool warm_multipliers = false;
-  NlpSolution last;  ///< the last whole solve's multipliers (with warm_multipliers)
+  /// The last whole solve's multipliers (with warm_multipliers), on `transcription`'s rows
+  /// and variables; a preparation (prepare_problem) clears them.
+  NlpSolution last;
 };
 
 /// Transcribes `problem` with LGR collocation and solves it with `backend`. Solver

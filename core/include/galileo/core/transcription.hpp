@@ -100,6 +100,19 @@ class GALILEO_API LgrTranscription final : public Nlp {
   std::string variable_name(int i) const override;
   std::string constraint_name(int j) const override;
 
+  /// Where this NLP's variables and constraint rows are in `earlier`, a transcription of an
+  /// earlier problem of one family (an MPC's last cycle, whose horizon drops phases at the
+  /// front and appends them at the back): -1 where they are not. Phases correspond by name
+  /// (unnamed ones by position) where both are laid out alike: the same sizes, mesh, control
+  /// degree, duration kind and path constraints (by type and size). Within them variables and
+  /// rows correspond one to one; a linkage where both its phases do; a boundary constraint
+  /// where its type, size and points do.
+  struct Correspondence {
+    std::vector<int> variables;    ///< n entries: the variable of `earlier`, or -1
+    std::vector<int> constraints;  ///< m entries: the row of `earlier`, or -1
+  };
+  Correspondence correspondence(const LgrTranscription& earlier) const;
+
   /// Sizes of the NLP by kind.
   struct Counts {
     int state_variables = 0;
