@@ -190,6 +190,7 @@ struct LgrTranscription::Impl {
   TripletIndex jac, hess, res_jac;
   int n_res = 0;  // objective residuals of least-squares costs
   std::vector<int> row_block;  // constraint row -> block (for names)
+  std::vector<int> col_of;     // make_block's scratch: variable -> column, else -1
   std::vector<double> values_x, first_x;
   bool values_valid = false, first_valid = false, values_ok = false, first_ok = false;
   std::string failure;
@@ -392,16 +393,19 @@ bool LgrTranscription::Impl::same_shape(const Impl& o) const {
 void LgrTranscription::Impl::make_block(
     Block& b, const std::vector<std::vector<std::pair<int, double>>>& comps) {
   b.nz = static_cast<int>(comps.size());
-  std::unordered_map<int, int> col;
+  // Each variable's column in the block, through a table over all variables (-1 between
+  // blocks): a hash map allocated a node per variable of every block, every MPC cycle.
+  col_of.resize(n, -1);
   for (const auto& comp : comps)
     for (const auto& [v, c] : comp)
-      if (!col.count(v)) {
-        col[v] = static_cast<int>(b.vars.size());
+      if (col_of[v] < 0) {
+        col_of[v] = static_cast<int>(b.vars.size());
         b.vars.push_back(v);
       }
   b.Z = MatrixXd::Zero(b.nz, static_cast<int>(b.vars.size()));
   for (int i = 0; i < b.nz; ++i)
-    for (const auto& [v, c] : comps[i]) b.Z(i, col[v]) += c;
+    for (const auto& [v, c] : comps[i]) b.Z(i, col_of[v]) += c;
+  for (int v : b.vars) col_of[v] = -1;
   b.z.assign(b.nz, 0.0);
   b.Fv.assign(b.nout, 0.0);
   b.F1.assign(b.nout, 0.0);
