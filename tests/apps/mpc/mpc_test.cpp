@@ -7,6 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+#include <memory>
+
 #include "testing/testing.hpp"
 
 namespace galileo::mpc {
@@ -148,6 +152,68 @@ TEST(Mpc, ChangesTheGaitAtTheNextPhaseBoundary) {
   EXPECT_NEAR(p.phase_start[1], 0.55, 1e-12);
   EXPECT_THROW(mpc.set_gait(1.0, {{"FR_foot", "FL_fot"}}, 0.3), Error);
   EXPECT_THROW(mpc.set_gait(1.0, kStand, 0.0), Error);
+}
+
+// Keeps the initial point of each solve and returns it as the solution: the plan is then
+// the guess the MPC wrote.
+class GuessBackend final : public NlpBackend {
+ public:
+  std::string name() const override { return "guess"; }
+  bool validate(const SolverOptions&, std::string*) const override { return true; }
+  SolverSummary solve(Nlp& nlp, const SolverOptions&, NlpSolution* solution) override {
+    const int n = nlp.num_variables(), m = nlp.num_constraints();
+    solution->x.resize(n);
+    nlp.initial_point(solution->x.data());
+    solution->constraint_multipliers.assign(m, 0.0);
+    solution->lower_bound_multipliers.assign(n, 0.0);
+    solution->upper_bound_multipliers.assign(n, 0.0);
+    guess.clear();
+    for (int i = 0; i < n; ++i) guess[nlp.variable_name(i)] = solution->x[i];
+    SolverSummary s;
+    s.backend = name();
+    s.status = SolverStatus::kSuccess;
+    return s;
+  }
+  std::map<std::string, double> guess;  // by variable name
+};
+
+// The guess of an update: the last plan where it reaches, and where it does not (the phase a
+// switch appends) the gait schedule's nominal one, as a first update's, whose guess is all
+// nominal. (The plan's end state held over that phase took the trot 10-12 interior-point
+// iterations at each switch instead of 5.)
+TEST(Mpc, ThePhaseASwitchAppendsKeepsTheNominalGuess) {
+  PluginHost host;
+  const std::vector<double> x = home_state(host);
+  const Mpc::Command walk{0.3, 0.0, 0.0};
+  auto guess_at = [&](Mpc& mpc, double t) {
+    const Mpc::Summary s = mpc.update(t, x, walk);
+    EXPECT_TRUE(s.used) << s.solver.message;
+    return static_cast<GuessBackend&>(*mpc.options().backend_instance).guess;
+  };
+  auto options = [] {
+    Mpc::Options o = go1_options(kTrot);
+    o.backend_instance = std::make_shared<GuessBackend>();
+    return o;
+  };
+  Mpc shifted(host, options()), fresh(host, options());
+  guess_at(shifted, 0.0);  // plans phases 0 and 1, up to 0.6 s
+  // At 0.31 s: phase 1's remainder, which the plan reaches, and phase 2 (0.6-0.9 s), which it
+  // does not.
+  const std::map<std::string, double> a = guess_at(shifted, 0.31), b = guess_at(fresh, 0.31);
+  ASSERT_EQ(a.size(), b.size());
+  int appended = 0, kept_differ = 0;
+  for (const auto& [name, value] : a) {
+    ASSERT_TRUE(b.count(name)) << name;
+    if (name.rfind("phase 'phase2'", 0) == 0) {
+      ++appended;
+      EXPECT_NEAR(value, b.at(name), 1e-9) << name;
+    } else {
+      kept_differ += std::fabs(value - b.at(name)) > 1e-6;
+    }
+  }
+  EXPECT_GT(appended, 0);
+  // Phase 1 samples the first plan, which moved on from the state of 0.31 s.
+  EXPECT_GT(kept_differ, 0);
 }
 
 // The dual warm start: with Ipopt, each update after the first starts from the last one's
