@@ -96,17 +96,25 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
   const int N = static_cast<int>(structure.stages.size());
   if (N == 0) throw Error("the stage structure has no stages");
 
-  // Owner stage and role (0 state, 1 control, 2 interior) of every variable.
-  std::vector<int> owner(n_, -1), role(n_, -1);
+  // Owner stage and role (0 state, 1 control, 2 interior) of every variable. A state entry
+  // that is the previous stage's control is carried (StageStructure): owned by that stage.
+  std::vector<int> owner(n_, -1), role(n_, -1), carried(N, 0);
   for (int k = 0; k < N; ++k) {
     const StageStructure::Stage& s = structure.stages[k];
     int r = 0;
     for (const auto* list : {&s.state, &s.controls, &s.interior}) {
       for (int v : *list) {
         if (v < 0 || v >= n_) throw Error("stage " + std::to_string(k) + " names variable " + std::to_string(v) + ", which does not exist");
+        if (r == 0 && owner[v] == k - 1 && role[v] == 1) {
+          ++carried[k];
+          continue;
+        }
         if (owner[v] >= 0)
           throw Error("variable " + nlp.variable_name(v) + " belongs to stages " +
                       std::to_string(owner[v]) + " and " + std::to_string(k));
+        if (r == 0 && carried[k] > 0)
+          throw Error("stage " + std::to_string(k) + " lists its state " + nlp.variable_name(v) +
+                      " after a control it carries (carried ones come last)");
         owner[v] = k;
         role[v] = r;
       }
@@ -127,16 +135,22 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     st.nc = static_cast<int>(s.controls.size());
     st.ni = static_cast<int>(s.interior.size());
     st.nn = k + 1 < N ? static_cast<int>(structure.stages[k + 1].state.size()) : 0;
+    st.nf = st.nn - (k + 1 < N ? carried[k + 1] : 0);
+    st.carried = carried[k];
     st.vars = s.state;
     st.vars.insert(st.vars.end(), s.controls.begin(), s.controls.end());
     st.vars.insert(st.vars.end(), s.interior.begin(), s.interior.end());
-    if (k + 1 < N)
-      st.vars.insert(st.vars.end(), structure.stages[k + 1].state.begin(),
-                     structure.stages[k + 1].state.end());
+    if (k + 1 < N) {
+      const std::vector<int>& next = structure.stages[k + 1].state;
+      st.vars.insert(st.vars.end(), next.begin(), next.begin() + st.nf);
+    }
     for (int i = 0; i < static_cast<int>(st.vars.size()); ++i) local[k][st.vars[i]] = i;
-    if (static_cast<int>(s.transition.size()) != st.ni + st.nn)
+    // The next stage's carried state: this stage's controls, which its B selects.
+    if (k + 1 < N)
+      for (int i = st.nf; i < st.nn; ++i) st.carry_cols.push_back(local[k].at(structure.stages[k + 1].state[i]) - st.ns);
+    if (static_cast<int>(s.transition.size()) != st.ni + st.nf)
       throw Error("stage " + std::to_string(k) + " has " + std::to_string(s.transition.size()) +
-                  " transition rows for " + std::to_string(st.ni + st.nn) +
+                  " transition rows for " + std::to_string(st.ni + st.nf) +
                   " interior and next-stage state variables");
     st.transition = s.transition;
     for (int i = 0; i < static_cast<int>(s.transition.size()); ++i) {
@@ -153,12 +167,13 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     }
   }
   auto contains = [&](int k, int v) { return local[k].count(v) > 0; };
-  // The earliest stage holding all of vs, or -1.
+  // The earliest stage holding all of vs, or -1 (a carried control is its owner's and the
+  // next stage's).
   auto stage_of = [&](const std::vector<int>& vs) {
     if (vs.empty()) return 0;
     const int v0 = vs.front();
-    for (int k : {owner[v0] - 1, owner[v0]}) {
-      if (k < 0) continue;
+    for (int k : {owner[v0] - 1, owner[v0], owner[v0] + 1}) {
+      if (k < 0 || k >= N) continue;
       bool all = true;
       for (int v : vs) all = all && contains(k, v);
       if (all) return k;
@@ -212,7 +227,7 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     grad_local_[v] = local[k].at(v);
   }
   for (Stage& st : st_) {
-    const int nw = static_cast<int>(st.vars.size()), nv = st.ns + st.nc, nt = st.ni + st.nn;
+    const int nw = static_cast<int>(st.vars.size()), nv = st.ns + st.nc, nt = st.ni + st.nf;
     st.J = Eigen::MatrixXd::Zero(nt, nw);
     st.H = Eigen::MatrixXd::Zero(nw, nw);
     st.E = Eigen::MatrixXd::Zero(st.rows.size(), nw);
@@ -307,7 +322,7 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
   for (int k = 0; k < N; ++k) {
     Stage& st = st_[k];
     OcpQpStage& q = qp->stages[k];
-    const int nv = st.ns + st.nc, nt = st.ni + st.nn;
+    const int nv = st.ns + st.nc, nt = st.ni + st.nf;
     if (nt > 0) {
       for (int i = 0; i < nt; ++i) st.c[i] = g[st.transition[i]] - gl_[st.transition[i]];
       // Factorized from a matrix of its own so that its 1-norm is summed as Eigen's
@@ -348,9 +363,14 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
     q.q = gt.head(st.ns);
     q.r = gt.tail(st.nc);
     if (st.nn > 0) {
-      q.A = st.Gamma.bottomRows(st.nn).leftCols(st.ns);
-      q.B = st.Gamma.bottomRows(st.nn).rightCols(st.nc);
-      q.b = st.gamma.tail(st.nn);
+      q.A.topRows(st.nf) = st.Gamma.bottomRows(st.nf).leftCols(st.ns);
+      q.B.topRows(st.nf) = st.Gamma.bottomRows(st.nf).rightCols(st.nc);
+      q.b.head(st.nf) = st.gamma.tail(st.nf);
+      // The carried rows: the next state's copy of a control of this stage.
+      q.A.bottomRows(st.nn - st.nf).setZero();
+      q.B.bottomRows(st.nn - st.nf).setZero();
+      q.b.tail(st.nn - st.nf).setZero();
+      for (int i = 0; i < st.nn - st.nf; ++i) q.B(st.nf + i, st.carry_cols[i]) = 1.0;
     }
     const int nr = static_cast<int>(st.rows.size());
     if (nr > 0) {
@@ -384,8 +404,9 @@ bool StageCondenser::update_bounds(const double* x, OcpQp* qp) const {
     OcpQpStage& q = qp->stages[k];
     for (int i = 0; i < st.ns; ++i) {
       const int v = st.vars[i];
-      q.lbx[i] = lower(xl_[v]) - x[v];
-      q.ubx[i] = upper(xu_[v]) - x[v];
+      const bool copy = i >= st.ns - st.carried;  // bounded as the previous stage's control
+      q.lbx[i] = copy ? -kInf : lower(xl_[v]) - x[v];
+      q.ubx[i] = copy ? kInf : upper(xu_[v]) - x[v];
     }
     for (int i = 0; i < st.nc; ++i) {
       const int v = st.vars[st.ns + i];
@@ -406,13 +427,16 @@ void StageCondenser::expand(const OcpQpSolution& s, double* dx, double* lambda, 
   const int N = num_stages();
   for (int k = 0; k < N; ++k) {
     Stage& st = st_[k];
-    const int nv = st.ns + st.nc, nt = st.ni + st.nn, nr = static_cast<int>(st.rows.size());
+    const int nv = st.ns + st.nc, nt = st.ni + st.nf, nr = static_cast<int>(st.rows.size());
     st.dv.head(st.ns) = s.x[k];
     st.dv.tail(st.nc) = s.u[k];
     st.dw = st.w0;
     st.dw.noalias() += st.T * st.dv;
-    for (int i = 0; i < nv + st.ni; ++i) dx[st.vars[i]] = st.dw[i];
-    for (int i = 0; i < st.ns; ++i) bound_lambda[st.vars[i]] = s.lam_x[k][i];
+    // Carried state entries are the previous stage's controls, which it wrote.
+    const int own = st.ns - st.carried;
+    for (int i = 0; i < nv + st.ni; ++i)
+      if (i < own || i >= st.ns) dx[st.vars[i]] = st.dw[i];
+    for (int i = 0; i < own; ++i) bound_lambda[st.vars[i]] = s.lam_x[k][i];
     for (int i = 0; i < st.nc; ++i) bound_lambda[st.vars[st.ns + i]] = s.lam_u[k][i];
     for (int i = 0; i < nr; ++i) lambda[st.rows[i]] = s.lam_g[k][i];
     Eigen::VectorXd& force = st.force;
@@ -428,7 +452,7 @@ void StageCondenser::expand(const OcpQpSolution& s, double* dx, double* lambda, 
     if (nt == 0) continue;
     Eigen::VectorXd& y = st.rhs;
     y = force.tail(nt);
-    if (st.nn > 0) y.tail(st.nn) += s.pi[k];
+    if (st.nf > 0) y.tail(st.nf) += s.pi[k].head(st.nf);
     // mu = -J_s^-T rhs, from P J_s = L U: U^T L^T P y = rhs.
     const Eigen::MatrixXd& LU = st.lu.matrixLU();
     LU.triangularView<Eigen::Upper>().transpose().solveInPlace(y);

@@ -13,7 +13,8 @@
 // transition rows come back from the transposed LU:
 //   mu = -J_s^-T (H dw + g + E^T lambda)_s - J_s^-T [0; pi_k].
 // Every objective term, Hessian entry and row goes to the earliest stage whose variables
-// (state, controls, interior, next state) hold all of its variables.
+// (state, controls, interior, next state) hold all of its variables. A carried state entry
+// (StageStructure) is a control of the stage before, whose B copies it there.
 
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -63,8 +64,11 @@ class StageCondenser {
     int stage, a, b;  // Jacobian: local row, local column; Hessian: local pair
   };
   struct Stage {
-    std::vector<int> vars;        // state, controls, interior, next state
+    std::vector<int> vars;        // state, controls, interior, next state but its carried part
     int ns = 0, nc = 0, ni = 0, nn = 0;
+    int nf = 0;                   // next state entries the transition determines (not carried)
+    int carried = 0;              // own state entries carried from the previous stage's controls
+    std::vector<int> carry_cols;  // per carried entry of the next state: its control here
     std::vector<int> transition;  // rows
     std::vector<int> rows;        // other rows assigned here
     std::vector<int> bounded_interior;  // local indices of interior variables with bounds

@@ -1290,7 +1290,6 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
   for (const PhaseData& pd : impl_->P) {
     std::string reason;
     if (pd.T_index >= 0) reason = "its duration is free";
-    else if (pd.du != pd.d) reason = "its control_degree is below its degree";
     else if (pd.ambient) reason = "it is normalized";
     if (!reason.empty()) {
       *why_not = pd.label + " has no stage structure: " + reason;
@@ -1309,11 +1308,16 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
     const PhaseData& pd = impl_->P[p];
     segment_stage.push_back(static_cast<int>(out->stages.size()));
     const std::string name = pd.ph->name.empty() ? std::to_string(p) : pd.ph->name;
+    // Below the state degree a segment's first control node is the last one of the segment
+    // before (layout()): the knot carries it (StageStructure). The phase's first is a control.
+    const bool shared = pd.du < pd.d;
     for (int k = 0; k < pd.N; ++k) {
       StageStructure::Stage st;
       st.label = name + "/" + std::to_string(k);
       st.state = node(pd, k * pd.d);
-      for (int i = 1; i <= pd.du; ++i)
+      if (shared && k > 0)
+        for (int c = 0; c < pd.nu; ++c) st.state.push_back(pd.control_var[k * pd.du] + c);
+      for (int i = shared && k == 0 ? 0 : 1; i <= pd.du; ++i)
         for (int c = 0; c < pd.nu; ++c) st.controls.push_back(pd.control_var[k * pd.du + i] + c);
       for (int i = 1; i < pd.d; ++i)
         for (int v : node(pd, k * pd.d + i)) st.interior.push_back(v);

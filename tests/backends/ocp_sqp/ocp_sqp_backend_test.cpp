@@ -104,6 +104,30 @@ TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaOnTranscribedProblems) {
   }
 }
 
+// Controls of a lower degree than the states: a control node two segments share rides in
+// the second one's state (StageStructure), so the NLP keeps its stages.
+TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaWithControlsBelowTheStateDegree) {
+  for (const auto& [name, degree] : {std::pair<const char*, int>{"van_der_pol", 5}, {"bryson_denham", 4},
+                                     {"hypersensitive", 6}}) {
+    SCOPED_TRACE(name);
+    const std::string d = "    degree: " + std::to_string(degree) + "\n";
+    ProblemFile pf = testing::LoadProblem(
+        testing::Replaced(testing::ReadFile(testing::SourcePath(std::string("examples/") + name + ".yaml")), d,
+                          d + "    control_degree: " + std::to_string(degree - 2) + "\n"),
+        host_);
+    ASSERT_EQ(pf.problem.phases.front().effective_control_degree(), degree - 2);
+    const SolveResult ours = solve_problem(pf.problem, *backend_, pf.solver);
+    ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
+    EXPECT_TRUE(contains(ours.summary.message, "stages")) << ours.summary.message;
+    EXPECT_FALSE(contains(ours.summary.message, "one dense stage")) << ours.summary.message;
+    const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
+    ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
+    EXPECT_NEAR(ours.summary.objective, theirs.summary.objective,
+                1e-7 * std::max(1.0, std::fabs(theirs.summary.objective)));
+    EXPECT_LT(ours.summary.max_constraint_violation, 1e-8);
+  }
+}
+
 TEST_F(OcpSqpBackendTest, SolvesWithTheGaussNewtonMatrixAsItsHessian) {
   ProblemFile pf = example("hypersensitive");
   SolverOptions o = pf.solver;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <map>
 #include <set>
 
 #include "galileo/core/transcription.hpp"
@@ -70,21 +71,55 @@ TEST(StageStructure, IsRefusedWhereStagesWouldCouple) {
     EXPECT_FALSE(nlp.stage_structure(&s, &why)) << file;
     EXPECT_NE(why.find("duration is free"), std::string::npos) << why;
   }
+}
+
+// Both phases with controls of degree 2: each segment's control nodes include both knots'.
+std::string below_state_degree() {
   std::string yaml = ocp::testing::kTwoPhases;
-  yaml.replace(yaml.find("    degree: 3\n"), 14, "    degree: 3\n    control_degree: 2\n");
-  Loaded l(yaml);
+  for (const char* d : {"    degree: 4\n", "    degree: 3\n"}) {
+    const std::size_t at = yaml.find(d) + std::string(d).size();
+    yaml.insert(at, "    control_degree: 2\n");
+  }
+  return yaml;
+}
+
+// With control_degree below degree, the control node two segments share is a control of the
+// first and carried in the state of the second, at its end; nothing else is listed twice.
+TEST(StageStructure, CarriesTheControlNodeTwoSegmentsShare) {
+  Loaded l(below_state_degree());
   StageStructure s;
   std::string why;
-  EXPECT_FALSE(l.nlp->stage_structure(&s, &why));
-  EXPECT_NE(why.find("phase 'b'"), std::string::npos) << why;
-  EXPECT_NE(why.find("control_degree"), std::string::npos) << why;
+  ASSERT_TRUE(l.nlp->stage_structure(&s, &why)) << why;
+  ASSERT_EQ(s.stages.size(), 7u);
+  const int ndx = 2, nu = 1, du = 2;
+  for (int k : {0, 1, 2, 4, 5}) {
+    const bool first = k == 0 || k == 4;
+    const int d = k < 3 ? 4 : 3;
+    EXPECT_EQ(s.stages[k].state.size(), std::size_t(first ? ndx : ndx + nu)) << k;
+    EXPECT_EQ(s.stages[k].controls.size(), std::size_t((first ? du + 1 : du) * nu)) << k;
+    EXPECT_EQ(s.stages[k].interior.size(), std::size_t((d - 1) * ndx)) << k;
+    EXPECT_EQ(s.stages[k].transition.size(), std::size_t(d * ndx)) << k;
+    if (!first) EXPECT_EQ(s.stages[k].state.back(), s.stages[k - 1].controls.back()) << k;
+  }
+  for (int k : {3, 6}) EXPECT_EQ(s.stages[k].state.size(), std::size_t(ndx)) << k;
+  std::map<int, int> seen;
+  for (const auto& st : s.stages)
+    for (const auto* list : {&st.state, &st.controls, &st.interior})
+      for (int v : *list) ++seen[v];
+  EXPECT_EQ(static_cast<int>(seen.size()), l.nlp->num_variables());
+  int twice = 0;
+  for (const auto& [v, count] : seen) {
+    EXPECT_LE(count, 2) << l.nlp->variable_name(v);
+    twice += count == 2;
+  }
+  EXPECT_EQ(twice, 2 + 1);  // phase a's two inner knots, phase b's one
 }
 
 // At a perturbed initial point, the Newton-KKT system of the NLP with the exact Hessian at
 // multipliers lambda0: [H A^T; A 0] (dx, lambda) = -(grad, g - target), with A the rows of
 // the equalities (every constraint here, and the fixed variables).
-TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
-  Loaded l(ocp::testing::kTwoPhases);
+void expect_dense_kkt_step(const std::string& yaml) {
+  Loaded l(yaml);
   Nlp& nlp = *l.nlp;
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::vector<double> xl(n), xu(n), gl(m), gu(m);
@@ -162,6 +197,15 @@ TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
   // The IPM holds fixed variables as equalities regularized by 1e-8 (ocp_ipm.hpp).
   EXPECT_LT(step_err, 1e-7 * (1 + step_size)) << "step size " << step_size;
   EXPECT_LT(lam_err, 1e-6 * (1 + lam_size)) << "multiplier size " << lam_size;
+}
+
+TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
+  expect_dense_kkt_step(ocp::testing::kTwoPhases);
+}
+
+// The carried control nodes: a control of one stage, copied into the next one's state.
+TEST(StageCondenser, GivesTheDenseKktSystemsStepWithControlsBelowTheStateDegree) {
+  expect_dense_kkt_step(below_state_degree());
 }
 
 }  // namespace

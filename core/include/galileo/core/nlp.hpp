@@ -17,6 +17,11 @@ namespace galileo {
 /// stage has no transition. Every other row, objective term and Hessian entry involves the
 /// variables of one stage and at most the next stage's state.
 ///
+/// A stage's state may end with variables that are the previous stage's controls too
+/// (carried: a control node that two segments share, when the control degree is below the
+/// state degree). They are the only variables two stages list; the previous stage's
+/// transition does not count or determine them.
+///
 /// A stage's `label` says which part of the problem it is, the same in every NLP of one
 /// family (an MPC's cycles, whose horizons drop phases at the front and add them at the
 /// back): a backend that carries a warm start to the next NLP matches stages by it. Empty

@@ -92,9 +92,10 @@ class GALILEO_API LgrTranscription final : public Nlp {
   /// Stage k is segment k of the phases in turn (knot state, the d control nodes of the
   /// segment, the d - 1 interior states, the d defects), a linkage stage at each phase end
   /// but the last, and the final knot; labelled "<phase name>/<segment>" and
-  /// "<phase name>/end". Refused for free durations (they couple all segments),
-  /// control_degree < degree (a knot control then enters two segments) and normalized
-  /// phases.
+  /// "<phase name>/end". With control_degree d_u < d a segment's d_u + 1 control nodes
+  /// include both knots': the first segment of a phase has them all as controls, and every
+  /// later one carries its first (the last segment's last) in its state. Refused for free
+  /// durations (they couple all segments) and normalized phases.
   bool stage_structure(StageStructure* out, std::string* why_not) const override;
   std::string failure_message() const override;
   std::string variable_name(int i) const override;
