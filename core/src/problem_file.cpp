@@ -1,5 +1,6 @@
 #include "galileo/core/problem_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -249,7 +250,10 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
   if (!phases.is_sequence() || phases.size() == 0)
     phases.fail("'phases' must be a non-empty list of phases");
 
-  // Pass 1: dynamics and manifolds (jump maps need both neighbours).
+  // Pass 1: dynamics and manifolds (jump maps need both neighbours). Phases given the same
+  // dynamics node (a schedule writes one spec into every phase: an MPC's, every cycle)
+  // share the objects made for the first of them, unless a phase names its own manifold.
+  std::vector<const Config*> made_from;  // per phase: its dynamics node, if it may be shared
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const Config& pc = phases[p];
     if (!pc.is_map()) pc.fail("a phase must be a map, got " + pc.kind_name());
@@ -257,7 +261,22 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     ph.name = pc.get("name", "phase" + std::to_string(p));
     for (const auto& other : prob.phases)
       if (other.name == ph.name) pc.at("name").fail("duplicate phase name '" + ph.name + "'");
-    const Spec dyn = read_spec(pc.at("dynamics"));
+    const Config& dyn_node = pc.at("dynamics");
+    const bool own_manifold = pc.has("manifold");
+    made_from.push_back(own_manifold ? nullptr : &dyn_node);
+    if (!own_manifold) {
+      const auto same = std::find_if(made_from.begin(), made_from.end() - 1,
+                                     [&](const Config* c) { return c != nullptr && c->same_node(dyn_node); });
+      if (same != made_from.end() - 1) {
+        const Phase& first = prob.phases[same - made_from.begin()];
+        ph.dynamics_name = first.dynamics_name;
+        ph.dynamics = first.dynamics;
+        ph.manifold = first.manifold;
+        prob.phases.push_back(std::move(ph));
+        continue;
+      }
+    }
+    const Spec dyn = read_spec(dyn_node);
     ph.dynamics_name = dyn.type;
     ph.dynamics = host.make_dynamics(dyn.type, dyn.params);
     const ManifoldContext mctx{ph.dynamics->nx(), ph.dynamics->ndx()};

@@ -57,6 +57,9 @@ class GALILEO_API Config {
   /// A deep copy, with its own nodes and nothing marked as read: for a tree kept as a
   /// template (e.g. parsed once) and handed out to readers, which mark what they read.
   Config clone() const;
+  /// Whether both are handles of one node (a tree given one node twice shares it), not
+  /// whether their contents are equal.
+  bool same_node(const Config& other) const { return node_ == other.node_; }
 
   // ---- Maps ----
   bool has(const std::string& key) const;

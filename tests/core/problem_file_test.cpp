@@ -1,0 +1,68 @@
+// Loading a problem: phases given one dynamics node (as a schedule writes them) share the
+// objects made from it, and phases with specs of their own do not.
+#include "galileo/core/problem_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include "galileo/core/error.hpp"
+#include "galileo/core/transcription.hpp"
+#include "testing/testing.hpp"
+
+namespace galileo {
+namespace {
+
+// A tree as a schedule writes it: every phase given the same dynamics node.
+Config phases_sharing(const Config& dynamics, int count) {
+  Config root = Config::map(), phases = Config::sequence();
+  for (int p = 0; p < count; ++p) {
+    Config ph = Config::map();
+    ph.set("name", "p" + std::to_string(p));
+    ph.set("dynamics", dynamics);
+    ph.set("duration", 0.5);
+    if (p == 0) ph.set("initial_state", std::vector<double>{0.0, 0.0});
+    phases.push_back(ph);
+  }
+  root.set("phases", phases);
+  return root;
+}
+
+TEST(ProblemFile, PhasesOfOneDynamicsNodeShareItsObjects) {
+  PluginHost host;
+  const Config dynamics = Config::from_yaml_string("{type: double_integrator}", "dynamics.yaml");
+  const ProblemFile pf = load_problem(phases_sharing(dynamics, 3), host, ".");
+  const std::vector<Phase>& phases = pf.problem.phases;
+  ASSERT_EQ(phases.size(), 3u);
+  for (const Phase& ph : phases) {
+    EXPECT_EQ(ph.dynamics.get(), phases.front().dynamics.get()) << ph.name;
+    EXPECT_EQ(ph.manifold.get(), phases.front().manifold.get()) << ph.name;
+    EXPECT_EQ(ph.dynamics_name, "double_integrator");
+  }
+  // Shared, they still transcribe and evaluate: each phase has its own data.
+  LgrTranscription nlp(pf.problem);
+  std::vector<double> x(nlp.num_variables()), g(nlp.num_constraints());
+  nlp.initial_point(x.data());
+  EXPECT_TRUE(nlp.constraints(x.data(), g.data())) << nlp.failure_message();
+  // An unknown key in the shared spec is still reported, once, at its place.
+  const Config typo = Config::from_yaml_string("{type: double_integrator, dimm: 2}", "dynamics.yaml");
+  try {
+    load_problem(phases_sharing(typo, 2), host, ".");
+    ADD_FAILURE() << "the unknown key went unreported";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("dimm"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ProblemFile, PhasesWithSpecsOfTheirOwnGetObjectsOfTheirOwn) {
+  PluginHost host;
+  const ProblemFile pf = testing::LoadProblem(R"(
+phases:
+  - {name: a, dynamics: double_integrator, duration: 1, initial_state: [0, 0]}
+  - {name: b, dynamics: double_integrator, duration: 1, final_state: [1, 0]}
+)",
+                                              host);
+  ASSERT_EQ(pf.problem.phases.size(), 2u);
+  EXPECT_NE(pf.problem.phases[0].dynamics.get(), pf.problem.phases[1].dynamics.get());
+}
+
+}  // namespace
+}  // namespace galileo
