@@ -147,7 +147,8 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     for (int i = 0; i < static_cast<int>(st.vars.size()); ++i) local[k][st.vars[i]] = i;
     // The next stage's carried state: this stage's controls, which its B selects.
     if (k + 1 < N)
-      for (int i = st.nf; i < st.nn; ++i) st.carry_cols.push_back(local[k].at(structure.stages[k + 1].state[i]) - st.ns);
+      for (int i = st.nf; i < st.nn; ++i)
+        st.carry_cols.push_back(local[k].at(structure.stages[k + 1].state[i]) - st.ns);
     if (static_cast<int>(s.transition.size()) != st.ni + st.nf)
       throw Error("stage " + std::to_string(k) + " has " + std::to_string(s.transition.size()) +
                   " transition rows for " + std::to_string(st.ni + st.nf) +

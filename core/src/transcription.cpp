@@ -1382,7 +1382,7 @@ LgrTranscription::Correspondence LgrTranscription::correspondence(const LgrTrans
     for (int i = a.var_begin; i < a.var_end; ++i) c.variables[i] = b.var_begin + (i - a.var_begin);
   }
   // Blocks of corresponding phases (a linkage: both of its phases; a boundary constraint:
-  // its name and every point), row by row.
+  // its type, size and every point), row by row.
   auto same_points = [&](const BoundaryEntry& x, const BoundaryEntry& y) {
     if (typeid(*x.term) != typeid(*y.term) || x.term->size() != y.term->size() || x.points.size() != y.points.size())
       return false;

@@ -36,6 +36,20 @@ class OcpSqpBackendTest : public ::testing::Test {
   ProblemFile example(const std::string& name) {
     return load_problem_file(testing::SourcePath("examples/" + name + ".yaml"), host_);
   }
+  // Solved on its stages, not as one dense stage, to Ipopt's optimum.
+  void expect_ipopts_optimum_on_stages(const ProblemFile& pf) {
+    const SolveResult ours = solve_problem(pf.problem, *backend_, pf.solver);
+    ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
+    EXPECT_TRUE(contains(ours.summary.message, "stages")) << ours.summary.message;
+    EXPECT_FALSE(contains(ours.summary.message, "one dense stage")) << ours.summary.message;
+    const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
+    ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
+    // Bryson-Denham's state bound: Ipopt relaxes bounds by 1e-8 of their size.
+    EXPECT_NEAR(ours.summary.objective, theirs.summary.objective,
+                1e-7 * std::max(1.0, std::fabs(theirs.summary.objective)));
+    EXPECT_LT(ours.summary.max_constraint_violation, 1e-8);
+  }
+  void expect_feedback_solves_from_a_new_start(ProblemFile pf);
   PluginHost host_;
   std::shared_ptr<NlpBackend> backend_, ipopt_;
 };
@@ -90,17 +104,7 @@ TEST_F(OcpSqpBackendTest, FullStepsWithoutALineSearch) {
 TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaOnTranscribedProblems) {
   for (const char* name : {"van_der_pol", "hypersensitive", "bryson_denham", "lqr_fixed_end"}) {
     SCOPED_TRACE(name);
-    ProblemFile pf = example(name);
-    const SolveResult ours = solve_problem(pf.problem, *backend_, pf.solver);
-    ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
-    EXPECT_TRUE(contains(ours.summary.message, "stages")) << ours.summary.message;
-    EXPECT_FALSE(contains(ours.summary.message, "one dense stage")) << ours.summary.message;
-    const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
-    ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
-    // Bryson-Denham's state bound: Ipopt relaxes bounds by 1e-8 of their size.
-    EXPECT_NEAR(ours.summary.objective, theirs.summary.objective,
-                1e-7 * std::max(1.0, std::fabs(theirs.summary.objective)));
-    EXPECT_LT(ours.summary.max_constraint_violation, 1e-8);
+    expect_ipopts_optimum_on_stages(example(name));
   }
 }
 
@@ -116,15 +120,7 @@ TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaWithControlsBelowTheStateDegree) {
                           d + "    control_degree: " + std::to_string(degree - 2) + "\n"),
         host_);
     ASSERT_EQ(pf.problem.phases.front().effective_control_degree(), degree - 2);
-    const SolveResult ours = solve_problem(pf.problem, *backend_, pf.solver);
-    ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
-    EXPECT_TRUE(contains(ours.summary.message, "stages")) << ours.summary.message;
-    EXPECT_FALSE(contains(ours.summary.message, "one dense stage")) << ours.summary.message;
-    const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
-    ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
-    EXPECT_NEAR(ours.summary.objective, theirs.summary.objective,
-                1e-7 * std::max(1.0, std::fabs(theirs.summary.objective)));
-    EXPECT_LT(ours.summary.max_constraint_violation, 1e-8);
+    expect_ipopts_optimum_on_stages(pf);
   }
 }
 
@@ -275,9 +271,24 @@ TEST_F(OcpSqpBackendTest, AFailedEvaluationIsAStatus) {
 
 // On a linear-quadratic problem one full step is the QP's solution: prepared at one start and
 // fed back another, it is the optimum (Ipopt's) of the problem from the other start. The
-// feedback therefore reads the new bounds, and only it depends on them.
+// feedback therefore reads the new bounds, and only it depends on them. Also on 3 segments
+// with controls of degree 5, whose shared control nodes ride in the knots' states.
 TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
-  ProblemFile pf = example("lqr_fixed_end");
+  for (const bool carried : {false, true}) {
+    SCOPED_TRACE(carried ? "control_degree 5 on 3 segments" : "one segment");
+    expect_feedback_solves_from_a_new_start(
+        carried ? testing::LoadProblem(
+                      testing::Replaced(testing::ReadFile(testing::SourcePath("examples/lqr_fixed_end.yaml")),
+                                        "segments: 1\n    degree: 8\n",
+                                        "segments: 3\n    degree: 8\n    control_degree: 5\n"),
+                      host_)
+                : example("lqr_fixed_end"));
+  }
+}
+
+void OcpSqpBackendTest::expect_feedback_solves_from_a_new_start(ProblemFile pf) {
+  const Phase& phase = pf.problem.phases.front();
+  ASSERT_TRUE(phase.segments == 1 || phase.effective_control_degree() == 5);
   const std::size_t i = testing::StartStateIndex(pf.problem);
   ASSERT_EQ(pf.problem.fixed_states[i].value, std::vector<double>{1.0});
   pf.problem.phases[0].reference = {1.0};  // the chart of both problems
@@ -291,6 +302,7 @@ TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
   EXPECT_EQ(fb.summary.iterations, 1);
   EXPECT_TRUE(contains(fb.summary.message, "real-time iteration")) << fb.summary.message;
   EXPECT_TRUE(contains(fb.summary.message, "prepared in")) << fb.summary.message;
+  EXPECT_FALSE(contains(fb.summary.message, "one dense stage")) << fb.summary.message;
   EXPECT_GT(fb.summary.prepare_time_s, 0.0);
   EXPECT_GE(fb.summary.inner_iterations, 1) << "the QP's interior-point iterations";
   Problem moved = pf.problem;
