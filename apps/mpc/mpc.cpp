@@ -162,6 +162,8 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   if (x_measured != nullptr) {
     start_cfg.set("state", *x_measured);
     if (rigid_body_) start_cfg.set("feet_on_ground", Config::scalar("true"));
+    const Config targets = swing_targets(next);
+    if (targets.size() > 0) start_cfg.set("swing_targets", targets);
     if (std::isfinite(command.heading)) {
       // The same heading within half a turn of the measured one: the path turns the short way.
       const double yaw = heading_of(x_measured->data() + 9);
@@ -179,6 +181,24 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   Config root = Config::map();
   root.set("schedule", schedule);
   return load_problem(root, host_, ".");
+}
+
+Config Mpc::swing_targets(const Plan& next) const {
+  Config targets = Config::map();
+  if (!plan_.valid || !rigid_body_) return targets;  // the rigid body's feet are states
+  std::size_t p = 0;  // the plan's phase at next's start
+  while (p + 1 < plan_.stance.size() && next.t0 >= plan_.phase_start[p + 1]) ++p;
+  for (std::size_t f = 0; f < feet_.size(); ++f) {
+    if (next.stance[0][f] || plan_.stance[p][f]) continue;  // not a swing the plan had begun
+    std::size_t q = p + 1;
+    while (q < plan_.stance.size() && !plan_.stance[q][f]) ++q;
+    if (q == plan_.stance.size()) continue;  // it lands beyond the plan
+    std::vector<double> x, u;
+    std::vector<bool> stance;
+    sample(plan_, plan_.phase_start[q], &x, &u, &stance);
+    targets.set(feet_[f], std::vector<double>{x[13 + 3 * f], x[14 + 3 * f]});
+  }
+  return targets;
 }
 
 bool Mpc::skip(double t, const Plan& next) const {

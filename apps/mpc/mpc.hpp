@@ -145,6 +145,10 @@ class Mpc {
   std::size_t span_at(double t) const;
   ProblemFile write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
                             const Command& command);
+  // Where the last plan lands each foot that swings at next's start and was swinging in it
+  // there, by foot name: the gait schedule keeps a swing's region (start.swing_targets), so
+  // that a robot behind its command does not re-aim a swing over a riser midway.
+  Config swing_targets(const Plan& next) const;
   // Whether the update at t is skipped (the end of a phase), and else its problem, with the
   // previous plan as its guess.
   bool skip(double t, const Plan& next) const;

@@ -6,7 +6,8 @@
 //   - a legged_contact constraint: no slip and friction in stance, clearance in swing;
 //   - on terrain with steppable regions, a region for every stance of every foot: the one
 //     that holds the foot's nominal position (the home stance carried along the nominal base
-//     path, at mid-stance), so that choosing regions stays out of the NLP;
+//     path, at mid-stance; for a foot swinging at the start, the one it is aimed at), so
+//     that choosing regions stays out of the NLP;
 //   - a quadratic cost towards a nominal stance (base moving linearly from start to goal,
 //     joints at home, weight-sharing forces, slow joints);
 //   - the start state (at rest in the model's home pose, or a given state, e.g. the one an
@@ -262,7 +263,28 @@ Config make_gait_schedule(const Config& params) {
   // A rigid body's given stance foot is where it is, in its region or not (a foot an MPC
   // measured may have landed before a riser): no region is imposed on it.
   std::vector<std::vector<bool>> given_foot(stances.size(), std::vector<bool>(nc, false));
+  // Where the feet swinging at the start are aimed (an MPC's last plan's landings): their
+  // next stance keeps the region of that point. From the nominal path alone, a robot behind
+  // or ahead of its command re-aims a swing over a riser midway, and the Go1 fell on steps.
+  constexpr int kNotAimed = -2;
+  std::vector<int> aimed_region(nc, kNotAimed);
+  if (const Config* s = params.find("start"))
+    if (const Config* targets = s->find("swing_targets")) {
+      if (!targets->is_map()) targets->fail("swing_targets: a map {foot site: [x, y]}");
+      std::vector<std::string> sites;
+      for (int i = 0; i < nc; ++i) sites.push_back(robot.contacts[i].spec.site);
+      for (const std::string& site : targets->keys()) {
+        const Config& xy = targets->at(site);
+        const auto it = std::find(sites.begin(), sites.end(), site);
+        if (it == sites.end()) xy.fail("'" + site + "' is not one of the feet" + did_you_mean(site, sites));
+        const int i = static_cast<int>(it - sites.begin());
+        if (in_stance(0, i)) xy.fail("'" + site + "' is in stance at the start: only a swinging foot has a target");
+        const auto aim = xy.as_vector(2);
+        aimed_region[i] = terrain.region_for(Eigen::Vector2d(aim[0], aim[1]));
+      }
+    }
   for (int i = 0; i < nc; ++i) {
+    bool landing = !in_stance(0, i);  // the next stance block is the current swing's landing
     for (std::size_t k = 0; k < stances.size();) {
       if (!in_stance(k, i)) {
         ++k;
@@ -276,7 +298,8 @@ Config make_gait_schedule(const Config& params) {
       Eigen::Vector2d xy = nominal_foot(i, t);
       const bool given = k == 0 && srb && !start_state.empty();
       if (given) xy = Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i]);
-      const int r = terrain.region_for(xy);
+      const int r = landing && aimed_region[i] != kNotAimed ? aimed_region[i] : terrain.region_for(xy);
+      landing = false;
       // A nominal foothold off its region (in the gap before a riser) is moved into it: the
       // costs pulled a rigid body's swing foot towards the gap, over the riser's edge.
       if (r >= 0 && !given) xy = terrain.regions[r].inside(xy, terrain.margin);
@@ -289,12 +312,19 @@ Config make_gait_schedule(const Config& params) {
     }
   }
   auto ground = [&](int r) { return r < 0 ? terrain.height : terrain.regions[r].height; };
-  // The region a swinging foot left (step -1) or lands on (+1); a foot still in the air at
-  // the end is over the region of its nominal final position (-1: flat ground).
+  // The region of a foot in the air at the end: the one it is aimed at if it never lands,
+  // else that of its nominal final position (-1: flat ground).
+  auto end_region = [&](int i) {
+    bool lands = false;
+    for (std::size_t j = 0; j < stances.size(); ++j) lands = lands || in_stance(j, i);
+    if (!lands && aimed_region[i] != kNotAimed) return aimed_region[i];
+    return terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, total));
+  };
+  // The region a swinging foot left (step -1) or lands on (+1).
   auto swing_region = [&](std::size_t k, int i, int step) {
     for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(k); j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
       if (in_stance(j, i)) return region[j][i];
-    return terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, step > 0 ? total : 0.0));
+    return step > 0 ? end_region(i) : terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, 0.0));
   };
 
   // The nominal state at time t in phase k: the base on the line from start to goal, at the
@@ -305,7 +335,7 @@ Config make_gait_schedule(const Config& params) {
       for (; j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
         if (in_stance(j, i)) return {foothold[j][i].x(), foothold[j][i].y(), ground(region[j][i])};
       const Eigen::Vector2d xy = nominal_foot(i, step > 0 ? total : 0.0);
-      return {xy.x(), xy.y(), terrain.height_at(xy)};
+      return {xy.x(), xy.y(), step > 0 ? ground(end_region(i)) : terrain.height_at(xy)};
     };
     const auto kk = static_cast<std::ptrdiff_t>(k);
     Eigen::Vector3d p = in_stance(k, i) ? hold(kk, 1) : (1 - s) * hold(kk, -1) + s * hold(kk, 1);

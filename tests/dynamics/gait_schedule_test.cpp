@@ -20,6 +20,11 @@ std::string go1_schedule(const std::string& extra) {
          testing::SourcePath("models/go1/go1.xml") + "\n" + kGo1Feet + extra;
 }
 
+std::string srb_schedule(const std::string& extra) {
+  return "schedule:\n  type: gait\n  dynamics:\n    type: single_rigid_body\n    model: " +
+         testing::SourcePath("models/go1/go1.xml") + "\n" + kGo1Feet + extra;
+}
+
 // Per phase, per foot: whether its normal force may be positive.
 std::vector<std::vector<bool>> loaded_feet(const Problem& p, int feet) {
   std::vector<std::vector<bool>> out;
@@ -124,6 +129,50 @@ TEST(GaitSchedule, StartsFromAGivenStateTowardsAVelocityForAnMpc) {
     FAIL() << "a negative elapsed time was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("first_phase_elapsed"), std::string::npos) << e.what();
+  }
+}
+
+// A foot swinging at the start lands in the region it is aimed at (an MPC's last plan's
+// landing), not in the one holding its nominal foothold. The rigid body's guess shows it:
+// the foot lands on that region's height, moved inside it, and the base's home height
+// follows the feet's mean ground.
+TEST(GaitSchedule, ASwingLandsInTheRegionItIsAimedAt) {
+  PluginHost host;
+  const std::string base =
+      "  gait: trot\n  settle: 0\n  height: home\n"
+      "  terrain: {margin: 0.02, regions: [{height: 0, vertices: [[-1, -1], [0.25, -1], [0.25, 1], [-1, 1]]},"
+      " {height: 0.05, vertices: [[0.3, -1], [2, -1], [2, 1], [0.3, 1]]}]}\n";
+  const ProblemFile nominal = testing::LoadProblem(srb_schedule(base), host);
+  const ProblemFile aimed =
+      testing::LoadProblem(srb_schedule(base + "  start: {swing_targets: {FR_foot: [0.4, -0.13]}}\n"), host);
+  ASSERT_EQ(nominal.problem.phases.size(), 2u);
+  // The trot's first phase stands on FL and RR; FR (state 13-15) lands at the second's start.
+  const std::vector<double>& x_nominal = nominal.problem.phases[1].guess.x.front();
+  const std::vector<double>& x_aimed = aimed.problem.phases[1].guess.x.front();
+  const double radius = 0.023;
+  ASSERT_LT(x_nominal[13], 0.25) << "the nominal foothold should lie in the lower region";
+  EXPECT_NEAR(x_nominal[15], radius, 1e-12);
+  EXPECT_NEAR(x_aimed[15], 0.05 + radius, 1e-12);
+  EXPECT_GE(x_aimed[13], 0.3 + 0.02 - 1e-12) << "the foothold is not inside the aimed region";
+  // Of the four feet one is 0.05 higher at that instant.
+  EXPECT_NEAR(x_aimed[8] - x_nominal[8], 0.05 / 4, 1e-12);
+  // A swing the schedule does not see land ends over its aimed region too.
+  const std::string one_phase = "  gait: [[FL_foot, RR_foot]]\n" + base.substr(base.find("  settle"));
+  const ProblemFile in_air = testing::LoadProblem(
+      srb_schedule(one_phase + "  start: {swing_targets: {FR_foot: [0.4, -0.13]}}\n"), host);
+  ASSERT_EQ(in_air.problem.phases.size(), 1u);
+  EXPECT_NEAR(in_air.problem.phases[0].guess.x.back()[15], 0.05 + radius, 1e-12);
+  // Only a swinging foot has a target, and it is named.
+  for (const auto& [target, part] : std::vector<std::pair<std::string, std::string>>{
+           {"{FL_foot: [0, 0]}", "'FL_foot' is in stance at the start"},
+           {"{FR_fot: [0, 0]}", "'FR_fot' is not one of the feet"},
+           {"[0.4, 0]", "swing_targets: a map"}}) {
+    try {
+      testing::LoadProblem(srb_schedule(base + "  start: {swing_targets: " + target + "}\n"), host);
+      ADD_FAILURE() << "accepted " << target;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -1,8 +1,8 @@
 // The receding-horizon MPC on the Go1's single rigid body: it replans from a disturbed
 // state, a warm start from its own plan costs fewer iterations than a cold one and agrees
 // with it where they overlap (with Ipopt the last multipliers save more), a trot plan lifts
-// its swing feet, and a failed update keeps the last good plan and is counted; the
-// real-time iteration's preparation and feedback.
+// its swing feet and keeps a swing's region, and a failed update keeps the last good plan
+// and is counted; the real-time iteration's preparation and feedback.
 #include "mpc.hpp"
 
 #include <gtest/gtest.h>
@@ -214,6 +214,47 @@ TEST(Mpc, ThePhaseASwitchAppendsKeepsTheNominalGuess) {
   EXPECT_GT(appended, 0);
   // Phase 1 samples the first plan, which moved on from the state of 0.31 s.
   EXPECT_GT(kept_differ, 0);
+}
+
+// A swing keeps the region its plan aimed it at. The first plan lands the front right foot
+// on a raised region ahead; the robot then measured 6 cm behind that plan would, from its
+// nominal path alone, be re-aimed at the lower region mid-swing. The next plan lands it on
+// the raised one still, where the first did.
+TEST(Mpc, ASwingKeepsTheRegionItsPlanAimedItAt) {
+  PluginHost host;
+  Mpc::Options o = go1_options(kTrot);
+  // Flat ground up to 0.31 m, then 3 cm higher from 0.35 m on.
+  const double lower_end = 0.31, upper_start = 0.35, height = 0.03, radius = 0.023;
+  auto region = [](double h, double x0, double x1) {
+    const std::string a = std::to_string(x0), b = std::to_string(x1);
+    return "{height: " + std::to_string(h) + ", vertices: [[" + a + ", -1], [" + b + ", -1], [" + b + ", 1], [" +
+           a + ", 1]]}";
+  };
+  o.schedule = Config::from_yaml_string("{terrain: {margin: 0.02, regions: [" + region(0, -1, lower_end) + ", " +
+                                        region(height, upper_start, 2) + "]}}");
+  Mpc mpc(host, o);
+  const Mpc::Command walk{0.3, 0.0, 0.0};
+  const Mpc::Summary s0 = mpc.update(0.0, home_state(host), walk);
+  ASSERT_TRUE(s0.used) << s0.solver.message;
+  auto landing = [&](const Mpc& m) {  // FR (state 13-15) lands at the second phase's start
+    std::vector<double> x, u;
+    std::vector<bool> stance;
+    EXPECT_TRUE(m.sample(m.plan().phase_start[1], &x, &u, &stance));
+    return x;
+  };
+  const std::vector<double> first = landing(mpc);
+  std::printf("first plan lands FR at x %.3f z %.3f\n", first[13], first[15]);
+  ASSERT_GT(first[13], upper_start) << "the first plan should aim at the raised region";
+  std::vector<double> x, u;
+  std::vector<bool> stance;
+  ASSERT_TRUE(mpc.sample(0.1, &x, &u, &stance));
+  for (int i : {6, 13, 16, 19, 22}) x[i] -= 0.06;  // the CoM and the feet, 6 cm back
+  const Mpc::Summary s = mpc.update(0.1, x, walk);
+  ASSERT_TRUE(s.used) << s.solver.message;
+  const std::vector<double> second = landing(mpc);
+  std::printf("second plan lands FR at x %.3f z %.3f\n", second[13], second[15]);
+  EXPECT_GT(second[13], upper_start);
+  EXPECT_NEAR(second[15], height + radius, 1e-6);
 }
 
 // The dual warm start: with Ipopt, each update after the first starts from the last one's
