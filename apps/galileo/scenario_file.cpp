@@ -100,6 +100,16 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
       o.commands.push_back(at);
     }
   }
+  if (const Config* r = root.find("command_ramp")) {
+    if (!r->is_map()) r->fail("command_ramp: a map {forward, lateral, yaw_rate, height} of rates per second");
+    auto& ramp = o.command_ramp;
+    for (auto [key, rate] : {std::pair<const char*, double*>{"forward", &ramp.forward}, {"lateral", &ramp.lateral},
+                             {"yaw_rate", &ramp.yaw_rate}, {"height", &ramp.height}})
+      if (const Config* v = r->find(key)) {
+        *rate = v->as_double();
+        if (!(*rate > 0)) v->fail(std::string(key) + ": a ramp rate must be positive");
+      }
+  }
   if (const Config* ps = root.find("pushes")) {
     for (std::size_t i = 0; i < ps->size(); ++i) {
       const Config& p = (*ps)[i];

@@ -126,6 +126,22 @@ Config SimulationOptions::default_schedule() {
   return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15], weights: {feet: 100}}", "simulation defaults");
 }
 
+Mpc::Command ramp_command(const Mpc::Command& current, const Mpc::Command& target,
+                          const SimulationOptions::CommandRamp& ramp, double dt) {
+  const auto toward = [dt](double from, double to, double rate) {
+    const double step = rate * dt;
+    return std::fabs(to - from) <= step ? to : from + std::copysign(step, to - from);
+  };
+  Mpc::Command c = current;
+  c.forward = toward(current.forward, target.forward, ramp.forward);
+  c.lateral = toward(current.lateral, target.lateral, ramp.lateral);
+  c.yaw_rate = toward(current.yaw_rate, target.yaw_rate, ramp.yaw_rate);
+  c.height = std::isnan(current.height) || std::isnan(target.height)
+                 ? target.height
+                 : toward(current.height, target.height, ramp.height);
+  return c;
+}
+
 Distribution Distribution::of(std::vector<double> v) {
   Distribution d;
   if (v.empty()) return d;
@@ -375,7 +391,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us";
     *log += ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading\n";
   }
-  Mpc::Command command;
+  Mpc::Command command, scheduled;  // what the MPC gets, ramped towards the scenario's
   std::size_t gaits_applied = 0;  // commands whose gait change has been handed to the MPC
   double commanded_heading = std::atan2(heading.y(), heading.x());  // the yaw rate's integral
   sum.min_base_height = d_->qpos[2];
@@ -389,13 +405,14 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     for (std::size_t c = 0; c < options_.commands.size(); ++c) {
       const SimulationOptions::CommandAt& at = options_.commands[c];
       if (at.time > t + 1e-12) continue;
-      command = at.command;
+      scheduled = at.command;
       if (c >= gaits_applied && !at.gait.empty()) {
         mpc_->set_gait(at.time, at.gait,
                        std::isfinite(at.phase_duration) ? at.phase_duration : options_.phase_duration);
       }
       gaits_applied = std::max(gaits_applied, c + 1);
     }
+    command = ramp_command(command, scheduled, options_.command_ramp, dt);
     commanded_heading += command.yaw_rate * dt;
     command.heading = commanded_heading;
     const int base_body = base_;

@@ -56,6 +56,16 @@ struct SimulationOptions {
     double phase_duration = std::numeric_limits<double>::quiet_NaN();
   };
   std::vector<CommandAt> commands;  ///< each holds from its time on
+  /// How fast the command the MPC gets follows the scheduled one, per second of simulated
+  /// time: m/s^2 (forward, lateral), rad/s^2, m/s (height); infinite: at once. It starts
+  /// from rest. A step from rest to 0.5 m/s pitched the Go1 0.21 rad at the trot's start;
+  /// ramped at 1 m/s^2, 0.11 rad, as much as the steady trot.
+  struct CommandRamp {
+    double forward = std::numeric_limits<double>::infinity();
+    double lateral = std::numeric_limits<double>::infinity();
+    double yaw_rate = std::numeric_limits<double>::infinity();
+    double height = std::numeric_limits<double>::infinity();
+  } command_ramp;
   struct Push {
     double time = 0.0, duration = 0.0;
     Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< N, world frame, on the base
@@ -91,6 +101,12 @@ mjModel* load_model(const std::string& path, const SimulationOptions::Steps& ste
 /// The gait schedule's `terrain` for the steps: `regions` (each `vertices` in xy and a
 /// `height`) between the risers, and the footholds' `margin`. Needs at least one step.
 Config steps_terrain(const SimulationOptions::Steps& steps);
+
+/// `current` moved towards `target` by at most rate * dt in each of forward, lateral,
+/// yaw_rate and height, reaching it exactly. A NaN height (the home pose's) is taken at once,
+/// as is the change to or from it. The heading stays current's.
+Mpc::Command ramp_command(const Mpc::Command& current, const Mpc::Command& target,
+                          const SimulationOptions::CommandRamp& ramp, double dt);
 
 struct Distribution {
   double median = std::numeric_limits<double>::quiet_NaN();

@@ -12,6 +12,8 @@ mpc:
   degree: 2  # as go1_trot_forward.yaml
   real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)
 duration: 5.0
+# Ramped at 1 m/s^2: the steps to 0.4 m/s and back tilted the base 0.17 rad, ramped 0.07.
+command_ramp: {forward: 1.0}
 commands:
   - {time: 0.0, forward: 0.0}
   - {time: 1.0, forward: 0.4, gait: {cycle: [[FL_foot, RR_foot], [FR_foot, RL_foot]]}}

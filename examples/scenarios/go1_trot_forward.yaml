@@ -24,6 +24,9 @@ mpc:
   # the compute delay; bounded at 10 iterations it trotted at 0.45 m/s, at 49 ms per cycle.
   real_time_iteration: true
 duration: 10.0
+# The command the MPC gets rises at 1 m/s^2: the step from rest to 0.5 m/s pitched the base
+# 0.21-0.22 rad at the start, ramped it stays within 0.11-0.12 rad, as the steady trot.
+command_ramp: {forward: 1.0}
 commands:
   - {time: 0.0, forward: 0.0}
   - {time: 0.6, forward: 0.5}

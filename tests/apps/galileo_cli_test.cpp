@@ -574,6 +574,18 @@ TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
   EXPECT_TRUE(contains(r.output, "phase_duration must be positive")) << r.output;
 }
 
+TEST_F(Cli, MpcRefusesACommandRampThatIsNotAPositiveRate) {
+  const std::string head = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
+  CliRun r = mpc_refuses("ramp.yaml", head + "command_ramp: {forward: 1.0, yaw_rate: 0}\n");
+  EXPECT_TRUE(contains(r.output, "ramp.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "yaw_rate: a ramp rate must be positive")) << r.output;
+  r = mpc_refuses("ramp_key.yaml", head + "command_ramp: {foward: 1.0}\n");
+  EXPECT_TRUE(contains(r.output, "ramp_key.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "foward")) << r.output;
+}
+
 TEST_F(Cli, MpcRefusesARobotModelThatDoesNotExistAtItsKey) {
   const CliRun r = mpc_refuses("model.yaml", "robot: {model: missing.xml, feet: [FR_foot]}\n"
                                              "gait: {cycle: [[FR_foot]]}\n");

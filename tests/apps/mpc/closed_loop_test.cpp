@@ -2,9 +2,9 @@
 // plans on the single rigid body at 50 Hz of simulated time from the measured state, the
 // WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
 // must stand, trot in place lifting every foot, trot forward at the commanded velocity (also
-// with the real-time iteration, one QP per cycle), turn in place at the commanded yaw rate,
-// trot up two steps, and take a push, without falling; the humanoid must stand and step in
-// place.
+// with the real-time iteration, one QP per cycle), pitch less from a ramped command than
+// from a step, turn in place at the commanded yaw rate, trot up two steps, and take a push,
+// without falling; the humanoid must stand and step in place.
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
@@ -110,6 +110,51 @@ TEST(Go1ClosedLoop, TrotsForwardAtTheCommandedVelocity) {
   EXPECT_LT(std::fabs(r.lateral), 0.15) << "drifted sideways";
   EXPECT_LT(std::fabs(r.yaw), 0.1) << "the heading was not held";
   EXPECT_GT(r.summary.min_base_height, 0.25);
+}
+
+// The command ramp moves each command at its rate and lands on the target exactly; without
+// a rate it jumps, and so does a height to or from the home one (NaN).
+TEST(CommandRamp, MovesEachCommandAtItsRateOntoItsTarget) {
+  SimulationOptions::CommandRamp ramp;
+  ramp.forward = 1.0;
+  ramp.yaw_rate = 2.0;
+  Mpc::Command c, target;
+  target.forward = 0.45;
+  target.lateral = -0.3;
+  target.yaw_rate = -0.5;
+  target.height = 0.3;
+  c.heading = 1.5;
+  c = ramp_command(c, target, ramp, 0.1);
+  EXPECT_DOUBLE_EQ(c.forward, 0.1);
+  EXPECT_EQ(c.lateral, -0.3);  // no lateral rate: at once
+  EXPECT_DOUBLE_EQ(c.yaw_rate, -0.2);
+  EXPECT_EQ(c.height, 0.3);  // from the home height (NaN): at once
+  EXPECT_EQ(c.heading, 1.5);
+  for (int i = 0; i < 4; ++i) c = ramp_command(c, target, ramp, 0.1);
+  EXPECT_EQ(c.forward, 0.45);
+  EXPECT_EQ(c.yaw_rate, -0.5);
+  target.height = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(ramp_command(c, target, ramp, 0.1).height));
+}
+
+// A velocity step from rest pitches the trotting Go1 more than the same command ramped in:
+// measured 0.23 rad against 0.10.
+TEST(Go1ClosedLoop, ARampedStartPitchesLessThanAStep) {
+  auto start = [](bool ramped) {
+    PluginHost host;
+    SimulationOptions o = go1(kTrot, 1.5);
+    o.use_real_time_iteration();
+    command_from_start(&o, forward_at(0.5));
+    if (ramped) o.command_ramp.forward = 1.0;
+    LeggedSimulation sim(host, o);
+    const SimulationSummary s = sim.run(nullptr, nullptr);
+    print(ramped ? "ramped start" : "step start", s);
+    EXPECT_FALSE(s.fell);
+    return s;
+  };
+  const SimulationSummary step = start(false), ramped = start(true);
+  EXPECT_LT(ramped.max_tilt, 0.75 * step.max_tilt);
+  EXPECT_GT(ramped.mean_forward_velocity, 0.5 * 0.5) << "the ramp held the robot back";
 }
 
 TEST(Go1ClosedLoop, TrotsForwardWithOneQpPerCycle) {
