@@ -1,8 +1,9 @@
 # The Go1 trotting up two 0.08 m steps (risers at x = 0.6 m and 1.0 m) at 0.4 m/s. The
 # simulation gets the steps as boxes, the MPC as steppable regions kept 4 cm clear of each
-# riser. With the compute delay and the real-time iteration (MPC median 18 ms) it reached
-# the top step in 3 of 3 runs; full SQP solves (50-80 ms) reached it in 2 of 3, and Ipopt's
-# slower solves fell at the first step.
+# riser. With the compute delay and the real-time iteration (MPC median 2 ms) it reached
+# the top step in 80 of 80 runs once each swing kept the region its plan aimed it at (before,
+# 47 of 50: a swing re-aimed over the riser midway). Full SQP solves (50-80 ms) reached it
+# in 2 of 3 runs at the time, and Ipopt's slower solves fell at the first step.
 robot:
   model: ../../models/go1/go1.xml
   feet: [FR_foot, FL_foot, RR_foot, RL_foot]
