@@ -56,6 +56,13 @@ bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
 
+// A scenario's first two lines: the Go1 on its four feet, standing.
+std::string go1_standing_scenario() {
+  return "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+         ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+         "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
+}
+
 TEST_F(Cli, SolveWritesSummaryAndTrajectories) {
   const std::string out = (dir_ / "out").string();
   const CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out);
@@ -530,9 +537,7 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
 }
 
 TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
-  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
-                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
-                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
+  const std::string text = go1_standing_scenario() +
                            "mpc: {backend: ocp_sqq}\n";
   CliRun r = mpc_refuses("backend.yaml", text);
   EXPECT_TRUE(contains(r.output, "backend.yaml:3:")) << r.output;
@@ -546,9 +551,7 @@ TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
 }
 
 TEST_F(Cli, MpcRefusesARealTimeIterationItCannotRun) {
-  const std::string head = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
-                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
-                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
+  const std::string head = go1_standing_scenario();
   CliRun r = mpc_refuses("bound.yaml", head + "mpc: {real_time_iteration: true, max_iterations: 3}\n");
   EXPECT_TRUE(contains(r.output, "bound.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "'max_iterations' is set by real_time_iteration")) << r.output;
@@ -560,9 +563,7 @@ TEST_F(Cli, MpcRefusesARealTimeIterationItCannotRun) {
 }
 
 TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
-  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
-                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
-                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
+  const std::string text = go1_standing_scenario() +
                            "commands:\n"
                            "  - {time: 1.0, gait: {cycle: [[FL_foot, RR_fot], [FR_foot, RL_foot]]}}\n";
   CliRun r = mpc_refuses("gait.yaml", text);
@@ -575,9 +576,7 @@ TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
 }
 
 TEST_F(Cli, MpcRefusesACommandRampThatIsNotAPositiveRate) {
-  const std::string head = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
-                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
-                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
+  const std::string head = go1_standing_scenario();
   CliRun r = mpc_refuses("ramp.yaml", head + "command_ramp: {forward: 1.0, yaw_rate: 0}\n");
   EXPECT_TRUE(contains(r.output, "ramp.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "yaw_rate: a ramp rate must be positive")) << r.output;
@@ -603,9 +602,7 @@ TEST_F(Cli, MpcRefusesARobotWithoutContacts) {
 }
 
 TEST_F(Cli, MpcRefusesStepsOutOfOrder) {
-  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
-                           ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
-                           "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n"
+  const std::string text = go1_standing_scenario() +
                            "terrain: {steps: [{x: 1.0, height: 0.08}, {x: 0.6, height: 0.16}]}\n";
   const CliRun r = mpc_refuses("steps.yaml", text);
   EXPECT_TRUE(contains(r.output, "steps.yaml:3:")) << r.output;
