@@ -1,7 +1,7 @@
 // The gait schedule: each named gait becomes the right phase sequence (which feet may carry
 // force in each phase, read from the phases' control bounds), explicit lists and errors,
-// and on a stand that needs the friction limit, the smooth cone holds where the pyramid's
-// corners are used.
+// a start for an MPC, a swing landing in the region it is aimed at, and on a stand that
+// needs the friction limit, the smooth cone holds where the pyramid's corners are used.
 #include <gtest/gtest.h>
 
 #include <cmath>
