@@ -265,9 +265,10 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     const bool own_manifold = pc.has("manifold");
     made_from.push_back(own_manifold ? nullptr : &dyn_node);
     if (!own_manifold) {
-      const auto same = std::find_if(made_from.begin(), made_from.end() - 1,
+      const auto earlier = made_from.end() - 1;
+      const auto same = std::find_if(made_from.begin(), earlier,
                                      [&](const Config* c) { return c != nullptr && c->same_node(dyn_node); });
-      if (same != made_from.end() - 1) {
+      if (same != earlier) {
         const Phase& first = prob.phases[same - made_from.begin()];
         ph.dynamics_name = first.dynamics_name;
         ph.dynamics = first.dynamics;

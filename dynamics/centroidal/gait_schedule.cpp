@@ -268,6 +268,7 @@ Config make_gait_schedule(const Config& params) {
   // or ahead of its command re-aims a swing over a riser midway, and the Go1 fell on steps.
   constexpr int kNotAimed = -2;
   std::vector<int> aimed_region(nc, kNotAimed);
+  std::vector<bool> in_air(nc, false);  // never in stance in the schedule
   if (const Config* s = params.find("start"))
     if (const Config* targets = s->find("swing_targets")) {
       if (!targets->is_map()) targets->fail("swing_targets: a map {foot site: [x, y]}");
@@ -310,21 +311,20 @@ Config make_gait_schedule(const Config& params) {
       }
       k = e;
     }
+    in_air[i] = landing;
   }
   auto ground = [&](int r) { return r < 0 ? terrain.height : terrain.regions[r].height; };
-  // The region of a foot in the air at the end: the one it is aimed at if it never lands,
-  // else that of its nominal final position (-1: flat ground).
-  auto end_region = [&](int i) {
-    bool lands = false;
-    for (std::size_t j = 0; j < stances.size(); ++j) lands = lands || in_stance(j, i);
-    if (!lands && aimed_region[i] != kNotAimed) return aimed_region[i];
-    return terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, total));
+  // The region under a foot in the air before the start (step -1) or after the end (+1): that
+  // of its nominal position there, or the one it is aimed at if it never lands (-1: flat).
+  auto beyond_region = [&](int i, int step) {
+    if (step > 0 && in_air[i] && aimed_region[i] != kNotAimed) return aimed_region[i];
+    return terrain.region_for(nominal_foot(i, step > 0 ? total : 0.0));
   };
   // The region a swinging foot left (step -1) or lands on (+1).
   auto swing_region = [&](std::size_t k, int i, int step) {
     for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(k); j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
       if (in_stance(j, i)) return region[j][i];
-    return step > 0 ? end_region(i) : terrain.flat() ? -1 : terrain.region_for(nominal_foot(i, 0.0));
+    return beyond_region(i, step);
   };
 
   // The nominal state at time t in phase k: the base on the line from start to goal, at the
@@ -335,7 +335,7 @@ Config make_gait_schedule(const Config& params) {
       for (; j >= 0 && j < static_cast<std::ptrdiff_t>(stances.size()); j += step)
         if (in_stance(j, i)) return {foothold[j][i].x(), foothold[j][i].y(), ground(region[j][i])};
       const Eigen::Vector2d xy = nominal_foot(i, step > 0 ? total : 0.0);
-      return {xy.x(), xy.y(), step > 0 ? ground(end_region(i)) : terrain.height_at(xy)};
+      return {xy.x(), xy.y(), ground(beyond_region(i, step))};
     };
     const auto kk = static_cast<std::ptrdiff_t>(k);
     Eigen::Vector3d p = in_stance(k, i) ? hold(kk, 1) : (1 - s) * hold(kk, -1) + s * hold(kk, 1);
