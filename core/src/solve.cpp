@@ -16,11 +16,30 @@ struct Transcribed {
   Nlp& nlp() { return gn ? static_cast<Nlp&>(*gn) : *lgr; }
 };
 
-Transcribed transcribe(const Problem& problem, const SolverOptions& options, const SolveWorkspace& ws) {
+Transcribed transcribe(const Problem& problem, const SolverOptions& options, SolveWorkspace& ws) {
   Transcribed t;
-  t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get());
-  if (options.hessian == HessianStrategy::kGaussNewton) {
-    t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
+  const bool gauss_newton = options.hessian == HessianStrategy::kGaussNewton;
+  // The transcription before the last one, of the same shape in an MPC, takes the new
+  // problem in place; the last one is still needed to carry its multipliers over.
+  if (ws.spare_transcription) {
+    bool bound = false;
+    try {
+      bound = ws.spare_transcription->rebind(problem);
+    } catch (...) {
+      ws.spare_gauss_newton.reset();
+      ws.spare_transcription.reset();  // half bound
+      throw;
+    }
+    if (bound) {
+      t.lgr = std::move(ws.spare_transcription);
+      if (gauss_newton) t.gn = std::move(ws.spare_gauss_newton);
+    }
+    ws.spare_gauss_newton.reset();
+    ws.spare_transcription.reset();
+  }
+  if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get());
+  if (gauss_newton) {
+    if (!t.gn) t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
     std::vector<double> x0(t.lgr->num_variables());
     t.lgr->initial_point(x0.data());
     double mismatch = 0;
@@ -83,8 +102,11 @@ bool carried_multipliers(const SolveWorkspace& ws, const LgrTranscription& lgr, 
   return any;
 }
 
-// The old Gauss-Newton structure refers to the old transcription: it goes first.
+// The last transcription becomes the spare, the one before it goes. A Gauss-Newton wrapper
+// refers to its transcription: it goes first.
 void keep(Transcribed* t, SolveWorkspace* ws) {
+  ws->spare_gauss_newton = std::move(ws->gauss_newton);
+  ws->spare_transcription = std::move(ws->transcription);
   ws->gauss_newton = std::move(t->gn);
   ws->transcription = std::move(t->lgr);
 }

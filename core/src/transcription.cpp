@@ -140,6 +140,7 @@ struct PhaseData {
   std::vector<int> mu_var;  // normalized: per collocation point, n_amb normal velocities
   int var_begin = 0, var_end = 0;
   std::unique_ptr<DynamicsData> data;
+  const Dynamics* data_of = nullptr;  // the dynamics object `data` was made by
   int n_path = 0, n_path_start = 0;
   // Collocation block outputs: [state rate (nv); L; path (n_path); manifold (n_amb);
   // least-squares residuals of the running costs (n_res)].
@@ -235,6 +236,14 @@ struct LgrTranscription::Impl {
 
   void layout(const Impl* like);
   bool same_shape(const Impl& o) const;
+  // Whether a transcription of q would have this one's layout (same_shape), from q alone.
+  bool fits(const Problem& q) const;
+  // What a phase's values set up (its mesh fractions, fixed duration, dynamics data and
+  // guess), the variables' bounds and initial point, and the rows' bounds: everything
+  // layout() takes from the problem that is not its shape.
+  void phase_values(PhaseData& pd);
+  void variable_values();
+  void row_bounds();
   void make_block(Block& b, const std::vector<std::vector<std::pair<int, double>>>& comps);
   void index_block(Block& b);
   void build_guess(PhaseData& pd);
@@ -434,7 +443,6 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     PhaseData& pd = P[p];
     const Phase& ph = problem.phases[p];
     pd.ph = &ph;
-    pd.label = "phase '" + (ph.name.empty() ? std::to_string(p) : ph.name) + "'";
     pd.nx = ph.dynamics->nx();
     pd.ndx = ph.dynamics->ndx();
     pd.nu = ph.dynamics->nu();
@@ -459,19 +467,6 @@ void LgrTranscription::Impl::layout(const Impl* like) {
       const MatrixXd E = interpolation_matrix(rest, {0.0});
       for (int i = 0; i < pd.du; ++i) pd.start_ctrl.emplace_back(i + 1, E(0, i));
     }
-    pd.frac = ph.segment_fractions.empty() ? std::vector<double>(pd.N, 1.0)
-                                           : ph.segment_fractions;
-    double total = 0;
-    for (double f : pd.frac) total += f;
-    pd.cum.assign(pd.N, 0.0);
-    double acc = 0;
-    for (int k = 0; k < pd.N; ++k) {
-      pd.frac[k] /= total;
-      pd.cum[k] = acc;
-      acc += pd.frac[k];
-    }
-    pd.T_fixed = ph.duration.value;
-    pd.data = ph.dynamics->create_data();
     for (const auto& c : ph.path_constraints) {
       pd.n_path += c.term->size();
       if (c.include_start) pd.n_path_start += c.term->size();
@@ -512,7 +507,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     }
     if (ph.duration.free) pd.T_index = v++;
     pd.var_end = v;
-    build_guess(pd);
+    phase_values(pd);
   }
   n = v;
   // Scratch for intermediate AD values (states, velocities, jump images) of any block.
@@ -523,61 +518,12 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   }
   pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx) + 8;
 
-  // Variable bounds and initial point.
-  xl.assign(n, -kInfinity);
-  xu.assign(n, kInfinity);
-  x_init.assign(n, 0.0);
-  for (int p = 0; p < np; ++p) {
-    PhaseData& pd = P[p];
-    const Phase& ph = *pd.ph;
-    const int nstate = pd.N * pd.d + 1;
-    for (int g = 0; g < nstate; ++g) {
-      const int k = std::min(g / pd.d, pd.N - 1);
-      const double tau = pd.seg.nodes[g - k * pd.d];
-      const double s = pd.cum[k] + pd.frac[k] * tau;
-      guess_state(pd, s, &x_init[pd.state_var[g]]);
-      state_bounds(pd, &xl[pd.state_var[g]], &xu[pd.state_var[g]]);
-    }
-    for (int c = 0; c <= pd.N * pd.du; ++c) {
-      if (pd.control_var[c] < 0) continue;
-      const int k = std::min(c / pd.du, pd.N - 1);
-      const double tau = pd.unodes[c - k * pd.du];
-      guess_control(pd, pd.cum[k] + pd.frac[k] * tau, &x_init[pd.control_var[c]]);
-      for (int i = 0; i < pd.nu; ++i) {
-        if (!ph.control_lower.empty()) xl[pd.control_var[c] + i] = ph.control_lower[i];
-        if (!ph.control_upper.empty()) xu[pd.control_var[c] + i] = ph.control_upper[i];
-      }
-    }
-    if (pd.T_index >= 0) {
-      xl[pd.T_index] = ph.duration.lower;
-      xu[pd.T_index] = ph.duration.upper;
-      x_init[pd.T_index] = ph.duration.value;
-    }
-  }
-
-  // Fixed states become bounds on the variables of their node.
-  for (const FixedState& f : problem.fixed_states) {
-    const int v0 = node_variable(f);
-    fix_state(f, &xl[v0], &xu[v0]);
-  }
-  for (int i = 0; i < n; ++i) x_init[i] = std::min(std::max(x_init[i], xl[i]), xu[i]);
+  variable_values();
 
   // Blocks and constraint rows, in time order.
   int row = 0;
-  auto add_rows = [&](Block& b, int count, double lo, double hi) {
-    for (int r = 0; r < count; ++r) {
-      b.row.push_back(row++);
-      gl.push_back(lo);
-      gu.push_back(hi);
-    }
-  };
-  auto add_bounded_rows = [&](Block& b, const std::vector<double>& lo,
-                              const std::vector<double>& hi) {
-    for (std::size_t r = 0; r < lo.size(); ++r) {
-      b.row.push_back(row++);
-      gl.push_back(lo[r]);
-      gu.push_back(hi[r]);
-    }
+  auto add_rows = [&](Block& b, int count) {
+    for (int r = 0; r < count; ++r) b.row.push_back(row++);
   };
   auto state_comps = [&](const PhaseData& pd, int g,
                          std::vector<std::vector<std::pair<int, double>>>& comps) {
@@ -603,8 +549,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
       b.kind = BlockKind::kStartPath;
       b.phase = p;
       b.nout = pd.n_path_start;
-      for (const auto& c : ph.path_constraints)
-        if (c.include_start) add_bounded_rows(b, c.term->lower(), c.term->upper());
+      add_rows(b, pd.n_path_start);
       std::vector<std::vector<std::pair<int, double>>> comps;
       state_comps(pd, 0, comps);
       control_comps(pd, pd.start_ctrl, comps);
@@ -619,16 +564,16 @@ void LgrTranscription::Impl::layout(const Impl* like) {
         b.segment = k;
         b.point = j;
         b.nout = pd.off_res + pd.n_res;
-        add_rows(b, pd.nv, 0.0, 0.0);
+        add_rows(b, pd.nv);
         b.row.push_back(-1);  // running cost
-        for (const auto& c : ph.path_constraints) add_bounded_rows(b, c.term->lower(), c.term->upper());
+        add_rows(b, pd.n_path);
         // The manifold's equalities, unless bounds fix the whole node (the final state): a
         // row on fixed variables alone would be empty for the solver and break LICQ.
         const int var0 = pd.state_var[k * pd.d + j];
         bool fixed = true;
         for (int i = 0; i < pd.nv; ++i) fixed = fixed && xl[var0 + i] == xu[var0 + i];
         if (fixed) b.row.insert(b.row.end(), pd.n_amb, -1);
-        else add_rows(b, pd.n_amb, 0.0, 0.0);
+        else add_rows(b, pd.n_amb);
         b.row.insert(b.row.end(), pd.n_res, -1);  // objective residuals
         b.res_out = pd.off_res;
         b.n_res = pd.n_res;
@@ -664,7 +609,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
       b.phase = p;
       b.other = p + 1;
       b.nout = P[p + 1].nv;
-      add_rows(b, b.nout, 0.0, 0.0);
+      add_rows(b, b.nout);
       std::vector<std::vector<std::pair<int, double>>> comps;
       state_comps(pd, pd.N * pd.d, comps);
       make_block(b, comps);
@@ -678,7 +623,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     b.phase = be.points.front().phase;
     b.other = static_cast<int>(bi);
     b.nout = be.term->size();
-    add_bounded_rows(b, be.term->lower(), be.term->upper());
+    add_rows(b, b.nout);
     std::vector<std::vector<std::pair<int, double>>> comps;
     std::size_t total_nx = 0;
     for (const auto& pt : be.points) {
@@ -691,6 +636,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     blocks.push_back(std::move(b));
   }
   m = row;
+  row_bounds();
 
   pool_d.resize(pool_size);
   pool_1.resize(pool_size);
@@ -745,6 +691,122 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   }
 }
 
+void LgrTranscription::Impl::phase_values(PhaseData& pd) {
+  const Phase& ph = *pd.ph;
+  pd.label = "phase '" + (ph.name.empty() ? std::to_string(&pd - P.data()) : ph.name) + "'";
+  pd.frac = ph.segment_fractions.empty() ? std::vector<double>(pd.N, 1.0) : ph.segment_fractions;
+  double total = 0;
+  for (double f : pd.frac) total += f;
+  pd.cum.assign(pd.N, 0.0);
+  double acc = 0;
+  for (int k = 0; k < pd.N; ++k) {
+    pd.frac[k] /= total;
+    pd.cum[k] = acc;
+    acc += pd.frac[k];
+  }
+  pd.T_fixed = ph.duration.value;
+  if (pd.data == nullptr || pd.data_of != ph.dynamics.get()) {
+    pd.data = ph.dynamics->create_data();
+    pd.data_of = ph.dynamics.get();
+  }
+  build_guess(pd);
+}
+
+void LgrTranscription::Impl::variable_values() {
+  xl.assign(n, -kInfinity);
+  xu.assign(n, kInfinity);
+  x_init.assign(n, 0.0);
+  for (PhaseData& pd : P) {
+    const Phase& ph = *pd.ph;
+    const int nstate = pd.N * pd.d + 1;
+    for (int g = 0; g < nstate; ++g) {
+      const int k = std::min(g / pd.d, pd.N - 1);
+      const double tau = pd.seg.nodes[g - k * pd.d];
+      const double s = pd.cum[k] + pd.frac[k] * tau;
+      guess_state(pd, s, &x_init[pd.state_var[g]]);
+      state_bounds(pd, &xl[pd.state_var[g]], &xu[pd.state_var[g]]);
+    }
+    for (int c = 0; c <= pd.N * pd.du; ++c) {
+      if (pd.control_var[c] < 0) continue;
+      const int k = std::min(c / pd.du, pd.N - 1);
+      const double tau = pd.unodes[c - k * pd.du];
+      guess_control(pd, pd.cum[k] + pd.frac[k] * tau, &x_init[pd.control_var[c]]);
+      for (int i = 0; i < pd.nu; ++i) {
+        if (!ph.control_lower.empty()) xl[pd.control_var[c] + i] = ph.control_lower[i];
+        if (!ph.control_upper.empty()) xu[pd.control_var[c] + i] = ph.control_upper[i];
+      }
+    }
+    if (pd.T_index >= 0) {
+      xl[pd.T_index] = ph.duration.lower;
+      xu[pd.T_index] = ph.duration.upper;
+      x_init[pd.T_index] = ph.duration.value;
+    }
+  }
+  // Fixed states become bounds on the variables of their node.
+  for (const FixedState& f : problem.fixed_states) {
+    const int v0 = node_variable(f);
+    fix_state(f, &xl[v0], &xu[v0]);
+  }
+  for (int i = 0; i < n; ++i) x_init[i] = std::min(std::max(x_init[i], xl[i]), xu[i]);
+}
+
+// Defects, linkages and manifold equalities are equalities to zero; the terms' rows take
+// their own bounds, in the order the blocks list their rows.
+void LgrTranscription::Impl::row_bounds() {
+  gl.assign(m, 0.0);
+  gu.assign(m, 0.0);
+  auto put = [&](const Block& b, int out, const std::vector<double>& lo, const std::vector<double>& hi) {
+    for (std::size_t r = 0; r < lo.size(); ++r, ++out) {
+      gl[b.row[out]] = lo[r];
+      gu[b.row[out]] = hi[r];
+    }
+    return out;
+  };
+  for (const Block& b : blocks) {
+    int out = 0;
+    if (b.kind == BlockKind::kStartPath) {
+      for (const auto& c : P[b.phase].ph->path_constraints)
+        if (c.include_start) out = put(b, out, c.term->lower(), c.term->upper());
+    } else if (b.kind == BlockKind::kCollocation) {
+      out = P[b.phase].nv + 1;
+      for (const auto& c : P[b.phase].ph->path_constraints) out = put(b, out, c.term->lower(), c.term->upper());
+    } else if (b.kind == BlockKind::kBoundary) {
+      const BoundaryConstraint& t = *problem.boundary[b.other].term;
+      put(b, out, t.lower(), t.upper());
+    }
+  }
+}
+
+bool LgrTranscription::Impl::fits(const Problem& q) const {
+  if (q.phases.size() != P.size() || q.boundary.size() != problem.boundary.size()) return false;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    const PhaseData& pd = P[p];
+    const Phase &a = q.phases[p], &b = problem.phases[p];
+    // A normalized phase's rows depend on which nodes its fixed states fix whole.
+    if (pd.ambient || a.tangent_ode != pd.form || a.dynamics->nx() != pd.nx || a.dynamics->ndx() != pd.ndx ||
+        a.dynamics->nu() != pd.nu || a.segments != pd.N || a.state_degree != pd.d ||
+        a.effective_control_degree() != pd.du || a.duration.free != (pd.T_index >= 0) ||
+        a.path_constraints.size() != b.path_constraints.size() ||
+        a.terminal_costs.empty() != b.terminal_costs.empty())
+      return false;
+    for (std::size_t c = 0; c < a.path_constraints.size(); ++c)
+      if (a.path_constraints[c].term->size() != b.path_constraints[c].term->size() ||
+          a.path_constraints[c].include_start != b.path_constraints[c].include_start)
+        return false;
+    int n_res = 0, n_res_terminal = 0;
+    for (const auto& c : a.running_costs) n_res += c.term->num_residuals();
+    for (const auto& c : a.terminal_costs) n_res_terminal += c.term->num_residuals();
+    if (n_res != pd.n_res || n_res_terminal != pd.n_res_terminal) return false;
+  }
+  for (std::size_t i = 0; i < q.boundary.size(); ++i) {
+    const BoundaryEntry &a = q.boundary[i], &b = problem.boundary[i];
+    if (a.term->size() != b.term->size() || a.points.size() != b.points.size()) return false;
+    for (std::size_t k = 0; k < a.points.size(); ++k)
+      if (a.points[k].phase != b.points[k].phase || a.points[k].side != b.points[k].side) return false;
+  }
+  return true;
+}
+
 void LgrTranscription::Impl::build_guess(PhaseData& pd) {
   const Phase& ph = *pd.ph;
   const Manifold& man = *ph.manifold;
@@ -770,6 +832,8 @@ void LgrTranscription::Impl::build_guess(PhaseData& pd) {
   else pd.x0 = start;
 
   std::vector<double> dx(pd.ndx);
+  pd.guess_dx.clear();
+  pd.guess_u.clear();
   if (!g.x.empty()) {
     pd.guess_s = g.s;
     for (const auto& x : g.x) {
@@ -1050,6 +1114,22 @@ LgrTranscription::LgrTranscription(const Problem& problem)
 LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like)
     : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr)) {}
 bool LgrTranscription::reused_structure() const { return impl_->reused; }
+
+bool LgrTranscription::rebind(const Problem& problem) {
+  Impl& I = *impl_;
+  problem.validate();
+  if (!I.fits(problem)) return false;
+  I.problem = problem;  // the same number of phases: their storage stays where P points
+  for (PhaseData& pd : I.P) {
+    pd.ph = &I.problem.phases[&pd - I.P.data()];
+    I.phase_values(pd);
+  }
+  I.variable_values();
+  I.row_bounds();
+  I.values_valid = I.first_valid = false;  // the same x has other values now
+  I.failure.clear();
+  return true;
+}
 std::uint64_t LgrTranscription::structure_id() const { return impl_->structure_id; }
 LgrTranscription::~LgrTranscription() = default;
 

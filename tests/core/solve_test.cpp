@@ -99,6 +99,53 @@ TEST(SolveWorkspace, CarriesMultipliersToTheRowsOfTheSamePhasesAfterAShift) {
   }
 }
 
+// An MPC's third cycle of one shape is bound into the first one's transcription
+// (LgrTranscription::rebind): no new one is made, the result is a solve without a
+// workspace's, and the multipliers still come from the second cycle's rows of each phase.
+TEST(SolveWorkspace, BindsTheThirdProblemOfAShapeIntoTheFirstOnesTranscription) {
+  PluginHost host;
+  const ProblemFile first = testing::LoadProblem(horizon({"p1", "p2"}), host);
+  const ProblemFile second = testing::LoadProblem(horizon({"p2", "p3"}), host);
+  const ProblemFile third = testing::LoadProblem(
+      testing::Replaced(horizon({"p3", "p4"}), "duration: 0.5", "duration: 0.4\n    initial_state: [0.3, -0.1]"), host);
+  RecordingBackend backend;
+  SolveWorkspace ws;
+  ws.warm_multipliers = true;
+  solve_problem(first.problem, backend, first.solver, 2, &ws);
+  const LgrTranscription* made_first = ws.transcription.get();
+  solve_problem(second.problem, backend, second.solver, 2, &ws);
+  const LgrTranscription* made_second = ws.transcription.get();
+  EXPECT_NE(made_second, made_first);
+  EXPECT_EQ(ws.spare_transcription.get(), made_first);
+  const SolveResult r = solve_problem(third.problem, backend, third.solver, 2, &ws);
+  ASSERT_EQ(ws.transcription.get(), made_first) << "the third problem was transcribed anew";
+  EXPECT_EQ(ws.spare_transcription.get(), made_second);
+
+  RecordingBackend alone_backend;
+  const SolveResult alone = solve_problem(third.problem, alone_backend, third.solver, 2);
+  ASSERT_EQ(r.dense.phases.size(), alone.dense.phases.size());
+  for (std::size_t p = 0; p < r.dense.phases.size(); ++p) {
+    EXPECT_EQ(r.dense.phases[p].t, alone.dense.phases[p].t);
+    EXPECT_EQ(r.dense.phases[p].x, alone.dense.phases[p].x);
+    EXPECT_EQ(r.dense.phases[p].u, alone.dense.phases[p].u);
+  }
+  EXPECT_EQ(r.dense.phases[0].x.front()[0], 0.3);
+
+  const LgrTranscription earlier(second.problem);
+  const LgrTranscription& now = *ws.transcription;
+  int carried = 0;
+  for (int j = 0; j < now.num_constraints(); ++j) {
+    const std::string name = timeless(now.constraint_name(j));
+    double expected = 0.0;
+    if (name.rfind("phase 'p3'", 0) == 0 && name.find("linkage") == std::string::npos)
+      for (int k = 0; k < earlier.num_constraints(); ++k)
+        if (timeless(earlier.constraint_name(k)) == name) expected = k + 1;
+    EXPECT_EQ(backend.started[j], expected) << now.constraint_name(j);
+    carried += expected > 0;
+  }
+  EXPECT_EQ(carried, 6 * 3);
+}
+
 // Without warm_multipliers nothing is carried; after a preparation the multipliers belong
 // to the replaced transcription and are dropped.
 TEST(SolveWorkspace, StartsColdWithoutWarmMultipliersAndAfterAPreparation) {

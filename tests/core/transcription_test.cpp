@@ -176,6 +176,55 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   EXPECT_TRUE(snapshot(analysed) == snapshot(alone));
 }
 
+// An MPC's cycle without a transcription: rebind takes a problem of the same shape with
+// other values (start, bounds of variables, rows and boundary, mesh fractions, durations,
+// weights, a guess with controls) and is then the NLP a fresh transcription of it makes, with
+// the old structure id. Values it cached at a point are not the new problem's. Back to the
+// first problem it is that one's NLP again (nothing of the second's guess is left). Another
+// shape is refused and leaves it as it was.
+TEST(Transcription, RebindsToAProblemOfTheSameShapeInPlace) {
+  PluginHost host;
+  const ProblemFile first = testing::LoadProblem(kRichProblem, host);
+  std::string text = testing::Replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
+  text = testing::Replaced(text, "duration: 0.8", "duration: 0.65");
+  text = testing::Replaced(text, "state_weights: [1, 0.5]", "state_weights: [2, 0.25]");
+  text = testing::Replaced(text, "segment_fractions: [1, 2, 1.5]", "segment_fractions: [2, 1, 1]");
+  text = testing::Replaced(text, "upper: [3, 3]}", "upper: [2.5, 3]}");
+  text = testing::Replaced(text, "lower: [-4], upper: [4]", "lower: [-3.5], upper: [4.5]");
+  text = testing::Replaced(text, "indices: [2], lower: [-5]", "indices: [2], lower: [-6]");
+  text = testing::Replaced(text, "terminal_cost:\n", "guess: {time: [0, 1], state: [[0, 1], [0.5, 0]], control: [[0.2], [-0.1]]}\n    terminal_cost:\n");
+  const ProblemFile second = testing::LoadProblem(text, host);
+  ASSERT_FALSE(second.problem.phases[2].guess.u.empty());
+
+  LgrTranscription nlp(first.problem);
+  const std::uint64_t id = nlp.structure_id();
+  const NlpSnapshot as_first = snapshot(nlp);
+  std::vector<double> x(nlp.num_variables());
+  nlp.initial_point(x.data());
+  double f_first = 0, f_second = 0, f_fresh = 0;
+  ASSERT_TRUE(nlp.objective(x.data(), &f_first));
+
+  ASSERT_TRUE(nlp.rebind(second.problem));
+  EXPECT_EQ(nlp.structure_id(), id);
+  LgrTranscription fresh(second.problem);
+  ASSERT_TRUE(nlp.objective(x.data(), &f_second) && fresh.objective(x.data(), &f_fresh));
+  EXPECT_EQ(f_second, f_fresh);
+  EXPECT_NE(f_second, f_first) << "the objective at the cached point is the first problem's";
+  const NlpSnapshot as_second = snapshot(nlp);
+  EXPECT_TRUE(as_second == snapshot(fresh));
+  EXPECT_FALSE(as_second == as_first) << "the values did not change";
+  EXPECT_NE(as_second.gl, as_first.gl);
+  EXPECT_NE(as_second.xu, as_first.xu);
+
+  ASSERT_TRUE(nlp.rebind(first.problem));
+  EXPECT_TRUE(snapshot(nlp) == as_first);
+
+  const ProblemFile other = testing::LoadProblem(testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
+  EXPECT_FALSE(nlp.rebind(other.problem));
+  EXPECT_EQ(nlp.num_variables(), static_cast<int>(x.size()));
+  EXPECT_TRUE(snapshot(nlp) == as_first);
+}
+
 TEST(Transcription, StagesAreLabelledByPhaseAndSegmentAndRenamedPhasesKeepTheSparsity) {
   const std::string text = R"(
 phases:

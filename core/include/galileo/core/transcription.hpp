@@ -62,6 +62,14 @@ class GALILEO_API LgrTranscription final : public Nlp {
   LgrTranscription(const Problem& problem, const LgrTranscription* like);
   /// Whether the sparsity came from `like`.
   bool reused_structure() const;
+  /// Takes `problem` in place of this one's problem when it has the same shape (as for
+  /// `like`; phases with tangent_ode normalized excepted) and returns true: the NLP then
+  /// equals a new transcription of `problem` (bounds, initial point, every evaluation) with
+  /// this one's structure_id, and the layout and sparsity are not made again; an MPC's cycle
+  /// costs no transcription. False, and nothing changed, for another shape. Throws Error for
+  /// an invalid problem or a fixed state outside its bounds, as the constructor does; after
+  /// the latter the transcription is not to be used.
+  bool rebind(const Problem& problem);
   /// Shared with `like` when its sparsity was reused, else new.
   std::uint64_t structure_id() const override;
   ~LgrTranscription() override;
