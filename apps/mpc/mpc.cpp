@@ -180,7 +180,7 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   else schedule.set("height", "home");
   Config root = Config::map();
   root.set("schedule", schedule);
-  return load_problem(root, host_, ".");
+  return load_problem(root, host_, ".", &last_problem_);
 }
 
 Config Mpc::swing_targets(const Plan& next) const {
@@ -269,6 +269,7 @@ Mpc::Summary Mpc::update(double t, const std::vector<double>& x_measured, const 
   ProblemFile pf = problem_at(t, next, x_measured, command);
   sum.build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   const SolveResult r = solve_problem(pf.problem, *backend_, options_.solver, 10, &workspace_);
+  last_problem_ = std::move(pf);
   sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
   accept(r, t, std::move(next), &sum);
   return sum;
@@ -306,7 +307,9 @@ bool Mpc::prepare(double t, const Command& command, std::string* why_not) {
   p.start_index = static_cast<std::size_t>(start - fixed.begin());
   if (start->value.size() != x_predicted.size()) return refuse("the start state is not the whole state");
   p.start_value = start->value;
-  if (!prepare_problem(pf.problem, *backend_, options_.solver, &workspace_, &why)) {
+  const bool prepared = prepare_problem(pf.problem, *backend_, options_.solver, &workspace_, &why);
+  last_problem_ = std::move(pf);
+  if (!prepared) {
     backend_split_ = false;  // not asked again
     return refuse(why);
   }

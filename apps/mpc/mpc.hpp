@@ -7,8 +7,9 @@
 // sampled at the new phases' times, and solves within a work bound. A solve that fails, or
 // stops at its bound without a usable iterate, keeps the last good plan and is counted.
 //
-// Each update writes the problem anew; its transcription and the backend's analysis reuse
-// the last cycle's sparsity (SolveWorkspace). The guess is the last plan; the multipliers
+// Each update writes the problem's values anew, with the last one's dynamics and manifold
+// objects (load_problem's reuse); it is bound into an earlier cycle's transcription, and the
+// backend's analysis is kept (SolveWorkspace). The guess is the last plan; the multipliers
 // are the last solve's, carried to the same phases (named by the gait clock), so that a
 // phase switch does not shift them by a phase (SolveWorkspace::warm_multipliers; ocp_sqp's
 // QP warm start matches its stages by label).
@@ -170,8 +171,10 @@ class Mpc {
   bool rigid_body_ = false;  // the feet are states: measured ones in stance are put down
   Plan plan_;
   int failures_ = 0;
-  /// The last cycle's transcription: the next one, mostly of the same shape, reuses its sparsity.
+  /// The last cycles' transcriptions: the next problem of the same shape is bound into one.
   SolveWorkspace workspace_;
+  /// The last problem solved or prepared: the next one shares its dynamics and manifold.
+  ProblemFile last_problem_;
   std::vector<GaitSpan> gaits_;  // in time order; the first starts at 0
   Prepared prepared_;
   bool backend_split_ = true;  // until the backend refuses a preparation

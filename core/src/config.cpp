@@ -343,6 +343,20 @@ std::vector<double> Config::get(const std::string& key, const std::vector<double
   return c ? c->as_vector(expected_size) : fallback;
 }
 
+bool Config::same_content(const Config& other) const {
+  const Node &a = *node_, &b = *other.node_;
+  if (&a == &b) return true;
+  if (a.kind != b.kind || a.text != b.text || a.where.file != b.where.file || a.entries.size() != b.entries.size() ||
+      a.items.size() != b.items.size())
+    return false;
+  for (std::size_t i = 0; i < a.entries.size(); ++i)
+    if (a.entries[i].first != b.entries[i].first || !a.entries[i].second.same_content(b.entries[i].second))
+      return false;
+  for (std::size_t i = 0; i < a.items.size(); ++i)
+    if (!a.items[i].same_content(b.items[i])) return false;
+  return true;
+}
+
 void Config::mark_used() const {
   node_->used = true;
   for (const auto& e : node_->entries) e.second.mark_used();

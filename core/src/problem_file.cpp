@@ -180,7 +180,8 @@ Config default_manifold(const std::string& text, const std::string& dynamics_typ
 
 }  // namespace
 
-ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir) {
+ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
+                         const ProblemFile* reuse) {
   if (!root.is_map()) root.fail("a problem file must be a map of keys, got " + root.kind_name());
   ProblemFile pf;
   pf.path = root.location().file;
@@ -264,19 +265,32 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     const Config& dyn_node = pc.at("dynamics");
     const bool own_manifold = pc.has("manifold");
     made_from.push_back(own_manifold ? nullptr : &dyn_node);
+    const Phase* share = nullptr;
     if (!own_manifold) {
       const auto earlier = made_from.end() - 1;
       const auto same = std::find_if(made_from.begin(), earlier,
                                      [&](const Config* c) { return c != nullptr && c->same_node(dyn_node); });
       if (same != earlier) {
-        const Phase& first = prob.phases[same - made_from.begin()];
-        ph.dynamics_name = first.dynamics_name;
-        ph.dynamics = first.dynamics;
-        ph.manifold = first.manifold;
-        prob.phases.push_back(std::move(ph));
-        continue;
+        share = &prob.phases[same - made_from.begin()];
+        pf.dynamics_specs.push_back(pf.dynamics_specs[same - made_from.begin()]);
+      } else if (reuse != nullptr) {
+        const auto& specs = reuse->dynamics_specs;
+        for (std::size_t q = 0; q < specs.size() && q < reuse->problem.phases.size() && share == nullptr; ++q)
+          if (!specs[q].is_null() && specs[q].same_content(dyn_node)) {
+            share = &reuse->problem.phases[q];
+            pf.dynamics_specs.push_back(specs[q]);
+            dyn_node.mark_used();  // read when its objects were made
+          }
       }
     }
+    if (share != nullptr) {
+      ph.dynamics_name = share->dynamics_name;
+      ph.dynamics = share->dynamics;
+      ph.manifold = share->manifold;
+      prob.phases.push_back(std::move(ph));
+      continue;
+    }
+    pf.dynamics_specs.push_back(own_manifold ? Config() : dyn_node.clone());
     const Spec dyn = read_spec(dyn_node);
     ph.dynamics_name = dyn.type;
     ph.dynamics = host.make_dynamics(dyn.type, dyn.params);

@@ -705,7 +705,7 @@ void LgrTranscription::Impl::phase_values(PhaseData& pd) {
     acc += pd.frac[k];
   }
   pd.T_fixed = ph.duration.value;
-  if (pd.data == nullptr || pd.data_of != ph.dynamics.get()) {
+  if (pd.data_of != ph.dynamics.get()) {
     pd.data = ph.dynamics->create_data();
     pd.data_of = ph.dynamics.get();
   }

@@ -109,5 +109,19 @@ TEST(Config, ClonesAreDeepAndUnread) {
   EXPECT_EQ(e, error_of([&] { c.at("a").at("b")[1].as_bool(); }));
 }
 
+// Content, not identity: a clone or a second parse of the same text is the same; a changed
+// value, a key in another order, another length or another file is not. Nothing is read.
+TEST(Config, SameContentComparesTextsKeysAndFiles) {
+  const std::string text = "a: {b: [1, 2]}\nc: x\n";
+  const Config c = Config::from_yaml_string(text, "f.yaml");
+  EXPECT_TRUE(c.same_content(c.clone()));
+  EXPECT_TRUE(c.same_content(Config::from_yaml_string(text, "f.yaml")));
+  EXPECT_FALSE(c.same_content(Config::from_yaml_string("a: {b: [1, 3]}\nc: x\n", "f.yaml")));
+  EXPECT_FALSE(c.same_content(Config::from_yaml_string("c: x\na: {b: [1, 2]}\n", "f.yaml")));
+  EXPECT_FALSE(c.same_content(Config::from_yaml_string("a: {b: [1, 2, 3]}\nc: x\n", "f.yaml")));
+  EXPECT_FALSE(c.same_content(Config::from_yaml_string(text, "g.yaml")));
+  EXPECT_TRUE(contains(error_of([&] { c.check_all_used(); }), "unknown key 'a'"));
+}
+
 }  // namespace
 }  // namespace galileo

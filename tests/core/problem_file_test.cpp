@@ -52,6 +52,34 @@ TEST(ProblemFile, PhasesOfOneDynamicsNodeShareItsObjects) {
   }
 }
 
+// An MPC's next cycle (load_problem's reuse): a dynamics node of the same content from the
+// same file shares the last load's objects; another value, or the same text in another file
+// (whose relative paths would be its own), gets new ones.
+TEST(ProblemFile, ALaterLoadSharesTheObjectsOfADynamicsNodeOfTheSameContent) {
+  PluginHost host;
+  auto dynamics = [](const std::string& mu, const std::string& file) {
+    return Config::from_yaml_string("{type: van_der_pol, mu: " + mu + "}", file);
+  };
+  const ProblemFile first = load_problem(phases_sharing(dynamics("0.7", "d.yaml"), 2), host, ".");
+  const ProblemFile again = load_problem(phases_sharing(dynamics("0.7", "d.yaml"), 3), host, ".", &first);
+  for (const Phase& ph : again.problem.phases) {
+    EXPECT_EQ(ph.dynamics.get(), first.problem.phases[0].dynamics.get()) << ph.name;
+    EXPECT_EQ(ph.manifold.get(), first.problem.phases[0].manifold.get()) << ph.name;
+  }
+  const ProblemFile other = load_problem(phases_sharing(dynamics("0.8", "d.yaml"), 2), host, ".", &again);
+  EXPECT_NE(other.problem.phases[0].dynamics.get(), first.problem.phases[0].dynamics.get());
+  // Its own mu: the rate of the second state differs at the same point.
+  const std::vector<double> x = {0.5, 1.0}, u = {0.0};
+  std::vector<double> f7(2), f8(2);
+  auto data7 = first.problem.phases[0].dynamics->create_data();
+  auto data8 = other.problem.phases[0].dynamics->create_data();
+  first.problem.phases[0].dynamics->evaluate(0.0, x.data(), u.data(), f7.data(), data7.get());
+  other.problem.phases[0].dynamics->evaluate(0.0, x.data(), u.data(), f8.data(), data8.get());
+  EXPECT_NE(f7[1], f8[1]);
+  const ProblemFile elsewhere = load_problem(phases_sharing(dynamics("0.7", "e.yaml"), 2), host, ".", &first);
+  EXPECT_NE(elsewhere.problem.phases[0].dynamics.get(), first.problem.phases[0].dynamics.get());
+}
+
 TEST(ProblemFile, PhasesWithSpecsOfTheirOwnGetObjectsOfTheirOwn) {
   PluginHost host;
   const ProblemFile pf = testing::LoadProblem(R"(

@@ -60,6 +60,9 @@ class GALILEO_API Config {
   /// Whether both are handles of one node (a tree given one node twice shares it), not
   /// whether their contents are equal.
   bool same_node(const Config& other) const { return node_ == other.node_; }
+  /// Whether both trees have the same kinds, texts, keys (in order) and items, read from the
+  /// same files. Marks nothing as read.
+  bool same_content(const Config& other) const;
 
   // ---- Maps ----
   bool has(const std::string& key) const;

@@ -19,13 +19,22 @@ struct ProblemFile {
   Config backend_params = Config::map();  ///< The backend's construction parameters.
   SolverOptions solver;
   int dense_samples = 10;  ///< Samples per segment in trajectory_dense.csv.
+  /// Per phase, a copy of the dynamics node its dynamics and manifold objects were made from
+  /// (null for a phase with a manifold of its own): what a later load's `reuse` compares.
+  std::vector<Config> dynamics_specs;
 };
 
 /// Builds a problem from a parsed file. Plugins named by the file are created through
 /// `host` (after adding the file's plugin_paths, relative to base_dir). Every key must be
 /// known: an unknown key, a type error or a wrong size throws Error with file, line, column.
-GALILEO_API ProblemFile load_problem(const Config& root, PluginHost& host,
-                                     const std::string& base_dir);
+///
+/// With `reuse` (an earlier load: an MPC's last cycle), a phase without a manifold of its own
+/// whose dynamics node has the content, and comes from the file, of one of reuse's
+/// dynamics_specs shares that phase's dynamics and manifold objects instead of having them
+/// made again (a legged model: its checks and kinematic tables). The two problems then share
+/// the objects' caches: they are not for concurrent solves.
+GALILEO_API ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
+                                     const ProblemFile* reuse = nullptr);
 
 /// Reads and builds a problem file.
 GALILEO_API ProblemFile load_problem_file(const std::string& path, PluginHost& host);
