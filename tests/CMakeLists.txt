@@ -10,10 +10,11 @@ target_compile_definitions(galileo_testing PUBLIC
   GALILEO_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # The tests scripts/test also runs under ASan and UBSan (scripts/sanitize --subset, label
-# `sanitize`): parsers, plugin host, transcription, every backend and the QP solvers, which a
-# sanitizer build of only what they need can finish within CI's time.
-set(GALILEO_SANITIZE_SUBSET core_config_test core_lgr_test core_plugin_host_test
-    core_transcription_test core_gauss_newton_test manifolds_manifold_invariants_test
+# `sanitize`): parsers, plugin host, transcription and the workspace that rebinds it, every
+# backend and the QP solvers, which a sanitizer build of only what they need can finish
+# within CI's time.
+set(GALILEO_SANITIZE_SUBSET core_config_test core_lgr_test core_plugin_host_test core_problem_file_test
+    core_transcription_test core_solve_test core_gauss_newton_test manifolds_manifold_invariants_test
     manifolds_lie_groups_test backends_backend_conformance_test backends_ocp_sqp_riccati_test
     backends_ocp_sqp_ocp_ipm_test backends_ocp_sqp_stage_condenser_test
     backends_ocp_sqp_ocp_sqp_backend_test apps_mpc_dense_qp_test)
