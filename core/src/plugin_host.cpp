@@ -288,12 +288,19 @@ std::shared_ptr<JumpMap> PluginHost::make_jump_map(const std::string& name, cons
                               [&](const PluginEntry& e) { return e.jump_map(params, from, to); });
 }
 
-Config PluginHost::run_schedule(const std::string& name, const Config& params) {
-  const Provider* p = impl_->find(PluginKind::kSchedule, name);
-  if (p == nullptr) impl_->unknown(PluginKind::kSchedule, name, params);
+Config PluginHost::run_schedule(const std::string& name, const Config& params, std::shared_ptr<Schedule>* keep) {
+  std::shared_ptr<Schedule> made;
+  std::shared_ptr<Schedule>& schedule = keep != nullptr ? *keep : made;
   Config out;
   try {
-    out = p->entry.schedule(params);
+    if (!schedule) {
+      const Provider* p = impl_->find(PluginKind::kSchedule, name);
+      if (p == nullptr) impl_->unknown(PluginKind::kSchedule, name, params);
+      std::shared_ptr<Schedule> obj = p->entry.schedule();
+      if (!obj) throw Error(params.location(), "schedule '" + name + "' created nothing");
+      schedule = p->lib ? keep_loaded(std::move(obj), p->lib) : std::move(obj);
+    }
+    out = schedule->write(params);
   } catch (const Error&) {
     throw;
   } catch (const std::exception& e) {

@@ -82,4 +82,20 @@ void PluginRegistrar::add_schedule(const std::string& n, const std::string& v,
   add(make_entry(PluginKind::kSchedule, n, v, d, &PluginEntry::schedule, std::move(f)));
 }
 
+namespace {
+class FunctionSchedule final : public Schedule {
+ public:
+  explicit FunctionSchedule(ScheduleFunction f) : f_(std::move(f)) {}
+  Config write(const Config& params) override { return f_(params); }
+
+ private:
+  ScheduleFunction f_;
+};
+}  // namespace
+
+void PluginRegistrar::add_schedule(const std::string& n, const std::string& v,
+                                   const std::string& d, ScheduleFunction f) {
+  add_schedule(n, v, d, ScheduleFactory([f = std::move(f)] { return std::make_shared<FunctionSchedule>(f); }));
+}
+
 }  // namespace galileo

@@ -244,7 +244,9 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
   if (const Config* sc = root.find("schedule")) {
     if (root.has("phases")) sc->fail("give either 'schedule' or 'phases', not both");
     const Spec s = read_spec(*sc);
-    generated = host.run_schedule(s.type, s.params);
+    if (reuse != nullptr && reuse->schedule_type == s.type) pf.schedule = reuse->schedule;
+    generated = host.run_schedule(s.type, s.params, &pf.schedule);
+    pf.schedule_type = s.type;
   }
   const Config& source = generated.is_map() ? generated : root;
   const Config& phases = source.at("phases");

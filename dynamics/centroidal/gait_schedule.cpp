@@ -68,18 +68,12 @@ std::vector<double> pose(const Eigen::Vector3d& p, double yaw) {
   return {p.x(), p.y(), p.z(), std::cos(yaw / 2), 0.0, 0.0, std::sin(yaw / 2)};
 }
 
-}  // namespace
-
-Config make_gait_schedule(const Config& params) {
+// The problem's text from the parameters, for the model of params.dynamics.
+Config write_gait(const Config& params, const CentroidalModel& model) {
   const Config& dyn_spec = params.at("dynamics");
-  if (!dyn_spec.is_map()) dyn_spec.fail("dynamics: a legged dynamics spec {type: centroidal, ...}");
-  const std::string dyn_type = dyn_spec.at("type").as_string();
-  if (dyn_type != "centroidal" && dyn_type != "single_rigid_body")
-    dyn_spec.at("type").fail("the gait schedule needs type: centroidal or single_rigid_body");
   // The rigid body has foot positions where the centroidal model has joints, and foot
   // velocities where it has joint rates (its own layout: single_rigid_body.cpp).
-  const bool srb = dyn_type == "single_rigid_body";
-  const CentroidalModel model = CentroidalModel::from_config(dyn_spec);
+  const bool srb = dyn_spec.at("type").as_string() == "single_rigid_body";
   const RobotModel& robot = model.robot();
   const int nc = model.num_contacts(), nj = robot.num_joints();
   const int n_tail = srb ? 3 * nc : nj;  // joints, or foot positions
@@ -539,5 +533,36 @@ Config make_gait_schedule(const Config& params) {
   if (boundary.size() > 0) out.set("boundary", boundary);
   return out;
 }
+
+// Building the robot model was a third of each MPC cycle's schedule (checks, tables, the
+// model file's stat): it is kept while the dynamics spec's content is the same.
+class GaitSchedule final : public Schedule {
+ public:
+  Config write(const Config& params) override {
+    const Config& dyn_spec = params.at("dynamics");
+    if (!dyn_spec.is_map()) dyn_spec.fail("dynamics: a legged dynamics spec {type: centroidal, ...}");
+    if (model_ != nullptr && spec_.same_content(dyn_spec)) {
+      dyn_spec.mark_used();  // a spec that passed the check below
+      return write_gait(params, *model_);
+    }
+    model_.reset();
+    const std::string dyn_type = dyn_spec.at("type").as_string();
+    if (dyn_type != "centroidal" && dyn_type != "single_rigid_body")
+      dyn_spec.at("type").fail("the gait schedule needs type: centroidal or single_rigid_body");
+    auto model = std::make_unique<const CentroidalModel>(CentroidalModel::from_config(dyn_spec));
+    dyn_spec.check_all_used();  // nothing else reads it: a spec kept is a spec checked
+    spec_ = dyn_spec.clone();
+    model_ = std::move(model);
+    return write_gait(params, *model_);
+  }
+
+ private:
+  Config spec_;
+  std::unique_ptr<const CentroidalModel> model_;
+};
+
+}  // namespace
+
+std::shared_ptr<Schedule> make_gait_schedule() { return std::make_shared<GaitSchedule>(); }
 
 }  // namespace galileo::legged

@@ -129,7 +129,7 @@ class LeggedTouchdown final : public BoundaryConstraintT<LeggedTouchdown> {
 
 }  // namespace
 
-Config make_gait_schedule(const Config& params);
+std::shared_ptr<Schedule> make_gait_schedule();
 
 void register_legged_terms(PluginRegistrar& registrar) {
   registrar.add_path_constraint(

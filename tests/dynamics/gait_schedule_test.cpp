@@ -6,6 +6,9 @@
 
 #include <cmath>
 
+#include "galileo/core/error.hpp"
+#include "galileo/core/plugin_host.hpp"
+#include "galileo/core/problem_file.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -177,6 +180,55 @@ TEST(GaitSchedule, ASwingLandsInTheRegionItIsAimedAt) {
 }
 
 // Largest f_t - mu f_z over the feet and collocation points of a solved stand.
+// An MPC's cycles ask one schedule object (load_problem's reuse). It keeps its robot model
+// while the dynamics spec is the same, and writes what a new schedule writes: for other
+// values, for other feet (a model of its own) and back. A spec with an unknown key is
+// refused each time, not only when its model is first built.
+TEST(GaitSchedule, AKeptScheduleWritesWhatANewOneWrites) {
+  PluginHost host;
+  const std::string reordered = testing::Replaced(go1_schedule("  gait: trot\n  cycles: 1\n"),
+                                                  "{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023}",
+                                                  "{site: FL_foot, radius: 0.023}, {site: FR_foot, radius: 0.023}");
+  const std::vector<std::string> texts = {go1_schedule("  gait: trot\n  cycles: 1\n"),
+                                          go1_schedule("  gait: trot\n  cycles: 2\n  settle: 0.2\n"), reordered,
+                                          go1_schedule("  gait: trot\n  cycles: 1\n")};
+  auto params = [](const std::string& text) {
+    Config c = Config::from_yaml_string(text, "test.yaml").at("schedule");
+    c.at("type");
+    return c;
+  };
+  std::shared_ptr<Schedule> kept;
+  std::vector<Config> written;
+  for (const std::string& text : texts) {
+    const Schedule* before = kept.get();
+    const Config out = host.run_schedule("gait", params(text), &kept);
+    ASSERT_NE(kept, nullptr);
+    if (before != nullptr) EXPECT_EQ(kept.get(), before) << "a new object was made";
+    EXPECT_TRUE(out.same_content(host.run_schedule("gait", params(text)))) << text;
+    written.push_back(out);
+  }
+  EXPECT_FALSE(written[0].same_content(written[1]));
+  EXPECT_FALSE(written[0].same_content(written[2])) << "the feet's order made no difference";
+  EXPECT_TRUE(written[0].same_content(written[3]));
+
+  const std::string typo = testing::Replaced(texts[0], "    type: centroidal\n", "    type: centroidal\n    modle: x\n");
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      host.run_schedule("gait", params(typo), &kept);
+      ADD_FAILURE() << "the unknown key went unreported, attempt " << attempt;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("unknown key 'modle'"), std::string::npos) << e.what();
+    }
+  }
+
+  // Through the loader: the next load asks the last one's object.
+  const ProblemFile first = load_problem(Config::from_yaml_string(texts[0], "test.yaml"), host, ".");
+  const ProblemFile next = load_problem(Config::from_yaml_string(texts[1], "test.yaml"), host, ".", &first);
+  ASSERT_NE(first.schedule, nullptr);
+  EXPECT_EQ(next.schedule.get(), first.schedule.get());
+  EXPECT_EQ(next.problem.phases[0].dynamics.get(), first.problem.phases[0].dynamics.get());
+}
+
 double worst_cone(const SolveResult& r, double mu) {
   double worst = -1e9;
   for (const PhaseTrajectory& tr : r.trajectory.phases)

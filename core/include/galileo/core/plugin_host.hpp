@@ -69,8 +69,10 @@ class GALILEO_API PluginHost {
       const std::string& name, const Config& params, const std::vector<TermContext>& points);
   std::shared_ptr<JumpMap> make_jump_map(const std::string& name, const Config& params,
                                          const TermContext& from, const TermContext& to);
-  /// Runs a schedule plugin; its result is a map with `phases` and maybe `boundary`.
-  Config run_schedule(const std::string& name, const Config& params);
+  /// Runs a schedule plugin; its result is a map with `phases` and maybe `boundary`. With
+  /// `keep`, the schedule object *keep is asked when set (one of this name), else a new one
+  /// is made and left there.
+  Config run_schedule(const std::string& name, const Config& params, std::shared_ptr<Schedule>* keep = nullptr);
 
  private:
   struct Impl;

@@ -53,9 +53,19 @@ using BoundaryConstraintFactory = std::function<std::shared_ptr<BoundaryConstrai
 using JumpMapFactory = std::function<std::shared_ptr<JumpMap>(
     const Config& params, const TermContext& from, const TermContext& to)>;
 /// A schedule writes problem-file text for the user: from its parameters (the file's
-/// `schedule` map) it returns a map with `phases` (and optionally `boundary`) that the
-/// loader then reads as if the file had them, e.g. a gait's contact phases.
-using ScheduleFactory = std::function<Config(const Config& params)>;
+/// `schedule` map) write() returns a map with `phases` (and optionally `boundary`) that the
+/// loader then reads as if the file had them, e.g. a gait's contact phases. One object may
+/// be asked again and again (an MPC's cycles, through load_problem's reuse), so it may keep
+/// what it derived from parameters that have not changed (a robot model) between calls;
+/// it is not asked concurrently.
+class GALILEO_API Schedule {
+ public:
+  virtual ~Schedule() = default;
+  virtual Config write(const Config& params) = 0;
+};
+using ScheduleFactory = std::function<std::shared_ptr<Schedule>()>;
+/// A schedule that keeps nothing between calls, as a function.
+using ScheduleFunction = std::function<Config(const Config& params)>;
 
 /// One thing a plugin library provides. Exactly the factory matching `kind` is set.
 struct PluginEntry {
@@ -98,6 +108,8 @@ class GALILEO_API PluginRegistrar {
                     const std::string& description, JumpMapFactory f);
   void add_schedule(const std::string& name, const std::string& version,
                     const std::string& description, ScheduleFactory f);
+  void add_schedule(const std::string& name, const std::string& version,
+                    const std::string& description, ScheduleFunction f);
 
   /// A dynamics model written for DynamicsT: Model must be constructible from const Config&.
   template <class Model>

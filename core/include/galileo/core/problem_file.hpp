@@ -22,13 +22,18 @@ struct ProblemFile {
   /// Per phase, a copy of the dynamics node its dynamics and manifold objects were made from
   /// (null for a phase with a manifold of its own): what a later load's `reuse` compares.
   std::vector<Config> dynamics_specs;
+  /// The schedule object that wrote the phases (if a schedule did), and its type: a later
+  /// load's `reuse` asks it again.
+  std::shared_ptr<Schedule> schedule;
+  std::string schedule_type;
 };
 
 /// Builds a problem from a parsed file. Plugins named by the file are created through
 /// `host` (after adding the file's plugin_paths, relative to base_dir). Every key must be
 /// known: an unknown key, a type error or a wrong size throws Error with file, line, column.
 ///
-/// With `reuse` (an earlier load: an MPC's last cycle), a phase without a manifold of its own
+/// With `reuse` (an earlier load: an MPC's last cycle), a schedule of the same type is asked
+/// through reuse's object (Schedule), and a phase without a manifold of its own
 /// whose dynamics node has the content, and comes from the file, of one of reuse's
 /// dynamics_specs shares that phase's dynamics and manifold objects instead of having them
 /// made again (a legged model: its checks and kinematic tables). The two problems then share
