@@ -62,6 +62,24 @@ std::string timeless(const std::string& name) {
   return std::regex_replace(name, std::regex(R"( \(t = [^)]*\)| at [^']*)"), "");
 }
 
+// Checks that each row of `now` started from the multiplier of the row of the same name
+// in `earlier` (RecordingBackend numbers row k's k + 1) when it is a row of `phase` other
+// than its linkage, else from zero; returns how many were carried.
+int expect_rows_carried(const LgrTranscription& now, const LgrTranscription& earlier, const std::string& phase,
+                        const RecordingBackend& backend) {
+  int carried = 0;
+  for (int j = 0; j < now.num_constraints(); ++j) {
+    const std::string name = timeless(now.constraint_name(j));
+    double expected = 0.0;
+    if (name.rfind("phase '" + phase + "'", 0) == 0 && name.find("linkage") == std::string::npos)
+      for (int k = 0; k < earlier.num_constraints(); ++k)
+        if (timeless(earlier.constraint_name(k)) == name) expected = k + 1;
+    EXPECT_EQ(backend.started[j], expected) << now.constraint_name(j);
+    carried += expected > 0;
+  }
+  return carried;
+}
+
 // At a phase switch row j of the next NLP is not row j of the last: each row starts from the
 // last multiplier of the row of the same phase, segment, point and term, and the appended
 // phase's rows from zero.
@@ -78,17 +96,8 @@ TEST(SolveWorkspace, CarriesMultipliersToTheRowsOfTheSamePhasesAfterAShift) {
   solve_problem(next.problem, backend, next.solver, 2, &ws);
   ASSERT_TRUE(backend.had_start);
   const LgrTranscription& now = *ws.transcription;
-  int carried = 0;
-  for (int j = 0; j < now.num_constraints(); ++j) {
-    const std::string name = timeless(now.constraint_name(j));
-    double expected = 0.0;
-    if (name.rfind("phase 'p2'", 0) == 0 && name.find("linkage") == std::string::npos)
-      for (int k = 0; k < earlier.num_constraints(); ++k)
-        if (timeless(earlier.constraint_name(k)) == name) expected = k + 1;
-    EXPECT_EQ(backend.started[j], expected) << now.constraint_name(j);
-    carried += expected > 0;
-  }
-  EXPECT_EQ(carried, 6 * 3);  // p2's 6 collocation points: 2 defects, 1 path constraint each
+  // p2's 6 collocation points: 2 defects, 1 path constraint each.
+  EXPECT_EQ(expect_rows_carried(now, earlier, "p2", backend), 6 * 3);
   for (int i = 0; i < now.num_variables(); ++i) {
     const std::string name = now.variable_name(i);
     double expected = 0.0;
@@ -132,18 +141,7 @@ TEST(SolveWorkspace, BindsTheThirdProblemOfAShapeIntoTheFirstOnesTranscription) 
   EXPECT_EQ(r.dense.phases[0].x.front()[0], 0.3);
 
   const LgrTranscription earlier(second.problem);
-  const LgrTranscription& now = *ws.transcription;
-  int carried = 0;
-  for (int j = 0; j < now.num_constraints(); ++j) {
-    const std::string name = timeless(now.constraint_name(j));
-    double expected = 0.0;
-    if (name.rfind("phase 'p3'", 0) == 0 && name.find("linkage") == std::string::npos)
-      for (int k = 0; k < earlier.num_constraints(); ++k)
-        if (timeless(earlier.constraint_name(k)) == name) expected = k + 1;
-    EXPECT_EQ(backend.started[j], expected) << now.constraint_name(j);
-    carried += expected > 0;
-  }
-  EXPECT_EQ(carried, 6 * 3);
+  EXPECT_EQ(expect_rows_carried(*ws.transcription, earlier, "p3", backend), 6 * 3);
 }
 
 // Without warm_multipliers nothing is carried; after a preparation the multipliers belong

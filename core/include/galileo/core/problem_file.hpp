@@ -33,11 +33,12 @@ struct ProblemFile {
 /// known: an unknown key, a type error or a wrong size throws Error with file, line, column.
 ///
 /// With `reuse` (an earlier load: an MPC's last cycle), a schedule of the same type is asked
-/// through reuse's object (Schedule), and a phase without a manifold of its own
-/// whose dynamics node has the content, and comes from the file, of one of reuse's
-/// dynamics_specs shares that phase's dynamics and manifold objects instead of having them
-/// made again (a legged model: its checks and kinematic tables). The two problems then share
-/// the objects' caches: they are not for concurrent solves.
+/// through reuse's object (Schedule), and a phase without a manifold of its own whose
+/// dynamics node equals one of reuse's dynamics_specs (Config::same_content: the same text
+/// from the same file) shares that phase's dynamics and manifold objects instead of having
+/// them made again (a legged model: its checks and kinematic tables). A model file changed
+/// on disk in between is therefore not read again. The two problems share the objects'
+/// caches: they are not for concurrent solves.
 GALILEO_API ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
                                      const ProblemFile* reuse = nullptr);
 
