@@ -16,6 +16,22 @@ struct Transcribed {
   Nlp& nlp() { return gn ? static_cast<Nlp&>(*gn) : *lgr; }
 };
 
+// Gauss-Newton drops every cost that is not a sum of squares. A cost is one by its own
+// word (num_residuals() > 0: L = 1/2 |r|^2), which costs nothing to ask each MPC cycle; a
+// comparison of values at the guess missed a cost that vanishes there.
+void refuse_costs_without_residuals(const Problem& problem) {
+  auto refuse = [](const std::string& term, const Phase& ph) {
+    throw Error("hessian: gauss-newton needs every cost to be a sum of squares (the built-in quadratic "
+                "costs); " + term + " in phase '" + ph.name + "' is not");
+  };
+  for (const Phase& ph : problem.phases) {
+    for (const auto& c : ph.running_costs)
+      if (c.term->num_residuals() <= 0) refuse(c.name, ph);
+    for (const auto& c : ph.terminal_costs)
+      if (c.term->num_residuals() <= 0) refuse(c.name, ph);
+  }
+}
+
 Transcribed transcribe(const Problem& problem, const SolverOptions& options, SolveWorkspace& ws) {
   Transcribed t;
   const bool gauss_newton = options.hessian == HessianStrategy::kGaussNewton;
@@ -37,17 +53,9 @@ Transcribed transcribe(const Problem& problem, const SolverOptions& options, Sol
     ws.spare_gauss_newton.reset();
     ws.spare_transcription.reset();
   }
+  if (gauss_newton) refuse_costs_without_residuals(problem);
   if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get());
-  if (gauss_newton) {
-    if (!t.gn) t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
-    std::vector<double> x0(t.lgr->num_variables());
-    t.lgr->initial_point(x0.data());
-    double mismatch = 0;
-    if (t.gn->objective_mismatch(x0.data(), &mismatch) && mismatch > 1e-9)
-      throw Error("hessian: gauss-newton needs every cost to be a sum of squares (the built-in "
-                  "quadratic costs); this problem's objective differs from 1/2 |r|^2 by a "
-                  "relative " + std::to_string(mismatch) + " at the initial guess");
-  }
+  if (gauss_newton && !t.gn) t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
   return t;
 }
 

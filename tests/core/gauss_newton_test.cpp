@@ -113,6 +113,20 @@ TEST(GaussNewton, IsRefusedForCostsThatAreNotSumsOfSquares) {
     FAIL() << "a minimum-time problem was solved with a Gauss-Newton Hessian";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sum of squares"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("duration at "), std::string::npos) << "the term is not named: " << e.what();
+  }
+  // A linear cost that vanishes at the guess (x = 0 throughout) is still no sum of squares.
+  ProblemFile linear = testing::LoadProblem(
+      "solver: {hessian: gauss-newton}\n"
+      "phases: [{name: p, dynamics: integrator, segments: 1, degree: 2, duration: 1, initial_state: [0],"
+      " running_cost: [{type: quadratic, control_weights: [1]}, {type: linear, state_coefficients: [1]}]}]\n",
+      host);
+  try {
+    solve_problem(linear.problem, *ipopt, linear.solver, 1);
+    FAIL() << "a linear cost was solved with a Gauss-Newton Hessian";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("linear at "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("phase 'p'"), std::string::npos) << e.what();
   }
 }
 
