@@ -37,21 +37,14 @@ Transcribed transcribe(const Problem& problem, const SolverOptions& options, Sol
   const bool gauss_newton = options.hessian == HessianStrategy::kGaussNewton;
   // The transcription before the last one, of the same shape in an MPC, takes the new
   // problem in place; the last one is still needed to carry its multipliers over.
-  if (ws.spare_transcription) {
-    bool bound = false;
-    try {
-      bound = ws.spare_transcription->rebind(problem);
-    } catch (...) {
-      ws.spare_gauss_newton.reset();
-      ws.spare_transcription.reset();  // half bound
-      throw;
+  // Taken out of the workspace first: one that is not bound (or half bound, if rebind
+  // throws) goes at the end of this scope, its wrapper before it.
+  if (std::unique_ptr<LgrTranscription> spare = std::move(ws.spare_transcription)) {
+    std::unique_ptr<GaussNewtonNlp> spare_gn = std::move(ws.spare_gauss_newton);
+    if (spare->rebind(problem)) {
+      t.lgr = std::move(spare);
+      if (gauss_newton) t.gn = std::move(spare_gn);
     }
-    if (bound) {
-      t.lgr = std::move(ws.spare_transcription);
-      if (gauss_newton) t.gn = std::move(ws.spare_gauss_newton);
-    }
-    ws.spare_gauss_newton.reset();
-    ws.spare_transcription.reset();
   }
   if (gauss_newton) refuse_costs_without_residuals(problem);
   if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get());
