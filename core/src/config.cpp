@@ -56,6 +56,19 @@ bool parse_number(const std::string& s, double* out) {
   return true;
 }
 
+// Equal shortest texts: equal values of one sign, or both NaN.
+bool same_number(double a, double b) {
+  if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+  return a == b && std::signbit(a) == std::signbit(b);
+}
+
+// A packed sequence whose every value passes `ok`: readers return the values as they are
+// (any other goes through its items, for the item's own message).
+template <class Ok>
+bool packed_and(const Config::Node& n, Ok ok) {
+  return n.packed && std::all_of(n.values.begin(), n.values.end(), ok);
+}
+
 }  // namespace
 
 Config::Config() : node_(std::make_shared<Node>()) {}
@@ -84,13 +97,54 @@ Config Config::map(SourceLocation where) {
 }
 
 Config Config::number(double value) {
-  if (std::isinf(value)) return scalar(value > 0 ? ".inf" : "-.inf");
-  if (std::isnan(value)) return scalar(".nan");
-  // The shortest text that reads back as the same double (snprintf's %.17g was a tenth of
-  // writing an MPC cycle's problem).
-  char buf[40];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, value);
-  return scalar(std::string(buf, r.ptr));
+  auto n = std::make_shared<Node>();
+  n->kind = Kind::kScalar;
+  n->numeric = true;
+  n->value = value;
+  return Config(n);
+}
+
+Config Config::numbers(const std::vector<double>& values) {
+  auto n = std::make_shared<Node>();
+  n->kind = Kind::kSequence;
+  n->packed = true;
+  n->values = values;
+  return Config(n);
+}
+
+const std::string& Config::Node::scalar_text() {
+  if (numeric && text.empty()) {
+    if (std::isinf(value)) {
+      text = value > 0 ? ".inf" : "-.inf";
+    } else if (std::isnan(value)) {
+      text = ".nan";
+    } else {
+      // The shortest text that reads back as the same double.
+      char buf[40];
+      const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, value);
+      text.assign(buf, r.ptr);
+    }
+  }
+  return text;
+}
+
+std::vector<Config>& Config::Node::sequence_items(const std::shared_ptr<Node>& self) {
+  if (self->packed) {
+    self->packed = false;
+    self->items.reserve(self->values.size());
+    for (double v : self->values) {
+      Config c = number(v);
+      c.node_->parent = self;
+      c.node_->index = static_cast<long>(self->items.size());
+      self->items.push_back(std::move(c));
+    }
+    self->values.clear();
+  }
+  return self->items;
+}
+
+bool Config::Node::same_scalar(Node& a, Node& b) {
+  return a.numeric && b.numeric ? same_number(a.value, b.value) : a.scalar_text() == b.scalar_text();
 }
 
 Config::Kind Config::kind() const { return node_->kind; }
@@ -118,7 +172,7 @@ std::string Config::kind_name() const {
     case Kind::kNull:
       return "null";
     case Kind::kScalar:
-      return "'" + node_->text + "'";
+      return "'" + node_->scalar_text() + "'";
     case Kind::kSequence:
       return "a sequence";
     case Kind::kMap:
@@ -150,22 +204,25 @@ Config& Config::set(const std::string& key, const char* value) {
   return set(key, scalar(value));
 }
 Config& Config::set(const std::string& key, const std::vector<double>& values) {
-  Config seq = sequence();
-  for (double v : values) seq.push_back(number(v));
-  return set(key, seq);
+  return set(key, numbers(values));
 }
 
 void Config::push_back(Config value) {
   if (node_->kind == Kind::kNull) node_->kind = Kind::kSequence;
   if (node_->kind != Kind::kSequence) fail("cannot append to " + kind_name());
-  adopt(value, std::string(), static_cast<long>(node_->items.size()));
-  node_->items.push_back(std::move(value));
+  std::vector<Config>& items = Node::sequence_items(node_);
+  adopt(value, std::string(), static_cast<long>(items.size()));
+  items.push_back(std::move(value));
 }
 
 Config Config::clone() const {
   auto n = std::make_shared<Node>();
   n->kind = node_->kind;
   n->text = node_->text;
+  n->numeric = node_->numeric;
+  n->value = node_->value;
+  n->packed = node_->packed;
+  n->values = node_->values;
   node_->refresh_path();
   n->where = node_->where;
   n->key_where = node_->key_where;
@@ -222,35 +279,35 @@ std::vector<std::string> Config::keys() const {
 }
 
 std::size_t Config::size() const {
-  if (node_->kind == Kind::kSequence) return node_->items.size();
+  if (node_->kind == Kind::kSequence) return node_->packed ? node_->values.size() : node_->items.size();
   if (node_->kind == Kind::kMap) return node_->entries.size();
   return 0;
 }
 
 const Config& Config::operator[](std::size_t index) const {
   if (node_->kind != Kind::kSequence) fail("expected a sequence, got " + kind_name());
-  if (index >= node_->items.size())
-    fail("index " + std::to_string(index) + " out of range (size " +
-         std::to_string(node_->items.size()) + ")");
-  return node_->items[index];
+  const std::vector<Config>& items = Node::sequence_items(node_);
+  if (index >= items.size())
+    fail("index " + std::to_string(index) + " out of range (size " + std::to_string(items.size()) + ")");
+  return items[index];
 }
 
 const std::string& Config::as_string() const {
   if (node_->kind != Kind::kScalar) fail("expected a string, got " + kind_name());
-  return node_->text;
+  return node_->scalar_text();
 }
 
 double Config::as_double() const {
   if (node_->kind != Kind::kScalar) fail("expected a number, got " + kind_name());
-  double v = 0;
-  if (!parse_number(node_->text, &v)) fail("expected a number, got '" + node_->text + "'");
-  if (!std::isfinite(v)) fail("expected a finite number, got '" + node_->text + "'");
+  double v = node_->value;
+  if (!node_->numeric && !parse_number(node_->text, &v)) fail("expected a number, got '" + node_->text + "'");
+  if (!std::isfinite(v)) fail("expected a finite number, got '" + node_->scalar_text() + "'");
   return v;
 }
 
 int Config::as_int() const {
   if (node_->kind != Kind::kScalar) fail("expected an integer, got " + kind_name());
-  const std::string& s = node_->text;
+  const std::string& s = node_->scalar_text();
   errno = 0;
   char* end = nullptr;
   const long v = std::strtol(s.c_str(), &end, 10);
@@ -262,7 +319,7 @@ int Config::as_int() const {
 
 bool Config::as_bool() const {
   if (node_->kind == Kind::kScalar) {
-    const std::string& s = node_->text;
+    const std::string& s = node_->scalar_text();
     if (s == "true" || s == "True" || s == "TRUE") return true;
     if (s == "false" || s == "False" || s == "FALSE") return false;
   }
@@ -272,48 +329,48 @@ bool Config::as_bool() const {
 double Config::as_bound(double null_value) const {
   if (node_->kind == Kind::kNull) return null_value;
   if (node_->kind != Kind::kScalar) fail("expected a number or null, got " + kind_name());
-  double v = 0;
-  if (!parse_number(node_->text, &v) || std::isnan(v))
-    fail("expected a number or null, got '" + node_->text + "'");
+  double v = node_->value;
+  if ((!node_->numeric && !parse_number(node_->text, &v)) || std::isnan(v))
+    fail("expected a number or null, got '" + node_->scalar_text() + "'");
   return v;
 }
 
 std::vector<double> Config::as_vector(int expected_size) const {
   if (node_->kind != Kind::kSequence) fail("expected a sequence of numbers, got " + kind_name());
-  if (expected_size >= 0 && static_cast<int>(node_->items.size()) != expected_size)
-    fail("expected " + std::to_string(expected_size) + " numbers, got " +
-         std::to_string(node_->items.size()));
+  if (expected_size >= 0 && static_cast<int>(size()) != expected_size)
+    fail("expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(size()));
+  if (packed_and(*node_, [](double v) { return std::isfinite(v); })) return node_->values;
   std::vector<double> out;
-  for (const auto& item : node_->items) out.push_back(item.as_double());
+  for (const auto& item : Node::sequence_items(node_)) out.push_back(item.as_double());
   return out;
 }
 
 std::vector<double> Config::as_bounds(int expected_size, double null_value) const {
   if (node_->kind != Kind::kSequence)
     return std::vector<double>(static_cast<std::size_t>(expected_size), as_bound(null_value));
-  if (static_cast<int>(node_->items.size()) != expected_size)
-    fail("expected " + std::to_string(expected_size) + " bounds, got " +
-         std::to_string(node_->items.size()));
+  if (static_cast<int>(size()) != expected_size)
+    fail("expected " + std::to_string(expected_size) + " bounds, got " + std::to_string(size()));
+  if (packed_and(*node_, [](double v) { return !std::isnan(v); })) return node_->values;
   std::vector<double> out;
-  for (const auto& item : node_->items) out.push_back(item.as_bound(null_value));
+  for (const auto& item : Node::sequence_items(node_)) out.push_back(item.as_bound(null_value));
   return out;
 }
 
 std::vector<std::string> Config::as_strings() const {
-  if (node_->kind == Kind::kScalar) return {node_->text};
+  if (node_->kind == Kind::kScalar) return {node_->scalar_text()};
   if (node_->kind != Kind::kSequence) fail("expected a list of names, got " + kind_name());
   std::vector<std::string> out;
-  for (const auto& item : node_->items) out.push_back(item.as_string());
+  for (const auto& item : Node::sequence_items(node_)) out.push_back(item.as_string());
   return out;
 }
 
 std::vector<double> Config::as_optional_vector(int expected_size) const {
   if (node_->kind != Kind::kSequence) fail("expected a sequence, got " + kind_name());
-  if (static_cast<int>(node_->items.size()) != expected_size)
-    fail("expected " + std::to_string(expected_size) + " entries, got " +
-         std::to_string(node_->items.size()));
+  if (static_cast<int>(size()) != expected_size)
+    fail("expected " + std::to_string(expected_size) + " entries, got " + std::to_string(size()));
+  if (packed_and(*node_, [](double v) { return std::isfinite(v); })) return node_->values;
   std::vector<double> out;
-  for (const auto& item : node_->items)
+  for (const auto& item : Node::sequence_items(node_))
     out.push_back(item.is_null() ? std::numeric_limits<double>::quiet_NaN() : item.as_double());
   return out;
 }
@@ -344,16 +401,20 @@ std::vector<double> Config::get(const std::string& key, const std::vector<double
 }
 
 bool Config::same_content(const Config& other) const {
-  const Node &a = *node_, &b = *other.node_;
+  Node &a = *node_, &b = *other.node_;
   if (&a == &b) return true;
-  if (a.kind != b.kind || a.text != b.text || a.where.file != b.where.file || a.entries.size() != b.entries.size() ||
-      a.items.size() != b.items.size())
+  if (a.kind != b.kind || a.where.file != b.where.file || a.entries.size() != b.entries.size() ||
+      size() != other.size())
     return false;
+  if (a.kind == Kind::kScalar) return Node::same_scalar(a, b);
+  if (a.packed && b.packed)
+    return std::equal(a.values.begin(), a.values.end(), b.values.begin(), same_number);
   for (std::size_t i = 0; i < a.entries.size(); ++i)
     if (a.entries[i].first != b.entries[i].first || !a.entries[i].second.same_content(b.entries[i].second))
       return false;
-  for (std::size_t i = 0; i < a.items.size(); ++i)
-    if (!a.items[i].same_content(b.items[i])) return false;
+  const std::vector<Config>&ai = Node::sequence_items(node_), &bi = Node::sequence_items(other.node_);
+  for (std::size_t i = 0; i < ai.size(); ++i)
+    if (!ai[i].same_content(bi[i])) return false;
   return true;
 }
 

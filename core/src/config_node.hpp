@@ -10,6 +10,14 @@ struct Config::Node {
   std::string text;
   std::vector<std::pair<std::string, Config>> entries;
   std::vector<Config> items;
+  // Numbers a program writes (an MPC writes its problem every cycle) are kept as doubles:
+  // a scalar of Config::number has its text written only when asked, and a sequence of
+  // Config::numbers keeps its values packed until an item is asked for. Readers of numbers
+  // (as_double, as_vector, ...) take the doubles as they are, without text.
+  bool numeric = false;
+  double value = 0.0;
+  bool packed = false;
+  std::vector<double> values;
   SourceLocation where;
   SourceLocation key_where;  // position of the key when this node is a map entry
   mutable bool used = false;
@@ -22,6 +30,13 @@ struct Config::Node {
   long index = -1;
   /// where.path from the parents' (a node without a living parent keeps its own).
   void refresh_path();
+  /// The scalar's text (a number's written on first use).
+  const std::string& scalar_text();
+  /// The sequence's items (packed values unpacked into number nodes, hung under self, on
+  /// first use).
+  static std::vector<Config>& sequence_items(const std::shared_ptr<Node>& self);
+  /// Whether both scalars have the same text (numbers: the same shortest text).
+  static bool same_scalar(Node& a, Node& b);
 };
 
 }  // namespace galileo

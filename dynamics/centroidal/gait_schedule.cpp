@@ -31,7 +31,9 @@ namespace {
 
 constexpr double kNull = std::numeric_limits<double>::quiet_NaN();
 
+// NaN entries (free) as nulls.
 Config numbers(const std::vector<double>& v) {
+  if (std::none_of(v.begin(), v.end(), [](double x) { return std::isnan(x); })) return Config::numbers(v);
   Config seq = Config::sequence();
   for (double x : v) seq.push_back(std::isnan(x) ? Config() : Config::number(x));
   return seq;

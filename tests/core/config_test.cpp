@@ -123,5 +123,45 @@ TEST(Config, SameContentComparesTextsKeysAndFiles) {
   EXPECT_TRUE(contains(error_of([&] { c.check_all_used(); }), "unknown key 'a'"));
 }
 
+// Numbers a program writes are kept as doubles (Config::number, Config::numbers): each reads
+// back, and answers every question, as the YAML text of its shortest form does.
+TEST(Config, WrittenNumbersReadAsTheTextOfTheirShortestForm) {
+  Config w = Config::map();
+  w.set("x", 0.1);
+  w.set("v", std::vector<double>{1.5, -0.0, 1e-300, 3});
+  w.set("b", std::vector<double>{-INFINITY, 2});
+  w.set("n", std::vector<double>{1, NAN});
+  const Config y = Config::from_yaml_string("x: 0.1\nv: [1.5, -0, 1e-300, 3]\nb: [-.inf, 2]\nn: [1, .nan]\n");
+  EXPECT_EQ(w.at("x").as_string(), "0.1");
+  EXPECT_EQ(w.at("x").as_double(), y.at("x").as_double());
+  EXPECT_EQ(w.at("v").size(), 4u);
+  const std::vector<double> wv = w.at("v").as_vector(4), yv = y.at("v").as_vector(4);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(wv[i], yv[i]);
+    EXPECT_EQ(std::signbit(wv[i]), std::signbit(yv[i]));
+    EXPECT_EQ(w.at("v")[i].as_string(), y.at("v")[i].as_string());
+  }
+  EXPECT_EQ(w.at("v")[3].as_int(), 3);
+  EXPECT_EQ(w.at("b").as_bounds(2, 0.0), y.at("b").as_bounds(2, 0.0));
+  // Refusals name the item, as for parsed text.
+  const std::string e = error_of([&] { w.at("b").as_vector(); });
+  EXPECT_TRUE(contains(e, "b[0]: expected a finite number, got '-.inf'")) << e;
+  EXPECT_TRUE(contains(error_of([&] { w.at("n").as_bounds(2, 0.0); }), "n[1]: expected a number or null, got '.nan'"));
+  EXPECT_TRUE(contains(error_of([&] { w.at("v").as_vector(3); }), "expected 3 numbers, got 4"));
+  EXPECT_TRUE(contains(error_of([&] { w.at("x").as_bool(); }), "expected true or false, got '0.1'"));
+  // Content: as number() items would be; -0 is not 0, NaN is NaN; clones are deep.
+  Config items = Config::sequence();
+  for (double v : {1.5, -0.0, 1e-300, 3.0}) items.push_back(Config::number(v));
+  EXPECT_TRUE(Config::numbers({1.5, -0.0, 1e-300, 3}).same_content(items));
+  EXPECT_TRUE(items.same_content(Config::numbers({1.5, -0.0, 1e-300, 3})));
+  EXPECT_FALSE(Config::numbers({1.5, 0.0, 1e-300, 3}).same_content(items));
+  EXPECT_TRUE(Config::numbers({NAN}).same_content(Config::numbers({NAN})));
+  EXPECT_FALSE(Config::numbers({1}).same_content(Config::numbers({1, 2})));
+  Config copy = w.at("v").clone();
+  copy.push_back(Config::number(7));
+  EXPECT_EQ(copy.as_vector(), (std::vector<double>{1.5, -0.0, 1e-300, 3, 7}));
+  EXPECT_EQ(w.at("v").size(), 4u);
+}
+
 }  // namespace
 }  // namespace galileo

@@ -30,7 +30,12 @@ class GALILEO_API Config {
   static Config scalar(std::string text, SourceLocation where = {});
   static Config sequence(SourceLocation where = {});
   static Config map(SourceLocation where = {});
+  /// A scalar whose text is the shortest that reads back as value (".inf", ".nan" for those).
   static Config number(double value);
+  /// A sequence of number(v) items, kept as doubles: as_vector and the other readers of
+  /// numbers take them without text (a program writing a large tree of numbers each cycle,
+  /// such as an MPC's problem, pays for no formatting and parsing).
+  static Config numbers(const std::vector<double>& values);
 
   /// Parses YAML. Syntax errors throw Error with line and column; duplicate keys are errors.
   static Config from_yaml_file(const std::string& path);
