@@ -281,10 +281,13 @@ void OcpIpm::refine(const OcpQp& qp) {
     const OcpQpStage& q = qp.stages[k];
     Eigen::VectorXd& rz = res_g_[k];
     rz = gbar_[k];
-    rz.head(s.nu).noalias() += Hbar_[k].topLeftCorner(s.nu, s.nu) * step_.u[k];
-    rz.head(s.nu).noalias() += Hbar_[k].topRightCorner(s.nu, s.nx) * step_.x[k];
-    rz.tail(s.nx).noalias() += Hbar_[k].bottomLeftCorner(s.nx, s.nu) * step_.u[k];
-    rz.tail(s.nx).noalias() += Hbar_[k].bottomRightCorner(s.nx, s.nx) * step_.x[k];
+    // Hbar's lower triangle is the stage's (see iterate); empty blocks are skipped, as
+    // Eigen's self-adjoint product binds a reference into their null data (UBSan).
+    const Eigen::MatrixXd& H = Hbar_[k];
+    if (s.nu > 0) rz.head(s.nu).noalias() += H.topLeftCorner(s.nu, s.nu).selfadjointView<Eigen::Lower>() * step_.u[k];
+    rz.head(s.nu).noalias() += H.bottomLeftCorner(s.nx, s.nu).transpose() * step_.x[k];
+    rz.tail(s.nx).noalias() += H.bottomLeftCorner(s.nx, s.nu) * step_.u[k];
+    if (s.nx > 0) rz.tail(s.nx).noalias() += H.bottomRightCorner(s.nx, s.nx).selfadjointView<Eigen::Lower>() * step_.x[k];
     if (k < N) {
       rz.head(s.nu).noalias() += q.B.transpose() * step_.pi[k];
       rz.tail(s.nx).noalias() += q.A.transpose() * step_.pi[k];
@@ -465,11 +468,9 @@ void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm)
       s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
              s.me / options_.equality_regularization;
       Hbar_[k].diagonal() += s.dv.head(nu + nx);
-      // [D C]^T Sigma [D C] into the lower triangle, which is then mirrored.
-      if (ng > 0) {
-        add_rows_term(qp.stages[k], s, &Hbar_[k]);
-        Riccati::mirror_lower(&Hbar_[k]);
-      }
+      // [D C]^T Sigma [D C] into the lower triangle: the recursion and the refinement read
+      // no other (mirroring it was 7% of an iteration on the Go1's MPC).
+      if (ng > 0) add_rows_term(qp.stages[k], s, &Hbar_[k]);
     }
     riccati_.factorize(qp, Hbar_, &factorization_);
     const Riccati::Summary& f = factorization_;

@@ -152,7 +152,7 @@ class OcpIpm {
   Riccati riccati_;
   Riccati::Summary factorization_;  // its message has room reserved: no allocation
   std::vector<Stage> st_;
-  std::vector<Eigen::MatrixXd> Hbar_;
+  std::vector<Eigen::MatrixXd> Hbar_;  // lower triangles: each stage's H + V^T Sigma V
   std::vector<Eigen::VectorXd> gbar_, rb_;
   std::vector<Eigen::VectorXd> res_g_, res_b_;
   OcpQpSolution step_, correction_;

@@ -69,7 +69,7 @@ bool Riccati::factorize_once(const OcpQp& qp, const std::vector<Eigen::MatrixXd>
     const int nu = nu_[k], nx = nx_[k];
     const Eigen::MatrixXd& Hk = H[k];
     Re_[k] = Hk.topLeftCorner(nu, nu);
-    Se_[k] = Hk.topRightCorner(nu, nx);
+    Se_[k] = Hk.bottomLeftCorner(nx, nu).transpose();  // H's lower triangle only
     Qe_[k] = Hk.bottomRightCorner(nx, nx);
     if (k < N) {
       const OcpQpStage& s = qp.stages[k];

@@ -52,7 +52,8 @@ class Riccati {
   explicit Riccati(const OcpQp& qp);
   Riccati(const OcpQp& qp, Options options);
 
-  /// Factorizes with the stage Hessians H[k] ((nu+nx) square, symmetric) and qp's dynamics.
+  /// Factorizes with the stage Hessians H[k] ((nu+nx) square, symmetric; only the lower
+  /// triangle is read) and qp's dynamics.
   Summary factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H);
   /// The same into *summary, whose message keeps its capacity: with room reserved for it
   /// (kMessageCapacity), a regularized or failed factorization allocates nothing either.

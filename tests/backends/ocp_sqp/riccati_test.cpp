@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 
 #include "ocp_qp_fixtures.hpp"
 
@@ -310,6 +311,30 @@ TEST(Riccati, GivesTheLqrGainWithTheRiccatiEquationsSolutionAsTerminalCost) {
   // u_k = K x_k along the whole horizon, and x_0 minimizes 1/2 p x^2 - x: x_0 = 1 / p.
   EXPECT_NEAR(sol.x[0][0], 1.0 / p, 1e-12);
   for (int k = 0; k < N; ++k) EXPECT_NEAR(sol.u[k][0], K * sol.x[k][0], 1e-12) << k;
+}
+
+// The interior-point solver hands over Hessians whose lower triangle alone is the stage's:
+// NaN above the diagonal changes nothing, bit for bit.
+TEST(Riccati, ReadsOnlyTheLowerTriangleOfTheStageHessians) {
+  std::mt19937 rng(11);
+  for (int N : {1, 4}) {
+    Sizes z;
+    z.N = N;
+    const OcpQp qp = testing::random_lq(rng, z);
+    std::vector<Eigen::MatrixXd> H = testing::hessians(qp), upper_nan = H;
+    for (Eigen::MatrixXd& M : upper_nan)
+      M.triangularView<Eigen::StrictlyUpper>().setConstant(std::numeric_limits<double>::quiet_NaN());
+    OcpQpSolution a, b;
+    a.resize(qp);
+    b.resize(qp);
+    Riccati full(qp), lower(qp);
+    ASSERT_EQ(full.factorize(qp, H).status, Riccati::Status::kOk);
+    ASSERT_EQ(lower.factorize(qp, upper_nan).status, Riccati::Status::kOk);
+    full.solve(qp, gradients(qp), offsets_b(qp), &a);
+    lower.solve(qp, gradients(qp), offsets_b(qp), &b);
+    EXPECT_EQ(testing::stack(a), testing::stack(b)) << N;
+    EXPECT_EQ(stack_pi(a), stack_pi(b)) << N;
+  }
 }
 
 }  // namespace
