@@ -143,12 +143,16 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
       yaw0 = y->as_double();
       start_yaw = true;
     }
-    if (const Config* q = s->find("joints")) q0 = q->as_vector(nj);
+    // The nominal posture: given joints (or `home`, the keyframe's) win over a given
+    // state's. An MPC's measured legs are mid-swing: as the posture they would lift the
+    // nominal feet with them, cycle after cycle.
+    const Config* q = s->find("joints");
+    if (q != nullptr && !(q->is_scalar() && q->as_string() == "home")) q0 = q->as_vector(nj);
     if (const Config* x = s->find("state")) {
       start_state = x->as_vector(13 + n_tail);
       const double* qb = start_state.data() + 9;  // the base's yaw, from its quaternion
       if (!start_yaw) yaw0 = std::atan2(2 * (qb[0] * qb[3] + qb[1] * qb[2]), 1 - 2 * (qb[2] * qb[2] + qb[3] * qb[3]));
-      if (!srb) q0.assign(start_state.begin() + 13, start_state.end());
+      if (!srb && q == nullptr) q0.assign(start_state.begin() + 13, start_state.end());
     }
     feet_on_ground = s->get("feet_on_ground", false);
     if (feet_on_ground && (!srb || start_state.empty()))

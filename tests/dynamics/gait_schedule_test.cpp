@@ -135,6 +135,32 @@ TEST(GaitSchedule, StartsFromAGivenStateTowardsAVelocityForAnMpc) {
   }
 }
 
+// From a given state the nominal posture is that state's joints, unless `joints` says
+// otherwise (`home`: the keyframe's): an MPC's measured legs are mid-swing.
+TEST(GaitSchedule, AGivenStatesJointsAreThePostureUnlessJointsAreGiven) {
+  PluginHost host;
+  const ProblemFile home = testing::LoadProblem(go1_schedule("  gait: stand\n"), host);
+  std::vector<double> x = home.problem.fixed_states.front().value;
+  const std::vector<double> q_home(x.begin() + 13, x.end());
+  x[13 + 1] += 0.2;  // a thigh lifted
+  std::string state = "[";
+  for (double v : x) state += std::to_string(v) + ",";
+  state.back() = ']';
+  for (const std::string joints : {"", ", joints: home"}) {
+    const ProblemFile pf = testing::LoadProblem(
+        go1_schedule("  gait: stand\n  settle: 0\n  start: {state: " + state + joints + "}\n"), host);
+    // The nominal guess's end: the posture held; the start: the given state.
+    const std::vector<double>& end = pf.problem.phases.back().guess.x.back();
+    const std::vector<double> q_end(end.begin() + 13, end.end());
+    if (joints.empty()) {
+      EXPECT_NEAR(q_end[1], x[13 + 1], 1e-5);  // as written, to 6 decimals
+    } else {
+      for (std::size_t j = 0; j < q_home.size(); ++j) EXPECT_NEAR(q_end[j], q_home[j], 1e-9) << j;
+    }
+    EXPECT_NEAR(pf.problem.fixed_states.front().value[13 + 1], x[13 + 1], 1e-5) << "the start moved";
+  }
+}
+
 // A foot swinging at the start lands in the region it is aimed at (an MPC's last plan's
 // landing), not in the one holding its nominal foothold. The rigid body's guess shows it:
 // the foot lands on that region's height, moved inside it, and the base's home height
