@@ -24,6 +24,15 @@ void interpolate(const PhaseTrajectory& tr, double t, std::vector<double>* x, st
   for (std::size_t i = 0; i < u->size(); ++i) (*u)[i] = (1 - s) * tr.u[lo][i] + s * tr.u[hi][i];
 }
 
+// A measured start beyond the first phase's state bounds (MuJoCo's joint limits are soft)
+// taken at them: the plan could not start from it.
+void clamp_into_bounds(const Phase& first, std::vector<double>* x) {
+  for (std::size_t i = 0; i < x->size(); ++i) {
+    if (i < first.state_lower.size()) (*x)[i] = std::max((*x)[i], first.state_lower[i]);
+    if (i < first.state_upper.size()) (*x)[i] = std::min((*x)[i], first.state_upper[i]);
+  }
+}
+
 }  // namespace
 
 Config Mpc::default_schedule() {
@@ -162,6 +171,7 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   if (x_measured != nullptr) {
     start_cfg.set("state", *x_measured);
     if (rigid_body_) start_cfg.set("feet_on_ground", Config::scalar("true"));
+    else start_cfg.set("joints", "home");  // the posture to return to, not the measured one
     const Config targets = swing_targets(next);
     if (targets.size() > 0) start_cfg.set("swing_targets", targets);
     if (std::isfinite(command.heading)) {
@@ -211,6 +221,9 @@ bool Mpc::skip(double t, const Plan& next) const {
 ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double>& x_start, const Command& command) {
   const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
   ProblemFile pf = write_problem(next, elapsed, &x_start, command);
+  for (FixedState& f : pf.problem.fixed_states)
+    if (f.point.phase == 0 && f.point.side == EventSide::kStart && !f.tangent)
+      clamp_into_bounds(pf.problem.phases[0], &f.value);
   // Warm start: the previous plan at the new phases' times (held at its end beyond it). A
   // phase's last point takes the plan's left limit there: the phase's own forces. The next
   // phase's (other feet in stance) had each cycle's QP move the stance feet's forces there
@@ -344,6 +357,7 @@ Mpc::Summary Mpc::feedback(double t, const std::vector<double>& x_measured, cons
   if (rigid_body_)
     for (std::size_t f = 0; f < feet_.size(); ++f)
       if (p.next.stance[0][f]) start[15 + 3 * f] = std::min(start[15 + 3 * f], p.start_value[15 + 3 * f]);
+  clamp_into_bounds(last_problem_.problem.phases[0], &start);
   workspace_.transcription->set_fixed_state(p.start_index, start);
   const SolveResult r = feedback_problem(*backend_, options_.solver, &workspace_);
   sum.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -395,5 +395,38 @@ TEST(Mpc, WhatIsNotPreparedIsAWholeUpdate) {
   EXPECT_NE(why.find("ipopt has no preparation/feedback split"), std::string::npos) << "asked again: " << why;
 }
 
+// On the full kinematics, a measured joint beyond its limit (MuJoCo's limits are soft) is
+// planned from the limit, in a whole update and in a prepared one's feedback; the joints
+// within their limits start where measured.
+TEST(Mpc, AMeasuredJointBeyondItsLimitIsPlannedFromTheLimit) {
+  PluginHost host;
+  const std::string dynamics = "{type: centroidal, model: " + testing::SourcePath("models/go1/go1.xml") +
+                               ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+                               " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
+  const ProblemFile home = testing::LoadProblem(
+      "schedule: {type: gait, gait: stand, settle: 0, dynamics: " + dynamics + "}\n", host);
+  std::vector<double> x = home.problem.fixed_states.front().value;
+  const double limit = home.problem.phases[0].state_upper[13 + 2];  // FR_calf
+  ASSERT_TRUE(std::isfinite(limit));
+  x[13 + 2] = limit + 0.01;
+  Mpc::Options o = rti_options(kStand);
+  o.dynamics = Config::from_yaml_string(dynamics);
+  Mpc mpc(host, o);
+  const Mpc::Summary whole = mpc.update(0.0, x, {});
+  ASSERT_TRUE(whole.used) << whole.solver.message;
+  std::vector<double> start, u;
+  std::vector<bool> stance;
+  ASSERT_TRUE(mpc.sample(0.0, &start, &u, &stance));
+  EXPECT_EQ(start[13 + 2], limit);
+  EXPECT_NEAR(start[13 + 1], x[13 + 1], 1e-12);
+  std::string why;
+  ASSERT_TRUE(mpc.prepare(0.02, {}, &why)) << why;
+  const Mpc::Summary fed = mpc.feedback(0.02, x, {});
+  ASSERT_TRUE(fed.used) << fed.solver.message;
+  EXPECT_TRUE(fed.prepared);
+  ASSERT_TRUE(mpc.sample(0.02, &start, &u, &stance));
+  EXPECT_EQ(start[13 + 2], limit);
+}
+
 }  // namespace
 }  // namespace galileo::mpc
