@@ -51,6 +51,11 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
     o.solver.max_iterations = m->get("max_iterations", o.solver.max_iterations);
     o.solver.tolerance = m->get("tolerance", o.solver.tolerance);
     o.backend = m->get("backend", o.backend);
+    if (const Config* d = m->find("dynamics")) {
+      o.planner = d->as_string();
+      if (o.planner != "single_rigid_body" && o.planner != "centroidal")
+        d->fail("dynamics: single_rigid_body or centroidal, got '" + o.planner + "'");
+    }
     if (const Config* t = m->find("time_limit")) o.solver.time_limit_s = t->as_double();
     if (const Config* h = m->find("hessian")) {
       try {

@@ -120,7 +120,12 @@ void SimulationOptions::use_real_time_iteration() {
   usable_violation = 10.0;
 }
 
-Config SimulationOptions::default_schedule() {
+Config SimulationOptions::default_schedule(const std::string& planner) {
+  // The full kinematics' legs held near their home posture: at the offline weight (1) the
+  // trot's plans flung the swing legs up to 0.4 m, above the base, to turn the body, and the
+  // Go1 fell within 2 s; at 100, 300 and 1000 it trotted the 10 s at 0.40, 0.39 and 0.35 m/s.
+  if (planner == "centroidal")
+    return Config::from_yaml_string("{weights: {joints: 300}}", "simulation defaults");
   // Feet weighted towards their nominal footholds: at 1 (the offline default) the forward
   // trot's plans put them 0.26 m ahead of the hips and the base sank and fell in 2 s.
   return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15], weights: {feet: 100}}", "simulation defaults");
@@ -170,6 +175,10 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   if (m_->njnt < 1 || m_->jnt_type[0] != mjJNT_FREE)
     throw Error("robot model '" + options_.model + "' needs a free base as its first joint");
   base_ = m_->jnt_bodyid[0];
+  if (options_.planner != "single_rigid_body" && options_.planner != "centroidal")
+    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" + options_.planner + "'");
+  centroidal_ = options_.planner == "centroidal";
+  if (centroidal_) plan_data_ = mj_makeData(m_);
   for (int b = 0; b < m_->nbody; ++b) mass_ += m_->body_mass[b];
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d_->xmat + 9 * base_);
   com_b_ = R.transpose() * (Eigen::Map<const Eigen::Vector3d>(d_->subtree_com + 3 * base_) -
@@ -251,51 +260,85 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
       options_.schedule.find("terrain")->fail("the terrain comes from the steps; give it there only");
     options_.schedule.set("terrain", steps_terrain(options_.steps));
   }
-  merge_defaults(options_.schedule, SimulationOptions::default_schedule());
+  merge_defaults(options_.schedule, SimulationOptions::default_schedule(options_.planner));
   o.schedule = options_.schedule;
   o.solver = options_.solver;
   o.usable_violation = options_.usable_violation;
   o.backend = options_.backend;
   o.backend_instance = options_.backend_instance;
-  if (options_.planner != "single_rigid_body")
-    throw Error("the closed loop plans on 'single_rigid_body' so far, not '" + options_.planner + "'");
   mpc_ = std::make_unique<Mpc>(host_, std::move(o));
 }
 
 LeggedSimulation::~LeggedSimulation() {
   wbc_.reset();
+  if (plan_data_ != nullptr) mj_deleteData(plan_data_);
   mj_deleteData(d_);
   mj_deleteModel(m_);
 }
 
-// The rigid body's state: momentum about the CoM, CoM and base orientation, feet.
+// The planner's state: momentum about the CoM; the rigid body's CoM, base orientation and
+// feet, or the centroidal model's base pose and joints (MuJoCo's qpos, in its order).
 std::vector<double> LeggedSimulation::measure() {
   mj_subtreeVel(m_, d_);
   const int nf = static_cast<int>(contacts_.size());
-  std::vector<double> x(13 + 3 * nf);
+  std::vector<double> x(centroidal_ ? 6 + m_->nq : 13 + 3 * nf);
   for (int i = 0; i < 3; ++i) {
     x[i] = mass_ * d_->subtree_linvel[3 * base_ + i];
     x[3 + i] = d_->subtree_angmom[3 * base_ + i];
-    x[6 + i] = d_->subtree_com[3 * base_ + i];
   }
+  if (centroidal_) {
+    std::copy(d_->qpos, d_->qpos + m_->nq, x.begin() + 6);
+    return x;
+  }
+  for (int i = 0; i < 3; ++i) x[6 + i] = d_->subtree_com[3 * base_ + i];
   for (int i = 0; i < 4; ++i) x[9 + i] = d_->qpos[3 + i];
   for (int f = 0; f < nf; ++f)
     for (int i = 0; i < 3; ++i) x[13 + 3 * f + i] = d_->site_xpos[3 * contacts_[f].site + i];
   return x;
 }
 
-// What the WBC tracks from the plan: the base from the CoM and orientation, the CoM's
-// velocity and (from the planned forces) acceleration, forces, stance and swing feet.
+void LeggedSimulation::plan_kinematics(const std::vector<double>& x) {
+  std::copy(x.begin() + 6, x.begin() + 6 + m_->nq, plan_data_->qpos);
+  mj_kinematics(m_, plan_data_);
+}
+
+// What the WBC tracks from the plan: the base (the rigid body's from its CoM and
+// orientation), its velocities, the CoM's acceleration from the planned forces, forces,
+// stance and swing feet; the centroidal plan's joints.
 void LeggedSimulation::reference(const std::vector<double>& x, const std::vector<double>& u,
-                                 const std::vector<bool>& stance,
-                                 WholeBodyController::Reference* ref) const {
+                                 const std::vector<double>& x_ahead, const std::vector<bool>& stance,
+                                 WholeBodyController::Reference* ref) {
   const int np = num_points();
+  const double dt = m_->opt.timestep;
   ref->base_orientation = Eigen::Quaterniond(x[9], x[10], x[11], x[12]).normalized();
-  ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]) - ref->base_orientation * com_b_;
-  ref->base_velocity = Eigen::Vector3d(x[0], x[1], x[2]) / mass_;
+  const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
   // The rigid body's soles are parallel to its base: level, at its heading.
   const double heading = heading_of(x.data() + 9);
   const Eigen::Matrix3d Ry = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  planned_feet_.resize(contacts_.size());
+  std::vector<Eigen::Vector3d>& ahead = planned_ahead_;
+  if (centroidal_) {
+    // The plan's own kinematics (MuJoCo's), its velocities over the next control step.
+    ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]);
+    ref->base_velocity = (Eigen::Vector3d(x_ahead[6], x_ahead[7], x_ahead[8]) - ref->base_position) / dt;
+    const Eigen::Quaterniond q1 = Eigen::Quaterniond(x_ahead[9], x_ahead[10], x_ahead[11], x_ahead[12]).normalized();
+    const Eigen::AngleAxisd turn(q1 * ref->base_orientation.conjugate());
+    ref->base_angular_velocity = turn.angle() / dt * turn.axis();
+    const int nj = m_->nq - 7;
+    ref->joints = Eigen::Map<const Eigen::VectorXd>(x.data() + 13, nj);
+    ref->joint_velocities = Eigen::Map<const Eigen::VectorXd>(u.data() + contact_inputs_, nj);
+    plan_kinematics(x_ahead);
+    ahead.resize(contacts_.size());
+    for (std::size_t c = 0; c < contacts_.size(); ++c)
+      ahead[c] = Eigen::Map<const Eigen::Vector3d>(plan_data_->site_xpos + 3 * contacts_[c].site);
+    plan_kinematics(x);
+  } else {
+    ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]) - ref->base_orientation * com_b_;
+    ref->base_velocity = Eigen::Vector3d(x[0], x[1], x[2]) / mass_;
+    ref->base_angular_velocity = Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
+    ref->joints = home_joints_;
+    ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
+  }
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   ref->forces.resize(np);
   ref->foot_positions.resize(np);
@@ -305,8 +348,17 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
     const Contact& k = contacts_[c];
     const Eigen::Vector3d f(u[k.inputs], u[k.inputs + 1], u[k.inputs + 2]);
-    const Eigen::Vector3d p(x[13 + 3 * c], x[14 + 3 * c], x[15 + 3 * c]);
-    const Eigen::Vector3d v(u[contact_inputs_ + 3 * c], u[contact_inputs_ + 3 * c + 1], u[contact_inputs_ + 3 * c + 2]);
+    Eigen::Vector3d p, v;
+    Eigen::Matrix3d Rs = Ry;  // a sole's frame
+    if (centroidal_) {
+      p = Eigen::Map<const Eigen::Vector3d>(plan_data_->site_xpos + 3 * k.site);
+      v = (ahead[c] - p) / dt;
+      Rs = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(plan_data_->site_xmat + 9 * k.site);
+    } else {
+      p = Eigen::Vector3d(x[13 + 3 * c], x[14 + 3 * c], x[15 + 3 * c]);
+      v = Eigen::Vector3d(u[contact_inputs_ + 3 * c], u[contact_inputs_ + 3 * c + 1], u[contact_inputs_ + 3 * c + 2]);
+    }
+    planned_feet_[c] = p;
     total += f;
     if (!k.flat) {
       ref->forces[k.first_point] = f;
@@ -317,21 +369,17 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
     }
     // A sole's wrench shared by its corners: the force evenly, the torque's x and y by the
     // normal forces (the least-squares split on a rectangle), in the sole's frame.
-    const Eigen::Vector3d tau = Ry.transpose() * Eigen::Vector3d(u[k.inputs + 3], u[k.inputs + 4], u[k.inputs + 5]);
+    const Eigen::Vector3d tau = Rs.transpose() * Eigen::Vector3d(u[k.inputs + 3], u[k.inputs + 4], u[k.inputs + 5]);
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d& r = k.corners[i];
       const double fz = f.z() / 4 + tau.x() / (4 * r.y()) - tau.y() / (4 * r.x());
       ref->forces[k.first_point + i] = Eigen::Vector3d(f.x() / 4, f.y() / 4, fz);
-      ref->foot_positions[k.first_point + i] = p + Ry * r;
+      ref->foot_positions[k.first_point + i] = p + Rs * r;
       ref->foot_velocities[k.first_point + i] = v;
       ref->stance[k.first_point + i] = stance[c];
     }
   }
   ref->base_acceleration = total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
-  const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
-  ref->base_angular_velocity = Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
-  ref->joints = home_joints_;
-  ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
   // A foot the plan has in stance that has not touched down yet stays a swing foot, driven to
   // its planned foothold: forces on a foot in the air would kick the leg away.
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
@@ -375,8 +423,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   double last_prepare_s = 0.0;  // wall time of the last preparation
   double prepared_for = -1.0;   // the tick a preparation waits for (with the compute delay)
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
-  std::vector<double> x, u;
-  std::vector<bool> stance;
+  std::vector<double> x, u, x_ahead, u_ahead;
+  std::vector<bool> stance, stance_ahead;
   WholeBodyController::Reference ref;
   if (log != nullptr) {
     *log = "t,base_x,base_y,base_z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz";
@@ -475,7 +523,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       pending.valid = false;
     }
     if (!Mpc::sample(active, t, &x, &u, &stance)) throw Error("the MPC's first solve failed: nothing to track");
-    reference(x, u, stance, &ref);
+    if (centroidal_) Mpc::sample(active, t + dt, &x_ahead, &u_ahead, &stance_ahead);
+    reference(x, u, x_ahead, stance, &ref);
     const WholeBodyController::Summary w = wbc_->compute(d_, ref, d_->ctrl);
     if (w.status != DenseQp::Status::kSolved) ++sum.wbc_failures;  // ctrl keeps the last torques
     sum.wbc_relaxed += w.torque_limits_relaxed;
@@ -514,7 +563,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
       for (int f = 0; f < nf; ++f)
         for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * contacts_[f].site + k]);
       for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(x[13 + 3 * f + k]);
+        for (int k = 0; k < 3; ++k) put(planned_feet_[f][k]);
       for (int k = 0; k < 3; ++k) put(ref.base_position[k]);
       for (int k = 0; k < 3; ++k) put(ref.base_velocity[k]);
       std::string mask;

@@ -28,7 +28,9 @@ struct SimulationOptions {
   std::vector<std::string> soles;
   std::vector<std::vector<std::string>> gait;  ///< stance sets of one cycle
   double phase_duration = 0.3;
-  std::string planner = "single_rigid_body";  ///< the MPC's dynamics
+  /// The MPC's dynamics: `single_rigid_body` (feet as states) or `centroidal` (the full
+  /// kinematics: joints as states, the feet where they put them).
+  std::string planner = "single_rigid_body";
   int horizon_phases = 2, segments = 2, degree = 3;
   double mpc_rate = 50.0;  ///< Hz of simulated time
   bool compute_delay = true;
@@ -41,10 +43,12 @@ struct SimulationOptions {
   double usable_violation = 1e-3;
   std::string backend = "ocp_sqp";  ///< the MPC's NLP backend (mpc.backend)
   std::shared_ptr<NlpBackend> backend_instance;  ///< instead of `backend`, when set
-  /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from default_schedule().
+  /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from
+  /// default_schedule(planner).
   Config schedule = Config::map();
-  /// The rigid body's feet within a box around their hips, weighted towards their footholds.
-  static Config default_schedule();
+  /// For the rigid body: its feet within a box around their hips, weighted towards their
+  /// footholds; for the full kinematics: the joints weighted towards their home posture.
+  static Config default_schedule(const std::string& planner = "single_rigid_body");
   WholeBodyController::Options wbc;
   double duration = 2.0;
   struct CommandAt {
@@ -155,8 +159,12 @@ class LeggedSimulation {
 
  private:
   std::vector<double> measure();
-  void reference(const std::vector<double>& x, const std::vector<double>& u,
-                 const std::vector<bool>& stance, WholeBodyController::Reference* ref) const;
+  /// What the WBC tracks from the plan at t: x and u there, and (centroidal) x_ahead a
+  /// control step later, whose kinematics give the velocities.
+  void reference(const std::vector<double>& x, const std::vector<double>& u, const std::vector<double>& x_ahead,
+                 const std::vector<bool>& stance, WholeBodyController::Reference* ref);
+  /// The centroidal plan's configuration into plan_data_ and its positions (mj_kinematics).
+  void plan_kinematics(const std::vector<double>& x);
   /// The foot's body has a contact in MuJoCo (what a contact sensor or estimator reports).
   bool touching(int foot) const;
 
@@ -182,6 +190,10 @@ class LeggedSimulation {
 
   std::vector<Contact> contacts_;
   int contact_inputs_ = 0;       // all forces and wrenches
+  bool centroidal_ = false;
+  mjData* plan_data_ = nullptr;  // the centroidal plan's kinematics
+  std::vector<Eigen::Vector3d> planned_feet_;  // per contact, its site in the plan (logged)
+  std::vector<Eigen::Vector3d> planned_ahead_;  // the same a control step later (centroidal)
   std::unique_ptr<WholeBodyController> wbc_;
   std::unique_ptr<Mpc> mpc_;
 };

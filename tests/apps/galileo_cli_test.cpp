@@ -534,6 +534,10 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
   r = mpc_refuses("owned.yaml", head + "planner: {segments: 4}\n");
   EXPECT_TRUE(contains(r.output, "owned.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "'segments' is set by the MPC")) << r.output;
+  // A planner model the closed loop has no measurement for.
+  r = mpc_refuses("model.yaml", head + "mpc: {dynamics: point_mass}\n");
+  EXPECT_TRUE(contains(r.output, "model.yaml:3:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "single_rigid_body or centroidal, got 'point_mass'")) << r.output;
 }
 
 TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {

@@ -1,10 +1,11 @@
 // MPC and whole-body control closed-loop in MuJoCo on the Go1 (LeggedSimulation): the MPC
-// plans on the single rigid body at 50 Hz of simulated time from the measured state, the
-// WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot and its contacts. The Go1
-// must stand, trot in place lifting every foot, trot forward at the commanded velocity (also
-// with the real-time iteration, one QP per cycle), pitch less from a ramped command than
-// from a step, turn in place at the commanded yaw rate, trot up two steps, and take a push,
-// without falling; the humanoid must stand and step in place.
+// plans on the single rigid body (one test: the full kinematics) at 50 Hz of simulated time
+// from the measured state, the WBC tracks the plan at 1 kHz, MuJoCo simulates the full robot
+// and its contacts. The Go1 must stand, trot in place lifting every foot, trot forward at the
+// commanded velocity (also with the real-time iteration, one QP per cycle, and on the full
+// kinematics), pitch less from a ramped command than from a step, turn in place at the
+// commanded yaw rate, trot up two steps, and take a push, without falling; the humanoid must
+// stand and step in place.
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
@@ -170,6 +171,35 @@ TEST(Go1ClosedLoop, TrotsForwardWithOneQpPerCycle) {
   EXPECT_LT(std::fabs(r.lateral), 0.15) << "drifted sideways";
   EXPECT_LT(std::fabs(r.yaw), 0.1) << "the heading was not held";
   EXPECT_GT(r.summary.min_base_height, 0.25);
+}
+
+// The MPC on the centroidal model with full kinematics (its plans hold the joints; the WBC
+// tracks them and the feet where MuJoCo's kinematics puts them), one QP per cycle.
+TEST(Go1ClosedLoop, TrotsForwardOnTheFullKinematics) {
+  PluginHost host;
+  SimulationOptions o = go1(kTrot, 3.0);
+  o.planner = "centroidal";
+  o.use_real_time_iteration();
+  const Mpc::Command forward = forward_at(0.5);
+  command_from_start(&o, forward);
+  LeggedSimulation sim(host, o);
+  const SimulationSummary s = sim.run(nullptr, nullptr);
+  print("forward, full kinematics", s);
+  std::vector<double> x, u;
+  std::vector<bool> stance;
+  ASSERT_TRUE(sim.mpc().sample(1.0, &x, &u, &stance));
+  EXPECT_EQ(x.size(), 6u + sim.model()->nq) << "not the centroidal model's state";
+  EXPECT_FALSE(s.fell);
+  EXPECT_EQ(s.mpc_failures, 0);
+  EXPECT_EQ(s.wbc_failures, 0);
+  for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
+  // Measured 0.42 m/s from standing (0.44 in a steady trot): its feet land nearer the hips
+  // than the rigid body's, which are weighted towards footholds ahead of them.
+  EXPECT_GE(s.mean_forward_velocity, 0.7 * forward.forward);
+  EXPECT_LT(s.mean_forward_velocity, 1.2 * forward.forward);
+  EXPECT_LT(std::fabs(sim.data()->qpos[1]), 0.15) << "drifted sideways";
+  EXPECT_LT(std::fabs(heading_of(sim.data()->qpos + 3)), 0.1) << "the heading was not held";
+  EXPECT_GT(s.min_base_height, 0.25);
 }
 
 // With the compute delay at 200 Hz: each update is prepared for the tick its MPC will be free
