@@ -67,6 +67,7 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
   return "{\n  \"scenario\": " + quoted(scenario) + ",\n  \"scenario_file\": " + quoted(scenario_file) +
          ",\n  \"model\": " + quoted(o.model) + ",\n  \"terrain\": " + terrain_json(o.steps) +
          ",\n  \"backend\": " + quoted(o.backend) +
+         ",\n  \"planner\": " + quoted(o.planner) +
          ",\n  \"mpc_iterations\": " + std::to_string(s.mpc_iterations) +
          ",\n  \"mpc_inner_iterations\": " + std::to_string(s.mpc_inner_iterations) +
          ",\n  \"status\": " + quoted(run_status(s)) +

@@ -159,6 +159,8 @@ Distribution Distribution::of(std::vector<double> v) {
 
 LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     : host_(host), options_(std::move(options)) {
+  if (options_.planner != "single_rigid_body" && options_.planner != "centroidal")
+    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" + options_.planner + "'");
   for (std::size_t i = 0; i < options_.steps.at.size(); ++i) {
     const auto& st = options_.steps.at[i];
     if (!std::isfinite(st.x) || !(st.height > 0))
@@ -175,8 +177,6 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   if (m_->njnt < 1 || m_->jnt_type[0] != mjJNT_FREE)
     throw Error("robot model '" + options_.model + "' needs a free base as its first joint");
   base_ = m_->jnt_bodyid[0];
-  if (options_.planner != "single_rigid_body" && options_.planner != "centroidal")
-    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" + options_.planner + "'");
   centroidal_ = options_.planner == "centroidal";
   if (centroidal_) plan_data_ = mj_makeData(m_);
   for (int b = 0; b < m_->nbody; ++b) mass_ += m_->body_mass[b];

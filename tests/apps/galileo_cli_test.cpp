@@ -460,6 +460,7 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
       "\"status\": \"completed\"", "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
       "\"wbc_solve_ms\": {\"median\"", "\"mpc_failures\": 0", "\"real_time_factor\"", "\"terrain\": null",
       "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\"", "\"backend\": \"ocp_sqp\"",
+      "\"planner\": \"single_rigid_body\"",
       "\"mpc_iterations\": ", "\"mpc_prepare_ms\": {\"median\": ", "\"min_foot_separation_m\": 0."};
   for (const std::string& key : keys)
     EXPECT_TRUE(contains(json, key)) << key << " in " << json;
