@@ -169,6 +169,13 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
       throw Error("steps[" + std::to_string(i) + "]: risers must follow by increasing x, more than twice the clearance apart");
   }
   m_ = load_model(options_.model, options_.steps);
+  // A constructor that throws runs no destructor: until the end, this frees MuJoCo's objects.
+  struct Release {
+    LeggedSimulation* sim;
+    ~Release() {
+      if (sim != nullptr) sim->release();
+    }
+  } release_on_error{this};
   d_ = mj_makeData(m_);
   const int key = mj_name2id(m_, mjOBJ_KEY, "home");
   if (key < 0) throw Error("robot model '" + options_.model + "' has no 'home' keyframe");
@@ -267,13 +274,18 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.backend = options_.backend;
   o.backend_instance = options_.backend_instance;
   mpc_ = std::make_unique<Mpc>(host_, std::move(o));
+  release_on_error.sim = nullptr;
 }
 
-LeggedSimulation::~LeggedSimulation() {
-  wbc_.reset();
+LeggedSimulation::~LeggedSimulation() { release(); }
+
+void LeggedSimulation::release() {
+  wbc_.reset();  // it refers to the model
   if (plan_data_ != nullptr) mj_deleteData(plan_data_);
-  mj_deleteData(d_);
-  mj_deleteModel(m_);
+  if (d_ != nullptr) mj_deleteData(d_);
+  if (m_ != nullptr) mj_deleteModel(m_);
+  plan_data_ = d_ = nullptr;
+  m_ = nullptr;
 }
 
 // The planner's state: momentum about the CoM; the rigid body's CoM, base orientation and

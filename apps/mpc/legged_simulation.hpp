@@ -165,6 +165,8 @@ class LeggedSimulation {
                  const std::vector<bool>& stance, WholeBodyController::Reference* ref);
   /// The centroidal plan's configuration into plan_data_ and its positions (mj_kinematics).
   void plan_kinematics(const std::vector<double>& x);
+  /// Frees the WBC and MuJoCo's objects (the destructor, or a constructor that throws).
+  void release();
   /// The foot's body has a contact in MuJoCo (what a contact sensor or estimator reports).
   bool touching(int foot) const;
 
