@@ -124,8 +124,10 @@ Config SimulationOptions::default_schedule(const std::string& planner) {
   // The full kinematics' legs held near their home posture: at the offline weight (1) the
   // trot's plans flung the swing legs up to 0.4 m, above the base, to turn the body, and the
   // Go1 fell within 2 s; at 100, 300 and 1000 it trotted the 10 s at 0.40, 0.39 and 0.35 m/s.
+  // Its feet towards the rigid body's footholds (legged_feet): at 0, 100, 1000 and 1e4 it
+  // went 3.93, 4.06, 4.72 and 6.07 m (tilt 0.033, 0.033, 0.064, 0.19 rad).
   if (planner == "centroidal")
-    return Config::from_yaml_string("{weights: {joints: 300}}", "simulation defaults");
+    return Config::from_yaml_string("{weights: {joints: 300, feet: 1000}}", "simulation defaults");
   // Feet weighted towards their nominal footholds: at 1 (the offline default) the forward
   // trot's plans put them 0.26 m ahead of the hips and the base sank and fell in 2 s.
   return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15], weights: {feet: 100}}", "simulation defaults");

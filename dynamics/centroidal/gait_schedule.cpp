@@ -202,7 +202,8 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
   // Ipopt iterations instead of 35.
   // The rigid body's feet weigh towards their footholds, its foot velocities towards zero.
   double w_mom = 1.0, w_pos = 100.0, w_rot = 100.0, w_joint = 1.0, w_force = 1e-2, w_rate = 1e-2;
-  double w_feet = 1.0;
+  // The full kinematics' feet weigh nothing unless asked (legged_feet, below).
+  double w_feet = srb ? 1.0 : 0.0;
   if (const Config* w = params.find("weights")) {
     w_mom = w->get("momentum", w_mom);
     w_pos = w->get("position", w_pos);
@@ -214,6 +215,7 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
     } else {
       w_joint = w->get("joints", w_joint);
       w_rate = w->get("joint_rate", w_rate);
+      w_feet = w->get("feet", w_feet);
     }
   }
 
@@ -477,7 +479,27 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
     cost.set("state_reference", nominal_state(t + 0.5 * durations[k], k, 1.0));
     cost.set("control_weights", cw);
     cost.set("control_reference", nominal_control(stance));
-    ph.set("running_cost", cost);
+    if (!srb && w_feet > 0) {
+      // The full kinematics' feet towards the rigid body's references: their footholds, a
+      // swing foot's the one it lands on.
+      Config feet_cost = Config::map(), targets = Config::sequence();
+      std::vector<std::string> sites;
+      for (int i = 0; i < nc; ++i) {
+        sites.push_back(robot.contacts[i].spec.site);
+        const Eigen::Vector3d f = foot_at(k, i, 1.0);
+        targets.push_back(numbers({f.x(), f.y()}));
+      }
+      feet_cost.set("type", "legged_feet");
+      feet_cost.set("feet", names(sites));
+      feet_cost.set("targets", targets);
+      feet_cost.set("weight", w_feet);
+      Config costs = Config::sequence();
+      costs.push_back(cost);
+      costs.push_back(feet_cost);
+      ph.set("running_cost", costs);
+    } else {
+      ph.set("running_cost", cost);
+    }
 
     Config guess = Config::map();
     Config gx = Config::sequence(), gu = Config::sequence();

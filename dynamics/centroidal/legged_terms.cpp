@@ -12,12 +12,16 @@
 //    height it lifts off from, h0, to the height it lands on, h1,
 //    min(h0, h1) + (|h1 - h0| + clearance) 4 s (1 - s), so it peaks `clearance` above the
 //    higher one (forces are zeroed by control bounds, not here).
+// Running cost `legged_feet` (the full kinematics): each listed foot's horizontal position
+// towards its target, L = w/2 sum_i |p_i,xy - target_i|^2, as the residuals sqrt(w) (p - t).
 // Boundary constraint `legged_touchdown` at a phase start: the feet that land there are on
 // the ground (height = ground + radius) and flat soles level. Heights are not repeated at
 // every collocation point: with the feet not sliding they would be dependent rows (no LICQ).
 // Unilateral normal forces and their upper bounds are control bounds (see the gait schedule).
 // Ground heights default to terrain_height; the gait schedule sets them per foot from the
 // problem's steppable regions.
+#include <array>
+#include <cmath>
 #include <limits>
 
 #include "centroidal.hpp"
@@ -87,6 +91,42 @@ class LeggedContact final : public LeggedContactT<LeggedContact> {
   const CentroidalModel* model_ = nullptr;
 };
 
+class LeggedFeet final : public LeastSquaresRunningCostT<LeggedFeet> {
+ public:
+  LeggedFeet(const Config& p, const CentroidalModel& model) : model_(&model) {
+    const Config& feet = p.at("feet");
+    const Config& targets = p.at("targets");
+    const std::vector<std::string> names = feet.as_strings();
+    if (targets.size() != names.size())
+      targets.fail("one target [x, y] per foot: " + std::to_string(names.size()) + " feet, " +
+                   std::to_string(targets.size()) + " targets");
+    for (std::size_t n = 0; n < names.size(); ++n) {
+      feet_.push_back(foot_index(model.robot(), feet, names[n]));
+      const std::vector<double> xy = targets[n].as_vector(2);
+      targets_.push_back({xy[0], xy[1]});
+    }
+    const double w = p.get("weight", 1.0);
+    if (!(w >= 0)) p.at("weight").fail("the weight must not be negative");
+    root_ = std::sqrt(w);
+  }
+  int num_residuals() const override { return static_cast<int>(2 * feet_.size()); }
+  template <class T>
+  void residuals_t(double, const T* x, const T*, T* r) const {
+    const KinematicsData<T>& kd = model_->kinematics(x, model_->shared_data());
+    for (std::size_t n = 0; n < feet_.size(); ++n) {
+      const Vec3<T> pos = contact_position(model_->robot(), kd, feet_[n]);
+      r[2 * n] = root_ * (pos.x() - targets_[n][0]);
+      r[2 * n + 1] = root_ * (pos.y() - targets_[n][1]);
+    }
+  }
+
+ private:
+  const CentroidalModel* model_ = nullptr;
+  std::vector<int> feet_;
+  std::vector<std::array<double, 2>> targets_;
+  double root_ = 1.0;
+};
+
 // The feet landing at a phase start stand on the terrain; flat soles are level.
 class LeggedTouchdown final : public BoundaryConstraintT<LeggedTouchdown> {
  public:
@@ -142,6 +182,15 @@ void register_legged_terms(PluginRegistrar& registrar) {
           return std::make_shared<LeggedContact>(p, dyn->model());
         if (auto srb = make_srb_contact(p, ctx)) return srb;
         p.fail("legged_contact needs the phase's dynamics to be 'centroidal' or 'single_rigid_body'");
+      });
+  registrar.add_running_cost(
+      "legged_feet", GALILEO_VERSION,
+      "the feet's horizontal positions towards targets (centroidal; the rigid body's feet are "
+      "states: use a quadratic cost); parameters feet, targets, weight",
+      [](const Config& p, const TermContext& ctx) -> std::shared_ptr<RunningCost> {
+        if (const auto* dyn = dynamic_cast<const Centroidal*>(ctx.dynamics))
+          return std::make_shared<LeggedFeet>(p, dyn->model());
+        p.fail("legged_feet needs the phase's dynamics to be 'centroidal'");
       });
   registrar.add_boundary_constraint(
       "legged_touchdown", GALILEO_VERSION,

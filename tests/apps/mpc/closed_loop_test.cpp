@@ -193,9 +193,8 @@ TEST(Go1ClosedLoop, TrotsForwardOnTheFullKinematics) {
   EXPECT_EQ(s.mpc_failures, 0);
   EXPECT_EQ(s.wbc_failures, 0);
   for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
-  // Measured 0.42 m/s from standing (0.44 in a steady trot): its feet land nearer the hips
-  // than the rigid body's, which are weighted towards footholds ahead of them.
-  EXPECT_GE(s.mean_forward_velocity, 0.7 * forward.forward);
+  // Measured 0.50 m/s from standing (0.42 without the feet's weight towards their footholds).
+  EXPECT_GE(s.mean_forward_velocity, 0.8 * forward.forward);
   EXPECT_LT(s.mean_forward_velocity, 1.2 * forward.forward);
   EXPECT_LT(std::fabs(sim.data()->qpos[1]), 0.15) << "drifted sideways";
   EXPECT_LT(std::fabs(heading_of(sim.data()->qpos + 3)), 0.1) << "the heading was not held";
