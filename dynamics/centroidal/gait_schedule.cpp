@@ -262,9 +262,18 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
   };
   std::vector<std::vector<int>> region(stances.size(), std::vector<int>(nc, -1));
   std::vector<std::vector<Eigen::Vector2d>> foothold(stances.size(), std::vector<Eigen::Vector2d>(nc));
-  // A rigid body's given stance foot is where it is, in its region or not (a foot an MPC
-  // measured may have landed before a riser): no region is imposed on it.
+  // A given state's stance foot is where it is, in its region or not (a foot an MPC measured
+  // may have landed before a riser): no region is imposed on it. The full kinematics' feet
+  // are where the state's kinematics puts them.
   std::vector<std::vector<bool>> given_foot(stances.size(), std::vector<bool>(nc, false));
+  std::vector<Eigen::Vector2d> start_feet(nc);
+  if (!start_state.empty()) {
+    KinematicsData<double> kd(robot);
+    if (!srb) compute_kinematics(robot, start_state.data() + 6, start_state.data() + 9, start_state.data() + 13, kd);
+    for (int i = 0; i < nc; ++i)
+      start_feet[i] = srb ? Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i])
+                          : Eigen::Vector2d(contact_position(robot, kd, i).head<2>());
+  }
   // Where the feet swinging at the start are aimed (an MPC's last plan's landings): their
   // next stance keeps the region of that point. From the nominal path alone, a robot behind
   // or ahead of its command re-aims a swing over a riser midway, and the Go1 fell on steps.
@@ -299,8 +308,8 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
       // are), the last where it ends.
       const double t = k == 0 ? 0.0 : e == stances.size() ? total : 0.5 * (t_start[k] + t_start[e]);
       Eigen::Vector2d xy = nominal_foot(i, t);
-      const bool given = k == 0 && srb && !start_state.empty();
-      if (given) xy = Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i]);
+      const bool given = k == 0 && !start_state.empty();
+      if (given) xy = start_feet[i];
       const int r = landing && aimed_region[i] != kNotAimed ? aimed_region[i] : terrain.region_for(xy);
       landing = false;
       // A nominal foothold off its region (in the gap before a riser) is moved into it: the

@@ -205,6 +205,29 @@ TEST(GaitSchedule, ASwingLandsInTheRegionItIsAimedAt) {
   }
 }
 
+// A given state's stance feet are where it has them: on the full kinematics as on the rigid
+// body, the first phase imposes no region on them (an MPC's measured foot may stand before a
+// riser); from the nominal start it does, a row per edge of its region.
+TEST(GaitSchedule, AGivenStatesStanceFeetGetNoRegion) {
+  PluginHost host;
+  const std::string base =
+      "  gait: trot\n  settle: 0\n"
+      "  terrain: {margin: 0.02, regions: [{height: 0, vertices: [[-1, -1], [2, -1], [2, 1], [-1, 1]]}]}\n";
+  const ProblemFile nominal = testing::LoadProblem(go1_schedule(base), host);
+  std::vector<double> x = nominal.problem.fixed_states.front().value;
+  std::string state = "[";
+  for (double v : x) state += std::to_string(v) + ",";
+  state.back() = ']';
+  const ProblemFile given = testing::LoadProblem(go1_schedule(base + "  start: {state: " + state + "}\n"), host);
+  // The first phase stands on two feet, each with four edges.
+  const int rows_nominal = nominal.problem.phases[0].path_constraints.front().term->size();
+  const int rows_given = given.problem.phases[0].path_constraints.front().term->size();
+  EXPECT_EQ(rows_nominal - rows_given, 2 * 4);
+  // Later stances are the schedule's: their regions are imposed either way.
+  EXPECT_EQ(nominal.problem.phases[1].path_constraints.front().term->size(),
+            given.problem.phases[1].path_constraints.front().term->size());
+}
+
 // Largest f_t - mu f_z over the feet and collocation points of a solved stand.
 // An MPC's cycles ask one schedule object (load_problem's reuse). It keeps its robot model
 // while the dynamics spec is the same, and writes what a new schedule writes: for other
