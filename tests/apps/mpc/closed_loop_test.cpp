@@ -4,8 +4,8 @@
 // and its contacts. The Go1 must stand, trot in place lifting every foot, trot forward at the
 // commanded velocity (also with the real-time iteration, one QP per cycle, and on the full
 // kinematics), pitch less from a ramped command than from a step, turn in place at the
-// commanded yaw rate, trot up two steps, and take a push, without falling; the humanoid must
-// stand and step in place.
+// commanded yaw rate, trot up two steps (also on the full kinematics), and take a push,
+// without falling; the humanoid must stand and step in place.
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
@@ -349,14 +349,21 @@ TEST(Go1ClosedLoop, KeepsTrottingThroughFailedLateAndNonFiniteSolves) {
   EXPECT_GE(s.mean_forward_velocity, 0.8 * o.commands[0].command.forward);
 }
 
-TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
+// Up two 0.08 m steps at 0.4 m/s. On the full kinematics with one QP per cycle: its
+// measured stance feet, maybe just before a riser, get no foothold region (imposed, its QPs
+// were infeasible at each riser).
+void trots_up_two_steps(bool full_kinematics) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 4.0);
   o.steps.at = {{0.45, 0.08}, {0.85, 0.16}};
+  if (full_kinematics) {
+    o.planner = "centroidal";
+    o.use_real_time_iteration();
+  }
   command_from_start(&o, forward_at(0.4));
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
-  print("steps", s);
+  print(full_kinematics ? "steps, full kinematics" : "steps", s);
   EXPECT_FALSE(s.fell);
   EXPECT_EQ(s.mpc_failures, 0);
   EXPECT_EQ(s.wbc_failures, 0);
@@ -369,6 +376,9 @@ TEST(Go1ClosedLoop, TrotsUpTwoSteps) {
   }
   EXPECT_NEAR(sim.data()->qpos[2], 0.16 + 0.288, 0.03);
 }
+
+TEST(Go1ClosedLoop, TrotsUpTwoSteps) { trots_up_two_steps(false); }
+TEST(Go1ClosedLoop, TrotsUpTwoStepsOnTheFullKinematics) { trots_up_two_steps(true); }
 
 // The humanoid on its soles: the MPC plans a wrench on each, the WBC holds them at their
 // corners.
