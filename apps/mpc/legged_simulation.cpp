@@ -275,6 +275,13 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.usable_violation = options_.usable_violation;
   o.backend = options_.backend;
   o.backend_instance = options_.backend_instance;
+  if (centroidal_)
+    o.feet_positions = [this](const std::vector<double>& x) {
+      plan_kinematics(x);
+      std::vector<double> p;
+      for (const Contact& c : contacts_) p.insert(p.end(), plan_data_->site_xpos + 3 * c.site, plan_data_->site_xpos + 3 * c.site + 3);
+      return p;
+    };
   mpc_ = std::make_unique<Mpc>(host_, std::move(o));
   release_on_error.sim = nullptr;
 }

@@ -195,7 +195,8 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
 
 Config Mpc::swing_targets(const Plan& next) const {
   Config targets = Config::map();
-  if (!plan_.valid || !rigid_body_) return targets;  // the rigid body's feet are states
+  // The rigid body's feet are states; the full kinematics' are where feet_positions says.
+  if (!plan_.valid || (!rigid_body_ && !options_.feet_positions)) return targets;
   std::size_t p = 0;  // the plan's phase at next's start
   while (p + 1 < plan_.stance.size() && next.t0 >= plan_.phase_start[p + 1]) ++p;
   for (std::size_t f = 0; f < feet_.size(); ++f) {
@@ -206,7 +207,15 @@ Config Mpc::swing_targets(const Plan& next) const {
     std::vector<double> x, u;
     std::vector<bool> stance;
     sample(plan_, plan_.phase_start[q], &x, &u, &stance);
-    targets.set(feet_[f], std::vector<double>{x[13 + 3 * f], x[14 + 3 * f]});
+    if (rigid_body_) {
+      targets.set(feet_[f], std::vector<double>{x[13 + 3 * f], x[14 + 3 * f]});
+    } else {
+      const std::vector<double> p = options_.feet_positions(x);
+      if (p.size() != 3 * feet_.size())
+        throw Error("feet_positions gave " + std::to_string(p.size()) + " numbers for " +
+                    std::to_string(feet_.size()) + " feet (x, y, z each)");
+      targets.set(feet_[f], std::vector<double>{p[3 * f], p[3 * f + 1]});
+    }
   }
   return targets;
 }

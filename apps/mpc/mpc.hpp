@@ -19,6 +19,7 @@
 // predicted state; feedback() then only takes the measured state as the first knot's bounds
 // and solves the prepared QP.
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -64,6 +65,10 @@ class Mpc {
     /// (SolveWorkspace::warm_multipliers). ocp_sqp's real-time iteration warm-starts its QP
     /// on its own.
     bool dual_warm_start = true;
+    /// Where a state of the full kinematics (`centroidal`) puts the feet: x, y, z per foot,
+    /// in the dynamics spec's order. With it, a swing keeps the region its plan aimed it at
+    /// (`start.swing_targets`) as on the rigid body, whose feet are states; without it, not.
+    std::function<std::vector<double>(const std::vector<double>& x)> feet_positions;
   };
   struct Command {
     double forward = 0.0, lateral = 0.0, yaw_rate = 0.0;  ///< m/s in the heading frame, rad/s

@@ -1,11 +1,13 @@
 // The receding-horizon MPC on the Go1's single rigid body: it replans from a disturbed
 // state, a warm start from its own plan costs fewer iterations than a cold one and agrees
 // with it where they overlap (with Ipopt the last multipliers save more), a trot plan lifts
-// its swing feet and keeps a swing's region, and a failed update keeps the last good plan
-// and is counted; the real-time iteration's preparation and feedback.
+// its swing feet and keeps a swing's region (also on the full kinematics), and a failed
+// update keeps the last good plan and is counted; the real-time iteration's preparation and
+// feedback; a measured joint beyond its limit on the full kinematics.
 #include "mpc.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <cmath>
 #include <map>
@@ -219,10 +221,48 @@ TEST(Mpc, ThePhaseASwitchAppendsKeepsTheNominalGuess) {
 // A swing keeps the region its plan aimed it at. The first plan lands the front right foot
 // on a raised region ahead; the robot then measured 6 cm behind that plan would, from its
 // nominal path alone, be re-aimed at the lower region mid-swing. The next plan lands it on
-// the raised one still, where the first did.
-TEST(Mpc, ASwingKeepsTheRegionItsPlanAimedItAt) {
+// the raised one still, where the first did. On the full kinematics too, whose feet MuJoCo's
+// kinematics places (Options::feet_positions).
+void swing_keeps_its_region(bool full_kinematics) {
   PluginHost host;
   Mpc::Options o = go1_options(kTrot);
+  const std::string model_path = testing::SourcePath("models/go1/go1.xml");
+  char err[1000];
+  mjModel* m = mj_loadXML(model_path.c_str(), nullptr, err, sizeof err);
+  ASSERT_NE(m, nullptr) << err;
+  mjData* d = mj_makeData(m);
+  const int fr = mj_name2id(m, mjOBJ_SITE, "FR_foot");
+  std::vector<double> x0 = home_state(host);
+  if (full_kinematics) {
+    const std::string dynamics = "{type: centroidal, model: " + model_path +
+                                 ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+                                 " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
+    o.dynamics = Config::from_yaml_string(dynamics);
+    x0 = testing::LoadProblem("schedule: {type: gait, gait: stand, settle: 0, dynamics: " + dynamics + "}\n", host)
+             .problem.fixed_states.front()
+             .value;
+    o.feet_positions = [m, d](const std::vector<double>& x) {
+      std::copy(x.begin() + 6, x.begin() + 6 + m->nq, d->qpos);
+      mj_kinematics(m, d);
+      std::vector<double> p;
+      for (const char* site : {"FR_foot", "FL_foot", "RR_foot", "RL_foot"}) {
+        const int id = mj_name2id(m, mjOBJ_SITE, site);
+        p.insert(p.end(), d->site_xpos + 3 * id, d->site_xpos + 3 * id + 3);
+      }
+      return p;
+    };
+  }
+  // Where the plan puts FR when it lands, at the second phase's start: its state (13-15), or
+  // MuJoCo's kinematics of the plan's configuration.
+  auto landing = [&](const Mpc& mpc) {
+    std::vector<double> x, u;
+    std::vector<bool> stance;
+    EXPECT_TRUE(mpc.sample(mpc.plan().phase_start[1], &x, &u, &stance));
+    if (!full_kinematics) return std::vector<double>{x[13], x[14], x[15]};
+    std::copy(x.begin() + 6, x.begin() + 6 + m->nq, d->qpos);
+    mj_kinematics(m, d);
+    return std::vector<double>(d->site_xpos + 3 * fr, d->site_xpos + 3 * fr + 3);
+  };
   // Flat ground up to 0.31 m, then 3 cm higher from 0.35 m on.
   const double lower_end = 0.31, upper_start = 0.35, height = 0.03, radius = 0.023;
   auto region = [](double h, double x0, double x1) {
@@ -231,31 +271,32 @@ TEST(Mpc, ASwingKeepsTheRegionItsPlanAimedItAt) {
            a + ", 1]]}";
   };
   o.schedule = Config::from_yaml_string("{terrain: {margin: 0.02, regions: [" + region(0, -1, lower_end) + ", " +
-                                        region(height, upper_start, 2) + "]}}");
+                                        region(height, upper_start, 2) + "]}" +
+                                        (full_kinematics ? ", weights: {joints: 300, feet: 1000}" : "") + "}");
   Mpc mpc(host, o);
   const Mpc::Command walk{0.3, 0.0, 0.0};
-  const Mpc::Summary s0 = mpc.update(0.0, home_state(host), walk);
+  const Mpc::Summary s0 = mpc.update(0.0, x0, walk);
   ASSERT_TRUE(s0.used) << s0.solver.message;
-  auto landing = [&](const Mpc& m) {  // FR (state 13-15) lands at the second phase's start
-    std::vector<double> x, u;
-    std::vector<bool> stance;
-    EXPECT_TRUE(m.sample(m.plan().phase_start[1], &x, &u, &stance));
-    return x;
-  };
   const std::vector<double> first = landing(mpc);
-  std::printf("first plan lands FR at x %.3f z %.3f\n", first[13], first[15]);
-  ASSERT_GT(first[13], upper_start) << "the first plan should aim at the raised region";
+  std::printf("first plan lands FR at x %.3f z %.3f\n", first[0], first[2]);
+  ASSERT_GT(first[0], upper_start) << "the first plan should aim at the raised region";
   std::vector<double> x, u;
   std::vector<bool> stance;
   ASSERT_TRUE(mpc.sample(0.1, &x, &u, &stance));
-  for (int i : {6, 13, 16, 19, 22}) x[i] -= 0.06;  // the CoM and the feet, 6 cm back
+  // 6 cm back: the rigid body's CoM and feet, the full kinematics' base (the feet with it).
+  for (int i : full_kinematics ? std::vector<int>{6} : std::vector<int>{6, 13, 16, 19, 22}) x[i] -= 0.06;
   const Mpc::Summary s = mpc.update(0.1, x, walk);
   ASSERT_TRUE(s.used) << s.solver.message;
   const std::vector<double> second = landing(mpc);
-  std::printf("second plan lands FR at x %.3f z %.3f\n", second[13], second[15]);
-  EXPECT_GT(second[13], upper_start);
-  EXPECT_NEAR(second[15], height + radius, 1e-6);
+  std::printf("second plan lands FR at x %.3f z %.3f\n", second[0], second[2]);
+  EXPECT_GT(second[0], upper_start);
+  EXPECT_NEAR(second[2], height + radius, 1e-6);
+  mj_deleteData(d);
+  mj_deleteModel(m);
 }
+
+TEST(Mpc, ASwingKeepsTheRegionItsPlanAimedItAt) { swing_keeps_its_region(false); }
+TEST(Mpc, ASwingKeepsTheRegionItsPlanAimedItAtOnTheFullKinematics) { swing_keeps_its_region(true); }
 
 // The dual warm start: with Ipopt, each update after the first starts from the last one's
 // multipliers (and a small initial barrier) besides its shifted plan. Over the same updates
