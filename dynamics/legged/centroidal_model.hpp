@@ -4,6 +4,7 @@
 // the robot, its contacts, the layout of state and control, and the dynamics, templated on
 // the scalar (see dynamics/centroidal/centroidal.cpp for the equations).
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -25,6 +26,7 @@ struct CentroidalData final : DynamicsData {
   std::vector<double> x0;  // the configurations the buffers hold
   std::vector<Jet1> x1;
   std::vector<Jet2> x2;
+  std::vector<double> config;  // a dual configuration's values
   template <class T>
   KinematicsData<T>& get() {
     if constexpr (std::is_same_v<T, double>) return d0;
@@ -77,6 +79,23 @@ class CentroidalModel {
     if (static_cast<int>(last.size()) == n &&
         std::memcmp(last.data(), x + kPosition, n * sizeof(T)) == 0)
       return kd;
+    if constexpr (!std::is_same_v<T, double>) {
+      // A pass of derivatives along directions the configuration does not move in (a
+      // control's): the kinematics' derivatives vanish and its values are the doubles', a
+      // quarter of the dual passes per collocation point of a full-kinematics NLP.
+      if (std::all_of(x + kPosition, x + kPosition + n, [](const T& v) { return carries_no_derivative(v); })) {
+        std::vector<double> &xd = cd.last<double>(), &q = cd.config;
+        q.resize(n);
+        for (int i = 0; i < n; ++i) q[i] = value_of(x[kPosition + i]);
+        if (xd != q) {
+          compute_kinematics(robot_, q.data(), q.data() + 3, q.data() + 7, cd.get<double>());
+          xd = q;
+        }
+        promote(cd.get<double>(), &kd);
+        last.assign(x + kPosition, x + kPosition + n);
+        return kd;
+      }
+    }
     compute_kinematics(robot_, x + kPosition, x + kQuaternion, x + kJoints, kd);
     last.assign(x + kPosition, x + kPosition + n);
     return kd;

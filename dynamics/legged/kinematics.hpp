@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "robot_model.hpp"
@@ -136,6 +137,55 @@ void compute_kinematics(const RobotModel& r, const T* base_pos, const T* base_qu
     d.A.template block<3, 1>(0, k) = m * vs;
     d.A.template block<3, 1>(3, k) = Is * a + m * (cs - d.com).cross(vs);
   }
+}
+
+/// Whether a dual number (of any nesting) has no derivative part: it is a constant.
+template <class T>
+bool is_zero_dual(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return x == 0.0;
+  } else {
+    for (const auto& d : x.v)
+      if (!is_zero_dual(d)) return false;
+    return is_zero_dual(x.a);
+  }
+}
+template <class T>
+bool carries_no_derivative(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return true;
+  } else {
+    for (const auto& d : x.v)
+      if (!is_zero_dual(d)) return false;
+    return carries_no_derivative(x.a);
+  }
+}
+template <class T>
+double value_of(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) return x;
+  else return value_of(x.a);
+}
+
+/// `from` as constants of scalar T (derivatives zero).
+template <class T>
+void promote(const KinematicsData<double>& from, KinematicsData<T>* to) {
+  to->base = from.base.template cast<T>();
+  for (std::size_t i = 0; i < from.R.size(); ++i) {
+    to->R[i] = from.R[i].template cast<T>();
+    to->p[i] = from.p[i].template cast<T>();
+    to->c[i] = from.c[i].template cast<T>();
+    to->sub_mass[i] = T(from.sub_mass[i]);
+    to->sub_mc[i] = from.sub_mc[i].template cast<T>();
+    to->sub_J[i] = from.sub_J[i].template cast<T>();
+  }
+  for (std::size_t k = 0; k < from.axis.size(); ++k) {
+    to->axis[k] = from.axis[k].template cast<T>();
+    to->anchor[k] = from.anchor[k].template cast<T>();
+  }
+  to->mass = T(from.mass);
+  to->com = from.com.template cast<T>();
+  to->Ic = from.Ic.template cast<T>();
+  to->A = from.A.template cast<T>();
 }
 
 /// World position of contact i (its site).

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <random>
 
 #include "testing/testing.hpp"
@@ -63,6 +64,59 @@ TEST(Centroidal, StandingStillIsAnEquilibrium) {
   for (int i = 0; i < 24; ++i) EXPECT_NEAR(xi[i], 0.0, 1e-10) << "xi[" << i << "]";
   for (int leg = 0; leg < 4; ++leg) EXPECT_GT(fz[leg], 0.0) << "every foot pushes";
   EXPECT_NEAR(fz.sum(), M * g, 1e-9);
+}
+
+// A derivative pass along the controls alone (the configuration's dual parts zero) takes the
+// kinematics' values from the doubles (CentroidalModel::kinematics): the values are the
+// double evaluation's and the derivatives central differences', in first and second order,
+// also right after a pass that moved the configuration.
+TEST(Centroidal, ADerivativeAlongTheControlsAloneAgreesWithTheDoubles) {
+  PluginHost host;
+  const auto dyn = host.make_dynamics("centroidal", go1_params());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> x(25, 0.0), u(24), dir(24), xi(24), xp(24), xm(24);
+  const double base[7] = {0.1, -0.2, 0.3, 0.9, 0.1, -0.3, 0.2};
+  for (int i = 0; i < 7; ++i) x[6 + i] = base[i];
+  for (int i = 0; i < 6; ++i) x[i] = U(rng);
+  for (int j = 0; j < 12; ++j) x[13 + j] = 0.5 * U(rng);
+  for (int i = 0; i < 24; ++i) u[i] = 10 * U(rng), dir[i] = U(rng);
+  auto data = dyn->create_data();
+  dyn->evaluate(0, x.data(), u.data(), xi.data(), data.get());
+  const double h = 1e-6;
+  std::vector<double> up(u), um(u);
+  for (int i = 0; i < 24; ++i) up[i] += h * dir[i], um[i] -= h * dir[i];
+  dyn->evaluate(0, x.data(), up.data(), xp.data(), data.get());
+  dyn->evaluate(0, x.data(), um.data(), xm.data(), data.get());
+  for (bool moved_before : {false, true}) {
+    std::vector<Jet1> xj(25), uj(24), out(24);
+    for (int i = 0; i < 25; ++i) xj[i] = Jet1(x[i]);
+    for (int i = 0; i < 24; ++i) uj[i] = Jet1(u[i]), uj[i].v[0] = dir[i];
+    if (moved_before) {  // a pass along a joint first fills the dual kinematics
+      std::vector<Jet1> xk = xj;
+      xk[13].v[1] = 1.0;
+      dyn->evaluate(0, xk.data(), uj.data(), out.data(), data.get());
+    }
+    dyn->evaluate(0, xj.data(), uj.data(), out.data(), data.get());
+    for (int i = 0; i < 24; ++i) {
+      EXPECT_NEAR(out[i].a, xi[i], 1e-12 * (1 + std::fabs(xi[i]))) << i;
+      EXPECT_NEAR(out[i].v[0], (xp[i] - xm[i]) / (2 * h), 1e-6 * (1 + std::fabs(xi[i]))) << i;
+      EXPECT_EQ(out[i].v[1], 0.0) << i;
+    }
+  }
+  // Second order: the same through Jet2.
+  std::vector<Jet2> x2(25), u2(24), out2(24);
+  for (int i = 0; i < 25; ++i) x2[i] = Jet2(x[i]);
+  for (int i = 0; i < 24; ++i) {
+    u2[i] = Jet2(u[i]);
+    u2[i].a.v[0] = dir[i];
+    u2[i].v[0] = Jet1(dir[i]);
+  }
+  dyn->evaluate(0, x2.data(), u2.data(), out2.data(), data.get());
+  for (int i = 0; i < 24; ++i) {
+    EXPECT_NEAR(out2[i].a.a, xi[i], 1e-12 * (1 + std::fabs(xi[i]))) << i;
+    EXPECT_NEAR(out2[i].a.v[0], (xp[i] - xm[i]) / (2 * h), 1e-6 * (1 + std::fabs(xi[i]))) << i;
+  }
 }
 
 // Without contact forces the CoM falls and the angular momentum is conserved.
