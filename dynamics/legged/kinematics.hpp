@@ -139,25 +139,16 @@ void compute_kinematics(const RobotModel& r, const T* base_pos, const T* base_qu
   }
 }
 
-/// Whether a dual number (of any nesting) has no derivative part: it is a constant.
+/// Whether a dual number (of any nesting) has no derivative part: it is a constant (and,
+/// with `and_zero`, zero: what its derivative parts must be).
 template <class T>
-bool is_zero_dual(const T& x) {
+bool carries_no_derivative(const T& x, bool and_zero = false) {
   if constexpr (std::is_arithmetic_v<T>) {
-    return x == 0.0;
+    return !and_zero || x == 0.0;
   } else {
     for (const auto& d : x.v)
-      if (!is_zero_dual(d)) return false;
-    return is_zero_dual(x.a);
-  }
-}
-template <class T>
-bool carries_no_derivative(const T& x) {
-  if constexpr (std::is_arithmetic_v<T>) {
-    return true;
-  } else {
-    for (const auto& d : x.v)
-      if (!is_zero_dual(d)) return false;
-    return carries_no_derivative(x.a);
+      if (!carries_no_derivative(d, true)) return false;
+    return carries_no_derivative(x.a, and_zero);
   }
 }
 template <class T>
