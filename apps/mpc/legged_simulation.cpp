@@ -277,9 +277,10 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.backend_instance = options_.backend_instance;
   if (centroidal_)
     o.feet_positions = [this](const std::vector<double>& x) {
-      plan_kinematics(x);
+      std::vector<Eigen::Vector3d> feet;
+      plan_kinematics(x, &feet);
       std::vector<double> p;
-      for (const Contact& c : contacts_) p.insert(p.end(), plan_data_->site_xpos + 3 * c.site, plan_data_->site_xpos + 3 * c.site + 3);
+      for (const Eigen::Vector3d& f : feet) p.insert(p.end(), f.data(), f.data() + 3);
       return p;
     };
   mpc_ = std::make_unique<Mpc>(host_, std::move(o));
@@ -318,9 +319,12 @@ std::vector<double> LeggedSimulation::measure() {
   return x;
 }
 
-void LeggedSimulation::plan_kinematics(const std::vector<double>& x) {
+void LeggedSimulation::plan_kinematics(const std::vector<double>& x, std::vector<Eigen::Vector3d>* feet) {
   std::copy(x.begin() + 6, x.begin() + 6 + m_->nq, plan_data_->qpos);
   mj_kinematics(m_, plan_data_);
+  feet->resize(contacts_.size());
+  for (std::size_t c = 0; c < contacts_.size(); ++c)
+    (*feet)[c] = Eigen::Map<const Eigen::Vector3d>(plan_data_->site_xpos + 3 * contacts_[c].site);
 }
 
 // What the WBC tracks from the plan: the base (the rigid body's from its CoM and
@@ -332,12 +336,10 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
   const int np = num_points();
   const double dt = m_->opt.timestep;
   ref->base_orientation = Eigen::Quaterniond(x[9], x[10], x[11], x[12]).normalized();
-  const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
   // The rigid body's soles are parallel to its base: level, at its heading.
   const double heading = heading_of(x.data() + 9);
   const Eigen::Matrix3d Ry = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   planned_feet_.resize(contacts_.size());
-  std::vector<Eigen::Vector3d>& ahead = planned_ahead_;
   if (centroidal_) {
     // The plan's own kinematics (MuJoCo's), its velocities over the next control step.
     ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]);
@@ -348,12 +350,10 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
     const int nj = m_->nq - 7;
     ref->joints = Eigen::Map<const Eigen::VectorXd>(x.data() + 13, nj);
     ref->joint_velocities = Eigen::Map<const Eigen::VectorXd>(u.data() + contact_inputs_, nj);
-    plan_kinematics(x_ahead);
-    ahead.resize(contacts_.size());
-    for (std::size_t c = 0; c < contacts_.size(); ++c)
-      ahead[c] = Eigen::Map<const Eigen::Vector3d>(plan_data_->site_xpos + 3 * contacts_[c].site);
-    plan_kinematics(x);
+    plan_kinematics(x_ahead, &planned_ahead_);
+    plan_kinematics(x, &planned_feet_);  // last: its frames are the soles'
   } else {
+    const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
     ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]) - ref->base_orientation * com_b_;
     ref->base_velocity = Eigen::Vector3d(x[0], x[1], x[2]) / mass_;
     ref->base_angular_velocity = Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
@@ -369,17 +369,16 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
     const Contact& k = contacts_[c];
     const Eigen::Vector3d f(u[k.inputs], u[k.inputs + 1], u[k.inputs + 2]);
-    Eigen::Vector3d p, v;
+    Eigen::Vector3d v;
     Eigen::Matrix3d Rs = Ry;  // a sole's frame
     if (centroidal_) {
-      p = Eigen::Map<const Eigen::Vector3d>(plan_data_->site_xpos + 3 * k.site);
-      v = (ahead[c] - p) / dt;
+      v = (planned_ahead_[c] - planned_feet_[c]) / dt;
       Rs = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(plan_data_->site_xmat + 9 * k.site);
     } else {
-      p = Eigen::Vector3d(x[13 + 3 * c], x[14 + 3 * c], x[15 + 3 * c]);
+      planned_feet_[c] = Eigen::Vector3d(x[13 + 3 * c], x[14 + 3 * c], x[15 + 3 * c]);
       v = Eigen::Vector3d(u[contact_inputs_ + 3 * c], u[contact_inputs_ + 3 * c + 1], u[contact_inputs_ + 3 * c + 2]);
     }
-    planned_feet_[c] = p;
+    const Eigen::Vector3d& p = planned_feet_[c];
     total += f;
     if (!k.flat) {
       ref->forces[k.first_point] = f;

@@ -163,8 +163,9 @@ class LeggedSimulation {
   /// control step later, whose kinematics give the velocities.
   void reference(const std::vector<double>& x, const std::vector<double>& u, const std::vector<double>& x_ahead,
                  const std::vector<bool>& stance, WholeBodyController::Reference* ref);
-  /// The centroidal plan's configuration into plan_data_ and its positions (mj_kinematics).
-  void plan_kinematics(const std::vector<double>& x);
+  /// The centroidal plan's configuration into plan_data_ (mj_kinematics), and where it puts
+  /// each contact's site.
+  void plan_kinematics(const std::vector<double>& x, std::vector<Eigen::Vector3d>* feet);
   /// Frees the WBC and MuJoCo's objects (the destructor, or a constructor that throws).
   void release();
   /// The foot's body has a contact in MuJoCo (what a contact sensor or estimator reports).

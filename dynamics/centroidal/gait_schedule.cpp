@@ -267,12 +267,12 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
   // are where the state's kinematics puts them.
   std::vector<std::vector<bool>> given_foot(stances.size(), std::vector<bool>(nc, false));
   std::vector<Eigen::Vector2d> start_feet(nc);
-  if (!start_state.empty()) {
+  if (!start_state.empty() && srb) {
+    for (int i = 0; i < nc; ++i) start_feet[i] = Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i]);
+  } else if (!start_state.empty()) {
     KinematicsData<double> kd(robot);
-    if (!srb) compute_kinematics(robot, start_state.data() + 6, start_state.data() + 9, start_state.data() + 13, kd);
-    for (int i = 0; i < nc; ++i)
-      start_feet[i] = srb ? Eigen::Vector2d(start_state[13 + 3 * i], start_state[14 + 3 * i])
-                          : Eigen::Vector2d(contact_position(robot, kd, i).head<2>());
+    compute_kinematics(robot, start_state.data() + 6, start_state.data() + 9, start_state.data() + 13, kd);
+    for (int i = 0; i < nc; ++i) start_feet[i] = contact_position(robot, kd, i).head<2>();
   }
   // Where the feet swinging at the start are aimed (an MPC's last plan's landings): their
   // next stance keeps the region of that point. From the nominal path alone, a robot behind

@@ -14,7 +14,6 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <type_traits>
 #include <vector>
 
 #include "robot_model.hpp"
@@ -137,24 +136,6 @@ void compute_kinematics(const RobotModel& r, const T* base_pos, const T* base_qu
     d.A.template block<3, 1>(0, k) = m * vs;
     d.A.template block<3, 1>(3, k) = Is * a + m * (cs - d.com).cross(vs);
   }
-}
-
-/// Whether a dual number (of any nesting) has no derivative part: it is a constant (and,
-/// with `and_zero`, zero: what its derivative parts must be).
-template <class T>
-bool carries_no_derivative(const T& x, bool and_zero = false) {
-  if constexpr (std::is_arithmetic_v<T>) {
-    return !and_zero || x == 0.0;
-  } else {
-    for (const auto& d : x.v)
-      if (!carries_no_derivative(d, true)) return false;
-    return carries_no_derivative(x.a, and_zero);
-  }
-}
-template <class T>
-double value_of(const T& x) {
-  if constexpr (std::is_arithmetic_v<T>) return x;
-  else return value_of(x.a);
 }
 
 /// `from` as constants of scalar T (derivatives zero).

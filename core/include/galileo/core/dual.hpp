@@ -173,6 +173,16 @@ double value_of(const Dual<S, N>& x) {
   return value_of(x.a);
 }
 
+/// Whether x has no derivative part at any nesting, i.e. is a constant (with `and_zero`, also
+/// a zero value: what its derivative parts must be).
+inline bool carries_no_derivative(double x, bool and_zero = false) { return !and_zero || x == 0.0; }
+template <class S, int N>
+bool carries_no_derivative(const Dual<S, N>& x, bool and_zero = false) {
+  for (const S& d : x.v)
+    if (!carries_no_derivative(d, true)) return false;
+  return carries_no_derivative(x.a, and_zero);
+}
+
 // ---- Comparisons (on values) ------------------------------------------------------------
 
 template <class S, int N>
