@@ -81,6 +81,34 @@ double StageCondenser::rcond(Stage& st, double norm_1) {
   return inverse_norm == 0.0 ? 0.0 : (1.0 / inverse_norm) / norm_1;
 }
 
+std::vector<StageCondenser::Block> StageCondenser::cover(const std::vector<std::pair<int, int>>& entries,
+                                                         int rows, int nv, int nt) {
+  std::vector<std::vector<int>> in_col(nt);
+  for (const auto& [r, c] : entries)
+    if (c >= nv) in_col[c - nv].push_back(r);
+  for (std::vector<int>& v : in_col) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+  std::vector<Block> blocks;
+  long area = 0;
+  for (int c0 = 0; c0 < nt;) {
+    int c1 = c0 + 1;
+    while (c1 < nt && in_col[c1] == in_col[c0]) ++c1;
+    const std::vector<int>& r = in_col[c0];
+    for (std::size_t i = 0; i < r.size();) {
+      std::size_t j = i + 1;
+      while (j < r.size() && r[j] == r[j - 1] + 1) ++j;
+      blocks.push_back({r[i], static_cast<int>(j - i), c0, c1 - c0});
+      area += static_cast<long>(j - i) * (c1 - c0);
+      i = j;
+    }
+    c0 = c1;
+  }
+  if (2 * area > static_cast<long>(rows) * nt) return {Block{0, rows, 0, nt}};
+  return blocks;
+}
+
 StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) {
   n_ = nlp.num_variables();
   m_ = nlp.num_constraints();
@@ -200,6 +228,7 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
   }
   jac_.resize(nnz);
   jac_is_transition_.resize(nnz);
+  std::vector<std::vector<std::pair<int, int>>> e_entries(N), h_entries(N);
   for (int t = 0; t < nnz; ++t) {
     const int r = jr[t], k = row_stage[r];
     auto it = local[k].find(jc[t]);
@@ -208,6 +237,7 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
                   nlp.variable_name(jc[t]) + ", outside its stage");
     jac_[t] = {k, row_local[r], it->second};
     jac_is_transition_[t] = is_transition[r];
+    if (!is_transition[r]) e_entries[k].emplace_back(row_local[r], it->second);
   }
   const int nh = nlp.hessian_nonzeros();
   std::vector<int> hr(nh), hc(nh);
@@ -219,6 +249,8 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
       throw Error("the Hessian couples " + nlp.variable_name(hr[t]) + " and " +
                   nlp.variable_name(hc[t]) + ", which are in no common stage");
     hess_[t] = {k, local[k].at(hr[t]), local[k].at(hc[t])};
+    h_entries[k].emplace_back(hess_[t].a, hess_[t].b);
+    h_entries[k].emplace_back(hess_[t].b, hess_[t].a);
   }
   grad_stage_.resize(n_);
   grad_local_.resize(n_);
@@ -227,8 +259,33 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     grad_stage_[v] = k;
     grad_local_[v] = local[k].at(v);
   }
-  for (Stage& st : st_) {
+  // Which triplet reaches each entry first (jac_first_, hess_first_).
+  std::vector<std::vector<char>> seen_j(N), seen_e(N), seen_h(N);
+  for (int k = 0; k < N; ++k) {
+    const std::size_t nw = st_[k].vars.size();
+    seen_j[k].assign((st_[k].ni + st_[k].nf) * nw, 0);
+    seen_e[k].assign(st_[k].rows.size() * nw, 0);
+    seen_h[k].assign(nw * nw, 0);
+  }
+  const auto first = [](std::vector<char>& seen, std::size_t i) { return seen[i] ? false : (seen[i] = 1); };
+  jac_first_.resize(nnz);
+  for (int t = 0; t < nnz; ++t) {
+    const Entry& e = jac_[t];
+    const std::size_t i = static_cast<std::size_t>(e.a) * st_[e.stage].vars.size() + e.b;
+    jac_first_[t] = first(jac_is_transition_[t] ? seen_j[e.stage] : seen_e[e.stage], i);
+  }
+  hess_first_.resize(nh);
+  for (int t = 0; t < nh; ++t) {
+    const Entry& e = hess_[t];
+    const std::size_t nw = st_[e.stage].vars.size();
+    hess_first_[t] = static_cast<char>(first(seen_h[e.stage], e.a * nw + e.b) |
+                                       (e.a != e.b && first(seen_h[e.stage], e.b * nw + e.a) ? 2 : 0));
+  }
+  for (int k = 0; k < N; ++k) {
+    Stage& st = st_[k];
     const int nw = static_cast<int>(st.vars.size()), nv = st.ns + st.nc, nt = st.ni + st.nf;
+    st.h_blocks = cover(h_entries[k], nw, nv, nt);
+    st.e_blocks = cover(e_entries[k], static_cast<int>(st.rows.size()), nv, nt);
     st.J = Eigen::MatrixXd::Zero(nt, nw);
     st.H = Eigen::MatrixXd::Zero(nw, nw);
     st.E = Eigen::MatrixXd::Zero(st.rows.size(), nw);
@@ -294,20 +351,17 @@ bool StageCondenser::take_bounds() {
 bool StageCondenser::condense(const double* x, const double* grad, const double* g,
                               const double* jac, const double* hess, OcpQp* qp,
                               std::string* error) {
-  for (Stage& st : st_) {
-    st.J.setZero();
-    st.H.setZero();
-    st.E.setZero();
-    st.grad.setZero();
-  }
+  for (Stage& st : st_) st.grad.setZero();
   for (std::size_t t = 0; t < jac_.size(); ++t) {
     const Entry& e = jac_[t];
-    (jac_is_transition_[t] ? st_[e.stage].J : st_[e.stage].E)(e.a, e.b) += jac[t];
+    double& to = (jac_is_transition_[t] ? st_[e.stage].J : st_[e.stage].E)(e.a, e.b);
+    to = jac_first_[t] ? jac[t] : to + jac[t];
   }
   for (std::size_t t = 0; t < hess_.size(); ++t) {
     const Entry& e = hess_[t];
-    st_[e.stage].H(e.a, e.b) += hess[t];
-    if (e.a != e.b) st_[e.stage].H(e.b, e.a) += hess[t];
+    Eigen::MatrixXd& H = st_[e.stage].H;
+    H(e.a, e.b) = (hess_first_[t] & 1) ? hess[t] : H(e.a, e.b) + hess[t];
+    if (e.a != e.b) H(e.b, e.a) = (hess_first_[t] & 2) ? hess[t] : H(e.b, e.a) + hess[t];
   }
   for (int v = 0; v < n_; ++v) st_[grad_stage_[v]].grad[grad_local_[v]] += grad[v];
 
@@ -349,11 +403,14 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
     }
     // T = [I; Gamma]: multiply by its blocks, not by the identity.
     st.HT = st.H.leftCols(nv);
-    if (nt > 0) st.HT.noalias() += st.H.rightCols(nt) * st.Gamma;
+    st.gw = st.grad;
+    for (const Block& b : st.h_blocks) {
+      const auto Hb = st.H.block(b.r0, nv + b.c0, b.rows, b.cols);
+      st.HT.middleRows(b.r0, b.rows).noalias() += Hb * st.Gamma.middleRows(b.c0, b.cols);
+      st.gw.segment(b.r0, b.rows).noalias() += Hb * st.gamma.segment(b.c0, b.cols);
+    }
     st.Ht = st.HT.topRows(nv);
     if (nt > 0) st.Ht.noalias() += st.Gamma.transpose() * st.HT.bottomRows(nt);
-    st.gw = st.grad;
-    if (nt > 0) st.gw.noalias() += st.H.rightCols(nt) * st.gamma;
     st.gt = st.gw.head(nv);
     if (nt > 0) st.gt.noalias() += st.Gamma.transpose() * st.gw.tail(nt);
     const Eigen::MatrixXd& Ht = st.Ht;
@@ -377,9 +434,10 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
     if (nr > 0) {
       st.ET = st.E.leftCols(nv);
       st.shift.setZero();
-      if (nt > 0) {
-        st.ET.noalias() += st.E.rightCols(nt) * st.Gamma;
-        st.shift.noalias() = st.E.rightCols(nt) * st.gamma;
+      for (const Block& b : st.e_blocks) {
+        const auto Eb = st.E.block(b.r0, nv + b.c0, b.rows, b.cols);
+        st.ET.middleRows(b.r0, b.rows).noalias() += Eb * st.Gamma.middleRows(b.c0, b.cols);
+        st.shift.segment(b.r0, b.rows).noalias() += Eb * st.gamma.segment(b.c0, b.cols);
       }
       q.C.topRows(nr) = st.ET.leftCols(st.ns);
       q.D.topRows(nr) = st.ET.rightCols(st.nc);

@@ -63,6 +63,17 @@ class StageCondenser {
   struct Entry {
     int stage, a, b;  // Jacobian: local row, local column; Hessian: local pair
   };
+  // A rectangle of a stage's H or E columns nv on (c0 counted from nv) that holds nonzeros.
+  // The products with Gamma run over these alone: a collocation point's entries touch only
+  // its own variables, and on the Go1's segments (degree 3) the rectangles hold a 3.5th of
+  // H's columns nv on.
+  struct Block {
+    int r0, rows, c0, cols;
+  };
+  // Rectangles covering the entries (row, column >= nv) of a matrix of `rows` rows and nv + nt
+  // columns: runs of columns with the same rows, split into runs of rows; one rectangle of
+  // everything where they would cover more than half of it.
+  static std::vector<Block> cover(const std::vector<std::pair<int, int>>& entries, int rows, int nv, int nt);
   struct Stage {
     std::vector<int> vars;        // state, controls, interior, next state but its carried part
     int ns = 0, nc = 0, ni = 0, nn = 0;
@@ -77,6 +88,7 @@ class StageCondenser {
     Eigen::VectorXd grad, c, gamma, w0, gw, gt, shift;
     Eigen::VectorXd dv, dw, force, rhs;  // expand()'s workspace
     Eigen::MatrixXd E;            // rows x vars
+    std::vector<Block> h_blocks, e_blocks;  // cover H's and E's columns nv on
     Eigen::MatrixXd Js;           // J's square part, the one lu factorizes
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::VectorXd rc_v, rc_t, rc_y, rc_sign, rc_old;  // rcond()'s workspace
@@ -93,6 +105,10 @@ class StageCondenser {
   std::vector<Stage> st_;
   std::vector<Entry> jac_, hess_;   // per triplet; stage -1: not used (a row of no stage)
   std::vector<int> jac_is_transition_;  // per Jacobian triplet: 1 if into J, 0 if into E
+  // Per triplet, whether it is the first to reach its entry (Hessian: bit 0 for (a, b), bit 1
+  // for (b, a)): that one assigns, later ones add, and J, H and E need no zeroing (entries
+  // no triplet reaches stay the constructor's zeros).
+  std::vector<char> jac_first_, hess_first_;
   std::vector<int> grad_stage_, grad_local_;
 };
 

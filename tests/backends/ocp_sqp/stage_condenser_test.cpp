@@ -208,5 +208,73 @@ TEST(StageCondenser, GivesTheDenseKktSystemsStepWithControlsBelowTheStateDegree)
   expect_dense_kkt_step(below_state_degree());
 }
 
+// An NLP whose Jacobian and Hessian list every triplet twice, each copy with half its value:
+// repeated triplets sum (Ipopt's convention), so it is the same NLP.
+class Repeated final : public ForwardingNlp {
+ public:
+  using ForwardingNlp::ForwardingNlp;
+  int jacobian_nonzeros() const override { return 2 * inner().jacobian_nonzeros(); }
+  void jacobian_structure(int* r, int* c) const override { twice(inner().jacobian_nonzeros(), r, c, false); }
+  int hessian_nonzeros() const override { return 2 * inner().hessian_nonzeros(); }
+  void hessian_structure(int* r, int* c) const override { twice(inner().hessian_nonzeros(), r, c, true); }
+  // Values of the inner NLP's triplets, halved into both copies.
+  static std::vector<double> halved(const std::vector<double>& v) {
+    std::vector<double> out(2 * v.size());
+    for (std::size_t t = 0; t < v.size(); ++t) out[t] = out[v.size() + t] = 0.5 * v[t];
+    return out;
+  }
+
+ private:
+  void twice(int nnz, int* r, int* c, bool hessian) const {
+    hessian ? inner().hessian_structure(r, c) : inner().jacobian_structure(r, c);
+    std::copy(r, r + nnz, r + nnz);
+    std::copy(c, c + nnz, c + nnz);
+  }
+};
+
+double largest_difference(const OcpQp& a, const OcpQp& b) {
+  double d = 0.0;
+  const auto diff = [&](const auto& x, const auto& y) {
+    if (x.size() > 0) d = std::max(d, (x - y).cwiseAbs().maxCoeff());
+  };
+  for (std::size_t k = 0; k < a.stages.size(); ++k) {
+    const OcpQpStage &p = a.stages[k], &q = b.stages[k];
+    for (auto [x, y] : {std::pair{&p.Q, &q.Q}, {&p.S, &q.S}, {&p.R, &q.R}, {&p.A, &q.A}, {&p.B, &q.B},
+                        {&p.C, &q.C}, {&p.D, &q.D}})
+      diff(*x, *y);
+    for (auto [x, y] : {std::pair{&p.q, &q.q}, {&p.r, &q.r}, {&p.b, &q.b}, {&p.lg, &q.lg}, {&p.ug, &q.ug}})
+      diff(*x, *y);
+  }
+  return d;
+}
+
+// The condenser fills its stage blocks from the triplets without zeroing them first (the
+// first triplet into an entry assigns it): repeated triplets must still sum, and a second
+// linearization must not keep anything of the first.
+TEST(StageCondenser, SumsRepeatedTripletsAndKeepsNothingOfTheLastLinearization) {
+  Loaded l(ocp::testing::kTwoPhases);
+  Nlp& nlp = *l.nlp;
+  testing::Linearization lin;
+  ASSERT_TRUE(testing::linearize(nlp, true, &lin));
+  StageStructure s;
+  std::string why;
+  ASSERT_TRUE(nlp.stage_structure(&s, &why)) << why;
+  Repeated repeated(nlp);
+  StageCondenser twice(repeated, s);  // kept across the linearizations
+  for (double scale : {1.0, 1.7}) {
+    StageCondenser plain(nlp, s);
+    std::vector<double> jac = lin.jac, hess = lin.hess;
+    for (double& v : jac) v *= scale;
+    for (double& v : hess) v *= scale * scale;
+    OcpQp a, b;
+    ASSERT_TRUE(plain.condense(lin.x.data(), lin.grad.data(), lin.g.data(), jac.data(), hess.data(), &a, &why)) << why;
+    ASSERT_TRUE(twice.condense(lin.x.data(), lin.grad.data(), lin.g.data(), Repeated::halved(jac).data(),
+                               Repeated::halved(hess).data(), &b, &why))
+        << why;
+    ASSERT_EQ(a.stages.size(), b.stages.size());
+    EXPECT_LT(largest_difference(a, b), 1e-10) << "scale " << scale;
+  }
+}
+
 }  // namespace
 }  // namespace galileo::ocp
