@@ -65,7 +65,7 @@ class StageCondenser {
   };
   // A rectangle of a stage's H or E columns nv on (c0 counted from nv) that holds nonzeros.
   // The products with Gamma run over these alone: a collocation point's entries touch only
-  // its own variables, and on the Go1's segments (degree 3) the rectangles hold a 3.5th of
+  // its own variables, and on the Go1's segments (degree 3) the rectangles hold 29% of
   // H's columns nv on.
   struct Block {
     int r0, rows, c0, cols;
