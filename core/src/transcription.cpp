@@ -95,10 +95,10 @@ struct Block {
   int nz = 0, nout = 0;
   std::vector<int> vars;
   MatrixXd Z;
-  // Z as a permutation, when it is one (z_i is the variable of column zcol[i], each once, with
-  // coefficient 1; a collocation point's state and control): the products with Z become
-  // copies (the Go1's 200 Hz real-time iteration prepared in 15% less time). Else empty.
-  std::vector<int> zcol;
+  // Z is the identity: z is the block's variables in their order, each with coefficient 1 (a
+  // collocation point's state and control). Its derivatives are then the variables' own, with
+  // no product by Z: the Go1's 200 Hz real-time iteration prepared in 15% less time.
+  bool identity_z = false;
   std::vector<int> row;       // per output: constraint row, or -1 (objective terms)
   int other = -1;   // linkage: next phase; boundary: index
   int res_out = 0;  // the first objective residual's output
@@ -418,19 +418,14 @@ void LgrTranscription::Impl::make_block(
   b.Z = MatrixXd::Zero(b.nz, static_cast<int>(b.vars.size()));
   for (int i = 0; i < b.nz; ++i)
     for (const auto& [v, c] : comps[i]) b.Z(i, col_of[v]) += c;
-  // One unit entry per z and as many z as columns: every column once, a permutation.
-  b.zcol.assign(b.nz, -1);
-  bool permutation = b.nz == static_cast<int>(b.vars.size());
-  for (int i = 0; i < b.nz && permutation; ++i) {
-    permutation = comps[i].size() == 1 && comps[i][0].second == 1.0;
-    if (permutation) b.zcol[i] = col_of[comps[i][0].first];
-  }
-  if (!permutation) b.zcol.clear();
+  b.identity_z = b.nz == static_cast<int>(b.vars.size());
+  for (int i = 0; i < b.nz && b.identity_z; ++i)
+    b.identity_z = comps[i].size() == 1 && comps[i][0].second == 1.0 && col_of[comps[i][0].first] == i;
   for (int v : b.vars) col_of[v] = -1;
   b.z.assign(b.nz, 0.0);
   b.Fv.assign(b.nout, 0.0);
   b.F1.assign(b.nout, 0.0);
-  b.Jz.resize(static_cast<Eigen::Index>(b.nout) * b.nz);
+  b.Jz.resize(b.identity_z ? 0 : static_cast<Eigen::Index>(b.nout) * b.nz);  // Z = I: Jv holds it
   b.Jv.resize(static_cast<Eigen::Index>(b.nout) * static_cast<Eigen::Index>(b.vars.size()));
 }
 
@@ -1013,8 +1008,8 @@ void LgrTranscription::Impl::refresh_times(const double* x) {
 
 void LgrTranscription::Impl::load_z(Block& b, const double* x) const {
   const int nv = static_cast<int>(b.vars.size());
-  if (!b.zcol.empty()) {
-    for (int i = 0; i < b.nz; ++i) b.z[i] = x[b.vars[b.zcol[i]]];
+  if (b.identity_z) {
+    for (int i = 0; i < b.nz; ++i) b.z[i] = x[b.vars[i]];
   } else {
     for (int i = 0; i < b.nz; ++i) {
       double s = 0;
@@ -1097,14 +1092,15 @@ bool LgrTranscription::Impl::ensure_first(const double* x) {
   for (Block& b : blocks) {
     load_z(b, x);
     auto f = [&](const auto* z, auto* out) { eval(b, z, out); };
-    const bool ok = ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jz.data(), scratch);
+    // With Z the identity, Jv (row-major) is Jz itself, written there directly.
+    const bool ok = b.identity_z
+                        ? ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jv.data(), scratch, true)
+                        : ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jz.data(), scratch);
     const int nv = static_cast<int>(b.vars.size());
-    Eigen::Map<const MatrixXd> Jz(b.Jz.data(), b.nout, b.nz);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jv(
-        b.Jv.data(), b.nout, nv);
-    if (!b.zcol.empty()) {
-      for (int i = 0; i < b.nz; ++i) Jv.col(b.zcol[i]) = Jz.col(i);
-    } else {
+    if (!b.identity_z) {
+      Eigen::Map<const MatrixXd> Jz(b.Jz.data(), b.nout, b.nz);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jv(
+          b.Jv.data(), b.nout, nv);
       Jv.noalias() = Jz * b.Z;
     }
     if (!ok) {
@@ -1112,7 +1108,7 @@ bool LgrTranscription::Impl::ensure_first(const double* x) {
       for (int r = 0; r < b.nout && bad < 0; ++r) {
         if (!std::isfinite(b.F1[r])) bad = r;
         for (int c = 0; c < b.nz && bad < 0; ++c)
-          if (!std::isfinite(b.Jz[r + c * b.nout])) bad = r;
+          if (!std::isfinite(b.identity_z ? b.Jv[r * b.nz + c] : b.Jz[r + c * b.nout])) bad = r;
       }
       failure = "non-finite derivative at " + describe_block(b, bad);
       first_ok = false;
@@ -1324,15 +1320,13 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
     Eigen::Map<const MatrixXd> Hz(I.hz_buf.data(), b.nz, b.nz);
     Eigen::Map<MatrixXd> HzZ(I.hzz_buf.data(), b.nz, nv);
     Eigen::Map<MatrixXd> Hv(I.hv_buf.data(), nv, nv);
-    if (!b.zcol.empty()) {
-      for (int j = 0; j < b.nz; ++j)
-        for (int i = 0; i < b.nz; ++i) Hv(b.zcol[i], b.zcol[j]) = Hz(i, j);
-    } else {
+    if (!b.identity_z) {
       HzZ.noalias() = Hz * b.Z;
       Hv.noalias() = b.Z.transpose() * HzZ;
     }
+    const Eigen::Map<const MatrixXd> Hb(b.identity_z ? I.hz_buf.data() : I.hv_buf.data(), nv, nv);  // Z = I: Hv is Hz
     for (int a = 0; a < nv; ++a)
-      for (int c = 0; c <= a; ++c) values[b.ix->hess_idx[a * (a + 1) / 2 + c]] += Hv(a, c);
+      for (int c = 0; c <= a; ++c) values[b.ix->hess_idx[a * (a + 1) / 2 + c]] += Hb(a, c);
   }
   return true;
 }

@@ -139,5 +139,28 @@ TEST(PluginHost, NonFiniteDynamicsAreReportedWithTheirPlace) {
   EXPECT_TRUE(contains(r.summary.message, "nan_above")) << r.summary.message;
 }
 
+// Every collocation point of the guess sits on the kink: the values are finite, the first
+// derivative is not, and the message names the dynamics' row, not only the point.
+TEST(PluginHost, ANonFiniteDerivativeAtAFiniteValueIsReportedWithItsPlace) {
+  PluginHost host;
+  host.prepend_search_path(kTestPlugins);
+  const SolveResult r = testing::SolveYaml(R"(
+phases:
+  - name: kinked
+    dynamics: {type: kink_at, at: 0.25}
+    segments: 2
+    degree: 3
+    duration: 1.0
+    initial_state: [0.25]
+    final_state: [0.25]
+    running_cost: {type: quadratic, control_weights: [1]}
+)",
+                                           host);
+  EXPECT_EQ(r.summary.status, SolverStatus::kEvaluationError) << r.summary.message;
+  EXPECT_TRUE(contains(r.summary.message, "non-finite derivative")) << r.summary.message;
+  EXPECT_TRUE(contains(r.summary.message, "phase 'kinked'")) << r.summary.message;
+  EXPECT_TRUE(contains(r.summary.message, "dynamics 'kink_at' (state rate 0)")) << r.summary.message;
+}
+
 }  // namespace
 }  // namespace galileo

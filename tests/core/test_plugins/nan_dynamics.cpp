@@ -1,7 +1,9 @@
-// x' = u, but NaN once x exceeds a threshold: exercises the transcription's report of
-// where a model went non-finite.
+// x' = u, but NaN once x exceeds a threshold; and x' = u + |x - at| written as a square root,
+// finite there but with a non-finite derivative (0.5 / 0 times 0). They exercise the
+// transcription's report of where a model went non-finite.
 #include <galileo/plugin/plugin.hpp>
 
+#include <cmath>
 #include <limits>
 
 namespace {
@@ -17,8 +19,22 @@ struct NanAbove {
   double threshold;
 };
 
+struct KinkAt {
+  explicit KinkAt(const galileo::Config& p) : at(p.get("at", 0.25)) {}
+  int nx() const { return 1; }
+  int nu() const { return 1; }
+  template <class T>
+  void operator()(double, const T* x, const T* u, T* xdot) const {
+    using std::sqrt;
+    const T d = x[0] - T(at);
+    xdot[0] = u[0] + sqrt(d * d);
+  }
+  double at;
+};
+
 }  // namespace
 
 GALILEO_PLUGIN(registrar) {
   registrar.add_dynamics<NanAbove>("nan_above", "0.0.1", "test: NaN above a threshold");
+  registrar.add_dynamics<KinkAt>("kink_at", "0.0.1", "test: a non-finite derivative at a finite value");
 }

@@ -54,12 +54,12 @@ struct AdScratch {
   }
 };
 
-/// out = F(z) and its dense Jacobian J (n_out x n_z, column-major: J[r + c * n_out]).
-/// F is callable as f(const T* z, T* out) for T in {double, Jet1, Jet2}. Returns false when
-/// a value or derivative is not finite.
+/// out = F(z) and its dense Jacobian J (n_out x n_z, column-major: J[r + c * n_out]; with
+/// row_major, J[r * n_z + c]). F is callable as f(const T* z, T* out) for T in {double, Jet1,
+/// Jet2}. Returns false when a value or derivative is not finite.
 template <class F>
 bool ad_jacobian(const F& f, int n_z, int n_out, const double* z, double* out, double* J,
-                 AdScratch& s) {
+                 AdScratch& s, bool row_major = false) {
   s.reserve(n_z, n_out);
   bool finite = true;
   if (n_z == 0) {
@@ -77,7 +77,10 @@ bool ad_jacobian(const F& f, int n_z, int n_out, const double* z, double* out, d
     for (int r = 0; r < n_out; ++r) {
       const Jet1& o = s.out1[r];
       if (c0 == 0) out[r] = o.a;
-      for (int k = 0; k < width; ++k) J[r + (c0 + k) * n_out] = o.v[k];
+      if (row_major)
+        for (int k = 0; k < width; ++k) J[r * n_z + c0 + k] = o.v[k];
+      else
+        for (int k = 0; k < width; ++k) J[r + (c0 + k) * n_out] = o.v[k];
       finite = finite && all_finite(o);
     }
   }
