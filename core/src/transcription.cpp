@@ -1314,17 +1314,18 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
       I.failure = "non-finite second derivative at " + I.describe_block(b, -1);
       return false;
     }
-    // Hv = Z^T Hz Z into preallocated buffers: no allocation per evaluation once warm.
-    I.hzz_buf.resize(static_cast<std::size_t>(b.nz) * nv);
-    I.hv_buf.resize(static_cast<std::size_t>(nv) * nv);
-    Eigen::Map<const MatrixXd> Hz(I.hz_buf.data(), b.nz, b.nz);
-    Eigen::Map<MatrixXd> HzZ(I.hzz_buf.data(), b.nz, nv);
-    Eigen::Map<MatrixXd> Hv(I.hv_buf.data(), nv, nv);
+    // Hv = Z^T Hz Z into preallocated buffers (no allocation per evaluation once warm); with
+    // Z the identity, Hv is Hz.
     if (!b.identity_z) {
+      I.hzz_buf.resize(static_cast<std::size_t>(b.nz) * nv);
+      I.hv_buf.resize(static_cast<std::size_t>(nv) * nv);
+      Eigen::Map<const MatrixXd> Hz(I.hz_buf.data(), b.nz, b.nz);
+      Eigen::Map<MatrixXd> HzZ(I.hzz_buf.data(), b.nz, nv);
+      Eigen::Map<MatrixXd> Hv(I.hv_buf.data(), nv, nv);
       HzZ.noalias() = Hz * b.Z;
       Hv.noalias() = b.Z.transpose() * HzZ;
     }
-    const Eigen::Map<const MatrixXd> Hb(b.identity_z ? I.hz_buf.data() : I.hv_buf.data(), nv, nv);  // Z = I: Hv is Hz
+    const Eigen::Map<const MatrixXd> Hb(b.identity_z ? I.hz_buf.data() : I.hv_buf.data(), nv, nv);
     for (int a = 0; a < nv; ++a)
       for (int c = 0; c <= a; ++c) values[b.ix->hess_idx[a * (a + 1) / 2 + c]] += Hb(a, c);
   }
