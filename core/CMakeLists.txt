@@ -17,6 +17,7 @@ add_library(galileo_core SHARED
   src/problem_file.cpp
   src/product_manifold.cpp
   src/solve.cpp
+  src/tape_derivatives.cpp
   src/transcription.cpp)
 add_library(galileo::core ALIAS galileo_core)
 set_target_properties(galileo_core PROPERTIES

@@ -43,6 +43,7 @@ function(galileo_test source)
 endfunction()
 
 galileo_test(core/lgr_test.cpp)
+galileo_test(core/tape_test.cpp)
 galileo_test(accuracy/classic_problems_test.cpp LABELS accuracy)
 galileo_test(accuracy/spectral_convergence_test.cpp LABELS accuracy)
 galileo_test(accuracy/determinism_test.cpp LABELS accuracy)

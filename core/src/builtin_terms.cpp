@@ -77,7 +77,8 @@ class TangentError {
   std::vector<T>& scratch() const {
     if constexpr (std::is_same_v<T, double>) return s0_;
     else if constexpr (std::is_same_v<T, Jet1>) return s1_;
-    else return s2_;
+    else if constexpr (std::is_same_v<T, Jet2>) return s2_;
+    else return s3_;
   }
   const Manifold* m_;
   std::vector<double> ref_;
@@ -85,6 +86,7 @@ class TangentError {
   mutable std::vector<double> s0_;
   mutable std::vector<Jet1> s1_;
   mutable std::vector<Jet2> s2_;
+  mutable std::vector<Taped> s3_;
 };
 
 // Weights of a quadratic form must be non-negative: it is then a sum of squares.

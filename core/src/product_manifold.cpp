@@ -152,6 +152,8 @@ void ProductManifold::plus(const double* x0, const Jet1* dx, Jet1* out) const { 
 void ProductManifold::plus(const double* x0, const Jet2* dx, Jet2* out) const { plus_t(x0, dx, out); }
 void ProductManifold::minus(const Jet1* y, const double* x0, Jet1* out) const { minus_t(y, x0, out); }
 void ProductManifold::minus(const Jet2* y, const double* x0, Jet2* out) const { minus_t(y, x0, out); }
+void ProductManifold::plus(const double* x0, const Taped* dx, Taped* out) const { plus_t(x0, dx, out); }
+void ProductManifold::minus(const Taped* y, const double* x0, Taped* out) const { minus_t(y, x0, out); }
 void ProductManifold::right_jacobian_inverse_times(const double* dx, const double* v,
                                                    double* out) const {
   jr_inv_times_t(dx, v, out);
@@ -160,6 +162,9 @@ void ProductManifold::right_jacobian_inverse_times(const Jet1* dx, const Jet1* v
   jr_inv_times_t(dx, v, out);
 }
 void ProductManifold::right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const {
+  jr_inv_times_t(dx, v, out);
+}
+void ProductManifold::right_jacobian_inverse_times(const Taped* dx, const Taped* v, Taped* out) const {
   jr_inv_times_t(dx, v, out);
 }
 void ProductManifold::ambient_velocity(const double* x, const double* xi, double* xdot) const {
@@ -171,11 +176,15 @@ void ProductManifold::ambient_velocity(const Jet1* x, const Jet1* xi, Jet1* xdot
 void ProductManifold::ambient_velocity(const Jet2* x, const Jet2* xi, Jet2* xdot) const {
   ambient_velocity_t(x, xi, xdot);
 }
+void ProductManifold::ambient_velocity(const Taped* x, const Taped* xi, Taped* xdot) const {
+  ambient_velocity_t(x, xi, xdot);
+}
 void ProductManifold::ambient_constraints(const double* x, double* c) const {
   ambient_constraints_t(x, c);
 }
 void ProductManifold::ambient_constraints(const Jet1* x, Jet1* c) const { ambient_constraints_t(x, c); }
 void ProductManifold::ambient_constraints(const Jet2* x, Jet2* c) const { ambient_constraints_t(x, c); }
+void ProductManifold::ambient_constraints(const Taped* x, Taped* c) const { ambient_constraints_t(x, c); }
 
 void ProductManifold::ambient_normals_times(const double* x, const double* mu, double* out) const {
   normals_times_t(x, mu, out);
@@ -184,6 +193,9 @@ void ProductManifold::ambient_normals_times(const Jet1* x, const Jet1* mu, Jet1*
   normals_times_t(x, mu, out);
 }
 void ProductManifold::ambient_normals_times(const Jet2* x, const Jet2* mu, Jet2* out) const {
+  normals_times_t(x, mu, out);
+}
+void ProductManifold::ambient_normals_times(const Taped* x, const Taped* mu, Taped* out) const {
   normals_times_t(x, mu, out);
 }
 

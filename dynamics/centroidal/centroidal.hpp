@@ -33,6 +33,9 @@ class Centroidal final : public Dynamics {
   void evaluate(double, const Jet2* x, const Jet2* u, Jet2* xi, DynamicsData*) const override {
     model_.evaluate(x, u, xi, model_.shared_data());
   }
+  void evaluate(double, const Taped* x, const Taped* u, Taped* xi, DynamicsData*) const override {
+    model_.evaluate(x, u, xi, model_.shared_data());
+  }
   const CentroidalModel& model() const { return model_; }
 
  private:

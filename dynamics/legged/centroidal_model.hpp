@@ -16,28 +16,32 @@
 
 namespace galileo::legged {
 
-/// Buffers for the three scalar types. The model owns one set that its dynamics and legged
+/// Buffers for the four scalar types. The model owns one set that its dynamics and legged
 /// terms share (single-threaded, like the NLP that evaluates them).
 struct CentroidalData final : DynamicsData {
-  explicit CentroidalData(const RobotModel& r) : d0(r), d1(r), d2(r) {}
+  explicit CentroidalData(const RobotModel& r) : d0(r), d1(r), d2(r), d3(r) {}
   KinematicsData<double> d0;
   KinematicsData<Jet1> d1;
   KinematicsData<Jet2> d2;
+  KinematicsData<Taped> d3;
   std::vector<double> x0;  // the configurations the buffers hold
   std::vector<Jet1> x1;
   std::vector<Jet2> x2;
+  std::vector<Taped> x3;
   std::vector<double> config;  // a dual configuration's values
   template <class T>
   KinematicsData<T>& get() {
     if constexpr (std::is_same_v<T, double>) return d0;
     else if constexpr (std::is_same_v<T, Jet1>) return d1;
-    else return d2;
+    else if constexpr (std::is_same_v<T, Jet2>) return d2;
+    else return d3;
   }
   template <class T>
   std::vector<T>& last() {
     if constexpr (std::is_same_v<T, double>) return x0;
     else if constexpr (std::is_same_v<T, Jet1>) return x1;
-    else return x2;
+    else if constexpr (std::is_same_v<T, Jet2>) return x2;
+    else return x3;
   }
 };
 

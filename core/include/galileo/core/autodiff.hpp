@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "galileo/core/dual.hpp"
+#include "galileo/core/tape.hpp"
 
 namespace galileo {
 

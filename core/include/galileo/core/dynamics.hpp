@@ -46,6 +46,8 @@ class GALILEO_API Dynamics {
                         DynamicsData* data) const = 0;
   virtual void evaluate(double t, const Jet2* x, const Jet2* u, Jet2* xi,
                         DynamicsData* data) const = 0;
+  virtual void evaluate(double t, const Taped* x, const Taped* u, Taped* xi,
+                        DynamicsData* data) const = 0;
 };
 
 namespace detail {
@@ -122,6 +124,9 @@ class DynamicsT final : public Dynamics {
     model_(t, x, u, xi);
   }
   void evaluate(double t, const Jet2* x, const Jet2* u, Jet2* xi, DynamicsData*) const override {
+    model_(t, x, u, xi);
+  }
+  void evaluate(double t, const Taped* x, const Taped* u, Taped* xi, DynamicsData*) const override {
     model_(t, x, u, xi);
   }
   const Model& model() const { return model_; }

@@ -56,23 +56,28 @@ class GALILEO_API Manifold {
   // AD entry points used by the transcription.
   virtual void plus(const double* x0, const Jet1* dx, Jet1* out) const = 0;
   virtual void plus(const double* x0, const Jet2* dx, Jet2* out) const = 0;
+  virtual void plus(const double* x0, const Taped* dx, Taped* out) const = 0;
   virtual void minus(const Jet1* y, const double* x0, Jet1* out) const = 0;
   virtual void minus(const Jet2* y, const double* x0, Jet2* out) const = 0;
+  virtual void minus(const Taped* y, const double* x0, Taped* out) const = 0;
   /// out = J_r(dx)^-1 v: the factor of the exact tangent-space ODE d(dx)/dt = J_r(dx)^-1 xi.
   virtual void right_jacobian_inverse_times(const double* dx, const double* v,
                                             double* out) const = 0;
   virtual void right_jacobian_inverse_times(const Jet1* dx, const Jet1* v, Jet1* out) const = 0;
   virtual void right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const = 0;
+  virtual void right_jacobian_inverse_times(const Taped* dx, const Taped* v, Taped* out) const = 0;
   /// xdot = d/dt x for the body velocity xi: d/de (x (+) e xi) at e = 0 (nx entries).
   virtual void ambient_velocity(const double* x, const double* xi, double* xdot) const = 0;
   virtual void ambient_velocity(const Jet1* x, const Jet1* xi, Jet1* xdot) const = 0;
   virtual void ambient_velocity(const Jet2* x, const Jet2* xi, Jet2* xdot) const = 0;
+  virtual void ambient_velocity(const Taped* x, const Taped* xi, Taped* xdot) const = 0;
   /// Equalities c(x) = 0 that hold exactly on the manifold in ambient coordinates (unit norm
   /// of each quaternion): what a normalization-based transcription must add.
   virtual int num_ambient_constraints() const = 0;
   virtual void ambient_constraints(const double* x, double* c) const = 0;
   virtual void ambient_constraints(const Jet1* x, Jet1* c) const = 0;
   virtual void ambient_constraints(const Jet2* x, Jet2* c) const = 0;
+  virtual void ambient_constraints(const Taped* x, Taped* c) const = 0;
   /// out = G(x)^T mu with G = dc/dx (num_ambient_constraints() x nx): the normal directions
   /// of the manifold in ambient space, weighted. The normalized baseline lets its ambient
   /// defects move along them (q' = 1/2 q (0, w) + 2 mu q for a quaternion), which makes unit
@@ -81,6 +86,7 @@ class GALILEO_API Manifold {
   virtual void ambient_normals_times(const double* x, const double* mu, double* out) const = 0;
   virtual void ambient_normals_times(const Jet1* x, const Jet1* mu, Jet1* out) const = 0;
   virtual void ambient_normals_times(const Jet2* x, const Jet2* mu, Jet2* out) const = 0;
+  virtual void ambient_normals_times(const Taped* x, const Taped* mu, Taped* out) const = 0;
 
   /// The ambient index k of tangent coordinate i when that coordinate is Euclidean
   /// (x_k = x0_k + dx_i exactly), else -1. Lets the transcription turn bounds on such
@@ -225,6 +231,8 @@ class ManifoldT : public Manifold {
   void plus(const double* x0, const Jet2* dx, Jet2* out) const override { self().plus_t(x0, dx, out); }
   void minus(const Jet1* y, const double* x0, Jet1* out) const override { self().minus_t(y, x0, out); }
   void minus(const Jet2* y, const double* x0, Jet2* out) const override { self().minus_t(y, x0, out); }
+  void plus(const double* x0, const Taped* dx, Taped* out) const override { self().plus_t(x0, dx, out); }
+  void minus(const Taped* y, const double* x0, Taped* out) const override { self().minus_t(y, x0, out); }
   void right_jacobian_inverse_times(const double* dx, const double* v, double* out) const override {
     self().jr_inv_times_t(dx, v, out);
   }
@@ -232,6 +240,9 @@ class ManifoldT : public Manifold {
     self().jr_inv_times_t(dx, v, out);
   }
   void right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const override {
+    self().jr_inv_times_t(dx, v, out);
+  }
+  void right_jacobian_inverse_times(const Taped* dx, const Taped* v, Taped* out) const override {
     self().jr_inv_times_t(dx, v, out);
   }
   void ambient_velocity(const double* x, const double* xi, double* xdot) const override {
@@ -243,12 +254,16 @@ class ManifoldT : public Manifold {
   void ambient_velocity(const Jet2* x, const Jet2* xi, Jet2* xdot) const override {
     self().ambient_velocity_t(x, xi, xdot);
   }
+  void ambient_velocity(const Taped* x, const Taped* xi, Taped* xdot) const override {
+    self().ambient_velocity_t(x, xi, xdot);
+  }
   int num_ambient_constraints() const override { return 0; }
   void ambient_constraints(const double* x, double* c) const override {
     self().ambient_constraints_t(x, c);
   }
   void ambient_constraints(const Jet1* x, Jet1* c) const override { self().ambient_constraints_t(x, c); }
   void ambient_constraints(const Jet2* x, Jet2* c) const override { self().ambient_constraints_t(x, c); }
+  void ambient_constraints(const Taped* x, Taped* c) const override { self().ambient_constraints_t(x, c); }
   void ambient_normals_times(const double* x, const double* mu, double* out) const override {
     normals_times(x, mu, out);
   }
@@ -256,6 +271,9 @@ class ManifoldT : public Manifold {
     normals_times(x, mu, out);
   }
   void ambient_normals_times(const Jet2* x, const Jet2* mu, Jet2* out) const override {
+    normals_times(x, mu, out);
+  }
+  void ambient_normals_times(const Taped* x, const Taped* mu, Taped* out) const override {
     normals_times(x, mu, out);
   }
   using Manifold::minus;

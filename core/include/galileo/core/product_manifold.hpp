@@ -36,19 +36,25 @@ class GALILEO_API ProductManifold final : public Manifold {
   void plus(const double* x0, const Jet2* dx, Jet2* out) const override;
   void minus(const Jet1* y, const double* x0, Jet1* out) const override;
   void minus(const Jet2* y, const double* x0, Jet2* out) const override;
+  void plus(const double* x0, const Taped* dx, Taped* out) const override;
+  void minus(const Taped* y, const double* x0, Taped* out) const override;
   void right_jacobian_inverse_times(const double* dx, const double* v, double* out) const override;
   void right_jacobian_inverse_times(const Jet1* dx, const Jet1* v, Jet1* out) const override;
   void right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const override;
+  void right_jacobian_inverse_times(const Taped* dx, const Taped* v, Taped* out) const override;
   void ambient_velocity(const double* x, const double* xi, double* xdot) const override;
   void ambient_velocity(const Jet1* x, const Jet1* xi, Jet1* xdot) const override;
   void ambient_velocity(const Jet2* x, const Jet2* xi, Jet2* xdot) const override;
+  void ambient_velocity(const Taped* x, const Taped* xi, Taped* xdot) const override;
   int num_ambient_constraints() const override { return nc_; }
   void ambient_constraints(const double* x, double* c) const override;
   void ambient_constraints(const Jet1* x, Jet1* c) const override;
   void ambient_constraints(const Jet2* x, Jet2* c) const override;
+  void ambient_constraints(const Taped* x, Taped* c) const override;
   void ambient_normals_times(const double* x, const double* mu, double* out) const override;
   void ambient_normals_times(const Jet1* x, const Jet1* mu, Jet1* out) const override;
   void ambient_normals_times(const Jet2* x, const Jet2* mu, Jet2* out) const override;
+  void ambient_normals_times(const Taped* x, const Taped* mu, Taped* out) const override;
   int euclidean_coordinate(int i) const override;
   using Manifold::minus;
   using Manifold::plus;

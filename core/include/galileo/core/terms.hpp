@@ -2,8 +2,8 @@
 
 // Cost and constraint terms of a multi-phase Bolza problem (DESIGN.md section 1). Every term
 // is evaluated on ambient states x (nx entries of the phase manifold) and controls u (nu),
-// for the three scalar types of galileo/core/autodiff.hpp. The *T helpers below implement
-// the three overloads from one template, so a term is written once.
+// for the four scalar types of galileo/core/autodiff.hpp. The *T helpers below implement
+// the four overloads from one template, so a term is written once.
 
 #include <string>
 #include <vector>
@@ -38,10 +38,12 @@ class GALILEO_API RunningCost {
   virtual double evaluate(double t, const double* x, const double* u) const = 0;
   virtual Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const = 0;
   virtual Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const = 0;
+  virtual Taped evaluate(double t, const Taped* x, const Taped* u) const = 0;
   virtual int num_residuals() const { return 0; }
   virtual void residuals(double t, const double* x, const double* u, double* r) const {}
   virtual void residuals(double t, const Jet1* x, const Jet1* u, Jet1* r) const {}
   virtual void residuals(double t, const Jet2* x, const Jet2* u, Jet2* r) const {}
+  virtual void residuals(double t, const Taped* x, const Taped* u, Taped* r) const {}
 };
 
 /// Phi(x(tf), T) at the end of a phase, where T is the phase duration (a decision variable
@@ -53,10 +55,12 @@ class GALILEO_API TerminalCost {
   virtual double evaluate(const double* x, const double& duration) const = 0;
   virtual Jet1 evaluate(const Jet1* x, const Jet1& duration) const = 0;
   virtual Jet2 evaluate(const Jet2* x, const Jet2& duration) const = 0;
+  virtual Taped evaluate(const Taped* x, const Taped& duration) const = 0;
   virtual int num_residuals() const { return 0; }
   virtual void residuals(const double* x, const double& duration, double* r) const {}
   virtual void residuals(const Jet1* x, const Jet1& duration, Jet1* r) const {}
   virtual void residuals(const Jet2* x, const Jet2& duration, Jet2* r) const {}
+  virtual void residuals(const Taped* x, const Taped& duration, Taped* r) const {}
 };
 
 /// lower <= c(t, x, u) <= upper at the collocation points (and, if asked, the phase start).
@@ -71,6 +75,7 @@ class GALILEO_API PathConstraint {
   virtual void evaluate(double t, const double* x, const double* u, double* c) const = 0;
   virtual void evaluate(double t, const Jet1* x, const Jet1* u, Jet1* c) const = 0;
   virtual void evaluate(double t, const Jet2* x, const Jet2* u, Jet2* c) const = 0;
+  virtual void evaluate(double t, const Taped* x, const Taped* u, Taped* c) const = 0;
 };
 
 /// lower <= b(x_1, ..., x_K) <= upper on the states at K event points (phase starts or
@@ -85,6 +90,7 @@ class GALILEO_API BoundaryConstraint {
   virtual void evaluate(const double* const* points, double* b) const = 0;
   virtual void evaluate(const Jet1* const* points, Jet1* b) const = 0;
   virtual void evaluate(const Jet2* const* points, Jet2* b) const = 0;
+  virtual void evaluate(const Taped* const* points, Taped* b) const = 0;
 };
 
 /// x(t0 of phase p+1) = S(x(tf of phase p)), between manifolds of possibly different size.
@@ -96,6 +102,7 @@ class GALILEO_API JumpMap {
   virtual void evaluate(const double* x_minus, double* x_plus) const = 0;
   virtual void evaluate(const Jet1* x_minus, Jet1* x_plus) const = 0;
   virtual void evaluate(const Jet2* x_minus, Jet2* x_plus) const = 0;
+  virtual void evaluate(const Taped* x_minus, Taped* x_plus) const = 0;
 };
 
 /// Derived provides `template <class T> T eval(double t, const T* x, const T* u) const`.
@@ -107,6 +114,7 @@ class RunningCostT : public RunningCost {
   }
   Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const override { return self().eval(t, x, u); }
   Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const override { return self().eval(t, x, u); }
+  Taped evaluate(double t, const Taped* x, const Taped* u) const override { return self().eval(t, x, u); }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -119,6 +127,7 @@ class TerminalCostT : public TerminalCost {
   double evaluate(const double* x, const double& T) const override { return self().eval(x, T); }
   Jet1 evaluate(const Jet1* x, const Jet1& T) const override { return self().eval(x, T); }
   Jet2 evaluate(const Jet2* x, const Jet2& T) const override { return self().eval(x, T); }
+  Taped evaluate(const Taped* x, const Taped& T) const override { return self().eval(x, T); }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -133,6 +142,7 @@ class LeastSquaresRunningCostT : public RunningCost {
   double evaluate(double t, const double* x, const double* u) const override { return half_sq(t, x, u); }
   Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const override { return half_sq(t, x, u); }
   Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const override { return half_sq(t, x, u); }
+  Taped evaluate(double t, const Taped* x, const Taped* u) const override { return half_sq(t, x, u); }
   void residuals(double t, const double* x, const double* u, double* r) const override {
     self().residuals_t(t, x, u, r);
   }
@@ -140,6 +150,9 @@ class LeastSquaresRunningCostT : public RunningCost {
     self().residuals_t(t, x, u, r);
   }
   void residuals(double t, const Jet2* x, const Jet2* u, Jet2* r) const override {
+    self().residuals_t(t, x, u, r);
+  }
+  void residuals(double t, const Taped* x, const Taped* u, Taped* r) const override {
     self().residuals_t(t, x, u, r);
   }
 
@@ -163,9 +176,11 @@ class LeastSquaresTerminalCostT : public TerminalCost {
   double evaluate(const double* x, const double& T) const override { return half_sq(x, T); }
   Jet1 evaluate(const Jet1* x, const Jet1& T) const override { return half_sq(x, T); }
   Jet2 evaluate(const Jet2* x, const Jet2& T) const override { return half_sq(x, T); }
+  Taped evaluate(const Taped* x, const Taped& T) const override { return half_sq(x, T); }
   void residuals(const double* x, const double& T, double* r) const override { self().residuals_t(x, T, r); }
   void residuals(const Jet1* x, const Jet1& T, Jet1* r) const override { self().residuals_t(x, T, r); }
   void residuals(const Jet2* x, const Jet2& T, Jet2* r) const override { self().residuals_t(x, T, r); }
+  void residuals(const Taped* x, const Taped& T, Taped* r) const override { self().residuals_t(x, T, r); }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -192,6 +207,9 @@ class PathConstraintT : public PathConstraint {
   void evaluate(double t, const Jet2* x, const Jet2* u, Jet2* c) const override {
     self().eval(t, x, u, c);
   }
+  void evaluate(double t, const Taped* x, const Taped* u, Taped* c) const override {
+    self().eval(t, x, u, c);
+  }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -204,6 +222,7 @@ class BoundaryConstraintT : public BoundaryConstraint {
   void evaluate(const double* const* p, double* b) const override { self().eval(p, b); }
   void evaluate(const Jet1* const* p, Jet1* b) const override { self().eval(p, b); }
   void evaluate(const Jet2* const* p, Jet2* b) const override { self().eval(p, b); }
+  void evaluate(const Taped* const* p, Taped* b) const override { self().eval(p, b); }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -216,6 +235,7 @@ class JumpMapT : public JumpMap {
   void evaluate(const double* x, double* y) const override { self().eval(x, y); }
   void evaluate(const Jet1* x, Jet1* y) const override { self().eval(x, y); }
   void evaluate(const Jet2* x, Jet2* y) const override { self().eval(x, y); }
+  void evaluate(const Taped* x, Taped* y) const override { self().eval(x, y); }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }

@@ -1,0 +1,370 @@
+#include "galileo/core/tape_derivatives.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "galileo/core/error.hpp"
+
+namespace galileo {
+namespace {
+
+using Word = std::uint64_t;
+
+int words_for(int n) { return (n + 63) / 64; }
+
+// Calls f(i) for each bit i set in the W words at `w`.
+template <class F>
+void for_each_bit(const Word* w, int W, const F& f) {
+  for (int k = 0; k < W; ++k)
+    for (Word x = w[k]; x != 0; x &= x - 1) f(64 * k + __builtin_ctzll(x));
+}
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  return h * 0xFF51AFD7ED558CCDull;
+}
+
+// A symmetric n x n boolean matrix, a row of words per vertex.
+class BitMatrix {
+ public:
+  BitMatrix(int n) : n_(n), W_(words_for(n)), bits_(static_cast<std::size_t>(n) * W_, 0) {}
+  void set(int r, int c) { row(r)[c / 64] |= Word{1} << (c % 64); }
+  bool test(int r, int c) const { return (row(r)[c / 64] >> (c % 64)) & 1u; }
+  Word* row(int r) { return bits_.data() + static_cast<std::size_t>(r) * W_; }
+  const Word* row(int r) const { return bits_.data() + static_cast<std::size_t>(r) * W_; }
+  int words() const { return W_; }
+  int degree(int r) const {
+    int d = 0;
+    for (int k = 0; k < W_; ++k) d += __builtin_popcountll(row(r)[k]);
+    return d;
+  }
+
+ private:
+  int n_, W_;
+  std::vector<Word> bits_;
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// Sparsity.
+
+std::uint64_t tape_structure_hash(const Tape& tape, int n_in, const Taped* out, int n_out) {
+  std::uint64_t h = mix(0x5EED, static_cast<std::uint64_t>(n_in));
+  for (const TapeNode& node : tape.nodes)
+    h = mix(h, (static_cast<std::uint64_t>(static_cast<std::uint32_t>(node.a)) << 32) ^
+                   (static_cast<std::uint64_t>(static_cast<std::uint32_t>(node.b)) << 3) ^ node.kind);
+  h = mix(h, static_cast<std::uint64_t>(n_out));
+  for (int r = 0; r < n_out; ++r) h = mix(h, static_cast<std::uint64_t>(static_cast<std::uint32_t>(out[r].active() ? out[r].i : -1)));
+  return h;
+}
+
+TapeSparsity tape_sparsity(const Tape& tape, int n_in, const Taped* out, int n_out) {
+  const int L = tape.size(), W = words_for(n_in);
+  TapeSparsity s;
+  s.n_in = n_in;
+  s.hash = tape_structure_hash(tape, n_in, out, n_out);
+  s.footprint.assign(n_in, 0);
+  std::vector<Word> dep(static_cast<std::size_t>(L) * W, 0);
+  BitMatrix H(n_in);
+  auto dep_of = [&](int k) { return dep.data() + static_cast<std::size_t>(k) * W; };
+  // Adds dep(x) x dep(y) to H.
+  auto outer = [&](int x, int y) {
+    const Word *dx = dep_of(x), *dy = dep_of(y);
+    for_each_bit(dx, W, [&](int i) {
+      Word* row = H.row(i);
+      for (int k = 0; k < W; ++k) row[k] |= dy[k];
+    });
+    for_each_bit(dy, W, [&](int i) {
+      Word* row = H.row(i);
+      for (int k = 0; k < W; ++k) row[k] |= dx[k];
+    });
+  };
+  for (int k = 0; k < L; ++k) {
+    const TapeNode& node = tape.nodes[k];
+    Word* d = dep_of(k);
+    if (node.a < 0) {
+      if (k < n_in) d[k / 64] = Word{1} << (k % 64);
+    } else {
+      const Word* da = dep_of(node.a);
+      for (int w = 0; w < W; ++w) d[w] = da[w];
+      if (node.b >= 0) {
+        const Word* db = dep_of(node.b);
+        for (int w = 0; w < W; ++w) d[w] |= db[w];
+      }
+      if (node.kind & TapeNode::kAA) outer(node.a, node.a);
+      if (node.kind & TapeNode::kAB) outer(node.a, node.b);
+      if (node.kind & TapeNode::kBB) outer(node.b, node.b);
+    }
+    for_each_bit(d, W, [&](int i) { ++s.footprint[i]; });
+  }
+  s.jacobian.resize(n_out);
+  for (int r = 0; r < n_out; ++r)
+    if (out[r].active()) for_each_bit(dep_of(out[r].i), W, [&](int i) { s.jacobian[r].push_back(i); });
+  for (int r = 0; r < n_in; ++r)
+    for (int c = 0; c <= r; ++c)
+      if (H.test(r, c)) s.hessian.emplace_back(r, c);
+  return s;
+}
+
+void TapeSparsity::merge(const TapeSparsity& other) {
+  for (std::size_t r = 0; r < jacobian.size() && r < other.jacobian.size(); ++r) {
+    std::vector<int> u;
+    std::set_union(jacobian[r].begin(), jacobian[r].end(), other.jacobian[r].begin(), other.jacobian[r].end(),
+                   std::back_inserter(u));
+    jacobian[r] = std::move(u);
+  }
+  std::vector<std::pair<int, int>> u;
+  std::set_union(hessian.begin(), hessian.end(), other.hessian.begin(), other.hessian.end(), std::back_inserter(u));
+  hessian = std::move(u);
+  for (std::size_t i = 0; i < footprint.size() && i < other.footprint.size(); ++i)
+    footprint[i] = std::max(footprint[i], other.footprint[i]);
+}
+
+bool TapeSparsity::contains(const TapeSparsity& other) const {
+  if (other.jacobian.size() != jacobian.size()) return false;
+  for (std::size_t r = 0; r < jacobian.size(); ++r)
+    if (!std::includes(jacobian[r].begin(), jacobian[r].end(), other.jacobian[r].begin(), other.jacobian[r].end()))
+      return false;
+  return std::includes(hessian.begin(), hessian.end(), other.hessian.begin(), other.hessian.end());
+}
+
+// ---------------------------------------------------------------------------------------
+// Seeds.
+
+HessianSeeds hessian_seeds(const TapeSparsity& pattern) {
+  const int n = pattern.n_in;
+  HessianSeeds s;
+  s.colour.assign(n, -1);
+  s.entries = pattern.hessian;
+  BitMatrix adj(n);
+  for (const auto& [r, c] : pattern.hessian) {
+    adj.set(r, c);
+    adj.set(c, r);
+  }
+  std::vector<int> order;
+  for (int v = 0; v < n; ++v)
+    if (adj.degree(v) > 0) order.push_back(v);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return adj.degree(a) > adj.degree(b); });
+
+  // Greedy colouring: v joins the first group in which every entry that has both ends
+  // coloured stays readable from one of its two columns (direct recovery); a new group
+  // always works. Entry {r, u} is readable from u's group k at row r when u is the only
+  // member of k adjacent to r.
+  std::vector<std::vector<int>> groups;
+  auto count_adjacent = [&](const std::vector<int>& group, int extra, int r) {
+    int k = 0;
+    for (int g : group) k += adj.test(r, g);
+    if (extra >= 0) k += adj.test(r, extra);
+    return k;
+  };
+  for (int v : order) {
+    int chosen = static_cast<int>(groups.size());
+    for (int k = 0; k < static_cast<int>(groups.size()); ++k) {
+      const std::vector<int>& G = groups[k];
+      bool ok = true;
+      auto readable = [&](int u, int r) {
+        if (count_adjacent(G, v, r) == 1) return true;  // from u's column (in G + v)
+        // From r's column: its group is G + v when r is in it.
+        const bool r_in = r == v || s.colour[r] == k;
+        return r_in ? count_adjacent(G, v, u) == 1 : count_adjacent(groups[s.colour[r]], -1, u) == 1;
+      };
+      auto check_member = [&](int u) {
+        for_each_bit(adj.row(u), adj.words(), [&](int r) {
+          if (ok && (r == v || s.colour[r] >= 0) && !readable(u, r)) ok = false;
+        });
+      };
+      for (int u : G)
+        if (ok) check_member(u);
+      if (ok) check_member(v);
+      if (ok) {
+        chosen = k;
+        break;
+      }
+    }
+    if (chosen == static_cast<int>(groups.size())) groups.emplace_back();
+    groups[chosen].push_back(v);
+    s.colour[v] = chosen;
+  }
+
+  // Readings: from the column of the vertex coloured first (the heavier one) where both are
+  // possible. A vertex no entry is read from loses its seed (which only lowers the counts the
+  // other readings rely on); colours left without seeds are dropped.
+  std::vector<int> position(n, 0);
+  for (std::size_t k = 0; k < order.size(); ++k) position[order[k]] = static_cast<int>(k);
+  std::vector<char> column_used(n, 0);
+  s.read_input.resize(s.entries.size());
+  s.read_colour.resize(s.entries.size());
+  for (std::size_t e = 0; e < s.entries.size(); ++e) {
+    const auto [r, c] = s.entries[e];
+    const bool via_c = count_adjacent(groups[s.colour[c]], -1, r) == 1;
+    const bool via_r = count_adjacent(groups[s.colour[r]], -1, c) == 1;
+    if (!via_c && !via_r) throw Error("internal: a Hessian entry the colouring cannot recover");
+    const bool take_c = via_c && (!via_r || position[c] <= position[r]);
+    s.read_input[e] = take_c ? r : c;
+    s.read_colour[e] = take_c ? s.colour[c] : s.colour[r];
+    column_used[take_c ? c : r] = 1;
+  }
+  std::vector<int> renumber(groups.size(), -1);
+  for (int v = 0; v < n; ++v) {
+    if (s.colour[v] < 0) continue;
+    if (!column_used[v]) {
+      s.colour[v] = -1;
+      continue;
+    }
+    int& k = renumber[s.colour[v]];
+    if (k < 0) k = s.colours++;
+    s.colour[v] = k;
+  }
+  for (int& c : s.read_colour) c = renumber[c];
+
+  // Jacobian groups by footprint.
+  std::vector<int> by_weight(n);
+  std::iota(by_weight.begin(), by_weight.end(), 0);
+  const std::vector<int>& fp = pattern.footprint;
+  std::stable_sort(by_weight.begin(), by_weight.end(), [&](int a, int b) { return fp[a] > fp[b]; });
+  const int heaviest = n > 0 ? fp[by_weight.front()] : 0;
+  for (int i : by_weight) (fp[i] > 0 && 4 * fp[i] >= heaviest ? s.heavy : s.light).push_back(i);
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------
+// Sweeps.
+
+void TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs,
+                          bool coloured, int p) {
+  const int L = tape.size(), n = static_cast<int>(seeds.colour.size());
+  const std::size_t need = static_cast<std::size_t>(L) * p;
+  if (tangent_.size() < need) tangent_.resize(need);
+  touched_.assign(L, 0);
+  for (std::size_t d = 0; d < inputs.size(); ++d) {
+    const int j = inputs[d];
+    double* t = tangent_.data() + static_cast<std::size_t>(j) * p;
+    std::fill(t, t + p, 0.0);
+    t[coloured ? seeds.colour[j] : static_cast<int>(d)] = 1.0;
+    touched_[j] = 1;
+  }
+  const TapeNode* nodes = tape.nodes.data();
+  double* T = tangent_.data();
+  for (int k = n; k < L; ++k) {
+    const TapeNode& node = nodes[k];
+    const bool ta = node.a >= 0 && touched_[node.a];
+    const bool tb = node.b >= 0 && touched_[node.b];
+    if (!ta && !tb) continue;
+    touched_[k] = 1;
+    double* t = T + static_cast<std::size_t>(k) * p;
+    if (ta && tb) {
+      const double *x = T + static_cast<std::size_t>(node.a) * p, *y = T + static_cast<std::size_t>(node.b) * p;
+      const double da = node.da, db = node.db;
+      for (int d = 0; d < p; ++d) t[d] = da * x[d] + db * y[d];
+    } else {
+      const double* x = T + static_cast<std::size_t>(ta ? node.a : node.b) * p;
+      const double da = ta ? node.da : node.db;
+      for (int d = 0; d < p; ++d) t[d] = da * x[d];
+    }
+  }
+}
+
+bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, double* J) {
+  const int n = static_cast<int>(seeds.colour.size());
+  std::fill(J, J + static_cast<std::size_t>(n_out) * n, 0.0);
+  for (const std::vector<int>* group : {&seeds.heavy, &seeds.light}) {
+    const int p = static_cast<int>(group->size());
+    if (p == 0) continue;
+    forward(tape, seeds, *group, false, p);
+    for (int r = 0; r < n_out; ++r) {
+      if (!out[r].active() || !touched_[out[r].i]) continue;
+      const double* t = tangent_.data() + static_cast<std::size_t>(out[r].i) * p;
+      for (int d = 0; d < p; ++d) J[static_cast<std::size_t>(r) * n + (*group)[d]] = t[d];
+    }
+  }
+  bool finite = true;
+  for (std::size_t e = 0; e < static_cast<std::size_t>(n_out) * n; ++e) finite = finite && std::isfinite(J[e]);
+  return finite;
+}
+
+bool TapeSweeper::hessian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out,
+                          const double* w, double* H) {
+  const int n = static_cast<int>(seeds.colour.size()), L = tape.size(), p = seeds.colours;
+  std::fill(H, H + static_cast<std::size_t>(n) * n, 0.0);
+  if (p == 0) return true;
+  direction_.clear();
+  for (int j = 0; j < n; ++j)
+    if (seeds.colour[j] >= 0) direction_.push_back(j);
+  forward(tape, seeds, direction_, true, p);
+
+  const std::size_t need = static_cast<std::size_t>(L) * p;
+  if (adjoint_tangent_.size() < need) adjoint_tangent_.resize(need);
+  adjoint_.assign(L, 0.0);
+  adjoint_touched_.assign(L, 0);
+  for (int r = 0; r < n_out; ++r)
+    if (w[r] != 0.0 && out[r].active()) adjoint_[out[r].i] += w[r];
+  const TapeNode* nodes = tape.nodes.data();
+  const double* T = tangent_.data();
+  double* A = adjoint_tangent_.data();
+  // The adjoint tangent row of node x, zeroed on first use.
+  auto row = [&](int x) {
+    double* a = A + static_cast<std::size_t>(x) * p;
+    if (!adjoint_touched_[x]) {
+      std::fill(a, a + p, 0.0);
+      adjoint_touched_[x] = 1;
+    }
+    return a;
+  };
+  // Second-order adjoint sweep (forward over reverse): for out = phi(a, b),
+  //   abar_a += phi_a abar,  Adot_a += phi_a Adot + abar (phi_aa Tdot_a + phi_ab Tdot_b),
+  // and the same for b.
+  for (int k = L - 1; k >= n; --k) {
+    const double abar = adjoint_[k];
+    const bool at = adjoint_touched_[k];
+    if (abar == 0.0 && !at) continue;
+    const TapeNode& node = nodes[k];
+    if (node.a < 0) continue;
+    const double* ak = A + static_cast<std::size_t>(k) * p;
+    const bool ta = touched_[node.a], tb = node.b >= 0 && touched_[node.b];
+    const double* Ta = T + static_cast<std::size_t>(node.a) * p;
+    const double* Tb = node.b >= 0 ? T + static_cast<std::size_t>(node.b) * p : nullptr;
+    const bool second = abar != 0.0 && node.kind != 0;
+    // Operand a.
+    adjoint_[node.a] += node.da * abar;
+    {
+      const double caa = second && ta && (node.kind & TapeNode::kAA) ? abar * node.haa : 0.0;
+      const double cab = second && tb && (node.kind & TapeNode::kAB) ? abar * node.hab : 0.0;
+      if (at || caa != 0.0 || cab != 0.0) {
+        double* a = row(node.a);
+        if (at)
+          for (int d = 0; d < p; ++d) a[d] += node.da * ak[d];
+        if (caa != 0.0)
+          for (int d = 0; d < p; ++d) a[d] += caa * Ta[d];
+        if (cab != 0.0)
+          for (int d = 0; d < p; ++d) a[d] += cab * Tb[d];
+      }
+    }
+    if (node.b < 0) continue;
+    adjoint_[node.b] += node.db * abar;
+    const double cba = second && ta && (node.kind & TapeNode::kAB) ? abar * node.hab : 0.0;
+    const double cbb = second && tb && (node.kind & TapeNode::kBB) ? abar * node.hbb : 0.0;
+    if (at || cba != 0.0 || cbb != 0.0) {
+      double* b = row(node.b);
+      if (at)
+        for (int d = 0; d < p; ++d) b[d] += node.db * ak[d];
+      if (cba != 0.0)
+        for (int d = 0; d < p; ++d) b[d] += cba * Ta[d];
+      if (cbb != 0.0)
+        for (int d = 0; d < p; ++d) b[d] += cbb * Tb[d];
+    }
+  }
+  bool finite = true;
+  for (std::size_t e = 0; e < seeds.entries.size(); ++e) {
+    const auto [r, c] = seeds.entries[e];
+    const int i = seeds.read_input[e];
+    const double v = adjoint_touched_[i] ? A[static_cast<std::size_t>(i) * p + seeds.read_colour[e]] : 0.0;
+    finite = finite && std::isfinite(v);
+    H[static_cast<std::size_t>(r) * n + c] = v;
+    H[static_cast<std::size_t>(c) * n + r] = v;
+  }
+  return finite;
+}
+
+}  // namespace galileo
