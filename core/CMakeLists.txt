@@ -18,7 +18,13 @@ add_library(galileo_core SHARED
   src/product_manifold.cpp
   src/solve.cpp
   src/tape_derivatives.cpp
-  src/transcription.cpp)
+  src/transcription/block_eval.cpp
+  src/transcription/evaluation.cpp
+  src/transcription/layout.cpp
+  src/transcription/sampling.cpp
+  src/transcription/stage_structure.cpp
+  src/transcription/transcription.cpp
+  src/transcription/values.cpp)
 add_library(galileo::core ALIAS galileo_core)
 set_target_properties(galileo_core PROPERTIES
   OUTPUT_NAME galileo_core

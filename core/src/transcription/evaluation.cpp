@@ -1,0 +1,355 @@
+#include "impl.hpp"
+
+namespace galileo {
+
+// ---------------------------------------------------------------------------------------
+// Evaluation.
+
+void LgrTranscription::Impl::refresh_times(const double* x) {
+  double t = problem.start_time;
+  for (auto& pd : P) {
+    pd.t0 = t;
+    pd.T = pd.T_index >= 0 ? x[pd.T_index] : pd.T_fixed;
+    t += pd.T;
+  }
+}
+
+void LgrTranscription::Impl::load_z(Block& b, const double* x) const {
+  const int nv = static_cast<int>(b.vars.size());
+  if (b.identity_z) {
+    for (int i = 0; i < b.nz; ++i) b.z[i] = x[b.vars[i]];
+  } else {
+    for (int i = 0; i < b.nz; ++i) {
+      double s = 0;
+      for (int c = 0; c < nv; ++c) s += b.Z(i, c) * x[b.vars[c]];
+      b.z[i] = s;
+    }
+  }
+  // A fixed duration enters the terminal block as a constant.
+  if (b.kind == BlockKind::kTerminal && P[b.phase].T_index < 0) b.z[b.nz - 1] = P[b.phase].T_fixed;
+}
+
+std::string LgrTranscription::Impl::describe_block(const Block& b, int output) const {
+  const PhaseData& pd = P[b.phase];
+  const Phase& ph = *pd.ph;
+  std::ostringstream os;
+  switch (b.kind) {
+    case BlockKind::kCollocation: {
+      os << pd.label << ", segment " << b.segment << ", collocation point " << b.point
+         << " (t = " << point_time(pd, b.segment, pd.seg.nodes[b.point]) << "): ";
+      if (output < 0) os << "evaluation";
+      else if (output < pd.nv)
+        os << "dynamics '" << (ph.dynamics_name.empty() ? std::string("?") : ph.dynamics_name)
+           << "' (state rate " << output << ")";
+      else if (output == pd.nv) os << "running cost";
+      else if (output > pd.nv + pd.n_path) os << "manifold equality " << output - pd.nv - pd.n_path - 1;
+      else {
+        int o = output - pd.nv - 1;
+        for (const auto& c : ph.path_constraints) {
+          if (o < c.term->size()) {
+            os << "path constraint '" << c.name << "' row " << o;
+            break;
+          }
+          o -= c.term->size();
+        }
+      }
+      break;
+    }
+    case BlockKind::kStartPath:
+      os << pd.label << ", start (t = " << pd.t0 << "): path constraint row " << output;
+      break;
+    case BlockKind::kTerminal:
+      os << pd.label << ", end: terminal cost";
+      break;
+    case BlockKind::kLinkage:
+      os << pd.label << " -> " << P[b.other].label << ": jump/linkage row " << output;
+      break;
+    case BlockKind::kBoundary:
+      os << "boundary constraint '" << problem.boundary[b.other].name << "' row " << output;
+      break;
+  }
+  return os.str();
+}
+
+bool LgrTranscription::Impl::ensure_values(const double* x) {
+  if (values_valid && std::memcmp(values_x.data(), x, sizeof(double) * n) == 0) return values_ok;
+  values_x.assign(x, x + n);
+  values_valid = true;
+  values_ok = true;
+  refresh_times(x);
+  for (Block& b : blocks) {
+    load_z(b, x);
+    eval(b, b.z.data(), b.Fv.data());
+    for (int r = 0; r < b.nout; ++r) {
+      if (!std::isfinite(b.Fv[r])) {
+        failure = "non-finite value at " + describe_block(b, r);
+        values_ok = false;
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+bool LgrTranscription::Impl::ensure_first(const double* x) {
+  if (first_valid && std::memcmp(first_x.data(), x, sizeof(double) * n) == 0) return first_ok;
+  first_x.assign(x, x + n);
+  first_valid = true;
+  first_ok = true;
+  refresh_times(x);
+  for (Block& b : blocks) {
+    load_z(b, x);
+    auto f = [&](const auto* z, auto* out) { eval(b, z, out); };
+    // With Z the identity, Jv (row-major) is Jz itself, written there directly.
+    const bool ok = b.identity_z
+                        ? ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jv.data(), scratch, true)
+                        : ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jz.data(), scratch);
+    const int nv = static_cast<int>(b.vars.size());
+    if (!b.identity_z) {
+      Eigen::Map<const MatrixXd> Jz(b.Jz.data(), b.nout, b.nz);
+      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jv(
+          b.Jv.data(), b.nout, nv);
+      Jv.noalias() = Jz * b.Z;
+    }
+    if (!ok) {
+      int bad = -1;
+      for (int r = 0; r < b.nout && bad < 0; ++r) {
+        if (!std::isfinite(b.F1[r])) bad = r;
+        for (int c = 0; c < b.nz && bad < 0; ++c)
+          if (!std::isfinite(b.identity_z ? b.Jv[r * b.nz + c] : b.Jz[r + c * b.nout])) bad = r;
+      }
+      failure = "non-finite derivative at " + describe_block(b, bad);
+      first_ok = false;
+      return false;
+    }
+  }
+  // The values at x are now known too.
+  for (Block& b : blocks) b.Fv = b.F1;
+  values_x = first_x;
+  values_valid = true;
+  values_ok = true;
+  return true;
+}
+
+bool LgrTranscription::objective(const double* x, double* f) {
+  Impl& I = *impl_;
+  if (!I.ensure_values(x)) return false;
+  I.refresh_times(x);
+  double sum = 0;
+  for (const Block& b : I.blocks) {
+    const PhaseData& pd = I.P[b.phase];
+    if (b.kind == BlockKind::kCollocation)
+      sum += pd.T * pd.frac[b.segment] * pd.seg.weights[b.point - 1] * b.Fv[pd.nv];
+    else if (b.kind == BlockKind::kTerminal)
+      sum += b.Fv[0];
+  }
+  *f = sum;
+  return true;
+}
+
+bool LgrTranscription::gradient(const double* x, double* grad) {
+  Impl& I = *impl_;
+  if (!I.ensure_first(x)) return false;
+  I.refresh_times(x);
+  std::fill(grad, grad + I.n, 0.0);
+  for (const Block& b : I.blocks) {
+    const PhaseData& pd = I.P[b.phase];
+    const int nv = static_cast<int>(b.vars.size());
+    if (b.kind == BlockKind::kCollocation) {
+      const double wq = pd.frac[b.segment] * pd.seg.weights[b.point - 1];
+      for (int c = 0; c < nv; ++c) grad[b.vars[c]] += pd.T * wq * b.Jv[pd.nv * nv + c];
+      if (pd.T_index >= 0) grad[pd.T_index] += wq * b.F1[pd.nv];
+    } else if (b.kind == BlockKind::kTerminal) {
+      for (int c = 0; c < nv; ++c) grad[b.vars[c]] += b.Jv[c];
+    }
+  }
+  return true;
+}
+
+bool LgrTranscription::constraints(const double* x, double* g) {
+  Impl& I = *impl_;
+  if (!I.ensure_values(x)) return false;
+  I.refresh_times(x);
+  for (const Block& b : I.blocks) {
+    const PhaseData& pd = I.P[b.phase];
+    switch (b.kind) {
+      case BlockKind::kCollocation: {
+        const double h = pd.T * pd.frac[b.segment];
+        for (int r = 0; r < pd.nv; ++r) {
+          double s = -h * b.Fv[r];
+          for (int i = 0; i <= pd.d; ++i)
+            s += pd.seg.D(b.point - 1, i) * x[pd.state_var[b.segment * pd.d + i] + r];
+          g[b.row[r]] = s;
+        }
+        for (int q = pd.nv + 1; q < b.nout; ++q)
+          if (b.row[q] >= 0) g[b.row[q]] = b.Fv[q];
+        break;
+      }
+      case BlockKind::kTerminal:
+        break;
+      case BlockKind::kLinkage: {
+        const PhaseData& next = I.P[b.other];
+        for (int r = 0; r < b.nout; ++r) g[b.row[r]] = b.Fv[r] - x[next.state_var[0] + r];
+        break;
+      }
+      default:
+        for (int r = 0; r < b.nout; ++r) g[b.row[r]] = b.Fv[r];
+    }
+  }
+  return true;
+}
+
+int LgrTranscription::jacobian_nonzeros() const { return static_cast<int>(impl_->jac.size()); }
+
+void LgrTranscription::jacobian_structure(int* rows, int* cols) const {
+  std::copy(impl_->jac.rows().begin(), impl_->jac.rows().end(), rows);
+  std::copy(impl_->jac.cols().begin(), impl_->jac.cols().end(), cols);
+}
+
+bool LgrTranscription::jacobian(const double* x, double* values) {
+  Impl& I = *impl_;
+  if (!I.ensure_first(x)) return false;
+  I.refresh_times(x);
+  std::fill(values, values + I.jac.size(), 0.0);
+  for (const Block& b : I.blocks) {
+    const PhaseData& pd = I.P[b.phase];
+    const int nv = static_cast<int>(b.vars.size());
+    double scale = 1.0;
+    int scaled_rows = 0;
+    if (b.kind == BlockKind::kCollocation) {
+      scale = -pd.T * pd.frac[b.segment];
+      scaled_rows = pd.nv;
+      for (int i = 0; i <= pd.d; ++i)
+        for (int r = 0; r < pd.nv; ++r)
+          values[b.ix->jac_extra[i * pd.nv + r]] += pd.seg.D(b.point - 1, i);
+      for (std::size_t r = 0; r < b.ix->jac_T.size(); ++r)
+        values[b.ix->jac_T[r]] += -pd.frac[b.segment] * b.F1[r];
+    } else if (b.kind == BlockKind::kLinkage) {
+      for (int idx : b.ix->jac_extra) values[idx] += -1.0;
+    }
+    for (int r = 0; r < b.nout; ++r) {
+      if (b.row[r] < 0) continue;
+      const double s = r < scaled_rows ? scale : 1.0;
+      for (int c = 0; c < nv; ++c) values[b.ix->jac_idx[r * nv + c]] += s * b.Jv[r * nv + c];
+    }
+  }
+  return true;
+}
+
+int LgrTranscription::hessian_nonzeros() const { return static_cast<int>(impl_->hess.size()); }
+
+void LgrTranscription::hessian_structure(int* rows, int* cols) const {
+  std::copy(impl_->hess.rows().begin(), impl_->hess.rows().end(), rows);
+  std::copy(impl_->hess.cols().begin(), impl_->hess.cols().end(), cols);
+}
+
+bool LgrTranscription::hessian(const double* x, double sigma, const double* lambda,
+                               double* values) {
+  Impl& I = *impl_;
+  if (!I.ensure_first(x)) return false;
+  I.refresh_times(x);
+  std::fill(values, values + I.hess.size(), 0.0);
+  for (Block& b : I.blocks) {
+    const PhaseData& pd = I.P[b.phase];
+    const int nv = static_cast<int>(b.vars.size());
+    I.w_buf.assign(b.nout, 0.0);
+    double* w = I.w_buf.data();
+    if (b.kind == BlockKind::kCollocation) {
+      const double h = pd.T * pd.frac[b.segment];
+      const double wq = pd.seg.weights[b.point - 1];
+      for (int r = 0; r < pd.nv; ++r) w[r] = -h * lambda[b.row[r]];
+      w[pd.nv] = sigma * h * wq;
+      for (int q = pd.nv + 1; q < b.nout; ++q) w[q] = b.row[q] >= 0 ? lambda[b.row[q]] : 0.0;
+      // d^2/dT d(var): the defects and the cost are linear in T = h / frac.
+      for (int c = 0; c < static_cast<int>(b.ix->hess_T.size()); ++c) {
+        double s = sigma * wq * b.Jv[pd.nv * nv + c];
+        for (int r = 0; r < pd.nv; ++r) s -= lambda[b.row[r]] * b.Jv[r * nv + c];
+        values[b.ix->hess_T[c]] += pd.frac[b.segment] * s;
+      }
+    } else if (b.kind == BlockKind::kTerminal) {
+      w[0] = sigma;
+    } else {
+      for (int r = 0; r < b.nout; ++r) w[r] = lambda[b.row[r]];
+    }
+    bool any = false;
+    for (int r = 0; r < b.nout; ++r) any = any || w[r] != 0.0;
+    if (!any) continue;
+    I.load_z(b, x);
+    I.hz_buf.resize(static_cast<std::size_t>(b.nz) * b.nz);
+    auto f = [&](const auto* z, auto* out) { I.eval(b, z, out); };
+    if (!ad_hessian(f, b.nz, b.nout, b.z.data(), w, I.hz_buf.data(), I.scratch)) {
+      I.failure = "non-finite second derivative at " + I.describe_block(b, -1);
+      return false;
+    }
+    // Hv = Z^T Hz Z into preallocated buffers (no allocation per evaluation once warm); with
+    // Z the identity, Hv is Hz.
+    if (!b.identity_z) {
+      I.hzz_buf.resize(static_cast<std::size_t>(b.nz) * nv);
+      I.hv_buf.resize(static_cast<std::size_t>(nv) * nv);
+      Eigen::Map<const MatrixXd> Hz(I.hz_buf.data(), b.nz, b.nz);
+      Eigen::Map<MatrixXd> HzZ(I.hzz_buf.data(), b.nz, nv);
+      Eigen::Map<MatrixXd> Hv(I.hv_buf.data(), nv, nv);
+      HzZ.noalias() = Hz * b.Z;
+      Hv.noalias() = b.Z.transpose() * HzZ;
+    }
+    const Eigen::Map<const MatrixXd> Hb(b.identity_z ? I.hz_buf.data() : I.hv_buf.data(), nv, nv);
+    for (int a = 0; a < nv; ++a)
+      for (int c = 0; c <= a; ++c) values[b.ix->hess_idx[a * (a + 1) / 2 + c]] += Hb(a, c);
+  }
+  return true;
+}
+
+int LgrTranscription::num_residuals() const { return impl_->n_res; }
+
+// Collocation residuals carry the quadrature weight: sqrt(h_k w_j) r, h_k = T f_k.
+bool LgrTranscription::residuals(const double* x, double* r) {
+  Impl& I = *impl_;
+  if (!I.ensure_values(x)) return false;
+  I.refresh_times(x);
+  for (const Block& b : I.blocks) {
+    if (b.n_res == 0) continue;
+    const PhaseData& pd = I.P[b.phase];
+    const double scale =
+        b.kind == BlockKind::kCollocation
+            ? std::sqrt(pd.T * pd.frac[b.segment] * pd.seg.weights[b.point - 1])
+            : 1.0;
+    for (int i = 0; i < b.n_res; ++i) r[b.ix->res_begin + i] = scale * b.Fv[b.res_out + i];
+  }
+  return true;
+}
+
+int LgrTranscription::residual_jacobian_nonzeros() const {
+  return static_cast<int>(impl_->res_jac.size());
+}
+
+void LgrTranscription::residual_jacobian_structure(int* rows, int* cols) const {
+  std::copy(impl_->res_jac.rows().begin(), impl_->res_jac.rows().end(), rows);
+  std::copy(impl_->res_jac.cols().begin(), impl_->res_jac.cols().end(), cols);
+}
+
+bool LgrTranscription::residual_jacobian(const double* x, double* values) {
+  Impl& I = *impl_;
+  if (!I.ensure_first(x)) return false;
+  I.refresh_times(x);
+  std::fill(values, values + I.res_jac.size(), 0.0);
+  for (const Block& b : I.blocks) {
+    if (b.n_res == 0) continue;
+    const PhaseData& pd = I.P[b.phase];
+    const int nv = static_cast<int>(b.vars.size());
+    const bool colloc = b.kind == BlockKind::kCollocation;
+    const double fw = colloc ? pd.frac[b.segment] * pd.seg.weights[b.point - 1] : 1.0;
+    const double scale = colloc ? std::sqrt(pd.T * fw) : 1.0;
+    for (int i = 0; i < b.n_res; ++i)
+      for (int c = 0; c < nv; ++c)
+        values[b.ix->res_jac_idx[i * nv + c]] += scale * b.Jv[(b.res_out + i) * nv + c];
+    if (colloc && pd.T_index >= 0) {
+      // d/dT sqrt(T f w) r = sqrt(f w) / (2 sqrt(T)) r
+      const double dscale = 0.5 * std::sqrt(fw / pd.T);
+      for (int i = 0; i < b.n_res; ++i)
+        values[b.ix->res_jac_idx[b.n_res * nv + i]] += dscale * b.F1[b.res_out + i];
+    }
+  }
+  return true;
+}
+
+}  // namespace galileo

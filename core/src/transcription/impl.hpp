@@ -1,0 +1,277 @@
+#pragma once
+
+// The LGR transcription's internals, shared by the files of core/src/transcription/:
+// layout (variables, rows, blocks and their sparsity), values (bounds, guesses, fixed
+// states), block evaluation and its derivatives, the NLP's evaluations, the stage structure
+// and sampling.
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <type_traits>
+#include <vector>
+
+#include "galileo/core/autodiff.hpp"
+#include "galileo/core/error.hpp"
+#include "galileo/core/lgr.hpp"
+#include "galileo/core/transcription.hpp"
+
+namespace galileo {
+namespace transcription_detail {
+
+using Eigen::MatrixXd;
+
+// Deduplicating (row, col) -> position map for triplet structures: open addressing with
+// linear probing in one flat table. The MPC transcribes a new problem every cycle; a node-
+// based std::unordered_map spent a third of that cycle allocating and freeing its nodes.
+class TripletIndex {
+ public:
+  int get(int r, int c) {
+    if (e_.use_count() > 1) e_ = std::make_shared<Entries>(*e_);  // adopted: copy on write
+    std::vector<int>& rows = e_->rows;
+    std::vector<int>& cols = e_->cols;
+    if (2 * (rows.size() + 1) > slots_.size()) grow();
+    const unsigned long long key = pack(r, c);
+    for (std::size_t i = slot_of(key);; i = (i + 1) & (slots_.size() - 1)) {
+      Slot& s = slots_[i];
+      if (s.index < 0) {
+        s = {key, static_cast<int>(rows.size())};
+        rows.push_back(r);
+        cols.push_back(c);
+        return s.index;
+      }
+      if (s.key == key) return s.index;
+    }
+  }
+  int lower(int r, int c) { return get(std::max(r, c), std::min(r, c)); }
+  // The entries of `other`, shared (an MPC's next transcription of the same shape); the
+  // lookup table is rebuilt from them if get() is called again.
+  void adopt(const TripletIndex& other) {
+    e_ = other.e_;
+    slots_.clear();
+  }
+  const std::vector<int>& rows() const { return e_->rows; }
+  const std::vector<int>& cols() const { return e_->cols; }
+  std::size_t size() const { return e_->rows.size(); }
+
+ private:
+  struct Slot {
+    unsigned long long key = 0;
+    int index = -1;
+  };
+  static unsigned long long pack(int r, int c) {
+    return (static_cast<unsigned long long>(static_cast<unsigned>(r)) << 32) | static_cast<unsigned>(c);
+  }
+  // Fibonacci hashing: the product's top bits depend on every bit of the key.
+  std::size_t slot_of(unsigned long long key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
+  }
+  // Doubles the table (a power of two, at most half full) and re-inserts every entry.
+  void grow() {
+    slots_.assign(std::max<std::size_t>(1024, 2 * slots_.size()), Slot{});
+    shift_ = 64;
+    for (std::size_t n = slots_.size(); n > 1; n >>= 1) --shift_;
+    for (std::size_t k = 0; k < e_->rows.size(); ++k) {
+      const unsigned long long key = pack(e_->rows[k], e_->cols[k]);
+      std::size_t i = slot_of(key);
+      while (slots_[i].index >= 0) i = (i + 1) & (slots_.size() - 1);
+      slots_[i] = {key, static_cast<int>(k)};
+    }
+  }
+  struct Entries {
+    std::vector<int> rows, cols;
+  };
+  std::shared_ptr<Entries> e_ = std::make_shared<Entries>();
+  std::vector<Slot> slots_;
+  int shift_ = 64;
+};
+
+enum class BlockKind { kCollocation, kStartPath, kTerminal, kLinkage, kBoundary };
+
+// A dense AD block: outputs F(z), where z = Z * x[vars] is a linear function of a few NLP
+// variables. Jacobian and Hessian of the NLP follow as J_F Z and Z^T H_F Z.
+struct Block {
+  BlockKind kind;
+  int phase = 0, segment = 0, point = 0;
+  int nz = 0, nout = 0;
+  std::vector<int> vars;
+  MatrixXd Z;
+  // Z is the identity: z is the block's variables in their order, each with coefficient 1 (a
+  // collocation point's state and control). Its derivatives are then the variables' own, with
+  // no product by Z: the Go1's 200 Hz real-time iteration prepared in 15% less time.
+  bool identity_z = false;
+  std::vector<int> row;       // per output: constraint row, or -1 (objective terms)
+  int other = -1;   // linkage: next phase; boundary: index
+  int res_out = 0;  // the first objective residual's output
+  int n_res = 0;
+  // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
+  // with the block of a transcription of the same shape (an MPC's last cycle), not copied.
+  struct Index {
+    std::vector<int> jac_idx;      // nout x nvars, row-major; -1 for non-constraint outputs
+    std::vector<int> hess_idx;     // lower triangle over vars: a * (a + 1) / 2 + b
+    // Kind-specific.
+    std::vector<int> jac_extra;    // defects: (d + 1) x nv for D terms; linkage: nv for -I
+    std::vector<int> jac_T;        // defects: nv entries in the duration column
+    std::vector<int> hess_T;       // collocation: nvars entries (T, var)
+    int res_begin = -1;            // first objective residual of this block, if any
+    std::vector<int> res_jac_idx;  // n_res x nvars, then n_res for T (collocation, free T)
+  };
+  std::shared_ptr<Index> ix;
+  // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point.
+  std::vector<double> z, Fv, F1;
+  // Sized, not zeroed: every evaluation writes them whole (zeroing them was a quarter of
+  // laying out an MPC cycle's transcription).
+  Eigen::VectorXd Jz, Jv;
+};
+
+struct PhaseData {
+  const Phase* ph = nullptr;
+  std::string label;
+  int nx = 0, ndx = 0, nu = 0, N = 0, d = 0, du = 0;
+  TangentOde form = TangentOde::kExact;
+  bool ambient = false;  // normalized: the variables are ambient points
+  int nv = 0;            // state variables per node: ndx, or nx when ambient
+  int n_amb = 0;         // manifold equalities per collocation point (ambient only)
+  LgrSegment seg{1};
+  std::vector<double> unodes;
+  MatrixXd Iu;                                      // d x (du + 1)
+  std::vector<std::pair<int, double>> start_ctrl;   // u(t0) = sum coef * u_node
+  bool has_initial_control = true;
+  std::vector<double> frac, cum;
+  int T_index = -1;
+  double T_fixed = 1.0;
+  std::vector<double> x0;
+  std::vector<int> state_var, control_var;
+  std::vector<int> mu_var;  // normalized: per collocation point, n_amb normal velocities
+  int var_begin = 0, var_end = 0;
+  std::unique_ptr<DynamicsData> data;
+  const Dynamics* data_of = nullptr;  // the dynamics object `data` was made by
+  int n_path = 0, n_path_start = 0;
+  // Collocation block outputs: [state rate (nv); L; path (n_path); manifold (n_amb);
+  // least-squares residuals of the running costs (n_res)].
+  int off_amb = 0, off_res = 0, n_res = 0;
+  int n_res_terminal = 0;  // residuals of the terminal costs
+  // Guess support.
+  std::vector<std::vector<double>> guess_dx;  // per guess sample, tangent at x0
+  std::vector<double> guess_s;
+  std::vector<std::vector<double>> guess_u;
+  // Values refreshed at each evaluation.
+  double t0 = 0.0, T = 1.0;
+};
+
+template <class T>
+void plus_m(const Manifold& m, const double* x0, const T* dx, T* out) {
+  if constexpr (std::is_same_v<T, double>) m.plus(x0, dx, out, nullptr, nullptr);
+  else m.plus(x0, dx, out);
+}
+
+template <class T>
+void minus_m(const Manifold& m, const T* y, const double* x0, T* out) {
+  if constexpr (std::is_same_v<T, double>) m.minus(y, x0, out, nullptr, nullptr);
+  else m.minus(y, x0, out);
+}
+
+// The ambient state at a node from its variables: x0 (+) dx, or the variables themselves.
+template <class T>
+void to_state(const PhaseData& pd, const T* z, T* x) {
+  if (pd.ambient) std::copy(z, z + pd.nx, x);
+  else plus_m(*pd.ph->manifold, pd.x0.data(), z, x);
+}
+
+// The variables of a node that holds the ambient state x: x (-) x0, or x itself.
+template <class T>
+void from_state(const PhaseData& pd, const T* x, T* z) {
+  if (pd.ambient) std::copy(x, x + pd.nx, z);
+  else minus_m(*pd.ph->manifold, x, pd.x0.data(), z);
+}
+
+}  // namespace transcription_detail
+
+using namespace transcription_detail;  // NOLINT(google-build-using-namespace): internal
+
+struct LgrTranscription::Impl {
+  Problem problem;
+  std::vector<PhaseData> P;
+  std::vector<Block> blocks;
+  int n = 0, m = 0;
+  std::vector<double> xl, xu, gl, gu, x_init;
+  TripletIndex jac, hess, res_jac;
+  int n_res = 0;  // objective residuals of least-squares costs
+  std::vector<int> row_block;  // constraint row -> block (for names)
+  std::vector<int> col_of;     // make_block's scratch: variable -> column, else -1
+  std::vector<double> values_x, first_x;
+  bool values_valid = false, first_valid = false, values_ok = false, first_ok = false;
+  std::string failure;
+  AdScratch scratch;
+  std::vector<double> pool_d;
+  std::vector<Jet1> pool_1;
+  std::vector<Jet2> pool_2;
+  std::vector<double> w_buf, hz_buf, hzz_buf, hv_buf;
+  std::vector<const double*> ptr_d;
+  std::vector<const Jet1*> ptr_1;
+  std::vector<const Jet2*> ptr_2;
+
+  Impl(const Problem& prob, const Impl* like);
+  bool reused = false;
+  std::uint64_t structure_id = 0;
+
+  template <class T>
+  std::vector<T>& pool() {
+    if constexpr (std::is_same_v<T, double>) return pool_d;
+    else if constexpr (std::is_same_v<T, Jet1>) return pool_1;
+    else return pool_2;
+  }
+  template <class T>
+  std::vector<const T*>& ptrs() {
+    if constexpr (std::is_same_v<T, double>) return ptr_d;
+    else if constexpr (std::is_same_v<T, Jet1>) return ptr_1;
+    else return ptr_2;
+  }
+
+  double point_time(const PhaseData& pd, int k, double tau) const {
+    return pd.t0 + pd.T * (pd.cum[k] + pd.frac[k] * tau);
+  }
+
+  template <class T>
+  void eval(const Block& b, const T* z, T* out);
+
+  void refresh_times(const double* x);
+  bool ensure_values(const double* x);
+  bool ensure_first(const double* x);
+  void load_z(Block& b, const double* x) const;
+  std::string describe_block(const Block& b, int output) const;
+
+  void layout(const Impl* like);
+  bool same_shape(const Impl& o) const;
+  // Whether a transcription of q would have this one's layout (same_shape), from q alone.
+  bool fits(const Problem& q) const;
+  // What a phase's values set up (its mesh fractions, fixed duration, dynamics data and
+  // guess), the variables' bounds and initial point, and the rows' bounds: everything
+  // layout() takes from the problem that is not its shape.
+  void phase_values(PhaseData& pd);
+  void variable_values();
+  void row_bounds();
+  void make_block(Block& b, const std::vector<std::vector<std::pair<int, double>>>& comps);
+  void index_block(Block& b);
+  void build_guess(PhaseData& pd);
+  void guess_state(const PhaseData& pd, double s, double* vars) const;
+  void fixed_node_values(const PhaseData& pd, const FixedState& f, std::vector<double>* out) const;
+  // The phase's state bounds on the nv variables of a state node (any: they are the same),
+  // in its reference chart; entries without a bound are left as they are.
+  void state_bounds(const PhaseData& pd, double* lo, double* hi) const;
+  // The first variable of f's node.
+  int node_variable(const FixedState& f) const;
+  // Bounds (and the initial point) of f's node: its value where given. `lo` and `hi` hold the
+  // node's nv bounds without it (the state bounds), which the value must respect; they may
+  // be the node's own entries of xl and xu, each read before it is written.
+  void fix_state(const FixedState& f, const double* lo, const double* hi);
+  void guess_control(const PhaseData& pd, double s, double* u) const;
+  void segment_controls(const PhaseData& pd, const double* x, int k, MatrixXd* U) const;
+  PhaseTrajectory sample(int p, const double* x, bool dense, int samples) const;
+};
+
+}  // namespace galileo

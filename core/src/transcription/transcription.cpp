@@ -1,0 +1,88 @@
+#include "impl.hpp"
+
+namespace galileo {
+
+// ---------------------------------------------------------------------------------------
+
+LgrTranscription::LgrTranscription(const Problem& problem)
+    : impl_(std::make_unique<Impl>(problem, nullptr)) {}
+LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like)
+    : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr)) {}
+bool LgrTranscription::reused_structure() const { return impl_->reused; }
+
+bool LgrTranscription::rebind(const Problem& problem) {
+  Impl& I = *impl_;
+  problem.validate();
+  if (!I.fits(problem)) return false;
+  I.problem = problem;  // the same number of phases: their storage stays where P points
+  for (PhaseData& pd : I.P) {
+    pd.ph = &I.problem.phases[&pd - I.P.data()];
+    I.phase_values(pd);
+  }
+  I.variable_values();
+  I.row_bounds();
+  I.values_valid = I.first_valid = false;  // the same x has other values now
+  I.failure.clear();
+  return true;
+}
+std::uint64_t LgrTranscription::structure_id() const { return impl_->structure_id; }
+LgrTranscription::~LgrTranscription() = default;
+
+int LgrTranscription::num_variables() const { return impl_->n; }
+int LgrTranscription::num_constraints() const { return impl_->m; }
+
+void LgrTranscription::bounds(double* x_lower, double* x_upper, double* g_lower,
+                              double* g_upper) const {
+  std::copy(impl_->xl.begin(), impl_->xl.end(), x_lower);
+  std::copy(impl_->xu.begin(), impl_->xu.end(), x_upper);
+  std::copy(impl_->gl.begin(), impl_->gl.end(), g_lower);
+  std::copy(impl_->gu.begin(), impl_->gu.end(), g_upper);
+}
+
+void LgrTranscription::initial_point(double* x) const {
+  std::copy(impl_->x_init.begin(), impl_->x_init.end(), x);
+}
+
+std::string LgrTranscription::failure_message() const { return impl_->failure; }
+
+std::string LgrTranscription::variable_name(int i) const {
+  const Impl& I = *impl_;
+  for (const PhaseData& pd : I.P) {
+    if (i < pd.var_begin || i >= pd.var_end) continue;
+    if (i == pd.T_index) return pd.label + " duration";
+    for (std::size_t g = 0; g < pd.state_var.size(); ++g)
+      if (i >= pd.state_var[g] && i < pd.state_var[g] + pd.nv)
+        return pd.label + " state node " + std::to_string(g) + (pd.ambient ? " ambient " : " tangent ") +
+               std::to_string(i - pd.state_var[g]);
+    for (std::size_t c = 0; c < pd.control_var.size(); ++c)
+      if (pd.control_var[c] >= 0 && i >= pd.control_var[c] && i < pd.control_var[c] + pd.nu)
+        return pd.label + " control node " + std::to_string(c) + " " +
+               pd.ph->dynamics->control_names()[i - pd.control_var[c]];
+  }
+  return Nlp::variable_name(i);
+}
+
+std::string LgrTranscription::constraint_name(int j) const {
+  const Impl& I = *impl_;
+  if (j < 0 || j >= I.m || I.row_block[j] < 0) return Nlp::constraint_name(j);
+  const Block& b = I.blocks[I.row_block[j]];
+  int output = 0;
+  for (int r = 0; r < b.nout; ++r)
+    if (b.row[r] == j) output = r;
+  return I.describe_block(b, output);
+}
+
+const Problem& LgrTranscription::problem() const { return impl_->problem; }
+
+double max_constraint_violation(Nlp& nlp, const double* x) {
+  const int n = nlp.num_variables(), m = nlp.num_constraints();
+  std::vector<double> xl(n), xu(n), gl(m), gu(m), g(m);
+  nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+  if (!nlp.constraints(x, g.data())) return std::numeric_limits<double>::quiet_NaN();
+  double v = 0;
+  for (int i = 0; i < n; ++i) v = std::max({v, xl[i] - x[i], x[i] - xu[i]});
+  for (int j = 0; j < m; ++j) v = std::max({v, gl[j] - g[j], g[j] - gu[j]});
+  return v;
+}
+
+}  // namespace galileo
