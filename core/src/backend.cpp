@@ -53,6 +53,23 @@ HessianStrategy hessian_strategy_from_string(const std::string& name) {
               " (exact, gauss-newton or limited-memory)");
 }
 
+std::string to_string(DerivativeStrategy s) {
+  switch (s) {
+    case DerivativeStrategy::kAuto: return "auto";
+    case DerivativeStrategy::kTaped: return "taped";
+    case DerivativeStrategy::kDenseForward: return "dense_forward";
+  }
+  return "?";
+}
+
+DerivativeStrategy derivative_strategy_from_string(const std::string& name) {
+  if (name == "auto") return DerivativeStrategy::kAuto;
+  if (name == "taped") return DerivativeStrategy::kTaped;
+  if (name == "dense_forward") return DerivativeStrategy::kDenseForward;
+  throw Error("unknown derivative strategy '" + name + "'" + did_you_mean(name, {"auto", "taped", "dense_forward"}) +
+              " (auto, taped or dense_forward)");
+}
+
 bool SolverOptions::is_valid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;

@@ -225,6 +225,13 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
         h->fail(e.what());
       }
     }
+    if (const Config* d = s->find("derivatives")) {
+      try {
+        o.derivatives = derivative_strategy_from_string(d->as_string());
+      } catch (const Error& e) {
+        d->fail(e.what());
+      }
+    }
     std::string why;
     if (!o.is_valid(&why)) s->fail(why);
   }

@@ -47,7 +47,10 @@ Transcribed transcribe(const Problem& problem, const SolverOptions& options, Sol
     }
   }
   if (gauss_newton) refuse_costs_without_residuals(problem);
-  if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get());
+  LgrTranscription::Options to;
+  to.derivatives = options.derivatives;
+  if (t.lgr && t.lgr->derivatives() != resolved(options.derivatives)) t.lgr.reset();
+  if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get(), to);
   if (gauss_newton && !t.gn) t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
   return t;
 }

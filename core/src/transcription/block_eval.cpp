@@ -113,5 +113,6 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
 template void LgrTranscription::Impl::eval(const Block&, const double*, double*);
 template void LgrTranscription::Impl::eval(const Block&, const Jet1*, Jet1*);
 template void LgrTranscription::Impl::eval(const Block&, const Jet2*, Jet2*);
+template void LgrTranscription::Impl::eval(const Block&, const Taped*, Taped*);
 
 }  // namespace galileo

@@ -99,26 +99,7 @@ bool LgrTranscription::Impl::ensure_first(const double* x) {
   refresh_times(x);
   for (Block& b : blocks) {
     load_z(b, x);
-    auto f = [&](const auto* z, auto* out) { eval(b, z, out); };
-    // With Z the identity, Jv (row-major) is Jz itself, written there directly.
-    const bool ok = b.identity_z
-                        ? ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jv.data(), scratch, true)
-                        : ad_jacobian(f, b.nz, b.nout, b.z.data(), b.F1.data(), b.Jz.data(), scratch);
-    const int nv = static_cast<int>(b.vars.size());
-    if (!b.identity_z) {
-      Eigen::Map<const MatrixXd> Jz(b.Jz.data(), b.nout, b.nz);
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jv(
-          b.Jv.data(), b.nout, nv);
-      Jv.noalias() = Jz * b.Z;
-    }
-    if (!ok) {
-      int bad = -1;
-      for (int r = 0; r < b.nout && bad < 0; ++r) {
-        if (!std::isfinite(b.F1[r])) bad = r;
-        for (int c = 0; c < b.nz && bad < 0; ++c)
-          if (!std::isfinite(b.identity_z ? b.Jv[r * b.nz + c] : b.Jz[r + c * b.nout])) bad = r;
-      }
-      failure = "non-finite derivative at " + describe_block(b, bad);
+    if (!block_first(b)) {
       first_ok = false;
       return false;
     }
@@ -230,7 +211,10 @@ bool LgrTranscription::jacobian(const double* x, double* values) {
     for (int r = 0; r < b.nout; ++r) {
       if (b.row[r] < 0) continue;
       const double s = r < scaled_rows ? scale : 1.0;
-      for (int c = 0; c < nv; ++c) values[b.ix->jac_idx[r * nv + c]] += s * b.Jv[r * nv + c];
+      for (int c = 0; c < nv; ++c) {
+        const int idx = b.ix->jac_idx[r * nv + c];
+        if (idx >= 0) values[idx] += s * b.Jv[r * nv + c];
+      }
     }
   }
   return true;
@@ -275,12 +259,7 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
     for (int r = 0; r < b.nout; ++r) any = any || w[r] != 0.0;
     if (!any) continue;
     I.load_z(b, x);
-    I.hz_buf.resize(static_cast<std::size_t>(b.nz) * b.nz);
-    auto f = [&](const auto* z, auto* out) { I.eval(b, z, out); };
-    if (!ad_hessian(f, b.nz, b.nout, b.z.data(), w, I.hz_buf.data(), I.scratch)) {
-      I.failure = "non-finite second derivative at " + I.describe_block(b, -1);
-      return false;
-    }
+    if (!I.block_hessian(b, w)) return false;
     // Hv = Z^T Hz Z into preallocated buffers (no allocation per evaluation once warm); with
     // Z the identity, Hv is Hz.
     if (!b.identity_z) {
@@ -294,7 +273,10 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
     }
     const Eigen::Map<const MatrixXd> Hb(b.identity_z ? I.hz_buf.data() : I.hv_buf.data(), nv, nv);
     for (int a = 0; a < nv; ++a)
-      for (int c = 0; c <= a; ++c) values[b.ix->hess_idx[a * (a + 1) / 2 + c]] += Hb(a, c);
+      for (int c = 0; c <= a; ++c) {
+        const int idx = b.ix->hess_idx[a * (a + 1) / 2 + c];
+        if (idx >= 0) values[idx] += Hb(a, c);
+      }
   }
   return true;
 }
@@ -340,8 +322,10 @@ bool LgrTranscription::residual_jacobian(const double* x, double* values) {
     const double fw = colloc ? pd.frac[b.segment] * pd.seg.weights[b.point - 1] : 1.0;
     const double scale = colloc ? std::sqrt(pd.T * fw) : 1.0;
     for (int i = 0; i < b.n_res; ++i)
-      for (int c = 0; c < nv; ++c)
-        values[b.ix->res_jac_idx[i * nv + c]] += scale * b.Jv[(b.res_out + i) * nv + c];
+      for (int c = 0; c < nv; ++c) {
+        const int idx = b.ix->res_jac_idx[i * nv + c];
+        if (idx >= 0) values[idx] += scale * b.Jv[(b.res_out + i) * nv + c];
+      }
     if (colloc && pd.T_index >= 0) {
       // d/dT sqrt(T f w) r = sqrt(f w) / (2 sqrt(T)) r
       const double dscale = 0.5 * std::sqrt(fw / pd.T);

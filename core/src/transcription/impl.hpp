@@ -18,6 +18,7 @@
 #include "galileo/core/autodiff.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/lgr.hpp"
+#include "galileo/core/tape_derivatives.hpp"
 #include "galileo/core/transcription.hpp"
 
 namespace galileo {
@@ -92,6 +93,14 @@ class TripletIndex {
 
 enum class BlockKind { kCollocation, kStartPath, kTerminal, kLinkage, kBoundary };
 
+// What the taped strategy knows of a block's derivatives: the union of the sparsity of its
+// recordings at the layout's points, the seeds made from it, and those recordings' hashes.
+struct BlockPattern {
+  TapeSparsity sparsity;
+  HessianSeeds seeds;
+  std::vector<std::uint64_t> hashes;  // increasing
+};
+
 // A dense AD block: outputs F(z), where z = Z * x[vars] is a linear function of a few NLP
 // variables. Jacobian and Hessian of the NLP follow as J_F Z and Z^T H_F Z.
 struct Block {
@@ -111,7 +120,8 @@ struct Block {
   // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
   // with the block of a transcription of the same shape (an MPC's last cycle), not copied.
   struct Index {
-    std::vector<int> jac_idx;      // nout x nvars, row-major; -1 for non-constraint outputs
+    // -1 for non-constraint outputs and for entries the block's pattern leaves out.
+    std::vector<int> jac_idx;      // nout x nvars, row-major
     std::vector<int> hess_idx;     // lower triangle over vars: a * (a + 1) / 2 + b
     // Kind-specific.
     std::vector<int> jac_extra;    // defects: (d + 1) x nv for D terms; linkage: nv for -I
@@ -119,9 +129,14 @@ struct Block {
     std::vector<int> hess_T;       // collocation: nvars entries (T, var)
     int res_begin = -1;            // first objective residual of this block, if any
     std::vector<int> res_jac_idx;  // n_res x nvars, then n_res for T (collocation, free T)
+    std::shared_ptr<const BlockPattern> pattern;  // taped; nullptr: every entry (dense_forward)
   };
   std::shared_ptr<Index> ix;
-  // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point.
+  // Taped: hashes of recordings found inside the pattern besides those it was made from
+  // (other operations, not another sparsity: a branch, or a constant that became 0).
+  std::vector<std::uint64_t> verified;
+  // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point; Jz and
+  // Jv row-major (nout x nz, nout x nvars).
   std::vector<double> z, Fv, F1;
   // Sized, not zeroed: every evaluation writes them whole (zeroing them was a quarter of
   // laying out an MPC cycle's transcription).
@@ -215,7 +230,13 @@ struct LgrTranscription::Impl {
   std::vector<const Jet1*> ptr_1;
   std::vector<const Jet2*> ptr_2;
 
-  Impl(const Problem& prob, const Impl* like);
+  DerivativeStrategy strategy = DerivativeStrategy::kTaped;
+  Tape tape;
+  TapeSweeper sweeper;
+  std::vector<Taped> tape_in, tape_out, pool_3;
+  std::vector<const Taped*> ptr_3;
+
+  Impl(const Problem& prob, const Impl* like, DerivativeStrategy derivatives);
   bool reused = false;
   std::uint64_t structure_id = 0;
 
@@ -223,13 +244,15 @@ struct LgrTranscription::Impl {
   std::vector<T>& pool() {
     if constexpr (std::is_same_v<T, double>) return pool_d;
     else if constexpr (std::is_same_v<T, Jet1>) return pool_1;
-    else return pool_2;
+    else if constexpr (std::is_same_v<T, Jet2>) return pool_2;
+    else return pool_3;
   }
   template <class T>
   std::vector<const T*>& ptrs() {
     if constexpr (std::is_same_v<T, double>) return ptr_d;
     else if constexpr (std::is_same_v<T, Jet1>) return ptr_1;
-    else return ptr_2;
+    else if constexpr (std::is_same_v<T, Jet2>) return ptr_2;
+    else return ptr_3;
   }
 
   double point_time(const PhaseData& pd, int k, double tau) const {
@@ -245,6 +268,27 @@ struct LgrTranscription::Impl {
   void load_z(Block& b, const double* x) const;
   std::string describe_block(const Block& b, int output) const;
 
+  // Block derivatives (derivatives.cpp), at b.z. block_first: F1, Jz and Jv; block_hessian:
+  // hz_buf = d^2/dz^2 sum_r w_r F_r (nz x nz). False, with `failure` set, when a value or
+  // derivative is not finite or (taped) a recording leaves the block's pattern.
+  bool block_first(Block& b);
+  bool block_hessian(Block& b, const double* w);
+  // Taped: records b's evaluation at z into tape, tape_in and tape_out; the structure hash.
+  std::uint64_t record(const Block& b, const double* z);
+  // Whether the recording in `tape` (of b, with that hash) lies inside `pattern`; remembered
+  // in b.verified.
+  bool inside(Block& b, const BlockPattern& pattern, std::uint64_t hash);
+  bool check_structure(Block& b, std::uint64_t hash);
+  // Taped: whether every block's recording at x_init lies inside the pattern of the same
+  // block of `o` (a transcription of the same shape, or this one before a rebind).
+  bool patterns_fit(const Impl& o);
+  // Taped, at layout: every block's pattern, from its recordings at x_init and at points
+  // spread within the variables' bounds.
+  void detect_patterns();
+  // The entries of the block's variables that its pattern has: Jv (nout x nvars) and the
+  // lower triangle of Hv.
+  void variable_masks(const Block& b, std::vector<char>* jac, std::vector<char>* hess) const;
+
   void layout(const Impl* like);
   bool same_shape(const Impl& o) const;
   // Whether a transcription of q would have this one's layout (same_shape), from q alone.
@@ -253,10 +297,12 @@ struct LgrTranscription::Impl {
   // guess), the variables' bounds and initial point, and the rows' bounds: everything
   // layout() takes from the problem that is not its shape.
   void phase_values(PhaseData& pd);
+  // Takes q, of this layout (fits), in place of the problem, with its values.
+  void bind(const Problem& q);
   void variable_values();
   void row_bounds();
   void make_block(Block& b, const std::vector<std::vector<std::pair<int, double>>>& comps);
-  void index_block(Block& b);
+  void index_block(Block& b, const std::vector<char>& jac_mask, const std::vector<char>& hess_mask);
   void build_guess(PhaseData& pd);
   void guess_state(const PhaseData& pd, double s, double* vars) const;
   void fixed_node_values(const PhaseData& pd, const FixedState& f, std::vector<double>* out) const;

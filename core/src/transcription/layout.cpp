@@ -5,15 +5,18 @@ namespace galileo {
 // ---------------------------------------------------------------------------------------
 // Layout.
 
-LgrTranscription::Impl::Impl(const Problem& prob, const Impl* like) : problem(prob) {
+LgrTranscription::Impl::Impl(const Problem& prob, const Impl* like, DerivativeStrategy derivatives)
+    : problem(prob), strategy(resolved(derivatives)) {
   problem.validate();
   layout(like);
 }
 
 // Everything the sparsity indices below are computed from (index_block and the linear
-// parts): equal here means equal indices.
+// parts): equal here means equal indices (with patterns_fit for the taped strategy).
 bool LgrTranscription::Impl::same_shape(const Impl& o) const {
-  if (n != o.n || m != o.m || P.size() != o.P.size() || blocks.size() != o.blocks.size()) return false;
+  if (strategy != o.strategy || n != o.n || m != o.m || P.size() != o.P.size() ||
+      blocks.size() != o.blocks.size())
+    return false;
   for (std::size_t p = 0; p < P.size(); ++p) {
     const PhaseData &a = P[p], &b = o.P[p];
     if (a.nv != b.nv || a.d != b.d || a.N != b.N || a.T_index != b.T_index || a.state_var != b.state_var ||
@@ -53,19 +56,24 @@ void LgrTranscription::Impl::make_block(
   b.Fv.assign(b.nout, 0.0);
   b.F1.assign(b.nout, 0.0);
   b.Jz.resize(b.identity_z ? 0 : static_cast<Eigen::Index>(b.nout) * b.nz);  // Z = I: Jv holds it
+  if (static_cast<int>(tape_in.size()) < b.nz) tape_in.resize(b.nz);
+  if (static_cast<int>(tape_out.size()) < b.nout) tape_out.resize(b.nout);
   b.Jv.resize(static_cast<Eigen::Index>(b.nout) * static_cast<Eigen::Index>(b.vars.size()));
 }
 
-void LgrTranscription::Impl::index_block(Block& b) {
+void LgrTranscription::Impl::index_block(Block& b, const std::vector<char>& jac_mask,
+                                         const std::vector<char>& hess_mask) {
   const int nv = static_cast<int>(b.vars.size());
   b.ix->jac_idx.assign(static_cast<std::size_t>(b.nout) * nv, -1);
   for (int r = 0; r < b.nout; ++r) {
     if (b.row[r] < 0) continue;
-    for (int c = 0; c < nv; ++c) b.ix->jac_idx[r * nv + c] = jac.get(b.row[r], b.vars[c]);
+    for (int c = 0; c < nv; ++c)
+      if (jac_mask[r * nv + c]) b.ix->jac_idx[r * nv + c] = jac.get(b.row[r], b.vars[c]);
   }
   b.ix->hess_idx.assign(static_cast<std::size_t>(nv) * (nv + 1) / 2, -1);
   for (int a = 0; a < nv; ++a)
-    for (int c = 0; c <= a; ++c) b.ix->hess_idx[a * (a + 1) / 2 + c] = hess.lower(b.vars[a], b.vars[c]);
+    for (int c = 0; c <= a; ++c)
+      if (hess_mask[a * (a + 1) / 2 + c]) b.ix->hess_idx[a * (a + 1) / 2 + c] = hess.lower(b.vars[a], b.vars[c]);
 }
 
 void LgrTranscription::Impl::layout(const Impl* like) {
@@ -275,7 +283,8 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   pool_d.resize(pool_size);
   pool_1.resize(pool_size);
   pool_2.resize(pool_size);
-  if (like != nullptr && same_shape(*like)) {
+  pool_3.resize(pool_size);
+  if (like != nullptr && same_shape(*like) && (strategy != DerivativeStrategy::kTaped || patterns_fit(*like))) {
     reused = true;
     structure_id = like->structure_id;
     jac.adopt(like->jac);
@@ -293,10 +302,13 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   // Sparsity: block parts, then the kind-specific linear parts.
   structure_id = Nlp::new_structure_id();
   row_block.assign(m, -1);
+  for (Block& b : blocks) b.ix = std::make_shared<Block::Index>();
+  if (strategy == DerivativeStrategy::kTaped) detect_patterns();
+  std::vector<char> jac_mask, hess_mask;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block& b = blocks[bi];
-    b.ix = std::make_shared<Block::Index>();
-    index_block(b);
+    variable_masks(b, &jac_mask, &hess_mask);
+    index_block(b, jac_mask, hess_mask);
     for (int r : b.row)
       if (r >= 0) row_block[r] = static_cast<int>(bi);
     const PhaseData& pd = P[b.phase];
@@ -317,7 +329,8 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     if (b.n_res > 0) {
       b.ix->res_begin = n_res;
       for (int r = 0; r < b.n_res; ++r)
-        for (int c = 0; c < nv; ++c) b.ix->res_jac_idx.push_back(res_jac.get(n_res + r, b.vars[c]));
+        for (int c = 0; c < nv; ++c)
+          b.ix->res_jac_idx.push_back(jac_mask[(b.res_out + r) * nv + c] ? res_jac.get(n_res + r, b.vars[c]) : -1);
       if (b.kind == BlockKind::kCollocation && pd.T_index >= 0)
         for (int r = 0; r < b.n_res; ++r) b.ix->res_jac_idx.push_back(res_jac.get(n_res + r, pd.T_index));
       n_res += b.n_res;

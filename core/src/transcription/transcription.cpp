@@ -4,25 +4,41 @@ namespace galileo {
 
 // ---------------------------------------------------------------------------------------
 
-LgrTranscription::LgrTranscription(const Problem& problem)
-    : impl_(std::make_unique<Impl>(problem, nullptr)) {}
-LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like)
-    : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr)) {}
+LgrTranscription::LgrTranscription(const Problem& problem, const Options& options)
+    : impl_(std::make_unique<Impl>(problem, nullptr, options.derivatives)) {}
+LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like, const Options& options)
+    : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr, options.derivatives)) {}
 bool LgrTranscription::reused_structure() const { return impl_->reused; }
+DerivativeStrategy LgrTranscription::derivatives() const { return impl_->strategy; }
+
+void LgrTranscription::Impl::bind(const Problem& q) {
+  problem = q;  // the same number of phases: their storage stays where P points
+  for (PhaseData& pd : P) {
+    pd.ph = &problem.phases[&pd - P.data()];
+    phase_values(pd);
+  }
+  variable_values();
+  row_bounds();
+  values_valid = first_valid = false;  // the same x has other values now
+  failure.clear();
+}
 
 bool LgrTranscription::rebind(const Problem& problem) {
   Impl& I = *impl_;
   problem.validate();
   if (!I.fits(problem)) return false;
-  I.problem = problem;  // the same number of phases: their storage stays where P points
-  for (PhaseData& pd : I.P) {
-    pd.ph = &I.problem.phases[&pd - I.P.data()];
-    I.phase_values(pd);
+  if (I.strategy != DerivativeStrategy::kTaped) {
+    I.bind(problem);
+    return true;
   }
-  I.variable_values();
-  I.row_bounds();
-  I.values_valid = I.first_valid = false;  // the same x has other values now
-  I.failure.clear();
+  // The taped sparsity holds while the blocks' recordings at the new initial point lie inside
+  // their patterns; else the problem has another shape, and the old one comes back.
+  const Problem old = I.problem;
+  I.bind(problem);
+  if (!I.patterns_fit(I)) {
+    I.bind(old);
+    return false;
+  }
   return true;
 }
 std::uint64_t LgrTranscription::structure_id() const { return impl_->structure_id; }

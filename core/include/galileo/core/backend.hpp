@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "galileo/core/config.hpp"
+#include "galileo/core/derivatives.hpp"
 #include "galileo/core/export.hpp"
 #include "galileo/core/nlp.hpp"
 
@@ -60,6 +61,8 @@ struct GALILEO_API SolverOptions {
   /// 0 quiet; 1 calls on_iteration; 2 also lets the backend print its own log.
   int verbosity = 0;
   HessianStrategy hessian = HessianStrategy::kExact;
+  /// How the transcription computes its derivatives (the NLP a backend sees is the same).
+  DerivativeStrategy derivatives = DerivativeStrategy::kAuto;
   /// Called once per iteration; returning false stops the solve (status kInterrupted).
   std::function<bool(const IterationInfo&)> on_iteration;
   /// When set and true, the solve stops at the next iteration (status kInterrupted).

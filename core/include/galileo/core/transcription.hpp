@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "galileo/core/derivatives.hpp"
 #include "galileo/core/export.hpp"
 #include "galileo/core/nlp.hpp"
 #include "galileo/core/problem.hpp"
@@ -22,9 +23,15 @@ struct Trajectory {
   std::vector<PhaseTrajectory> phases;
 };
 
-/// Legendre-Gauss-Radau transcription of a multi-phase problem into a sparse NLP
-/// (DESIGN.md section 1), with exact first and second derivatives from forward-mode AD on
-/// per-point blocks.
+struct TranscriptionOptions {
+  DerivativeStrategy derivatives = DerivativeStrategy::kAuto;
+};
+
+/// Legendre-Gauss-Radau transcription of a multi-phase problem into a sparse NLP, with exact
+/// first and second derivatives of per-point blocks (Options::derivatives, docs/derivatives.md).
+/// With the taped strategy, the NLP's Jacobian and Hessian structures hold only the entries a
+/// block's recordings at the initial point and at two points spread within the bounds depend
+/// on (structurally); an evaluation whose recording leaves that pattern fails with a message.
 ///
 /// Per phase p with N segments, state degree d and control degree d_u, segment k has nodes
 /// tau_0 = 0 and the flipped LGR points tau_1..tau_d = 1. Decision variables, in time order:
@@ -52,16 +59,19 @@ struct Trajectory {
 /// manifold's normal, x' = v(x, xi) + G(x)^T mu (zero in the continuous limit).
 class GALILEO_API LgrTranscription final : public Nlp {
  public:
+  using Options = TranscriptionOptions;
   /// Validates the problem and lays out the NLP; throws Error on bad input.
-  explicit LgrTranscription(const Problem& problem);
+  explicit LgrTranscription(const Problem& problem, const Options& options = {});
   /// The same, reusing the sparsity analysis of `like` (a transcription of an earlier problem)
   /// when the new one has the same shape: the same variables, constraint rows and blocks in
   /// the same order. An MPC transcribes a problem of one shape cycle after cycle, with only
   /// values changed. Another shape is analysed anew. `like` may be null and need not outlive
   /// this object.
-  LgrTranscription(const Problem& problem, const LgrTranscription* like);
-  /// Whether the sparsity came from `like`.
+  LgrTranscription(const Problem& problem, const LgrTranscription* like, const Options& options = {});
+  /// Whether the sparsity came from `like` (which must have the same derivative strategy).
   bool reused_structure() const;
+  /// The strategy in use (kAuto resolved).
+  DerivativeStrategy derivatives() const;
   /// Takes `problem` in place of this one's problem when it has the same shape (as for
   /// `like`; phases with tangent_ode normalized excepted) and returns true: the NLP then
   /// equals a new transcription of `problem` (bounds, initial point, every evaluation) with
