@@ -8,7 +8,7 @@ if(GALILEO_HAVE_MUJOCO)
   target_link_libraries(galileo_mpc PUBLIC mujoco::mujoco)
 endif()
 
-add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
+add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
 if(GALILEO_HAVE_MUJOCO)
   # The scenario reader on its own, shared by `galileo mpc`, the tests and the fuzz target.
   add_library(galileo_scenario STATIC galileo/scenario_file.cpp)

@@ -43,3 +43,7 @@ galileo_warnings(galileo_core)
 install(TARGETS galileo_core EXPORT galileoTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The tape's sweeps for the building machine's instruction set, as ocp_sqp's kernels (the
+# root CMakeLists.txt, GALILEO_NATIVE_ARCH): their loops over the seeds are vector code.
+set_source_files_properties(src/tape_derivatives.cpp PROPERTIES COMPILE_OPTIONS "${GALILEO_ARCH_FLAGS}")

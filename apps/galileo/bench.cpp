@@ -4,6 +4,8 @@
 //                 tangent first-order, the normalized baseline), measured against closed forms.
 //   legged:       the offline legged examples with each Hessian strategy (exact,
 //                 gauss-newton, limited-memory).
+//   derivatives:  the transcription's evaluations per model and derivative strategy
+//                 (bench_derivatives.cpp).
 //   qp:           the whole-body controller's dense QP solver on random strictly convex QPs
 //                 of the controller's sizes (solve-time distribution).
 //   mpc:          the Go1 trotting forward closed-loop (MPC on the rigid body, WBC, MuJoCo),
@@ -487,15 +489,16 @@ int run_bench(const BenchArgs& args) {
   if (args.suite == "classic") rc = run_classic(args, examples);
   else if (args.suite == "formulations") rc = run_formulations(args, examples);
   else if (args.suite == "legged") rc = run_legged(args, examples);
+  else if (args.suite == "derivatives") rc = run_derivatives_suite(args, examples);
   else if (args.suite == "qp") rc = run_qp(args);
 #ifdef GALILEO_HAVE_MPC
   else if (args.suite == "mpc") rc = run_mpc_suite(args, examples);
 #endif
   else {
 #ifdef GALILEO_HAVE_MPC
-    const std::vector<std::string> suites = {"classic", "formulations", "legged", "qp", "mpc"};
+    const std::vector<std::string> suites = {"classic", "formulations", "legged", "derivatives", "qp", "mpc"};
 #else
-    const std::vector<std::string> suites = {"classic", "formulations", "legged", "qp"};
+    const std::vector<std::string> suites = {"classic", "formulations", "legged", "derivatives", "qp"};
 #endif
     std::string list;
     for (const auto& name : suites) list += (list.empty() ? "" : ", ") + name;

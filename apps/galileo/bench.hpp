@@ -6,7 +6,7 @@
 namespace galileo::app {
 
 struct BenchArgs {
-  std::string suite;                          // "classic", "formulations", "legged", "qp" or "mpc"
+  std::string suite;  // "classic", "formulations", "legged", "derivatives", "qp" or "mpc"
   std::vector<std::string> backends{"ipopt"};
   std::string json;      // write the table as JSON here when not empty
   int repeat = 5;        // each configuration runs this often; times are medians
@@ -16,5 +16,8 @@ struct BenchArgs {
 /// Runs a named benchmark suite across backends, prints its table and optionally writes it
 /// as JSON (one record per row, keys as the column names).
 int run_bench(const BenchArgs& args);
+
+/// The derivatives suite (bench_derivatives.cpp), on the problem files in `examples`.
+int run_derivatives_suite(const BenchArgs& args, const std::string& examples);
 
 }  // namespace galileo::app

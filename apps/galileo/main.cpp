@@ -32,6 +32,7 @@ extern "C" void on_sigint(int) { g_interrupt.store(true); }
 struct SolveArgs {
   std::string file;
   std::string backend;
+  std::string derivatives;
   std::string out;
   bool quiet = false;
   bool verbose = false;
@@ -52,6 +53,7 @@ int run_solve(const SolveArgs& a) {
   }
   auto backend = host.make_backend(backend_name, backend_params);
   galileo::SolverOptions& opts = pf.solver;
+  if (!a.derivatives.empty()) opts.derivatives = galileo::derivative_strategy_from_string(a.derivatives);
   opts.verbosity = a.verbose ? 2 : (a.quiet ? 0 : 1);
   std::string why;
   if (!backend->validate(opts, &why)) throw galileo::Error("backend '" + backend_name + "': " + why);
@@ -79,6 +81,7 @@ int run_solve(const SolveArgs& a) {
 
   if (!a.quiet) {
     std::printf("\n%s", r.summary.full_report().c_str());
+    std::printf("Derivatives                %s\n", galileo::to_string(r.derivatives).c_str());
     for (std::size_t p = 0; p < r.durations.size(); ++p)
       std::printf("Phase %-20s duration %.12g\n", pf.problem.phases[p].name.c_str(), r.durations[p]);
   } else {
@@ -141,6 +144,8 @@ int main(int argc, char** argv) {
   CLI::App* s = app.add_subcommand("solve", "solve a problem file");
   s->add_option("file", solve.file, "problem file (YAML)")->required();
   s->add_option("--backend", solve.backend, "NLP backend (overrides the file's 'backend')");
+  s->add_option("--derivatives", solve.derivatives,
+                "auto, taped or dense_forward (overrides the file's solver.derivatives)");
   s->add_option("--out", solve.out, "write summary.json and trajectory CSVs to this folder");
   s->add_flag("--quiet,-q", solve.quiet, "print only a one-line summary");
   s->add_flag("--verbose,-v", solve.verbose, "also print the backend's own log");
@@ -158,7 +163,7 @@ int main(int argc, char** argv) {
 
   galileo::app::BenchArgs bench;
   CLI::App* b = app.add_subcommand("bench", "run a benchmark suite and print its table");
-  b->add_option("--suite", bench.suite, "suite: classic, formulations, legged, qp or mpc")->required();
+  b->add_option("--suite", bench.suite, "suite: classic, formulations, legged, derivatives, qp or mpc")->required();
   b->add_option("--backends", bench.backends, "comma-separated backends (default: ipopt)")
       ->delimiter(',');
   b->add_option("--json", bench.json, "also write the table as JSON to this file");

@@ -113,6 +113,7 @@ std::string summary_json(const SolveResult& r, const Problem& problem) {
   j["n_variables"] = s.n_variables;
   j["n_constraints"] = s.n_constraints;
   j["backend"] = s.backend;
+  j["derivatives"] = to_string(r.derivatives);
   j["problem"] = problem.name;
   j["galileo_version"] = GALILEO_VERSION;
   nlohmann::json durations = nlohmann::json::array();

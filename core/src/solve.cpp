@@ -122,6 +122,7 @@ void sample(LgrTranscription& nlp, int dense_samples, SolveResult* r) {
     nlp.initial_point(x.data());
   }
   r->counts = nlp.counts();
+  r->derivatives = nlp.derivatives();
   r->durations = nlp.durations(x.data());
   r->trajectory = nlp.collocation_trajectory(x.data());
   r->dense = nlp.dense_trajectory(x.data(), dense_samples);

@@ -50,11 +50,27 @@ class BitMatrix {
 // ---------------------------------------------------------------------------------------
 // Sparsity.
 
+void Tape::grow() {
+  storage_.resize(std::max<std::size_t>(1024, 2 * storage_.size()));
+  nodes_ = storage_.data();
+  capacity_ = static_cast<int>(storage_.size());
+}
+
 std::uint64_t tape_structure_hash(const Tape& tape, int n_in, const Taped* out, int n_out) {
-  std::uint64_t h = mix(0x5EED, static_cast<std::uint64_t>(n_in));
-  for (const TapeNode& node : tape.nodes)
-    h = mix(h, (static_cast<std::uint64_t>(static_cast<std::uint32_t>(node.a)) << 32) ^
-                   (static_cast<std::uint64_t>(static_cast<std::uint32_t>(node.b)) << 3) ^ node.kind);
+  // Four independent lanes (node k in lane k % 4), so that the multiplications overlap.
+  std::uint64_t lane[4] = {0x5EED, 0xC0FFEE, 0xFACADE, 0xBEEF};
+  const TapeNode* nodes = tape.nodes();
+  const int L = tape.size();
+  auto word = [](const TapeNode& node) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(node.a)) << 32) ^
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(node.b)) << 3) ^ node.kind;
+  };
+  int k = 0;
+  for (; k + 4 <= L; k += 4)
+    for (int j = 0; j < 4; ++j) lane[j] = (lane[j] ^ word(nodes[k + j])) * 0x9E3779B97F4A7C15ull;
+  for (; k < L; ++k) lane[0] = (lane[0] ^ word(nodes[k])) * 0x9E3779B97F4A7C15ull;
+  std::uint64_t h = mix(static_cast<std::uint64_t>(n_in), static_cast<std::uint64_t>(L));
+  for (std::uint64_t l : lane) h = mix(h, l);
   h = mix(h, static_cast<std::uint64_t>(n_out));
   for (int r = 0; r < n_out; ++r) h = mix(h, static_cast<std::uint64_t>(static_cast<std::uint32_t>(out[r].active() ? out[r].i : -1)));
   return h;
@@ -82,7 +98,7 @@ TapeSparsity tape_sparsity(const Tape& tape, int n_in, const Taped* out, int n_o
     });
   };
   for (int k = 0; k < L; ++k) {
-    const TapeNode& node = tape.nodes[k];
+    const TapeNode& node = tape.node(k);
     Word* d = dep_of(k);
     if (node.a < 0) {
       if (k < n_in) d[k / 64] = Word{1} << (k % 64);
@@ -230,40 +246,152 @@ HessianSeeds hessian_seeds(const TapeSparsity& pattern) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Sweeps.
+// Sweeps. Rows of tangents and adjoint tangents have a stride S, the seeds' width rounded up:
+// with S known at compile time the loops over it are unrolled and vectorized. S = 0 is the
+// run-time stride s.
 
-void TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs,
-                          bool coloured, int p) {
-  const int L = tape.size(), n = static_cast<int>(seeds.colour.size());
-  const std::size_t need = static_cast<std::size_t>(L) * p;
+namespace {
+
+// The vector updates of the sweeps, on rows that do not overlap (a node's operands come
+// before it): restrict lets them vectorize. W is the row length.
+template <int W>
+struct Rows {
+  static void set(double* __restrict t, double a, const double* __restrict x, int w) {
+    for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] = a * x[d];
+  }
+  static void set(double* __restrict t, double a, const double* __restrict x, double b, const double* __restrict y,
+                  int w) {
+    for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] = a * x[d] + b * y[d];
+  }
+  static void add(double* __restrict t, double a, const double* __restrict x, int w) {
+    for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] += a * x[d];
+  }
+  static void add(double* __restrict t, double a, const double* __restrict x, double b, const double* __restrict y,
+                  int w) {
+    for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] += a * x[d] + b * y[d];
+  }
+  static void add(double* __restrict t, double a, const double* __restrict x, double b, const double* __restrict y,
+                  double c, const double* __restrict z, int w) {
+    for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] += a * x[d] + b * y[d] + c * z[d];
+  }
+};
+
+template <int S>
+struct Kernels {
+  using R = Rows<S>;
+  // Forward tangents of every node after the n inputs, whose rows are set (touched).
+  static void forward(const TapeNode* nodes, int n, int L, double* T, unsigned char* touched, int s) {
+    const int w = S > 0 ? S : s;
+    for (int k = n; k < L; ++k) {
+      const TapeNode& node = nodes[k];
+      const bool ta = node.a >= 0 && touched[node.a];
+      const bool tb = node.b >= 0 && touched[node.b];
+      if (!ta && !tb) continue;
+      touched[k] = 1;
+      double* t = T + static_cast<std::size_t>(k) * w;
+      if (ta && tb)
+        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, node.db, T + static_cast<std::size_t>(node.b) * w, w);
+      else
+        R::set(t, ta ? node.da : node.db, T + static_cast<std::size_t>(ta ? node.a : node.b) * w, w);
+    }
+  }
+
+  // Adds phi_x Adot + c1 r1 + c2 r2 to operand x's adjoint tangent row, zeroed on first use;
+  // the terms with a zero coefficient are left out.
+  static void update(double* A, unsigned char* at, int x, double dx, const double* Ak, double c1, const double* r1,
+                     double c2, const double* r2, int w) {
+    double* r = A + static_cast<std::size_t>(x) * w;
+    if (!at[x]) {
+      for (int d = 0; d < w; ++d) r[d] = 0.0;
+      at[x] = 1;
+    }
+    if (c1 == 0.0) {
+      c1 = c2;
+      r1 = r2;
+      c2 = 0.0;
+    }
+    if (Ak == nullptr) {
+      if (c2 != 0.0) R::add(r, c1, r1, c2, r2, w);
+      else R::add(r, c1, r1, w);
+    } else if (c1 == 0.0) {
+      R::add(r, dx, Ak, w);
+    } else if (c2 == 0.0) {
+      R::add(r, dx, Ak, c1, r1, w);
+    } else {
+      R::add(r, dx, Ak, c1, r1, c2, r2, w);
+    }
+  }
+
+  // Second-order adjoints (forward over reverse) for out = phi(a, b):
+  //   abar_a += phi_a abar,  Adot_a += phi_a Adot + abar (phi_aa Tdot_a + phi_ab Tdot_b),
+  // and the same for b.
+  static void reverse(const TapeNode* nodes, int n, int L, const double* T, const unsigned char* touched,
+                      double* abar, double* A, unsigned char* at, int s) {
+    const int w = S > 0 ? S : s;
+    for (int k = L - 1; k >= n; --k) {
+      const double ak = abar[k];
+      const bool atk = at[k];
+      if (ak == 0.0 && !atk) continue;
+      const TapeNode& node = nodes[k];
+      if (node.a < 0) continue;
+      const double* Ak = atk ? A + static_cast<std::size_t>(k) * w : nullptr;
+      const bool second = ak != 0.0 && node.kind != 0;
+      const bool ta = touched[node.a], tb = node.b >= 0 && touched[node.b];
+      const double* Ta = T + static_cast<std::size_t>(node.a) * w;
+      const double* Tb = T + static_cast<std::size_t>(node.b >= 0 ? node.b : 0) * w;
+      abar[node.a] += node.da * ak;
+      const double caa = second && ta && (node.kind & TapeNode::kAA) ? ak * node.haa : 0.0;
+      const double cab = second && tb && (node.kind & TapeNode::kAB) ? ak * node.hab : 0.0;
+      if (atk || caa != 0.0 || cab != 0.0) update(A, at, node.a, node.da, Ak, caa, Ta, cab, Tb, w);
+      if (node.b < 0) continue;
+      abar[node.b] += node.db * ak;
+      const double cba = second && ta && (node.kind & TapeNode::kAB) ? ak * node.hab : 0.0;
+      const double cbb = second && tb && (node.kind & TapeNode::kBB) ? ak * node.hbb : 0.0;
+      if (atk || cba != 0.0 || cbb != 0.0) update(A, at, node.b, node.db, Ak, cba, Ta, cbb, Tb, w);
+    }
+  }
+};
+
+// The stride for width p, and calls f(Kernels<S>{}) with it.
+int stride_for(int p) {
+  for (int s : {4, 8, 12, 16, 20, 24, 32, 40, 48, 64})
+    if (p <= s) return s;
+  return (p + 3) / 4 * 4;
+}
+template <class F>
+void with_stride(int s, const F& f) {
+  switch (s) {
+    case 4: return f(Kernels<4>{});
+    case 8: return f(Kernels<8>{});
+    case 12: return f(Kernels<12>{});
+    case 16: return f(Kernels<16>{});
+    case 20: return f(Kernels<20>{});
+    case 24: return f(Kernels<24>{});
+    case 32: return f(Kernels<32>{});
+    case 40: return f(Kernels<40>{});
+    case 48: return f(Kernels<48>{});
+    case 64: return f(Kernels<64>{});
+    default: return f(Kernels<0>{});
+  }
+}
+
+}  // namespace
+
+int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
+                         int p) {
+  const int L = tape.size(), n = static_cast<int>(seeds.colour.size()), s = stride_for(p);
+  const std::size_t need = static_cast<std::size_t>(L) * s;
   if (tangent_.size() < need) tangent_.resize(need);
   touched_.assign(L, 0);
   for (std::size_t d = 0; d < inputs.size(); ++d) {
     const int j = inputs[d];
-    double* t = tangent_.data() + static_cast<std::size_t>(j) * p;
-    std::fill(t, t + p, 0.0);
+    double* t = tangent_.data() + static_cast<std::size_t>(j) * s;
+    std::fill(t, t + s, 0.0);
     t[coloured ? seeds.colour[j] : static_cast<int>(d)] = 1.0;
     touched_[j] = 1;
   }
-  const TapeNode* nodes = tape.nodes.data();
-  double* T = tangent_.data();
-  for (int k = n; k < L; ++k) {
-    const TapeNode& node = nodes[k];
-    const bool ta = node.a >= 0 && touched_[node.a];
-    const bool tb = node.b >= 0 && touched_[node.b];
-    if (!ta && !tb) continue;
-    touched_[k] = 1;
-    double* t = T + static_cast<std::size_t>(k) * p;
-    if (ta && tb) {
-      const double *x = T + static_cast<std::size_t>(node.a) * p, *y = T + static_cast<std::size_t>(node.b) * p;
-      const double da = node.da, db = node.db;
-      for (int d = 0; d < p; ++d) t[d] = da * x[d] + db * y[d];
-    } else {
-      const double* x = T + static_cast<std::size_t>(ta ? node.a : node.b) * p;
-      const double da = ta ? node.da : node.db;
-      for (int d = 0; d < p; ++d) t[d] = da * x[d];
-    }
-  }
+  with_stride(s, [&](auto kernels) { kernels.forward(tape.nodes(), n, L, tangent_.data(), touched_.data(), s); });
+  return s;
 }
 
 bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, double* J) {
@@ -272,10 +400,10 @@ bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Ta
   for (const std::vector<int>* group : {&seeds.heavy, &seeds.light}) {
     const int p = static_cast<int>(group->size());
     if (p == 0) continue;
-    forward(tape, seeds, *group, false, p);
+    const int s = forward(tape, seeds, *group, false, p);
     for (int r = 0; r < n_out; ++r) {
       if (!out[r].active() || !touched_[out[r].i]) continue;
-      const double* t = tangent_.data() + static_cast<std::size_t>(out[r].i) * p;
+      const double* t = tangent_.data() + static_cast<std::size_t>(out[r].i) * s;
       for (int d = 0; d < p; ++d) J[static_cast<std::size_t>(r) * n + (*group)[d]] = t[d];
     }
   }
@@ -292,74 +420,23 @@ bool TapeSweeper::hessian(const Tape& tape, const HessianSeeds& seeds, const Tap
   direction_.clear();
   for (int j = 0; j < n; ++j)
     if (seeds.colour[j] >= 0) direction_.push_back(j);
-  forward(tape, seeds, direction_, true, p);
-
-  const std::size_t need = static_cast<std::size_t>(L) * p;
+  const int s = forward(tape, seeds, direction_, true, p);
+  const std::size_t need = static_cast<std::size_t>(L) * s;
   if (adjoint_tangent_.size() < need) adjoint_tangent_.resize(need);
   adjoint_.assign(L, 0.0);
   adjoint_touched_.assign(L, 0);
   for (int r = 0; r < n_out; ++r)
     if (w[r] != 0.0 && out[r].active()) adjoint_[out[r].i] += w[r];
-  const TapeNode* nodes = tape.nodes.data();
-  const double* T = tangent_.data();
-  double* A = adjoint_tangent_.data();
-  // The adjoint tangent row of node x, zeroed on first use.
-  auto row = [&](int x) {
-    double* a = A + static_cast<std::size_t>(x) * p;
-    if (!adjoint_touched_[x]) {
-      std::fill(a, a + p, 0.0);
-      adjoint_touched_[x] = 1;
-    }
-    return a;
-  };
-  // Second-order adjoint sweep (forward over reverse): for out = phi(a, b),
-  //   abar_a += phi_a abar,  Adot_a += phi_a Adot + abar (phi_aa Tdot_a + phi_ab Tdot_b),
-  // and the same for b.
-  for (int k = L - 1; k >= n; --k) {
-    const double abar = adjoint_[k];
-    const bool at = adjoint_touched_[k];
-    if (abar == 0.0 && !at) continue;
-    const TapeNode& node = nodes[k];
-    if (node.a < 0) continue;
-    const double* ak = A + static_cast<std::size_t>(k) * p;
-    const bool ta = touched_[node.a], tb = node.b >= 0 && touched_[node.b];
-    const double* Ta = T + static_cast<std::size_t>(node.a) * p;
-    const double* Tb = node.b >= 0 ? T + static_cast<std::size_t>(node.b) * p : nullptr;
-    const bool second = abar != 0.0 && node.kind != 0;
-    // Operand a.
-    adjoint_[node.a] += node.da * abar;
-    {
-      const double caa = second && ta && (node.kind & TapeNode::kAA) ? abar * node.haa : 0.0;
-      const double cab = second && tb && (node.kind & TapeNode::kAB) ? abar * node.hab : 0.0;
-      if (at || caa != 0.0 || cab != 0.0) {
-        double* a = row(node.a);
-        if (at)
-          for (int d = 0; d < p; ++d) a[d] += node.da * ak[d];
-        if (caa != 0.0)
-          for (int d = 0; d < p; ++d) a[d] += caa * Ta[d];
-        if (cab != 0.0)
-          for (int d = 0; d < p; ++d) a[d] += cab * Tb[d];
-      }
-    }
-    if (node.b < 0) continue;
-    adjoint_[node.b] += node.db * abar;
-    const double cba = second && ta && (node.kind & TapeNode::kAB) ? abar * node.hab : 0.0;
-    const double cbb = second && tb && (node.kind & TapeNode::kBB) ? abar * node.hbb : 0.0;
-    if (at || cba != 0.0 || cbb != 0.0) {
-      double* b = row(node.b);
-      if (at)
-        for (int d = 0; d < p; ++d) b[d] += node.db * ak[d];
-      if (cba != 0.0)
-        for (int d = 0; d < p; ++d) b[d] += cba * Ta[d];
-      if (cbb != 0.0)
-        for (int d = 0; d < p; ++d) b[d] += cbb * Tb[d];
-    }
-  }
+  with_stride(s, [&](auto kernels) {
+    kernels.reverse(tape.nodes(), n, L, tangent_.data(), touched_.data(), adjoint_.data(), adjoint_tangent_.data(),
+                    adjoint_touched_.data(), s);
+  });
+  const double* A = adjoint_tangent_.data();
   bool finite = true;
   for (std::size_t e = 0; e < seeds.entries.size(); ++e) {
     const auto [r, c] = seeds.entries[e];
     const int i = seeds.read_input[e];
-    const double v = adjoint_touched_[i] ? A[static_cast<std::size_t>(i) * p + seeds.read_colour[e]] : 0.0;
+    const double v = adjoint_touched_[i] ? A[static_cast<std::size_t>(i) * s + seeds.read_colour[e]] : 0.0;
     finite = finite && std::isfinite(v);
     H[static_cast<std::size_t>(r) * n + c] = v;
     H[static_cast<std::size_t>(c) * n + r] = v;

@@ -317,7 +317,7 @@ TEST_F(Cli, UnknownBenchSuite) {
   const CliRun r = run("bench --suite formulation");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "did you mean 'formulations'")) << r.output;
-  EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, qp")) << r.output;
+  EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, derivatives, qp")) << r.output;
 }
 
 TEST_F(Cli, AFolderGivenAsTheProblemFile) {

@@ -19,6 +19,7 @@ struct SolveResult {
   Trajectory dense;       ///< Uniform samples of the interpolating polynomials.
   std::vector<double> durations;
   LgrTranscription::Counts counts;
+  DerivativeStrategy derivatives = DerivativeStrategy::kTaped;  ///< the transcription's
 };
 
 /// What solve_problem keeps from one solve to the next, owned by the caller (an MPC): the

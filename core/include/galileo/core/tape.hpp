@@ -24,35 +24,63 @@
 #include <type_traits>
 #include <vector>
 
+#include "galileo/core/export.hpp"
+
 namespace galileo {
 
 /// One elementary operation out = phi(a, b) (b = -1 for a unary one; a = b = -1 for an input),
 /// with its partials at the recorded point. `kind` says which second partials exist
-/// structurally (whatever their value here: sin''(0) = 0 is still a second derivative).
+/// structurally (whatever their value here: sin''(0) = 0 is still a second derivative); the
+/// h fields of the others are not written.
 struct TapeNode {
   enum : std::uint32_t { kAA = 1, kAB = 2, kBB = 4 };
-  int a = -1, b = -1;
-  std::uint32_t kind = 0;
-  double da = 0.0, db = 0.0, haa = 0.0, hab = 0.0, hbb = 0.0;
+  int a, b;
+  std::uint32_t kind;
+  double da, db, haa, hab, hbb;
 };
 
 struct Taped;
 
+#if defined(__GNUC__)
+#define GALILEO_TAPE_INLINE inline __attribute__((always_inline))
+#else
+#define GALILEO_TAPE_INLINE inline
+#endif
+
 /// A recording. clear() starts a new one: values recorded before it must not be used after.
-class Tape {
+/// Its storage grows on demand and is kept: recording does not allocate once warm.
+class GALILEO_API Tape {
  public:
-  std::vector<TapeNode> nodes;
-  /// Counts recordings, so that Taped values of different recordings never compare equal
-  /// byte for byte (models cache work keyed on their inputs' bytes).
-  std::uint32_t epoch = 1;
+  Tape() = default;
+  Tape(const Tape&) = delete;
+  Tape& operator=(const Tape&) = delete;
 
   void clear() {
-    nodes.clear();
-    ++epoch;
+    size_ = 0;
+    ++epoch_;
   }
-  int size() const { return static_cast<int>(nodes.size()); }
+  int size() const { return size_; }
+  const TapeNode* nodes() const { return nodes_; }
+  const TapeNode& node(int k) const { return nodes_[k]; }
+  /// Counts recordings, so that Taped values of different recordings never compare equal
+  /// byte for byte (models cache work keyed on their inputs' bytes).
+  std::uint32_t epoch() const { return epoch_; }
   /// A new independent variable with value v.
   inline Taped input(double v);
+
+  /// Room for one more node; its index.
+  GALILEO_TAPE_INLINE int append() {
+    if (size_ == capacity_) grow();
+    return size_++;
+  }
+  TapeNode& at(int k) { return nodes_[k]; }
+
+ private:
+  void grow();
+  std::vector<TapeNode> storage_;
+  TapeNode* nodes_ = nullptr;
+  int size_ = 0, capacity_ = 0;
+  std::uint32_t epoch_ = 1;
 };
 
 /// A value on a tape, or a constant (tape == nullptr). 24 bytes without padding, so that
@@ -78,97 +106,122 @@ static_assert(sizeof(Taped) == 24, "Taped has no padding bytes");
 
 namespace tape_detail {
 
-inline Taped make(Tape* t, double v) {
+GALILEO_TAPE_INLINE Taped make(Tape* t, int k, double v) {
   Taped r;
   r.v = v;
   r.tape = t;
-  r.i = t->size() - 1;
-  r.epoch = t->epoch;
+  r.i = k;
+  r.epoch = t->epoch();
   return r;
 }
 
-inline Taped unary(const Taped& x, double v, double d, double h, bool second) {
-  TapeNode n;
+GALILEO_TAPE_INLINE Taped linear1(const Taped& x, double v, double d) {
+  const int k = x.tape->append();
+  TapeNode& n = x.tape->at(k);
   n.a = x.i;
+  n.b = -1;
+  n.kind = 0;
   n.da = d;
-  n.haa = h;
-  n.kind = second ? TapeNode::kAA : 0u;
-  x.tape->nodes.push_back(n);
-  return make(x.tape, v);
+  return make(x.tape, k, v);
 }
 
-inline Taped binary(const Taped& x, const Taped& y, double v, double dx, double dy, double hxx,
-                    double hxy, double hyy, std::uint32_t kind) {
-  TapeNode n;
+GALILEO_TAPE_INLINE Taped unary(const Taped& x, double v, double d, double h) {
+  const int k = x.tape->append();
+  TapeNode& n = x.tape->at(k);
+  n.a = x.i;
+  n.b = -1;
+  n.kind = TapeNode::kAA;
+  n.da = d;
+  n.haa = h;
+  return make(x.tape, k, v);
+}
+
+GALILEO_TAPE_INLINE Taped linear2(const Taped& x, const Taped& y, double v, double dx, double dy) {
+  const int k = x.tape->append();
+  TapeNode& n = x.tape->at(k);
   n.a = x.i;
   n.b = y.i;
+  n.kind = 0;
+  n.da = dx;
+  n.db = dy;
+  return make(x.tape, k, v);
+}
+
+GALILEO_TAPE_INLINE Taped binary(const Taped& x, const Taped& y, double v, double dx, double dy, double hxx,
+                                 double hxy, double hyy, std::uint32_t kind) {
+  const int k = x.tape->append();
+  TapeNode& n = x.tape->at(k);
+  n.a = x.i;
+  n.b = y.i;
+  n.kind = kind;
   n.da = dx;
   n.db = dy;
   n.haa = hxx;
   n.hab = hxy;
   n.hbb = hyy;
-  n.kind = kind;
-  x.tape->nodes.push_back(n);
-  return make(x.tape, v);
+  return make(x.tape, k, v);
 }
 
 }  // namespace tape_detail
 
 inline Taped Tape::input(double v) {
-  nodes.push_back(TapeNode{});
-  return tape_detail::make(this, v);
+  const int k = append();
+  TapeNode& n = nodes_[k];
+  n.a = n.b = -1;
+  n.kind = 0;
+  return tape_detail::make(this, k, v);
 }
 
 // ---- Arithmetic -------------------------------------------------------------------------
 
-inline Taped operator+(const Taped& x) { return x; }
-inline Taped operator-(const Taped& x) {
+GALILEO_TAPE_INLINE Taped operator+(const Taped& x) { return x; }
+GALILEO_TAPE_INLINE Taped operator-(const Taped& x) {
   if (!x.active()) return Taped(-x.v);
-  return tape_detail::unary(x, -x.v, -1.0, 0.0, false);
+  return tape_detail::linear1(x, -x.v, -1.0);
 }
 
-inline Taped operator+(const Taped& x, double c) {
+GALILEO_TAPE_INLINE Taped operator+(const Taped& x, double c) {
   if (!x.active()) return Taped(x.v + c);
   if (c == 0.0) return x;
-  return tape_detail::unary(x, x.v + c, 1.0, 0.0, false);
+  return tape_detail::linear1(x, x.v + c, 1.0);
 }
-inline Taped operator+(double c, const Taped& x) { return x + c; }
-inline Taped operator+(const Taped& x, const Taped& y) {
+GALILEO_TAPE_INLINE Taped operator+(double c, const Taped& x) { return x + c; }
+GALILEO_TAPE_INLINE Taped operator+(const Taped& x, const Taped& y) {
   if (!y.active()) return x + y.v;
   if (!x.active()) return y + x.v;
-  return tape_detail::binary(x, y, x.v + y.v, 1.0, 1.0, 0.0, 0.0, 0.0, 0u);
+  return tape_detail::linear2(x, y, x.v + y.v, 1.0, 1.0);
 }
 
-inline Taped operator-(const Taped& x, double c) { return x + (-c); }
-inline Taped operator-(double c, const Taped& x) {
+GALILEO_TAPE_INLINE Taped operator-(const Taped& x, double c) { return x + (-c); }
+GALILEO_TAPE_INLINE Taped operator-(double c, const Taped& x) {
   if (!x.active()) return Taped(c - x.v);
-  return tape_detail::unary(x, c - x.v, -1.0, 0.0, false);
+  return tape_detail::linear1(x, c - x.v, -1.0);
 }
-inline Taped operator-(const Taped& x, const Taped& y) {
+GALILEO_TAPE_INLINE Taped operator-(const Taped& x, const Taped& y) {
   if (!y.active()) return x - y.v;
   if (!x.active()) return x.v - y;
-  return tape_detail::binary(x, y, x.v - y.v, 1.0, -1.0, 0.0, 0.0, 0.0, 0u);
+  return tape_detail::linear2(x, y, x.v - y.v, 1.0, -1.0);
 }
 
-inline Taped operator*(const Taped& x, double c) {
+GALILEO_TAPE_INLINE Taped operator*(const Taped& x, double c) {
   if (!x.active() || c == 0.0) return Taped(x.v * c);
   if (c == 1.0) return x;
-  return tape_detail::unary(x, x.v * c, c, 0.0, false);
+  return tape_detail::linear1(x, x.v * c, c);
 }
-inline Taped operator*(double c, const Taped& x) { return x * c; }
-inline Taped operator*(const Taped& x, const Taped& y) {
+GALILEO_TAPE_INLINE Taped operator*(double c, const Taped& x) { return x * c; }
+GALILEO_TAPE_INLINE Taped operator*(const Taped& x, const Taped& y) {
   if (!y.active()) return x * y.v;
   if (!x.active()) return y * x.v;
   return tape_detail::binary(x, y, x.v * y.v, y.v, x.v, 0.0, 1.0, 0.0, TapeNode::kAB);
 }
 
-inline Taped operator/(const Taped& x, double c) { return x * (1.0 / c); }
-inline Taped operator/(double c, const Taped& y) {
+GALILEO_TAPE_INLINE Taped operator/(const Taped& x, double c) { return x * (1.0 / c); }
+GALILEO_TAPE_INLINE Taped operator/(double c, const Taped& y) {
   if (!y.active()) return Taped(c / y.v);
   const double inv = 1.0 / y.v, r = c * inv;
-  return tape_detail::unary(y, r, -r * inv, 2.0 * r * inv * inv, true);
+  return tape_detail::unary(y, r, -r * inv, 2.0 * r * inv * inv);
 }
-inline Taped operator/(const Taped& x, const Taped& y) {
+GALILEO_TAPE_INLINE Taped operator/(const Taped& x, const Taped& y) {
   if (!y.active()) return x / y.v;
   if (!x.active()) return x.v / y;
   const double inv = 1.0 / y.v, r = x.v * inv;
@@ -206,7 +259,7 @@ GALILEO_TAPED_COMPARE(!=)
 namespace tape_detail {
 inline Taped apply(const Taped& x, double f, double d1, double d2) {
   if (!x.active()) return Taped(f);
-  return unary(x, f, d1, d2, true);
+  return unary(x, f, d1, d2);
 }
 }  // namespace tape_detail
 
@@ -274,7 +327,7 @@ inline Taped pow(const Taped& x, const Taped& y) {
 /// Linear on either side of 0 (its second derivative vanishes on both).
 inline Taped abs(const Taped& x) {
   if (!x.active()) return Taped(std::fabs(x.v));
-  return tape_detail::unary(x, std::fabs(x.v), x.v < 0.0 ? -1.0 : 1.0, 0.0, false);
+  return tape_detail::linear1(x, std::fabs(x.v), x.v < 0.0 ? -1.0 : 1.0);
 }
 inline Taped fabs(const Taped& x) { return abs(x); }
 /// Piecewise constant: a constant.
@@ -287,8 +340,8 @@ inline Taped atan2(const Taped& y, const Taped& x) {
   const double dy = x.v * inv, dx = -y.v * inv;
   const double hyy = -2.0 * x.v * y.v * inv2, hxx = -hyy, hxy = (y.v * y.v - x.v * x.v) * inv2;
   if (!x.active() && !y.active()) return Taped(f);
-  if (!x.active()) return tape_detail::unary(y, f, dy, hyy, true);
-  if (!y.active()) return tape_detail::unary(x, f, dx, hxx, true);
+  if (!x.active()) return tape_detail::unary(y, f, dy, hyy);
+  if (!y.active()) return tape_detail::unary(x, f, dx, hxx);
   return tape_detail::binary(y, x, f, dy, dx, hyy, hxy, hxx,
                              TapeNode::kAA | TapeNode::kAB | TapeNode::kBB);
 }
@@ -302,9 +355,9 @@ namespace tape_detail {
 inline Taped select(bool first, const Taped& x, const Taped& y) {
   const double v = first ? x.v : y.v;
   if (!x.active() && !y.active()) return Taped(v);
-  if (!y.active()) return unary(x, v, first ? 1.0 : 0.0, 0.0, false);
-  if (!x.active()) return unary(y, v, first ? 0.0 : 1.0, 0.0, false);
-  return binary(x, y, v, first ? 1.0 : 0.0, first ? 0.0 : 1.0, 0.0, 0.0, 0.0, 0u);
+  if (!y.active()) return linear1(x, v, first ? 1.0 : 0.0);
+  if (!x.active()) return linear1(y, v, first ? 0.0 : 1.0);
+  return linear2(x, y, v, first ? 1.0 : 0.0, first ? 0.0 : 1.0);
 }
 }  // namespace tape_detail
 inline Taped fmax(const Taped& x, const Taped& y) { return tape_detail::select(!(x < y), x, y); }

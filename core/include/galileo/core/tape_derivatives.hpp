@@ -71,8 +71,9 @@ class GALILEO_API TapeSweeper {
 
  private:
   // Forward tangents of `inputs` (one direction each, or their colours with `coloured`),
-  // width p: tangent_[k * p + d]; touched_[k] says whether node k has any.
-  void forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
+  // width p, in rows of the stride it returns: tangent_[k * stride + d]; touched_[k] says
+  // whether node k has any.
+  int forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
                int p);
   std::vector<double> tangent_, adjoint_, adjoint_tangent_;
   std::vector<unsigned char> touched_, adjoint_touched_;

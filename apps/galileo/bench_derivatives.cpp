@@ -1,0 +1,202 @@
+// `galileo bench --suite derivatives`: the transcription's evaluations per model and
+// derivative strategy, in microseconds per collocation point: values (constraints and
+// objective), first derivatives (Jacobian and gradient) and the Hessian of the Lagrangian.
+// The legged examples run a second time with their path constraints and running costs left
+// out, so that the legged terms' share shows. Each taped row also says how far its
+// derivatives are from dense_forward's at the same point (max relative difference).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "bench.hpp"
+#include "galileo/core/output.hpp"
+#include "galileo/core/problem_file.hpp"
+#include "galileo/core/transcription.hpp"
+
+namespace galileo::app {
+namespace {
+
+struct Case {
+  std::string example, models;
+  bool legged = false;
+};
+
+const std::vector<Case> kCases = {
+    {"brachistochrone", "brachistochrone"},
+    {"bryson_denham", "bryson_denham"},
+    {"hypersensitive", "hypersensitive"},
+    {"van_der_pol", "van_der_pol"},
+    {"lqr_fixed_end", "integrator, quadratic"},
+    {"attitude_slew", "rigid_body_attitude (so3)"},
+    {"free_flyer_drift", "free_flyer (se3)"},
+    {"go1_trot_forward_srb", "single_rigid_body, srb contact", true},
+    {"go1_trot_in_place", "centroidal go1, legged_contact", true},
+    {"go1_trot_forward", "centroidal go1, legged_contact", true},
+    {"go1_step_climb", "centroidal go1, footholds", true},
+    {"humanoid_walk", "centroidal humanoid, flat feet", true},
+};
+
+using Clock = std::chrono::steady_clock;
+
+// Seconds per call of f, over enough calls to last about `budget` seconds.
+template <class F>
+double per_call(const F& f, double budget) {
+  const auto t0 = Clock::now();
+  f(0);
+  const double first = std::chrono::duration<double>(Clock::now() - t0).count();
+  const int reps = static_cast<int>(std::min(2000.0, std::max(3.0, budget / std::max(first, 1e-9))));
+  const auto t1 = Clock::now();
+  for (int k = 1; k <= reps; ++k) f(k);
+  return std::chrono::duration<double>(Clock::now() - t1).count() / reps;
+}
+
+// The NLP's Jacobian and Hessian at x as maps (row, col) -> value, for comparing two
+// transcriptions whose structures differ.
+struct Dense {
+  std::map<std::pair<int, int>, double> jac, hess;
+};
+Dense dense_at(LgrTranscription& nlp, const std::vector<double>& x, const std::vector<double>& lambda) {
+  Dense d;
+  std::vector<int> r(nlp.jacobian_nonzeros()), c(r.size());
+  std::vector<double> v(r.size());
+  nlp.jacobian_structure(r.data(), c.data());
+  nlp.jacobian(x.data(), v.data());
+  for (std::size_t k = 0; k < r.size(); ++k) d.jac[{r[k], c[k]}] += v[k];
+  r.resize(nlp.hessian_nonzeros());
+  c.resize(r.size());
+  v.resize(r.size());
+  nlp.hessian_structure(r.data(), c.data());
+  nlp.hessian(x.data(), 1.0, lambda.data(), v.data());
+  for (std::size_t k = 0; k < r.size(); ++k) d.hess[{r[k], c[k]}] += v[k];
+  return d;
+}
+
+double max_relative_difference(const std::map<std::pair<int, int>, double>& a,
+                               const std::map<std::pair<int, int>, double>& b) {
+  double scale = 0.0, diff = 0.0;
+  for (const auto& [k, v] : a) scale = std::max(scale, std::fabs(v));
+  auto at = [](const std::map<std::pair<int, int>, double>& m, const std::pair<int, int>& k) {
+    const auto it = m.find(k);
+    return it == m.end() ? 0.0 : it->second;
+  };
+  for (const auto& [k, v] : a) diff = std::max(diff, std::fabs(v - at(b, k)));
+  for (const auto& [k, v] : b) diff = std::max(diff, std::fabs(v - at(a, k)));
+  return diff / std::max(scale, 1e-300);
+}
+
+}  // namespace
+
+int run_derivatives_suite(const BenchArgs& args, const std::string& examples) {
+  PluginHost host;
+  std::vector<JsonRecord> records;
+  const double budget = 0.05 * std::max(1, args.repeat);
+  std::printf("%-22s %-9s %-13s %6s %4s %9s %9s %9s %10s %9s %9s %9s\n", "problem", "part", "derivatives", "points",
+              "nz", "value_us", "jac_us", "hess_us", "layout_ms", "jac_nnz", "hess_nnz", "max_rel");
+  struct Ratio {
+    std::string name;
+    double jac = 0, hess = 0;
+  };
+  std::vector<Ratio> ratios;
+  for (const Case& c : kCases) {
+    for (const bool terms : {true, false}) {
+      if (!terms && !c.legged) continue;
+      ProblemFile pf = load_problem_file(examples + "/" + c.example + ".yaml", host);
+      if (!terms)
+        for (Phase& ph : pf.problem.phases) {
+          ph.path_constraints.clear();
+          ph.running_costs.clear();
+        }
+      int points = 0, nz = 0;
+      for (const Phase& ph : pf.problem.phases) {
+        points += ph.segments * ph.state_degree;
+        nz = std::max(nz, ph.manifold->ndx() + ph.dynamics->nu());
+      }
+      Dense reference;
+      double jac_dense = 0, hess_dense = 0;
+      for (DerivativeStrategy s : {DerivativeStrategy::kDenseForward, DerivativeStrategy::kTaped}) {
+        LgrTranscription::Options o;
+        o.derivatives = s;
+        const auto l0 = Clock::now();
+        LgrTranscription nlp(pf.problem, o);
+        const double layout = std::chrono::duration<double>(Clock::now() - l0).count();
+        const int n = nlp.num_variables(), m = nlp.num_constraints();
+        std::vector<double> x0(n), xl(n), xu(n), gl(m), gu(m), g(m), grad(n), lambda(m);
+        nlp.initial_point(x0.data());
+        nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
+        std::mt19937 rng(3);
+        std::normal_distribution<double> normal;
+        for (double& l : lambda) l = normal(rng);
+        // Two points a hair apart, alternated, so that no evaluation is a cached one.
+        std::vector<double> x1 = x0;
+        for (int i = 0; i < n; ++i)
+          if (xl[i] < xu[i]) x1[i] = std::min(xu[i], x0[i] + 1e-7 * (1.0 + std::fabs(x0[i])));
+        auto at = [&](int k) -> const double* { return (k % 2 ? x1 : x0).data(); };
+        std::vector<double> jv(nlp.jacobian_nonzeros()), hv(nlp.hessian_nonzeros());
+        double f = 0;
+        const double value = per_call(
+            [&](int k) {
+              nlp.constraints(at(k), g.data());
+              nlp.objective(at(k), &f);
+            },
+            budget);
+        const double jac = per_call(
+            [&](int k) {
+              nlp.jacobian(at(k), jv.data());
+              nlp.gradient(at(k), grad.data());
+            },
+            budget);
+        // The Hessian after the Jacobian at its point, as backends call them.
+        double hess_total = 0;
+        int hess_calls = 0;
+        const double jac_then_hess = per_call(
+            [&](int k) {
+              nlp.jacobian(at(k), jv.data());
+              const auto h0 = Clock::now();
+              nlp.hessian(at(k), 1.0, lambda.data(), hv.data());
+              hess_total += std::chrono::duration<double>(Clock::now() - h0).count();
+              ++hess_calls;
+            },
+            budget);
+        (void)jac_then_hess;
+        const double hess = hess_total / hess_calls;
+        double max_rel = 0.0;
+        const Dense here = dense_at(nlp, x0, lambda);
+        if (s == DerivativeStrategy::kDenseForward) {
+          reference = here;
+          jac_dense = jac;
+          hess_dense = hess;
+        } else {
+          max_rel = std::max(max_relative_difference(reference.jac, here.jac),
+                             max_relative_difference(reference.hess, here.hess));
+          ratios.push_back({c.example + (terms ? "" : " (dynamics)"), jac_dense / jac, hess_dense / hess});
+        }
+        const char* part = terms ? "all" : "dynamics";
+        std::printf("%-22s %-9s %-13s %6d %4d %9.1f %9.1f %9.1f %10.2f %9d %9d %9.1e\n", c.example.c_str(), part,
+                    to_string(s).c_str(), points, nz, 1e6 * value / points, 1e6 * jac / points, 1e6 * hess / points,
+                    1e3 * layout, nlp.jacobian_nonzeros(), nlp.hessian_nonzeros(), max_rel);
+        std::fflush(stdout);
+        records.push_back({{"problem", c.example},
+                           {"models", c.models},
+                           {"part", std::string(part)},
+                           {"derivatives", to_string(s)},
+                           {"collocation_points", static_cast<long long>(points)},
+                           {"block_inputs", static_cast<long long>(nz)},
+                           {"value_us_per_point", 1e6 * value / points},
+                           {"jacobian_us_per_point", 1e6 * jac / points},
+                           {"hessian_us_per_point", 1e6 * hess / points},
+                           {"layout_ms", 1e3 * layout},
+                           {"jacobian_nonzeros", static_cast<long long>(nlp.jacobian_nonzeros())},
+                           {"hessian_nonzeros", static_cast<long long>(nlp.hessian_nonzeros())},
+                           {"max_rel_difference_to_dense_forward", max_rel}});
+      }
+    }
+  }
+  std::printf("\ndense_forward / taped, time per evaluation:\n%-34s %9s %9s\n", "problem", "jacobian", "hessian");
+  for (const Ratio& r : ratios) std::printf("%-34s %9.1f %9.1f\n", r.name.c_str(), r.jac, r.hess);
+  if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
+  return 0;
+}
+
+}  // namespace galileo::app
