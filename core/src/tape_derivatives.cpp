@@ -13,6 +13,13 @@ using Word = std::uint64_t;
 
 int words_for(int n) { return (n + 63) / 64; }
 
+// The row stride of the sweeps for p seeds: p rounded up to one the kernels are built for.
+int stride_for(int p) {
+  for (int s : {4, 8, 12, 16, 20, 24, 32, 40, 48, 64})
+    if (p <= s) return s;
+  return (p + 3) / 4 * 4;
+}
+
 // Calls f(i) for each bit i set in the W words at `w`.
 template <class F>
 void for_each_bit(const Word* w, int W, const F& f) {
@@ -235,13 +242,27 @@ HessianSeeds hessian_seeds(const TapeSparsity& pattern) {
   }
   for (int& c : s.read_colour) c = renumber[c];
 
-  // Jacobian groups by footprint.
+  // Jacobian groups: runs of the inputs sorted by decreasing footprint, chosen by dynamic
+  // programming over the cost of a sweep, its stride times its heaviest input's footprint
+  // (the nodes it reaches, about) plus a visit of every node.
   std::vector<int> by_weight(n);
   std::iota(by_weight.begin(), by_weight.end(), 0);
   const std::vector<int>& fp = pattern.footprint;
   std::stable_sort(by_weight.begin(), by_weight.end(), [&](int a, int b) { return fp[a] > fp[b]; });
-  const int heaviest = n > 0 ? fp[by_weight.front()] : 0;
-  for (int i : by_weight) (fp[i] > 0 && 4 * fp[i] >= heaviest ? s.heavy : s.light).push_back(i);
+  const double visit = 2.0 * (n > 0 ? fp[by_weight.front()] : 0);
+  std::vector<double> best(n + 1, 0.0);  // best[i]: inputs i.. in groups
+  std::vector<int> cut(n + 1, n);
+  for (int i = n - 1; i >= 0; --i) {
+    best[i] = -1.0;
+    for (int j = i + 1; j <= n; ++j) {
+      const double c = visit + stride_for(j - i) * static_cast<double>(fp[by_weight[i]]) + best[j];
+      if (best[i] < 0.0 || c < best[i]) {
+        best[i] = c;
+        cut[i] = j;
+      }
+    }
+  }
+  for (int i = 0; i < n; i = cut[i]) s.groups.emplace_back(by_weight.begin() + i, by_weight.begin() + cut[i]);
   return s;
 }
 
@@ -352,12 +373,7 @@ struct Kernels {
   }
 };
 
-// The stride for width p, and calls f(Kernels<S>{}) with it.
-int stride_for(int p) {
-  for (int s : {4, 8, 12, 16, 20, 24, 32, 40, 48, 64})
-    if (p <= s) return s;
-  return (p + 3) / 4 * 4;
-}
+// Calls f(Kernels<S>{}) with the stride s.
 template <class F>
 void with_stride(int s, const F& f) {
   switch (s) {
@@ -397,14 +413,13 @@ int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std:
 bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, double* J) {
   const int n = static_cast<int>(seeds.colour.size());
   std::fill(J, J + static_cast<std::size_t>(n_out) * n, 0.0);
-  for (const std::vector<int>* group : {&seeds.heavy, &seeds.light}) {
-    const int p = static_cast<int>(group->size());
-    if (p == 0) continue;
-    const int s = forward(tape, seeds, *group, false, p);
+  for (const std::vector<int>& group : seeds.groups) {
+    const int p = static_cast<int>(group.size());
+    const int s = forward(tape, seeds, group, false, p);
     for (int r = 0; r < n_out; ++r) {
       if (!out[r].active() || !touched_[out[r].i]) continue;
       const double* t = tangent_.data() + static_cast<std::size_t>(out[r].i) * s;
-      for (int d = 0; d < p; ++d) J[static_cast<std::size_t>(r) * n + (*group)[d]] = t[d];
+      for (int d = 0; d < p; ++d) J[static_cast<std::size_t>(r) * n + group[d]] = t[d];
     }
   }
   bool finite = true;

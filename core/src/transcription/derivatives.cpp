@@ -32,28 +32,29 @@ constexpr int kExtraPoints = 2;
 
 }  // namespace
 
-std::uint64_t LgrTranscription::Impl::record(const Block& b, const double* z) {
-  tape.clear();
-  for (int i = 0; i < b.nz; ++i) tape_in[i] = tape.input(z[i]);
-  std::fill(tape_out.begin(), tape_out.begin() + b.nout, Taped());
-  eval(b, tape_in.data(), tape_out.data());
-  return tape_structure_hash(tape, b.nz, tape_out.data(), b.nout);
+std::uint64_t LgrTranscription::Impl::record(const Block& b, const double* z, Tape& t, Taped* out) {
+  t.clear();
+  for (int i = 0; i < b.nz; ++i) tape_in[i] = t.input(z[i]);
+  std::fill(out, out + b.nout, Taped());
+  eval(b, tape_in.data(), out);
+  return tape_structure_hash(t, b.nz, out, b.nout);
 }
 
-bool LgrTranscription::Impl::inside(Block& b, const BlockPattern& p, std::uint64_t hash) {
+bool LgrTranscription::Impl::inside(Block& b, const BlockPattern& p, std::uint64_t hash, const Tape& t,
+                                    const Taped* out) {
   if (std::binary_search(p.hashes.begin(), p.hashes.end(), hash) ||
       std::find(b.verified.begin(), b.verified.end(), hash) != b.verified.end())
     return true;
   // Other operations: fine while they depend on no more than the pattern says, since the
   // seeds' recovery then still holds.
-  if (!p.sparsity.contains(tape_sparsity(tape, b.nz, tape_out.data(), b.nout))) return false;
+  if (!p.sparsity.contains(tape_sparsity(t, b.nz, out, b.nout))) return false;
   if (b.verified.size() >= 8) b.verified.erase(b.verified.begin());
   b.verified.push_back(hash);
   return true;
 }
 
-bool LgrTranscription::Impl::check_structure(Block& b, std::uint64_t hash) {
-  if (inside(b, *b.ix->pattern, hash)) return true;
+bool LgrTranscription::Impl::check_structure(Block& b, std::uint64_t hash, const Tape& t, const Taped* out) {
+  if (inside(b, *b.ix->pattern, hash, t, out)) return true;
   failure = "the derivatives of " + describe_block(b, -1) +
             " depend on variables they did not depend on where the sparsity was detected (a branch on "
             "values that changes which variables an output uses?); solver.derivatives: dense_forward "
@@ -63,6 +64,7 @@ bool LgrTranscription::Impl::check_structure(Block& b, std::uint64_t hash) {
 
 bool LgrTranscription::Impl::patterns_fit(const Impl& o) {
   refresh_times(x_init.data());
+  initial_tape_bytes = 0;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     Block& b = blocks[i];
     const Block& ob = o.blocks[i];
@@ -74,9 +76,19 @@ bool LgrTranscription::Impl::patterns_fit(const Impl& o) {
     } catch (...) {
       return false;  // analysed anew, which leaves the error to the solve
     }
-    if (!inside(b, *ob.ix->pattern, h)) return false;
+    initial_tape_bytes += static_cast<std::size_t>(tape.size()) * sizeof(TapeNode);
+    if (!inside(b, *ob.ix->pattern, h, tape, tape_out.data())) return false;
   }
   return true;
+}
+
+void LgrTranscription::Impl::decide_keeping() {
+  keep_tapes = initial_tape_bytes <= kKeptTapeBytes;
+  for (Block& b : blocks) {
+    if (keep_tapes && !b.kept) b.kept = std::make_unique<Tape>();
+    if (!keep_tapes) b.kept.reset();
+    b.kept_out.resize(keep_tapes ? b.nout : 0);
+  }
 }
 
 void LgrTranscription::Impl::detect_patterns() {
@@ -95,6 +107,7 @@ void LgrTranscription::Impl::detect_patterns() {
   // points of a phase mostly share both.
   std::unordered_map<std::uint64_t, std::shared_ptr<const TapeSparsity>> by_hash;
   std::map<std::vector<std::uint64_t>, std::shared_ptr<const BlockPattern>> by_hashes;
+  initial_tape_bytes = 0;
   for (Block& b : blocks) {
     std::vector<std::uint64_t> hashes;
     for (const std::vector<double>& x : points) {
@@ -106,6 +119,7 @@ void LgrTranscription::Impl::detect_patterns() {
       } catch (...) {
         continue;
       }
+      if (&x == &points.front()) initial_tape_bytes += static_cast<std::size_t>(tape.size()) * sizeof(TapeNode);
       if (by_hash.find(h) == by_hash.end())
         by_hash[h] = std::make_shared<TapeSparsity>(tape_sparsity(tape, b.nz, tape_out.data(), b.nout));
       hashes.push_back(h);
@@ -173,9 +187,11 @@ bool LgrTranscription::Impl::block_first(Block& b) {
   double* J = b.identity_z ? b.Jv.data() : b.Jz.data();
   bool ok = true;
   if (strategy == DerivativeStrategy::kTaped) {
-    if (!check_structure(b, record(b, b.z.data()))) return false;
-    for (int r = 0; r < b.nout; ++r) b.F1[r] = tape_out[r].v;
-    ok = sweeper.jacobian(tape, b.ix->pattern->seeds, tape_out.data(), b.nout, J);
+    Tape& t = b.kept ? *b.kept : tape;
+    Taped* out = b.kept ? b.kept_out.data() : tape_out.data();
+    if (!check_structure(b, record(b, b.z.data(), t, out), t, out)) return false;
+    for (int r = 0; r < b.nout; ++r) b.F1[r] = out[r].v;
+    ok = sweeper.jacobian(t, b.ix->pattern->seeds, out, b.nout, J);
     for (int r = 0; r < b.nout; ++r) ok = ok && std::isfinite(b.F1[r]);
   } else {
     auto f = [&](const auto* z, auto* out) { eval(b, z, out); };
@@ -204,8 +220,13 @@ bool LgrTranscription::Impl::block_hessian(Block& b, const double* w) {
   hz_buf.resize(static_cast<std::size_t>(b.nz) * b.nz);
   bool ok = true;
   if (strategy == DerivativeStrategy::kTaped) {
-    if (!check_structure(b, record(b, b.z.data()))) return false;
-    ok = sweeper.hessian(tape, b.ix->pattern->seeds, tape_out.data(), b.nout, w, hz_buf.data());
+    // The first-order point's recording, where it was kept (the caller evaluated there).
+    if (b.kept) {
+      ok = sweeper.hessian(*b.kept, b.ix->pattern->seeds, b.kept_out.data(), b.nout, w, hz_buf.data());
+    } else {
+      if (!check_structure(b, record(b, b.z.data()), tape, tape_out.data())) return false;
+      ok = sweeper.hessian(tape, b.ix->pattern->seeds, tape_out.data(), b.nout, w, hz_buf.data());
+    }
   } else {
     auto f = [&](const auto* z, auto* out) { eval(b, z, out); };
     ok = ad_hessian(f, b.nz, b.nout, b.z.data(), w, hz_buf.data(), scratch);

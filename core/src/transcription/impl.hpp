@@ -135,6 +135,10 @@ struct Block {
   // Taped: hashes of recordings found inside the pattern besides those it was made from
   // (other operations, not another sparsity: a branch, or a constant that became 0).
   std::vector<std::uint64_t> verified;
+  // Taped: the recording made at the first-order point, kept for the Hessian there (a
+  // backend asks for both at each iterate) when the transcription's budget allows.
+  std::unique_ptr<Tape> kept;
+  std::vector<Taped> kept_out;
   // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point; Jz and
   // Jv row-major (nout x nz, nout x nvars).
   std::vector<double> z, Fv, F1;
@@ -273,15 +277,24 @@ struct LgrTranscription::Impl {
   // derivative is not finite or (taped) a recording leaves the block's pattern.
   bool block_first(Block& b);
   bool block_hessian(Block& b, const double* w);
-  // Taped: records b's evaluation at z into tape, tape_in and tape_out; the structure hash.
-  std::uint64_t record(const Block& b, const double* z);
-  // Whether the recording in `tape` (of b, with that hash) lies inside `pattern`; remembered
-  // in b.verified.
-  bool inside(Block& b, const BlockPattern& pattern, std::uint64_t hash);
-  bool check_structure(Block& b, std::uint64_t hash);
+  // Taped: records b's evaluation at z into t, tape_in and out; the structure hash.
+  std::uint64_t record(const Block& b, const double* z, Tape& t, Taped* out);
+  std::uint64_t record(const Block& b, const double* z) { return record(b, z, tape, tape_out.data()); }
+  // Whether the recording in t (of b, with outputs out and that hash) lies inside
+  // `pattern`; remembered in b.verified.
+  bool inside(Block& b, const BlockPattern& pattern, std::uint64_t hash, const Tape& t, const Taped* out);
+  bool check_structure(Block& b, std::uint64_t hash, const Tape& t, const Taped* out);
+  // Blocks keep their first-order recordings (Block::kept) when all of them together fit in
+  // kKeptTapeBytes; decided by the layout from the recordings' sizes at the initial point.
+  static constexpr std::size_t kKeptTapeBytes = std::size_t{256} << 20;
+  bool keep_tapes = false;
+  std::size_t initial_tape_bytes = 0;  // of the blocks' recordings at x_init
   // Taped: whether every block's recording at x_init lies inside the pattern of the same
   // block of `o` (a transcription of the same shape, or this one before a rebind).
   bool patterns_fit(const Impl& o);
+  // Sets keep_tapes from initial_tape_bytes (patterns_fit or detect_patterns measure them) and
+  // gives each block its tape.
+  void decide_keeping();
   // Taped, at layout: every block's pattern, from its recordings at x_init and at points
   // spread within the variables' bounds.
   void detect_patterns();

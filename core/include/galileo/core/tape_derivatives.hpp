@@ -51,9 +51,10 @@ struct GALILEO_API HessianSeeds {
   int colours = 0;
   std::vector<std::pair<int, int>> entries;  ///< the pattern (r, c), r >= c
   std::vector<int> read_input, read_colour;  ///< per entry
-  /// Inputs in decreasing footprint, split where a forward sweep of the Jacobian along the
-  /// light ones skips most nodes: heavy inputs first, then light ones.
-  std::vector<int> heavy, light;
+  /// The Jacobian's forward sweeps: every input in one group, the groups made of inputs of
+  /// similar footprint, so that a sweep along light inputs skips the nodes they do not reach
+  /// and heavy ones share a sweep (a sweep costs its stride times the nodes it reaches).
+  std::vector<std::vector<int>> groups;
 };
 
 GALILEO_API HessianSeeds hessian_seeds(const TapeSparsity& pattern);
