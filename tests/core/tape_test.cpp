@@ -174,6 +174,39 @@ TEST(Tape, ColouringSeedsOnlyTheNonlinearHalf) {
   for (int e = 0; e < 400; ++e) EXPECT_NEAR(H[e], Hd[e], 1e-12) << e / 20 << ", " << e % 20;
 }
 
+// H S with every input its own seed holds each entry twice, H(r, c) in column c and H(c, r)
+// in column r, from different sums of the reverse sweep: reading every entry both ways gives
+// the same matrix to rounding.
+TEST(Tape, TheSecondOrderSweepIsSymmetric) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    Recorded rec;
+    record(random_point(rng), &rec);
+    HessianSeeds below, above;
+    for (HessianSeeds* s : {&below, &above}) {
+      s->colour.resize(Mixed::kIn);
+      s->colours = Mixed::kIn;
+      for (int j = 0; j < Mixed::kIn; ++j) s->colour[j] = j;
+      for (int r = 0; r < Mixed::kIn; ++r)
+        for (int c = 0; c <= r; ++c) {
+          s->entries.emplace_back(r, c);
+          s->read_input.push_back(s == &below ? r : c);
+          s->read_colour.push_back(s == &below ? c : r);
+        }
+    }
+    std::vector<double> w(Mixed::kOut), Hb(Mixed::kIn * Mixed::kIn), Ha(Hb.size());
+    std::normal_distribution<double> g;
+    for (double& v : w) v = g(rng);
+    TapeSweeper sweeper;
+    ASSERT_TRUE(sweeper.hessian(rec.tape, below, rec.out.data(), Mixed::kOut, w.data(), Hb.data()));
+    ASSERT_TRUE(sweeper.hessian(rec.tape, above, rec.out.data(), Mixed::kOut, w.data(), Ha.data()));
+    double largest = 0.0;
+    for (double v : Hb) largest = std::max(largest, std::abs(v));
+    ASSERT_GT(largest, 0.1);
+    for (std::size_t e = 0; e < Hb.size(); ++e) EXPECT_NEAR(Hb[e], Ha[e], 1e-14 * largest) << e;
+  }
+}
+
 TEST(Tape, RecordingsNeverCompareEqualByteForByte) {
   Tape tape;
   const Taped a = tape.input(1.0);

@@ -517,5 +517,49 @@ TEST(Transcription, RefusesTimeVaryingTermsWithFreeDurations) {
   }
 }
 
+// The taped sparsity comes from recordings near the guess. A branch on a value that the
+// solver crosses later is followed: with other operations on the same variables the
+// evaluation goes on; with an output that uses a variable it did not use, the evaluation
+// fails and says what to do, and dense_forward evaluates the same point.
+TEST(Transcription, ABranchOutsideTheDetectedSparsityIsReportedNotDropped) {
+  PluginHost host;
+  host.load_library(std::string(GALILEO_TEST_PLUGIN_DIR) + "/test_nan_dynamics.so");
+  auto text = [](bool same) {
+    return std::string(R"(
+phases:
+  - dynamics: {type: branch_above, threshold: 5.0, same_sparsity: )") + (same ? "true" : "false") + R"(}
+    segments: 2
+    degree: 3
+    duration: 1.0
+    initial_state: [0]
+    running_cost: {type: quadratic, control_weights: [1]}
+)";
+  };
+  for (const bool same : {true, false}) {
+    const ProblemFile pf = testing::LoadProblem(text(same), host);
+    LgrTranscription taped(pf.problem);
+    LgrTranscription::Options o;
+    o.derivatives = DerivativeStrategy::kDenseForward;
+    LgrTranscription dense(pf.problem, o);
+    std::vector<double> x(taped.num_variables(), 0.5), lambda(taped.num_constraints(), 1.0);
+    std::vector<double> jac(taped.jacobian_nonzeros()), hess(taped.hessian_nonzeros());
+    ASSERT_TRUE(taped.jacobian(x.data(), jac.data())) << taped.failure_message();
+    // Past the threshold, beyond where the sparsity was detected.
+    for (double& v : x) v = 7.0;
+    std::vector<double> dense_jac(dense.jacobian_nonzeros());
+    EXPECT_TRUE(dense.jacobian(x.data(), dense_jac.data()));
+    if (same) {
+      EXPECT_TRUE(taped.jacobian(x.data(), jac.data())) << taped.failure_message();
+      EXPECT_TRUE(taped.hessian(x.data(), 1.0, lambda.data(), hess.data())) << taped.failure_message();
+    } else {
+      EXPECT_FALSE(taped.jacobian(x.data(), jac.data()));
+      const std::string why = taped.failure_message();
+      EXPECT_NE(why.find("did not depend on where the sparsity was detected"), std::string::npos) << why;
+      EXPECT_NE(why.find("collocation point"), std::string::npos) << why;
+      EXPECT_NE(why.find("dense_forward"), std::string::npos) << why;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace galileo

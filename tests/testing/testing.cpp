@@ -7,6 +7,7 @@
 
 #include "galileo/core/autodiff.hpp"
 #include "galileo/core/config.hpp"
+#include "galileo/core/tape_derivatives.hpp"
 
 namespace galileo::testing {
 
@@ -101,6 +102,53 @@ void ExpectDynamicsDerivatives(const Dynamics& dyn, const Manifold& manifold,
       EXPECT_NEAR(H[r + c * nz], fd, tolerance * scale_of(fd)) << "Hessian (" << r << ", " << c << ")";
     }
   }
+  ExpectTapedDerivatives(f, nz, nout, z, w);
+}
+
+void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_taped,
+                            const std::function<void(const Jet1*, Jet1*)>& f_jet1,
+                            const std::function<void(const Jet2*, Jet2*)>& f_jet2,
+                            const std::function<void(const double*, double*)>& f_double, int nz, int nout,
+                            const std::vector<double>& z, const std::vector<double>& w) {
+  Tape tape;
+  std::vector<Taped> in(nz), out(nout);
+  for (int i = 0; i < nz; ++i) in[i] = tape.input(z[i]);
+  f_taped(in.data(), out.data());
+  std::vector<double> val(nout), J(nout * nz), H(nz * nz), Jt(nout * nz), Ht(nz * nz);
+  f_double(z.data(), val.data());
+  for (int r = 0; r < nout; ++r)
+    EXPECT_NEAR(out[r].v, val[r], 1e-12 * scale_of(val[r])) << "taped value " << r;
+  AdScratch s;
+  auto j1 = [&](const auto* a, auto* b) {
+    using T = std::remove_cv_t<std::remove_reference_t<decltype(*a)>>;
+    if constexpr (std::is_same_v<T, double>) f_double(a, b);
+    else if constexpr (std::is_same_v<T, Jet1>) f_jet1(a, b);
+    else f_jet2(a, b);
+  };
+  ASSERT_TRUE(ad_jacobian(j1, nz, nout, z.data(), val.data(), J.data(), s, true));
+  ASSERT_TRUE(ad_hessian(j1, nz, nout, z.data(), w.data(), H.data(), s));
+  const TapeSparsity pattern = tape_sparsity(tape, nz, out.data(), nout);
+  const HessianSeeds seeds = hessian_seeds(pattern);
+  TapeSweeper sweeper;
+  ASSERT_TRUE(sweeper.jacobian(tape, seeds, out.data(), nout, Jt.data()));
+  ASSERT_TRUE(sweeper.hessian(tape, seeds, out.data(), nout, w.data(), Ht.data()));
+  for (int r = 0; r < nout; ++r)
+    for (int c = 0; c < nz; ++c) {
+      const double d = J[r * nz + c];
+      EXPECT_NEAR(Jt[r * nz + c], d, 1e-10 * scale_of(d)) << "taped Jacobian (" << r << ", " << c << ")";
+      if (d != 0.0)
+        EXPECT_TRUE(std::binary_search(pattern.jacobian[r].begin(), pattern.jacobian[r].end(), c))
+            << "the pattern misses Jacobian (" << r << ", " << c << ")";
+    }
+  for (int r = 0; r < nz; ++r)
+    for (int c = 0; c < nz; ++c) {
+      const double d = H[r * nz + c];
+      EXPECT_NEAR(Ht[r * nz + c], d, 1e-10 * scale_of(d)) << "taped Hessian (" << r << ", " << c << ")";
+      EXPECT_EQ(Ht[r * nz + c], Ht[c * nz + r]);
+      if (d != 0.0 && r >= c)
+        EXPECT_TRUE(std::binary_search(pattern.hessian.begin(), pattern.hessian.end(), std::make_pair(r, c)))
+            << "the pattern misses Hessian (" << r << ", " << c << ")";
+    }
 }
 
 namespace {

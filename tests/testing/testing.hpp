@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "galileo/core/backend.hpp"
@@ -19,10 +21,29 @@
 namespace galileo::testing {
 
 /// Compares the AD Jacobian of f(x (+) dx, u) (w.r.t. dx and u, at dx = 0) and the Hessian
-/// of w' f with central differences of the double evaluation. Adds gtest failures.
+/// of w' f with central differences of the double evaluation, and the taped ones
+/// (ExpectTapedDerivatives) with the dual numbers'. Adds gtest failures.
 void ExpectDynamicsDerivatives(const Dynamics& dyn, const Manifold& manifold,
                                const std::vector<double>& x, const std::vector<double>& u,
                                double tolerance);
+
+/// The taped derivatives of f (recorded at z: values, Jacobian, Hessian of w' f by the
+/// sweeps, over the seeds of the recording's own pattern) against dual numbers: values to
+/// 1e-12 and derivatives to 1e-10 relative; every nonzero of the dual numbers' Jacobian and
+/// Hessian inside the pattern; the Hessian exactly symmetric.
+void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_taped,
+                            const std::function<void(const Jet1*, Jet1*)>& f_jet1,
+                            const std::function<void(const Jet2*, Jet2*)>& f_jet2,
+                            const std::function<void(const double*, double*)>& f_double, int nz, int nout,
+                            const std::vector<double>& z, const std::vector<double>& w);
+/// The same for a callable f(const T* z, T* out) written once for every scalar type.
+template <class F>
+void ExpectTapedDerivatives(const F& f, int nz, int nout, const std::vector<double>& z,
+                            const std::vector<double>& w) {
+  ExpectTapedDerivatives([&](const Taped* a, Taped* b) { f(a, b); }, [&](const Jet1* a, Jet1* b) { f(a, b); },
+                         [&](const Jet2* a, Jet2* b) { f(a, b); }, [&](const double* a, double* b) { f(a, b); },
+                         nz, nout, z, w);
+}
 
 /// Checks a manifold's invariants on random samples x = e (+) r, |r| <= radius, with random
 /// tangent steps and with each of `special` steps (always including zero): plus/minus round
