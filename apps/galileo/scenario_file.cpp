@@ -64,6 +64,13 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
         h->fail(e.what());
       }
     }
+    if (const Config* d = m->find("derivatives")) {
+      try {
+        o.solver.derivatives = derivative_strategy_from_string(d->as_string());
+      } catch (const Error& e) {
+        d->fail(e.what());
+      }
+    }
     if (const Config* r = m->find("real_time_iteration"); r != nullptr && r->as_bool()) {
       for (const char* key : {"max_iterations", "backend_options", "usable_violation"})
         if (m->has(key)) m->find(key)->fail(std::string("'") + key + "' is set by real_time_iteration");

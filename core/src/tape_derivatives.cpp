@@ -89,6 +89,7 @@ TapeSparsity tape_sparsity(const Tape& tape, int n_in, const Taped* out, int n_o
   s.n_in = n_in;
   s.hash = tape_structure_hash(tape, n_in, out, n_out);
   s.footprint.assign(n_in, 0);
+  s.nodes = L;
   std::vector<Word> dep(static_cast<std::size_t>(L) * W, 0);
   BitMatrix H(n_in);
   auto dep_of = [&](int k) { return dep.data() + static_cast<std::size_t>(k) * W; };
@@ -143,6 +144,7 @@ void TapeSparsity::merge(const TapeSparsity& other) {
   hessian = std::move(u);
   for (std::size_t i = 0; i < footprint.size() && i < other.footprint.size(); ++i)
     footprint[i] = std::max(footprint[i], other.footprint[i]);
+  nodes = std::max(nodes, other.nodes);
 }
 
 bool TapeSparsity::contains(const TapeSparsity& other) const {
@@ -262,7 +264,14 @@ HessianSeeds hessian_seeds(const TapeSparsity& pattern) {
       }
     }
   }
-  for (int i = 0; i < n; i = cut[i]) s.groups.emplace_back(by_weight.begin() + i, by_weight.begin() + cut[i]);
+  for (int i = 0; i < n; i = cut[i]) {
+    s.groups.emplace_back(by_weight.begin() + i, by_weight.begin() + cut[i]);
+    s.group_everywhere.push_back(2 * fp[by_weight[i]] >= pattern.nodes);
+  }
+  int reach = 0;
+  for (int v = 0; v < n; ++v)
+    if (s.colour[v] >= 0) reach = std::max(reach, fp[v]);
+  s.colours_everywhere = 2 * reach >= pattern.nodes;
   return s;
 }
 
@@ -300,6 +309,22 @@ struct Rows {
 template <int S>
 struct Kernels {
   using R = Rows<S>;
+  // Forward tangents of every node after the n inputs, whose rows are all set (zero for the
+  // inputs not seeded): no branch on which operands have tangents.
+  static void forward_everywhere(const TapeNode* nodes, int n, int L, double* T, int s) {
+    const int w = S > 0 ? S : s;
+    for (int k = n; k < L; ++k) {
+      const TapeNode& node = nodes[k];
+      double* t = T + static_cast<std::size_t>(k) * w;
+      if (node.a < 0)  // an input recorded late: no seed
+        for (int d = 0; d < w; ++d) t[d] = 0.0;
+      else if (node.b >= 0)
+        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, node.db, T + static_cast<std::size_t>(node.b) * w, w);
+      else
+        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, w);
+    }
+  }
+
   // Forward tangents of every node after the n inputs, whose rows are set (touched).
   static void forward(const TapeNode* nodes, int n, int L, double* T, unsigned char* touched, int s) {
     const int w = S > 0 ? S : s;
@@ -394,10 +419,20 @@ void with_stride(int s, const F& f) {
 }  // namespace
 
 int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
-                         int p) {
+                         int p, bool everywhere) {
   const int L = tape.size(), n = static_cast<int>(seeds.colour.size()), s = stride_for(p);
   const std::size_t need = static_cast<std::size_t>(L) * s;
   if (tangent_.size() < need) tangent_.resize(need);
+  if (everywhere) {
+    touched_.assign(L, 1);
+    std::fill(tangent_.begin(), tangent_.begin() + static_cast<std::size_t>(n) * s, 0.0);
+    for (std::size_t d = 0; d < inputs.size(); ++d) {
+      const int j = inputs[d];
+      tangent_[static_cast<std::size_t>(j) * s + (coloured ? seeds.colour[j] : static_cast<int>(d))] = 1.0;
+    }
+    with_stride(s, [&](auto kernels) { kernels.forward_everywhere(tape.nodes(), n, L, tangent_.data(), s); });
+    return s;
+  }
   touched_.assign(L, 0);
   for (std::size_t d = 0; d < inputs.size(); ++d) {
     const int j = inputs[d];
@@ -413,9 +448,10 @@ int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std:
 bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, double* J) {
   const int n = static_cast<int>(seeds.colour.size());
   std::fill(J, J + static_cast<std::size_t>(n_out) * n, 0.0);
-  for (const std::vector<int>& group : seeds.groups) {
+  for (std::size_t g = 0; g < seeds.groups.size(); ++g) {
+    const std::vector<int>& group = seeds.groups[g];
     const int p = static_cast<int>(group.size());
-    const int s = forward(tape, seeds, group, false, p);
+    const int s = forward(tape, seeds, group, false, p, seeds.group_everywhere[g]);
     for (int r = 0; r < n_out; ++r) {
       if (!out[r].active() || !touched_[out[r].i]) continue;
       const double* t = tangent_.data() + static_cast<std::size_t>(out[r].i) * s;
@@ -435,7 +471,7 @@ bool TapeSweeper::hessian(const Tape& tape, const HessianSeeds& seeds, const Tap
   direction_.clear();
   for (int j = 0; j < n; ++j)
     if (seeds.colour[j] >= 0) direction_.push_back(j);
-  const int s = forward(tape, seeds, direction_, true, p);
+  const int s = forward(tape, seeds, direction_, true, p, seeds.colours_everywhere);
   const std::size_t need = static_cast<std::size_t>(L) * s;
   if (adjoint_tangent_.size() < need) adjoint_tangent_.resize(need);
   adjoint_.assign(L, 0.0);

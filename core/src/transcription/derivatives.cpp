@@ -63,35 +63,46 @@ bool LgrTranscription::Impl::check_structure(Block& b, std::uint64_t hash, const
 }
 
 bool LgrTranscription::Impl::patterns_fit(const Impl& o) {
+  // The recordings go where the first derivatives at x_init then find them.
+  if (&o != this) give_tapes(o.keep_tapes, &o);
+  kept_valid = false;
   refresh_times(x_init.data());
-  initial_tape_bytes = 0;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     Block& b = blocks[i];
     const Block& ob = o.blocks[i];
     if (&b != &ob) b.verified = ob.verified;
     load_z(b, x_init.data());
+    Tape& t = b.kept ? *b.kept : tape;
+    Taped* out = b.kept ? b.kept_out.data() : tape_out.data();
     std::uint64_t h = 0;
     try {
-      h = record(b, b.z.data());
+      h = record(b, b.z.data(), t, out);
     } catch (...) {
       return false;  // analysed anew, which leaves the error to the solve
     }
-    initial_tape_bytes += static_cast<std::size_t>(tape.size()) * sizeof(TapeNode);
-    if (!inside(b, *ob.ix->pattern, h, tape, tape_out.data())) return false;
+    if (!inside(b, *ob.ix->pattern, h, t, out)) return false;
   }
+  kept_x = x_init;
+  kept_valid = keep_tapes;
   return true;
 }
 
-void LgrTranscription::Impl::decide_keeping() {
-  keep_tapes = initial_tape_bytes <= kKeptTapeBytes;
-  for (Block& b : blocks) {
-    if (keep_tapes && !b.kept) b.kept = std::make_unique<Tape>();
-    if (!keep_tapes) b.kept.reset();
-    b.kept_out.resize(keep_tapes ? b.nout : 0);
+void LgrTranscription::Impl::give_tapes(bool keep, const Impl* hint) {
+  keep_tapes = keep;
+  kept_valid = false;
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    Block& b = blocks[i];
+    if (keep && !b.kept) b.kept = std::make_unique<Tape>();
+    if (!keep) b.kept.reset();
+    b.kept_out.resize(keep ? b.nout : 0);
+    if (keep && hint != nullptr && i < hint->blocks.size() && hint->blocks[i].kept)
+      b.kept->reserve(hint->blocks[i].kept->size());
   }
 }
 
-void LgrTranscription::Impl::detect_patterns() {
+void LgrTranscription::Impl::detect_patterns(const Impl* like) {
+  if (like != nullptr && like->cache) cache = like->cache;
+  if (!cache || cache->by_hash.size() > PatternCache::kMaxRecordings) cache = std::make_shared<PatternCache>();
   std::vector<std::vector<double>> points{x_init};
   std::mt19937_64 rng(0x6A11EE0);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -103,48 +114,71 @@ void LgrTranscription::Impl::detect_patterns() {
     }
     points.push_back(std::move(x));
   }
-  // Patterns by recording, and their unions by the set of recordings: the collocation
-  // points of a phase mostly share both.
-  std::unordered_map<std::uint64_t, std::shared_ptr<const TapeSparsity>> by_hash;
-  std::map<std::vector<std::uint64_t>, std::shared_ptr<const BlockPattern>> by_hashes;
-  initial_tape_bytes = 0;
+  // The recordings at x_init go where the first derivatives there find them (kept tapes,
+  // given back if they turn out over the budget).
+  give_tapes(true, like);
+  std::size_t initial_bytes = 0;
   for (Block& b : blocks) {
+    Tape& t0 = b.kept ? *b.kept : tape;
+    Taped* out0 = b.kept ? b.kept_out.data() : tape_out.data();
     std::vector<std::uint64_t> hashes;
+    std::uint64_t initial = 0;
     for (const std::vector<double>& x : points) {
+      const bool first = &x == &points.front();
+      // A recording at x_init seen before (an MPC's earlier cycle): its pattern.
+      if (!first && initial != 0 && cache->by_initial.count(initial) > 0) break;
+      Tape& t = first ? t0 : tape;
+      Taped* out = first ? out0 : tape_out.data();
       refresh_times(x.data());
       load_z(b, x.data());
       std::uint64_t h = 0;
       try {
-        h = record(b, b.z.data());
+        h = record(b, b.z.data(), t, out);
       } catch (...) {
         continue;
       }
-      if (&x == &points.front()) initial_tape_bytes += static_cast<std::size_t>(tape.size()) * sizeof(TapeNode);
-      if (by_hash.find(h) == by_hash.end())
-        by_hash[h] = std::make_shared<TapeSparsity>(tape_sparsity(tape, b.nz, tape_out.data(), b.nout));
+      if (first) {
+        initial = h;
+        initial_bytes += static_cast<std::size_t>(t.size()) * sizeof(TapeNode);
+      }
+      auto& known = cache->by_hash[h];
+      if (!known) known = std::make_shared<TapeSparsity>(tape_sparsity(t, b.nz, out, b.nout));
       hashes.push_back(h);
+    }
+    if (initial != 0) {
+      if (const auto it = cache->by_initial.find(initial); it != cache->by_initial.end()) {
+        b.ix->pattern = it->second;
+        continue;
+      }
     }
     std::sort(hashes.begin(), hashes.end());
     hashes.erase(std::unique(hashes.begin(), hashes.end()), hashes.end());
     // A block never recorded has its own (dense) pattern; the others share by recordings,
     // whose hashes cover the block's sizes.
     std::shared_ptr<const BlockPattern> own;
-    std::shared_ptr<const BlockPattern>& shared = hashes.empty() ? own : by_hashes[hashes];
+    std::shared_ptr<const BlockPattern>& shared = hashes.empty() ? own : cache->by_hashes[hashes];
     if (!shared) {
       auto p = std::make_shared<BlockPattern>();
       p->hashes = hashes;
       if (hashes.empty()) {
         p->sparsity = dense_sparsity(b.nz, b.nout);
       } else {
-        p->sparsity = *by_hash[hashes.front()];
-        for (std::size_t k = 1; k < hashes.size(); ++k) p->sparsity.merge(*by_hash[hashes[k]]);
+        p->sparsity = *cache->by_hash[hashes.front()];
+        for (std::size_t k = 1; k < hashes.size(); ++k) p->sparsity.merge(*cache->by_hash[hashes[k]]);
       }
       p->seeds = hessian_seeds(p->sparsity);
       shared = std::move(p);
     }
+    if (initial != 0) cache->by_initial[initial] = shared;
     b.ix->pattern = shared;
   }
   refresh_times(x_init.data());
+  if (initial_bytes > kKeptTapeBytes) {
+    give_tapes(false, nullptr);
+  } else {
+    kept_x = x_init;
+    kept_valid = true;
+  }
 }
 
 void LgrTranscription::Impl::variable_masks(const Block& b, std::vector<char>* jac_mask,
@@ -182,14 +216,14 @@ void LgrTranscription::Impl::variable_masks(const Block& b, std::vector<char>* j
       for (int c : uses[j]) mark(a, c);
 }
 
-bool LgrTranscription::Impl::block_first(Block& b) {
+bool LgrTranscription::Impl::block_first(Block& b, bool recorded) {
   // With Z the identity, Jv (row-major) is Jz itself, written there directly.
   double* J = b.identity_z ? b.Jv.data() : b.Jz.data();
   bool ok = true;
   if (strategy == DerivativeStrategy::kTaped) {
     Tape& t = b.kept ? *b.kept : tape;
     Taped* out = b.kept ? b.kept_out.data() : tape_out.data();
-    if (!check_structure(b, record(b, b.z.data(), t, out), t, out)) return false;
+    if (!recorded && !check_structure(b, record(b, b.z.data(), t, out), t, out)) return false;
     for (int r = 0; r < b.nout; ++r) b.F1[r] = out[r].v;
     ok = sweeper.jacobian(t, b.ix->pattern->seeds, out, b.nout, J);
     for (int r = 0; r < b.nout; ++r) ok = ok && std::isfinite(b.F1[r]);

@@ -97,12 +97,20 @@ bool LgrTranscription::Impl::ensure_first(const double* x) {
   first_valid = true;
   first_ok = true;
   refresh_times(x);
+  // The blocks' kept recordings are at x already (the layout's check at the initial point).
+  const bool recorded = kept_valid && kept_x.size() == static_cast<std::size_t>(n) &&
+                        std::memcmp(kept_x.data(), x, sizeof(double) * n) == 0;
+  kept_valid = false;
   for (Block& b : blocks) {
     load_z(b, x);
-    if (!block_first(b)) {
+    if (!block_first(b, recorded)) {
       first_ok = false;
       return false;
     }
+  }
+  if (keep_tapes) {
+    kept_x.assign(x, x + n);
+    kept_valid = true;
   }
   // The values at x are now known too.
   for (Block& b : blocks) b.Fv = b.F1;

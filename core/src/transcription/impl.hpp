@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "galileo/core/autodiff.hpp"
@@ -101,6 +103,16 @@ struct BlockPattern {
   std::vector<std::uint64_t> hashes;  // increasing
 };
 
+// What detect_patterns learnt, shared by the transcriptions made `like` one another (an MPC's
+// cycles, whose blocks record the same few ways): patterns by recording, their unions by
+// sets of recordings, and the pattern made for a block from its recording at x_init.
+struct PatternCache {
+  static constexpr std::size_t kMaxRecordings = 4096;  // then it starts anew
+  std::unordered_map<std::uint64_t, std::shared_ptr<const TapeSparsity>> by_hash;
+  std::map<std::vector<std::uint64_t>, std::shared_ptr<const BlockPattern>> by_hashes;
+  std::unordered_map<std::uint64_t, std::shared_ptr<const BlockPattern>> by_initial;
+};
+
 // A dense AD block: outputs F(z), where z = Z * x[vars] is a linear function of a few NLP
 // variables. Jacobian and Hessian of the NLP follow as J_F Z and Z^T H_F Z.
 struct Block {
@@ -135,8 +147,9 @@ struct Block {
   // Taped: hashes of recordings found inside the pattern besides those it was made from
   // (other operations, not another sparsity: a branch, or a constant that became 0).
   std::vector<std::uint64_t> verified;
-  // Taped: the recording made at the first-order point, kept for the Hessian there (a
-  // backend asks for both at each iterate) when the transcription's budget allows.
+  // Taped: the block's last recording, kept (when the transcription's budget allows) for the
+  // Hessian at the first-order point (a backend asks for both at each iterate) and for the
+  // first derivatives at the initial point, recorded by the layout's check.
   std::unique_ptr<Tape> kept;
   std::vector<Taped> kept_out;
   // Cached evaluations: Fv at the values point, F1/Jz/Jv at the first-order point; Jz and
@@ -275,7 +288,7 @@ struct LgrTranscription::Impl {
   // Block derivatives (derivatives.cpp), at b.z. block_first: F1, Jz and Jv; block_hessian:
   // hz_buf = d^2/dz^2 sum_r w_r F_r (nz x nz). False, with `failure` set, when a value or
   // derivative is not finite or (taped) a recording leaves the block's pattern.
-  bool block_first(Block& b);
+  bool block_first(Block& b, bool recorded = false);
   bool block_hessian(Block& b, const double* w);
   // Taped: records b's evaluation at z into t, tape_in and out; the structure hash.
   std::uint64_t record(const Block& b, const double* z, Tape& t, Taped* out);
@@ -288,16 +301,20 @@ struct LgrTranscription::Impl {
   // kKeptTapeBytes; decided by the layout from the recordings' sizes at the initial point.
   static constexpr std::size_t kKeptTapeBytes = std::size_t{256} << 20;
   bool keep_tapes = false;
-  std::size_t initial_tape_bytes = 0;  // of the blocks' recordings at x_init
+  // Where every block's kept recording was made, when kept_valid.
+  std::vector<double> kept_x;
+  bool kept_valid = false;
   // Taped: whether every block's recording at x_init lies inside the pattern of the same
   // block of `o` (a transcription of the same shape, or this one before a rebind).
   bool patterns_fit(const Impl& o);
-  // Sets keep_tapes from initial_tape_bytes (patterns_fit or detect_patterns measure them) and
-  // gives each block its tape.
-  void decide_keeping();
+  // Sets keep_tapes and gives each block its tape (reserved as large as `hint`'s, a
+  // transcription of the same shape) or takes it.
+  void give_tapes(bool keep, const Impl* hint);
   // Taped, at layout: every block's pattern, from its recordings at x_init and at points
-  // spread within the variables' bounds.
-  void detect_patterns();
+  // spread within the variables' bounds, or from the cache for a recording at x_init seen
+  // before (shared with `like`'s).
+  void detect_patterns(const Impl* like);
+  std::shared_ptr<PatternCache> cache;
   // The entries of the block's variables that its pattern has: Jv (nout x nvars) and the
   // lower triangle of Hv.
   void variable_masks(const Block& b, std::vector<char>* jac, std::vector<char>* hess) const;

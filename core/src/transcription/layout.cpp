@@ -297,17 +297,14 @@ void LgrTranscription::Impl::layout(const Impl* like) {
       const Block& o = like->blocks[bi];
       b.ix = o.ix;
     }
-    if (strategy == DerivativeStrategy::kTaped) decide_keeping();
+    cache = like->cache;
     return;
   }
   // Sparsity: block parts, then the kind-specific linear parts.
   structure_id = Nlp::new_structure_id();
   row_block.assign(m, -1);
   for (Block& b : blocks) b.ix = std::make_shared<Block::Index>();
-  if (strategy == DerivativeStrategy::kTaped) {
-    detect_patterns();
-    decide_keeping();
-  }
+  if (strategy == DerivativeStrategy::kTaped) detect_patterns(like != nullptr && like->strategy == strategy ? like : nullptr);
   std::vector<char> jac_mask, hess_mask;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block& b = blocks[bi];

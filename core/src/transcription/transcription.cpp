@@ -19,7 +19,7 @@ void LgrTranscription::Impl::bind(const Problem& q) {
   }
   variable_values();
   row_bounds();
-  values_valid = first_valid = false;  // the same x has other values now
+  values_valid = first_valid = kept_valid = false;  // the same x has other values now
   failure.clear();
 }
 

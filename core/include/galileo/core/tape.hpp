@@ -68,6 +68,10 @@ class GALILEO_API Tape {
   /// A new independent variable with value v.
   inline Taped input(double v);
 
+  /// Storage for n nodes without growing.
+  void reserve(int n) {
+    while (capacity_ < n) grow();
+  }
   /// Room for one more node; its index.
   GALILEO_TAPE_INLINE int append() {
     if (size_ == capacity_) grow();

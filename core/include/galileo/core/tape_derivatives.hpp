@@ -24,8 +24,9 @@ struct GALILEO_API TapeSparsity {
   int n_in = 0;
   std::vector<std::vector<int>> jacobian;   ///< per output: its inputs, increasing
   std::vector<std::pair<int, int>> hessian;  ///< (r, c) with r >= c, sorted
-  /// Nodes that depend on each input: what a forward sweep along it costs.
+  /// Nodes that depend on each input: what a forward sweep along it costs; and all nodes.
   std::vector<int> footprint;
+  int nodes = 0;
   std::uint64_t hash = 0;  ///< tape_structure_hash of the recording
 
   /// Adds another pattern's entries (the union over several recordings).
@@ -55,6 +56,10 @@ struct GALILEO_API HessianSeeds {
   /// similar footprint, so that a sweep along light inputs skips the nodes they do not reach
   /// and heavy ones share a sweep (a sweep costs its stride times the nodes it reaches).
   std::vector<std::vector<int>> groups;
+  /// Per group, and for the colours: whether the sweep reaches most nodes, so that it visits
+  /// every node without asking (a branch per node costs more than the nodes it would skip).
+  std::vector<char> group_everywhere;
+  bool colours_everywhere = false;
 };
 
 GALILEO_API HessianSeeds hessian_seeds(const TapeSparsity& pattern);
@@ -75,7 +80,7 @@ class GALILEO_API TapeSweeper {
   // width p, in rows of the stride it returns: tangent_[k * stride + d]; touched_[k] says
   // whether node k has any.
   int forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
-               int p);
+               int p, bool everywhere);
   std::vector<double> tangent_, adjoint_, adjoint_tangent_;
   std::vector<unsigned char> touched_, adjoint_touched_;
   std::vector<int> direction_;
