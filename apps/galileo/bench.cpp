@@ -104,6 +104,7 @@ int run_classic(const BenchArgs& args, const std::string& examples) {
       auto backend = host.make_backend(name, Config::map());
       SolverOptions opts = pf.solver;
       if (name != pf.backend) opts.backend_options = Config::map();  // options are per backend
+      if (!args.derivatives.empty()) opts.derivatives = derivative_strategy_from_string(args.derivatives);
       const SolveResult r = timed_solve(pf.problem, *backend, opts, args.repeat, 10);
       const SolverSummary& s = r.summary;
       const double rel = std::fabs(s.objective - ref.objective) / std::fabs(ref.objective);
@@ -253,8 +254,8 @@ const std::vector<std::string> kLegged = {"go1_trot_in_place", "go1_trot_forward
 int run_legged(const BenchArgs& args, const std::string& examples) {
   PluginHost host;
   std::vector<JsonRecord> records;
-  std::printf("%-18s %-7s %-14s %-15s %6s %6s %5s %9s %9s %9s %8s %14s\n", "problem", "backend",
-              "hessian", "status", "vars", "cons", "iter", "wall_s", "eval_s", "solver_s",
+  std::printf("%-18s %-7s %-14s %-15s %6s %6s %5s %9s %9s %6s %9s %8s %14s\n", "problem", "backend",
+              "hessian", "status", "vars", "cons", "iter", "wall_s", "eval_s", "eval%", "solver_s",
               "ms/iter", "objective");
   for (const std::string& example : kLegged) {
     for (const std::string& name : args.backends) {
@@ -265,6 +266,7 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
         SolverOptions opts = pf.solver;
         if (name != pf.backend) opts.backend_options = Config::map();
         opts.hessian = h;
+        if (!args.derivatives.empty()) opts.derivatives = derivative_strategy_from_string(args.derivatives);
         std::string why;
         if (!backend->validate(opts, &why)) {
           std::printf("%-18s %-7s %-14s not available: %s\n", example.c_str(), name.c_str(),
@@ -274,12 +276,14 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
         const SolveResult r = timed_solve(pf.problem, *backend, opts, args.repeat, 1);
         const SolverSummary& s = r.summary;
         const double per_iter = s.iterations > 0 ? 1e3 * s.wall_time_s / s.iterations : 0.0;
-        std::printf("%-18s %-7s %-14s %-15s %6d %6d %5d %9.2f %9.2f %9.2f %8.1f %14.8g\n",
+        const double share = s.wall_time_s > 0 ? 100.0 * s.evaluation_time_s / (s.wall_time_s + s.prepare_time_s) : 0.0;
+        std::printf("%-18s %-7s %-14s %-15s %6d %6d %5d %9.2f %9.2f %6.1f %9.2f %8.1f %14.8g\n",
                     example.c_str(), name.c_str(), to_string(h).c_str(),
                     to_string(s.status).c_str(), s.n_variables, s.n_constraints, s.iterations,
-                    s.wall_time_s, s.evaluation_time_s, s.solver_time_s, per_iter, s.objective);
+                    s.wall_time_s, s.evaluation_time_s, share, s.solver_time_s, per_iter, s.objective);
         std::fflush(stdout);
-        records.push_back(with_summary({{"problem", example}, {"backend", name}, {"hessian", to_string(h)}}, s));
+        records.push_back(with_summary(
+            {{"problem", example}, {"backend", name}, {"hessian", to_string(h)}, {"eval_share_percent", share}}, s));
       }
     }
   }
@@ -368,9 +372,9 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   // mpc_*: from the measurement to the plan; prep_ms: the preparation before it (rti);
   // ms/kkt: the backend's time per Newton system (Ipopt's iterations, ocp_sqp's
   // interior-point iterations).
-  std::printf("%-8s %-9s %-4s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %9s %8s %6s\n", "backend",
+  std::printf("%-8s %-9s %-4s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %6s %9s %8s %6s\n", "backend",
               "mode", "model", "horizon", "seg", "deg", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max",
-              "prep_ms", "it/solve", "ms/it", "ms/kkt", "wbc_med_ms", "failures", "rtf");
+              "prep_ms", "it/solve", "ms/it", "ms/kkt", "eval%", "wbc_med_ms", "failures", "rtf");
   // Per case, each backend's sqp row: the ratios printed at the end.
   struct Row {
     double ms_per_it = 0.0, ms_per_kkt = 0.0, median_ms = 0.0;
@@ -399,6 +403,7 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         o.compute_delay = false;
         o.duration = seconds;
         o.backend = backend;
+        if (!args.derivatives.empty()) o.solver.derivatives = derivative_strategy_from_string(args.derivatives);
         if (mode != "sqp") o.use_real_time_iteration();
         o.prepare_ahead = mode == "rti";
         mpc::Mpc::Command forward;  // the demo's trot
@@ -416,10 +421,11 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         const int kkt = s.mpc_inner_iterations > 0 ? s.mpc_inner_iterations : s.mpc_iterations;
         const double ms_per_kkt = kkt > 0 ? 1e3 * s.mpc_backend_s / kkt : 0.0;
         if (mode == "sqp") sqp_rows[ci][backend] = {ms_per_it, ms_per_kkt, s.mpc_solve_ms.median};
-        std::printf("%-8s %-9s %-4s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f %6.3f %9.4f %8d %6.3f\n",
+        const double share = s.mpc_backend_s > 0 ? 100.0 * s.mpc_evaluation_s / s.mpc_backend_s : 0.0;
+        std::printf("%-8s %-9s %-4s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f %6.3f %6.1f %9.4f %8d %6.3f\n",
                     backend.c_str(), mode.c_str(), model_tag(c.planner), 0.25 * c.phases, c.segments, c.degree, vars, s.fell ? "yes" : "no",
                     s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_solve_ms.max,
-                    s.mpc_prepare_ms.median, per_solve, ms_per_it, ms_per_kkt, s.wbc_solve_ms.median, s.mpc_failures,
+                    s.mpc_prepare_ms.median, per_solve, ms_per_it, ms_per_kkt, share, s.wbc_solve_ms.median, s.mpc_failures,
                     s.real_time_factor);
         std::fflush(stdout);
         records.push_back({{"backend", backend},
@@ -437,6 +443,7 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
                            {"iterations_per_solve", per_solve},
                            {"ms_per_iteration", ms_per_it},
                            {"ms_per_kkt_system", ms_per_kkt},
+                           {"eval_share_percent", share},
                            {"mpc_prepare_median_ms", s.mpc_prepare_ms.median},
                            {"mpc_prepared", static_cast<long long>(s.mpc_prepared)},
                            {"wbc_median_ms", s.wbc_solve_ms.median},

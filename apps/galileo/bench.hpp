@@ -11,6 +11,7 @@ struct BenchArgs {
   std::string json;      // write the table as JSON here when not empty
   int repeat = 5;        // each configuration runs this often; times are medians
   std::string examples;  // folder of the bundled problem files; default next to the binary
+  std::string derivatives;  // the solves' solver.derivatives (classic, legged, mpc); empty: theirs
 };
 
 /// Runs a named benchmark suite across backends, prints its table and optionally writes it

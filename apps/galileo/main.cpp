@@ -168,6 +168,8 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   b->add_option("--json", bench.json, "also write the table as JSON to this file");
   b->add_option("--repeat", bench.repeat, "solves per configuration; times are medians (default 5)");
+  b->add_option("--derivatives", bench.derivatives,
+                "auto, taped or dense_forward for the solves of classic, legged and mpc (default: the files')");
   b->add_option("--examples", bench.examples, "folder of the problem files (default: installed)");
 
 #ifdef GALILEO_HAVE_MPC

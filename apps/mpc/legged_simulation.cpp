@@ -522,6 +522,7 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
         sum.mpc_iterations += s.solver.iterations;
         sum.mpc_inner_iterations += s.solver.inner_iterations;
         sum.mpc_backend_s += s.solver.wall_time_s + s.solver.prepare_time_s;
+        sum.mpc_evaluation_s += s.solver.evaluation_time_s;
         mpc_ms.push_back(last_mpc_ms);
         if (s.prepared) {
           ++sum.mpc_prepared;

@@ -133,6 +133,7 @@ struct SimulationSummary {
   int mpc_iterations = 0;      ///< the backend's iterations over all updates
   int mpc_inner_iterations = 0;  ///< its inner iterations (SolverSummary::inner_iterations)
   double mpc_backend_s = 0.0;  ///< the backend's wall time over all updates, preparations included
+  double mpc_evaluation_s = 0.0;  ///< of which in the NLP's evaluations (SolverSummary)
   int wbc_failures = 0, wbc_relaxed = 0;  ///< QPs without a solution; torque limits relaxed
   double real_time_factor = 0.0;          ///< simulated time / wall time
   double min_base_height = 0.0, max_tilt = 0.0;  ///< m; rad of the base's z axis from vertical
