@@ -58,6 +58,46 @@ Mat3<T> axis_rotation(const Eigen::Vector3d& a, const T& angle) {
   return R;
 }
 
+// Symmetric 3x3 results computed on their upper triangle and mirrored: a third fewer
+// operations (and nodes on a tape), and exactly symmetric.
+
+/// A B^T for A B^T symmetric (R I R^T with A = R I, B = R).
+template <class T>
+Mat3<T> symmetric_product(const Mat3<T>& A, const Mat3<T>& B) {
+  Mat3<T> S;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      S(i, j) = A(i, 0) * B(j, 0) + A(i, 1) * B(j, 1) + A(i, 2) * B(j, 2);
+      if (j != i) S(j, i) = S(i, j);
+    }
+  return S;
+}
+
+/// S + m (|c|^2 I - c c^T): S with a point mass m at c added (parallel axes), sign -1 to
+/// take it away.
+template <class T>
+Mat3<T> plus_point_mass(const Mat3<T>& S, const T& m, const Vec3<T>& c, double sign = 1.0) {
+  const T s = c.squaredNorm();
+  Mat3<T> out;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      const T p = i == j ? T(s - c[i] * c[i]) : T(-(c[i] * c[j]));
+      out(i, j) = S(i, j) + sign * (m * p);
+      if (j != i) out(j, i) = out(i, j);
+    }
+  return out;
+}
+
+/// S += A for symmetric S and A.
+template <class T>
+void add_symmetric(Mat3<T>& S, const Mat3<T>& A) {
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      S(i, j) += A(i, j);
+      if (j != i) S(j, i) = S(i, j);
+    }
+}
+
 /// Everything the kinematics computes for one configuration. Positions are relative to the
 /// base origin p (world axes), which keeps sums of inertias free of cancellation wherever
 /// the robot is; add p for world positions.
@@ -111,26 +151,26 @@ void compute_kinematics(const RobotModel& r, const T* base_pos, const T* base_qu
     }
     d.c[i] = d.p[i] + d.R[i] * b.com.template cast<T>();
     // Own inertia about the base origin: R I R^T + m (|c|^2 I - c c^T).
-    const Mat3<T> Iw = d.R[i] * b.inertia.template cast<T>() * d.R[i].transpose();
+    const Mat3<T> RI = d.R[i] * b.inertia.template cast<T>();
     d.sub_mass[i] = T(b.mass);
     d.sub_mc[i] = b.mass * d.c[i];
-    d.sub_J[i] = Iw + b.mass * (d.c[i].squaredNorm() * Mat3<T>::Identity() - d.c[i] * d.c[i].transpose());
+    d.sub_J[i] = plus_point_mass(symmetric_product(RI, d.R[i]), T(b.mass), d.c[i]);
   }
   for (int i = nb - 1; i > 0; --i) {
     const int par = r.bodies[i].parent;
     d.sub_mass[par] += d.sub_mass[i];
     d.sub_mc[par] += d.sub_mc[i];
-    d.sub_J[par] += d.sub_J[i];
+    add_symmetric(d.sub_J[par], d.sub_J[i]);
   }
   d.mass = d.sub_mass[0];
   d.com = d.sub_mc[0] / d.mass;
-  d.Ic = d.sub_J[0] - d.mass * (d.com.squaredNorm() * Mat3<T>::Identity() - d.com * d.com.transpose());
+  d.Ic = plus_point_mass(d.sub_J[0], d.mass, d.com, -1.0);
   for (int k = 0; k < r.num_joints(); ++k) {
     // Joint k turns its subtree S rigidly about axis a through anchor o.
     const int b = r.joints[k].body;
     const T m = d.sub_mass[b];
     const Vec3<T> cs = d.sub_mc[b] / m;
-    const Mat3<T> Is = d.sub_J[b] - m * (cs.squaredNorm() * Mat3<T>::Identity() - cs * cs.transpose());
+    const Mat3<T> Is = plus_point_mass(d.sub_J[b], m, cs, -1.0);
     const Vec3<T>& a = d.axis[k];
     const Vec3<T> vs = a.cross(cs - d.anchor[k]);  // velocity of the subtree's CoM
     d.A.template block<3, 1>(0, k) = m * vs;
