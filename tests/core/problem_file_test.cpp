@@ -92,5 +92,35 @@ phases:
   EXPECT_NE(pf.problem.phases[0].dynamics.get(), pf.problem.phases[1].dynamics.get());
 }
 
+// solver.derivatives takes the three names; another is refused at its place with the
+// nearest one, and the transcription a solve makes follows the choice.
+TEST(ProblemFile, UnknownDerivativeStrategyIsLocated) {
+  PluginHost host;
+  const std::string text = R"(
+solver: {derivatives: dense_forwad}
+phases:
+  - dynamics: {type: integrator}
+    duration: 1.0
+    initial_state: [0]
+    final_state: [1]
+    running_cost: {type: quadratic, control_weights: [1]}
+)";
+  try {
+    testing::LoadProblem(text, host);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("test.yaml:2:"), std::string::npos) << what;
+    EXPECT_NE(what.find("solver.derivatives"), std::string::npos) << what;
+    EXPECT_NE(what.find("did you mean 'dense_forward'"), std::string::npos) << what;
+  }
+  const ProblemFile pf = testing::LoadProblem(testing::Replaced(text, "dense_forwad", "dense_forward"), host);
+  EXPECT_EQ(pf.solver.derivatives, DerivativeStrategy::kDenseForward);
+  auto backend = host.make_backend("ipopt", Config::map());
+  const SolveResult r = solve_problem(pf.problem, *backend, pf.solver, 2);
+  EXPECT_TRUE(r.summary.converged());
+  EXPECT_EQ(r.derivatives, DerivativeStrategy::kDenseForward);
+}
+
 }  // namespace
 }  // namespace galileo
