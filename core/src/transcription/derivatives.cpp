@@ -118,6 +118,7 @@ void LgrTranscription::Impl::detect_patterns(const Impl* like) {
   // given back if they turn out over the budget).
   give_tapes(true, like);
   std::size_t initial_bytes = 0;
+  bool all_recorded = true;  // at x_init: else the kept tapes are not the first derivatives'
   for (Block& b : blocks) {
     Tape& t0 = b.kept ? *b.kept : tape;
     Taped* out0 = b.kept ? b.kept_out.data() : tape_out.data();
@@ -135,6 +136,7 @@ void LgrTranscription::Impl::detect_patterns(const Impl* like) {
       try {
         h = record(b, b.z.data(), t, out);
       } catch (...) {
+        if (first) all_recorded = false;
         continue;
       }
       if (first) {
@@ -177,7 +179,7 @@ void LgrTranscription::Impl::detect_patterns(const Impl* like) {
     give_tapes(false, nullptr);
   } else {
     kept_x = x_init;
-    kept_valid = true;
+    kept_valid = all_recorded;
   }
 }
 
