@@ -455,7 +455,8 @@ bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Ta
     for (int r = 0; r < n_out; ++r) {
       if (!out[r].active() || !touched_[out[r].i]) continue;
       const double* t = tangent_.data() + static_cast<std::size_t>(out[r].i) * s;
-      for (int d = 0; d < p; ++d) J[static_cast<std::size_t>(r) * n + group[d]] = t[d];
+      const double c = out[r].c;  // the output's scale of its node
+      for (int d = 0; d < p; ++d) J[static_cast<std::size_t>(r) * n + group[d]] = c * t[d];
     }
   }
   bool finite = true;
@@ -477,7 +478,7 @@ bool TapeSweeper::hessian(const Tape& tape, const HessianSeeds& seeds, const Tap
   adjoint_.assign(L, 0.0);
   adjoint_touched_.assign(L, 0);
   for (int r = 0; r < n_out; ++r)
-    if (w[r] != 0.0 && out[r].active()) adjoint_[out[r].i] += w[r];
+    if (w[r] != 0.0 && out[r].active()) adjoint_[out[r].i] += w[r] * out[r].c;
   with_stride(s, [&](auto kernels) {
     kernels.reverse(tape.nodes(), n, L, tangent_.data(), touched_.data(), adjoint_.data(), adjoint_tangent_.data(),
                     adjoint_touched_.data(), s);

@@ -13,7 +13,8 @@
 //
 // Constants (a Taped made from a double) are passive: operations on them alone record
 // nothing, and a product with the constant 0 is the constant 0 (so a robot model's zero
-// offsets and axis components cost no nodes). Math functions are found by argument-dependent
+// offsets and axis components cost no nodes). Products and sums with constants record
+// nothing either: the value carries its scale to the next operation that records. Math functions are found by argument-dependent
 // lookup, as for Dual: `using std::sin; sin(x)`. fmax and fmin record both operands, so a
 // sparsity pattern from one recording covers both sides of the choice.
 
@@ -87,13 +88,17 @@ class GALILEO_API Tape {
   std::uint32_t epoch_ = 1;
 };
 
-/// A value on a tape, or a constant (tape == nullptr). 24 bytes without padding, so that
-/// comparing bytes compares value, tape, node and recording.
+/// A value on a tape, or a constant (tape == nullptr): v = c * (node i's value) + an offset,
+/// where the scale c is carried here and not recorded (a product with a constant, a sum
+/// with one, a negation, abs: no node), and the offset is only in v (derivatives do not see
+/// it). 32 bytes without padding, so that comparing bytes compares value, tape, node, scale
+/// and recording.
 struct Taped {
   double v = 0.0;
   Tape* tape = nullptr;
   int i = -1;
   std::uint32_t epoch = 0;
+  double c = 1.0;  // d v / d (node i)
 
   Taped() = default;
   template <class U, std::enable_if_t<std::is_arithmetic_v<U>, int> = 0>
@@ -106,7 +111,7 @@ struct Taped {
   Taped& operator*=(const Taped& y);
   Taped& operator/=(const Taped& y);
 };
-static_assert(sizeof(Taped) == 24, "Taped has no padding bytes");
+static_assert(sizeof(Taped) == 32, "Taped has no padding bytes");
 
 namespace tape_detail {
 
@@ -119,24 +124,35 @@ GALILEO_TAPE_INLINE Taped make(Tape* t, int k, double v) {
   return r;
 }
 
+// A node of derivative d (x's scale included) and no second derivative.
 GALILEO_TAPE_INLINE Taped linear1(const Taped& x, double v, double d) {
   const int k = x.tape->append();
   TapeNode& n = x.tape->at(k);
   n.a = x.i;
   n.b = -1;
   n.kind = 0;
-  n.da = d;
+  n.da = d * x.c;
   return make(x.tape, k, v);
 }
 
+// x with value v and its scale times s: no node.
+GALILEO_TAPE_INLINE Taped scaled(const Taped& x, double v, double s) {
+  Taped r = x;
+  r.v = v;
+  r.c = x.c * s;
+  return r;
+}
+
+// The node's partials are with respect to the operands' nodes: the operands' scales enter
+// them (d/du phi(c u) = c phi', d^2/du^2 = c^2 phi'').
 GALILEO_TAPE_INLINE Taped unary(const Taped& x, double v, double d, double h) {
   const int k = x.tape->append();
   TapeNode& n = x.tape->at(k);
   n.a = x.i;
   n.b = -1;
   n.kind = TapeNode::kAA;
-  n.da = d;
-  n.haa = h;
+  n.da = d * x.c;
+  n.haa = h * x.c * x.c;
   return make(x.tape, k, v);
 }
 
@@ -146,8 +162,8 @@ GALILEO_TAPE_INLINE Taped linear2(const Taped& x, const Taped& y, double v, doub
   n.a = x.i;
   n.b = y.i;
   n.kind = 0;
-  n.da = dx;
-  n.db = dy;
+  n.da = dx * x.c;
+  n.db = dy * y.c;
   return make(x.tape, k, v);
 }
 
@@ -158,11 +174,11 @@ GALILEO_TAPE_INLINE Taped binary(const Taped& x, const Taped& y, double v, doubl
   n.a = x.i;
   n.b = y.i;
   n.kind = kind;
-  n.da = dx;
-  n.db = dy;
-  n.haa = hxx;
-  n.hab = hxy;
-  n.hbb = hyy;
+  n.da = dx * x.c;
+  n.db = dy * y.c;
+  n.haa = hxx * x.c * x.c;
+  n.hab = hxy * x.c * y.c;
+  n.hbb = hyy * y.c * y.c;
   return make(x.tape, k, v);
 }
 
@@ -181,13 +197,12 @@ inline Taped Tape::input(double v) {
 GALILEO_TAPE_INLINE Taped operator+(const Taped& x) { return x; }
 GALILEO_TAPE_INLINE Taped operator-(const Taped& x) {
   if (!x.active()) return Taped(-x.v);
-  return tape_detail::linear1(x, -x.v, -1.0);
+  return tape_detail::scaled(x, -x.v, -1.0);
 }
 
 GALILEO_TAPE_INLINE Taped operator+(const Taped& x, double c) {
   if (!x.active()) return Taped(x.v + c);
-  if (c == 0.0) return x;
-  return tape_detail::linear1(x, x.v + c, 1.0);
+  return tape_detail::scaled(x, x.v + c, 1.0);
 }
 GALILEO_TAPE_INLINE Taped operator+(double c, const Taped& x) { return x + c; }
 GALILEO_TAPE_INLINE Taped operator+(const Taped& x, const Taped& y) {
@@ -199,7 +214,7 @@ GALILEO_TAPE_INLINE Taped operator+(const Taped& x, const Taped& y) {
 GALILEO_TAPE_INLINE Taped operator-(const Taped& x, double c) { return x + (-c); }
 GALILEO_TAPE_INLINE Taped operator-(double c, const Taped& x) {
   if (!x.active()) return Taped(c - x.v);
-  return tape_detail::linear1(x, c - x.v, -1.0);
+  return tape_detail::scaled(x, c - x.v, -1.0);
 }
 GALILEO_TAPE_INLINE Taped operator-(const Taped& x, const Taped& y) {
   if (!y.active()) return x - y.v;
@@ -209,8 +224,7 @@ GALILEO_TAPE_INLINE Taped operator-(const Taped& x, const Taped& y) {
 
 GALILEO_TAPE_INLINE Taped operator*(const Taped& x, double c) {
   if (!x.active() || c == 0.0) return Taped(x.v * c);
-  if (c == 1.0) return x;
-  return tape_detail::linear1(x, x.v * c, c);
+  return tape_detail::scaled(x, x.v * c, c);
 }
 GALILEO_TAPE_INLINE Taped operator*(double c, const Taped& x) { return x * c; }
 GALILEO_TAPE_INLINE Taped operator*(const Taped& x, const Taped& y) {
@@ -331,7 +345,7 @@ inline Taped pow(const Taped& x, const Taped& y) {
 /// Linear on either side of 0 (its second derivative vanishes on both).
 inline Taped abs(const Taped& x) {
   if (!x.active()) return Taped(std::fabs(x.v));
-  return tape_detail::linear1(x, std::fabs(x.v), x.v < 0.0 ? -1.0 : 1.0);
+  return tape_detail::scaled(x, std::fabs(x.v), x.v < 0.0 ? -1.0 : 1.0);
 }
 inline Taped fabs(const Taped& x) { return abs(x); }
 /// Piecewise constant: a constant.
@@ -359,8 +373,8 @@ namespace tape_detail {
 inline Taped select(bool first, const Taped& x, const Taped& y) {
   const double v = first ? x.v : y.v;
   if (!x.active() && !y.active()) return Taped(v);
-  if (!y.active()) return linear1(x, v, first ? 1.0 : 0.0);
-  if (!x.active()) return linear1(y, v, first ? 0.0 : 1.0);
+  if (!y.active()) return first ? scaled(x, v, 1.0) : linear1(x, v, 0.0);
+  if (!x.active()) return first ? linear1(y, v, 0.0) : scaled(y, v, 1.0);
   return linear2(x, y, v, first ? 1.0 : 0.0, first ? 0.0 : 1.0);
 }
 }  // namespace tape_detail
