@@ -35,21 +35,24 @@ void refuse_costs_without_residuals(const Problem& problem) {
 Transcribed transcribe(const Problem& problem, const SolverOptions& options, SolveWorkspace& ws) {
   Transcribed t;
   const bool gauss_newton = options.hessian == HessianStrategy::kGaussNewton;
-  // The transcription before the last one, of the same shape in an MPC, takes the new
-  // problem in place; the last one is still needed to carry its multipliers over.
-  // Taken out of the workspace first: one that is not bound (or half bound, if rebind
-  // throws) goes at the end of this scope, its wrapper before it.
-  if (std::unique_ptr<LgrTranscription> spare = std::move(ws.spare_transcription)) {
-    std::unique_ptr<GaussNewtonNlp> spare_gn = std::move(ws.spare_gauss_newton);
-    if (spare->rebind(problem)) {
-      t.lgr = std::move(spare);
-      if (gauss_newton) t.gn = std::move(spare_gn);
+  // An earlier transcription of the same shape takes the new problem in place; the last one
+  // is still needed to carry its multipliers over. Taken out of the workspace first: one
+  // that rebind throws in (half bound) goes at the end of this scope, its wrapper before it.
+  for (std::size_t i = 0; i < ws.spares.size() && !t.lgr; ++i) {
+    SolveWorkspace::Spare& s = ws.spares[i];
+    if (s.transcription->derivatives() != resolved(options.derivatives)) continue;
+    SolveWorkspace::Spare taken = std::move(s);
+    ws.spares.erase(ws.spares.begin() + static_cast<std::ptrdiff_t>(i));
+    if (taken.transcription->rebind(problem)) {
+      t.lgr = std::move(taken.transcription);
+      if (gauss_newton) t.gn = std::move(taken.gauss_newton);
+      break;
     }
+    ws.spares.insert(ws.spares.begin() + static_cast<std::ptrdiff_t>(i), std::move(taken));
   }
   if (gauss_newton) refuse_costs_without_residuals(problem);
   LgrTranscription::Options to;
   to.derivatives = options.derivatives;
-  if (t.lgr && t.lgr->derivatives() != resolved(options.derivatives)) t.lgr.reset();
   if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get(), to);
   if (gauss_newton && !t.gn) t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
   return t;
@@ -106,11 +109,28 @@ bool carried_multipliers(const SolveWorkspace& ws, const LgrTranscription& lgr, 
   return any;
 }
 
-// The last transcription becomes the spare, the one before it goes. A Gauss-Newton wrapper
-// refers to its transcription: it goes first.
+// The last transcription becomes the first spare, in place of a spare of its structure; the
+// oldest beyond kSpares goes. A Gauss-Newton wrapper refers to its transcription: it goes
+// first.
 void keep(Transcribed* t, SolveWorkspace* ws) {
-  ws->spare_gauss_newton = std::move(ws->gauss_newton);
-  ws->spare_transcription = std::move(ws->transcription);
+  if (ws->transcription) {
+    const std::uint64_t id = ws->transcription->structure_id();
+    auto& spares = ws->spares;
+    for (std::size_t i = 0; i < spares.size(); ++i)
+      if (spares[i].transcription->structure_id() == id) {
+        spares[i].gauss_newton.reset();
+        spares.erase(spares.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+    SolveWorkspace::Spare s;
+    s.gauss_newton = std::move(ws->gauss_newton);
+    s.transcription = std::move(ws->transcription);
+    spares.insert(spares.begin(), std::move(s));
+    while (spares.size() > SolveWorkspace::kSpares) {
+      spares.back().gauss_newton.reset();
+      spares.pop_back();
+    }
+  }
   ws->gauss_newton = std::move(t->gn);
   ws->transcription = std::move(t->lgr);
 }

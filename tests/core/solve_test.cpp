@@ -125,10 +125,12 @@ TEST(SolveWorkspace, BindsTheThirdProblemOfAShapeIntoTheFirstOnesTranscription) 
   solve_problem(second.problem, backend, second.solver, 2, &ws);
   const LgrTranscription* made_second = ws.transcription.get();
   EXPECT_NE(made_second, made_first);
-  EXPECT_EQ(ws.spare_transcription.get(), made_first);
+  ASSERT_EQ(ws.spares.size(), 1u);
+  EXPECT_EQ(ws.spares.front().transcription.get(), made_first);
   const SolveResult r = solve_problem(third.problem, backend, third.solver, 2, &ws);
   ASSERT_EQ(ws.transcription.get(), made_first) << "the third problem was transcribed anew";
-  EXPECT_EQ(ws.spare_transcription.get(), made_second);
+  ASSERT_EQ(ws.spares.size(), 1u) << "one spare per structure";
+  EXPECT_EQ(ws.spares.front().transcription.get(), made_second);
 
   RecordingBackend alone_backend;
   const SolveResult alone = solve_problem(third.problem, alone_backend, third.solver, 2);

@@ -24,14 +24,21 @@ struct SolveResult {
 
 /// What solve_problem keeps from one solve to the next, owned by the caller (an MPC): the
 /// last transcription and Gauss-Newton structure, whose sparsity analysis a problem of the
-/// same shape reuses (LgrTranscription's `like`), and the ones before them, into which the
-/// next problem of the same shape is bound in place (LgrTranscription::rebind): from the
-/// third solve of one shape on, nothing is transcribed anew. Empty at first.
+/// same shape reuses (LgrTranscription's `like`), and earlier ones, into which the next
+/// problem of the same shape is bound in place (LgrTranscription::rebind): from the third
+/// solve of one shape on, nothing is transcribed anew. The earlier ones are kept one per
+/// structure (Nlp::structure_id), the most recent first, up to kSpares: a gait whose phases
+/// alternate between structures (the stance feet in other rows of the same count) finds
+/// each again after a phase switch. Empty at first.
 struct SolveWorkspace {
+  static constexpr std::size_t kSpares = 4;
+  struct Spare {
+    std::unique_ptr<LgrTranscription> transcription;
+    std::unique_ptr<GaussNewtonNlp> gauss_newton;
+  };
   std::unique_ptr<LgrTranscription> transcription;
   std::unique_ptr<GaussNewtonNlp> gauss_newton;
-  std::unique_ptr<LgrTranscription> spare_transcription;
-  std::unique_ptr<GaussNewtonNlp> spare_gauss_newton;
+  std::vector<Spare> spares;
   /// The transcription was handed to NlpBackend::prepare and awaits feedback_problem.
   bool prepared = false;
   /// Start each solve from the last whole solve's multipliers (Nlp::initial_multipliers),
