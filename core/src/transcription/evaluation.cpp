@@ -202,12 +202,9 @@ bool LgrTranscription::jacobian(const double* x, double* values) {
   std::fill(values, values + I.jac.size(), 0.0);
   for (const Block& b : I.blocks) {
     const PhaseData& pd = I.P[b.phase];
-    const int nv = static_cast<int>(b.vars.size());
     double scale = 1.0;
-    int scaled_rows = 0;
     if (b.kind == BlockKind::kCollocation) {
       scale = -pd.T * pd.frac[b.segment];
-      scaled_rows = pd.nv;
       for (int i = 0; i <= pd.d; ++i)
         for (int r = 0; r < pd.nv; ++r)
           values[b.ix->jac_extra[i * pd.nv + r]] += pd.seg.D(b.point - 1, i);
@@ -216,14 +213,10 @@ bool LgrTranscription::jacobian(const double* x, double* values) {
     } else if (b.kind == BlockKind::kLinkage) {
       for (int idx : b.ix->jac_extra) values[idx] += -1.0;
     }
-    for (int r = 0; r < b.nout; ++r) {
-      if (b.row[r] < 0) continue;
-      const double s = r < scaled_rows ? scale : 1.0;
-      for (int c = 0; c < nv; ++c) {
-        const int idx = b.ix->jac_idx[r * nv + c];
-        if (idx >= 0) values[idx] += s * b.Jv[r * nv + c];
-      }
-    }
+    const Block::Index& ix = *b.ix;
+    const int entries = static_cast<int>(ix.jac_src.size());
+    for (int e = 0; e < ix.jac_scaled; ++e) values[ix.jac_dst[e]] += scale * b.Jv[ix.jac_src[e]];
+    for (int e = ix.jac_scaled; e < entries; ++e) values[ix.jac_dst[e]] += b.Jv[ix.jac_src[e]];
   }
   return true;
 }
@@ -279,12 +272,9 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
       HzZ.noalias() = Hz * b.Z;
       Hv.noalias() = b.Z.transpose() * HzZ;
     }
-    const Eigen::Map<const MatrixXd> Hb(b.identity_z ? I.hz_buf.data() : I.hv_buf.data(), nv, nv);
-    for (int a = 0; a < nv; ++a)
-      for (int c = 0; c <= a; ++c) {
-        const int idx = b.ix->hess_idx[a * (a + 1) / 2 + c];
-        if (idx >= 0) values[idx] += Hb(a, c);
-      }
+    const double* Hb = b.identity_z ? I.hz_buf.data() : I.hv_buf.data();  // nv x nv, column-major
+    const Block::Index& ix = *b.ix;
+    for (std::size_t e = 0; e < ix.hess_src.size(); ++e) values[ix.hess_dst[e]] += Hb[ix.hess_src[e]];
   }
   return true;
 }

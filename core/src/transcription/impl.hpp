@@ -132,9 +132,12 @@ struct Block {
   // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
   // with the block of a transcription of the same shape (an MPC's last cycle), not copied.
   struct Index {
-    // -1 for non-constraint outputs and for entries the block's pattern leaves out.
-    std::vector<int> jac_idx;      // nout x nvars, row-major
-    std::vector<int> hess_idx;     // lower triangle over vars: a * (a + 1) / 2 + b
+    // The entries of the block's pattern on constraint rows: offset r * nvars + c in Jv and
+    // the triplet; the first jac_scaled are the defects' (scaled by -h).
+    std::vector<int> jac_src, jac_dst;
+    int jac_scaled = 0;
+    // The lower triangle's entries of the pattern: offset a + c * nvars in Hv, the triplet.
+    std::vector<int> hess_src, hess_dst;
     // Kind-specific.
     std::vector<int> jac_extra;    // defects: (d + 1) x nv for D terms; linkage: nv for -I
     std::vector<int> jac_T;        // defects: nv entries in the duration column

@@ -64,16 +64,23 @@ void LgrTranscription::Impl::make_block(
 void LgrTranscription::Impl::index_block(Block& b, const std::vector<char>& jac_mask,
                                          const std::vector<char>& hess_mask) {
   const int nv = static_cast<int>(b.vars.size());
-  b.ix->jac_idx.assign(static_cast<std::size_t>(b.nout) * nv, -1);
+  const int defects = b.kind == BlockKind::kCollocation ? P[b.phase].nv : 0;
+  Block::Index& ix = *b.ix;
   for (int r = 0; r < b.nout; ++r) {
     if (b.row[r] < 0) continue;
-    for (int c = 0; c < nv; ++c)
-      if (jac_mask[r * nv + c]) b.ix->jac_idx[r * nv + c] = jac.get(b.row[r], b.vars[c]);
+    for (int c = 0; c < nv; ++c) {
+      if (!jac_mask[r * nv + c]) continue;
+      ix.jac_src.push_back(r * nv + c);
+      ix.jac_dst.push_back(jac.get(b.row[r], b.vars[c]));
+      if (r < defects) ++ix.jac_scaled;
+    }
   }
-  b.ix->hess_idx.assign(static_cast<std::size_t>(nv) * (nv + 1) / 2, -1);
   for (int a = 0; a < nv; ++a)
     for (int c = 0; c <= a; ++c)
-      if (hess_mask[a * (a + 1) / 2 + c]) b.ix->hess_idx[a * (a + 1) / 2 + c] = hess.lower(b.vars[a], b.vars[c]);
+      if (hess_mask[a * (a + 1) / 2 + c]) {
+        ix.hess_src.push_back(a + c * nv);
+        ix.hess_dst.push_back(hess.lower(b.vars[a], b.vars[c]));
+      }
 }
 
 void LgrTranscription::Impl::layout(const Impl* like) {
