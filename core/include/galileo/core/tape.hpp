@@ -5,18 +5,20 @@
 // Taped is the fourth scalar type a templated model is evaluated on (after double, Jet1 and
 // Jet2, galileo/core/autodiff.hpp). Each arithmetic operation on active values appends one
 // node to the Tape of its operands: the operand indices and the operation's first and second
-// partial derivatives at the recorded point. The sweeps over a tape (galileo/core/tape_sweeps.hpp)
-// then give Jacobians by forward tangent sweeps and Hessians of a weighted sum of the
-// outputs by one forward-over-reverse sweep, over only the seed directions the sparsity of
-// the recording needs. A recording holds for the values it was made at; it is remade at
-// every point, so branches on values are followed as the double evaluation follows them.
+// partial derivatives at the recorded point. The sweeps over a tape
+// (galileo/core/tape_derivatives.hpp) then give Jacobians by forward tangent sweeps and
+// Hessians of a weighted sum of the outputs by one forward-over-reverse sweep, over only the
+// seed directions the sparsity of the recording needs. A recording holds for the values it
+// was made at; it is remade at every point, so branches on values are followed as the double
+// evaluation follows them.
 //
 // Constants (a Taped made from a double) are passive: operations on them alone record
 // nothing, and a product with the constant 0 is the constant 0 (so a robot model's zero
 // offsets and axis components cost no nodes). Products and sums with constants record
-// nothing either: the value carries its scale to the next operation that records. Math functions are found by argument-dependent
-// lookup, as for Dual: `using std::sin; sin(x)`. fmax and fmin record both operands, so a
-// sparsity pattern from one recording covers both sides of the choice.
+// nothing either: the value carries its scale to the next operation that records. Math
+// functions are found by argument-dependent lookup, as for Dual: `using std::sin; sin(x)`.
+// fmax and fmin record both operands, so a sparsity pattern from one recording covers both
+// sides of the choice.
 
 #include <Eigen/Core>
 #include <cmath>
