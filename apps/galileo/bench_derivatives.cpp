@@ -150,7 +150,7 @@ int run_derivatives_suite(const BenchArgs& args, const std::string& examples) {
         // The Hessian after the Jacobian at its point, as backends call them.
         double hess_total = 0;
         int hess_calls = 0;
-        const double jac_then_hess = per_call(
+        per_call(
             [&](int k) {
               nlp.jacobian(at(k), jv.data());
               const auto h0 = Clock::now();
@@ -159,7 +159,6 @@ int run_derivatives_suite(const BenchArgs& args, const std::string& examples) {
               ++hess_calls;
             },
             budget);
-        (void)jac_then_hess;
         const double hess = hess_total / hess_calls;
         double max_rel = 0.0;
         const Dense here = dense_at(nlp, x0, lambda);
