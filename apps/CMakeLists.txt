@@ -1,4 +1,4 @@
-# The MPC and whole-body-controller pieces (issue 6), as a library the app and the tests use.
+# The MPC and whole-body-controller pieces, as a library the app and the tests use.
 add_library(galileo_mpc STATIC mpc/dense_qp.cpp mpc/mpc.cpp)
 target_include_directories(galileo_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mpc)
 target_link_libraries(galileo_mpc PUBLIC galileo_core Eigen3::Eigen)

@@ -1,4 +1,4 @@
-# Brachistochrone (problems.md #1): the fastest frictionless descent from (0, 0) to (2, 2)
+# Brachistochrone (Bernoulli 1696): the fastest frictionless descent from (0, 0) to (2, 2)
 # (y points down) under g = 9.8. Analytic optimum: tf* = 0.824759143157 (a cycloid).
 name: brachistochrone
 backend: ipopt

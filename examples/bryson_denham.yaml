@@ -1,4 +1,4 @@
-# Bryson-Denham (problems.md #2): the double integrator from (0, 1) to (0, -1) in one second
+# Bryson-Denham (Bryson and Ho 1975): the double integrator from (0, 1) to (0, -1) in one second
 # with x1 <= l = 1/9, minimizing 1/2 int u^2 (carried as the third state). Analytic optimum
 # J* = 4 / (9 l) = 4, with a boundary arc x1 = l on [3l, 1 - 3l]. The arc's corners make the
 # solution non-smooth, so accuracy comes from segments; a mesh with knots at t = 1/3 and 2/3

@@ -1,4 +1,4 @@
-# Hypersensitive problem (problems.md #6, Rao and Mease): x' = -x^3 + u, x(0) = 1.5,
+# Hypersensitive problem (Rao and Mease 2000): x' = -x^3 + u, x(0) = 1.5,
 # x(50) = 1, J = 1/2 int (x^2 + u^2). J* = 1.3308069049. The solution has boundary layers
 # at both ends and is flat in between: short segments near the ends carry the accuracy.
 name: hypersensitive

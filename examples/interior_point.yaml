@@ -1,4 +1,4 @@
-# Two-phase "interior point" problem (problems.md #4, MISER3 / PSOPT): x' = u,
+# Two-phase "interior point" problem (MISER3; the PSOPT examples): x' = u,
 # J = int_0^1 (x^2 + u^2), x(0) = 1, x(0.75) = 0.9, x(1) = 0.75, -1 <= x, u <= 1,
 # continuity of x at t = 0.75. Analytic optimum J* = 0.9205314415.
 name: interior_point

@@ -1,4 +1,4 @@
-# LQR with a fixed end state (problems.md #3): x' = u, x(0) = 1, x(2) = 0.5,
+# LQR with a fixed end state: x' = u, x(0) = 1, x(2) = 0.5,
 # J = 1/2 int_0^2 (x^2 + u^2). Analytic: x = A e^t + B e^-t, J* = 0.510461418068826.
 # Smooth, so the error falls spectrally with the degree.
 name: lqr_fixed_end

@@ -32,6 +32,7 @@
 #include "dense_qp.hpp"
 #ifdef GALILEO_HAVE_MPC
 #include "legged_simulation.hpp"
+#include "galileo/core/constants.hpp"
 #endif
 
 namespace galileo::app {
@@ -326,7 +327,7 @@ int run_qp(const BenchArgs& args) {
       const Eigen::VectorXd b = A * xf;
       const Eigen::MatrixXd C = Eigen::MatrixXd::NullaryExpr(q.n_in, q.n, [&] { return normal(rng); });
       const Eigen::VectorXd lo = C * xf - Eigen::VectorXd::NullaryExpr(q.n_in, [&] { return unif(rng); });
-      const Eigen::VectorXd hi = Eigen::VectorXd::Constant(q.n_in, std::numeric_limits<double>::infinity());
+      const Eigen::VectorXd hi = Eigen::VectorXd::Constant(q.n_in, kInfinity);
       const auto t0 = std::chrono::steady_clock::now();
       const mpc::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
       const auto t1 = std::chrono::steady_clock::now();

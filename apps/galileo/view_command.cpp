@@ -19,6 +19,7 @@
 #include "galileo/core/output.hpp"
 #include "legged_simulation.hpp"
 #include "share_dir.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::app {
 namespace {
@@ -235,7 +236,7 @@ std::vector<std::string> feet_of(const Log& log) {
 std::vector<std::size_t> frames_of(const Log& log, double rate) {
   const int t = log.at("t");
   std::vector<std::size_t> out;
-  double next = -std::numeric_limits<double>::infinity();
+  double next = -kInfinity;
   for (std::size_t r = 0; r < log.rows.size(); ++r) {
     const double time = log.number(r, t);
     if (time + 1e-9 < next && r + 1 < log.rows.size()) continue;

@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Relative size below which a step direction is zero, i.e. a normal depends on the active ones.
 constexpr double kDependent = 1e-10;
 
@@ -197,7 +197,7 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
       if (++sum.iterations > limit) return fail(Status::kMaxIterations, "iteration limit");
       step_directions(p);
       // Partial step: the largest that keeps the active inequalities' multipliers >= 0.
-      double t1 = kInf;
+      double t1 = kInfinity;
       int k = -1;
       for (int a = 0; a < q_; ++a) {
         if (active_[a] < n_eq_ || r_[a] <= 0) continue;
@@ -210,13 +210,13 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
       // Full step: onto constraint p.
       const double s_p = normal_dot(p, x) - rhs(p);
       const bool z_zero = z_dir_.norm() <= kDependent * (1.0 + d_.norm());
-      const double t2 = z_zero ? kInf : -s_p / z_dir_.dot(np_);
-      if (t1 == kInf && t2 == kInf)
+      const double t2 = z_zero ? kInfinity : -s_p / z_dir_.dot(np_);
+      if (t1 == kInfinity && t2 == kInfinity)
         return fail(Status::kInfeasible,
                     "inequality " + std::to_string((p - n_eq_) / 2) + " (" +
                         ((p - n_eq_) % 2 == 0 ? "lower" : "upper") +
                         " side) cannot be met together with the active constraints");
-      if (t2 == kInf) {  // dual step only
+      if (t2 == kInfinity) {  // dual step only
         u_.head(q_) -= t1 * r_.head(q_);
         u_p += t1;
         drop_from_active(k);

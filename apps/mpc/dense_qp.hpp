@@ -1,7 +1,7 @@
 #pragma once
 
-// A dense, strictly convex QP solver for the whole-body controller (DESIGN.md section 5:
-// Debian packages no QP library). The dual active-set method of Goldfarb and Idnani (1983,
+// A dense, strictly convex QP solver for the whole-body controller (Debian packages no
+// QP library). The dual active-set method of Goldfarb and Idnani (1983,
 // "A numerically stable dual method for solving strictly convex quadratic programs",
 // Math. Programming 27): start from the unconstrained minimum, add the most violated
 // constraint, and keep the active set dual feasible, with G^-1 represented by J = L^-T and

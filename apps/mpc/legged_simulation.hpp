@@ -15,6 +15,7 @@
 
 #include "mpc.hpp"
 #include "wbc.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 
@@ -57,7 +58,7 @@ struct SimulationOptions {
     /// A new gait from this command on (empty: keep the running one), taking over at the
     /// next phase boundary; its phase duration (NaN: the scenario's).
     std::vector<std::vector<std::string>> gait;
-    double phase_duration = std::numeric_limits<double>::quiet_NaN();
+    double phase_duration = kNaN;
   };
   std::vector<CommandAt> commands;  ///< each holds from its time on
   /// How fast the command the MPC gets follows the scheduled one, per second of simulated
@@ -65,10 +66,10 @@ struct SimulationOptions {
   /// from rest. A step from rest to 0.5 m/s pitched the Go1 0.21 rad at the trot's start;
   /// ramped at 1 m/s^2, 0.11 rad, as much as the steady trot.
   struct CommandRamp {
-    double forward = std::numeric_limits<double>::infinity();
-    double lateral = std::numeric_limits<double>::infinity();
-    double yaw_rate = std::numeric_limits<double>::infinity();
-    double height = std::numeric_limits<double>::infinity();
+    double forward = kInfinity;
+    double lateral = kInfinity;
+    double yaw_rate = kInfinity;
+    double height = kInfinity;
   } command_ramp;
   struct Push {
     double time = 0.0, duration = 0.0;
@@ -113,9 +114,9 @@ Mpc::Command ramp_command(const Mpc::Command& current, const Mpc::Command& targe
                           const SimulationOptions::CommandRamp& ramp, double dt);
 
 struct Distribution {
-  double median = std::numeric_limits<double>::quiet_NaN();
-  double p95 = std::numeric_limits<double>::quiet_NaN();
-  double max = std::numeric_limits<double>::quiet_NaN();
+  double median = kNaN;
+  double p95 = kNaN;
+  double max = kNaN;
   static Distribution of(std::vector<double> v);
 };
 
@@ -140,7 +141,7 @@ struct SimulationSummary {
   std::vector<double> max_foot_lift;             ///< per foot, m above its radius
   /// m: the least horizontal distance between two feet's sites (infinite with one foot). Soles
   /// closer than their width overlap: the robot's own geoms pass through each other.
-  double min_foot_separation = std::numeric_limits<double>::infinity();
+  double min_foot_separation = kInfinity;
 };
 
 class LeggedSimulation {

@@ -1,6 +1,6 @@
 #pragma once
 
-// Receding-horizon MPC on a legged model (DESIGN.md section 5). Every update takes the
+// Receding-horizon MPC on a legged model (docs/mpc.md). Every update takes the
 // measured state and the gait clock, writes the horizon's phases with the `gait` schedule
 // (the current contact phase's remaining time first, then whole phases; in a phase's last
 // min_first_phase seconds it does not replan), warm-starts the NLP from the previous plan
@@ -31,6 +31,7 @@
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
 #include "galileo/core/transcription.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 
@@ -72,10 +73,10 @@ class Mpc {
   };
   struct Command {
     double forward = 0.0, lateral = 0.0, yaw_rate = 0.0;  ///< m/s in the heading frame, rad/s
-    double height = std::numeric_limits<double>::quiet_NaN();  ///< base, m; NaN: the home pose's
+    double height = kNaN;  ///< base, m; NaN: the home pose's
     /// rad: the heading the plan's path starts from (the integral of the commanded yaw rate,
     /// so that drift is turned back); NaN: the measured one.
-    double heading = std::numeric_limits<double>::quiet_NaN();
+    double heading = kNaN;
   };
   struct Plan {
     bool valid = false;

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kJdotStep = 1e-6;  // s: Jdot qd by a forward difference along qd
 
 }  // namespace
@@ -40,8 +40,8 @@ WholeBodyController::WholeBodyController(const mjModel* m, const std::vector<std
     const double gear = m->actuator_gear[6 * a];
     gear_.push_back(gear);
     const bool limited = m->actuator_ctrllimited[a];
-    const double lo = limited ? m->actuator_ctrlrange[2 * a] * gear : -kInf;
-    const double hi = limited ? m->actuator_ctrlrange[2 * a + 1] * gear : kInf;
+    const double lo = limited ? m->actuator_ctrlrange[2 * a] * gear : -kInfinity;
+    const double hi = limited ? m->actuator_ctrlrange[2 * a + 1] * gear : kInfinity;
     lo_tau_.push_back(std::min(lo, hi));
     hi_tau_.push_back(std::max(lo, hi));
   }
@@ -218,7 +218,7 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
       P.C(row + s, col) = signs[s][0];
       P.C(row + s, col + 1) = signs[s][1];
       P.C(row + s, col + 2) = -mu;
-      P.lo[row + s] = -kInf;
+      P.lo[row + s] = -kInfinity;
       P.hi[row + s] = 0.0;
     }
     P.C(row + 4, col + 2) = 1.0;
@@ -246,8 +246,8 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     // The torque limits cannot be met with the feet and base as asked: solve without them
     // and clip the torques (reported), rather than leave the robot without a command.
     for (int a = 0; a < m_->nu; ++a) {
-      P.lo[5 * ns + a] = -kInf;
-      P.hi[5 * ns + a] = kInf;
+      P.lo[5 * ns + a] = -kInfinity;
+      P.hi[5 * ns + a] = kInfinity;
     }
     const int first = s.iterations;
     s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);

@@ -1,6 +1,6 @@
 #pragma once
 
-// The whole-body controller (DESIGN.md section 5): every control tick, one QP on MuJoCo's
+// The whole-body controller (docs/mpc.md): every control tick, one QP on MuJoCo's
 // full rigid-body model, over x = (joint-space accelerations qdd (nv), stance-foot forces
 // (3 each, world frame)):
 //   floating base:   M_b qdd + h_b = sum J_i,b^T f_i                       (6 equalities)
@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "dense_qp.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 
@@ -36,7 +37,7 @@ class WholeBodyController {
     double friction = 0.7;
     /// N per stance point; NaN: twice the robot's weight (250 N for the Go1; a humanoid's
     /// sole corners need more than a quarter of its weight each on one foot).
-    double max_force = std::numeric_limits<double>::quiet_NaN();
+    double max_force = kNaN;
     double w_base = 100.0, kp_base = 400.0, kd_base = 40.0;
     double w_orientation = 100.0, kp_orientation = 400.0, kd_orientation = 40.0;
     double w_swing = 100.0, kp_swing = 900.0, kd_swing = 60.0;

@@ -115,6 +115,7 @@
 
 #include "galileo/core/backend.hpp"
 #include "galileo/core/error.hpp"
+#include <galileo/core/constants.hpp>
 
 namespace {
 
@@ -127,7 +128,6 @@ using galileo::SolverStatus;
 using galileo::SolverSummary;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A bound at or beyond this magnitude is no bound (Ipopt's convention, used by some models).
 constexpr double kNoBound = 1e19;
 constexpr double kUnboundedObjective = -1e20;
@@ -166,9 +166,9 @@ struct Settings {
   int inner_max_iterations = 500;
   ceres::LinearSolverType linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
   bool lagrangian_curvature = true;
-  double gradient_tolerance = kNaN;  // NaN: derived from SolverOptions::tolerance
-  double function_tolerance = kNaN;
-  double parameter_tolerance = kNaN;
+  double gradient_tolerance = galileo::kNaN;  // NaN: derived from SolverOptions::tolerance
+  double function_tolerance = galileo::kNaN;
+  double parameter_tolerance = galileo::kNaN;
 };
 
 const std::vector<std::string>& option_names() {
@@ -411,7 +411,7 @@ class AlModel final : public ceres::EvaluationCallback {
     build_structures();
     z.assign(n + num_slacks_, 0.0);
     al_grad.assign(z.size(), 0.0);
-    last_z_.assign(z.size(), kNaN);
+    last_z_.assign(z.size(), galileo::kNaN);
     lambda.assign(row_.size(), 0.0);
     g.assign(m, 0.0);
     r.assign(nr, 0.0);
@@ -543,9 +543,9 @@ class AlModel final : public ceres::EvaluationCallback {
   // The cache.
   bool values_ok = false, derivs_ok = false, derivs_fresh = false;
   bool failed_with_jacobians = false;
-  double f = kNaN, f_rest = kNaN;
+  double f = galileo::kNaN, f_rest = galileo::kNaN;
   std::vector<double> accepted_z;
-  double accepted_f = kNaN, accepted_violation = kNaN;
+  double accepted_f = galileo::kNaN, accepted_violation = galileo::kNaN;
   std::vector<double> g, r, grad, grad_rest, h;
   std::vector<double> al_grad;  // gradient of the inner cost over z, at the last derivatives
 
@@ -842,7 +842,7 @@ struct RunState {
   bool watch_bounds = false;   // stop the solve when a free variable reaches an active bound
   bool reached_bound = false;
   // Stop the solve once f_rest falls below this (close to the shift: it will move anyway).
-  double shift_alarm = -std::numeric_limits<double>::infinity();
+  double shift_alarm = -galileo::kInfinity;
 };
 
 class Progress final : public ceres::IterationCallback {
@@ -859,7 +859,7 @@ class Progress final : public ceres::IterationCallback {
                          model_.accepted_f,
                          model_.accepted_violation,
                          s.gradient_max_norm,
-                         kNaN,
+                         galileo::kNaN,
                          s.step_norm,
                          elapsed};
       bool go_on = false;
@@ -961,7 +961,7 @@ class AugmentedLagrangian {
   double gap_ = 1.0;      // f_rest - shift at the start of the inner solve
   bool chasing_ = false;  // the last inner solve ended close to the shift
   int shift_hits_ = 0;    // consecutive inner solves that ended close to the shift
-  double prev_violation_ = std::numeric_limits<double>::infinity();
+  double prev_violation_ = galileo::kInfinity;
   int stalls_ = 0;       // outer iterations without progress at the penalty cap
   double radius_ = 1e4;  // Ceres's trust-region radius, carried between inner solves
 };
@@ -1257,11 +1257,11 @@ std::optional<SolverStatus> AugmentedLagrangian::after_inner(const Inner& in,
 // f(x) and the constraint violation of the final point, whatever the status; NaN where the
 // NLP fails or throws there.
 double objective_at(Nlp& nlp, const double* x) {
-  double f = kNaN;
+  double f = galileo::kNaN;
   try {
-    if (!nlp.objective(x, &f)) f = kNaN;
+    if (!nlp.objective(x, &f)) f = galileo::kNaN;
   } catch (...) {
-    f = kNaN;
+    f = galileo::kNaN;
   }
   return f;
 }
@@ -1270,7 +1270,7 @@ double violation_at(Nlp& nlp, const double* x) {
   try {
     return galileo::max_constraint_violation(nlp, x);
   } catch (...) {
-    return kNaN;
+    return galileo::kNaN;
   }
 }
 

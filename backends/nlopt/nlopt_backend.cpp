@@ -35,6 +35,7 @@
 
 #include "galileo/core/backend.hpp"
 #include "galileo/core/error.hpp"
+#include <galileo/core/constants.hpp>
 
 namespace {
 
@@ -59,7 +60,7 @@ constexpr std::size_t kMaxBlockDoubles = std::size_t{1} << 22;
 constexpr int kStallWindow = 5;
 // SLSQP restarts after a premature stop at an infeasible point (see optimize()).
 constexpr int kMaxRestarts = 3;
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNan = galileo::kNaN;
 
 const std::vector<std::string> kOptionNames = {
     "algorithm", "local_algorithm", "slsqp_max_variables", "xtol_rel", "ftol_rel", "ftol_abs"};

@@ -3,12 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include "galileo/core/constants.hpp"
 
 namespace galileo::ocp {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A template, not const MatrixXd&: a vector bound to that would be copied into a matrix.
 template <class Derived>
@@ -27,7 +26,7 @@ std::string check_bounds(const char* name, const Eigen::VectorXd& lo, const Eige
     return std::string(name) + " bounds have sizes " + std::to_string(lo.size()) + " and " +
            std::to_string(hi.size()) + ", expected " + std::to_string(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    if (std::isnan(lo[i]) || std::isnan(hi[i]) || lo[i] == kInf || hi[i] == -kInf)
+    if (std::isnan(lo[i]) || std::isnan(hi[i]) || lo[i] == kInfinity || hi[i] == -kInfinity)
       return std::string(name) + " bound " + std::to_string(i) + " is NaN or on the wrong side";
     if (lo[i] > hi[i])
       return std::string(name) + " bound " + std::to_string(i) + ": lower " + std::to_string(lo[i]) +
@@ -48,14 +47,14 @@ OcpQpStage OcpQpStage::zero(int nx, int nu, int nx_next, int ng) {
   s.A = Eigen::MatrixXd::Zero(nx_next, nx);
   s.B = Eigen::MatrixXd::Zero(nx_next, nu);
   s.b = Eigen::VectorXd::Zero(nx_next);
-  s.lbx = Eigen::VectorXd::Constant(nx, -kInf);
-  s.ubx = Eigen::VectorXd::Constant(nx, kInf);
-  s.lbu = Eigen::VectorXd::Constant(nu, -kInf);
-  s.ubu = Eigen::VectorXd::Constant(nu, kInf);
+  s.lbx = Eigen::VectorXd::Constant(nx, -kInfinity);
+  s.ubx = Eigen::VectorXd::Constant(nx, kInfinity);
+  s.lbu = Eigen::VectorXd::Constant(nu, -kInfinity);
+  s.ubu = Eigen::VectorXd::Constant(nu, kInfinity);
   s.C = Eigen::MatrixXd::Zero(ng, nx);
   s.D = Eigen::MatrixXd::Zero(ng, nu);
-  s.lg = Eigen::VectorXd::Constant(ng, -kInf);
-  s.ug = Eigen::VectorXd::Constant(ng, kInf);
+  s.lg = Eigen::VectorXd::Constant(ng, -kInfinity);
+  s.ug = Eigen::VectorXd::Constant(ng, kInfinity);
   return s;
 }
 

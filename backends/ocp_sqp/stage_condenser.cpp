@@ -7,19 +7,19 @@
 #include <unordered_map>
 
 #include "galileo/core/error.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::ocp {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Bounds at or beyond this magnitude mean none (Ipopt's convention, which models may use).
 constexpr double kNoBound = 1e20;
 // A transition Jacobian with a reciprocal condition number below this counts as singular.
 constexpr double kSingularRcond = 1e-14;
 
-double lower(double b) { return b <= -kNoBound ? -kInf : b; }
-double upper(double b) { return b >= kNoBound ? kInf : b; }
+double lower(double b) { return b <= -kNoBound ? -kInfinity : b; }
+double upper(double b) { return b >= kNoBound ? kInfinity : b; }
 bool bounded(double lo, double hi) { return lo > -kNoBound || hi < kNoBound; }
 
 // x = A^-1 b and x = A^-T b (y: scratch) from P A = L U, as Eigen's solve() computes them but
@@ -47,7 +47,7 @@ void lu_solve_transposed(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, const E
 double StageCondenser::rcond(Stage& st, double norm_1) {
   const Eigen::PartialPivLU<Eigen::MatrixXd>& lu = st.lu;
   const Eigen::Index n = st.Js.rows();
-  if (n == 0) return kInf;
+  if (n == 0) return kInfinity;
   if (norm_1 == 0.0) return 0.0;
   if (n == 1) return 1.0;
   Eigen::VectorXd &v = st.rc_v, &t = st.rc_t, &sign = st.rc_sign, &old_sign = st.rc_old;
@@ -464,8 +464,8 @@ bool StageCondenser::update_bounds(const double* x, OcpQp* qp) const {
     for (int i = 0; i < st.ns; ++i) {
       const int v = st.vars[i];
       const bool copy = i >= st.ns - st.carried;  // bounded as the previous stage's control
-      q.lbx[i] = copy ? -kInf : lower(xl_[v]) - x[v];
-      q.ubx[i] = copy ? kInf : upper(xu_[v]) - x[v];
+      q.lbx[i] = copy ? -kInfinity : lower(xl_[v]) - x[v];
+      q.ubx[i] = copy ? kInfinity : upper(xu_[v]) - x[v];
     }
     for (int i = 0; i < st.nc; ++i) {
       const int v = st.vars[st.ns + i];

@@ -10,6 +10,7 @@
 #include "galileo/core/manifold.hpp"
 #include "galileo/core/plugin_host.hpp"
 #include "galileo/core/version.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 namespace {
@@ -225,8 +226,8 @@ class LinearPathConstraint final : public PathConstraintT<LinearPathConstraint> 
     rows_ = static_cast<int>(a ? a->size() : b->size());
     A_ = a ? read_matrix(*a, rows_, ctx.nx) : Eigen::MatrixXd::Zero(rows_, ctx.nx);
     B_ = b ? read_matrix(*b, rows_, ctx.nu) : Eigen::MatrixXd::Zero(rows_, ctx.nu);
-    lo_ = read_bounds(p, "lower", rows_, -kInf);
-    hi_ = read_bounds(p, "upper", rows_, kInf);
+    lo_ = read_bounds(p, "lower", rows_, -kInfinity);
+    hi_ = read_bounds(p, "upper", rows_, kInfinity);
   }
   int size() const override { return rows_; }
   std::vector<double> lower() const override { return lo_; }
@@ -244,7 +245,6 @@ class LinearPathConstraint final : public PathConstraintT<LinearPathConstraint> 
   }
 
  private:
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
   int rows_ = 0;
   Eigen::MatrixXd A_, B_;
   std::vector<double> lo_, hi_;

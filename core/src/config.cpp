@@ -9,9 +9,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
-
 
 namespace {
 
@@ -31,15 +31,15 @@ bool parse_number(const std::string& s, double* out) {
   static const std::vector<std::string> neg_inf = {"-.inf", "-.Inf", "-.INF", "-inf"};
   static const std::vector<std::string> nan = {".nan", ".NaN", ".NAN", "nan", "NaN"};
   if (std::find(pos_inf.begin(), pos_inf.end(), s) != pos_inf.end()) {
-    *out = std::numeric_limits<double>::infinity();
+    *out = kInfinity;
     return true;
   }
   if (std::find(neg_inf.begin(), neg_inf.end(), s) != neg_inf.end()) {
-    *out = -std::numeric_limits<double>::infinity();
+    *out = -kInfinity;
     return true;
   }
   if (std::find(nan.begin(), nan.end(), s) != nan.end()) {
-    *out = std::numeric_limits<double>::quiet_NaN();
+    *out = kNaN;
     return true;
   }
   if (s.empty()) return false;
@@ -371,7 +371,7 @@ std::vector<double> Config::as_optional_vector(int expected_size) const {
   if (packed_and(*node_, [](double v) { return std::isfinite(v); })) return node_->values;
   std::vector<double> out;
   for (const auto& item : Node::sequence_items(node_))
-    out.push_back(item.is_null() ? std::numeric_limits<double>::quiet_NaN() : item.as_double());
+    out.push_back(item.is_null() ? kNaN : item.as_double());
   return out;
 }
 

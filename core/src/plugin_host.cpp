@@ -24,7 +24,8 @@ struct Provider {
 };
 
 // Objects made by a plugin keep its library mapped: the deleter releases the object first
-// (its destructor lives in the library), then the library (DESIGN.md section 6).
+// (its destructor lives in the library), then the library (docs/writing-plugins.md,
+// "ABI and lifetime").
 template <class T>
 std::shared_ptr<T> keep_loaded(std::shared_ptr<T> obj, Library lib) {
   T* raw = obj.get();

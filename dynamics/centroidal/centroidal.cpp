@@ -1,4 +1,4 @@
-// Centroidal momentum dynamics with full kinematics (DESIGN.md section 4), the legged model of
+// Centroidal momentum dynamics with full kinematics (docs/legged.md), the legged model of
 // the paper:
 //   x = (h, base pose, q_j):  h = (L, K) linear momentum and angular momentum about the CoM
 //       (world axes), the base pose on r3xso3 (default, the paper's F_exp) or se3, joint angles;

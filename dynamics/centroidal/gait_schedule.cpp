@@ -25,11 +25,10 @@
 #include "centroidal.hpp"
 #include "galileo/core/error.hpp"
 #include "legged/terrain.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::legged {
 namespace {
-
-constexpr double kNull = std::numeric_limits<double>::quiet_NaN();
 
 // NaN entries (free) as nulls.
 Config numbers(const std::vector<double>& v) {
@@ -399,7 +398,7 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
     ph.set("duration", durations[k]);
 
     if (!srb) {
-      std::vector<double> xl(13 + nj, kNull), xu(13 + nj, kNull);
+      std::vector<double> xl(13 + nj, kNaN), xu(13 + nj, kNaN);
       for (int j = 0; j < nj; ++j) {
         xl[13 + j] = robot.joints[j].lower;
         xu[13 + j] = robot.joints[j].upper;
@@ -536,7 +535,7 @@ Config write_gait(const Config& params, const CentroidalModel& model) {
     if (k + 1 == stances.size() && at_rest) {  // at rest at the goal; joints or feet free
       std::vector<double> xf = nominal_state(total, k, 1.0);
       std::fill(xf.begin(), xf.begin() + 6, 0.0);
-      std::fill(xf.begin() + 13, xf.end(), kNull);
+      std::fill(xf.begin() + 13, xf.end(), kNaN);
       ph.set("final_state", numbers(xf));
     }
     // Feet that swung in the previous phase land at this phase's start.

@@ -27,11 +27,10 @@
 #include "centroidal.hpp"
 #include "galileo/core/error.hpp"
 #include "contact_settings.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::legged {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 class LeggedContact final : public LeggedContactT<LeggedContact> {
  public:
@@ -40,7 +39,6 @@ class LeggedContact final : public LeggedContactT<LeggedContact> {
     const RobotModel& r = model_->robot();
     for (std::size_t i = 0; i < r.contacts.size(); ++i) add_rows(static_cast<int>(i));
   }
-
 
   template <class T>
   void eval(double t, const T* x, const T* u, T* c) const {
@@ -77,15 +75,15 @@ class LeggedContact final : public LeggedContactT<LeggedContact> {
  private:
   void add_rows(int i) {
     if (!c_.stance[i]) {
-      rows(1, 0.0, kInf);  // clearance
+      rows(1, 0.0, kInfinity);  // clearance
       return;
     }
     const bool flat = model_->robot().contacts[i].spec.type == ContactType::kFlat;
     rows(3, 0.0, 0.0);                                                // no slip
-    rows(static_cast<int>(c_.region[i].normals.size()), -kInf, 0.0);  // inside the foothold
+    rows(static_cast<int>(c_.region[i].normals.size()), -kInfinity, 0.0);  // inside the foothold
     if (flat) rows(3, 0.0, 0.0);                                      // no turning
-    if (flat) rows(6, -kInf, 0.0);          // centre of pressure, yaw torque
-    rows(c_.smooth ? 1 : 4, -kInf, 0.0);      // friction
+    if (flat) rows(6, -kInfinity, 0.0);          // centre of pressure, yaw torque
+    rows(c_.smooth ? 1 : 4, -kInfinity, 0.0);      // friction
   }
 
   const CentroidalModel* model_ = nullptr;

@@ -19,6 +19,7 @@
 #include "centroidal.hpp"
 #include "contact_settings.hpp"
 #include "galileo/core/error.hpp"
+#include <galileo/core/constants.hpp>
 
 namespace galileo::legged {
 namespace {
@@ -93,8 +94,6 @@ struct SrbModel {
   std::vector<Eigen::Vector3d> home_feet;  // relative to the CoM, base axes, home pose
 };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 // legged_contact on the rigid body, per foot: its position relative to the CoM in the base
 // frame within `reach` of the home stance (3 rows, both sides); in stance the foothold
 // region, the friction cone on the world force (terrain normal z) and, for flat feet, the
@@ -111,12 +110,12 @@ class SrbContact final : public LeggedContactT<SrbContact> {
     for (int i = 0; i < m.nf(); ++i) {
       for (int a = 0; a < 3; ++a) rows(1, -reach[a], reach[a]);
       if (!c_.stance[i]) {
-        rows(1, 0.0, kInf);
+        rows(1, 0.0, kInfinity);
         continue;
       }
-      rows(static_cast<int>(c_.region[i].normals.size()), -kInf, 0.0);
-      if (m.legs.contact_inputs(i) == 6) rows(6, -kInf, 0.0);
-      rows(c_.smooth ? 1 : 4, -kInf, 0.0);
+      rows(static_cast<int>(c_.region[i].normals.size()), -kInfinity, 0.0);
+      if (m.legs.contact_inputs(i) == 6) rows(6, -kInfinity, 0.0);
+      rows(c_.smooth ? 1 : 4, -kInfinity, 0.0);
     }
   }
 

@@ -1,4 +1,4 @@
-// Bryson-Denham (problems.md #2) in Mayer form: the double integrator with the running cost
+// Bryson-Denham (Bryson and Ho 1975) in Mayer form: the double integrator with the running cost
 // as a third state, x1' = x2, x2' = u, x3' = u^2 / 2, so that J = x3(1). The state
 // constraint x1 <= l is a state bound in the problem file.
 #include <galileo/plugin/plugin.hpp>

@@ -1,4 +1,4 @@
-// Hypersensitive problem (problems.md #6, Rao and Mease): x' = -x^3 + u.
+// Hypersensitive problem (Rao and Mease 2000): x' = -x^3 + u.
 #include <galileo/plugin/plugin.hpp>
 
 namespace {

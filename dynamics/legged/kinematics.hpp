@@ -1,8 +1,8 @@
 #pragma once
 
 // Forward kinematics, centre of mass and the centroidal momentum matrix of a RobotModel,
-// templated on the scalar so that Galileo's dual numbers differentiate them (DESIGN.md
-// section 4; Orin, Goswami and Lee 2013).
+// templated on the scalar so that Galileo's dual numbers differentiate them (Orin,
+// Goswami and Lee 2013).
 //
 // Configuration: base position p (world), base quaternion (w, x, y, z), joint angles q.
 // Velocity: the base twist (v_b, w_b) in the base frame (what the se3 and r3xso3 manifolds

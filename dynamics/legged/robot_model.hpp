@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 #include <vector>
+#include "galileo/core/constants.hpp"
 
 namespace galileo::legged {
 
@@ -45,9 +46,9 @@ struct RobotModel {
     int body = 0;
     Eigen::Vector3d axis;    ///< unit axis in the body frame
     Eigen::Vector3d anchor;  ///< a point on the axis, in the body frame
-    double lower = -std::numeric_limits<double>::infinity();
-    double upper = std::numeric_limits<double>::infinity();
-    double effort = std::numeric_limits<double>::infinity();  ///< from the joint's motor
+    double lower = -kInfinity;
+    double upper = kInfinity;
+    double effort = kInfinity;  ///< from the joint's motor
   };
   struct Contact {
     ContactSpec spec;

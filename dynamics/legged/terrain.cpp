@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "galileo/core/error.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::legged {
 
@@ -37,7 +38,7 @@ SteppableRegion SteppableRegion::make(std::vector<Eigen::Vector2d> v, double hei
 }
 
 double SteppableRegion::signed_distance(const Eigen::Vector2d& p) const {
-  double d = -std::numeric_limits<double>::infinity();
+  double d = -kInfinity;
   for (std::size_t i = 0; i < normals.size(); ++i) d = std::max(d, normals[i].dot(p) - offsets[i]);
   return d;
 }
@@ -83,7 +84,7 @@ Terrain Terrain::from_config(const Config* c) {
 
 int Terrain::region_for(const Eigen::Vector2d& p) const {
   int best = -1;
-  double best_d = std::numeric_limits<double>::infinity();
+  double best_d = kInfinity;
   for (std::size_t i = 0; i < regions.size(); ++i) {
     const double d = regions[i].signed_distance(p);
     if (d < best_d) {

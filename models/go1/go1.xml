@@ -1,5 +1,5 @@
-<!-- Unitree Go1, written for Galileo from the numbers in shared/robots.md (after
-     mujoco_menagerie unitree_go1, BSD-3): kinematics, lumped inertials, joint limits, torque
+<!-- Unitree Go1, written for Galileo from the numbers of mujoco_menagerie's
+     unitree_go1 (BSD-3): kinematics, lumped inertials, joint limits, torque
      limits; primitive collision geoms. Torque-controlled: one motor per joint, ctrl = torque.
      x forward, y left, z up. Legs FR, FL, RR, RL; joints hip (x), thigh (y), calf (y).
      The foot site is the centre of the foot sphere (radius 0.023). Joint damping is 0.1

@@ -1,5 +1,5 @@
 <!-- A 12-DoF legged humanoid with flat rectangular soles, written for Galileo from the Atlas
-     leg numbers in shared/robots.md (Atlas URDF, BSD-3, MIT Robot Locomotion Group): joint
+     leg numbers (Atlas URDF, BSD-3, MIT Robot Locomotion Group): joint
      origins, axes, ranges and efforts, leg masses and inertias, the 0.2604 x 0.1286 m sole
      0.07645 below the ankle. The upper body is one rigid torso welded to the pelvis (Atlas's
      utorso mass; box inertia); arms are omitted. Torque-controlled. x forward, y left, z up.

@@ -1,5 +1,5 @@
-// The bundled examples against analytic optima (values and sources in ../shared/problems.md,
-// restated in each example file).
+// The bundled examples against analytic optima (each value and its source
+// stated in the example file).
 #include <gtest/gtest.h>
 
 #include <cmath>

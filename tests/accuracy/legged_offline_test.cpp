@@ -10,6 +10,7 @@
 #include "galileo/core/lgr.hpp"
 #include "legged/centroidal_model.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 namespace {
@@ -29,7 +30,7 @@ Solved solve_example(const std::string& name, PluginHost& host) {
 constexpr int kSamples = 80;  // dense samples per segment
 
 // The first dense sample of a phase that the collocation determines: with d_u = d the
-// phase's first control node enters no equation (DESIGN.md, transcription header), so u on
+// phase's first control node enters no equation (docs/architecture.md, "The transcribed NLP"), so u on
 // [t0, t0 + tau_1 h) is an extrapolation that no constraint sees; checks start at tau_1.
 std::size_t first_determined(const Phase& ph) {
   if (ph.effective_control_degree() < ph.state_degree) return 0;
@@ -110,12 +111,12 @@ struct LeggedCase {
     if (regions.empty()) return 0.0;
     for (const Box& b : regions)
       if (b.depth(p) >= -1e-9) return b.height;
-    return std::numeric_limits<double>::quiet_NaN();
+    return kNaN;
   }
   // How far a foothold at p is from the margin (2 cm) inside its region: 0 if it keeps it.
   double foothold_violation(const Eigen::Vector3d& p) const {
     if (regions.empty()) return 0.0;
-    double best = -std::numeric_limits<double>::infinity();
+    double best = -kInfinity;
     for (const Box& b : regions) best = std::max(best, b.depth(p));
     return std::max(0.0, 0.02 - best);
   }

@@ -1,4 +1,4 @@
-// Spectral convergence of LGR on a smooth problem (DESIGN.md section 1, hp choice): the
+// Spectral convergence of LGR on a smooth problem (the p in hp): the
 // LQR with fixed end state, x' = u, x(0) = 1, x(2) = 0.5, J = 1/2 int (x^2 + u^2), whose
 // solution is x = A e^t + B e^-t.
 #include <gtest/gtest.h>

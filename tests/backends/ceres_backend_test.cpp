@@ -13,6 +13,7 @@
 
 #include "testing/test_nlps.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 namespace {
@@ -378,7 +379,7 @@ std::unique_ptr<Nlp> FixedVariableNlp(double x0, bool fix_both) {
     H[0] = H[3] = 2 * sigma;
     H[1] = H[2] = 0;
   };
-  const double inf = std::numeric_limits<double>::infinity();
+  const double inf = kInfinity;
   std::vector<double> xl{x0, fix_both ? 0.0 : -inf}, xu{x0, fix_both ? 0.0 : inf};
   return std::make_unique<testing::SmallNlp>(2, 0, xl, xu, std::vector<double>{},
                                              std::vector<double>{}, std::vector<double>{x0, 0.0},

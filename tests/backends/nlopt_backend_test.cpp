@@ -11,11 +11,10 @@
 
 #include "testing/test_nlps.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
@@ -56,7 +55,7 @@ std::unique_ptr<Nlp> MixedConstraintsNlp() {
     for (int i = 0; i < 4; ++i) H[i * 5] = 2 * sigma;
   };
   return std::make_unique<testing::SmallNlp>(
-      4, 3, std::vector<double>{-kInf, 0, -1e20, -kInf}, std::vector<double>{kInf, 0, 1e20, kInf},
+      4, 3, std::vector<double>{-kInfinity, 0, -1e20, -kInfinity}, std::vector<double>{kInfinity, 0, 1e20, kInfinity},
       std::vector<double>{3, -1.5, -10}, std::vector<double>{3, 5, 3.5},
       std::vector<double>{0, 0, 0, 0}, fns);
 }
@@ -241,13 +240,13 @@ TEST_F(NloptBackendTest, RefusesProblemsThatCannotBeSolved) {
 
   // Three equalities on two unknowns.
   std::unique_ptr<Nlp> over =
-      LinearEqualitiesNlp({-kInf, -kInf}, {kInf, kInf}, {{1, 0}, {0, 1}, {1, 1}});
+      LinearEqualitiesNlp({-kInfinity, -kInfinity}, {kInfinity, kInfinity}, {{1, 0}, {0, 1}, {1, 1}});
   const SolverSummary o = solve(*over, SolverOptions{});
   EXPECT_EQ(o.status, SolverStatus::kInvalidProblem);
   EXPECT_TRUE(contains(o.message, "3 equality constraints but 2 free variables")) << o.message;
 
   // A fixed variable leaves one unknown for one equality: x = (0, 1) exactly.
-  std::unique_ptr<Nlp> pinned = LinearEqualitiesNlp({0, -kInf}, {0, kInf}, {{1, 1}});
+  std::unique_ptr<Nlp> pinned = LinearEqualitiesNlp({0, -kInfinity}, {0, kInfinity}, {{1, 1}});
   NlpSolution sol;
   const SolverSummary p = solve(*pinned, SolverOptions{}, &sol);
   ASSERT_EQ(p.status, SolverStatus::kSuccess) << p.message;

@@ -86,7 +86,8 @@ TEST(GaussNewton, ReusesTheStructureOfAnEarlierNlpOfTheSameShape) {
 }
 
 TEST(GaussNewton, ReachesTheExactHessiansOptimumOnANonlinearProblem) {
-  // Hypersensitive problem: x' = -x^3 + u, J* = 1.3308069049 (problems.md #6).
+  // Hypersensitive problem: x' = -x^3 + u, J* = 1.3308069049 (Rao and Mease
+  // 2000; closed form from both boundary layers' value functions).
   PluginHost host;
   ProblemFile pf = load_problem_file(testing::SourcePath("examples/hypersensitive.yaml"), host);
   auto ipopt = host.make_backend("ipopt", Config::map());

@@ -1,4 +1,4 @@
-// LGR nodes, weights, derivative and interpolation matrices (DESIGN.md section 1).
+// LGR nodes, weights, derivative and interpolation matrices.
 #include "galileo/core/lgr.hpp"
 
 #include "galileo/core/error.hpp"

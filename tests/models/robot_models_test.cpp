@@ -12,7 +12,7 @@ namespace {
 
 struct ModelCase {
   std::string path;
-  double total_mass;          // from ../shared/robots.md
+  double total_mass;          // summed from the public descriptions the model was written from
   std::vector<std::string> feet;
   double foot_height;         // site height above the floor when standing
   double kp, kd;              // a joint PD hold that keeps it standing

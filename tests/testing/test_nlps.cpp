@@ -4,12 +4,11 @@
 #include <limits>
 
 #include "galileo/core/autodiff.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::testing {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Builds the derivative callables of SmallNlp from templated objective, constraints and
 // (optional) residuals by forward-mode AD.
@@ -135,8 +134,8 @@ KnownProblem LinearProgram() {
     c[1] = x[0] + 3.0 * x[1];
   };
   return {"linear_program",
-          std::make_unique<SmallNlp>(2, 2, std::vector<double>{0, 0}, std::vector<double>{kInf, kInf},
-                                     std::vector<double>{-kInf, -kInf}, std::vector<double>{4, 6},
+          std::make_unique<SmallNlp>(2, 2, std::vector<double>{0, 0}, std::vector<double>{kInfinity, kInfinity},
+                                     std::vector<double>{-kInfinity, -kInfinity}, std::vector<double>{4, 6},
                                      std::vector<double>{0.5, 0.5}, functions(2, 2, f, g)),
           -5.0, "vertex (3, 1), by hand"};
 }
@@ -149,8 +148,8 @@ KnownProblem ConvexQp() {
   };
   auto g = [](const auto* x, auto* c) { c[0] = x[0] + x[1] + x[2]; };
   return {"convex_qp",
-          std::make_unique<SmallNlp>(3, 1, std::vector<double>{-kInf, -kInf, 0},
-                                     std::vector<double>{kInf, kInf, kInf}, std::vector<double>{1},
+          std::make_unique<SmallNlp>(3, 1, std::vector<double>{-kInfinity, -kInfinity, 0},
+                                     std::vector<double>{kInfinity, kInfinity, kInfinity}, std::vector<double>{1},
                                      std::vector<double>{1}, std::vector<double>{0, 0, 1},
                                      functions(3, 1, f, g)),
           -2.0 / 3.0, "KKT conditions, by hand"};
@@ -165,7 +164,7 @@ KnownProblem Hs071() {
   };
   return {"hs071",
           std::make_unique<SmallNlp>(4, 2, std::vector<double>(4, 1.0), std::vector<double>(4, 5.0),
-                                     std::vector<double>{25, 40}, std::vector<double>{kInf, 40},
+                                     std::vector<double>{25, 40}, std::vector<double>{kInfinity, 40},
                                      std::vector<double>{1, 5, 5, 1}, functions(4, 2, f, g)),
           17.0140172891518, "Hock and Schittkowski 1981, problem 71"};
 }
@@ -187,8 +186,8 @@ KnownProblem BoundedLeastSquares() {
   SmallNlp::Functions fns = functions(2, 0, f, g);
   add_residuals(fns, 2, 2, r);
   return {"bounded_least_squares",
-          std::make_unique<SmallNlp>(2, 0, std::vector<double>{-2, -kInf},
-                                     std::vector<double>{0.5, kInf}, std::vector<double>{},
+          std::make_unique<SmallNlp>(2, 0, std::vector<double>{-2, -kInfinity},
+                                     std::vector<double>{0.5, kInfinity}, std::vector<double>{},
                                      std::vector<double>{}, std::vector<double>{-1.2, 1.0}, fns),
           0.125, "active bound, by hand"};
 }
@@ -201,11 +200,11 @@ KnownProblem InfeasibleProblem() {
     c[1] = x[0] + x[1];
   };
   return {"infeasible",
-          std::make_unique<SmallNlp>(2, 2, std::vector<double>{-kInf, -kInf},
-                                     std::vector<double>{kInf, kInf}, std::vector<double>{-kInf, 3},
-                                     std::vector<double>{1, kInf}, std::vector<double>{0.2, 0.3},
+          std::make_unique<SmallNlp>(2, 2, std::vector<double>{-kInfinity, -kInfinity},
+                                     std::vector<double>{kInfinity, kInfinity}, std::vector<double>{-kInfinity, 3},
+                                     std::vector<double>{1, kInfinity}, std::vector<double>{0.2, 0.3},
                                      functions(2, 2, f, g)),
-          std::numeric_limits<double>::quiet_NaN(), "no feasible point"};
+          kNaN, "no feasible point"};
 }
 
 KnownProblem UnboundedProblem() {
@@ -213,11 +212,11 @@ KnownProblem UnboundedProblem() {
   auto f = [](const auto* x) { return -x[0] - x[1]; };
   auto g = [](const auto* x, auto* c) { c[0] = x[0] - x[1]; };
   return {"unbounded",
-          std::make_unique<SmallNlp>(2, 1, std::vector<double>{-kInf, -kInf},
-                                     std::vector<double>{kInf, kInf}, std::vector<double>{0},
+          std::make_unique<SmallNlp>(2, 1, std::vector<double>{-kInfinity, -kInfinity},
+                                     std::vector<double>{kInfinity, kInfinity}, std::vector<double>{0},
                                      std::vector<double>{0}, std::vector<double>{0, 0},
                                      functions(2, 1, f, g)),
-          std::numeric_limits<double>::quiet_NaN(), "f -> -infinity along x1 = x2"};
+          kNaN, "f -> -infinity along x1 = x2"};
 }
 
 }  // namespace galileo::testing

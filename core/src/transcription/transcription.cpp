@@ -1,4 +1,5 @@
 #include "impl.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 
@@ -94,7 +95,7 @@ double max_constraint_violation(Nlp& nlp, const double* x) {
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   std::vector<double> xl(n), xu(n), gl(m), gu(m), g(m);
   nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
-  if (!nlp.constraints(x, g.data())) return std::numeric_limits<double>::quiet_NaN();
+  if (!nlp.constraints(x, g.data())) return kNaN;
   double v = 0;
   for (int i = 0; i < n; ++i) v = std::max({v, xl[i] - x[i], x[i] - xu[i]});
   for (int j = 0; j < m; ++j) v = std::max({v, gl[j] - g[j], g[j] - gu[j]});

@@ -1,4 +1,5 @@
 #include "impl.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 
@@ -173,7 +174,7 @@ void LgrTranscription::Impl::fix_state(const FixedState& f, const double* lo, co
 void LgrTranscription::Impl::fixed_node_values(const PhaseData& pd, const FixedState& f,
                                                std::vector<double>* out) const {
   const Manifold& man = *pd.ph->manifold;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double nan = kNaN;
   std::vector<bool> euclid_ambient(pd.nx, false);
   for (int i = 0; i < pd.ndx; ++i)
     if (man.euclidean_coordinate(i) >= 0) euclid_ambient[man.euclidean_coordinate(i)] = true;

@@ -17,6 +17,7 @@
 
 #include "legged_simulation.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 namespace {
@@ -134,7 +135,7 @@ TEST(CommandRamp, MovesEachCommandAtItsRateOntoItsTarget) {
   for (int i = 0; i < 4; ++i) c = ramp_command(c, target, ramp, 0.1);
   EXPECT_EQ(c.forward, 0.45);
   EXPECT_EQ(c.yaw_rate, -0.5);
-  target.height = std::numeric_limits<double>::quiet_NaN();
+  target.height = kNaN;
   EXPECT_TRUE(std::isnan(ramp_command(c, target, ramp, 0.1).height));
 }
 

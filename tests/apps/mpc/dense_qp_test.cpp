@@ -9,11 +9,10 @@
 
 #include "testing/test_nlps.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::mpc {
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Qp {
   Eigen::MatrixXd H, A, C;
@@ -56,8 +55,8 @@ std::unique_ptr<Nlp> as_nlp(const Qp& qp) {
   f.hess = [qp](const double*, double sigma, const double*, double* out) {
     Eigen::Map<Eigen::MatrixXd>(out, qp.n(), qp.n()) = sigma * qp.H;
   };
-  return std::make_unique<testing::SmallNlp>(n, me + mi, std::vector<double>(n, -kInf),
-                                              std::vector<double>(n, kInf), gl, gu,
+  return std::make_unique<testing::SmallNlp>(n, me + mi, std::vector<double>(n, -kInfinity),
+                                              std::vector<double>(n, kInfinity), gl, gu,
                                               std::vector<double>(n, 0.0), f);
 }
 
@@ -83,8 +82,8 @@ Qp random_qp(std::mt19937& rng) {
   qp.upper.resize(mi);
   for (int i = 0; i < mi; ++i) {
     const double kind = unif(rng);
-    qp.lower[i] = kind < 0.3 ? -kInf : cx[i] - (kind < 0.5 ? 0.0 : unif(rng));
-    qp.upper[i] = kind > 0.8 ? kInf : cx[i] + (kind > 0.6 ? 0.0 : unif(rng));
+    qp.lower[i] = kind < 0.3 ? -kInfinity : cx[i] - (kind < 0.5 ? 0.0 : unif(rng));
+    qp.upper[i] = kind > 0.8 ? kInfinity : cx[i] + (kind > 0.6 ? 0.0 : unif(rng));
   }
   return qp;
 }
@@ -106,11 +105,11 @@ Qp infeasible_qp(std::mt19937& rng) {
   for (int i = 0; i < k; ++i) {
     qp.C.row(mi + i) = rows.row(i);
     qp.lower[mi + i] = lows[i];
-    qp.upper[mi + i] = kInf;
+    qp.upper[mi + i] = kInfinity;
   }
   qp.C.row(mi + k) = -(w.transpose() * rows);
   qp.lower[mi + k] = -w.dot(lows) + 0.5;
-  qp.upper[mi + k] = kInf;
+  qp.upper[mi + k] = kInfinity;
   return qp;
 }
 
@@ -133,7 +132,7 @@ TEST(DenseQp, SolvesSmallProblemsByHand) {
   qp.C = Eigen::MatrixXd(1, 2);
   qp.C << 1, 0;
   qp.lower = Eigen::VectorXd::Constant(1, 0.7);
-  qp.upper = Eigen::VectorXd::Constant(1, kInf);
+  qp.upper = Eigen::VectorXd::Constant(1, kInfinity);
   DenseQp s2(2, 1, 1);
   const DenseQp::Summary r = solve(qp, &x, &s2);
   ASSERT_EQ(r.status, DenseQp::Status::kSolved);
@@ -144,7 +143,7 @@ TEST(DenseQp, SolvesSmallProblemsByHand) {
   EXPECT_NEAR(s2.equality_multipliers()[0], 0.3, 1e-14);
   EXPECT_NEAR(s2.inequality_multipliers()[0], 0.4, 1e-14);
   // An upper bound active instead: x1 <= 0.2 gives (0.2, 0.8), z = -0.6.
-  qp.lower[0] = -kInf;
+  qp.lower[0] = -kInfinity;
   qp.upper[0] = 0.2;
   ASSERT_EQ(solve(qp, &x, &s2).status, DenseQp::Status::kSolved);
   EXPECT_NEAR(x[0], 0.2, 1e-14);

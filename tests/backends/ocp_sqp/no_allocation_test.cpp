@@ -1,4 +1,4 @@
-// Issue 9: once the structure has been analysed, nothing allocates inside an iteration. The
+// Once the structure has been analysed, nothing allocates inside an iteration. The
 // Riccati recursion, whole interior-point solves after the first, the condensing and
 // expansion after the first, and the SQP backend's iterations after its first run here with
 // allocation forbidden. This executable compiles the backend's sources itself, with
@@ -29,6 +29,7 @@
 #include "riccati.hpp"
 #include "stage_condenser.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
 #error "no_allocation_test must be compiled with EIGEN_RUNTIME_NO_MALLOC (tests/CMakeLists.txt)"
@@ -68,8 +69,6 @@ extern "C" const void* galileo_register_plugins;
 
 namespace galileo::ocp {
 namespace {
-
-using testing::kInf;
 
 // Between its construction and stop(), Eigen's heap allocations abort and operator new is
 // counted.
@@ -244,8 +243,8 @@ OcpQp constrained_qp(std::mt19937& rng) {
   auto around = [&](const Eigen::VectorXd& v, Eigen::VectorXd* lo, Eigen::VectorXd* hi) {
     for (Eigen::Index i = 0; i < v.size(); ++i) {
       const double kind = unif(rng);
-      (*lo)[i] = kind < 0.3 ? -kInf : v[i] - (kind < 0.45 ? 0.0 : unif(rng));
-      (*hi)[i] = kind > 0.8 ? kInf : v[i] + (kind > 0.65 ? 0.0 : unif(rng));
+      (*lo)[i] = kind < 0.3 ? -kInfinity : v[i] - (kind < 0.45 ? 0.0 : unif(rng));
+      (*hi)[i] = kind > 0.8 ? kInfinity : v[i] + (kind > 0.65 ? 0.0 : unif(rng));
     }
   };
   for (int k = 0; k <= qp.horizon(); ++k) {

@@ -15,11 +15,11 @@
 #include "ocp_qp_fixtures.hpp"
 #include "testing/test_nlps.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::ocp {
 namespace {
 
-using testing::kInf;
 using testing::Sizes;
 
 // The stage QP as a dense Nlp for Ipopt: variables w with the stage bounds, constraints the
@@ -69,8 +69,8 @@ std::unique_ptr<Nlp> as_nlp(const OcpQp& qp) {
 void bounds_around(std::mt19937& rng, double v, double* lo, double* hi) {
   std::uniform_real_distribution<double> unif(0, 1);
   const double kind = unif(rng);
-  *lo = kind < 0.3 ? -kInf : v - (kind < 0.45 ? 0.0 : unif(rng));
-  *hi = kind > 0.8 ? kInf : v + (kind > 0.65 ? 0.0 : unif(rng));
+  *lo = kind < 0.3 ? -kInfinity : v - (kind < 0.45 ? 0.0 : unif(rng));
+  *hi = kind > 0.8 ? kInfinity : v + (kind > 0.65 ? 0.0 : unif(rng));
 }
 
 // A random stage QP with a known feasible trajectory inside its bounds and rows.
@@ -223,7 +223,7 @@ TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
     s0.D.resize(3, s0.nu());
     s0.D << row, row, row;
     s0.lg = Eigen::Vector3d(val, val, val);
-    s0.ug = Eigen::Vector3d(val, val, kInf);
+    s0.ug = Eigen::Vector3d(val, val, kInfinity);
     ASSERT_EQ(qp.check(), "") << c;
     auto nlp = as_nlp(qp);
     NlpSolution ip;
@@ -292,7 +292,7 @@ OcpQp contradictory_rows_qp(std::mt19937& rng) {
   s.D << D, -(wts.transpose() * D);
   s.lg.resize(k + 1);
   s.lg << l, -wts.dot(l) + 0.5;
-  s.ug = Eigen::VectorXd::Constant(k + 1, kInf);
+  s.ug = Eigen::VectorXd::Constant(k + 1, kInfinity);
   return qp;
 }
 
@@ -417,7 +417,7 @@ TEST(OcpIpm, ReportsAQpUnboundedAlongAFeasibleRay) {
   OcpIpm::Summary r = ipm.solve(qp, &sol);
   EXPECT_EQ(r.status, OcpIpm::Status::kSolved) << r.message;  // bounded above: u = 5
   EXPECT_NEAR(sol.u[1][1], 5.0, 1e-6);
-  qp.stages[1].ubu[1] = kInf;
+  qp.stages[1].ubu[1] = kInfinity;
   r = ipm.solve(qp, &sol);
   EXPECT_EQ(r.status, OcpIpm::Status::kUnbounded) << r.message;
 }

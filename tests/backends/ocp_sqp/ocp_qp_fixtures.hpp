@@ -13,10 +13,9 @@
 
 #include "galileo/core/nlp.hpp"
 #include "ocp_qp.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo::ocp::testing {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Sizes {
   int N = 5;

@@ -12,6 +12,7 @@
 #include "galileo/core/transcription.hpp"
 #include "testing/cli.hpp"
 #include "testing/testing.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 namespace {
@@ -348,7 +349,7 @@ class EditedBounds final : public ForwardingNlp {
     for (int i = 0; i < num_variables(); ++i) xl[i] = std::max(xl[i], variable_floor);
     if (widen_row) gu[0] += 1.0;
   }
-  double variable_floor = -std::numeric_limits<double>::infinity();
+  double variable_floor = -kInfinity;
   bool widen_row = false;
 };
 

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "ocp_qp_fixtures.hpp"
+#include "galileo/core/constants.hpp"
 
 extern "C" {
 void dsytrf_(const char* uplo, const int* n, double* a, const int* lda, int* ipiv, double* work,
@@ -323,7 +324,7 @@ TEST(Riccati, ReadsOnlyTheLowerTriangleOfTheStageHessians) {
     const OcpQp qp = testing::random_lq(rng, z);
     std::vector<Eigen::MatrixXd> H = testing::hessians(qp), upper_nan = H;
     for (Eigen::MatrixXd& M : upper_nan)
-      M.triangularView<Eigen::StrictlyUpper>().setConstant(std::numeric_limits<double>::quiet_NaN());
+      M.triangularView<Eigen::StrictlyUpper>().setConstant(kNaN);
     OcpQpSolution a, b;
     a.resize(qp);
     b.resize(qp);

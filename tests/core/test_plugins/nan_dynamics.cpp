@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <galileo/core/constants.hpp>
 
 namespace {
 
@@ -16,7 +17,7 @@ struct NanAbove {
   int nu() const { return 1; }
   template <class T>
   void operator()(double, const T* x, const T* u, T* xdot) const {
-    xdot[0] = x[0] > threshold ? T(std::numeric_limits<double>::quiet_NaN()) : u[0];
+    xdot[0] = x[0] > threshold ? T(galileo::kNaN) : u[0];
   }
   double threshold;
 };

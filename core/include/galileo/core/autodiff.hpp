@@ -1,6 +1,6 @@
 #pragma once
 
-// Forward-mode automatic differentiation on small dense blocks (DESIGN.md section 3).
+// Forward-mode automatic differentiation on small dense blocks (docs/derivatives.md).
 //
 // Models, costs and constraints are written once as templates on the scalar and are
 // evaluated on three scalar types: double (values), Jet1 (first derivatives) and Jet2 =
@@ -21,7 +21,6 @@ namespace galileo {
 inline constexpr int kJetWidth = 8;
 using Jet1 = Dual<double, kJetWidth>;
 using Jet2 = Dual<Jet1, kJetWidth>;
-
 
 /// True when the value and every derivative component are finite.
 inline bool all_finite(double x) { return std::isfinite(x); }

@@ -10,6 +10,7 @@
 #include "galileo/core/derivatives.hpp"
 #include "galileo/core/export.hpp"
 #include "galileo/core/nlp.hpp"
+#include "galileo/core/constants.hpp"
 
 namespace galileo {
 
@@ -55,7 +56,7 @@ GALILEO_API HessianStrategy hessian_strategy_from_string(const std::string& name
 /// each backend validates before a solve (an unknown option is an error, never ignored).
 struct GALILEO_API SolverOptions {
   int max_iterations = 3000;
-  double time_limit_s = std::numeric_limits<double>::infinity();
+  double time_limit_s = kInfinity;
   double tolerance = 1e-8;             ///< Optimality (KKT) tolerance.
   double constraint_tolerance = 1e-8;  ///< Absolute constraint violation accepted.
   /// 0 quiet; 1 calls on_iteration; 2 also lets the backend print its own log.
@@ -81,8 +82,8 @@ struct GALILEO_API SolverSummary {
   /// Iterations of an inner solver, where there is one: ocp_sqp's interior-point iterations
   /// over its QPs (each a Newton system, as each of Ipopt's iterations is). 0 otherwise.
   int inner_iterations = 0;
-  double objective = std::numeric_limits<double>::quiet_NaN();
-  double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
+  double objective = kNaN;
+  double max_constraint_violation = kNaN;
   double wall_time_s = 0.0;
   /// A feedback's preparation (NlpBackend::prepare), which wall_time_s leaves out.
   double prepare_time_s = 0.0;

@@ -1,6 +1,7 @@
 #pragma once
 
-// Legendre-Gauss-Radau collocation on one segment, tau in [0, 1] (DESIGN.md section 1).
+// Legendre-Gauss-Radau collocation on one segment, tau in [0, 1] (docs/architecture.md,
+// "The transcribed NLP").
 
 #include <Eigen/Core>
 #include <vector>

@@ -9,7 +9,7 @@
 
 namespace galileo {
 
-/// A state manifold with ambient dimension nx and tangent dimension ndx (DESIGN.md section 1),
+/// A state manifold with ambient dimension nx and tangent dimension ndx (docs/manifolds.md),
 /// with the operations of a Lie group (or of a product that retracts like one).
 ///
 /// Right-plus convention:  x (+) dx = x * Exp(dx),   y (-) x = Log(x^-1 * y).

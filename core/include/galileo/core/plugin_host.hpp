@@ -17,7 +17,7 @@ struct PluginInfo {
   std::string path;  ///< The library file, or "<built-in>".
 };
 
-/// Finds, loads and instantiates plugins by kind and name (DESIGN.md section 2).
+/// Finds, loads and instantiates plugins by kind and name (docs/writing-plugins.md).
 ///
 /// Search order: folders added with prepend_search_path() (the problem file's
 /// plugin_paths), then the folders in GALILEO_PLUGIN_PATH (':'-separated), then the

@@ -5,14 +5,13 @@
 #include <string>
 #include <vector>
 
+#include "galileo/core/constants.hpp"
 #include "galileo/core/dynamics.hpp"
 #include "galileo/core/export.hpp"
 #include "galileo/core/manifold.hpp"
 #include "galileo/core/terms.hpp"
 
 namespace galileo {
-
-inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 /// A phase's duration T: fixed, or a decision variable within [lower, upper] starting at value.
 struct PhaseDuration {
@@ -42,7 +41,7 @@ struct PathConstraintEntry {
   bool include_start = false;  ///< Also enforce at the phase's first knot (not collocated).
 };
 
-/// How a phase's states become decision variables (DESIGN.md section 1).
+/// How a phase's states become decision variables (docs/manifolds.md).
 enum class TangentOde {
   kExact,       ///< Tangent deviations dx, defects with the exact J_r(dx)^-1 xi.
   kFirstOrder,  ///< Tangent deviations, J_r^-1 dropped (d(dx)/dt = xi): a comparison only.
@@ -108,7 +107,7 @@ struct BoundaryEntry {
   std::vector<EventPoint> points;
 };
 
-/// A multi-phase Bolza problem (DESIGN.md section 1).
+/// A multi-phase Bolza problem (docs/architecture.md, "The transcribed NLP").
 struct GALILEO_API Problem {
   std::string name;
   double start_time = 0.0;

@@ -1,6 +1,6 @@
 #pragma once
 
-// Cost and constraint terms of a multi-phase Bolza problem (DESIGN.md section 1). Every term
+// Cost and constraint terms of a multi-phase Bolza problem. Every term
 // is evaluated on ambient states x (nx entries of the phase manifold) and controls u (nu),
 // for the four scalar types of galileo/core/autodiff.hpp. The *T helpers below implement
 // the four overloads from one template, so a term is written once.
