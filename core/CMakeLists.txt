@@ -2,6 +2,7 @@
 # terms. Shared, so that plugins and the host share one copy of its types.
 add_library(galileo_core SHARED
   src/backend.cpp
+  src/backend_base.cpp
   src/builtin_terms.cpp
   src/config.cpp
   src/config_yaml.cpp

@@ -17,7 +17,7 @@
 #include <galileo/plugin/plugin.hpp>
 #include <vector>
 
-#include "galileo/core/backend.hpp"
+#include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
 
 namespace {
@@ -29,7 +29,7 @@ using galileo::NlpSolution;
 using galileo::SolverOptions;
 using galileo::SolverStatus;
 using galileo::SolverSummary;
-using Clock = std::chrono::steady_clock;
+using Clock = galileo::NlpBackendBase::Clock;
 
 // Ipopt's convention for "no bound".
 constexpr double kIpoptInf = 1e20;
@@ -187,30 +187,22 @@ class IpoptAdapter final : public Ipopt::TNLP {
   std::vector<double> lambda_, z_lower_, z_upper_;  // take_initial_multipliers
 };
 
-class IpoptBackend final : public galileo::NlpBackend {
+class IpoptBackend final : public galileo::NlpBackendBase {
  public:
-  std::string name() const override { return "ipopt"; }
+  IpoptBackend() : NlpBackendBase("ipopt") {}
 
-  bool validate(const SolverOptions& options, std::string* error) const override {
+ protected:
+  bool check_options(const SolverOptions& options, std::string* error) const override {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     return configure(*app, options, error);
   }
 
-  SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
-    const auto start = Clock::now();
-    SolverSummary s;
-    s.backend = name();
-    s.n_variables = nlp.num_variables();
-    s.n_constraints = nlp.num_constraints();
+  void do_solve(galileo::TimedNlp& nlp, const SolverOptions& options, Clock::time_point start,
+                galileo::BackendRun* run) override {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     std::string why;
-    if (!configure(*app, options, &why)) {
-      s.status = SolverStatus::kInvalidProblem;
-      s.message = why;
-      return s;
-    }
-    galileo::TimedNlp timed(nlp);
-    Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(timed, options, start);
+    if (!configure(*app, options, &why)) throw galileo::Error(why);
+    Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, options, start);
     // An Nlp with multipliers to start from is warm-started, with a small initial barrier
     // (unless the options say otherwise): at Ipopt's default mu_init 0.1 the barrier pushes
     // the warm point back off its active bounds (on the Go1's MPC 13.9 iterations an update
@@ -228,21 +220,14 @@ class IpoptBackend final : public galileo::NlpBackend {
       rc = Ipopt::NonIpopt_Exception_Thrown;
       why = e.what();
     }
-    s.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-    s.evaluation_time_s = timed.evaluation_seconds();
-    s.solver_time_s = std::max(0.0, s.wall_time_s - s.evaluation_time_s);
-    s.iterations = adapter->iterations;
-    if (IsValid(app->Statistics())) s.iterations = app->Statistics()->IterationCount();
-    s.status = map_status(rc, adapter->stop_reason);
-    s.message = describe(rc) + (why.empty() ? "" : ": " + why);
-    if (s.status == SolverStatus::kEvaluationError && !nlp.failure_message().empty())
-      s.message += ": " + nlp.failure_message();
+    run->iterations = adapter->iterations;
+    if (IsValid(app->Statistics())) run->iterations = app->Statistics()->IterationCount();
+    run->status = map_status(rc, adapter->stop_reason);
+    run->message = describe(rc) + (why.empty() ? "" : ": " + why);
     if (!adapter->solution.x.empty()) {
-      s.objective = adapter->objective;
-      s.max_constraint_violation = galileo::max_constraint_violation(nlp, adapter->solution.x.data());
-      if (solution != nullptr) *solution = adapter->solution;
+      run->objective = adapter->objective;
+      run->solution = std::move(adapter->solution);
     }
-    return s;
   }
 
  private:
@@ -395,5 +380,5 @@ class IpoptBackend final : public galileo::NlpBackend {
 GALILEO_PLUGIN(registrar) {
   registrar.add_backend("ipopt", IPOPT_VERSION,
                         "Ipopt interior-point NLP solver (MUMPS); options pass through",
-                        [](const Config&) { return std::make_shared<IpoptBackend>(); });
+                        [](const Config& p) { return galileo::make_backend<IpoptBackend>(p); });
 }

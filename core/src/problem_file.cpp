@@ -211,6 +211,7 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     const Spec s = read_spec(*b);
     pf.backend = s.type;
     pf.backend_params = s.params;
+    s.params.mark_used();  // the backend checks its parameters when it is made
   }
   if (const Config* s = root.find("solver")) {
     SolverOptions& o = pf.solver;
