@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "galileo/core/backend.hpp"
+#include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
 #include <galileo/core/constants.hpp>
 
@@ -45,8 +45,7 @@ using galileo::Nlp;
 using galileo::NlpSolution;
 using galileo::SolverOptions;
 using galileo::SolverStatus;
-using galileo::SolverSummary;
-using Clock = std::chrono::steady_clock;
+using Clock = galileo::NlpBackendBase::Clock;
 
 constexpr int kDefaultSlsqpMaxVariables = 500;
 // Bounds at or beyond this magnitude mean "none" (Ipopt's convention, which models may use).
@@ -678,49 +677,32 @@ SolverStatus map_status(const Outcome& out, const Evaluator& ev, bool feasible, 
   return stalled ? SolverStatus::kSuccess : SolverStatus::kNumericalError;
 }
 
-class NloptBackend final : public galileo::NlpBackend {
+class NloptBackend final : public galileo::NlpBackendBase {
  public:
-  std::string name() const override { return "nlopt"; }
+  NloptBackend() : NlpBackendBase("nlopt") {}
 
-  bool validate(const SolverOptions& options, std::string* error) const override {
+ protected:
+  bool check_options(const SolverOptions& options, std::string* error) const override {
     Settings s;
     return read_settings(options, &s, error);
   }
 
-  SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
-    const auto start = Clock::now();
-    SolverSummary s;
-    s.backend = name();
-    s.n_variables = nlp.num_variables();
-    s.n_constraints = nlp.num_constraints();
-    s.status = SolverStatus::kInvalidProblem;
-    try {
-      Settings settings;
-      if (read_settings(options, &settings, &s.message))
-        solve_into(nlp, options, settings, start, &s, solution);
-    } catch (const std::exception& e) {  // out of memory, or a model throwing at the end
-      s.status = SolverStatus::kFailure;
-      s.message = std::string("NLopt backend failed: ") + e.what();
-      s.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-    }
-    return s;
-  }
-
- private:
-  static void solve_into(Nlp& nlp, const SolverOptions& options, const Settings& settings,
-                         Clock::time_point start, SolverSummary* s, NlpSolution* solution) {
-    const int n = s->n_variables;
+  void do_solve(galileo::TimedNlp& nlp, const SolverOptions& options, Clock::time_point start,
+                galileo::BackendRun* run) override {
+    Settings settings;
+    run->status = SolverStatus::kInvalidProblem;
+    if (!read_settings(options, &settings, &run->message)) return;
+    const int n = nlp.num_variables();
     const bool slsqp =
         settings.algorithm == Algorithm::kSlsqp ||
         (settings.algorithm == Algorithm::kAuto && n <= settings.slsqp_max_variables);
     if (slsqp && n > settings.slsqp_max_variables) {
-      s->message = refuse_slsqp(n, settings.slsqp_max_variables);
+      run->message = refuse_slsqp(n, settings.slsqp_max_variables);
       return;
     }
     Mapping mapping;
-    if (!map_problem(nlp, &mapping, &s->message)) return;
-    galileo::TimedNlp timed(nlp);
-    Evaluator ev(timed, options, start, mapping);
+    if (!map_problem(nlp, &mapping, &run->message)) return;
+    Evaluator ev(nlp, options, start, mapping);
     for (Block& b : mapping.equalities) b.evaluator = &ev;
     for (Block& b : mapping.inequalities) b.evaluator = &ev;
 
@@ -740,16 +722,13 @@ class NloptBackend final : public galileo::NlpBackend {
       out.rc = nlopt::INVALID_ARGS;
       out.why = e.what();
     }
-    s->wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
-    s->evaluation_time_s = timed.evaluation_seconds();
-    s->solver_time_s = std::max(0.0, s->wall_time_s - s->evaluation_time_s);
-    s->iterations = ev.evaluations();
+    run->iterations = ev.evaluations();
     if (!ev.unbounded_witness().empty()) x = ev.unbounded_witness();
-    const std::vector<double> x_full = ev.expand(x);
-    finish(nlp, options, settings, out, ev, x_full, slsqp ? "SLSQP" : "AUGLAG", s);
-    if (solution != nullptr) solution->x = x_full;
+    run->solution.x = ev.expand(x);
+    finish(nlp, options, settings, out, ev, slsqp ? "SLSQP" : "AUGLAG", run);
   }
 
+ private:
   static std::string refuse_slsqp(int n, int limit) {
     return "the problem has " + std::to_string(n) +
            " variables, above slsqp_max_variables = " + std::to_string(limit) +
@@ -759,8 +738,9 @@ class NloptBackend final : public galileo::NlpBackend {
 
   // Objective, violation, status and message at the final point.
   static void finish(Nlp& nlp, const SolverOptions& options, const Settings& settings,
-                     const Outcome& out, const Evaluator& ev, const std::vector<double>& x,
-                     const char* algorithm, SolverSummary* s) {
+                     const Outcome& out, const Evaluator& ev, const char* algorithm,
+                     galileo::BackendRun* s) {
+    const std::vector<double>& x = s->solution.x;
     double f = kNan;
     if (!nlp.objective(x.data(), &f)) f = kNan;
     s->objective = f;
@@ -806,5 +786,5 @@ GALILEO_PLUGIN(registrar) {
   registrar.add_backend("nlopt", nlopt_version_string(),
                         "NLopt: SLSQP (dense SQP, small problems) and AUGLAG (augmented "
                         "Lagrangian with L-BFGS or MMA, larger ones)",
-                        [](const Config&) { return std::make_shared<NloptBackend>(); });
+                        [](const Config& p) { return galileo::make_backend<NloptBackend>(p); });
 }

@@ -45,7 +45,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
-#include "galileo/core/backend.hpp"
+#include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
 #include "ocp_ipm.hpp"
 #include "stage_condenser.hpp"
@@ -59,7 +59,7 @@ using galileo::NlpSolution;
 using galileo::SolverOptions;
 using galileo::SolverStatus;
 using galileo::SolverSummary;
-using Clock = std::chrono::steady_clock;
+using Clock = galileo::NlpBackendBase::Clock;
 
 constexpr double kInconsistentMultiplier = 1e5;
 constexpr double kInexactQpStationarity = 1e-6;
@@ -504,43 +504,18 @@ class Sqp {
   int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0, cold_restarts_ = 0;
 };
 
-class OcpSqpBackend final : public galileo::NlpBackend {
+class OcpSqpBackend final : public galileo::NlpBackendBase {
  public:
-  std::string name() const override { return "ocp_sqp"; }
-
-  bool validate(const SolverOptions& options, std::string* error) const override {
-    SqpSettings s;
-    return read_settings(options, &s, error);
-  }
-
-  SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
-    const Clock::time_point start = Clock::now();
-    prepared_.reset();  // a solve may replace the condenser a preparation refers to
-    Setup set;
-    SolverSummary sum = begin(nlp, options, &set);
-    if (sum.status == SolverStatus::kInvalidProblem) return sum;
-    galileo::TimedNlp timed(nlp);
-    Sqp sqp(timed, options, set.settings);
-    if (set.reused) {
-      sqp.swap_workspace(&workspace_, set.warm_across());
-      sqp.carry_qp_solution(set.carry_from);
-    }
-    sum.status = sqp.run(*set.cond, &sum.message);
-    sqp.swap_workspace(&workspace_, false);
-    last_labels_.swap(set.labels);
-    finish(nlp, timed, sqp, set, start, 0.0, &sum, solution);
-    return sum;
-  }
+  OcpSqpBackend() : NlpBackendBase("ocp_sqp") {}
 
   bool prepare(Nlp& nlp, const SolverOptions& options, std::string* why_not) override {
     prepared_.reset();
     auto p = std::make_unique<Prepared>();
     p->nlp = &nlp;
-    p->options = options;
+    p->options = with_parameters(options);
     p->start = Clock::now();
-    p->summary = begin(nlp, p->options, &p->set);
-    if (p->summary.status == SolverStatus::kInvalidProblem) {
-      if (why_not != nullptr) *why_not = p->summary.message;
+    if (!options.is_valid(&p->run.message) || !begin(nlp, p->options, &p->set, &p->run.message)) {
+      if (why_not != nullptr) *why_not = p->run.message;
       return false;
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
@@ -549,7 +524,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
       p->sqp->swap_workspace(&workspace_, p->set.warm_across());
       p->sqp->carry_qp_solution(p->set.carry_from);
     }
-    p->status = p->sqp->prepare(*p->set.cond, &p->summary.message);
+    p->status = p->sqp->prepare(*p->set.cond, &p->run.message);
     p->prepare_s = seconds_since(p->start);
     prepared_ = std::move(p);  // a failed preparation is reported by its feedback
     return true;
@@ -559,18 +534,38 @@ class OcpSqpBackend final : public galileo::NlpBackend {
   SolverSummary feedback(Nlp& nlp, const SolverOptions&, NlpSolution* solution) override {
     const Clock::time_point start = Clock::now();
     std::unique_ptr<Prepared> p = std::move(prepared_);
-    if (!p || p->nlp != &nlp) {
-      SolverSummary sum = NlpBackend::feedback(nlp, SolverOptions(), solution);
-      sum.message = "ocp_sqp: feedback on an NLP that was not prepared (prepare it first)";
-      return sum;
-    }
-    SolverSummary& sum = p->summary;
-    if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &sum.message);
+    if (!p || p->nlp != &nlp)
+      return refused(nlp, "ocp_sqp: feedback on an NLP that was not prepared (prepare it first)");
+    galileo::BackendRun& run = p->run;
+    if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &run.message);
     p->sqp->swap_workspace(&workspace_, false);
     last_labels_.swap(p->set.labels);
-    sum.status = p->status;
-    finish(nlp, *p->timed, *p->sqp, p->set, start, p->prepare_s, &sum, solution);
-    return sum;
+    run.status = p->status;
+    finish(*p->sqp, p->set, p->prepare_s, &run);
+    return summarize(nlp, *p->timed, start, p->prepare_s, run, solution);
+  }
+
+ protected:
+  bool check_options(const SolverOptions& options, std::string* error) const override {
+    SqpSettings s;
+    return read_settings(options, &s, error);
+  }
+
+  void do_solve(galileo::TimedNlp& nlp, const SolverOptions& options, Clock::time_point,
+                galileo::BackendRun* run) override {
+    prepared_.reset();  // a solve may replace the condenser a preparation refers to
+    Setup set;
+    run->status = SolverStatus::kInvalidProblem;
+    if (!begin(nlp, options, &set, &run->message)) return;
+    Sqp sqp(nlp, options, set.settings);
+    if (set.reused) {
+      sqp.swap_workspace(&workspace_, set.warm_across());
+      sqp.carry_qp_solution(set.carry_from);
+    }
+    run->status = sqp.run(*set.cond, &run->message);
+    sqp.swap_workspace(&workspace_, false);
+    last_labels_.swap(set.labels);
+    finish(sqp, set, 0.0, run);
   }
 
  private:
@@ -589,7 +584,7 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     const Nlp* nlp = nullptr;
     SolverOptions options;
     Setup set;
-    SolverSummary summary;
+    galileo::BackendRun run;
     SolverStatus status = SolverStatus::kFailure;  // the preparation's (kSuccess: ready)
     std::unique_ptr<galileo::TimedNlp> timed;
     std::unique_ptr<Sqp> sqp;
@@ -597,18 +592,9 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     double prepare_s = 0.0;
   };
 
-  // The settings, the stages and their condenser; status kInvalidProblem if refused.
-  SolverSummary begin(Nlp& nlp, const SolverOptions& options, Setup* set) {
-    SolverSummary sum;
-    sum.backend = name();
-    sum.n_variables = nlp.num_variables();
-    sum.n_constraints = nlp.num_constraints();
-    std::string error;
-    if (!read_settings(options, &set->settings, &error)) {
-      sum.status = SolverStatus::kInvalidProblem;
-      sum.message = error;
-      return sum;
-    }
+  // The settings, the stages and their condenser; false with the reason if refused.
+  bool begin(Nlp& nlp, const SolverOptions& options, Setup* set, std::string* error) {
+    if (!read_settings(options, &set->settings, error)) return false;
     // Without a stage structure the whole NLP is one stage: a dense QP, still correct.
     galileo::StageStructure structure;
     if (!nlp.stage_structure(&structure, &set->no_stages)) {
@@ -626,19 +612,18 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     try {
       set->cond = condenser_for(nlp, structure, &set->reused);
     } catch (const galileo::Error& e) {
-      sum.status = SolverStatus::kInvalidProblem;
-      sum.message = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
+      *error = std::string("ocp_sqp cannot use this NLP's stages: ") + e.what();
+      return false;
     }
-    return sum;
+    return true;
   }
 
-  // The summary's counts, times and final point, and the solution. A feedback's wall time
-  // is its own; prepare_s, the preparation's, is named in the message.
-  void finish(Nlp& nlp, const galileo::TimedNlp& timed, const Sqp& sqp, const Setup& set,
-              Clock::time_point start, double prepare_s, SolverSummary* sum, NlpSolution* solution) const {
-    sum->iterations = sqp.iterations();
-    sum->inner_iterations = sqp.qp_iterations();
-    std::string& m = sum->message;
+  // The run's counts, message, final point and multipliers; prepare_s, a preparation's
+  // time, is named in the message (the summary's wall time is the feedback's own).
+  static void finish(const Sqp& sqp, const Setup& set, double prepare_s, galileo::BackendRun* run) {
+    run->iterations = sqp.iterations();
+    run->inner_iterations = sqp.qp_iterations();
+    std::string& m = run->message;
     m += " (" + std::to_string(sqp.iterations()) + " SQP iterations, " + std::to_string(sqp.qp_iterations()) +
          " interior-point iterations, ";
     if (sqp.inexact_qps() > 0) m += std::to_string(sqp.inexact_qps()) + " QPs inexact, ";
@@ -648,28 +633,18 @@ class OcpSqpBackend final : public galileo::NlpBackend {
     if (prepare_s > 0) m += "; prepared in " + fmt(1e3 * prepare_s) + " ms";
     if (!set.no_stages.empty()) m += "; one dense stage: " + set.no_stages;
     m += ")";
-    sum->wall_time_s = seconds_since(start);
-    sum->prepare_time_s = prepare_s;
-    sum->evaluation_time_s = timed.evaluation_seconds();
-    sum->solver_time_s = std::max(0.0, sum->wall_time_s + prepare_s - sum->evaluation_time_s);
-    const std::vector<double>& x = sqp.x();
     if (sqp.evaluated()) {  // the last iterate's own evaluation: not twice
-      sum->objective = sqp.objective();
-      sum->max_constraint_violation = sqp.max_violation();
-    } else if (!x.empty()) {
-      double f = std::nan("");
-      if (nlp.objective(x.data(), &f)) sum->objective = f;
-      sum->max_constraint_violation = galileo::max_constraint_violation(nlp, x.data());
+      run->objective = sqp.objective();
+      run->max_constraint_violation = sqp.max_violation();
     }
-    if (solution != nullptr) {
-      solution->x = x;
-      solution->constraint_multipliers = sqp.lambda();
-      solution->lower_bound_multipliers.assign(x.size(), 0.0);
-      solution->upper_bound_multipliers.assign(x.size(), 0.0);
-      for (std::size_t i = 0; i < sqp.bound_lambda().size(); ++i) {
-        const double l = sqp.bound_lambda()[i];
-        (l > 0 ? solution->upper_bound_multipliers : solution->lower_bound_multipliers)[i] = std::fabs(l);
-      }
+    galileo::NlpSolution& sol = run->solution;
+    sol.x = sqp.x();
+    sol.constraint_multipliers = sqp.lambda();
+    sol.lower_bound_multipliers.assign(sol.x.size(), 0.0);
+    sol.upper_bound_multipliers.assign(sol.x.size(), 0.0);
+    for (std::size_t i = 0; i < sqp.bound_lambda().size(); ++i) {
+      const double l = sqp.bound_lambda()[i];
+      (l > 0 ? sol.upper_bound_multipliers : sol.lower_bound_multipliers)[i] = std::fabs(l);
     }
   }
 
@@ -731,5 +706,5 @@ class OcpSqpBackend final : public galileo::NlpBackend {
 GALILEO_PLUGIN(registrar) {
   registrar.add_backend("ocp_sqp", "0.1",
                         "SQP on the stage structure: condensed LGR segments, Riccati interior-point QP",
-                        [](const Config&) { return std::make_shared<OcpSqpBackend>(); });
+                        [](const Config& p) { return galileo::make_backend<OcpSqpBackend>(p); });
 }

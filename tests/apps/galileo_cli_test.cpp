@@ -194,6 +194,16 @@ TEST_F(Cli, UnknownIpoptOptionIsRefusedBeforeSolving) {
   EXPECT_FALSE(contains(r.output, "iter ")) << "must not start solving";
 }
 
+TEST_F(Cli, BackendParametersAreItsOptions) {
+  CliRun r = run("solve " + variant("backend: ipopt", "backend: {type: ipopt, max_iter: 2}") + " -q");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "max_iterations after 2 iterations")) << r.output;
+  r = run("solve " + variant("backend: ipopt", "backend: {type: ipopt, max_itr: 2}"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(contains(r.output, ":4:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "unknown Ipopt option 'max_itr' (did you mean 'max_iter'?)")) << r.output;
+}
+
 TEST_F(Cli, UnavailableLinearSolverIsRefusedInsteadOfExiting) {
   const CliRun r = run("solve " + variant("backend: ipopt", "backend: ipopt\nbackend_options: {linear_solver: ma97}"));
   EXPECT_EQ(r.code, 2);
