@@ -113,7 +113,7 @@
 #include <string>
 #include <vector>
 
-#include "galileo/core/backend.hpp"
+#include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
 #include <galileo/core/constants.hpp>
 
@@ -122,11 +122,9 @@ namespace {
 using galileo::Config;
 using galileo::IterationInfo;
 using galileo::Nlp;
-using galileo::NlpSolution;
 using galileo::SolverOptions;
 using galileo::SolverStatus;
-using galileo::SolverSummary;
-using Clock = std::chrono::steady_clock;
+using Clock = galileo::NlpBackendBase::Clock;
 
 // A bound at or beyond this magnitude is no bound (Ipopt's convention, used by some models).
 constexpr double kNoBound = 1e19;
@@ -252,9 +250,9 @@ void apply_option(const std::string& key, const Config& v, Settings* s) {
   }
 }
 
-// Reads backend_options; false with a located reason on the first bad entry.
+// Reads backend_options (the generic options are checked already); false with a located
+// reason on the first bad entry.
 bool parse_settings(const SolverOptions& options, Settings* s, std::string* error) {
-  if (!options.is_valid(error)) return false;
   if (options.hessian != galileo::HessianStrategy::kExact) {
     *error = "ceres chooses its curvature itself: solver.hessian must be exact, not " +
              galileo::to_string(options.hessian) +
@@ -1255,90 +1253,62 @@ std::optional<SolverStatus> AugmentedLagrangian::after_inner(const Inner& in,
 // ---------------------------------------------------------------------------------------
 
 // f(x) and the constraint violation of the final point, whatever the status; NaN where the
-// NLP fails or throws there.
-double objective_at(Nlp& nlp, const double* x) {
+// NLP fails or throws there, and *threw set when it throws.
+double objective_at(Nlp& nlp, const double* x, bool* threw) {
   double f = galileo::kNaN;
   try {
     if (!nlp.objective(x, &f)) f = galileo::kNaN;
   } catch (...) {
     f = galileo::kNaN;
+    *threw = true;
   }
   return f;
 }
 
-double violation_at(Nlp& nlp, const double* x) {
+double violation_at(Nlp& nlp, const double* x, bool* threw) {
   try {
     return galileo::max_constraint_violation(nlp, x);
   } catch (...) {
+    *threw = true;
     return galileo::kNaN;
   }
 }
 
-class CeresBackend final : public galileo::NlpBackend {
+class CeresBackend final : public galileo::NlpBackendBase {
  public:
-  std::string name() const override { return "ceres"; }
+  CeresBackend() : NlpBackendBase("ceres") {}
 
-  bool validate(const SolverOptions& options, std::string* error) const override {
+ protected:
+  bool check_options(const SolverOptions& options, std::string* error) const override {
     Settings s;
     return parse_settings(options, &s, error);
   }
 
-  SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
-    const auto start = Clock::now();
-    SolverSummary s;
-    s.backend = name();
+  void do_solve(galileo::TimedNlp& nlp, const SolverOptions& options, Clock::time_point start,
+                galileo::BackendRun* run) override {
     Settings settings;
     std::string why;
-    try {
-      s.n_variables = nlp.num_variables();
-      s.n_constraints = nlp.num_constraints();
-      if (!parse_settings(options, &settings, &why)) {
-        s.status = SolverStatus::kInvalidProblem;
-        s.message = why;
-        return s;
-      }
-      run(nlp, options, settings, start, &s, solution);
-    } catch (const galileo::Error& e) {
-      s.status = SolverStatus::kInvalidProblem;
-      s.message = e.what();
-    } catch (const std::exception& e) {
-      s.status = SolverStatus::kFailure;
-      s.message = std::string("ceres backend: ") + e.what();
-    } catch (...) {
-      s.status = SolverStatus::kFailure;
-      s.message = "ceres backend: unknown exception";
-    }
-    if (s.wall_time_s == 0.0) s.wall_time_s = seconds_since(start);
-    return s;
-  }
-
- private:
-  static void run(Nlp& nlp, const SolverOptions& options, const Settings& settings,
-                  Clock::time_point start, SolverSummary* s, NlpSolution* solution) {
-    galileo::TimedNlp timed(nlp);
-    AugmentedLagrangian al(timed, options, settings, start);
+    if (!parse_settings(options, &settings, &why)) throw galileo::Error(why);
+    AugmentedLagrangian al(nlp, options, settings, start);
     std::string message;
-    s->status = al.run(&message);
-    s->wall_time_s = seconds_since(start);
-    s->evaluation_time_s = timed.evaluation_seconds();
-    s->solver_time_s = std::max(0.0, s->wall_time_s - s->evaluation_time_s);
-    s->evaluation_time_s = s->wall_time_s - s->solver_time_s;  // the two add up exactly
-    s->iterations = al.inner();
-    s->message = message + " (outer " + std::to_string(al.outer()) + ", inner " +
-                 std::to_string(al.inner()) + ")";
-    if (s->status == SolverStatus::kEvaluationError && !nlp.failure_message().empty())
-      s->message += ": " + nlp.failure_message();
-    if (s->status == SolverStatus::kEvaluationError && !al.exception_message().empty())
-      s->message += ": an evaluation threw: " + al.exception_message();
-    const std::vector<double> x(al.z().begin(), al.z().begin() + nlp.num_variables());
-    s->objective = objective_at(nlp, x.data());
-    s->max_constraint_violation = violation_at(nlp, x.data());
-    if (solution != nullptr) {
-      solution->x = x;
-      solution->constraint_multipliers = al.multipliers();
-      solution->lower_bound_multipliers.clear();
-      solution->upper_bound_multipliers.clear();
+    run->status = al.run(&message);
+    run->iterations = al.inner();
+    run->message = message + " (outer " + std::to_string(al.outer()) + ", inner " +
+                   std::to_string(al.inner()) + ")";
+    if (run->status == SolverStatus::kEvaluationError && !al.exception_message().empty()) {
+      // The place before what was thrown there (the base adds the place only where missing).
+      const std::string where = nlp.failure_message();
+      if (!where.empty()) run->message += ": " + where;
+      run->message += ": an evaluation threw: " + al.exception_message();
     }
+    const std::vector<double> x(al.z().begin(), al.z().begin() + nlp.num_variables());
+    bool threw = false;
+    run->objective = objective_at(nlp, x.data(), &threw);
+    run->max_constraint_violation = violation_at(nlp, x.data(), &threw);
+    run->solution.constraint_multipliers = al.multipliers();
+    // The base evaluates a NaN objective or violation again, unguarded: a final point where
+    // the NLP throws is not handed to it.
+    if (!threw) run->solution.x = x;
   }
 };
 
@@ -1347,5 +1317,5 @@ class CeresBackend final : public galileo::NlpBackend {
 GALILEO_PLUGIN(registrar) {
   registrar.add_backend("ceres", CERES_VERSION_STRING,
                         "augmented Lagrangian over Ceres bound-constrained least squares",
-                        [](const Config&) { return std::make_shared<CeresBackend>(); });
+                        [](const Config& p) { return galileo::make_backend<CeresBackend>(p); });
 }
