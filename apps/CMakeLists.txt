@@ -1,25 +1,47 @@
-# The MPC and whole-body-controller pieces, as a library the app and the tests use.
-add_library(galileo_mpc STATIC mpc/dense_qp.cpp mpc/mpc.cpp)
-target_include_directories(galileo_mpc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mpc)
+# galileo::mpc: the receding-horizon MPC on a legged model (no MuJoCo).
+add_library(galileo_mpc SHARED mpc/mpc.cpp)
+add_library(galileo::mpc ALIAS galileo_mpc)
+target_include_directories(galileo_mpc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/mpc/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(galileo_mpc PUBLIC galileo_core Eigen3::Eigen)
+target_compile_features(galileo_mpc PUBLIC cxx_std_17)
+set_target_properties(galileo_mpc PROPERTIES EXPORT_NAME mpc VERSION ${PROJECT_VERSION})
 galileo_warnings(galileo_mpc)
+install(TARGETS galileo_mpc EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY mpc/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# galileo::sim: the whole-body controller, the closed loop in MuJoCo and the scenario reader
+# (which the fuzz target and the tests use without simulating). MuJoCo stays private: the
+# headers name its types only (galileo/sim/mujoco_fwd.hpp).
+# The WBC's QP solver needs no MuJoCo: a library of its own, which its tests (and the
+# sanitizer subset) build alone.
+add_library(galileo_dense_qp STATIC sim/dense_qp.cpp)
+set_target_properties(galileo_dense_qp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(galileo_dense_qp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sim/include>)
+target_link_libraries(galileo_dense_qp PUBLIC galileo_core Eigen3::Eigen)
+galileo_warnings(galileo_dense_qp)
 if(GALILEO_HAVE_MUJOCO)
-  target_sources(galileo_mpc PRIVATE mpc/wbc.cpp mpc/legged_simulation.cpp)
-  target_link_libraries(galileo_mpc PUBLIC mujoco::mujoco)
+  add_library(galileo_sim SHARED sim/wbc.cpp sim/legged_simulation.cpp sim/scenario_file.cpp)
+  add_library(galileo::sim ALIAS galileo_sim)
+  target_include_directories(galileo_sim PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sim/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(galileo_sim PUBLIC galileo_mpc PRIVATE galileo_dense_qp mujoco::mujoco)
+  target_compile_features(galileo_sim PUBLIC cxx_std_17)
+  set_target_properties(galileo_sim PROPERTIES EXPORT_NAME sim VERSION ${PROJECT_VERSION})
+  galileo_warnings(galileo_sim)
+  install(TARGETS galileo_sim EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY sim/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 
 add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
 if(GALILEO_HAVE_MUJOCO)
-  # The scenario reader on its own, shared by `galileo mpc`, the tests and the fuzz target.
-  add_library(galileo_scenario STATIC galileo/scenario_file.cpp)
-  target_include_directories(galileo_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/galileo)
-  target_link_libraries(galileo_scenario PUBLIC galileo_mpc)
-  galileo_warnings(galileo_scenario)
   target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
-  target_link_libraries(galileo PRIVATE galileo_scenario)
+  target_link_libraries(galileo PRIVATE galileo_sim mujoco::mujoco)
 endif()
-target_link_libraries(galileo PRIVATE galileo_core galileo_mpc CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(galileo PRIVATE galileo_core galileo_mpc galileo_dense_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
 galileo_warnings(galileo)
 install(TARGETS galileo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -37,6 +59,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DA
 # against the install it ships with.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/plugins/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/plugins)
+# The out-of-tree program on galileo::sim, likewise.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sim/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/sim)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/models
         FILES_MATCHING PATTERN "*.xml")
 

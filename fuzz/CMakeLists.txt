@@ -28,9 +28,9 @@ target_link_libraries(fuzz_problem_file PRIVATE galileo_core)
 add_dependencies(fuzz_problem_file ${fuzz_plugins})
 set(fuzz_targets fuzz_problem_file)
 
-if(TARGET galileo_scenario)
+if(TARGET galileo_sim)
   galileo_fuzzer(fuzz_scenario scenario_fuzzer.cpp)
-  target_link_libraries(fuzz_scenario PRIVATE galileo_scenario)
+  target_link_libraries(fuzz_scenario PRIVATE galileo_sim)
   list(APPEND fuzz_targets fuzz_scenario)
 endif()
 

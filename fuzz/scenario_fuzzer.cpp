@@ -8,7 +8,7 @@
 
 #include "galileo/core/config.hpp"
 #include "galileo/core/error.hpp"
-#include "scenario_file.hpp"
+#include "galileo/sim/scenario_file.hpp"
 
 namespace {
 
@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const galileo::Config root = galileo::Config::from_yaml_string(text, kName);
-    galileo::app::read_scenario(kName, root);
+    galileo::sim::read_scenario(kName, root);
     // The MPC reads the planner's keys when it writes its first problem; not here.
     if (root.is_map())
       if (const galileo::Config* p = root.find("planner")) p->mark_used();

@@ -17,7 +17,7 @@ set(GALILEO_SANITIZE_SUBSET core_config_test core_lgr_test core_plugin_host_test
     core_transcription_test core_solve_test core_gauss_newton_test manifolds_manifold_invariants_test
     manifolds_lie_groups_test backends_backend_conformance_test backends_ocp_sqp_riccati_test
     backends_ocp_sqp_ocp_ipm_test backends_ocp_sqp_stage_condenser_test
-    backends_ocp_sqp_ocp_sqp_backend_test apps_mpc_dense_qp_test)
+    backends_ocp_sqp_ocp_sqp_backend_test apps_sim_dense_qp_test)
 
 # galileo_test(<dir/name_test.cpp> [LABELS ...]): one test file, one executable.
 function(galileo_test source)
@@ -89,8 +89,8 @@ galileo_test(core/plugin_host_test.cpp)
 galileo_test(core/config_test.cpp)
 # The fuzz targets' seeds and the inputs they crashed on (fuzz/, docs/fuzzing.md).
 galileo_test(core/fuzz_regressions_test.cpp)
-if(TARGET galileo_scenario)
-  target_link_libraries(core_fuzz_regressions_test PRIVATE galileo_scenario)
+if(TARGET galileo_sim)
+  target_link_libraries(core_fuzz_regressions_test PRIVATE galileo_sim)
   target_compile_definitions(core_fuzz_regressions_test PRIVATE GALILEO_HAVE_SCENARIO=1)
 endif()
 galileo_test(docs/errors_table_test.cpp)
@@ -98,13 +98,13 @@ galileo_test(apps/galileo_cli_test.cpp)
 if(GALILEO_HAVE_MUJOCO)
   target_compile_definitions(apps_galileo_cli_test PRIVATE GALILEO_HAVE_MPC=1)
 endif()
-galileo_test(apps/mpc/dense_qp_test.cpp)
-target_link_libraries(apps_mpc_dense_qp_test PRIVATE galileo_mpc)
+galileo_test(apps/sim/dense_qp_test.cpp)
+target_link_libraries(apps_sim_dense_qp_test PRIVATE galileo_dense_qp)
 if(TARGET galileo_dynamics_centroidal)
   galileo_test(apps/mpc/mpc_test.cpp)
-  target_link_libraries(apps_mpc_mpc_test PRIVATE galileo_mpc)
-  galileo_test(apps/mpc/closed_loop_test.cpp LABELS scenario)
-  target_link_libraries(apps_mpc_closed_loop_test PRIVATE galileo_mpc)
+  target_link_libraries(apps_mpc_mpc_test PRIVATE galileo_mpc mujoco::mujoco)
+  galileo_test(apps/sim/closed_loop_test.cpp LABELS scenario)
+  target_link_libraries(apps_sim_closed_loop_test PRIVATE galileo_sim mujoco::mujoco)
 endif()
 target_link_libraries(apps_galileo_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(apps_galileo_cli_test galileo galileo_examples)
@@ -133,6 +133,17 @@ add_test(NAME Install.OutOfTreePlugin
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_BINARY_DIR}/tests/install_scratch)
 set_tests_properties(Install.OutOfTreePlugin PROPERTIES LABELS install TIMEOUT 300)
+# And from an install, a program of one's own on galileo::sim; without MuJoCo, skipped.
+if(TARGET galileo_sim)
+  add_test(NAME Install.OutOfTreeProgram
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_sim_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/tests/install_sim_scratch)
+else()
+  add_test(NAME Install.OutOfTreeProgram
+    COMMAND ${CMAKE_COMMAND} -E echo "skipped: galileo::sim is not built (MuJoCo not found)")
+  set_tests_properties(Install.OutOfTreeProgram PROPERTIES DISABLED TRUE)
+endif()
+set_tests_properties(Install.OutOfTreeProgram PROPERTIES LABELS install TIMEOUT 300)
 galileo_test(manifolds/lie_groups_test.cpp)
 if(GALILEO_HAVE_MUJOCO)
   galileo_test(manifolds/so3_mujoco_test.cpp)
@@ -171,8 +182,8 @@ target_compile_definitions(backends_ocp_sqp_no_allocation_test PRIVATE EIGEN_RUN
 target_compile_options(backends_ocp_sqp_no_allocation_test PRIVATE ${GALILEO_ARCH_FLAGS}
   $<IF:$<CXX_COMPILER_ID:MSVC>,/UNDEBUG,-UNDEBUG>)
 if(GALILEO_HAVE_MUJOCO)
-  galileo_test(apps/mpc/wbc_test.cpp)
-  target_link_libraries(apps_mpc_wbc_test PRIVATE galileo_mpc)
+  galileo_test(apps/sim/wbc_test.cpp)
+  target_link_libraries(apps_sim_wbc_test PRIVATE galileo_sim mujoco::mujoco)
   galileo_test(models/robot_models_test.cpp)
   target_link_libraries(models_robot_models_test PRIVATE mujoco::mujoco)
 endif()

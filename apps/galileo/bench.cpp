@@ -29,9 +29,9 @@
 #include "galileo/core/output.hpp"
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
-#include "dense_qp.hpp"
+#include "galileo/sim/dense_qp.hpp"
 #ifdef GALILEO_HAVE_MPC
-#include "legged_simulation.hpp"
+#include "galileo/sim/legged_simulation.hpp"
 #include "galileo/core/constants.hpp"
 #endif
 
@@ -313,7 +313,7 @@ int run_qp(const BenchArgs& args) {
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> unif(0, 1);
   for (const QpSize& q : sizes) {
-    mpc::DenseQp solver(q.n, q.n_eq, q.n_in);
+    sim::DenseQp solver(q.n, q.n_eq, q.n_in);
     Eigen::VectorXd x;
     std::vector<double> us;
     double active = 0;
@@ -329,9 +329,9 @@ int run_qp(const BenchArgs& args) {
       const Eigen::VectorXd lo = C * xf - Eigen::VectorXd::NullaryExpr(q.n_in, [&] { return unif(rng); });
       const Eigen::VectorXd hi = Eigen::VectorXd::Constant(q.n_in, kInfinity);
       const auto t0 = std::chrono::steady_clock::now();
-      const mpc::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
+      const sim::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
       const auto t1 = std::chrono::steady_clock::now();
-      if (s.status != mpc::DenseQp::Status::kSolved) continue;
+      if (s.status != sim::DenseQp::Status::kSolved) continue;
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       active += s.active - q.n_eq;
     }
@@ -391,7 +391,7 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
       std::vector<std::string> modes = {"sqp"};
       if (backend == "ocp_sqp") modes.insert(modes.end(), {"rti", "rti-whole"});
       for (const std::string& mode : modes) {
-        mpc::SimulationOptions o;
+        sim::SimulationOptions o;
         o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
         o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
         o.foot_radius = 0.023;
@@ -409,12 +409,12 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         o.prepare_ahead = mode == "rti";
         mpc::Mpc::Command forward;  // the demo's trot
         forward.forward = 0.5;
-        mpc::SimulationOptions::CommandAt at;
+        sim::SimulationOptions::CommandAt at;
         at.command = forward;
         o.commands.push_back(at);
         PluginHost host;
-        mpc::LeggedSimulation sim(host, o);
-        const mpc::SimulationSummary s = sim.run(nullptr, nullptr);
+        sim::LeggedSimulation sim(host, o);
+        const sim::SimulationSummary s = sim.run(nullptr, nullptr);
         // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
         const int vars = c.phases * c.segments * c.degree * (24 + 24);
         const double per_solve = s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;

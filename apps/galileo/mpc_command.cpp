@@ -8,16 +8,16 @@
 #include "galileo/core/config.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
-#include "legged_simulation.hpp"
+#include "galileo/sim/legged_simulation.hpp"
 #include "plot_command.hpp"
-#include "scenario_file.hpp"
+#include "galileo/sim/scenario_file.hpp"
 
 namespace galileo::app {
 namespace {
 
 namespace fs = std::filesystem;
-using mpc::SimulationOptions;
-using mpc::SimulationSummary;
+using sim::SimulationOptions;
+using sim::SimulationSummary;
 
 std::string number(double v) {
   if (!std::isfinite(v)) return "null";
@@ -26,7 +26,7 @@ std::string number(double v) {
   return buf;
 }
 
-std::string distribution(const mpc::Distribution& d) {
+std::string distribution(const sim::Distribution& d) {
   return "{\"median\": " + number(d.median) + ", \"p95\": " + number(d.p95) + ", \"max\": " + number(d.max) + "}";
 }
 
@@ -92,7 +92,7 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
 
 int run_mpc(const MpcArgs& args) {
   const Config root = Config::from_yaml_file(args.scenario);
-  SimulationOptions o = read_scenario(args.scenario, root);
+  SimulationOptions o = sim::read_scenario(args.scenario, root);
   if (args.duration > 0) o.duration = args.duration;
   if (!args.backend.empty()) o.backend = args.backend;
   const std::string name = fs::path(args.scenario).stem().string();
@@ -112,7 +112,7 @@ int run_mpc(const MpcArgs& args) {
       r != nullptr && r->as_bool() && o.backend != "ocp_sqp")
     r->fail("the real-time iteration is ocp_sqp's (line_search: false), not " + o.backend + "'s");
   o.interrupt = args.interrupt;
-  mpc::LeggedSimulation sim(host, o);
+  sim::LeggedSimulation sim(host, o);
   root.check_all_used();
   make_output_dir(out);
   std::string log;

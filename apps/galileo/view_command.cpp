@@ -17,7 +17,7 @@
 
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
-#include "legged_simulation.hpp"
+#include "galileo/sim/legged_simulation.hpp"
 #include "share_dir.hpp"
 #include "galileo/core/constants.hpp"
 
@@ -54,7 +54,7 @@ Assets load_assets() {
 // What summary.json records of the run's world.
 struct RunRecord {
   std::string scenario, model;
-  mpc::SimulationOptions::Steps steps;
+  sim::SimulationOptions::Steps steps;
   json summary;
 };
 
@@ -206,10 +206,10 @@ json geoms_json(const mjModel* m, const mjData* d, const std::vector<int>& bodie
   return out;
 }
 
-json regions_json(const mpc::SimulationOptions::Steps& steps) {
+json regions_json(const sim::SimulationOptions::Steps& steps) {
   json out = json::array();
   if (steps.at.empty()) return out;
-  const Config terrain = mpc::steps_terrain(steps);
+  const Config terrain = sim::steps_terrain(steps);
   const Config& regions = terrain.at("regions");
   for (std::size_t i = 0; i < regions.size(); ++i) {
     json vertices = json::array();
@@ -289,7 +289,7 @@ struct MjDataDeleter {
 };
 
 json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped_geoms) {
-  std::unique_ptr<mjModel, MjModelDeleter> model(mpc::load_model(run.model, run.steps));
+  std::unique_ptr<mjModel, MjModelDeleter> model(sim::load_model(run.model, run.steps));
   const mjModel* m = model.get();
   std::unique_ptr<mjData, MjDataDeleter> data(mj_makeData(m));
   mjData* d = data.get();

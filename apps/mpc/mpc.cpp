@@ -1,4 +1,4 @@
-#include "mpc.hpp"
+#include "galileo/mpc/mpc.hpp"
 
 #include <algorithm>
 #include <chrono>

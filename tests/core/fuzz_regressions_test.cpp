@@ -16,7 +16,7 @@
 #include "galileo/core/plugin_host.hpp"
 #include "galileo/core/problem_file.hpp"
 #ifdef GALILEO_HAVE_SCENARIO
-#include "scenario_file.hpp"
+#include "galileo/sim/scenario_file.hpp"
 #endif
 
 namespace galileo {
@@ -54,7 +54,7 @@ void load_as_problem(const std::string& text) {
 void load_as_scenario(const std::string& text) {
   const std::string name = kSource + "/examples/scenarios/fuzz.yaml";
   const Config root = Config::from_yaml_string(text, name);
-  app::read_scenario(name, root);
+  sim::read_scenario(name, root);
   if (root.is_map())
     if (const Config* p = root.find("planner")) p->mark_used();
   root.check_all_used();

@@ -4,7 +4,7 @@
 // its swing feet and keeps a swing's region (also on the full kinematics), and a failed
 // update keeps the last good plan and is counted; the real-time iteration's preparation and
 // feedback; a measured joint beyond its limit on the full kinematics.
-#include "mpc.hpp"
+#include "galileo/mpc/mpc.hpp"
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>

@@ -13,11 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "mpc.hpp"
-#include "wbc.hpp"
+#include "galileo/mpc/mpc.hpp"
+#include "galileo/sim/wbc.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
+
+using mpc::Mpc;
 
 struct SimulationOptions {
   std::string model;  ///< MJCF file (torque-controlled joints, a free base, a "home" keyframe)
@@ -203,4 +205,4 @@ class LeggedSimulation {
   std::unique_ptr<Mpc> mpc_;
 };
 
-}  // namespace galileo::mpc
+}  // namespace galileo::sim

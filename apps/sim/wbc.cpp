@@ -1,4 +1,6 @@
-#include "wbc.hpp"
+#include "galileo/sim/wbc.hpp"
+
+#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +9,7 @@
 #include <stdexcept>
 #include "galileo/core/constants.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
 namespace {
 
 constexpr double kJdotStep = 1e-6;  // s: Jdot qd by a forward difference along qd
@@ -268,4 +270,4 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   return sum;
 }
 
-}  // namespace galileo::mpc
+}  // namespace galileo::sim

@@ -17,7 +17,7 @@
 // Point feet (sites); MuJoCo's freejoint conventions: qvel = (world linear velocity, body
 // angular velocity).
 
-#include <mujoco/mujoco.h>
+#include "galileo/sim/mujoco_fwd.hpp"
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -26,10 +26,10 @@
 #include <string>
 #include <vector>
 
-#include "dense_qp.hpp"
+#include "galileo/sim/dense_qp.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
 
 class WholeBodyController {
  public:
@@ -107,4 +107,4 @@ class WholeBodyController {
   std::vector<double> jac_;            // MuJoCo's row-major 3 x nv
 };
 
-}  // namespace galileo::mpc
+}  // namespace galileo::sim

@@ -9,17 +9,20 @@
 // Plans are applied at once (no compute delay): this measures the controllers, not this
 // machine.
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <sstream>
 
 #include <cmath>
 
-#include "legged_simulation.hpp"
+#include "galileo/sim/legged_simulation.hpp"
 #include "testing/testing.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
+
+using mpc::heading_of;
 namespace {
 
 SimulationOptions go1(std::vector<std::vector<std::string>> gait, double duration) {
@@ -449,4 +452,4 @@ TEST(Go1ClosedLoop, TakesALateralPushWhileTrotting) {
 }
 
 }  // namespace
-}  // namespace galileo::mpc
+}  // namespace galileo::sim

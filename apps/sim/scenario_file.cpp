@@ -1,5 +1,5 @@
 // `galileo mpc` scenario files (docs/mpc.md) become SimulationOptions.
-#include "scenario_file.hpp"
+#include "galileo/sim/scenario_file.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -9,11 +9,10 @@
 #include "galileo/core/backend.hpp"
 #include "galileo/core/error.hpp"
 
-namespace galileo::app {
+namespace galileo::sim {
 namespace {
 
 namespace fs = std::filesystem;
-using mpc::SimulationOptions;
 
 std::vector<std::vector<std::string>> stance_sets(const Config& c) {
   if (!c.is_sequence() || c.size() == 0) c.fail("cycle: a list of stance sets (lists of feet)");
@@ -176,4 +175,4 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   return o;
 }
 
-}  // namespace galileo::app
+}  // namespace galileo::sim

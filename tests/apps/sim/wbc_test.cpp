@@ -2,13 +2,14 @@
 // body-pose command, recovers from a lateral push, and lifts a foot on three legs. MuJoCo's
 // own contact simulation is the independent judge: wrong dynamics, Jacobians or signs make
 // the robot sag, drift or fall.
-#include "wbc.hpp"
+#include "galileo/sim/wbc.hpp"
 
 #include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
 
 #include "testing/testing.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
 namespace {
 
 const std::vector<std::string> kFeet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
@@ -213,4 +214,4 @@ TEST_F(Go1Wbc, ClipsTorquesWhenTheirLimitsMakeTheQpInfeasible) {
 }
 
 }  // namespace
-}  // namespace galileo::mpc
+}  // namespace galileo::sim

@@ -6,13 +6,13 @@
 #include <string>
 
 #include "galileo/core/config.hpp"
-#include "legged_simulation.hpp"
+#include "galileo/sim/legged_simulation.hpp"
 
-namespace galileo::app {
+namespace galileo::sim {
 
 /// The scenario's options; relative model paths are taken from the folder of `path`. Bad
 /// input throws galileo::Error at its place in the file. The `planner` keys are checked when
 /// the MPC first writes its problem, the rest by the caller's root.check_all_used() after that.
-mpc::SimulationOptions read_scenario(const std::string& path, const Config& root);
+SimulationOptions read_scenario(const std::string& path, const Config& root);
 
-}  // namespace galileo::app
+}  // namespace galileo::sim

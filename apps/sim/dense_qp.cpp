@@ -1,10 +1,10 @@
-#include "dense_qp.hpp"
+#include "galileo/sim/dense_qp.hpp"
 
 #include <cmath>
 #include <limits>
 #include "galileo/core/constants.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
 namespace {
 
 // Relative size below which a step direction is zero, i.e. a normal depends on the active ones.
@@ -253,4 +253,4 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
   return sum;
 }
 
-}  // namespace galileo::mpc
+}  // namespace galileo::sim

@@ -1,4 +1,6 @@
-#include "legged_simulation.hpp"
+#include "galileo/sim/legged_simulation.hpp"
+
+#include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,7 +12,10 @@
 
 #include "galileo/core/error.hpp"
 
-namespace galileo::mpc {
+namespace galileo::sim {
+
+using mpc::heading_of;
+using mpc::merge_defaults;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -624,4 +629,4 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   return sum;
 }
 
-}  // namespace galileo::mpc
+}  // namespace galileo::sim
