@@ -39,6 +39,8 @@ target_include_directories(galileo_core PUBLIC
 target_link_libraries(galileo_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS})
+# Consumers of the installed headers need C++17 too (find_package users set no standard).
+target_compile_features(galileo_core PUBLIC cxx_std_17)
 galileo_warnings(galileo_core)
 
 install(TARGETS galileo_core EXPORT galileoTargets

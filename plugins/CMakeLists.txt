@@ -7,5 +7,6 @@ target_include_directories(galileo_plugin_sdk INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(galileo_plugin_sdk INTERFACE galileo_core Boost::headers)
+target_compile_features(galileo_plugin_sdk INTERFACE cxx_std_17)
 install(TARGETS galileo_plugin_sdk EXPORT galileoTargets)
 install(DIRECTORY include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
