@@ -178,15 +178,8 @@ Config default_manifold(const std::string& text, const std::string& dynamics_typ
   return it->second.clone();
 }
 
-}  // namespace
-
-ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
-                         const ProblemFile* reuse) {
-  if (!root.is_map()) root.fail("a problem file must be a map of keys, got " + root.kind_name());
-  ProblemFile pf;
-  pf.path = root.location().file;
-  Problem& prob = pf.problem;
-
+// The plugin folders and libraries the file names, relative to its folder.
+void load_plugins(const Config& root, PluginHost& host, const std::string& base_dir) {
   if (const Config* c = root.find("plugin_paths")) {
     // Prepended last first: searched in the order listed.
     const std::vector<std::string> dirs = c->as_strings();
@@ -203,10 +196,10 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
       }
     }
   }
+}
 
-  prob.name = root.get("name", fs::path(pf.path).stem().string());
-  prob.start_time = root.get("start_time", 0.0);
-
+// backend, solver, backend_options and output.
+void read_solver(const Config& root, ProblemFile& pf) {
   if (const Config* b = root.find("backend")) {
     const Spec s = read_spec(*b);
     pf.backend = s.type;
@@ -246,24 +239,13 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     pf.dense_samples = o->get("dense_samples", pf.dense_samples);
     if (pf.dense_samples < 1) o->at("dense_samples").fail("must be at least 1");
   }
+}
 
-  // A schedule plugin may write the phases (and boundary constraints) for the user.
-  Config generated;
-  if (const Config* sc = root.find("schedule")) {
-    if (root.has("phases")) sc->fail("give either 'schedule' or 'phases', not both");
-    const Spec s = read_spec(*sc);
-    if (reuse != nullptr && reuse->schedule_type == s.type) pf.schedule = reuse->schedule;
-    generated = host.run_schedule(s.type, s.params, &pf.schedule);
-    pf.schedule_type = s.type;
-  }
-  const Config& source = generated.is_map() ? generated : root;
-  const Config& phases = source.at("phases");
-  if (!phases.is_sequence() || phases.size() == 0)
-    phases.fail("'phases' must be a non-empty list of phases");
-
-  // Pass 1: dynamics and manifolds (jump maps need both neighbours). Phases given the same
-  // dynamics node (a schedule writes one spec into every phase: an MPC's, every cycle)
-  // share the objects made for the first of them, unless a phase names its own manifold.
+// Pass 1: dynamics and manifolds (jump maps need both neighbours). Phases given the same
+// dynamics node (a schedule writes one spec into every phase: an MPC's, every cycle)
+// share the objects made for the first of them, unless a phase names its own manifold.
+void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile* reuse, ProblemFile& pf) {
+  Problem& prob = pf.problem;
   std::vector<const Config*> made_from;  // per phase: its dynamics node, if it may be shared
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const Config& pc = phases[p];
@@ -318,65 +300,67 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
               std::to_string(ph.dynamics->ndx()) + ")");
     prob.phases.push_back(std::move(ph));
   }
+}
 
-  TangentOde default_ode = TangentOde::kExact;
-  if (const Config* t = root.find("tangent_ode")) default_ode = read_tangent_ode(*t);
-
-  // Pass 2: discretization, bounds, terms, guesses.
-  for (std::size_t p = 0; p < phases.size(); ++p) {
-    const Config& pc = phases[p];
-    Phase& ph = prob.phases[p];
-    const int nx = ph.dynamics->nx(), nu = ph.dynamics->nu();
-    ph.segments = pc.get("segments", ph.segments);
-    if (ph.segments < 1) pc.at("segments").fail("segments must be at least 1");
-    ph.state_degree = pc.get("degree", ph.state_degree);
-    if (ph.state_degree < 1 || ph.state_degree > 40)
-      pc.at("degree").fail("degree must be in [1, 40]");
-    ph.control_degree = pc.get("control_degree", ph.state_degree);
-    if (ph.control_degree < 1 || ph.control_degree > ph.state_degree)
-      pc.at("control_degree").fail("control_degree must be in [1, degree]");
-    if (const Config* f = pc.find("segment_fractions")) {
-      ph.segment_fractions = f->as_vector(ph.segments);
-      for (double v : ph.segment_fractions)
-        if (v <= 0) f->fail("segment fractions must be positive");
-    }
-    ph.duration = read_duration(pc.find("duration"));
-    read_bounds(pc.find("state_bounds"), nx, &ph.state_lower, &ph.state_upper);
-    read_bounds(pc.find("control_bounds"), nu, &ph.control_lower, &ph.control_upper);
-    const int pi = static_cast<int>(p);
-    read_fixed(pc.find("initial_state"), pi, EventSide::kStart, false, ph, prob);
-    read_fixed(pc.find("final_state"), pi, EventSide::kEnd, false, ph, prob);
-    read_fixed(pc.find("initial_tangent"), pi, EventSide::kStart, true, ph, prob);
-    read_fixed(pc.find("final_tangent"), pi, EventSide::kEnd, true, ph, prob);
-    ph.tangent_ode = default_ode;
-    if (const Config* t = pc.find("tangent_ode")) ph.tangent_ode = read_tangent_ode(*t);
-    if (const Config* r = pc.find("reference")) ph.reference = r->as_vector(nx);
-
-    const TermContext ctx = context_of(ph);
-    for (const Config& c : spec_list(pc.find("running_cost"))) {
-      const Spec s = read_spec(c);
-      ph.running_costs.push_back({term_name(s), host.make_running_cost(s.type, s.params, ctx)});
-    }
-    for (const Config& c : spec_list(pc.find("terminal_cost"))) {
-      const Spec s = read_spec(c);
-      ph.terminal_costs.push_back({term_name(s), host.make_terminal_cost(s.type, s.params, ctx)});
-    }
-    for (const Config& c : spec_list(pc.find("path_constraints"))) {
-      const Spec s = read_spec(c);
-      PathConstraintEntry e;
-      e.name = term_name(s);
-      e.include_start = s.params.get("at_start", false);
-      e.term = host.make_path_constraint(s.type, s.params, ctx);
-      ph.path_constraints.push_back(std::move(e));
-    }
-    if (const Config* j = pc.find("jump")) {
-      if (p + 1 == phases.size()) j->fail("the last phase has no next phase to jump to");
-      const Spec s = read_spec(*j);
-      ph.jump = host.make_jump_map(s.type, s.params, ctx, context_of(prob.phases[p + 1]));
-    }
-    read_guess(pc.find("guess"), ph);
+// The terms of phase p, made through the host.
+void make_phase_terms(const Config& pc, std::size_t p, PluginHost& host, Problem& prob) {
+  Phase& ph = prob.phases[p];
+  const TermContext ctx = context_of(ph);
+  for (const Config& c : spec_list(pc.find("running_cost"))) {
+    const Spec s = read_spec(c);
+    ph.running_costs.push_back({term_name(s), host.make_running_cost(s.type, s.params, ctx)});
   }
+  for (const Config& c : spec_list(pc.find("terminal_cost"))) {
+    const Spec s = read_spec(c);
+    ph.terminal_costs.push_back({term_name(s), host.make_terminal_cost(s.type, s.params, ctx)});
+  }
+  for (const Config& c : spec_list(pc.find("path_constraints"))) {
+    const Spec s = read_spec(c);
+    PathConstraintEntry e;
+    e.name = term_name(s);
+    e.include_start = s.params.get("at_start", false);
+    e.term = host.make_path_constraint(s.type, s.params, ctx);
+    ph.path_constraints.push_back(std::move(e));
+  }
+  if (const Config* j = pc.find("jump")) {
+    if (p + 1 == prob.phases.size()) j->fail("the last phase has no next phase to jump to");
+    const Spec s = read_spec(*j);
+    ph.jump = host.make_jump_map(s.type, s.params, ctx, context_of(prob.phases[p + 1]));
+  }
+}
 
+// Pass 2 for phase p: discretization, duration, bounds, fixed states, formulation.
+void read_phase(const Config& pc, std::size_t p, TangentOde default_ode, Problem& prob) {
+  Phase& ph = prob.phases[p];
+  const int nx = ph.dynamics->nx(), nu = ph.dynamics->nu();
+  ph.segments = pc.get("segments", ph.segments);
+  if (ph.segments < 1) pc.at("segments").fail("segments must be at least 1");
+  ph.state_degree = pc.get("degree", ph.state_degree);
+  if (ph.state_degree < 1 || ph.state_degree > 40)
+    pc.at("degree").fail("degree must be in [1, 40]");
+  ph.control_degree = pc.get("control_degree", ph.state_degree);
+  if (ph.control_degree < 1 || ph.control_degree > ph.state_degree)
+    pc.at("control_degree").fail("control_degree must be in [1, degree]");
+  if (const Config* f = pc.find("segment_fractions")) {
+    ph.segment_fractions = f->as_vector(ph.segments);
+    for (double v : ph.segment_fractions)
+      if (v <= 0) f->fail("segment fractions must be positive");
+  }
+  ph.duration = read_duration(pc.find("duration"));
+  read_bounds(pc.find("state_bounds"), nx, &ph.state_lower, &ph.state_upper);
+  read_bounds(pc.find("control_bounds"), nu, &ph.control_lower, &ph.control_upper);
+  const int pi = static_cast<int>(p);
+  read_fixed(pc.find("initial_state"), pi, EventSide::kStart, false, ph, prob);
+  read_fixed(pc.find("final_state"), pi, EventSide::kEnd, false, ph, prob);
+  read_fixed(pc.find("initial_tangent"), pi, EventSide::kStart, true, ph, prob);
+  read_fixed(pc.find("final_tangent"), pi, EventSide::kEnd, true, ph, prob);
+  ph.tangent_ode = default_ode;
+  if (const Config* t = pc.find("tangent_ode")) ph.tangent_ode = read_tangent_ode(*t);
+  if (const Config* r = pc.find("reference")) ph.reference = r->as_vector(nx);
+}
+
+// The boundary constraints, the file's and a schedule's.
+void read_boundary(const Config& root, const Config& generated, PluginHost& host, Problem& prob) {
   std::vector<Config> boundary = spec_list(root.find("boundary"));
   if (generated.is_map())
     for (const Config& c : spec_list(generated.find("boundary"))) boundary.push_back(c);
@@ -394,6 +378,44 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     e.term = host.make_boundary_constraint(s.type, s.params, ctxs);
     prob.boundary.push_back(std::move(e));
   }
+}
+
+}  // namespace
+
+ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
+                         const ProblemFile* reuse) {
+  if (!root.is_map()) root.fail("a problem file must be a map of keys, got " + root.kind_name());
+  ProblemFile pf;
+  pf.path = root.location().file;
+  Problem& prob = pf.problem;
+  load_plugins(root, host, base_dir);
+  prob.name = root.get("name", fs::path(pf.path).stem().string());
+  prob.start_time = root.get("start_time", 0.0);
+  read_solver(root, pf);
+
+  // A schedule plugin may write the phases (and boundary constraints) for the user.
+  Config generated;
+  if (const Config* sc = root.find("schedule")) {
+    if (root.has("phases")) sc->fail("give either 'schedule' or 'phases', not both");
+    const Spec s = read_spec(*sc);
+    if (reuse != nullptr && reuse->schedule_type == s.type) pf.schedule = reuse->schedule;
+    generated = host.run_schedule(s.type, s.params, &pf.schedule);
+    pf.schedule_type = s.type;
+  }
+  const Config& source = generated.is_map() ? generated : root;
+  const Config& phases = source.at("phases");
+  if (!phases.is_sequence() || phases.size() == 0)
+    phases.fail("'phases' must be a non-empty list of phases");
+  make_phase_models(phases, host, reuse, pf);
+
+  TangentOde default_ode = TangentOde::kExact;
+  if (const Config* t = root.find("tangent_ode")) default_ode = read_tangent_ode(*t);
+  for (std::size_t p = 0; p < phases.size(); ++p) {
+    read_phase(phases[p], p, default_ode, prob);
+    make_phase_terms(phases[p], p, host, prob);
+    read_guess(phases[p].find("guess"), prob.phases[p]);
+  }
+  read_boundary(root, generated, host, prob);
 
   root.check_all_used();
   if (generated.is_map()) generated.check_all_used();
