@@ -323,6 +323,12 @@ struct LgrTranscription::Impl {
   void variable_masks(const Block& b, std::vector<char>* jac, std::vector<char>* hess) const;
 
   void layout(const Impl* like);
+  // The pieces of layout(): a phase's variables, the blocks and rows (returning the scratch
+  // the boundary blocks need), one collocation block, the sparsity indices.
+  void layout_phase(int p, int* next_var);
+  std::size_t layout_blocks();
+  Block collocation_block(int p, int k, int j, int* row);
+  void index_blocks(const Impl* like);
   bool same_shape(const Impl& o) const;
   // Whether a transcription of q would have this one's layout (same_shape), from q alone.
   bool fits(const Problem& q) const;

@@ -83,81 +83,38 @@ void LgrTranscription::Impl::index_block(Block& b, const std::vector<char>& jac_
       }
 }
 
+namespace {
+
+// Appends the next `count` constraint rows to b.
+void add_rows(Block& b, int count, int* row) {
+  for (int r = 0; r < count; ++r) b.row.push_back((*row)++);
+}
+
+// A block's inputs, each a linear combination of variables: the state node g...
+void state_comps(const PhaseData& pd, int g, std::vector<std::vector<std::pair<int, double>>>& comps) {
+  for (int i = 0; i < pd.nv; ++i) comps.push_back({{pd.state_var[g] + i, 1.0}});
+}
+
+// ...and the controls interpolated from control nodes with their coefficients.
+void control_comps(const PhaseData& pd, const std::vector<std::pair<int, double>>& nodes,
+                   std::vector<std::vector<std::pair<int, double>>>& comps) {
+  for (int r = 0; r < pd.nu; ++r) {
+    std::vector<std::pair<int, double>> comp;
+    for (const auto& [node, coef] : nodes) {
+      if (pd.control_var[node] < 0) throw Error("internal: missing control node");
+      comp.emplace_back(pd.control_var[node] + r, coef);
+    }
+    comps.push_back(comp);
+  }
+}
+
+}  // namespace
+
 void LgrTranscription::Impl::layout(const Impl* like) {
   const int np = static_cast<int>(problem.phases.size());
   P.resize(np);
-  std::size_t pool_size = 0;
   int v = 0;
-  for (int p = 0; p < np; ++p) {
-    PhaseData& pd = P[p];
-    const Phase& ph = problem.phases[p];
-    pd.ph = &ph;
-    pd.nx = ph.dynamics->nx();
-    pd.ndx = ph.dynamics->ndx();
-    pd.nu = ph.dynamics->nu();
-    pd.form = ph.tangent_ode;
-    pd.ambient = pd.form == TangentOde::kNormalized;
-    pd.nv = pd.ambient ? pd.nx : pd.ndx;
-    pd.n_amb = pd.ambient ? ph.manifold->num_ambient_constraints() : 0;
-    pd.N = ph.segments;
-    pd.d = ph.state_degree;
-    pd.du = ph.effective_control_degree();
-    pd.seg = LgrSegment(pd.d);
-    pd.unodes = control_nodes(pd.du);
-    pd.Iu = interpolation_matrix(
-        pd.unodes, std::vector<double>(pd.seg.nodes.begin() + 1, pd.seg.nodes.end()));
-    pd.has_initial_control = pd.du < pd.d;
-    if (pd.has_initial_control) {
-      pd.start_ctrl = {{0, 1.0}};
-    } else {
-      // u(t0) does not enter the collocation equations: extrapolate it from the first
-      // segment's other control nodes (a polynomial of degree d_u - 1).
-      const std::vector<double> rest(pd.unodes.begin() + 1, pd.unodes.end());
-      const MatrixXd E = interpolation_matrix(rest, {0.0});
-      for (int i = 0; i < pd.du; ++i) pd.start_ctrl.emplace_back(i + 1, E(0, i));
-    }
-    for (const auto& c : ph.path_constraints) {
-      pd.n_path += c.term->size();
-      if (c.include_start) pd.n_path_start += c.term->size();
-    }
-    pd.off_amb = pd.nv + 1 + pd.n_path;
-    pd.off_res = pd.off_amb + pd.n_amb;
-    for (const auto& c : ph.running_costs) pd.n_res += c.term->num_residuals();
-    for (const auto& c : ph.terminal_costs) pd.n_res_terminal += c.term->num_residuals();
-
-    // Variables in time order.
-    pd.var_begin = v;
-    pd.state_var.assign(pd.N * pd.d + 1, -1);
-    pd.control_var.assign(pd.N * pd.du + 1, -1);
-    pd.state_var[0] = v;
-    v += pd.nv;
-    if (pd.has_initial_control) {
-      pd.control_var[0] = v;
-      v += pd.nu;
-    }
-    pd.mu_var.assign(pd.N * pd.d, -1);
-    auto add_state_node = [&](int k, int i) {
-      pd.state_var[k * pd.d + i] = v;
-      v += pd.nv;
-      if (pd.n_amb > 0) {
-        pd.mu_var[k * pd.d + i - 1] = v;
-        v += pd.n_amb;
-      }
-    };
-    for (int k = 0; k < pd.N; ++k) {
-      for (int i = 1; i < pd.d; ++i) add_state_node(k, i);
-      for (int i = 1; i < pd.du; ++i) {
-        pd.control_var[k * pd.du + i] = v;
-        v += pd.nu;
-      }
-      add_state_node(k, pd.d);
-      pd.control_var[(k + 1) * pd.du] = v;
-      v += pd.nu;
-    }
-    if (ph.duration.free) pd.T_index = v++;
-    pd.var_end = v;
-    phase_values(pd);
-  }
+  for (int p = 0; p < np; ++p) layout_phase(p, &v);
   n = v;
   // Scratch for intermediate AD values (states, velocities, jump images) of any block.
   int max_nx = 0, max_ndx = 0;
@@ -165,126 +122,10 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     max_nx = std::max(max_nx, pd.nx);
     max_ndx = std::max(max_ndx, pd.ndx);
   }
-  pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx) + 8;
+  std::size_t pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx) + 8;
 
   variable_values();
-
-  // Blocks and constraint rows, in time order.
-  int row = 0;
-  auto add_rows = [&](Block& b, int count) {
-    for (int r = 0; r < count; ++r) b.row.push_back(row++);
-  };
-  auto state_comps = [&](const PhaseData& pd, int g,
-                         std::vector<std::vector<std::pair<int, double>>>& comps) {
-    for (int i = 0; i < pd.nv; ++i) comps.push_back({{pd.state_var[g] + i, 1.0}});
-  };
-  auto control_comps = [&](const PhaseData& pd, const std::vector<std::pair<int, double>>& nodes,
-                           std::vector<std::vector<std::pair<int, double>>>& comps) {
-    for (int r = 0; r < pd.nu; ++r) {
-      std::vector<std::pair<int, double>> comp;
-      for (const auto& [node, coef] : nodes) {
-        if (pd.control_var[node] < 0) throw Error("internal: missing control node");
-        comp.emplace_back(pd.control_var[node] + r, coef);
-      }
-      comps.push_back(comp);
-    }
-  };
-
-  for (int p = 0; p < np; ++p) {
-    PhaseData& pd = P[p];
-    const Phase& ph = *pd.ph;
-    if (pd.n_path_start > 0) {
-      Block b;
-      b.kind = BlockKind::kStartPath;
-      b.phase = p;
-      b.nout = pd.n_path_start;
-      add_rows(b, pd.n_path_start);
-      std::vector<std::vector<std::pair<int, double>>> comps;
-      state_comps(pd, 0, comps);
-      control_comps(pd, pd.start_ctrl, comps);
-      make_block(b, comps);
-      blocks.push_back(std::move(b));
-    }
-    for (int k = 0; k < pd.N; ++k) {
-      for (int j = 1; j <= pd.d; ++j) {
-        Block b;
-        b.kind = BlockKind::kCollocation;
-        b.phase = p;
-        b.segment = k;
-        b.point = j;
-        b.nout = pd.off_res + pd.n_res;
-        add_rows(b, pd.nv);
-        b.row.push_back(-1);  // running cost
-        add_rows(b, pd.n_path);
-        // The manifold's equalities, unless bounds fix the whole node (the final state): a
-        // row on fixed variables alone would be empty for the solver and break LICQ.
-        const int var0 = pd.state_var[k * pd.d + j];
-        bool fixed = true;
-        for (int i = 0; i < pd.nv; ++i) fixed = fixed && xl[var0 + i] == xu[var0 + i];
-        if (fixed) b.row.insert(b.row.end(), pd.n_amb, -1);
-        else add_rows(b, pd.n_amb);
-        b.row.insert(b.row.end(), pd.n_res, -1);  // objective residuals
-        b.res_out = pd.off_res;
-        b.n_res = pd.n_res;
-        std::vector<std::vector<std::pair<int, double>>> comps;
-        state_comps(pd, k * pd.d + j, comps);
-        std::vector<std::pair<int, double>> nodes;
-        for (int i = 0; i <= pd.du; ++i)
-          if (pd.Iu(j - 1, i) != 0.0) nodes.emplace_back(k * pd.du + i, pd.Iu(j - 1, i));
-        control_comps(pd, nodes, comps);
-        for (int i = 0; i < pd.n_amb; ++i) comps.push_back({{pd.mu_var[k * pd.d + j - 1] + i, 1.0}});
-        make_block(b, comps);
-        blocks.push_back(std::move(b));
-      }
-    }
-    if (!ph.terminal_costs.empty()) {
-      Block b;
-      b.kind = BlockKind::kTerminal;
-      b.phase = p;
-      b.nout = 1 + pd.n_res_terminal;
-      b.row.assign(b.nout, -1);
-      b.res_out = 1;
-      b.n_res = pd.n_res_terminal;
-      std::vector<std::vector<std::pair<int, double>>> comps;
-      state_comps(pd, pd.N * pd.d, comps);
-      if (pd.T_index >= 0) comps.push_back({{pd.T_index, 1.0}});
-      else comps.push_back({});
-      make_block(b, comps);
-      blocks.push_back(std::move(b));
-    }
-    if (p + 1 < np) {
-      Block b;
-      b.kind = BlockKind::kLinkage;
-      b.phase = p;
-      b.other = p + 1;
-      b.nout = P[p + 1].nv;
-      add_rows(b, b.nout);
-      std::vector<std::vector<std::pair<int, double>>> comps;
-      state_comps(pd, pd.N * pd.d, comps);
-      make_block(b, comps);
-      blocks.push_back(std::move(b));
-    }
-  }
-  for (std::size_t bi = 0; bi < problem.boundary.size(); ++bi) {
-    const BoundaryEntry& be = problem.boundary[bi];
-    Block b;
-    b.kind = BlockKind::kBoundary;
-    b.phase = be.points.front().phase;
-    b.other = static_cast<int>(bi);
-    b.nout = be.term->size();
-    add_rows(b, b.nout);
-    std::vector<std::vector<std::pair<int, double>>> comps;
-    std::size_t total_nx = 0;
-    for (const auto& pt : be.points) {
-      const PhaseData& pk = P[pt.phase];
-      state_comps(pk, pt.side == EventSide::kStart ? 0 : pk.N * pk.d, comps);
-      total_nx += pk.nx;
-    }
-    pool_size = std::max(pool_size, total_nx + 8);
-    make_block(b, comps);
-    blocks.push_back(std::move(b));
-  }
-  m = row;
+  pool_size = std::max(pool_size, layout_blocks());
   row_bounds();
 
   pool_d.resize(pool_size);
@@ -307,7 +148,191 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     cache = like->cache;
     return;
   }
-  // Sparsity: block parts, then the kind-specific linear parts.
+  index_blocks(like);
+}
+
+// Phase p's sizes, control interpolation and variables (from *next_var on, in time order).
+void LgrTranscription::Impl::layout_phase(int p, int* next_var) {
+  int& v = *next_var;
+  PhaseData& pd = P[p];
+  const Phase& ph = problem.phases[p];
+  pd.ph = &ph;
+  pd.nx = ph.dynamics->nx();
+  pd.ndx = ph.dynamics->ndx();
+  pd.nu = ph.dynamics->nu();
+  pd.form = ph.tangent_ode;
+  pd.ambient = pd.form == TangentOde::kNormalized;
+  pd.nv = pd.ambient ? pd.nx : pd.ndx;
+  pd.n_amb = pd.ambient ? ph.manifold->num_ambient_constraints() : 0;
+  pd.N = ph.segments;
+  pd.d = ph.state_degree;
+  pd.du = ph.effective_control_degree();
+  pd.seg = LgrSegment(pd.d);
+  pd.unodes = control_nodes(pd.du);
+  pd.Iu = interpolation_matrix(
+      pd.unodes, std::vector<double>(pd.seg.nodes.begin() + 1, pd.seg.nodes.end()));
+  pd.has_initial_control = pd.du < pd.d;
+  if (pd.has_initial_control) {
+    pd.start_ctrl = {{0, 1.0}};
+  } else {
+    // u(t0) does not enter the collocation equations: extrapolate it from the first
+    // segment's other control nodes (a polynomial of degree d_u - 1).
+    const std::vector<double> rest(pd.unodes.begin() + 1, pd.unodes.end());
+    const MatrixXd E = interpolation_matrix(rest, {0.0});
+    for (int i = 0; i < pd.du; ++i) pd.start_ctrl.emplace_back(i + 1, E(0, i));
+  }
+  for (const auto& c : ph.path_constraints) {
+    pd.n_path += c.term->size();
+    if (c.include_start) pd.n_path_start += c.term->size();
+  }
+  pd.off_amb = pd.nv + 1 + pd.n_path;
+  pd.off_res = pd.off_amb + pd.n_amb;
+  for (const auto& c : ph.running_costs) pd.n_res += c.term->num_residuals();
+  for (const auto& c : ph.terminal_costs) pd.n_res_terminal += c.term->num_residuals();
+
+  // Variables in time order.
+  pd.var_begin = v;
+  pd.state_var.assign(pd.N * pd.d + 1, -1);
+  pd.control_var.assign(pd.N * pd.du + 1, -1);
+  pd.state_var[0] = v;
+  v += pd.nv;
+  if (pd.has_initial_control) {
+    pd.control_var[0] = v;
+    v += pd.nu;
+  }
+  pd.mu_var.assign(pd.N * pd.d, -1);
+  auto add_state_node = [&](int k, int i) {
+    pd.state_var[k * pd.d + i] = v;
+    v += pd.nv;
+    if (pd.n_amb > 0) {
+      pd.mu_var[k * pd.d + i - 1] = v;
+      v += pd.n_amb;
+    }
+  };
+  for (int k = 0; k < pd.N; ++k) {
+    for (int i = 1; i < pd.d; ++i) add_state_node(k, i);
+    for (int i = 1; i < pd.du; ++i) {
+      pd.control_var[k * pd.du + i] = v;
+      v += pd.nu;
+    }
+    add_state_node(k, pd.d);
+    pd.control_var[(k + 1) * pd.du] = v;
+    v += pd.nu;
+  }
+  if (ph.duration.free) pd.T_index = v++;
+  pd.var_end = v;
+  phase_values(pd);
+}
+
+// The blocks and constraint rows, in time order; returns the scratch the boundary blocks need.
+std::size_t LgrTranscription::Impl::layout_blocks() {
+  const int np = static_cast<int>(P.size());
+  std::size_t pool_size = 0;
+  int row = 0;
+  for (int p = 0; p < np; ++p) {
+    PhaseData& pd = P[p];
+    const Phase& ph = *pd.ph;
+    if (pd.n_path_start > 0) {
+      Block b;
+      b.kind = BlockKind::kStartPath;
+      b.phase = p;
+      b.nout = pd.n_path_start;
+      add_rows(b, pd.n_path_start, &row);
+      std::vector<std::vector<std::pair<int, double>>> comps;
+      state_comps(pd, 0, comps);
+      control_comps(pd, pd.start_ctrl, comps);
+      make_block(b, comps);
+      blocks.push_back(std::move(b));
+    }
+    for (int k = 0; k < pd.N; ++k)
+      for (int j = 1; j <= pd.d; ++j) blocks.push_back(collocation_block(p, k, j, &row));
+    if (!ph.terminal_costs.empty()) {
+      Block b;
+      b.kind = BlockKind::kTerminal;
+      b.phase = p;
+      b.nout = 1 + pd.n_res_terminal;
+      b.row.assign(b.nout, -1);
+      b.res_out = 1;
+      b.n_res = pd.n_res_terminal;
+      std::vector<std::vector<std::pair<int, double>>> comps;
+      state_comps(pd, pd.N * pd.d, comps);
+      if (pd.T_index >= 0) comps.push_back({{pd.T_index, 1.0}});
+      else comps.push_back({});
+      make_block(b, comps);
+      blocks.push_back(std::move(b));
+    }
+    if (p + 1 < np) {
+      Block b;
+      b.kind = BlockKind::kLinkage;
+      b.phase = p;
+      b.other = p + 1;
+      b.nout = P[p + 1].nv;
+      add_rows(b, b.nout, &row);
+      std::vector<std::vector<std::pair<int, double>>> comps;
+      state_comps(pd, pd.N * pd.d, comps);
+      make_block(b, comps);
+      blocks.push_back(std::move(b));
+    }
+  }
+  for (std::size_t bi = 0; bi < problem.boundary.size(); ++bi) {
+    const BoundaryEntry& be = problem.boundary[bi];
+    Block b;
+    b.kind = BlockKind::kBoundary;
+    b.phase = be.points.front().phase;
+    b.other = static_cast<int>(bi);
+    b.nout = be.term->size();
+    add_rows(b, b.nout, &row);
+    std::vector<std::vector<std::pair<int, double>>> comps;
+    std::size_t total_nx = 0;
+    for (const auto& pt : be.points) {
+      const PhaseData& pk = P[pt.phase];
+      state_comps(pk, pt.side == EventSide::kStart ? 0 : pk.N * pk.d, comps);
+      total_nx += pk.nx;
+    }
+    pool_size = std::max(pool_size, total_nx + 8);
+    make_block(b, comps);
+    blocks.push_back(std::move(b));
+  }
+  m = row;
+  return pool_size;
+}
+
+// Collocation point j of segment k of phase p: the defect rows, the running cost, the path
+// constraints, the manifold's equalities, the objective residuals.
+Block LgrTranscription::Impl::collocation_block(int p, int k, int j, int* row) {
+  const PhaseData& pd = P[p];
+  Block b;
+  b.kind = BlockKind::kCollocation;
+  b.phase = p;
+  b.segment = k;
+  b.point = j;
+  b.nout = pd.off_res + pd.n_res;
+  add_rows(b, pd.nv, row);
+  b.row.push_back(-1);  // running cost
+  add_rows(b, pd.n_path, row);
+  // The manifold's equalities, unless bounds fix the whole node (the final state): a
+  // row on fixed variables alone would be empty for the solver and break LICQ.
+  const int var0 = pd.state_var[k * pd.d + j];
+  bool fixed = true;
+  for (int i = 0; i < pd.nv; ++i) fixed = fixed && xl[var0 + i] == xu[var0 + i];
+  if (fixed) b.row.insert(b.row.end(), pd.n_amb, -1);
+  else add_rows(b, pd.n_amb, row);
+  b.row.insert(b.row.end(), pd.n_res, -1);  // objective residuals
+  b.res_out = pd.off_res;
+  b.n_res = pd.n_res;
+  std::vector<std::vector<std::pair<int, double>>> comps;
+  state_comps(pd, k * pd.d + j, comps);
+  std::vector<std::pair<int, double>> nodes;
+  for (int i = 0; i <= pd.du; ++i)
+    if (pd.Iu(j - 1, i) != 0.0) nodes.emplace_back(k * pd.du + i, pd.Iu(j - 1, i));
+  control_comps(pd, nodes, comps);
+  for (int i = 0; i < pd.n_amb; ++i) comps.push_back({{pd.mu_var[k * pd.d + j - 1] + i, 1.0}});
+  make_block(b, comps);
+  return b;
+}
+
+// The sparsity: block parts, then the kind-specific linear parts.
+void LgrTranscription::Impl::index_blocks(const Impl* like) {
   structure_id = Nlp::new_structure_id();
   row_block.assign(m, -1);
   for (Block& b : blocks) b.ix = std::make_shared<Block::Index>();
