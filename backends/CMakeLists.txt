@@ -15,7 +15,10 @@ endif()
 # Ceres 2.1 (static, PIC) with SuiteSparse compiled in.
 find_package(Ceres QUIET)
 if(TARGET Ceres::ceres)
-  galileo_add_plugin(galileo_backend_ceres SOURCES ceres/ceres_backend.cpp LINK Ceres::ceres)
+  galileo_add_plugin(galileo_backend_ceres
+    SOURCES ceres/ceres_backend.cpp ceres/augmented_lagrangian.cpp ceres/al_model.cpp
+            ceres/settings.cpp
+    LINK Ceres::ceres)
   galileo_warnings(galileo_backend_ceres)
 else()
   message(WARNING "Ceres not found: the ceres backend is not built")
