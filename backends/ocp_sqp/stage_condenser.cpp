@@ -109,6 +109,32 @@ std::vector<StageCondenser::Block> StageCondenser::cover(const std::vector<std::
   return blocks;
 }
 
+// What the constructor works out once: each variable's owner stage and role, each
+// stage's local index of its variables, each row's stage and local index.
+struct StageCondenser::Analysis {
+  int N = 0;
+  std::vector<int> owner, role;  // role: 0 state, 1 control, 2 interior
+  std::vector<int> carried;      // per stage: state entries carried from the last's controls
+  std::vector<std::unordered_map<int, int>> local;
+  std::vector<int> row_stage, row_local;
+  std::vector<char> is_transition;
+
+  bool contains(int k, int v) const { return local[k].count(v) > 0; }
+  // The earliest stage holding all of vs, or -1 (a carried control is its owner's and the
+  // next stage's).
+  int stage_of(const std::vector<int>& vs) const {
+    if (vs.empty()) return 0;
+    const int v0 = vs.front();
+    for (int k : {owner[v0] - 1, owner[v0], owner[v0] + 1}) {
+      if (k < 0 || k >= N) continue;
+      bool all = true;
+      for (int v : vs) all = all && contains(k, v);
+      if (all) return k;
+    }
+    return -1;
+  }
+};
+
 StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) {
   n_ = nlp.num_variables();
   m_ = nlp.num_constraints();
@@ -123,39 +149,60 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
   new_gu_.resize(m_);
   const int N = static_cast<int>(structure.stages.size());
   if (N == 0) throw Error("the stage structure has no stages");
+  Analysis an;
+  an.N = N;
+  assign_owners(nlp, structure, &an);
+  build_stages(nlp, structure, &an);
+  std::vector<std::vector<std::pair<int, int>>> e_entries(N), h_entries(N);
+  index_jacobian(nlp, &an, &e_entries);
+  index_hessian(nlp, an, &h_entries);
+  mark_first_triplets();
+  allocate_stages(e_entries, h_entries);
+}
 
-  // Owner stage and role (0 state, 1 control, 2 interior) of every variable. A state entry
-  // that is the previous stage's control is carried (StageStructure): owned by that stage.
-  std::vector<int> owner(n_, -1), role(n_, -1), carried(N, 0);
+// Owner stage and role of every variable. A state entry that is the previous stage's
+// control is carried (StageStructure): owned by that stage.
+void StageCondenser::assign_owners(const Nlp& nlp, const StageStructure& structure, Analysis* a) {
+  Analysis& an = *a;
+  const int N = an.N, n = n_;
+  an.owner.assign(n, -1);
+  an.role.assign(n, -1);
+  an.carried.assign(N, 0);
   for (int k = 0; k < N; ++k) {
     const StageStructure::Stage& s = structure.stages[k];
     int r = 0;
     for (const auto* list : {&s.state, &s.controls, &s.interior}) {
       for (int v : *list) {
-        if (v < 0 || v >= n_) throw Error("stage " + std::to_string(k) + " names variable " + std::to_string(v) + ", which does not exist");
-        if (r == 0 && owner[v] == k - 1 && role[v] == 1) {
-          ++carried[k];
+        if (v < 0 || v >= n) throw Error("stage " + std::to_string(k) + " names variable " + std::to_string(v) + ", which does not exist");
+        if (r == 0 && an.owner[v] == k - 1 && an.role[v] == 1) {
+          ++an.carried[k];
           continue;
         }
-        if (owner[v] >= 0)
+        if (an.owner[v] >= 0)
           throw Error("variable " + nlp.variable_name(v) + " belongs to stages " +
-                      std::to_string(owner[v]) + " and " + std::to_string(k));
-        if (r == 0 && carried[k] > 0)
+                      std::to_string(an.owner[v]) + " and " + std::to_string(k));
+        if (r == 0 && an.carried[k] > 0)
           throw Error("stage " + std::to_string(k) + " lists its state " + nlp.variable_name(v) +
                       " after a control it carries (carried ones come last)");
-        owner[v] = k;
-        role[v] = r;
+        an.owner[v] = k;
+        an.role[v] = r;
       }
       ++r;
     }
   }
-  for (int v = 0; v < n_; ++v)
-    if (owner[v] < 0) throw Error("variable " + nlp.variable_name(v) + " belongs to no stage");
+  for (int v = 0; v < n; ++v)
+    if (an.owner[v] < 0) throw Error("variable " + nlp.variable_name(v) + " belongs to no stage");
+}
 
+// Each stage's sizes, variables (local order) and transition rows.
+void StageCondenser::build_stages(const Nlp& nlp, const StageStructure& structure, Analysis* a) {
+  Analysis& an = *a;
+  const int N = an.N;
   st_.resize(N);
-  std::vector<std::unordered_map<int, int>> local(N);
-  std::vector<int> row_stage(m_, -1), row_local(m_, -1);
-  std::vector<char> is_transition(m_, 0);
+  an.local.resize(N);
+  an.row_stage.assign(m_, -1);
+  an.row_local.assign(m_, -1);
+  an.is_transition.assign(m_, 0);
   for (int k = 0; k < N; ++k) {
     const StageStructure::Stage& s = structure.stages[k];
     Stage& st = st_[k];
@@ -163,8 +210,8 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     st.nc = static_cast<int>(s.controls.size());
     st.ni = static_cast<int>(s.interior.size());
     st.nn = k + 1 < N ? static_cast<int>(structure.stages[k + 1].state.size()) : 0;
-    st.nf = st.nn - (k + 1 < N ? carried[k + 1] : 0);
-    st.carried = carried[k];
+    st.nf = st.nn - (k + 1 < N ? an.carried[k + 1] : 0);
+    st.carried = an.carried[k];
     st.vars = s.state;
     st.vars.insert(st.vars.end(), s.controls.begin(), s.controls.end());
     st.vars.insert(st.vars.end(), s.interior.begin(), s.interior.end());
@@ -172,11 +219,11 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
       const std::vector<int>& next = structure.stages[k + 1].state;
       st.vars.insert(st.vars.end(), next.begin(), next.begin() + st.nf);
     }
-    for (int i = 0; i < static_cast<int>(st.vars.size()); ++i) local[k][st.vars[i]] = i;
+    for (int i = 0; i < static_cast<int>(st.vars.size()); ++i) an.local[k][st.vars[i]] = i;
     // The next stage's carried state: this stage's controls, which its B selects.
     if (k + 1 < N)
       for (int i = st.nf; i < st.nn; ++i)
-        st.carry_cols.push_back(local[k].at(structure.stages[k + 1].state[i]) - st.ns);
+        st.carry_cols.push_back(an.local[k].at(structure.stages[k + 1].state[i]) - st.ns);
     if (static_cast<int>(s.transition.size()) != st.ni + st.nf)
       throw Error("stage " + std::to_string(k) + " has " + std::to_string(s.transition.size()) +
                   " transition rows for " + std::to_string(st.ni + st.nf) +
@@ -186,79 +233,79 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
       const int r = s.transition[i];
       if (gl_[r] != gu_[r])
         throw Error("transition row " + nlp.constraint_name(r) + " is not an equality");
-      row_stage[r] = k;
-      row_local[r] = i;
-      is_transition[r] = 1;
+      an.row_stage[r] = k;
+      an.row_local[r] = i;
+      an.is_transition[r] = 1;
     }
     for (int i = 0; i < st.ni; ++i) {
       const int v = s.interior[i];
       if (bounded(xl_[v], xu_[v])) st.bounded_interior.push_back(st.ns + st.nc + i);
     }
   }
-  auto contains = [&](int k, int v) { return local[k].count(v) > 0; };
-  // The earliest stage holding all of vs, or -1 (a carried control is its owner's and the
-  // next stage's).
-  auto stage_of = [&](const std::vector<int>& vs) {
-    if (vs.empty()) return 0;
-    const int v0 = vs.front();
-    for (int k : {owner[v0] - 1, owner[v0], owner[v0] + 1}) {
-      if (k < 0 || k >= N) continue;
-      bool all = true;
-      for (int v : vs) all = all && contains(k, v);
-      if (all) return k;
-    }
-    return -1;
-  };
+}
 
+// Every other row to the stage of its variables; each Jacobian triplet to its stage entry.
+void StageCondenser::index_jacobian(const Nlp& nlp, Analysis* a,
+                                    std::vector<std::vector<std::pair<int, int>>>* e_entries) {
+  Analysis& an = *a;
   const int nnz = nlp.jacobian_nonzeros();
   std::vector<int> jr(nnz), jc(nnz);
   nlp.jacobian_structure(jr.data(), jc.data());
   std::vector<std::vector<int>> cols_of_row(m_);
   for (int t = 0; t < nnz; ++t) cols_of_row[jr[t]].push_back(jc[t]);
   for (int r = 0; r < m_; ++r) {
-    if (is_transition[r]) continue;
-    const int k = stage_of(cols_of_row[r]);
+    if (an.is_transition[r]) continue;
+    const int k = an.stage_of(cols_of_row[r]);
     if (k < 0)
       throw Error("constraint " + nlp.constraint_name(r) +
                   " couples variables of stages that are not neighbours (ocp_sqp needs every "
                   "row within one stage and the next stage's state)");
-    row_stage[r] = k;
-    row_local[r] = static_cast<int>(st_[k].rows.size());
+    an.row_stage[r] = k;
+    an.row_local[r] = static_cast<int>(st_[k].rows.size());
     st_[k].rows.push_back(r);
   }
   jac_.resize(nnz);
   jac_is_transition_.resize(nnz);
-  std::vector<std::vector<std::pair<int, int>>> e_entries(N), h_entries(N);
   for (int t = 0; t < nnz; ++t) {
-    const int r = jr[t], k = row_stage[r];
-    auto it = local[k].find(jc[t]);
-    if (it == local[k].end())
+    const int r = jr[t], k = an.row_stage[r];
+    auto it = an.local[k].find(jc[t]);
+    if (it == an.local[k].end())
       throw Error("transition row " + nlp.constraint_name(r) + " depends on " +
                   nlp.variable_name(jc[t]) + ", outside its stage");
-    jac_[t] = {k, row_local[r], it->second};
-    jac_is_transition_[t] = is_transition[r];
-    if (!is_transition[r]) e_entries[k].emplace_back(row_local[r], it->second);
+    jac_[t] = {k, an.row_local[r], it->second};
+    jac_is_transition_[t] = an.is_transition[r];
+    if (!an.is_transition[r]) (*e_entries)[k].emplace_back(an.row_local[r], it->second);
   }
+}
+
+// Each Hessian triplet and gradient entry to its stage entry.
+void StageCondenser::index_hessian(const Nlp& nlp, const Analysis& an,
+                                   std::vector<std::vector<std::pair<int, int>>>* h_entries) {
   const int nh = nlp.hessian_nonzeros();
   std::vector<int> hr(nh), hc(nh);
   nlp.hessian_structure(hr.data(), hc.data());
   hess_.resize(nh);
   for (int t = 0; t < nh; ++t) {
-    const int k = stage_of({hr[t], hc[t]});
+    const int k = an.stage_of({hr[t], hc[t]});
     if (k < 0)
       throw Error("the Hessian couples " + nlp.variable_name(hr[t]) + " and " +
                   nlp.variable_name(hc[t]) + ", which are in no common stage");
-    hess_[t] = {k, local[k].at(hr[t]), local[k].at(hc[t])};
-    h_entries[k].emplace_back(hess_[t].a, hess_[t].b);
-    h_entries[k].emplace_back(hess_[t].b, hess_[t].a);
+    hess_[t] = {k, an.local[k].at(hr[t]), an.local[k].at(hc[t])};
+    (*h_entries)[k].emplace_back(hess_[t].a, hess_[t].b);
+    (*h_entries)[k].emplace_back(hess_[t].b, hess_[t].a);
   }
   grad_stage_.resize(n_);
   grad_local_.resize(n_);
   for (int v = 0; v < n_; ++v) {
-    const int k = stage_of({v});
+    const int k = an.stage_of({v});
     grad_stage_[v] = k;
-    grad_local_[v] = local[k].at(v);
+    grad_local_[v] = an.local[k].at(v);
   }
+}
+
+void StageCondenser::mark_first_triplets() {
+  const int N = static_cast<int>(st_.size());
+  const int nnz = static_cast<int>(jac_.size()), nh = static_cast<int>(hess_.size());
   // Which triplet reaches each entry first (jac_first_, hess_first_).
   std::vector<std::vector<char>> seen_j(N), seen_e(N), seen_h(N);
   for (int k = 0; k < N; ++k) {
@@ -281,6 +328,12 @@ StageCondenser::StageCondenser(const Nlp& nlp, const StageStructure& structure) 
     hess_first_[t] = static_cast<char>(first(seen_h[e.stage], e.a * nw + e.b) |
                                        (e.a != e.b && first(seen_h[e.stage], e.b * nw + e.a) ? 2 : 0));
   }
+}
+
+// The stages' matrices and workspaces, at their final sizes (solves allocate nothing).
+void StageCondenser::allocate_stages(const std::vector<std::vector<std::pair<int, int>>>& e_entries,
+                                     const std::vector<std::vector<std::pair<int, int>>>& h_entries) {
+  const int N = static_cast<int>(st_.size());
   for (int k = 0; k < N; ++k) {
     Stage& st = st_[k];
     const int nw = static_cast<int>(st.vars.size()), nv = st.ns + st.nc, nt = st.ni + st.nf;

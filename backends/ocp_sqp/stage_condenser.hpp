@@ -94,6 +94,16 @@ class StageCondenser {
     Eigen::VectorXd rc_v, rc_t, rc_y, rc_sign, rc_old;  // rcond()'s workspace
   };
 
+  // The constructor's pieces, in order.
+  struct Analysis;
+  void assign_owners(const Nlp& nlp, const StageStructure& structure, Analysis* an);
+  void build_stages(const Nlp& nlp, const StageStructure& structure, Analysis* an);
+  void index_jacobian(const Nlp& nlp, Analysis* an, std::vector<std::vector<std::pair<int, int>>>* e_entries);
+  void index_hessian(const Nlp& nlp, const Analysis& an, std::vector<std::vector<std::pair<int, int>>>* h_entries);
+  void mark_first_triplets();
+  void allocate_stages(const std::vector<std::vector<std::pair<int, int>>>& e_entries,
+                       const std::vector<std::vector<std::pair<int, int>>>& h_entries);
+
   // Eigen's PartialPivLU::rcond() of st.lu (which allocates) in st's buffers.
   static double rcond(Stage& st, double norm_1);
   // rebind()'s check and swap of the bounds in new_xl_ ... new_gu_.
