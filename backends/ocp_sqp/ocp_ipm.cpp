@@ -377,101 +377,12 @@ void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm)
     z->resize(qp);
   }
 
-  // z = 0, pi = 0. Cold: slacks at least initial_slack, lambda = mu0 / t. Warm: the given
-  // multipliers, each pair (t, lambda) centred at warm_start_mu (Options::warm_start).
-  const double mu_w = options_.warm_start_mu, lambda_floor = std::sqrt(mu_w);
-  n_ineq_ = 0;
-  for (int k = 0; k <= N; ++k) {
-    const OcpQpStage& q = qp.stages[k];
-    Stage& s = st_[k];
-    const int nu = s.nu, nx = s.nx, ng = s.ng;
-    s.lo.head(nu) = q.lbu;
-    s.lo.segment(nu, nx) = q.lbx;
-    s.lo.tail(ng) = q.lg;
-    s.hi.head(nu) = q.ubu;
-    s.hi.segment(nu, nx) = q.ubx;
-    s.hi.tail(ng) = q.ug;
-    for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
-      s.me[i] = s.lo[i] == s.hi[i] ? 1.0 : 0.0;
-      s.ml[i] = std::isfinite(s.lo[i]) && s.me[i] == 0.0 ? 1.0 : 0.0;
-      s.mu[i] = std::isfinite(s.hi[i]) && s.me[i] == 0.0 ? 1.0 : 0.0;
-      if (!std::isfinite(s.lo[i])) s.lo[i] = 0.0;
-      if (!std::isfinite(s.hi[i])) s.hi[i] = 0.0;
-    }
-    n_ineq_ += static_cast<int>(s.ml.sum() + s.mu.sum());
-    sort_rows(q, &s);
-    row_values(q, z->u[k], z->x[k], &s.v);
-    for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
-      if (warm) {
-        const double l0 = std::max(-s.w[i], 0.0), u0 = std::max(s.w[i], 0.0);
-        s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], mu_w / std::max(l0, lambda_floor)) : 1.0;
-        s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], mu_w / std::max(u0, lambda_floor)) : 1.0;
-        s.ll[i] = s.ml[i] * std::max(l0, mu_w / s.tl[i]);
-        s.lu[i] = s.mu[i] * std::max(u0, mu_w / s.tu[i]);
-        s.y[i] = s.me[i] * s.w[i];
-        continue;
-      }
-      s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], options_.initial_slack) : 1.0;
-      s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], options_.initial_slack) : 1.0;
-      s.ll[i] = s.ml[i] * options_.initial_mu / s.tl[i];
-      s.lu[i] = s.mu[i] * options_.initial_mu / s.tu[i];
-      s.y[i] = 0.0;
-    }
-    s.H.topLeftCorner(nu, nu) = q.R;
-    s.H.topRightCorner(nu, nx) = q.S;
-    s.H.bottomLeftCorner(nx, nu) = q.S.transpose();
-    s.H.bottomRightCorner(nx, nx) = q.Q;
-  }
-
+  start(qp, *z, warm);
   sum.status = Status::kMaxIterations;
   for (int it = 0;; ++it) {
-    residuals(qp, *z);
-    sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.max_multiplier = 0.0;
-    for (int k = 0; k <= N; ++k) {
-      const Stage& s = st_[k];
-      sum.res_stationarity = std::max(sum.res_stationarity, inf_norm(s.rg));
-      if (k < N) sum.res_dynamics = std::max(sum.res_dynamics, inf_norm(rb_[k]));
-      sum.res_rows = std::max({sum.res_rows, inf_norm(s.rl), inf_norm(s.ru), inf_norm(s.re)});
-      sum.max_multiplier =
-          std::max({sum.max_multiplier, inf_norm(s.ll), inf_norm(s.lu), inf_norm(s.y)});
-    }
-    sum.mu = complementarity();
-    sum.iterations = it;
-    const bool feasible = sum.res_dynamics <= options_.tol_feasibility &&
-                          sum.res_rows <= options_.tol_feasibility;
-    if (!std::isfinite(sum.res_stationarity + sum.res_dynamics + sum.res_rows + sum.mu)) {
-      sum.status = Status::kNumerical;
-      sum.message = "a non-finite number appeared in the iterates";
-      break;
-    }
-    if (feasible && sum.res_stationarity <= options_.tol_stationarity &&
-        sum.mu <= options_.tol_complementarity) {
-      sum.status = Status::kSolved;
-      break;
-    }
-    if (!feasible && sum.max_multiplier > options_.divergence_multiplier) {
-      sum.status = Status::kInfeasible;
-      break;
-    }
-    if (it >= options_.max_iterations) {
-      // Rows still violated at the end while multipliers grew large: the IPM's symptom of
-      // an infeasible QP (there is no certificate).
-      if (!feasible && sum.max_multiplier > options_.infeasible_multiplier)
-        sum.status = Status::kInfeasible;
-      break;
-    }
-
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st_[k];
-      const int nu = s.nu, nx = s.nx, ng = s.ng;
-      Hbar_[k] = s.H;
-      s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
-             s.me / options_.equality_regularization;
-      Hbar_[k].diagonal() += s.dv.head(nu + nx);
-      // [D C]^T Sigma [D C] into the lower triangle: the recursion and the refinement read
-      // no other (mirroring it was 7% of an iteration on the Go1's MPC).
-      if (ng > 0) add_rows_term(qp.stages[k], s, &Hbar_[k]);
-    }
+    bool feasible = false;
+    if (stop(qp, *z, it, &sum, &feasible)) break;
+    barrier_hessians(qp);
     riccati_.factorize(qp, Hbar_, &factorization_);
     const Riccati::Summary& f = factorization_;
     if (f.status == Riccati::Status::kSingular) {
@@ -508,19 +419,140 @@ void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm)
       break;
     }
     const double a = std::min(1.0, kFractionToBoundary * a_max);
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st_[k];
-      z->u[k] += a * step_.u[k];
-      z->x[k] += a * step_.x[k];
-      if (k < N) z->pi[k] += a * step_.pi[k];
-      s.tl = (s.tl + a * s.dtl).cwiseMax(kTiny).cwiseProduct(s.ml) + (1.0 - s.ml.array()).matrix();
-      s.tu = (s.tu + a * s.dtu).cwiseMax(kTiny).cwiseProduct(s.mu) + (1.0 - s.mu.array()).matrix();
-      s.ll = (s.ll + a * s.dll).cwiseMax(kTiny).cwiseProduct(s.ml);
-      s.lu = (s.lu + a * s.dlu).cwiseMax(kTiny).cwiseProduct(s.mu);
-      s.y += a * s.dy;
-    }
+    take_step(a, z);
   }
+  finish(qp, z, &sum);
+}
 
+// z = 0, pi = 0. Cold: slacks at least initial_slack, lambda = mu0 / t. Warm: the given
+// multipliers, each pair (t, lambda) centred at warm_start_mu (Options::warm_start).
+void OcpIpm::start(const OcpQp& qp, const OcpQpSolution& z, bool warm) {
+  const int N = qp.horizon();
+  const double mu_w = options_.warm_start_mu, lambda_floor = std::sqrt(mu_w);
+  n_ineq_ = 0;
+  for (int k = 0; k <= N; ++k) {
+    const OcpQpStage& q = qp.stages[k];
+    Stage& s = st_[k];
+    const int nu = s.nu, nx = s.nx, ng = s.ng;
+    s.lo.head(nu) = q.lbu;
+    s.lo.segment(nu, nx) = q.lbx;
+    s.lo.tail(ng) = q.lg;
+    s.hi.head(nu) = q.ubu;
+    s.hi.segment(nu, nx) = q.ubx;
+    s.hi.tail(ng) = q.ug;
+    for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
+      s.me[i] = s.lo[i] == s.hi[i] ? 1.0 : 0.0;
+      s.ml[i] = std::isfinite(s.lo[i]) && s.me[i] == 0.0 ? 1.0 : 0.0;
+      s.mu[i] = std::isfinite(s.hi[i]) && s.me[i] == 0.0 ? 1.0 : 0.0;
+      if (!std::isfinite(s.lo[i])) s.lo[i] = 0.0;
+      if (!std::isfinite(s.hi[i])) s.hi[i] = 0.0;
+    }
+    n_ineq_ += static_cast<int>(s.ml.sum() + s.mu.sum());
+    sort_rows(q, &s);
+    row_values(q, z.u[k], z.x[k], &s.v);
+    for (Eigen::Index i = 0; i < s.lo.size(); ++i) {
+      if (warm) {
+        const double l0 = std::max(-s.w[i], 0.0), u0 = std::max(s.w[i], 0.0);
+        s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], mu_w / std::max(l0, lambda_floor)) : 1.0;
+        s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], mu_w / std::max(u0, lambda_floor)) : 1.0;
+        s.ll[i] = s.ml[i] * std::max(l0, mu_w / s.tl[i]);
+        s.lu[i] = s.mu[i] * std::max(u0, mu_w / s.tu[i]);
+        s.y[i] = s.me[i] * s.w[i];
+        continue;
+      }
+      s.tl[i] = s.ml[i] > 0 ? std::max(s.v[i] - s.lo[i], options_.initial_slack) : 1.0;
+      s.tu[i] = s.mu[i] > 0 ? std::max(s.hi[i] - s.v[i], options_.initial_slack) : 1.0;
+      s.ll[i] = s.ml[i] * options_.initial_mu / s.tl[i];
+      s.lu[i] = s.mu[i] * options_.initial_mu / s.tu[i];
+      s.y[i] = 0.0;
+    }
+    s.H.topLeftCorner(nu, nu) = q.R;
+    s.H.topRightCorner(nu, nx) = q.S;
+    s.H.bottomLeftCorner(nx, nu) = q.S.transpose();
+    s.H.bottomRightCorner(nx, nx) = q.Q;
+  }
+}
+
+// The residuals at z into *sum; true when the iteration ends here (its status set).
+// *is_feasible: whether the dynamics and the rows hold to tol_feasibility.
+bool OcpIpm::stop(const OcpQp& qp, const OcpQpSolution& z, int it, Summary* out, bool* is_feasible) {
+  Summary& sum = *out;
+  const int N = qp.horizon();
+  residuals(qp, z);
+  sum.res_stationarity = sum.res_dynamics = sum.res_rows = sum.max_multiplier = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    const Stage& s = st_[k];
+    sum.res_stationarity = std::max(sum.res_stationarity, inf_norm(s.rg));
+    if (k < N) sum.res_dynamics = std::max(sum.res_dynamics, inf_norm(rb_[k]));
+    sum.res_rows = std::max({sum.res_rows, inf_norm(s.rl), inf_norm(s.ru), inf_norm(s.re)});
+    sum.max_multiplier =
+        std::max({sum.max_multiplier, inf_norm(s.ll), inf_norm(s.lu), inf_norm(s.y)});
+  }
+  sum.mu = complementarity();
+  sum.iterations = it;
+  const bool feasible = sum.res_dynamics <= options_.tol_feasibility &&
+                        sum.res_rows <= options_.tol_feasibility;
+  *is_feasible = feasible;
+  if (!std::isfinite(sum.res_stationarity + sum.res_dynamics + sum.res_rows + sum.mu)) {
+    sum.status = Status::kNumerical;
+    sum.message = "a non-finite number appeared in the iterates";
+    return true;
+  }
+  if (feasible && sum.res_stationarity <= options_.tol_stationarity &&
+      sum.mu <= options_.tol_complementarity) {
+    sum.status = Status::kSolved;
+    return true;
+  }
+  if (!feasible && sum.max_multiplier > options_.divergence_multiplier) {
+    sum.status = Status::kInfeasible;
+    return true;
+  }
+  if (it >= options_.max_iterations) {
+    // Rows still violated at the end while multipliers grew large: the IPM's symptom of
+    // an infeasible QP (there is no certificate).
+    if (!feasible && sum.max_multiplier > options_.infeasible_multiplier)
+      sum.status = Status::kInfeasible;
+    return true;
+  }
+  return false;
+}
+
+// Each stage's H + Sigma (the barrier's and the equalities' diagonal) into Hbar_.
+void OcpIpm::barrier_hessians(const OcpQp& qp) {
+  const int N = qp.horizon();
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st_[k];
+    const int nu = s.nu, nx = s.nx, ng = s.ng;
+    Hbar_[k] = s.H;
+    s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
+           s.me / options_.equality_regularization;
+    Hbar_[k].diagonal() += s.dv.head(nu + nx);
+    // [D C]^T Sigma [D C] into the lower triangle: the recursion and the refinement read
+    // no other (mirroring it was 7% of an iteration on the Go1's MPC).
+    if (ng > 0) add_rows_term(qp.stages[k], s, &Hbar_[k]);
+  }
+}
+
+// z, slacks and multipliers a step a along step_.
+void OcpIpm::take_step(double a, OcpQpSolution* z) {
+  const int N = static_cast<int>(st_.size()) - 1;
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st_[k];
+    z->u[k] += a * step_.u[k];
+    z->x[k] += a * step_.x[k];
+    if (k < N) z->pi[k] += a * step_.pi[k];
+    s.tl = (s.tl + a * s.dtl).cwiseMax(kTiny).cwiseProduct(s.ml) + (1.0 - s.ml.array()).matrix();
+    s.tu = (s.tu + a * s.dtu).cwiseMax(kTiny).cwiseProduct(s.mu) + (1.0 - s.mu.array()).matrix();
+    s.ll = (s.ll + a * s.dll).cwiseMax(kTiny).cwiseProduct(s.ml);
+    s.lu = (s.lu + a * s.dlu).cwiseMax(kTiny).cwiseProduct(s.mu);
+    s.y += a * s.dy;
+  }
+}
+
+// The multipliers of the rows into z, the objective and the message.
+void OcpIpm::finish(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
+  Summary& sum = *out;
+  const int N = qp.horizon();
   for (int k = 0; k <= N; ++k) {
     Stage& s = st_[k];
     s.w = s.lu - s.ll + s.y;

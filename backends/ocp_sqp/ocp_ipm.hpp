@@ -126,6 +126,13 @@ class OcpIpm {
   // The iterations from z = 0 and the cold or warm start of the slacks and multipliers
   // (warm: from each stage's w, see take_multipliers).
   void iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm);
+  // iterate()'s pieces: the start, the residuals and stopping tests, H + Sigma, the step,
+  // the multipliers and message at the end.
+  void start(const OcpQp& qp, const OcpQpSolution& z, bool warm);
+  bool stop(const OcpQp& qp, const OcpQpSolution& z, int it, Summary* out, bool* is_feasible);
+  void barrier_hessians(const OcpQp& qp);
+  void take_step(double a, OcpQpSolution* z);
+  void finish(const OcpQp& qp, OcpQpSolution* z, Summary* out);
   static void clear(Summary* sum);
   void sort_rows(const OcpQpStage& q, Stage* s) const;
   // True if z has qp's sizes; then the signed multipliers of z's rows go into each stage's w.
