@@ -90,10 +90,14 @@ SolverSummary NlpBackendBase::summarize(Nlp& nlp, const TimedNlp& timed, Clock::
   const std::vector<double>& x = run.solution.x;
   if (!x.empty() && static_cast<int>(x.size()) == s.n_variables) {
     s.objective = run.objective;
-    if (std::isnan(s.objective) && !nlp.objective(x.data(), &s.objective)) s.objective = kNaN;
-    s.max_constraint_violation = std::isnan(run.max_constraint_violation)
-                                     ? max_constraint_violation(nlp, x.data())
-                                     : run.max_constraint_violation;
+    s.max_constraint_violation = run.max_constraint_violation;
+    // A model that throws at the final point leaves them NaN: the status already says why.
+    try {
+      if (std::isnan(s.objective) && !nlp.objective(x.data(), &s.objective)) s.objective = kNaN;
+      if (std::isnan(s.max_constraint_violation)) s.max_constraint_violation = max_constraint_violation(nlp, x.data());
+    } catch (...) {
+      if (std::isnan(run.objective)) s.objective = kNaN;
+    }
   }
   if (s.status == SolverStatus::kEvaluationError) {
     const std::string where = nlp.failure_message();

@@ -158,6 +158,29 @@ class FailingNlp final : public ForwardingNlp {
   std::string failure_message() const override { return "phase 0, segment 1, point 2: NaN"; }
 };
 
+// An NLP whose objective throws (a model's bug), as a plugin's may.
+class ThrowingNlp final : public ForwardingNlp {
+ public:
+  using ForwardingNlp::ForwardingNlp;
+  bool objective(const double*, double*) override { throw std::runtime_error("model bug"); }
+};
+
+TEST(NlpBackendBase, AFinalPointWhereTheModelThrowsIsReportedNotThrown) {
+  testing::KnownProblem qp = testing::ConvexQp();
+  ThrowingNlp throwing(*qp.nlp);
+  auto toy = make_toy("{}");
+  toy->body = [](TimedNlp& nlp, const SolverOptions&, BackendRun* run) {
+    run->solution.x.resize(nlp.num_variables());
+    nlp.initial_point(run->solution.x.data());
+    run->status = SolverStatus::kEvaluationError;
+    run->message = "the objective threw";
+  };
+  SolverSummary s;
+  ASSERT_NO_THROW(s = toy->solve(throwing, SolverOptions(), nullptr));
+  EXPECT_EQ(s.status, SolverStatus::kEvaluationError);
+  EXPECT_TRUE(std::isnan(s.objective));
+}
+
 TEST(NlpBackendBase, AnEvaluationFailureNamesItsPlaceOnce) {
   testing::KnownProblem qp = testing::ConvexQp();
   FailingNlp failing(*qp.nlp);
