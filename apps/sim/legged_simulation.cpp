@@ -430,203 +430,238 @@ bool LeggedSimulation::touching(int foot) const {
   return false;
 }
 
-SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
-                                        std::string* log) {
+// run()'s state between control steps.
+struct LeggedSimulation::Loop {
   SimulationSummary sum;
-  const auto wall0 = Clock::now();
-  const double dt = m_->opt.timestep;
-  const int steps = static_cast<int>(std::lround(options_.duration / dt));
-  const int mpc_every = std::max(1, static_cast<int>(std::lround(1.0 / (options_.mpc_rate * dt))));
-  const int nf = static_cast<int>(contacts_.size());
-  const Eigen::Vector3d start(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
-  const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
-  const Eigen::Vector3d heading = q0.normalized() * Eigen::Vector3d::UnitX();
+  int mpc_every = 1;                 // control steps per MPC update
+  Eigen::Vector3d start, heading;    // the base's start and heading
   std::vector<double> mpc_ms, prepare_ms, wbc_ms;
-  Mpc::Plan active;            // the plan in use
-  Mpc::Plan pending;           // a newer one, waiting out its compute delay
+  Mpc::Plan active;                  // the plan in use
+  Mpc::Plan pending;                 // a newer one, waiting out its compute delay
   double pending_from = 0.0, busy_until = 0.0;
-  double last_prepare_s = 0.0;  // wall time of the last preparation
-  double prepared_for = -1.0;   // the tick a preparation waits for (with the compute delay)
+  double last_prepare_s = 0.0;       // wall time of the last preparation
+  double prepared_for = -1.0;        // the tick a preparation waits for (with the compute delay)
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
   std::vector<double> x, u, x_ahead, u_ahead;
   std::vector<bool> stance, stance_ahead;
   WholeBodyController::Reference ref;
-  if (log != nullptr) {
-    *log = "t,base_x,base_y,base_z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz";
-    for (int j = 1; j < m_->njnt; ++j) *log += ",q_" + name_of(m_, mjOBJ_JOINT, j);
-    for (int j = 1; j < m_->njnt; ++j) *log += ",qd_" + name_of(m_, mjOBJ_JOINT, j);
-    for (int a = 0; a < m_->nu; ++a) *log += ",tau_" + name_of(m_, mjOBJ_ACTUATOR, a);
-    std::vector<std::string> names = options_.feet;
-    names.insert(names.end(), options_.soles.begin(), options_.soles.end());
-    for (const std::string& f : names) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
-    for (const std::string& f : names) *log += "," + f + "_x," + f + "_y," + f + "_z";
-    for (const std::string& f : names) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
-    *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us";
-    *log += ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading\n";
-  }
-  Mpc::Command command, scheduled;  // what the MPC gets, ramped towards the scenario's
-  std::size_t gaits_applied = 0;  // commands whose gait change has been handed to the MPC
-  double commanded_heading = std::atan2(heading.y(), heading.x());  // the yaw rate's integral
+  Mpc::Command command, scheduled;   // what the MPC gets, ramped towards the scenario's
+  std::size_t gaits_applied = 0;     // commands whose gait change has been handed to the MPC
+  double commanded_heading = 0.0;    // the yaw rate's integral
+};
+
+SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
+                                        std::string* log) {
+  Loop l;
+  SimulationSummary& sum = l.sum;
+  const auto wall0 = Clock::now();
+  const double dt = m_->opt.timestep;
+  const int steps = static_cast<int>(std::lround(options_.duration / dt));
+  l.mpc_every = std::max(1, static_cast<int>(std::lround(1.0 / (options_.mpc_rate * dt))));
+  l.start = Eigen::Vector3d(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+  const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
+  l.heading = q0.normalized() * Eigen::Vector3d::UnitX();
+  l.commanded_heading = std::atan2(l.heading.y(), l.heading.x());
+  if (log != nullptr) write_log_header(log);
   sum.min_base_height = d_->qpos[2];
-  sum.max_foot_lift.assign(nf, 0.0);
+  sum.max_foot_lift.assign(contacts_.size(), 0.0);
   for (int i = 0; i < steps; ++i) {
     if (options_.interrupt != nullptr && options_.interrupt->load()) {
       sum.interrupted = true;
       break;
     }
     const double t = d_->time;
-    for (std::size_t c = 0; c < options_.commands.size(); ++c) {
-      const SimulationOptions::CommandAt& at = options_.commands[c];
-      if (at.time > t + 1e-12) continue;
-      scheduled = at.command;
-      if (c >= gaits_applied && !at.gait.empty()) {
-        mpc_->set_gait(at.time, at.gait,
-                       std::isfinite(at.phase_duration) ? at.phase_duration : options_.phase_duration);
-      }
-      gaits_applied = std::max(gaits_applied, c + 1);
-    }
-    command = ramp_command(command, scheduled, options_.command_ramp, dt);
-    commanded_heading += command.yaw_rate * dt;
-    command.heading = commanded_heading;
-    const int base_body = base_;
-    for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] = 0.0;
-    for (const auto& p : options_.pushes)
-      if (t >= p.time && t < p.time + p.duration)
-        for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] += p.force[k];
-
+    apply_commands(l, t, dt);
     mj_step1(m_, d_);
-    // With compute delay the MPC is busy until its plan is out, as on a robot: it starts its
-    // next update at the first scheduled tick after that. A prepared update is measured at
-    // the tick it was prepared for, and its feedback starts once the preparation is done.
-    const bool tick = i % mpc_every == 0;
-    const bool awaited = prepared_for >= 0.0;
-    if (tick && (awaited ? std::fabs(t - prepared_for) < 0.5 * dt : t >= busy_until)) {
-      const double begin = options_.compute_delay ? std::max(t, busy_until) : t;
-      prepared_for = -1.0;
-      const Mpc::Summary s = options_.prepare_ahead ? mpc_->feedback(t, measure(), command)
-                                                    : mpc_->update(t, measure(), command);
-      const double plan_out = begin + (s.skipped ? 0.0 : s.total_s);
-      busy_until = plan_out;
-      if (options_.prepare_ahead) {
-        // The update of the first tick after this plan and a preparation as long as the last,
-        // prepared once this plan is out; the heading it starts from is the command's there.
-        const double period = mpc_every * dt;
-        const double ticks = options_.compute_delay ? std::ceil((plan_out + last_prepare_s - t) / period - 1e-9) : 1.0;
-        const double t_next = t + std::max(1.0, ticks) * period;
-        Mpc::Command next = command;
-        next.heading += command.yaw_rate * (t_next - t);
-        const auto p0 = Clock::now();
-        const bool prepared = mpc_->prepare(t_next, next);
-        last_prepare_s = seconds_since(p0);
-        busy_until += last_prepare_s;
-        if (prepared && options_.compute_delay) prepared_for = t_next;
-      }
-      if (!s.skipped) {
-        ++sum.mpc_updates;
-        last_mpc_ms = 1e3 * s.total_s;
-        sum.mpc_iterations += s.solver.iterations;
-        sum.mpc_inner_iterations += s.solver.inner_iterations;
-        sum.mpc_backend_s += s.solver.wall_time_s + s.solver.prepare_time_s;
-        sum.mpc_evaluation_s += s.solver.evaluation_time_s;
-        mpc_ms.push_back(last_mpc_ms);
-        if (s.prepared) {
-          ++sum.mpc_prepared;
-          prepare_ms.push_back(1e3 * s.prepare_s);
-        }
-      }
-      if (!options_.compute_delay) busy_until = t;
-      if (s.used) {
-        if (!active.valid || !options_.compute_delay) {
-          active = mpc_->plan();
-        } else {
-          pending = mpc_->plan();
-          pending_from = plan_out;
-        }
-      }
-    }
-    if (pending.valid && t >= pending_from) {
-      active = pending;
-      pending.valid = false;
-    }
-    if (!Mpc::sample(active, t, &x, &u, &stance)) throw Error("the MPC's first solve failed: nothing to track");
-    if (centroidal_) Mpc::sample(active, t + dt, &x_ahead, &u_ahead, &stance_ahead);
-    reference(x, u, x_ahead, stance, &ref);
-    const WholeBodyController::Summary w = wbc_->compute(d_, ref, d_->ctrl);
-    if (w.status != DenseQp::Status::kSolved) ++sum.wbc_failures;  // ctrl keeps the last torques
-    sum.wbc_relaxed += w.torque_limits_relaxed;
-    last_wbc_us = w.solve_us;
-    wbc_ms.push_back(1e-3 * w.solve_us);
+    mpc_tick(l, i, t, dt);
+    track(l, t, dt);
     mj_step2(m_, d_);
-
-    const Eigen::Quaterniond q(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
-    const double tilt = std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
-    if (d_->qpos[2] < 0.5 * start.z() || tilt > 1.0) sum.fell = true;
-    sum.min_base_height = std::min(sum.min_base_height, d_->qpos[2]);
-    sum.max_tilt = std::max(sum.max_tilt, tilt);
-    for (int f = 0; f < nf; ++f) {
-      const double* pf = d_->site_xpos + 3 * contacts_[f].site;
-      sum.max_foot_lift[f] = std::max(sum.max_foot_lift[f], pf[2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
-      for (int g = f + 1; g < nf; ++g) {
-        const double* pg = d_->site_xpos + 3 * contacts_[g].site;
-        sum.min_foot_separation = std::min(sum.min_foot_separation, std::hypot(pf[0] - pg[0], pf[1] - pg[1]));
-      }
-    }
-    if (log != nullptr && i % options_.log_every == 0) {
-      char buf[64];
-      auto put = [&](double v) {
-        std::snprintf(buf, sizeof buf, ",%.6g", v);
-        *log += buf;
-      };
-      std::snprintf(buf, sizeof buf, "%.4f", d_->time);
-      *log += buf;
-      for (int k = 0; k < 7; ++k) put(d_->qpos[k]);
-      for (int k = 0; k < 6; ++k) put(d_->qvel[k]);
-      for (int k = 7; k < m_->nq; ++k) put(d_->qpos[k]);
-      for (int k = 6; k < m_->nv; ++k) put(d_->qvel[k]);
-      for (int a = 0; a < m_->nu; ++a) put(d_->ctrl[a] * m_->actuator_gear[6 * a]);
-      for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(u[contacts_[f].inputs + k]);
-      for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * contacts_[f].site + k]);
-      for (int f = 0; f < nf; ++f)
-        for (int k = 0; k < 3; ++k) put(planned_feet_[f][k]);
-      for (int k = 0; k < 3; ++k) put(ref.base_position[k]);
-      for (int k = 0; k < 3; ++k) put(ref.base_velocity[k]);
-      std::string mask;
-      for (bool s : stance) mask += s ? '1' : '0';
-      *log += "," + mask;
-      mask.clear();
-      for (int f = 0; f < nf; ++f) mask += touching(f) ? '1' : '0';
-      *log += "," + mask;
-      put(last_mpc_ms);
-      put(mpc_->failures());
-      put(last_wbc_us);
-      put(command.forward);
-      put(command.lateral);
-      put(command.yaw_rate);
-      put(command.height);
-      put(command.heading);
-      *log += "\n";
-    }
+    record(l);
+    if (log != nullptr && i % options_.log_every == 0) write_log_row(l, log);
     if (status && i % 100 == 0) {
       char line[160];
       std::snprintf(line, sizeof line, "t %6.2f s  vx %5.2f m/s  z %.3f m  mpc %6.1f ms  wbc %5.0f us  failures %d",
-                    d_->time, d_->qvel[0], d_->qpos[2], last_mpc_ms, last_wbc_us, mpc_->failures());
+                    d_->time, d_->qvel[0], d_->qpos[2], l.last_mpc_ms, l.last_wbc_us, mpc_->failures());
       status(line);
     }
     if (sum.fell) break;
   }
   sum.sim_time = d_->time;
   const Eigen::Vector3d end(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
-  sum.distance_m = (end - start).head<2>().norm();
-  sum.mean_forward_velocity = sum.sim_time > 0 ? (end - start).dot(heading) / sum.sim_time : 0.0;
-  sum.mpc_solve_ms = Distribution::of(mpc_ms);
-  sum.mpc_prepare_ms = Distribution::of(prepare_ms);
-  sum.wbc_solve_ms = Distribution::of(wbc_ms);
+  sum.distance_m = (end - l.start).head<2>().norm();
+  sum.mean_forward_velocity = sum.sim_time > 0 ? (end - l.start).dot(l.heading) / sum.sim_time : 0.0;
+  sum.mpc_solve_ms = Distribution::of(l.mpc_ms);
+  sum.mpc_prepare_ms = Distribution::of(l.prepare_ms);
+  sum.wbc_solve_ms = Distribution::of(l.wbc_ms);
   sum.mpc_failures = mpc_->failures();
   const double wall = seconds_since(wall0);
   sum.real_time_factor = wall > 0 ? sum.sim_time / wall : 0.0;
   return sum;
+}
+
+// The log's columns.
+void LeggedSimulation::write_log_header(std::string* log) const {
+  *log = "t,base_x,base_y,base_z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz";
+  for (int j = 1; j < m_->njnt; ++j) *log += ",q_" + name_of(m_, mjOBJ_JOINT, j);
+  for (int j = 1; j < m_->njnt; ++j) *log += ",qd_" + name_of(m_, mjOBJ_JOINT, j);
+  for (int a = 0; a < m_->nu; ++a) *log += ",tau_" + name_of(m_, mjOBJ_ACTUATOR, a);
+  std::vector<std::string> names = options_.feet;
+  names.insert(names.end(), options_.soles.begin(), options_.soles.end());
+  for (const std::string& f : names) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
+  for (const std::string& f : names) *log += "," + f + "_x," + f + "_y," + f + "_z";
+  for (const std::string& f : names) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
+  *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us";
+  *log += ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading\n";
+}
+
+// The scenario's commands due at t (and their gait changes), ramped into l.command; the
+// pushes on the base.
+void LeggedSimulation::apply_commands(Loop& l, double t, double dt) {
+  for (std::size_t c = 0; c < options_.commands.size(); ++c) {
+    const SimulationOptions::CommandAt& at = options_.commands[c];
+    if (at.time > t + 1e-12) continue;
+    l.scheduled = at.command;
+    if (c >= l.gaits_applied && !at.gait.empty()) {
+      mpc_->set_gait(at.time, at.gait,
+                     std::isfinite(at.phase_duration) ? at.phase_duration : options_.phase_duration);
+    }
+    l.gaits_applied = std::max(l.gaits_applied, c + 1);
+  }
+  l.command = ramp_command(l.command, l.scheduled, options_.command_ramp, dt);
+  l.commanded_heading += l.command.yaw_rate * dt;
+  l.command.heading = l.commanded_heading;
+  const int base_body = base_;
+  for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] = 0.0;
+  for (const auto& p : options_.pushes)
+    if (t >= p.time && t < p.time + p.duration)
+      for (int k = 0; k < 3; ++k) d_->xfrc_applied[6 * base_body + k] += p.force[k];
+}
+
+// An MPC update when one is due at control step i, and a preparation for the next; the plan
+// it gives is used at once or, with the compute delay, once its solve would have finished.
+void LeggedSimulation::mpc_tick(Loop& l, int i, double t, double dt) {
+  // With compute delay the MPC is busy until its plan is out, as on a robot: it starts its
+  // next update at the first scheduled tick after that. A prepared update is measured at
+  // the tick it was prepared for, and its feedback starts once the preparation is done.
+  const bool tick = i % l.mpc_every == 0;
+  const bool awaited = l.prepared_for >= 0.0;
+  if (tick && (awaited ? std::fabs(t - l.prepared_for) < 0.5 * dt : t >= l.busy_until)) {
+    const double begin = options_.compute_delay ? std::max(t, l.busy_until) : t;
+    l.prepared_for = -1.0;
+    const Mpc::Summary s = options_.prepare_ahead ? mpc_->feedback(t, measure(), l.command)
+                                                  : mpc_->update(t, measure(), l.command);
+    const double plan_out = begin + (s.skipped ? 0.0 : s.total_s);
+    l.busy_until = plan_out;
+    if (options_.prepare_ahead) {
+      // The update of the first tick after this plan and a preparation as long as the last,
+      // prepared once this plan is out; the heading it starts from is the command's there.
+      const double period = l.mpc_every * dt;
+      const double ticks = options_.compute_delay ? std::ceil((plan_out + l.last_prepare_s - t) / period - 1e-9) : 1.0;
+      const double t_next = t + std::max(1.0, ticks) * period;
+      Mpc::Command next = l.command;
+      next.heading += l.command.yaw_rate * (t_next - t);
+      const auto p0 = Clock::now();
+      const bool prepared = mpc_->prepare(t_next, next);
+      l.last_prepare_s = seconds_since(p0);
+      l.busy_until += l.last_prepare_s;
+      if (prepared && options_.compute_delay) l.prepared_for = t_next;
+    }
+    if (!s.skipped) {
+      ++l.sum.mpc_updates;
+      l.last_mpc_ms = 1e3 * s.total_s;
+      l.sum.mpc_iterations += s.solver.iterations;
+      l.sum.mpc_inner_iterations += s.solver.inner_iterations;
+      l.sum.mpc_backend_s += s.solver.wall_time_s + s.solver.prepare_time_s;
+      l.sum.mpc_evaluation_s += s.solver.evaluation_time_s;
+      l.mpc_ms.push_back(l.last_mpc_ms);
+      if (s.prepared) {
+        ++l.sum.mpc_prepared;
+        l.prepare_ms.push_back(1e3 * s.prepare_s);
+      }
+    }
+    if (!options_.compute_delay) l.busy_until = t;
+    if (s.used) {
+      if (!l.active.valid || !options_.compute_delay) {
+        l.active = mpc_->plan();
+      } else {
+        l.pending = mpc_->plan();
+        l.pending_from = plan_out;
+      }
+    }
+  }
+}
+
+// The WBC's torques into d_->ctrl, tracking the plan in use at t.
+void LeggedSimulation::track(Loop& l, double t, double dt) {
+  if (l.pending.valid && t >= l.pending_from) {
+    l.active = l.pending;
+    l.pending.valid = false;
+  }
+  if (!Mpc::sample(l.active, t, &l.x, &l.u, &l.stance)) throw Error("the MPC's first solve failed: nothing to track");
+  if (centroidal_) Mpc::sample(l.active, t + dt, &l.x_ahead, &l.u_ahead, &l.stance_ahead);
+  reference(l.x, l.u, l.x_ahead, l.stance, &l.ref);
+  const WholeBodyController::Summary w = wbc_->compute(d_, l.ref, d_->ctrl);
+  if (w.status != DenseQp::Status::kSolved) ++l.sum.wbc_failures;  // ctrl keeps the last torques
+  l.sum.wbc_relaxed += w.torque_limits_relaxed;
+  l.last_wbc_us = w.solve_us;
+  l.wbc_ms.push_back(1e-3 * w.solve_us);
+}
+
+// Falls, heights, tilt and the feet's lift and separation after a step.
+void LeggedSimulation::record(Loop& l) {
+  const int nf = static_cast<int>(contacts_.size());
+  const Eigen::Quaterniond q(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
+  const double tilt = std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+  if (d_->qpos[2] < 0.5 * l.start.z() || tilt > 1.0) l.sum.fell = true;
+  l.sum.min_base_height = std::min(l.sum.min_base_height, d_->qpos[2]);
+  l.sum.max_tilt = std::max(l.sum.max_tilt, tilt);
+  for (int f = 0; f < nf; ++f) {
+    const double* pf = d_->site_xpos + 3 * contacts_[f].site;
+    l.sum.max_foot_lift[f] = std::max(l.sum.max_foot_lift[f], pf[2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
+    for (int g = f + 1; g < nf; ++g) {
+      const double* pg = d_->site_xpos + 3 * contacts_[g].site;
+      l.sum.min_foot_separation = std::min(l.sum.min_foot_separation, std::hypot(pf[0] - pg[0], pf[1] - pg[1]));
+    }
+  }
+}
+
+void LeggedSimulation::write_log_row(const Loop& l, std::string* log) const {
+  const int nf = static_cast<int>(contacts_.size());
+  char buf[64];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.6g", v);
+    *log += buf;
+  };
+  std::snprintf(buf, sizeof buf, "%.4f", d_->time);
+  *log += buf;
+  for (int k = 0; k < 7; ++k) put(d_->qpos[k]);
+  for (int k = 0; k < 6; ++k) put(d_->qvel[k]);
+  for (int k = 7; k < m_->nq; ++k) put(d_->qpos[k]);
+  for (int k = 6; k < m_->nv; ++k) put(d_->qvel[k]);
+  for (int a = 0; a < m_->nu; ++a) put(d_->ctrl[a] * m_->actuator_gear[6 * a]);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) put(l.u[contacts_[f].inputs + k]);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) put(d_->site_xpos[3 * contacts_[f].site + k]);
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) put(planned_feet_[f][k]);
+  for (int k = 0; k < 3; ++k) put(l.ref.base_position[k]);
+  for (int k = 0; k < 3; ++k) put(l.ref.base_velocity[k]);
+  std::string mask;
+  for (bool s : l.stance) mask += s ? '1' : '0';
+  *log += "," + mask;
+  mask.clear();
+  for (int f = 0; f < nf; ++f) mask += touching(f) ? '1' : '0';
+  *log += "," + mask;
+  put(l.last_mpc_ms);
+  put(mpc_->failures());
+  put(l.last_wbc_us);
+  put(l.command.forward);
+  put(l.command.lateral);
+  put(l.command.yaw_rate);
+  put(l.command.height);
+  put(l.command.heading);
+  *log += "\n";
 }
 
 }  // namespace galileo::sim

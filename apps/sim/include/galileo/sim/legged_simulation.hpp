@@ -162,6 +162,14 @@ class LeggedSimulation {
   const Mpc& mpc() const { return *mpc_; }
 
  private:
+  struct Loop;
+  // run()'s steps: the log's header, the commands, the MPC, the WBC, the statistics, a log row.
+  void write_log_header(std::string* log) const;
+  void apply_commands(Loop& l, double t, double dt);
+  void mpc_tick(Loop& l, int i, double t, double dt);
+  void track(Loop& l, double t, double dt);
+  void record(Loop& l);
+  void write_log_row(const Loop& l, std::string* log) const;
   std::vector<double> measure();
   /// What the WBC tracks from the plan at t: x and u there, and (centroidal) x_ahead a
   /// control step later, whose kinematics give the velocities.
