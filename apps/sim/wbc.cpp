@@ -93,11 +93,28 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
                                                           double* ctrl) {
   const auto t0 = std::chrono::steady_clock::now();
   Summary sum;
+  if (!reference_fits(ref, &sum.message)) return sum;
+  model_at(d, ref.stance);
+  MaskProblem& P = problem_for(ref.stance);
+  P.H.setZero();
+  P.g.setZero();
+  P.A.setZero();
+  P.C.setZero();
+  add_tasks(d, ref, &P);
+  const int ns = add_stance(ref, &P);
+  add_torque_limits(ref, ns, &P);
+  solve_into(ns, &P, &sum, ctrl);
+  sum.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+// Whether ref has an entry for every foot and joint (and the swing feet's references).
+bool WholeBodyController::reference_fits(const Reference& ref, std::string* why) const {
   const int nf = num_feet(), nj = nv_ - 6;
   if (static_cast<int>(ref.stance.size()) != nf || static_cast<int>(ref.forces.size()) != nf ||
       ref.joints.size() != nj || ref.joint_velocities.size() != nj) {
-    sum.message = "the reference does not match the controller's feet and joints";
-    return sum;
+    *why = "the reference does not match the controller's feet and joints";
+    return false;
   }
   const bool any_swing = [&] {
     for (bool s : ref.stance)
@@ -107,11 +124,15 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   if (any_swing && (static_cast<int>(ref.foot_positions.size()) != nf ||
                     static_cast<int>(ref.foot_velocities.size()) != nf ||
                     static_cast<int>(ref.foot_accelerations.size()) != nf)) {
-    sum.message = "swing feet need position, velocity and acceleration references";
-    return sum;
+    *why = "swing feet need position, velocity and acceleration references";
+    return false;
   }
+  return true;
+}
 
-  // The model at this state: M, h, foot Jacobians and Jdot qd.
+// The model at d's state: M, h, the feet's Jacobians and Jdot qd.
+void WholeBodyController::model_at(const mjData* d, const std::vector<bool>& stance) {
+  const int nf = num_feet();
   mj_fullM(m_, M_.data(), d->qM);  // row-major, but M is symmetric
   // M qacc + bias = passive (joint damping, springs) + actuation + contact: damping is known.
   for (int i = 0; i < nv_; ++i) {
@@ -136,7 +157,7 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   };
   for (int f = 0; f < nf; ++f) {
     // The rotation only where a body's second stance point holds it.
-    double* jacr = ref.stance[f] && stance_feet_before(ref.stance, f) == 1 ? jacr_.data() : nullptr;
+    double* jacr = stance[f] && stance_feet_before(stance, f) == 1 ? jacr_.data() : nullptr;
     mj_jacSite(m_, d, jac_.data(), jacr, sites_[f]);
     copy(jac_, &J_[f]);
     if (jacr) copy(jacr_, &Jr_[f]);
@@ -144,12 +165,12 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     jdot_qd(jac_, J_[f], &bias_[f]);
     if (jacr) jdot_qd(jacr_, Jr_[f], &bias_r_[f]);
   }
+}
 
-  MaskProblem& P = problem_for(ref.stance);
-  P.H.setZero();
-  P.g.setZero();
-  P.A.setZero();
-  P.C.setZero();
+// The weighted tasks: base position and orientation, posture, swing feet, regularization.
+void WholeBodyController::add_tasks(const mjData* d, const Reference& ref, MaskProblem* problem) {
+  MaskProblem& P = *problem;
+  const int nf = num_feet(), nj = nv_ - 6;
   // Weighted task rows: w |T x - t|^2 adds w T^T T to H and -w T^T t to g. Tasks act on the
   // accelerations; `select` is the task qdd[i0 .. i0 + n) = t.
   auto task = [&](double w, const Eigen::MatrixXd& T, const Eigen::Vector3d& t) {
@@ -195,9 +216,13 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     task(options_.w_swing, J_[f], af - bias_[f]);
   }
   P.H.diagonal().array() += options_.w_regularization;
+}
 
-  // Stance feet: forces towards the reference, the floating-base rows, no acceleration,
-  // friction and the normal-force range.
+// Stance feet: forces towards the reference, the floating-base rows, no acceleration,
+// friction and the normal-force range. Returns the number of stance feet.
+int WholeBodyController::add_stance(const Reference& ref, MaskProblem* problem) {
+  MaskProblem& P = *problem;
+  const int nf = num_feet();
   P.A.topLeftCorner(6, nv_) = M_.topRows(6);
   P.b.head(6) = -h_.head(6);
   const double mu = options_.friction;
@@ -228,8 +253,13 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     P.hi[row + 4] = options_.max_force;
     ++k;
   }
-  // Torque limits: tau_dof = M_dof qdd + h_dof - sum J_i(:, dof)^T f_i.
-  const int ns = k;
+  return k;
+}
+
+// Torque limits: tau_dof = M_dof qdd + h_dof - sum J_i(:, dof)^T f_i, in rows 5 ns on of C.
+void WholeBodyController::add_torque_limits(const Reference& ref, int ns, MaskProblem* problem) {
+  MaskProblem& P = *problem;
+  const int nf = num_feet();
   for (int a = 0; a < m_->nu; ++a) {
     const int dof = actuator_dof_[a], row = 5 * ns + a;
     P.C.row(row).head(nv_) = M_.row(dof);
@@ -242,7 +272,12 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
     P.lo[row] = lo_tau_[a] - h_[dof];
     P.hi[row] = hi_tau_[a] - h_[dof];
   }
+}
 
+// The QP (again without the torque limits if they make it infeasible), and the torques.
+void WholeBodyController::solve_into(int ns, MaskProblem* problem, Summary* out, double* ctrl) {
+  MaskProblem& P = *problem;
+  Summary& sum = *out;
   DenseQp::Summary s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
   if (s.status == DenseQp::Status::kInfeasible) {
     // The torque limits cannot be met with the feet and base as asked: solve without them
@@ -266,8 +301,6 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
       ctrl[a] = std::clamp(tau, lo_tau_[a], hi_tau_[a]) / gear_[a];
     }
   }
-  sum.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  return sum;
 }
 
 }  // namespace galileo::sim

@@ -85,6 +85,13 @@ class WholeBodyController {
  private:
   struct MaskProblem;  // the QP of one stance mask, sized on first use
   MaskProblem& problem_for(const std::vector<bool>& stance);
+  // compute()'s steps.
+  bool reference_fits(const Reference& ref, std::string* why) const;
+  void model_at(const mjData* d, const std::vector<bool>& stance);
+  void add_tasks(const mjData* d, const Reference& ref, MaskProblem* P);
+  int add_stance(const Reference& ref, MaskProblem* P);
+  void add_torque_limits(const Reference& ref, int ns, MaskProblem* P);
+  void solve_into(int ns, MaskProblem* P, Summary* sum, double* ctrl);
 
   const mjModel* m_;
   mjData* scratch_;  // for Jdot qd by a finite difference
