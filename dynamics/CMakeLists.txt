@@ -9,7 +9,7 @@ galileo_warnings(galileo_dynamics_rigid_body)
 # kinematics shared by the legged dynamics plugins, the controllers and the tests.
 if(GALILEO_HAVE_MUJOCO)
   add_library(galileo_legged STATIC legged/robot_model.cpp legged/centroidal_model.cpp
-              legged/terrain.cpp)
+              legged/terrain.cpp legged/gait.cpp)
   target_include_directories(galileo_legged PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(galileo_legged PUBLIC galileo_core Eigen3::Eigen PRIVATE mujoco::mujoco)
   set_target_properties(galileo_legged PROPERTIES POSITION_INDEPENDENT_CODE ON)
