@@ -23,7 +23,7 @@
 // phases before (settle) and after (finish, e.g. a landing).
 //
 // The parameters are a GaitRequest: read_gait_request reads and checks a schedule's YAML
-// into one (a program may fill it directly).
+// into one, write_gait writes the problem text from one (a program may fill it directly).
 
 #include <Eigen/Core>
 #include <map>
@@ -144,5 +144,11 @@ int foot_index(const CentroidalModel& model, const std::string& site);
 /// Reads and checks a schedule's parameters (the dynamics spec's type already checked);
 /// errors name the offending node.
 GaitRequest read_gait_request(const Config& params, const CentroidalModel& model);
+
+/// The problem's text (phases and boundary constraints) for the request, on the model of
+/// request.dynamics. Its nodes are located at `where` (the parameters', for the loader's
+/// messages). Throws galileo::Error for a request that does not fit the model.
+Config write_gait(const GaitRequest& request, const CentroidalModel& model,
+                  const SourceLocation& where = {});
 
 }  // namespace galileo::legged
