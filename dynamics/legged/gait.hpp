@@ -72,15 +72,15 @@ struct GaitGoal {
 
 /// The nominal cost's weights: absolute, in SI units squared inverse.
 struct GaitWeights {
-  double momentum = 1.0;
-  double position = 100.0;
-  double orientation = 100.0;
+  double momentum = 1.0;       ///< the centroidal momentum towards the nominal path's
+  double position = 100.0;     ///< the base's position towards the nominal path
+  double orientation = 100.0;  ///< the base's quaternion towards the nominal heading
   /// Forces at 1e-2 rather than 1e-4: the lighter weight let forces chatter between
   /// collocation points and the Go1 pronk took 133 Ipopt iterations instead of 35.
   double force = 1e-2;
   double joints = 1.0;          ///< full kinematics: the joints towards the posture
-  double joint_rate = 1e-2;     ///< full kinematics
-  double foot_velocity = 1e-2;  ///< rigid body
+  double joint_rate = 1e-2;     ///< full kinematics: the joint rates towards zero
+  double foot_velocity = 1e-2;  ///< rigid body: the foot velocities towards zero
   /// The feet towards their footholds (the rigid body's feet are states; the full
   /// kinematics' a legged_feet cost); NaN: 1 for the rigid body, 0 (none) otherwise.
   double feet = kNaN;
