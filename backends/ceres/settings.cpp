@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "galileo/core/backend_base.hpp"
 #include "galileo/core/config.hpp"
 #include "galileo/core/error.hpp"
 
@@ -100,20 +101,12 @@ bool parse_settings(const SolverOptions& options, Settings* s, std::string* erro
     return false;
   }
   const Config& bo = options.backend_options;
-  if (bo.is_null()) return true;
-  if (!bo.is_map()) {
-    *error = "backend_options must be a map";
-    return false;
-  }
-  try {
-    for (const std::string& key : bo.keys()) apply_option(key, *bo.find(key), s);
-    if (s->max_penalty < s->initial_penalty)
-      bo.fail("ceres option 'max_penalty' must be at least initial_penalty");
-  } catch (const galileo::Error& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  return galileo::read_backend_options(
+      options, [&](const std::string& key, const Config& v) { apply_option(key, v, s); }, error,
+      [&] {
+        if (s->max_penalty < s->initial_penalty)
+          bo.fail("ceres option 'max_penalty' must be at least initial_penalty");
+      });
 }
 
 }  // namespace galileo::ceres_backend

@@ -20,16 +20,10 @@
 #include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
 
+namespace galileo {
 namespace {
 
-using galileo::Config;
-using galileo::IterationInfo;
-using galileo::Nlp;
-using galileo::NlpSolution;
-using galileo::SolverOptions;
-using galileo::SolverStatus;
-using galileo::SolverSummary;
-using Clock = galileo::NlpBackendBase::Clock;
+using Clock = NlpBackendBase::Clock;
 
 // Ipopt's convention for "no bound".
 constexpr double kIpoptInf = 1e20;
@@ -249,60 +243,48 @@ class IpoptBackend final : public galileo::NlpBackendBase {
     // Ipopt's own L-BFGS.
     if (options.hessian == galileo::HessianStrategy::kLimitedMemory)
       o.SetStringValue("hessian_approximation", "limited-memory");
-    const Config& bo = options.backend_options;
-    if (bo.is_null()) return true;
-    if (!bo.is_map()) {
-      *error = "backend_options must be a map";
-      return false;
-    }
     const auto& registered = app.RegOptions()->RegisteredOptionsList();
     std::vector<std::string> names;
     for (const auto& kv : registered) names.push_back(kv.first);
-    try {
-      for (const std::string& key : bo.keys()) {
-        const Config& v = *bo.find(key);
-        auto it = registered.find(key);
-        if (it == registered.end())
-          v.fail("unknown Ipopt option '" + key + "'" + galileo::did_you_mean(key, names));
-        const Ipopt::RegisteredOption& reg = *it->second;
-        bool ok = false;
-        switch (reg.Type()) {
-          case Ipopt::OT_Number: {
-            const double d = v.as_double();
-            if (!reg.IsValidNumberSetting(d)) v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
-            ok = o.SetNumericValue(key, d);
-            break;
-          }
-          case Ipopt::OT_Integer: {
-            const int i = v.as_int();
-            if (!reg.IsValidIntegerSetting(i)) v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
-            ok = o.SetIntegerValue(key, i);
-            break;
-          }
-          case Ipopt::OT_String: {
-            const std::string str = v.as_string();
-            if (!reg.IsValidStringSetting(str)) {
-              std::string valid;
-              for (const auto& e : reg.GetValidStrings()) valid += (valid.empty() ? "" : ", ") + e.value_;
-              v.fail("'" + str + "' is not a valid value of Ipopt option '" + key + "' (valid: " + valid + ")");
-            }
-            if (key == "linear_solver") {
-              std::string why;
-              if (!linear_solver_available(str, &why)) v.fail(why + "; available here: mumps");
-            }
-            ok = o.SetStringValue(key, str);
-            break;
-          }
-          default:
-            v.fail("Ipopt option '" + key + "' has an unknown type");
+    const auto read = [&](const std::string& key, const Config& v) {
+      auto it = registered.find(key);
+      if (it == registered.end())
+        v.fail("unknown Ipopt option '" + key + "'" + galileo::did_you_mean(key, names));
+      const Ipopt::RegisteredOption& reg = *it->second;
+      bool ok = false;
+      switch (reg.Type()) {
+        case Ipopt::OT_Number: {
+          const double d = v.as_double();
+          if (!reg.IsValidNumberSetting(d)) v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
+          ok = o.SetNumericValue(key, d);
+          break;
         }
-        if (!ok) v.fail("Ipopt refused option '" + key + "'");
+        case Ipopt::OT_Integer: {
+          const int i = v.as_int();
+          if (!reg.IsValidIntegerSetting(i)) v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
+          ok = o.SetIntegerValue(key, i);
+          break;
+        }
+        case Ipopt::OT_String: {
+          const std::string str = v.as_string();
+          if (!reg.IsValidStringSetting(str)) {
+            std::string valid;
+            for (const auto& e : reg.GetValidStrings()) valid += (valid.empty() ? "" : ", ") + e.value_;
+            v.fail("'" + str + "' is not a valid value of Ipopt option '" + key + "' (valid: " + valid + ")");
+          }
+          if (key == "linear_solver") {
+            std::string why;
+            if (!linear_solver_available(str, &why)) v.fail(why + "; available here: mumps");
+          }
+          ok = o.SetStringValue(key, str);
+          break;
+        }
+        default:
+          v.fail("Ipopt option '" + key + "' has an unknown type");
       }
-    } catch (const galileo::Error& e) {
-      *error = e.what();
-      return false;
-    }
-    return true;
+      if (!ok) v.fail("Ipopt refused option '" + key + "'");
+    };
+    return galileo::read_backend_options(options, read, error);
   }
 
   static SolverStatus map_status(Ipopt::ApplicationReturnStatus rc, SolverStatus stop_reason) {
@@ -376,9 +358,10 @@ class IpoptBackend final : public galileo::NlpBackendBase {
 };
 
 }  // namespace
+}  // namespace galileo
 
 GALILEO_PLUGIN(registrar) {
   registrar.add_backend("ipopt", IPOPT_VERSION,
                         "Ipopt interior-point NLP solver (MUMPS); options pass through",
-                        [](const Config& p) { return galileo::make_backend<IpoptBackend>(p); });
+                        [](const galileo::Config& p) { return galileo::make_backend<galileo::IpoptBackend>(p); });
 }

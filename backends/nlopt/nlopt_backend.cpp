@@ -37,15 +37,10 @@
 #include "galileo/core/error.hpp"
 #include <galileo/core/constants.hpp>
 
+namespace galileo {
 namespace {
 
-using galileo::Config;
-using galileo::IterationInfo;
-using galileo::Nlp;
-using galileo::NlpSolution;
-using galileo::SolverOptions;
-using galileo::SolverStatus;
-using Clock = galileo::NlpBackendBase::Clock;
+using Clock = NlpBackendBase::Clock;
 
 constexpr int kDefaultSlsqpMaxVariables = 500;
 // Bounds at or beyond this magnitude mean "none" (Ipopt's convention, which models may use).
@@ -113,26 +108,15 @@ void read_option(const std::string& key, const Config& v, Settings* s) {
   }
 }
 
-// Generic and backend options; false with a located reason on the first bad one.
+// The backend options; false with a located reason on the first bad one.
 bool read_settings(const SolverOptions& options, Settings* s, std::string* error) {
-  if (!options.is_valid(error)) return false;
   if (options.hessian != galileo::HessianStrategy::kExact) {
     *error = "nlopt's algorithms use no Hessian (they build their own quasi-Newton model): "
              "solver.hessian must be exact, not " + galileo::to_string(options.hessian);
     return false;
   }
-  const Config& bo = options.backend_options;
-  if (bo.is_null()) return true;
-  if (!bo.is_map()) {
-    *error = "backend_options must be a map";
-    return false;
-  }
-  try {
-    for (const std::string& key : bo.keys()) read_option(key, *bo.find(key), s);
-  } catch (const galileo::Error& e) {
-    *error = e.what();
-    return false;
-  }
+  const auto read = [&](const std::string& key, const Config& v) { read_option(key, v, s); };
+  if (!galileo::read_backend_options(options, read, error)) return false;
   if (s->xtol_rel == 0) s->xtol_rel = options.tolerance;
   if (s->ftol_rel == 0) s->ftol_rel = options.tolerance;
   return true;
@@ -781,10 +765,11 @@ std::string nlopt_version_string() {
 }
 
 }  // namespace
+}  // namespace galileo
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_backend("nlopt", nlopt_version_string(),
+  registrar.add_backend("nlopt", galileo::nlopt_version_string(),
                         "NLopt: SLSQP (dense SQP, small problems) and AUGLAG (augmented "
                         "Lagrangian with L-BFGS or MMA, larger ones)",
-                        [](const Config& p) { return galileo::make_backend<NloptBackend>(p); });
+                        [](const galileo::Config& p) { return galileo::make_backend<galileo::NloptBackend>(p); });
 }

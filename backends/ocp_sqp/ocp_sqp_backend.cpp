@@ -50,16 +50,10 @@
 #include "ocp_ipm.hpp"
 #include "stage_condenser.hpp"
 
+namespace galileo {
 namespace {
 
-using galileo::Config;
-using galileo::IterationInfo;
-using galileo::Nlp;
-using galileo::NlpSolution;
-using galileo::SolverOptions;
-using galileo::SolverStatus;
-using galileo::SolverSummary;
-using Clock = galileo::NlpBackendBase::Clock;
+using Clock = NlpBackendBase::Clock;
 
 constexpr double kInconsistentMultiplier = 1e5;
 constexpr double kInexactQpStationarity = 1e-6;
@@ -79,47 +73,35 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
     *error = "ocp_sqp has no limited-memory Hessian (use exact or gauss-newton)";
     return false;
   }
-  const Config& bo = o.backend_options;
-  if (bo.is_null()) return true;
-  if (!bo.is_map()) {
-    *error = "backend_options must be a map";
-    return false;
-  }
   const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo", "min_step",
                                            "line_search", "qp_warm_start"};
-  try {
-    for (const std::string& key : bo.keys()) {
-      const Config& v = *bo.find(key);
-      if (key == "qp_max_iterations") {
-        s->qp_max_iterations = v.as_int();
-        if (s->qp_max_iterations < 1) v.fail("qp_max_iterations must be at least 1");
-      } else if (key == "qp_tolerance") {
-        s->qp_tolerance = v.as_double();
-        if (!(s->qp_tolerance > 0)) v.fail("qp_tolerance must be positive");
-      } else if (key == "armijo") {
-        s->armijo = v.as_double();
-        if (!(s->armijo > 0 && s->armijo < 0.5)) v.fail("armijo must be in (0, 0.5)");
-      } else if (key == "min_step") {
-        s->min_step = v.as_double();
-        if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
-      } else if (key == "line_search") {
-        s->line_search = v.as_bool();
-      } else if (key == "qp_warm_start") {
-        const std::string w = v.as_string();
-        if (w == "within") s->qp_warm_start = SqpSettings::WarmStart::kWithin;
-        else if (w == "across") s->qp_warm_start = SqpSettings::WarmStart::kAcross;
-        else if (w == "none") s->qp_warm_start = SqpSettings::WarmStart::kNone;
-        else v.fail("qp_warm_start is within, across or none, got '" + w + "'");
-      } else {
-        v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
-               " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, qp_warm_start)");
-      }
+  const auto read = [&](const std::string& key, const Config& v) {
+    if (key == "qp_max_iterations") {
+      s->qp_max_iterations = v.as_int();
+      if (s->qp_max_iterations < 1) v.fail("qp_max_iterations must be at least 1");
+    } else if (key == "qp_tolerance") {
+      s->qp_tolerance = v.as_double();
+      if (!(s->qp_tolerance > 0)) v.fail("qp_tolerance must be positive");
+    } else if (key == "armijo") {
+      s->armijo = v.as_double();
+      if (!(s->armijo > 0 && s->armijo < 0.5)) v.fail("armijo must be in (0, 0.5)");
+    } else if (key == "min_step") {
+      s->min_step = v.as_double();
+      if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
+    } else if (key == "line_search") {
+      s->line_search = v.as_bool();
+    } else if (key == "qp_warm_start") {
+      const std::string w = v.as_string();
+      if (w == "within") s->qp_warm_start = SqpSettings::WarmStart::kWithin;
+      else if (w == "across") s->qp_warm_start = SqpSettings::WarmStart::kAcross;
+      else if (w == "none") s->qp_warm_start = SqpSettings::WarmStart::kNone;
+      else v.fail("qp_warm_start is within, across or none, got '" + w + "'");
+    } else {
+      v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
+             " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, qp_warm_start)");
     }
-  } catch (const galileo::Error& e) {
-    *error = e.what();
-    return false;
-  }
-  return true;
+  };
+  return galileo::read_backend_options(o, read, error);
 }
 
 // An exact Hessian may be indefinite: each stage block [R S; S^T Q] that is not positive
@@ -702,9 +684,10 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
 };
 
 }  // namespace
+}  // namespace galileo
 
 GALILEO_PLUGIN(registrar) {
   registrar.add_backend("ocp_sqp", "0.1",
                         "SQP on the stage structure: condensed LGR segments, Riccati interior-point QP",
-                        [](const Config& p) { return galileo::make_backend<OcpSqpBackend>(p); });
+                        [](const galileo::Config& p) { return galileo::make_backend<galileo::OcpSqpBackend>(p); });
 }

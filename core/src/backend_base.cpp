@@ -8,6 +8,25 @@
 
 namespace galileo {
 
+bool read_backend_options(const SolverOptions& options,
+                          const std::function<void(const std::string& key, const Config& value)>& read,
+                          std::string* error, const std::function<void()>& after) {
+  const Config& bo = options.backend_options;
+  if (bo.is_null()) return true;
+  if (!bo.is_map()) {
+    *error = "backend_options must be a map";
+    return false;
+  }
+  try {
+    for (const std::string& key : bo.keys()) read(key, *bo.find(key));
+    if (after) after();
+  } catch (const Error& e) {
+    *error = e.what();
+    return false;
+  }
+  return true;
+}
+
 void NlpBackendBase::set_parameters(const Config& params) {
   if (!params.is_map() && !params.is_null()) params.fail("backend parameters must be a map of option: value");
   parameters_ = params.is_map() ? params : Config::map();

@@ -5,6 +5,7 @@
 // implements check_options (its backend_options) and do_solve (its solver).
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -81,6 +82,13 @@ class GALILEO_API NlpBackendBase : public NlpBackend {
   std::string name_;
   Config parameters_ = Config::map();
 };
+
+/// Reads options.backend_options (a map; null: none) key by key with read(key, value), then
+/// calls after() (checks across keys) if given. Both throw Error (Config::fail) for a bad
+/// option; false with that located message in *error.
+GALILEO_API bool read_backend_options(const SolverOptions& options,
+                                      const std::function<void(const std::string& key, const Config& value)>& read,
+                                      std::string* error, const std::function<void()>& after = {});
 
 /// A backend factory's body: `[](const Config& p) { return make_backend<IpoptBackend>(p); }`.
 /// The backend reads and checks its own parameters here, so a bad one is an error located
