@@ -13,8 +13,12 @@ function(galileo_add_plugin target)
   endif()
   # A symbol the plugin uses but nobody defines is a link error here, not a dlopen failure
   # when a user loads the plugin.
+  # -Bsymbolic: the plugin's calls into code it carries (its static libraries, the template
+  # instances it compiled, e.g. Eigen's kernels for its own instruction set) bind to its own
+  # copies, never to a same-named symbol an application or library loaded earlier exports:
+  # such a copy, built for another CPU, changed ocp_sqp's iterates.
   if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-    target_link_options(${target} PRIVATE -Wl,--no-undefined)
+    target_link_options(${target} PRIVATE -Wl,--no-undefined -Wl,-Bsymbolic)
   endif()
   # Only the plugin's manifest symbols are exported: no clashes between plugins.
   set_target_properties(${target} PROPERTIES

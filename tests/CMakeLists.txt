@@ -99,6 +99,9 @@ foreach(t manifolds_manifold_invariants_test dynamics_dynamics_conformance_test)
 endforeach()
 
 galileo_test(core/plugin_host_test.cpp)
+add_test(NAME Plugins.BindTheirOwnSymbols
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cmake/galileo_plugin_test.sh ${GALILEO_PLUGIN_OUTPUT_DIR})
+set_tests_properties(Plugins.BindTheirOwnSymbols PROPERTIES LABELS unit)
 galileo_test(core/config_test.cpp)
 # The fuzz targets' seeds and the inputs they crashed on (fuzz/, docs/fuzzing.md).
 galileo_test(core/fuzz_regressions_test.cpp)
