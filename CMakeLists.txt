@@ -90,7 +90,7 @@ if(GALILEO_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# CMake package: find_package(galileo) gives galileo::core and galileo::plugin_sdk.
+# CMake package: find_package(galileo) gives galileo::core, plugin_sdk, legged, mpc and sim.
 include(CMakePackageConfigHelpers)
 install(EXPORT galileoTargets NAMESPACE galileo:: DESTINATION ${GALILEO_CMAKE_INSTALL_DIR})
 configure_package_config_file(cmake/galileoConfig.cmake.in

@@ -5,15 +5,22 @@ endforeach()
 galileo_add_plugin(galileo_dynamics_rigid_body SOURCES rigid_body/rigid_body.cpp)
 galileo_warnings(galileo_dynamics_rigid_body)
 
-# Legged robots: the robot model loader (MuJoCo reads MJCF and URDF) and the templated
-# kinematics shared by the legged dynamics plugins, the controllers and the tests.
+# galileo::legged: the robot model loader (MuJoCo, private, reads MJCF and URDF), the
+# templated kinematics, the centroidal model, terrain and the gait schedule as typed C++
+# (headers galileo/legged/), shared by the legged plugin, programs of one's own and the tests.
 if(GALILEO_HAVE_MUJOCO)
-  add_library(galileo_legged STATIC legged/robot_model.cpp legged/centroidal_model.cpp
+  add_library(galileo_legged SHARED legged/robot_model.cpp legged/centroidal_model.cpp
               legged/terrain.cpp legged/gait.cpp)
-  target_include_directories(galileo_legged PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  add_library(galileo::legged ALIAS galileo_legged)
+  target_include_directories(galileo_legged PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/legged/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(galileo_legged PUBLIC galileo_core Eigen3::Eigen PRIVATE mujoco::mujoco)
-  set_target_properties(galileo_legged PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(galileo_legged PUBLIC cxx_std_17)
+  set_target_properties(galileo_legged PROPERTIES EXPORT_NAME legged VERSION ${PROJECT_VERSION})
   galileo_warnings(galileo_legged)
+  install(TARGETS galileo_legged EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY legged/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   galileo_add_plugin(galileo_dynamics_centroidal
     SOURCES centroidal/centroidal.cpp centroidal/legged_terms.cpp centroidal/gait_schedule.cpp
             centroidal/single_rigid_body.cpp centroidal/contact_settings.cpp

@@ -5,7 +5,7 @@
 
 #include <galileo/plugin/plugin.hpp>
 
-#include "legged/centroidal_model.hpp"
+#include "galileo/legged/centroidal_model.hpp"
 
 namespace galileo::legged {
 

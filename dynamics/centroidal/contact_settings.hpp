@@ -8,8 +8,8 @@
 
 #include "galileo/core/config.hpp"
 #include "galileo/core/terms.hpp"
-#include "legged/kinematics.hpp"
-#include "legged/terrain.hpp"
+#include "galileo/legged/kinematics.hpp"
+#include "galileo/legged/terrain.hpp"
 
 namespace galileo::legged {
 

@@ -1,9 +1,9 @@
-// The `gait` schedule plugin (the schedule itself: legged/gait.hpp): the parameters read
+// The `gait` schedule plugin (the schedule itself: galileo/legged/gait.hpp): the parameters read
 // into a GaitRequest, the problem written from it, for a robot model kept between calls.
 #include <memory>
 
 #include "centroidal.hpp"
-#include "legged/gait.hpp"
+#include "galileo/legged/gait.hpp"
 
 namespace galileo::legged {
 namespace {

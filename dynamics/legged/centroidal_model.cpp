@@ -1,4 +1,4 @@
-#include "centroidal_model.hpp"
+#include "galileo/legged/centroidal_model.hpp"
 
 #include <filesystem>
 

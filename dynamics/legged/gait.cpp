@@ -1,11 +1,11 @@
-#include "gait.hpp"
+#include "galileo/legged/gait.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
 #include "galileo/core/error.hpp"
-#include "kinematics.hpp"
+#include "galileo/legged/kinematics.hpp"
 
 namespace galileo::legged {
 namespace {

@@ -1,6 +1,6 @@
 // The only translation unit of the legged library that sees MuJoCo: a model file becomes a
 // RobotModel.
-#include "robot_model.hpp"
+#include "galileo/legged/robot_model.hpp"
 
 #include <mujoco/mujoco.h>
 

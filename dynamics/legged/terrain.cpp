@@ -1,4 +1,4 @@
-#include "terrain.hpp"
+#include "galileo/legged/terrain.hpp"
 
 #include <cmath>
 #include <limits>

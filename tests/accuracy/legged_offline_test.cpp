@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "galileo/core/lgr.hpp"
-#include "legged/centroidal_model.hpp"
+#include "galileo/legged/centroidal_model.hpp"
 #include "testing/testing.hpp"
 #include "galileo/core/constants.hpp"
 

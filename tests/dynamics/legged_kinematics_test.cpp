@@ -11,7 +11,7 @@
 #include <memory>
 #include <random>
 
-#include "legged/kinematics.hpp"
+#include "galileo/legged/kinematics.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo::legged {

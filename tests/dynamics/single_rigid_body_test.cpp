@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "legged/centroidal_model.hpp"
+#include "galileo/legged/centroidal_model.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {

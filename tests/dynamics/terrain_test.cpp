@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "galileo/core/error.hpp"
-#include "legged/terrain.hpp"
+#include "galileo/legged/terrain.hpp"
 
 namespace galileo::legged {
 namespace {

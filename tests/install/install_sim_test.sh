@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the build into a scratch prefix, builds the program it ships in examples/sim
-# against it with find_package(galileo) only (it checks that galileo::core, plugin_sdk, mpc
-# and sim are there), and runs the installed Go1 stand scenario through galileo::sim: the
+# against it with find_package(galileo) only (it checks that galileo::core, plugin_sdk, legged,
+# mpc and sim are there), and runs the installed Go1 stand scenario through galileo::sim: the
 # robot must stand for the whole second with every MPC update solved.
 set -euo pipefail
 build="$1"

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "galileo/core/error.hpp"
-#include "legged/gait.hpp"
+#include "galileo/legged/gait.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo::legged {

@@ -31,10 +31,10 @@
 #include <string>
 #include <vector>
 
-#include "centroidal_model.hpp"
+#include "galileo/legged/centroidal_model.hpp"
 #include "galileo/core/config.hpp"
 #include "galileo/core/constants.hpp"
-#include "terrain.hpp"
+#include "galileo/legged/terrain.hpp"
 
 namespace galileo::legged {
 

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <vector>
 
-#include "robot_model.hpp"
+#include "galileo/legged/robot_model.hpp"
 
 namespace galileo::legged {
 

@@ -12,7 +12,7 @@
 
 #include "galileo/core/config.hpp"
 #include "galileo/core/dynamics.hpp"
-#include "kinematics.hpp"
+#include "galileo/legged/kinematics.hpp"
 
 namespace galileo::legged {
 
