@@ -22,8 +22,8 @@ if(GALILEO_HAVE_MUJOCO)
   install(TARGETS galileo_legged EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY legged/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   galileo_add_plugin(galileo_dynamics_centroidal
-    SOURCES centroidal/centroidal.cpp centroidal/legged_terms.cpp centroidal/gait_schedule.cpp
-            centroidal/single_rigid_body.cpp centroidal/contact_settings.cpp
+    SOURCES legged/plugin/centroidal.cpp legged/plugin/legged_terms.cpp legged/plugin/gait_schedule.cpp
+            legged/plugin/single_rigid_body.cpp legged/plugin/contact_settings.cpp
     LINK galileo_legged)
   galileo_warnings(galileo_dynamics_centroidal)
 else()

@@ -1,4 +1,4 @@
-// The legged_feet running cost (dynamics/centroidal/legged_terms.cpp) as the gait schedule
+// The legged_feet running cost (dynamics/legged/plugin/legged_terms.cpp) as the gait schedule
 // writes it for the full kinematics: its residuals are the feet's horizontal offsets from
 // their targets, the feet where MuJoCo puts them at the same configuration; its derivatives
 // agree with central differences; a mismatch of feet and targets and the rigid body are

@@ -2,7 +2,7 @@
 
 // The centroidal model of a legged robot as the dynamics plugins and the legged terms use it:
 // the robot, its contacts, the layout of state and control, and the dynamics, templated on
-// the scalar (see dynamics/centroidal/centroidal.cpp for the equations).
+// the scalar (see dynamics/legged/plugin/centroidal.cpp for the equations).
 
 #include <algorithm>
 #include <cstring>
