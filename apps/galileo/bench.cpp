@@ -105,7 +105,8 @@ int run_classic(const BenchArgs& args, const std::string& examples) {
       auto backend = host.make_backend(name, Config::map());
       SolverOptions opts = pf.solver;
       if (name != pf.backend) opts.backend_options = Config::map();  // options are per backend
-      if (!args.derivatives.empty()) opts.derivatives = derivative_strategy_from_string(args.derivatives);
+      if (!args.derivatives.empty())
+        opts.derivatives = derivative_strategy_from_string(args.derivatives);
       const SolveResult r = timed_solve(pf.problem, *backend, opts, args.repeat, 10);
       const SolverSummary& s = r.summary;
       const double rel = std::fabs(s.objective - ref.objective) / std::fabs(ref.objective);
@@ -139,7 +140,8 @@ double angle_between(const Manifold& so3, const double* a, const double* b) {
 // (tests/accuracy/rigid_body_test.cpp checks it against RK4).
 std::array<double, 4> top_attitude(const Manifold& so3, double t) {
   const double hn = std::sqrt(0.09 + 1.44), wp = hn, ws = -0.6;
-  const double precession[3] = {wp * t * 0.3 / hn, 0.0, wp * t * 1.2 / hn}, spin[3] = {0, 0, ws * t};
+  const double precession[3] = {wp * t * 0.3 / hn, 0.0, wp * t * 1.2 / hn},
+               spin[3] = {0, 0, ws * t};
   double a[4], b[4];
   std::array<double, 4> q;
   so3.exp(precession, a);
@@ -159,7 +161,9 @@ std::vector<FormulationCase> formulation_cases(std::shared_ptr<const Manifold> s
   const double slew_star = 12 * 9 * std::pow(5 * M_PI / 3, 2) / 8;  // see attitude_slew.yaml
   return {
       {"attitude_slew_300deg", "attitude_slew", "relative objective error",
-       [slew_star](const SolveResult& r) { return std::fabs(r.summary.objective - slew_star) / slew_star; }},
+       [slew_star](const SolveResult& r) {
+         return std::fabs(r.summary.objective - slew_star) / slew_star;
+       }},
       {"torque_free_top", "torque_free_body", "final attitude error (rad)",
        [so3](const SolveResult& r) {
          const auto& x = r.trajectory.phases[0].x.back();
@@ -214,13 +218,16 @@ std::string ode_name(TangentOde o) {
 
 int run_formulations(const BenchArgs& args, const std::string& examples) {
   PluginHost host;
-  const std::shared_ptr<const Manifold> so3 = host.make_manifold(Config::from_yaml_string("so3"), {});
+  const std::shared_ptr<const Manifold> so3 =
+      host.make_manifold(Config::from_yaml_string("so3"), {});
   std::vector<JsonRecord> records;
   std::printf("%-21s %-7s %-12s %-10s %5s %5s %5s %9s %9s %10s %10s\n", "problem", "backend",
-              "formulation", "status", "vars", "eqs", "iter", "wall_ms", "eval_ms", "error", "|q|-1");
+              "formulation", "status", "vars", "eqs", "iter", "wall_ms", "eval_ms", "error",
+              "|q|-1");
   for (const FormulationCase& c : formulation_cases(so3)) {
     for (const std::string& name : args.backends) {
-      for (TangentOde ode : {TangentOde::kExact, TangentOde::kFirstOrder, TangentOde::kNormalized}) {
+      for (TangentOde ode :
+           {TangentOde::kExact, TangentOde::kFirstOrder, TangentOde::kNormalized}) {
         ProblemFile pf = load_problem_file(examples + "/" + c.example + ".yaml", host);
         for (Phase& ph : pf.problem.phases) ph.tangent_ode = ode;
         auto backend = host.make_backend(name, Config::map());
@@ -228,9 +235,10 @@ int run_formulations(const BenchArgs& args, const std::string& examples) {
         const SolverSummary& s = r.summary;
         const double err = c.error(r), norm_err = unit_norm_error(r, pf.problem);
         const int eqs = equality_count(pf.problem);
-        std::printf("%-21s %-7s %-12s %-10s %5d %5d %5d %9.2f %9.2f %10.2e %10.2e\n", c.name.c_str(),
-                    name.c_str(), ode_name(ode).c_str(), to_string(s.status).c_str(), s.n_variables,
-                    eqs, s.iterations, 1e3 * s.wall_time_s, 1e3 * s.evaluation_time_s, err, norm_err);
+        std::printf("%-21s %-7s %-12s %-10s %5d %5d %5d %9.2f %9.2f %10.2e %10.2e\n",
+                    c.name.c_str(), name.c_str(), ode_name(ode).c_str(),
+                    to_string(s.status).c_str(), s.n_variables, eqs, s.iterations,
+                    1e3 * s.wall_time_s, 1e3 * s.evaluation_time_s, err, norm_err);
         records.push_back(with_summary({{"problem", c.name},
                                         {"backend", name},
                                         {"formulation", ode_name(ode)},
@@ -248,9 +256,9 @@ int run_formulations(const BenchArgs& args, const std::string& examples) {
 
 // ---- legged ----
 
-const std::vector<std::string> kLegged = {"go1_trot_in_place", "go1_trot_forward",
-                                          "go1_trot_forward_srb", "go1_pronk", "go1_step_climb",
-                                          "humanoid_walk"};
+const std::vector<std::string> kLegged = {"go1_trot_in_place",    "go1_trot_forward",
+                                          "go1_trot_forward_srb", "go1_pronk",
+                                          "go1_step_climb",       "humanoid_walk"};
 
 int run_legged(const BenchArgs& args, const std::string& examples) {
   PluginHost host;
@@ -267,7 +275,8 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
         SolverOptions opts = pf.solver;
         if (name != pf.backend) opts.backend_options = Config::map();
         opts.hessian = h;
-        if (!args.derivatives.empty()) opts.derivatives = derivative_strategy_from_string(args.derivatives);
+        if (!args.derivatives.empty())
+          opts.derivatives = derivative_strategy_from_string(args.derivatives);
         std::string why;
         if (!backend->validate(opts, &why)) {
           std::printf("%-18s %-7s %-14s not available: %s\n", example.c_str(), name.c_str(),
@@ -277,14 +286,20 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
         const SolveResult r = timed_solve(pf.problem, *backend, opts, args.repeat, 1);
         const SolverSummary& s = r.summary;
         const double per_iter = s.iterations > 0 ? 1e3 * s.wall_time_s / s.iterations : 0.0;
-        const double share = s.wall_time_s > 0 ? 100.0 * s.evaluation_time_s / (s.wall_time_s + s.prepare_time_s) : 0.0;
+        const double share = s.wall_time_s > 0
+                                 ? 100.0 * s.evaluation_time_s / (s.wall_time_s + s.prepare_time_s)
+                                 : 0.0;
         std::printf("%-18s %-7s %-14s %-15s %6d %6d %5d %9.2f %9.2f %6.1f %9.2f %8.1f %14.8g\n",
                     example.c_str(), name.c_str(), to_string(h).c_str(),
                     to_string(s.status).c_str(), s.n_variables, s.n_constraints, s.iterations,
-                    s.wall_time_s, s.evaluation_time_s, share, s.solver_time_s, per_iter, s.objective);
+                    s.wall_time_s, s.evaluation_time_s, share, s.solver_time_s, per_iter,
+                    s.objective);
         std::fflush(stdout);
-        records.push_back(with_summary(
-            {{"problem", example}, {"backend", name}, {"hessian", to_string(h)}, {"eval_share_percent", share}}, s));
+        records.push_back(with_summary({{"problem", example},
+                                        {"backend", name},
+                                        {"hessian", to_string(h)},
+                                        {"eval_share_percent", share}},
+                                       s));
       }
     }
   }
@@ -323,10 +338,13 @@ int run_qp(const BenchArgs& args) {
       const Eigen::MatrixXd H = M.transpose() * M + 0.1 * Eigen::MatrixXd::Identity(q.n, q.n);
       const Eigen::VectorXd g = Eigen::VectorXd::NullaryExpr(q.n, [&] { return 3 * normal(rng); });
       const Eigen::VectorXd xf = Eigen::VectorXd::NullaryExpr(q.n, [&] { return normal(rng); });
-      const Eigen::MatrixXd A = Eigen::MatrixXd::NullaryExpr(q.n_eq, q.n, [&] { return normal(rng); });
+      const Eigen::MatrixXd A =
+          Eigen::MatrixXd::NullaryExpr(q.n_eq, q.n, [&] { return normal(rng); });
       const Eigen::VectorXd b = A * xf;
-      const Eigen::MatrixXd C = Eigen::MatrixXd::NullaryExpr(q.n_in, q.n, [&] { return normal(rng); });
-      const Eigen::VectorXd lo = C * xf - Eigen::VectorXd::NullaryExpr(q.n_in, [&] { return unif(rng); });
+      const Eigen::MatrixXd C =
+          Eigen::MatrixXd::NullaryExpr(q.n_in, q.n, [&] { return normal(rng); });
+      const Eigen::VectorXd lo =
+          C * xf - Eigen::VectorXd::NullaryExpr(q.n_in, [&] { return unif(rng); });
       const Eigen::VectorXd hi = Eigen::VectorXd::Constant(q.n_in, kInfinity);
       const auto t0 = std::chrono::steady_clock::now();
       const sim::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
@@ -358,7 +376,9 @@ int run_qp(const BenchArgs& args) {
 
 #ifdef GALILEO_HAVE_MPC
 // The MPC's model in the tables: the single rigid body, or the full kinematics.
-const char* model_tag(const std::string& planner) { return planner == "centroidal" ? "full" : "srb"; }
+const char* model_tag(const std::string& planner) {
+  return planner == "centroidal" ? "full" : "srb";
+}
 
 int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   struct Case {
@@ -367,15 +387,18 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   };
   // Phases of 0.25 s: horizons of 0.5 s and 1.0 s; 2 or 3 segments of degree 3 per phase,
   // and the scenarios' mesh (2 segments of degree 2), also on the full kinematics.
-  const std::vector<Case> cases = {{2, 2, 3}, {2, 3, 3}, {4, 2, 3}, {4, 3, 3}, {2, 2, 2}, {2, 2, 2, "centroidal"}};
+  const std::vector<Case> cases = {{2, 2, 3}, {2, 3, 3}, {4, 2, 3},
+                                   {4, 3, 3}, {2, 2, 2}, {2, 2, 2, "centroidal"}};
   const double seconds = 1.0 * std::max(1, args.repeat);
   std::vector<JsonRecord> records;
   // mpc_*: from the measurement to the plan; prep_ms: the preparation before it (rti);
   // ms/kkt: the backend's time per Newton system (Ipopt's iterations, ocp_sqp's
   // interior-point iterations).
-  std::printf("%-8s %-9s %-4s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %6s %9s %8s %6s\n", "backend",
-              "mode", "model", "horizon", "seg", "deg", "vars", "fell", "v_m_s", "mpc_med_ms", "mpc_p95", "mpc_max",
-              "prep_ms", "it/solve", "ms/it", "ms/kkt", "eval%", "wbc_med_ms", "failures", "rtf");
+  std::printf(
+      "%-8s %-9s %-4s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %6s %9s %8s %6s\n",
+      "backend", "mode", "model", "horizon", "seg", "deg", "vars", "fell", "v_m_s", "mpc_med_ms",
+      "mpc_p95", "mpc_max", "prep_ms", "it/solve", "ms/it", "ms/kkt", "eval%", "wbc_med_ms",
+      "failures", "rtf");
   // Per case, each backend's sqp row: the ratios printed at the end.
   struct Row {
     double ms_per_it = 0.0, ms_per_kkt = 0.0, median_ms = 0.0;
@@ -392,7 +415,9 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
       if (backend == "ocp_sqp") modes.insert(modes.end(), {"rti", "rti-whole"});
       for (const std::string& mode : modes) {
         sim::SimulationOptions o;
-        o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml").lexically_normal().string();
+        o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml")
+                      .lexically_normal()
+                      .string();
         o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
         o.foot_radius = 0.023;
         o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
@@ -404,7 +429,8 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         o.compute_delay = false;
         o.duration = seconds;
         o.backend = backend;
-        if (!args.derivatives.empty()) o.solver.derivatives = derivative_strategy_from_string(args.derivatives);
+        if (!args.derivatives.empty())
+          o.solver.derivatives = derivative_strategy_from_string(args.derivatives);
         if (mode != "sqp") o.use_real_time_iteration();
         o.prepare_ahead = mode == "rti";
         mpc::Mpc::Command forward;  // the demo's trot
@@ -417,17 +443,22 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
         const sim::SimulationSummary s = sim.run(nullptr, nullptr);
         // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
         const int vars = c.phases * c.segments * c.degree * (24 + 24);
-        const double per_solve = s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;
-        const double ms_per_it = s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
+        const double per_solve =
+            s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;
+        const double ms_per_it =
+            s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
         const int kkt = s.mpc_inner_iterations > 0 ? s.mpc_inner_iterations : s.mpc_iterations;
         const double ms_per_kkt = kkt > 0 ? 1e3 * s.mpc_backend_s / kkt : 0.0;
         if (mode == "sqp") sqp_rows[ci][backend] = {ms_per_it, ms_per_kkt, s.mpc_solve_ms.median};
-        const double share = s.mpc_backend_s > 0 ? 100.0 * s.mpc_evaluation_s / s.mpc_backend_s : 0.0;
-        std::printf("%-8s %-9s %-4s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f %6.3f %6.1f %9.4f %8d %6.3f\n",
-                    backend.c_str(), mode.c_str(), model_tag(c.planner), 0.25 * c.phases, c.segments, c.degree, vars, s.fell ? "yes" : "no",
-                    s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, s.mpc_solve_ms.max,
-                    s.mpc_prepare_ms.median, per_solve, ms_per_it, ms_per_kkt, share, s.wbc_solve_ms.median, s.mpc_failures,
-                    s.real_time_factor);
+        const double share =
+            s.mpc_backend_s > 0 ? 100.0 * s.mpc_evaluation_s / s.mpc_backend_s : 0.0;
+        std::printf(
+            "%-8s %-9s %-4s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f "
+            "%6.3f %6.1f %9.4f %8d %6.3f\n",
+            backend.c_str(), mode.c_str(), model_tag(c.planner), 0.25 * c.phases, c.segments,
+            c.degree, vars, s.fell ? "yes" : "no", s.mean_forward_velocity, s.mpc_solve_ms.median,
+            s.mpc_solve_ms.p95, s.mpc_solve_ms.max, s.mpc_prepare_ms.median, per_solve, ms_per_it,
+            ms_per_kkt, share, s.wbc_solve_ms.median, s.mpc_failures, s.real_time_factor);
         std::fflush(stdout);
         records.push_back({{"backend", backend},
                            {"mode", mode},
@@ -457,17 +488,19 @@ int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
     }
   }
   // Ipopt's time over ocp_sqp's on the same case, converged SQP solves.
-  const bool both = std::find(args.backends.begin(), args.backends.end(), "ipopt") != args.backends.end() &&
-                    std::find(args.backends.begin(), args.backends.end(), "ocp_sqp") != args.backends.end();
+  const bool both =
+      std::find(args.backends.begin(), args.backends.end(), "ipopt") != args.backends.end() &&
+      std::find(args.backends.begin(), args.backends.end(), "ocp_sqp") != args.backends.end();
   if (both) {
-    std::printf("\nipopt / ocp_sqp (sqp), case by case:\n%-4s %-7s %-4s %-3s %11s %12s %13s\n", "model", "horizon", "seg",
-                "deg", "per_kkt", "per_iteration", "median_cycle");
+    std::printf("\nipopt / ocp_sqp (sqp), case by case:\n%-4s %-7s %-4s %-3s %11s %12s %13s\n",
+                "model", "horizon", "seg", "deg", "per_kkt", "per_iteration", "median_cycle");
     for (std::size_t ci = 0; ci < cases.size(); ++ci) {
       const Row& ip = sqp_rows[ci]["ipopt"];
       const Row& oc = sqp_rows[ci]["ocp_sqp"];
       auto ratio = [](double a, double b) { return b > 0 ? a / b : std::nan(""); };
-      std::printf("%-4s %-7.2f %-4d %-3d %11.2f %12.2f %13.2f\n", model_tag(cases[ci].planner), 0.25 * cases[ci].phases, cases[ci].segments,
-                  cases[ci].degree, ratio(ip.ms_per_kkt, oc.ms_per_kkt), ratio(ip.ms_per_it, oc.ms_per_it),
+      std::printf("%-4s %-7.2f %-4d %-3d %11.2f %12.2f %13.2f\n", model_tag(cases[ci].planner),
+                  0.25 * cases[ci].phases, cases[ci].segments, cases[ci].degree,
+                  ratio(ip.ms_per_kkt, oc.ms_per_kkt), ratio(ip.ms_per_it, oc.ms_per_it),
                   ratio(ip.median_ms, oc.median_ms));
     }
   }
@@ -494,19 +527,27 @@ int run_bench(const BenchArgs& args) {
     for (const auto& b : args.backends) host.make_backend(b, Config::map());
   }
   int rc = 2;
-  if (args.suite == "classic") rc = run_classic(args, examples);
-  else if (args.suite == "formulations") rc = run_formulations(args, examples);
-  else if (args.suite == "legged") rc = run_legged(args, examples);
-  else if (args.suite == "derivatives") rc = run_derivatives_suite(args, examples);
-  else if (args.suite == "qp") rc = run_qp(args);
+  if (args.suite == "classic")
+    rc = run_classic(args, examples);
+  else if (args.suite == "formulations")
+    rc = run_formulations(args, examples);
+  else if (args.suite == "legged")
+    rc = run_legged(args, examples);
+  else if (args.suite == "derivatives")
+    rc = run_derivatives_suite(args, examples);
+  else if (args.suite == "qp")
+    rc = run_qp(args);
 #ifdef GALILEO_HAVE_MPC
-  else if (args.suite == "mpc") rc = run_mpc_suite(args, examples);
+  else if (args.suite == "mpc")
+    rc = run_mpc_suite(args, examples);
 #endif
   else {
 #ifdef GALILEO_HAVE_MPC
-    const std::vector<std::string> suites = {"classic", "formulations", "legged", "derivatives", "qp", "mpc"};
+    const std::vector<std::string> suites = {"classic",     "formulations", "legged",
+                                             "derivatives", "qp",           "mpc"};
 #else
-    const std::vector<std::string> suites = {"classic", "formulations", "legged", "derivatives", "qp"};
+    const std::vector<std::string> suites = {"classic", "formulations", "legged", "derivatives",
+                                             "qp"};
 #endif
     std::string list;
     for (const auto& name : suites) list += (list.empty() ? "" : ", ") + name;

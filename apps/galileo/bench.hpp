@@ -8,9 +8,9 @@ namespace galileo::app {
 struct BenchArgs {
   std::string suite;  // "classic", "formulations", "legged", "derivatives", "qp" or "mpc"
   std::vector<std::string> backends{"ipopt"};
-  std::string json;      // write the table as JSON here when not empty
-  int repeat = 5;        // each configuration runs this often; times are medians
-  std::string examples;  // folder of the bundled problem files; default next to the binary
+  std::string json;         // write the table as JSON here when not empty
+  int repeat = 5;           // each configuration runs this often; times are medians
+  std::string examples;     // folder of the bundled problem files; default next to the binary
   std::string derivatives;  // the solves' solver.derivatives (classic, legged, mpc); empty: theirs
 };
 

@@ -46,7 +46,8 @@ double per_call(const F& f, double budget) {
   const auto t0 = Clock::now();
   f(0);
   const double first = std::chrono::duration<double>(Clock::now() - t0).count();
-  const int reps = static_cast<int>(std::min(2000.0, std::max(3.0, budget / std::max(first, 1e-9))));
+  const int reps =
+      static_cast<int>(std::min(2000.0, std::max(3.0, budget / std::max(first, 1e-9))));
   const auto t1 = Clock::now();
   for (int k = 1; k <= reps; ++k) f(k);
   return std::chrono::duration<double>(Clock::now() - t1).count() / reps;
@@ -57,7 +58,8 @@ double per_call(const F& f, double budget) {
 struct Dense {
   std::map<std::pair<int, int>, double> jac, hess;
 };
-Dense dense_at(LgrTranscription& nlp, const std::vector<double>& x, const std::vector<double>& lambda) {
+Dense dense_at(LgrTranscription& nlp, const std::vector<double>& x,
+               const std::vector<double>& lambda) {
   Dense d;
   std::vector<int> r(nlp.jacobian_nonzeros()), c(r.size());
   std::vector<double> v(r.size());
@@ -92,8 +94,9 @@ int run_derivatives_suite(const BenchArgs& args, const std::string& examples) {
   PluginHost host;
   std::vector<JsonRecord> records;
   const double budget = 0.05 * std::max(1, args.repeat);
-  std::printf("%-22s %-9s %-13s %6s %4s %9s %9s %9s %10s %9s %9s %9s\n", "problem", "part", "derivatives", "points",
-              "nz", "value_us", "jac_us", "hess_us", "layout_ms", "jac_nnz", "hess_nnz", "max_rel");
+  std::printf("%-22s %-9s %-13s %6s %4s %9s %9s %9s %10s %9s %9s %9s\n", "problem", "part",
+              "derivatives", "points", "nz", "value_us", "jac_us", "hess_us", "layout_ms",
+              "jac_nnz", "hess_nnz", "max_rel");
   struct Ratio {
     std::string name;
     double jac = 0, hess = 0;
@@ -169,12 +172,14 @@ int run_derivatives_suite(const BenchArgs& args, const std::string& examples) {
         } else {
           max_rel = std::max(max_relative_difference(reference.jac, here.jac),
                              max_relative_difference(reference.hess, here.hess));
-          ratios.push_back({c.example + (terms ? "" : " (dynamics)"), jac_dense / jac, hess_dense / hess});
+          ratios.push_back(
+              {c.example + (terms ? "" : " (dynamics)"), jac_dense / jac, hess_dense / hess});
         }
         const char* part = terms ? "all" : "dynamics";
-        std::printf("%-22s %-9s %-13s %6d %4d %9.1f %9.1f %9.1f %10.2f %9d %9d %9.1e\n", c.example.c_str(), part,
-                    to_string(s).c_str(), points, nz, 1e6 * value / points, 1e6 * jac / points, 1e6 * hess / points,
-                    1e3 * layout, nlp.jacobian_nonzeros(), nlp.hessian_nonzeros(), max_rel);
+        std::printf("%-22s %-9s %-13s %6d %4d %9.1f %9.1f %9.1f %10.2f %9d %9d %9.1e\n",
+                    c.example.c_str(), part, to_string(s).c_str(), points, nz, 1e6 * value / points,
+                    1e6 * jac / points, 1e6 * hess / points, 1e3 * layout, nlp.jacobian_nonzeros(),
+                    nlp.hessian_nonzeros(), max_rel);
         std::fflush(stdout);
         records.push_back({{"problem", c.example},
                            {"models", c.models},
@@ -192,7 +197,8 @@ int run_derivatives_suite(const BenchArgs& args, const std::string& examples) {
       }
     }
   }
-  std::printf("\ndense_forward / taped, time per evaluation:\n%-34s %9s %9s\n", "problem", "jacobian", "hessian");
+  std::printf("\ndense_forward / taped, time per evaluation:\n%-34s %9s %9s\n", "problem",
+              "jacobian", "hessian");
   for (const Ratio& r : ratios) std::printf("%-34s %9.1f %9.1f\n", r.name.c_str(), r.jac, r.hess);
   if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
   return 0;

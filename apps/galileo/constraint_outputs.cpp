@@ -38,8 +38,8 @@ std::string constraints_csv(const Problem& problem, const Trajectory& collocatio
       for (std::size_t i = c.include_start ? 0 : 1; i < tr.t.size(); ++i) {
         c.term->evaluate(tr.t[i], tr.x[i].data(), tr.u[i].data(), value.data());
         for (int r = 0; r < c.term->size(); ++r)
-          out << p << ',' << format(tr.t[i]) << ',' << name << ',' << r << ',' << format(value[r]) << ','
-              << format(lower[r]) << ',' << format(upper[r]) << '\n';
+          out << p << ',' << format(tr.t[i]) << ',' << name << ',' << r << ',' << format(value[r])
+              << ',' << format(lower[r]) << ',' << format(upper[r]) << '\n';
       }
     }
   }
@@ -49,14 +49,16 @@ std::string constraints_csv(const Problem& problem, const Trajectory& collocatio
 std::string bounds_csv(const Problem& problem, const Trajectory& collocation) {
   // trajectory.csv names a control u_<name> when a state has its name (in any phase).
   std::vector<std::string> states;
-  for (const auto& ph : collocation.phases) states.insert(states.end(), ph.state_names.begin(), ph.state_names.end());
+  for (const auto& ph : collocation.phases)
+    states.insert(states.end(), ph.state_names.begin(), ph.state_names.end());
   std::ostringstream out;
   out << "phase,kind,column,lower,upper\n";
   auto rows = [&](std::size_t p, const char* kind, const std::vector<std::string>& names,
                   const std::vector<double>& lower, const std::vector<double>& upper) {
     const bool control = kind[0] == 'c';
     for (std::size_t k = 0; k < names.size(); ++k) {
-      const bool clash = control && std::find(states.begin(), states.end(), names[k]) != states.end();
+      const bool clash =
+          control && std::find(states.begin(), states.end(), names[k]) != states.end();
       out << p << ',' << kind << ',' << field(clash ? "u_" + names[k] : names[k]) << ','
           << format(k < lower.size() ? lower[k] : -kInfinity) << ','
           << format(k < upper.size() ? upper[k] : kInfinity) << '\n';

@@ -42,7 +42,8 @@ struct SolveArgs {
 int run_solve(const SolveArgs& a) {
   galileo::PluginHost host;
   galileo::ProblemFile pf = galileo::load_problem_file(a.file, host);
-  if (a.plot && a.out.empty()) throw galileo::Error("--plot needs --out: the figures are made from its files");
+  if (a.plot && a.out.empty())
+    throw galileo::Error("--plot needs --out: the figures are made from its files");
   if (!a.out.empty()) galileo::make_output_dir(a.out);  // fail before solving, not after
 
   galileo::Config backend_params = pf.backend_params;
@@ -53,14 +54,16 @@ int run_solve(const SolveArgs& a) {
   }
   auto backend = host.make_backend(backend_name, backend_params);
   galileo::SolverOptions& opts = pf.solver;
-  if (!a.derivatives.empty()) opts.derivatives = galileo::derivative_strategy_from_string(a.derivatives);
+  if (!a.derivatives.empty())
+    opts.derivatives = galileo::derivative_strategy_from_string(a.derivatives);
   opts.verbosity = a.verbose ? 2 : (a.quiet ? 0 : 1);
   std::string why;
-  if (!backend->validate(opts, &why)) throw galileo::Error("backend '" + backend_name + "': " + why);
+  if (!backend->validate(opts, &why))
+    throw galileo::Error("backend '" + backend_name + "': " + why);
 
   if (!a.quiet) {
-    std::printf("galileo %s: %s, %zu phase(s), backend %s\n", GALILEO_VERSION, pf.problem.name.c_str(),
-                pf.problem.phases.size(), backend_name.c_str());
+    std::printf("galileo %s: %s, %zu phase(s), backend %s\n", GALILEO_VERSION,
+                pf.problem.name.c_str(), pf.problem.phases.size(), backend_name.c_str());
     std::printf("%5s  %-15s %-9s %-9s %-7s %-9s %s\n", "iter", "objective", "inf_pr", "inf_du",
                 "lg(mu)", "alpha", "time");
     opts.on_iteration = [](const galileo::IterationInfo& it) {
@@ -83,7 +86,8 @@ int run_solve(const SolveArgs& a) {
     std::printf("\n%s", r.summary.full_report().c_str());
     std::printf("Derivatives                %s\n", galileo::to_string(r.derivatives).c_str());
     for (std::size_t p = 0; p < r.durations.size(); ++p)
-      std::printf("Phase %-20s duration %.12g\n", pf.problem.phases[p].name.c_str(), r.durations[p]);
+      std::printf("Phase %-20s duration %.12g\n", pf.problem.phases[p].name.c_str(),
+                  r.durations[p]);
   } else {
     std::printf("%s\n", r.summary.brief_report().c_str());
   }
@@ -92,11 +96,14 @@ int run_solve(const SolveArgs& a) {
     const std::filesystem::path out(a.out);
     galileo::write_file_atomically((out / "constraints.csv").string(),
                                    galileo::app::constraints_csv(pf.problem, r.trajectory));
-    galileo::write_file_atomically((out / "bounds.csv").string(), galileo::app::bounds_csv(pf.problem, r.trajectory));
+    galileo::write_file_atomically((out / "bounds.csv").string(),
+                                   galileo::app::bounds_csv(pf.problem, r.trajectory));
     galileo::write_solve_outputs(a.out, r, pf.problem);
     if (!a.quiet)
-      std::printf("Wrote %s/{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv}\n",
-                  a.out.c_str());
+      std::printf(
+          "Wrote "
+          "%s/{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv}\n",
+          a.out.c_str());
   }
   if (a.plot) {
     galileo::app::PlotArgs figures;
@@ -152,10 +159,12 @@ int main(int argc, char** argv) {
   s->add_flag("--plot", solve.plot, "then plot the outputs into OUT/plots (galileo plot)");
 
   galileo::app::PlotArgs plot;
-  CLI::App* pt = app.add_subcommand("plot", "plot a solve or mpc run's outputs (SVG and PNG, with matplotlib)");
+  CLI::App* pt = app.add_subcommand(
+      "plot", "plot a solve or mpc run's outputs (SVG and PNG, with matplotlib)");
   pt->add_option("dir", plot.dir, "a galileo solve --out or galileo mpc --out folder")->required();
   pt->add_option("--out", plot.out, "folder for the figures (default: DIR/plots)");
-  pt->add_option("--format", plot.format, "comma-separated formats: svg, png, pdf (default: svg,png)");
+  pt->add_option("--format", plot.format,
+                 "comma-separated formats: svg, png, pdf (default: svg,png)");
 
   bool json = false;
   CLI::App* pl = app.add_subcommand("plugins", "list the plugins found on the search path");
@@ -163,30 +172,38 @@ int main(int argc, char** argv) {
 
   galileo::app::BenchArgs bench;
   CLI::App* b = app.add_subcommand("bench", "run a benchmark suite and print its table");
-  b->add_option("--suite", bench.suite, "suite: classic, formulations, legged, derivatives, qp or mpc")->required();
+  b->add_option("--suite", bench.suite,
+                "suite: classic, formulations, legged, derivatives, qp or mpc")
+      ->required();
   b->add_option("--backends", bench.backends, "comma-separated backends (default: ipopt)")
       ->delimiter(',');
   b->add_option("--json", bench.json, "also write the table as JSON to this file");
-  b->add_option("--repeat", bench.repeat, "solves per configuration; times are medians (default 5)");
+  b->add_option("--repeat", bench.repeat,
+                "solves per configuration; times are medians (default 5)");
   b->add_option("--derivatives", bench.derivatives,
-                "auto, taped or dense_forward for the solves of classic, legged and mpc (default: the files')");
+                "auto, taped or dense_forward for the solves of classic, legged and mpc (default: "
+                "the files')");
   b->add_option("--examples", bench.examples, "folder of the problem files (default: installed)");
 
 #ifdef GALILEO_HAVE_MPC
   galileo::app::MpcArgs mpc;
-  CLI::App* mp = app.add_subcommand("mpc", "run a legged scenario closed-loop: MPC, whole-body control, MuJoCo");
+  CLI::App* mp = app.add_subcommand(
+      "mpc", "run a legged scenario closed-loop: MPC, whole-body control, MuJoCo");
   mp->add_option("scenario", mpc.scenario, "scenario file (YAML, docs/mpc.md)")->required();
   mp->add_option("--duration", mpc.duration, "simulated seconds (default: the scenario's)");
   mp->add_option("--out", mpc.out, "output folder (default: results/<scenario>)");
-  mp->add_option("--backend", mpc.backend, "NLP backend of the MPC (overrides the scenario's mpc.backend)");
+  mp->add_option("--backend", mpc.backend,
+                 "NLP backend of the MPC (overrides the scenario's mpc.backend)");
   mp->add_flag("--quiet,-q", mpc.quiet, "no live status line");
   mp->add_flag("--plot", mpc.plot, "then plot the outputs into OUT/plots (galileo plot)");
 
   galileo::app::ViewArgs view;
-  CLI::App* vw = app.add_subcommand("view", "write a self-contained 3-D replay (HTML) of an mpc run");
+  CLI::App* vw =
+      app.add_subcommand("view", "write a self-contained 3-D replay (HTML) of an mpc run");
   vw->add_option("dir", view.dir, "a galileo mpc --out folder")->required();
   vw->add_option("--out", view.out, "the HTML file (default: DIR/replay.html)");
-  vw->add_option("--rate", view.rate, "frames per second of simulated time kept from the log (default 50)");
+  vw->add_option("--rate", view.rate,
+                 "frames per second of simulated time kept from the log (default 50)");
 #endif
 
   try {

@@ -27,7 +27,8 @@ std::string number(double v) {
 }
 
 std::string distribution(const sim::Distribution& d) {
-  return "{\"median\": " + number(d.median) + ", \"p95\": " + number(d.p95) + ", \"max\": " + number(d.max) + "}";
+  return "{\"median\": " + number(d.median) + ", \"p95\": " + number(d.p95) +
+         ", \"max\": " + number(d.max) + "}";
 }
 
 std::string quoted(const std::string& text) {
@@ -52,9 +53,11 @@ std::string terrain_json(const SimulationOptions::Steps& steps) {
   if (steps.at.empty()) return "null";
   std::string list;
   for (const auto& st : steps.at)
-    list += std::string(list.empty() ? "" : ", ") + "{\"x\": " + number(st.x) + ", \"height\": " + number(st.height) + "}";
-  return "{\"steps\": [" + list + "], \"width\": " + number(steps.width) + ", \"clearance\": " +
-         number(steps.clearance) + ", \"margin\": " + number(steps.margin) + "}";
+    list += std::string(list.empty() ? "" : ", ") + "{\"x\": " + number(st.x) +
+            ", \"height\": " + number(st.height) + "}";
+  return "{\"steps\": [" + list + "], \"width\": " + number(steps.width) +
+         ", \"clearance\": " + number(steps.clearance) + ", \"margin\": " + number(steps.margin) +
+         "}";
 }
 
 // How the run ended: "completed" (its whole duration), "fell" or "interrupted" (Ctrl-C).
@@ -64,15 +67,16 @@ const char* run_status(const SimulationSummary& s) {
 
 std::string summary_json(const std::string& scenario, const std::string& scenario_file,
                          const SimulationOptions& o, const SimulationSummary& s) {
-  return "{\n  \"scenario\": " + quoted(scenario) + ",\n  \"scenario_file\": " + quoted(scenario_file) +
-         ",\n  \"model\": " + quoted(o.model) + ",\n  \"terrain\": " + terrain_json(o.steps) +
-         ",\n  \"backend\": " + quoted(o.backend) +
+  return "{\n  \"scenario\": " + quoted(scenario) +
+         ",\n  \"scenario_file\": " + quoted(scenario_file) + ",\n  \"model\": " + quoted(o.model) +
+         ",\n  \"terrain\": " + terrain_json(o.steps) + ",\n  \"backend\": " + quoted(o.backend) +
          ",\n  \"planner\": " + quoted(o.planner) +
          ",\n  \"mpc_iterations\": " + std::to_string(s.mpc_iterations) +
          ",\n  \"mpc_inner_iterations\": " + std::to_string(s.mpc_inner_iterations) +
          ",\n  \"status\": " + quoted(run_status(s)) +
          ",\n  \"fell\": " + (s.fell ? "true" : "false") +
-         ",\n  \"sim_time_s\": " + number(s.sim_time) + ",\n  \"distance_m\": " + number(s.distance_m) +
+         ",\n  \"sim_time_s\": " + number(s.sim_time) +
+         ",\n  \"distance_m\": " + number(s.distance_m) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
          ",\n  \"mpc_solve_ms\": " + distribution(s.mpc_solve_ms) +
          ",\n  \"mpc_prepare_ms\": " + distribution(s.mpc_prepare_ms) +
@@ -127,16 +131,18 @@ int run_mpc(const MpcArgs& args) {
   if (!args.quiet) std::printf("\n");
   write_file_atomically((fs::path(out) / "log.csv").string(), log);
   const std::string scenario_file = fs::absolute(args.scenario).lexically_normal().string();
-  write_file_atomically((fs::path(out) / "summary.json").string(), summary_json(name, scenario_file, o, s));
+  write_file_atomically((fs::path(out) / "summary.json").string(),
+                        summary_json(name, scenario_file, o, s));
   char prepared[96] = "";
   if (s.mpc_prepared > 0)
     std::snprintf(prepared, sizeof prepared, " after %.1f ms of preparation (%d of %d updates)",
                   s.mpc_prepare_ms.median, s.mpc_prepared, s.mpc_updates);
-  std::printf("%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f)%s, "
-              "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
-              name.c_str(), s.fell ? "fell" : (s.interrupted ? "interrupted, standing," : "standing"), s.sim_time, s.distance_m,
-              s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, prepared, s.mpc_failures,
-              s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
+  std::printf(
+      "%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f)%s, "
+      "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
+      name.c_str(), s.fell ? "fell" : (s.interrupted ? "interrupted, standing," : "standing"),
+      s.sim_time, s.distance_m, s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95,
+      prepared, s.mpc_failures, s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
   if (args.plot) {
     PlotArgs figures;
     figures.dir = out;

@@ -10,8 +10,8 @@ struct MpcArgs {
   double duration = -1;  // s; negative: the scenario's
   std::string out;       // output folder; empty: results/<scenario name>
   bool quiet = false;
-  bool plot = false;     // then `galileo plot` the outputs
-  std::string backend;   // NLP backend; empty: the scenario's (default ocp_sqp)
+  bool plot = false;    // then `galileo plot` the outputs
+  std::string backend;  // NLP backend; empty: the scenario's (default ocp_sqp)
   const std::atomic<bool>* interrupt = nullptr;  // Ctrl-C: stop, write the outputs, return 130
 };
 

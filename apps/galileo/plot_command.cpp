@@ -34,8 +34,10 @@ int run_program(const std::vector<std::string>& args) {
   if (err != 0) throw Error("cannot start '" + args[0] + "': " + std::strerror(err));
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw Error("waiting for '" + args[0] + "' failed: " + std::strerror(errno));
-  if (WIFSIGNALED(status)) throw Error("'" + args[0] + "' was killed by signal " + std::to_string(WTERMSIG(status)));
+    if (errno != EINTR)
+      throw Error("waiting for '" + args[0] + "' failed: " + std::strerror(errno));
+  if (WIFSIGNALED(status))
+    throw Error("'" + args[0] + "' was killed by signal " + std::to_string(WTERMSIG(status)));
   return WEXITSTATUS(status);
 }
 
@@ -54,10 +56,12 @@ std::vector<std::string> interpreters() {
 int run_plot(const PlotArgs& a) {
   if (!fs::is_directory(a.dir)) throw Error("run folder '" + a.dir + "' does not exist");
   if (!fs::exists(fs::path(a.dir) / "trajectory.csv") && !fs::exists(fs::path(a.dir) / "log.csv"))
-    throw Error("'" + a.dir + "' holds no known outputs: expected trajectory.csv (galileo solve --out) or "
+    throw Error("'" + a.dir +
+                "' holds no known outputs: expected trajectory.csv (galileo solve --out) or "
                 "log.csv (galileo mpc --out)");
   const fs::path script = share_dir() / "plot" / "galileo_plot.py";
-  if (!fs::exists(script)) throw Error("the plot script '" + script.string() + "' is missing: reinstall galileo");
+  if (!fs::exists(script))
+    throw Error("the plot script '" + script.string() + "' is missing: reinstall galileo");
   // The script stays quiet when matplotlib is missing: the message below names every try.
   ::setenv("GALILEO_PLOT_QUIET_PROBE", "1", 1);
   std::string tried;
@@ -65,7 +69,8 @@ int run_plot(const PlotArgs& a) {
     std::vector<std::string> args = {python, script.string(), a.dir, "--format", a.format};
     if (!a.out.empty()) args.insert(args.end(), {"--out", a.out});
     const int rc = run_program(args);
-    tried += (tried.empty() ? "" : ", ") + python + (rc == kNotFound ? " (not found)" : " (no matplotlib)");
+    tried += (tried.empty() ? "" : ", ") + python +
+             (rc == kNotFound ? " (not found)" : " (no matplotlib)");
     if (rc == kNotFound || rc == kNoMatplotlib) continue;
     if (rc == 0 || rc == 2) return rc;  // 2: the script said what is wrong
     throw Error("the plot script failed (exit code " + std::to_string(rc) + ") on '" + a.dir + "'");

@@ -5,8 +5,8 @@
 namespace galileo::app {
 
 struct PlotArgs {
-  std::string dir;                ///< a `galileo solve --out` or `galileo mpc --out` folder
-  std::string out;                ///< figures' folder; empty: DIR/plots
+  std::string dir;  ///< a `galileo solve --out` or `galileo mpc --out` folder
+  std::string out;  ///< figures' folder; empty: DIR/plots
   std::string format = "svg,png";
 };
 

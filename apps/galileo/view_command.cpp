@@ -59,7 +59,8 @@ struct RunRecord {
 };
 
 RunRecord read_summary(const fs::path& path) {
-  if (!fs::exists(path)) throw Error("'" + path.string() + "' is missing: galileo mpc writes it with log.csv");
+  if (!fs::exists(path))
+    throw Error("'" + path.string() + "' is missing: galileo mpc writes it with log.csv");
   RunRecord r;
   try {
     r.summary = json::parse(read_text(path));
@@ -67,14 +68,16 @@ RunRecord read_summary(const fs::path& path) {
     throw Error("'" + path.string() + "' is not JSON: " + e.what());
   }
   if (!r.summary.is_object() || !r.summary.contains("model") || !r.summary["model"].is_string())
-    throw Error("'" + path.string() + "' names no robot model (\"model\"): written by an older galileo? Rerun "
+    throw Error("'" + path.string() +
+                "' names no robot model (\"model\"): written by an older galileo? Rerun "
                 "galileo mpc");
   r.model = r.summary["model"].get<std::string>();
   r.scenario = r.summary.value("scenario", std::string("replay"));
   const json& terrain = r.summary.contains("terrain") ? r.summary["terrain"] : json();
   if (terrain.is_object()) {
     try {
-      for (const json& s : terrain.at("steps")) r.steps.at.push_back({s.at("x").get<double>(), s.at("height").get<double>()});
+      for (const json& s : terrain.at("steps"))
+        r.steps.at.push_back({s.at("x").get<double>(), s.at("height").get<double>()});
       r.steps.width = terrain.at("width").get<double>();
       r.steps.clearance = terrain.at("clearance").get<double>();
       r.steps.margin = terrain.at("margin").get<double>();
@@ -98,7 +101,8 @@ struct Log {
   }
   int at(const std::string& name) const {
     const int c = find(name);
-    if (c < 0) throw Error(path + ": no column '" + name + "': not a log of this model (rerun galileo mpc)");
+    if (c < 0)
+      throw Error(path + ": no column '" + name + "': not a log of this model (rerun galileo mpc)");
     return c;
   }
   double number(std::size_t row, int col) const {
@@ -106,8 +110,8 @@ struct Log {
     char* end = nullptr;
     const double v = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0')
-      throw Error(path + ":" + std::to_string(row + 2) + ": column '" + header[col] + "': expected a number, got '" +
-                  text + "'");
+      throw Error(path + ":" + std::to_string(row + 2) + ": column '" + header[col] +
+                  "': expected a number, got '" + text + "'");
     return v;
   }
 };
@@ -126,22 +130,27 @@ Log read_log(const fs::path& path) {
   log.path = path.string();
   std::istringstream in(read_text(path));
   std::string line;
-  if (!std::getline(in, line) || line.empty()) throw Error(log.path + ": empty, expected a header line");
+  if (!std::getline(in, line) || line.empty())
+    throw Error(log.path + ": empty, expected a header line");
   log.header = split(line);
-  for (std::size_t k = 0; k < log.header.size(); ++k) log.column[log.header[k]] = static_cast<int>(k);
+  for (std::size_t k = 0; k < log.header.size(); ++k)
+    log.column[log.header[k]] = static_cast<int>(k);
   for (int n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
     log.rows.push_back(split(line));
     if (log.rows.back().size() != log.header.size())
-      throw Error(log.path + ":" + std::to_string(n) + ": " + std::to_string(log.rows.back().size()) +
-                  " fields, the header has " + std::to_string(log.header.size()));
+      throw Error(log.path + ":" + std::to_string(n) + ": " +
+                  std::to_string(log.rows.back().size()) + " fields, the header has " +
+                  std::to_string(log.header.size()));
   }
   if (log.rows.empty()) throw Error(log.path + ": no rows after the header");
   return log;
 }
 
-double rounded(double v, double unit) { return std::isfinite(v) ? std::round(v / unit) * unit : 0.0; }
+double rounded(double v, double unit) {
+  return std::isfinite(v) ? std::round(v / unit) * unit : 0.0;
+}
 
 constexpr double kLength = 1e-4;  // m: poses are kept to 0.1 mm
 constexpr double kUnit = 1e-4;    // quaternions
@@ -149,13 +158,20 @@ constexpr double kForce = 0.1;    // N
 
 const char* geom_type(int type) {
   switch (type) {
-    case mjGEOM_PLANE: return "plane";
-    case mjGEOM_SPHERE: return "sphere";
-    case mjGEOM_CAPSULE: return "capsule";
-    case mjGEOM_ELLIPSOID: return "ellipsoid";
-    case mjGEOM_CYLINDER: return "cylinder";
-    case mjGEOM_BOX: return "box";
-    default: return nullptr;
+    case mjGEOM_PLANE:
+      return "plane";
+    case mjGEOM_SPHERE:
+      return "sphere";
+    case mjGEOM_CAPSULE:
+      return "capsule";
+    case mjGEOM_ELLIPSOID:
+      return "ellipsoid";
+    case mjGEOM_CYLINDER:
+      return "cylinder";
+    case mjGEOM_BOX:
+      return "box";
+    default:
+      return nullptr;
   }
 }
 
@@ -180,7 +196,8 @@ json geoms_json(const mjModel* m, const mjData* d, const std::vector<int>& bodie
   for (std::size_t k = 0; k < bodies.size(); ++k) slot[bodies[k]] = static_cast<int>(k);
   json out = json::array();
   for (int g = 0; g < m->ngeom; ++g) {
-    const float* rgba = m->geom_matid[g] >= 0 ? m->mat_rgba + 4 * m->geom_matid[g] : m->geom_rgba + 4 * g;
+    const float* rgba =
+        m->geom_matid[g] >= 0 ? m->mat_rgba + 4 * m->geom_matid[g] : m->geom_rgba + 4 * g;
     if (m->geom_group[g] > 2 || rgba[3] <= 0) continue;
     const char* type = geom_type(m->geom_type[g]);
     if (type == nullptr) {
@@ -248,7 +265,8 @@ std::vector<std::size_t> frames_of(const Log& log, double rate) {
 
 // Columns of qpos: the free base, then one per hinge or slide joint, q_<joint name>.
 std::vector<std::pair<int, int>> qpos_columns(const mjModel* m, const Log& log) {
-  if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE) throw Error("the model's first joint must be its free base");
+  if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE)
+    throw Error("the model's first joint must be its free base");
   std::vector<std::pair<int, int>> out;  // (qpos index, log column)
   const char* base[] = {"base_x", "base_y", "base_z", "qw", "qx", "qy", "qz"};
   for (int k = 0; k < 7; ++k) out.emplace_back(m->jnt_qposadr[0] + k, log.at(base[k]));
@@ -257,7 +275,8 @@ std::vector<std::pair<int, int>> qpos_columns(const mjModel* m, const Log& log) 
     if (m->jnt_type[j] != mjJNT_HINGE && m->jnt_type[j] != mjJNT_SLIDE)
       throw Error("joint '" + std::string(name ? name : std::to_string(j)) +
                   "': the replay poses hinge and slide joints only");
-    out.emplace_back(m->jnt_qposadr[j], log.at("q_" + std::string(name ? name : std::to_string(j))));
+    out.emplace_back(m->jnt_qposadr[j],
+                     log.at("q_" + std::string(name ? name : std::to_string(j))));
   }
   return out;
 }
@@ -267,8 +286,9 @@ void append(const Log& log, std::size_t row, const std::vector<int>& cols, doubl
   for (int c : cols) out->push_back(rounded(log.number(row, c), unit));
 }
 
-std::vector<int> xyz_columns(const Log& log, const std::vector<std::string>& names, const std::string& prefix,
-                             const std::string& x, const std::string& y, const std::string& z) {
+std::vector<int> xyz_columns(const Log& log, const std::vector<std::string>& names,
+                             const std::string& prefix, const std::string& x, const std::string& y,
+                             const std::string& z) {
   std::vector<int> out;
   for (const std::string& n : names)
     for (const std::string& axis : {x, y, z}) out.push_back(log.at(prefix + n + axis));
@@ -307,13 +327,17 @@ json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped
   j["gravity"] = std::fabs(m->opt.gravity[2]);
   j["feet"] = feet;
   j["regions"] = regions_json(run.steps);
-  json times = json::array(), poses = json::array(), feet_at = json::array(), forces = json::array();
-  json stance = json::array(), contact = json::array(), plan_feet = json::array(), plan_base = json::array();
+  json times = json::array(), poses = json::array(), feet_at = json::array(),
+       forces = json::array();
+  json stance = json::array(), contact = json::array(), plan_feet = json::array(),
+       plan_base = json::array();
   const std::vector<int> foot_cols = xyz_columns(log, feet, "", "_x", "_y", "_z");
   const std::vector<int> force_cols = xyz_columns(log, feet, "plan_", "_fx", "_fy", "_fz");
   const bool plan = has_columns(log, {"plan_base_x", "plan_base_y", "plan_base_z"});
-  const std::vector<int> plan_cols = plan ? xyz_columns(log, feet, "plan_", "_x", "_y", "_z") : std::vector<int>{};
-  const std::vector<int> base_cols = plan ? xyz_columns(log, {"base"}, "plan_", "_x", "_y", "_z") : std::vector<int>{};
+  const std::vector<int> plan_cols =
+      plan ? xyz_columns(log, feet, "plan_", "_x", "_y", "_z") : std::vector<int>{};
+  const std::vector<int> base_cols =
+      plan ? xyz_columns(log, {"base"}, "plan_", "_x", "_y", "_z") : std::vector<int>{};
   const int stance_col = log.find("stance"), contact_col = log.find("contact"), t_col = log.at("t");
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const std::size_t r = frames[f];
@@ -359,8 +383,10 @@ std::string embeddable(const json& value) {
   std::string out;
   out.reserve(text.size() + text.size() / 50);
   for (const char c : text) {
-    if (c == '<') out += "\\u003c";
-    else out += c;
+    if (c == '<')
+      out += "\\u003c";
+    else
+      out += c;
   }
   return out;
 }
@@ -368,17 +394,22 @@ std::string embeddable(const json& value) {
 std::string html_escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
 
 void fill(std::string* page, const std::string& token, const std::string& value) {
   const std::size_t at = page->find(token);
-  if (at == std::string::npos) throw Error("the viewer page has no " + token + ": reinstall galileo");
+  if (at == std::string::npos)
+    throw Error("the viewer page has no " + token + ": reinstall galileo");
   page->replace(at, token.size(), value);
 }
 
@@ -388,7 +419,8 @@ int run_view(const ViewArgs& a) {
   const fs::path dir(a.dir);
   if (!fs::is_directory(dir)) throw Error("run folder '" + a.dir + "' does not exist");
   if (!fs::exists(dir / "log.csv"))
-    throw Error("'" + a.dir + "' has no log.csv: galileo view replays what galileo mpc --out DIR writes");
+    throw Error("'" + a.dir +
+                "' has no log.csv: galileo view replays what galileo mpc --out DIR writes");
   if (!(a.rate > 0)) throw Error("--rate must be positive (Hz)");
   const Assets assets = load_assets();
   const RunRecord run = read_summary(dir / "summary.json");
@@ -404,7 +436,8 @@ int run_view(const ViewArgs& a) {
   write_file_atomically(out, page);
   if (skipped > 0) std::printf("note: %d mesh or height-field geoms are not drawn\n", skipped);
   std::printf("wrote %s: %zu frames over %.2f s, %.1f MB\n", out.c_str(), replay["t"].size(),
-              replay["t"].back().get<double>() - replay["t"].front().get<double>(), page.size() / 1e6);
+              replay["t"].back().get<double>() - replay["t"].front().get<double>(),
+              page.size() / 1e6);
   return 0;
 }
 

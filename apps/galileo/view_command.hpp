@@ -5,9 +5,9 @@
 namespace galileo::app {
 
 struct ViewArgs {
-  std::string dir;    ///< a `galileo mpc --out` folder
-  std::string out;    ///< the HTML file; empty: DIR/replay.html
-  double rate = 50;   ///< Hz: frames kept from the 100 Hz log
+  std::string dir;   ///< a `galileo mpc --out` folder
+  std::string out;   ///< the HTML file; empty: DIR/replay.html
+  double rate = 50;  ///< Hz: frames kept from the 100 Hz log
 };
 
 /// `galileo view`: writes one self-contained HTML file that replays an mpc run in 3-D

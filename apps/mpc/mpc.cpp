@@ -12,9 +12,11 @@ namespace galileo::mpc {
 namespace {
 
 // Linear interpolation of a phase's samples at time t (inside its span).
-void interpolate(const PhaseTrajectory& tr, double t, std::vector<double>* x, std::vector<double>* u) {
+void interpolate(const PhaseTrajectory& tr, double t, std::vector<double>* x,
+                 std::vector<double>* u) {
   const auto it = std::upper_bound(tr.t.begin(), tr.t.end(), t);
-  const std::size_t hi = std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.t.begin(), 1), tr.t.size() - 1);
+  const std::size_t hi =
+      std::min<std::size_t>(std::max<std::ptrdiff_t>(it - tr.t.begin(), 1), tr.t.size() - 1);
   const std::size_t lo = hi - 1;
   const double span = tr.t[hi] - tr.t[lo];
   const double s = span > 0 ? std::clamp((t - tr.t[lo]) / span, 0.0, 1.0) : 0.0;
@@ -36,7 +38,8 @@ void clamp_into_bounds(const Phase& first, std::vector<double>* x) {
 }  // namespace
 
 Config Mpc::default_schedule() {
-  return Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}", "MPC defaults");
+  return Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}",
+                                  "MPC defaults");
 }
 
 double heading_of(const double* q) {
@@ -46,8 +49,10 @@ double heading_of(const double* q) {
 void merge_defaults(Config into, const Config& defaults) {
   for (const std::string& key : defaults.keys()) {
     const Config& d = defaults.at(key);
-    if (!into.has(key)) into.set(key, d);
-    else if (d.is_map() && into.find(key)->is_map()) merge_defaults(*into.find(key), d);
+    if (!into.has(key))
+      into.set(key, d);
+    else if (d.is_map() && into.find(key)->is_map())
+      merge_defaults(*into.find(key), d);
   }
 }
 
@@ -63,25 +68,30 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
   const Config& feet = options_.dynamics.at("feet");
   for (std::size_t i = 0; i < feet.size(); ++i) {
     const Config& f = feet[i];
-    if (f.is_scalar()) feet_.push_back(f.as_string());
-    else if (f.has("site")) feet_.push_back(f.at("site").as_string());
-    else feet_.push_back(f.get("name", f.at("body").as_string()));
+    if (f.is_scalar())
+      feet_.push_back(f.as_string());
+    else if (f.has("site"))
+      feet_.push_back(f.at("site").as_string());
+    else
+      feet_.push_back(f.get("name", f.at("body").as_string()));
   }
   rigid_body_ = options_.dynamics.at("type").as_string() == "single_rigid_body";
   if (options_.horizon_phases < 1) throw Error("the MPC needs at least one horizon phase");
   set_gait(0.0, options_.gait, options_.phase_duration);
   if (!options_.schedule.is_map()) options_.schedule.fail("the MPC's schedule keys must be a map");
-  for (const char* key : {"type", "dynamics", "gait", "phase_duration", "settle", "finish",
-                          "first_phase_elapsed", "first_phase_number", "segments", "degree", "start", "goal",
-                          "height"})
+  for (const char* key :
+       {"type", "dynamics", "gait", "phase_duration", "settle", "finish", "first_phase_elapsed",
+        "first_phase_number", "segments", "degree", "start", "goal", "height"})
     if (options_.schedule.has(key))
-      options_.schedule.find(key)->fail(std::string("'") + key +
-                                        "' is set by the MPC (from the gait, the mesh, the measured state and the command)");
+      options_.schedule.find(key)->fail(
+          std::string("'") + key +
+          "' is set by the MPC (from the gait, the mesh, the measured state and the command)");
   merge_defaults(options_.schedule, default_schedule());
   write_problem(horizon(0.0), 0.0, nullptr, Command{});
 }
 
-void Mpc::set_gait(double t, const std::vector<std::vector<std::string>>& gait, double phase_duration) {
+void Mpc::set_gait(double t, const std::vector<std::vector<std::string>>& gait,
+                   double phase_duration) {
   if (gait.empty()) throw Error("the MPC needs a gait (stance sets of one cycle)");
   if (!(phase_duration > 0)) throw Error("the MPC needs a positive phase duration");
   GaitSpan span;
@@ -106,8 +116,10 @@ void Mpc::set_gait(double t, const std::vector<std::vector<std::string>>& gait, 
   const double k = std::ceil((t - g.start) / g.duration - 1e-9);
   span.start = g.start + std::max(0.0, k) * g.duration;
   gaits_.resize(s + 1);
-  if (span.start <= g.start + 1e-12) gaits_[s] = std::move(span);
-  else gaits_.push_back(std::move(span));
+  if (span.start <= g.start + 1e-12)
+    gaits_[s] = std::move(span);
+  else
+    gaits_.push_back(std::move(span));
 }
 
 std::size_t Mpc::span_at(double t) const {
@@ -146,8 +158,8 @@ Mpc::Plan Mpc::horizon(double t) const {
   return next;
 }
 
-ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
-                               const Command& command) {
+ProblemFile Mpc::write_problem(const Plan& next, double elapsed,
+                               const std::vector<double>* x_measured, const Command& command) {
   Config gait = Config::sequence(), durations = Config::sequence();
   for (std::size_t p = 0; p < next.stance.size(); ++p) {
     Config stance = Config::sequence();
@@ -170,8 +182,10 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   Config start_cfg = Config::map();
   if (x_measured != nullptr) {
     start_cfg.set("state", *x_measured);
-    if (rigid_body_) start_cfg.set("feet_on_ground", Config::scalar("true"));
-    else start_cfg.set("joints", "home");  // the posture to return to, not the measured one
+    if (rigid_body_)
+      start_cfg.set("feet_on_ground", Config::scalar("true"));
+    else
+      start_cfg.set("joints", "home");  // the posture to return to, not the measured one
     const Config targets = swing_targets(next);
     if (targets.size() > 0) start_cfg.set("swing_targets", targets);
     if (std::isfinite(command.heading)) {
@@ -186,8 +200,10 @@ ProblemFile Mpc::write_problem(const Plan& next, double elapsed, const std::vect
   goal.set("yaw_rate", command.yaw_rate);
   goal.set("at_rest", Config::scalar("false"));
   schedule.set("goal", goal);
-  if (std::isfinite(command.height)) schedule.set("height", command.height);
-  else schedule.set("height", "home");
+  if (std::isfinite(command.height))
+    schedule.set("height", command.height);
+  else
+    schedule.set("height", "home");
   Config root = Config::map();
   root.set("schedule", schedule);
   return load_problem(root, host_, ".", &last_problem_);
@@ -227,7 +243,8 @@ bool Mpc::skip(double t, const Plan& next) const {
          plan_.phase_start.back() > next.phase_start[1];
 }
 
-ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double>& x_start, const Command& command) {
+ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double>& x_start,
+                            const Command& command) {
   const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
   ProblemFile pf = write_problem(next, elapsed, &x_start, command);
   for (FixedState& f : pf.problem.fixed_states)
@@ -252,8 +269,8 @@ ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double
         const double s = static_cast<double>(j) / (kGuessPoints - 1);
         std::vector<double> x, u;
         std::vector<bool> ignored;
-        sample(plan_, next.phase_start[p] + s * (next.phase_start[p + 1] - next.phase_start[p]), &x, &u, &ignored,
-               j == kGuessPoints - 1);
+        sample(plan_, next.phase_start[p] + s * (next.phase_start[p + 1] - next.phase_start[p]), &x,
+               &u, &ignored, j == kGuessPoints - 1);
         g.s.push_back(s);
         g.x.push_back(x);
         g.u.push_back(u);
@@ -267,7 +284,8 @@ void Mpc::accept(const SolveResult& r, double t, Plan next, Summary* sum) {
   sum->solver = r.summary;
   const bool at_bound = r.summary.status == SolverStatus::kMaxIterations ||
                         r.summary.status == SolverStatus::kTimeLimit;
-  if (r.summary.converged() || (at_bound && r.summary.max_constraint_violation < options_.usable_violation)) {
+  if (r.summary.converged() ||
+      (at_bound && r.summary.max_constraint_violation < options_.usable_violation)) {
     next.dense = r.dense;
     for (std::size_t p = 0; p < next.dense.phases.size(); ++p)
       for (double& ti : next.dense.phases[p].t) ti += t;
@@ -325,9 +343,11 @@ bool Mpc::prepare(double t, const Command& command, std::string* why_not) {
   const auto start = std::find_if(fixed.begin(), fixed.end(), [](const FixedState& f) {
     return f.point.phase == 0 && f.point.side == EventSide::kStart && !f.tangent;
   });
-  if (start == fixed.end()) return refuse("the problem has no fixed start state to feed the measurement into");
+  if (start == fixed.end())
+    return refuse("the problem has no fixed start state to feed the measurement into");
   p.start_index = static_cast<std::size_t>(start - fixed.begin());
-  if (start->value.size() != x_predicted.size()) return refuse("the start state is not the whole state");
+  if (start->value.size() != x_predicted.size())
+    return refuse("the start state is not the whole state");
   p.start_value = start->value;
   const bool prepared = prepare_problem(pf.problem, *backend_, options_.solver, &workspace_, &why);
   last_problem_ = std::move(pf);
@@ -341,7 +361,8 @@ bool Mpc::prepare(double t, const Command& command, std::string* why_not) {
   return true;
 }
 
-Mpc::Summary Mpc::feedback(double t, const std::vector<double>& x_measured, const Command& command) {
+Mpc::Summary Mpc::feedback(double t, const std::vector<double>& x_measured,
+                           const Command& command) {
   const auto t0 = std::chrono::steady_clock::now();
   Prepared p = std::move(prepared_);
   prepared_ = Prepared();
@@ -365,7 +386,8 @@ Mpc::Summary Mpc::feedback(double t, const std::vector<double>& x_measured, cons
   // has them there, the plan's stance feet being on it: the lower of the two heights.
   if (rigid_body_)
     for (std::size_t f = 0; f < feet_.size(); ++f)
-      if (p.next.stance[0][f]) start[15 + 3 * f] = std::min(start[15 + 3 * f], p.start_value[15 + 3 * f]);
+      if (p.next.stance[0][f])
+        start[15 + 3 * f] = std::min(start[15 + 3 * f], p.start_value[15 + 3 * f]);
   clamp_into_bounds(last_problem_.problem.phases[0], &start);
   workspace_.transcription->set_fixed_state(p.start_index, start);
   const SolveResult r = feedback_problem(*backend_, options_.solver, &workspace_);
@@ -379,7 +401,8 @@ bool Mpc::sample(const Plan& plan, double t, std::vector<double>* x, std::vector
   if (!plan.valid) return false;
   const std::size_t n = plan.dense.phases.size();
   std::size_t p = 0;
-  while (p + 1 < n && (left_limit ? t > plan.phase_start[p + 1] : t >= plan.phase_start[p + 1])) ++p;
+  while (p + 1 < n && (left_limit ? t > plan.phase_start[p + 1] : t >= plan.phase_start[p + 1]))
+    ++p;
   interpolate(plan.dense.phases[p], t, x, u);
   *stance = plan.stance[p];
   return true;

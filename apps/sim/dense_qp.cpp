@@ -26,18 +26,34 @@ void givens(double a, double b, double* c, double* s, double* h) {
 
 std::string DenseQp::to_string(Status s) {
   switch (s) {
-    case Status::kSolved: return "solved";
-    case Status::kInfeasible: return "infeasible";
-    case Status::kNotConvex: return "not_convex";
-    case Status::kMaxIterations: return "max_iterations";
-    case Status::kInvalid: return "invalid";
+    case Status::kSolved:
+      return "solved";
+    case Status::kInfeasible:
+      return "infeasible";
+    case Status::kNotConvex:
+      return "not_convex";
+    case Status::kMaxIterations:
+      return "max_iterations";
+    case Status::kInvalid:
+      return "invalid";
   }
   return "?";
 }
 
 DenseQp::DenseQp(int n, int n_eq, int n_in)
-    : n_(n), n_eq_(n_eq), n_in_(n_in), llt_(n), J_(n, n), R_(n, n), d_(n), z_dir_(n), r_(n),
-      u_(n), np_(n), y_(n_eq), z_(n_in) {
+    : n_(n),
+      n_eq_(n_eq),
+      n_in_(n_in),
+      llt_(n),
+      J_(n, n),
+      R_(n, n),
+      d_(n),
+      z_dir_(n),
+      r_(n),
+      u_(n),
+      np_(n),
+      y_(n_eq),
+      z_(n_in) {
   active_.reserve(n);
   is_active_.assign(n_eq + 2 * n_in, 0);
 }
@@ -141,7 +157,8 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
       (n_in_ > 0 && C.cols() != n_) || lower.size() != n_in_ || upper.size() != n_in_)
     return fail(Status::kInvalid, "the QP's matrices do not match the sizes it was made for");
   for (int i = 0; i < n_in_; ++i)
-    if (lower[i] > upper[i]) return fail(Status::kInfeasible, "lower > upper in inequality " + std::to_string(i));
+    if (lower[i] > upper[i])
+      return fail(Status::kInfeasible, "lower > upper in inequality " + std::to_string(i));
   A_ = &A;
   b_ = &b;
   C_ = &C;
@@ -159,7 +176,8 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
   q_ = 0;
   active_.clear();
   std::fill(is_active_.begin(), is_active_.end(), 0);
-  const int limit = options_.max_iterations > 0 ? options_.max_iterations : 10 * (n_ + n_eq_ + 2 * n_in_) + 10;
+  const int limit =
+      options_.max_iterations > 0 ? options_.max_iterations : 10 * (n_ + n_eq_ + 2 * n_in_) + 10;
   const double tol = options_.tolerance;
 
   // Equalities first: full steps onto each, multipliers of either sign.
@@ -173,7 +191,8 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
     const double t = -s / z_dir_.dot(np_);
     x += t * z_dir_;
     u_.head(q_) -= t * r_.head(q_);
-    if (!add_to_active(j)) return fail(Status::kInfeasible, "equality " + std::to_string(j) + " is dependent");
+    if (!add_to_active(j))
+      return fail(Status::kInfeasible, "equality " + std::to_string(j) + " is dependent");
     u_[q_ - 1] = t;
     ++sum.iterations;
   }

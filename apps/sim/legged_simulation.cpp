@@ -37,7 +37,8 @@ constexpr double kStepLength = 20.0;  // m: the last step, and the ground before
 // The model with the steps as boxes in its world. MuJoCo 2.2.2 cannot edit a model, so the
 // MJCF text gets the geoms and is loaded from memory under its own path, so that its relative
 // assets still resolve.
-mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps& steps, char* err, int err_size) {
+mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps& steps, char* err,
+                         int err_size) {
   if (steps.at.empty()) return mj_loadXML(path.c_str(), nullptr, err, err_size);
   std::ifstream in(path);
   if (!in) throw Error("robot model '" + path + "' cannot be read");
@@ -45,13 +46,16 @@ mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps
   ss << in.rdbuf();
   std::string xml = ss.str();
   const std::size_t end = xml.find("</worldbody>");
-  if (end == std::string::npos) throw Error("robot model '" + path + "' has no <worldbody> to put the steps in");
+  if (end == std::string::npos)
+    throw Error("robot model '" + path + "' has no <worldbody> to put the steps in");
   std::string geoms;
   for (const auto& st : steps.at) {
     char g[256];
     std::snprintf(g, sizeof g,
-                  "<geom type=\"box\" pos=\"%.9g 0 %.9g\" size=\"%.9g %.9g %.9g\" rgba=\"0.6 0.6 0.65 1\"/>\n",
-                  st.x + 0.5 * kStepLength, 0.5 * st.height, 0.5 * kStepLength, 0.5 * steps.width, 0.5 * st.height);
+                  "<geom type=\"box\" pos=\"%.9g 0 %.9g\" size=\"%.9g %.9g %.9g\" rgba=\"0.6 0.6 "
+                  "0.65 1\"/>\n",
+                  st.x + 0.5 * kStepLength, 0.5 * st.height, 0.5 * kStepLength, 0.5 * steps.width,
+                  0.5 * st.height);
     geoms += g;
   }
   xml.insert(end, geoms);
@@ -135,7 +139,8 @@ Config SimulationOptions::default_schedule(const std::string& planner) {
     return Config::from_yaml_string("{weights: {joints: 300, feet: 1000}}", "simulation defaults");
   // Feet weighted towards their nominal footholds: at 1 (the offline default) the forward
   // trot's plans put them 0.26 m ahead of the hips and the base sank and fell in 2 s.
-  return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15], weights: {feet: 100}}", "simulation defaults");
+  return Config::from_yaml_string("{reach: [0.25, 0.2, 0.15], weights: {feet: 100}}",
+                                  "simulation defaults");
 }
 
 Mpc::Command ramp_command(const Mpc::Command& current, const Mpc::Command& target,
@@ -167,13 +172,16 @@ Distribution Distribution::of(std::vector<double> v) {
 LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     : host_(host), options_(std::move(options)) {
   if (options_.planner != "single_rigid_body" && options_.planner != "centroidal")
-    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" + options_.planner + "'");
+    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" +
+                options_.planner + "'");
   for (std::size_t i = 0; i < options_.steps.at.size(); ++i) {
     const auto& st = options_.steps.at[i];
     if (!std::isfinite(st.x) || !(st.height > 0))
-      throw Error("steps[" + std::to_string(i) + "]: a step needs a finite x and a positive height");
+      throw Error("steps[" + std::to_string(i) +
+                  "]: a step needs a finite x and a positive height");
     if (i > 0 && !(st.x - options_.steps.at[i - 1].x > 2 * options_.steps.clearance))
-      throw Error("steps[" + std::to_string(i) + "]: risers must follow by increasing x, more than twice the clearance apart");
+      throw Error("steps[" + std::to_string(i) +
+                  "]: risers must follow by increasing x, more than twice the clearance apart");
   }
   m_ = load_model(options_.model, options_.steps);
   // A constructor that throws runs no destructor: until the end, this frees MuJoCo's objects.
@@ -205,7 +213,8 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   for (int b = 1; b < m_->nbody; ++b) {
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Ri(d_->ximat + 9 * b);
     const Eigen::Vector3d r = Eigen::Map<const Eigen::Vector3d>(d_->xipos + 3 * b) - com;
-    I += Ri * Eigen::Map<const Eigen::Vector3d>(m_->body_inertia + 3 * b).asDiagonal() * Ri.transpose() +
+    I += Ri * Eigen::Map<const Eigen::Vector3d>(m_->body_inertia + 3 * b).asDiagonal() *
+             Ri.transpose() +
          m_->body_mass[b] * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
   inertia_b_inverse_ = (R.transpose() * I * R).inverse();
@@ -237,18 +246,21 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     c.inputs = contact_inputs_;
     c.first_point = static_cast<int>(points.size());
     contact_inputs_ += 6;
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rs(d_->site_xmat + 9 * c.site);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rs(d_->site_xmat +
+                                                                            9 * c.site);
     const Eigen::Map<const Eigen::Vector3d> ps(d_->site_xpos + 3 * c.site);
     for (const char* corner : {"_fl", "_fr", "_bl", "_br"}) {
       const int s = site(name + corner);
-      c.corners.push_back(Rs.transpose() * (Eigen::Map<const Eigen::Vector3d>(d_->site_xpos + 3 * s) - ps));
+      c.corners.push_back(Rs.transpose() *
+                          (Eigen::Map<const Eigen::Vector3d>(d_->site_xpos + 3 * s) - ps));
       c.half_length = std::max(c.half_length, std::fabs(c.corners.back().x()));
       c.half_width = std::max(c.half_width, std::fabs(c.corners.back().y()));
       points.push_back(name + corner);
     }
     for (const Eigen::Vector3d& r : c.corners)
       if (!(std::fabs(r.x()) > 0 && std::fabs(r.y()) > 0))
-        throw Error("sole '" + name + "': its corner sites must lie off the sole's axes, around its site");
+        throw Error("sole '" + name +
+                    "': its corner sites must lie off the sole's axes, around its site");
     contacts_.push_back(c);
     Config spec = Config::map();
     spec.set("site", name);
@@ -271,7 +283,8 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   o.degree = options_.degree;
   if (!options_.steps.at.empty()) {
     if (options_.schedule.has("terrain"))
-      options_.schedule.find("terrain")->fail("the terrain comes from the steps; give it there only");
+      options_.schedule.find("terrain")->fail(
+          "the terrain comes from the steps; give it there only");
     options_.schedule.set("terrain", steps_terrain(options_.steps));
   }
   merge_defaults(options_.schedule, SimulationOptions::default_schedule(options_.planner));
@@ -324,7 +337,8 @@ std::vector<double> LeggedSimulation::measure() {
   return x;
 }
 
-void LeggedSimulation::plan_kinematics(const std::vector<double>& x, std::vector<Eigen::Vector3d>* feet) {
+void LeggedSimulation::plan_kinematics(const std::vector<double>& x,
+                                       std::vector<Eigen::Vector3d>* feet) {
   std::copy(x.begin() + 6, x.begin() + 6 + m_->nq, plan_data_->qpos);
   mj_kinematics(m_, plan_data_);
   feet->resize(contacts_.size());
@@ -336,20 +350,24 @@ void LeggedSimulation::plan_kinematics(const std::vector<double>& x, std::vector
 // orientation), its velocities, the CoM's acceleration from the planned forces, forces,
 // stance and swing feet; the centroidal plan's joints.
 void LeggedSimulation::reference(const std::vector<double>& x, const std::vector<double>& u,
-                                 const std::vector<double>& x_ahead, const std::vector<bool>& stance,
+                                 const std::vector<double>& x_ahead,
+                                 const std::vector<bool>& stance,
                                  WholeBodyController::Reference* ref) {
   const int np = num_points();
   const double dt = m_->opt.timestep;
   ref->base_orientation = Eigen::Quaterniond(x[9], x[10], x[11], x[12]).normalized();
   // The rigid body's soles are parallel to its base: level, at its heading.
   const double heading = heading_of(x.data() + 9);
-  const Eigen::Matrix3d Ry = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d Ry =
+      Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   planned_feet_.resize(contacts_.size());
   if (centroidal_) {
     // The plan's own kinematics (MuJoCo's), its velocities over the next control step.
     ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]);
-    ref->base_velocity = (Eigen::Vector3d(x_ahead[6], x_ahead[7], x_ahead[8]) - ref->base_position) / dt;
-    const Eigen::Quaterniond q1 = Eigen::Quaterniond(x_ahead[9], x_ahead[10], x_ahead[11], x_ahead[12]).normalized();
+    ref->base_velocity =
+        (Eigen::Vector3d(x_ahead[6], x_ahead[7], x_ahead[8]) - ref->base_position) / dt;
+    const Eigen::Quaterniond q1 =
+        Eigen::Quaterniond(x_ahead[9], x_ahead[10], x_ahead[11], x_ahead[12]).normalized();
     const Eigen::AngleAxisd turn(q1 * ref->base_orientation.conjugate());
     ref->base_angular_velocity = turn.angle() / dt * turn.axis();
     const int nj = m_->nq - 7;
@@ -361,7 +379,8 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
     const Eigen::Matrix3d Rb = ref->base_orientation.toRotationMatrix();
     ref->base_position = Eigen::Vector3d(x[6], x[7], x[8]) - ref->base_orientation * com_b_;
     ref->base_velocity = Eigen::Vector3d(x[0], x[1], x[2]) / mass_;
-    ref->base_angular_velocity = Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
+    ref->base_angular_velocity =
+        Rb * inertia_b_inverse_ * Rb.transpose() * Eigen::Vector3d(x[3], x[4], x[5]);
     ref->joints = home_joints_;
     ref->joint_velocities = Eigen::VectorXd::Zero(home_joints_.size());
   }
@@ -378,10 +397,12 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
     Eigen::Matrix3d Rs = Ry;  // a sole's frame
     if (centroidal_) {
       v = (planned_ahead_[c] - planned_feet_[c]) / dt;
-      Rs = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(plan_data_->site_xmat + 9 * k.site);
+      Rs = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(plan_data_->site_xmat +
+                                                                          9 * k.site);
     } else {
       planned_feet_[c] = Eigen::Vector3d(x[13 + 3 * c], x[14 + 3 * c], x[15 + 3 * c]);
-      v = Eigen::Vector3d(u[contact_inputs_ + 3 * c], u[contact_inputs_ + 3 * c + 1], u[contact_inputs_ + 3 * c + 2]);
+      v = Eigen::Vector3d(u[contact_inputs_ + 3 * c], u[contact_inputs_ + 3 * c + 1],
+                          u[contact_inputs_ + 3 * c + 2]);
     }
     const Eigen::Vector3d& p = planned_feet_[c];
     total += f;
@@ -394,7 +415,8 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
     }
     // A sole's wrench shared by its corners: the force evenly, the torque's x and y by the
     // normal forces (the least-squares split on a rectangle), in the sole's frame.
-    const Eigen::Vector3d tau = Rs.transpose() * Eigen::Vector3d(u[k.inputs + 3], u[k.inputs + 4], u[k.inputs + 5]);
+    const Eigen::Vector3d tau =
+        Rs.transpose() * Eigen::Vector3d(u[k.inputs + 3], u[k.inputs + 4], u[k.inputs + 5]);
     for (int i = 0; i < 4; ++i) {
       const Eigen::Vector3d& r = k.corners[i];
       const double fz = f.z() / 4 + tau.x() / (4 * r.y()) - tau.y() / (4 * r.x());
@@ -404,7 +426,8 @@ void LeggedSimulation::reference(const std::vector<double>& x, const std::vector
       ref->stance[k.first_point + i] = stance[c];
     }
   }
-  ref->base_acceleration = total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
+  ref->base_acceleration =
+      total / mass_ + Eigen::Vector3d(m_->opt.gravity[0], m_->opt.gravity[1], m_->opt.gravity[2]);
   // A foot the plan has in stance that has not touched down yet stays a swing foot, driven to
   // its planned foothold: forces on a foot in the air would kick the leg away.
   for (std::size_t c = 0; c < contacts_.size(); ++c) {
@@ -425,7 +448,8 @@ int LeggedSimulation::num_points() const {
 bool LeggedSimulation::touching(int foot) const {
   const int body = m_->site_bodyid[contacts_[foot].site];
   for (int c = 0; c < d_->ncon; ++c)
-    if (m_->geom_bodyid[d_->contact[c].geom1] == body || m_->geom_bodyid[d_->contact[c].geom2] == body)
+    if (m_->geom_bodyid[d_->contact[c].geom1] == body ||
+        m_->geom_bodyid[d_->contact[c].geom2] == body)
       return true;
   return false;
 }
@@ -433,21 +457,21 @@ bool LeggedSimulation::touching(int foot) const {
 // run()'s state between control steps.
 struct LeggedSimulation::Loop {
   SimulationSummary sum;
-  int mpc_every = 1;                 // control steps per MPC update
-  Eigen::Vector3d start, heading;    // the base's start and heading
+  int mpc_every = 1;               // control steps per MPC update
+  Eigen::Vector3d start, heading;  // the base's start and heading
   std::vector<double> mpc_ms, prepare_ms, wbc_ms;
-  Mpc::Plan active;                  // the plan in use
-  Mpc::Plan pending;                 // a newer one, waiting out its compute delay
+  Mpc::Plan active;   // the plan in use
+  Mpc::Plan pending;  // a newer one, waiting out its compute delay
   double pending_from = 0.0, busy_until = 0.0;
-  double last_prepare_s = 0.0;       // wall time of the last preparation
-  double prepared_for = -1.0;        // the tick a preparation waits for (with the compute delay)
+  double last_prepare_s = 0.0;  // wall time of the last preparation
+  double prepared_for = -1.0;   // the tick a preparation waits for (with the compute delay)
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
   std::vector<double> x, u, x_ahead, u_ahead;
   std::vector<bool> stance, stance_ahead;
   WholeBodyController::Reference ref;
-  Mpc::Command command, scheduled;   // what the MPC gets, ramped towards the scenario's
-  std::size_t gaits_applied = 0;     // commands whose gait change has been handed to the MPC
-  double commanded_heading = 0.0;    // the yaw rate's integral
+  Mpc::Command command, scheduled;  // what the MPC gets, ramped towards the scenario's
+  std::size_t gaits_applied = 0;    // commands whose gait change has been handed to the MPC
+  double commanded_heading = 0.0;   // the yaw rate's integral
 };
 
 SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
@@ -480,8 +504,10 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     if (log != nullptr && i % options_.log_every == 0) write_log_row(l, log);
     if (status && i % 100 == 0) {
       char line[160];
-      std::snprintf(line, sizeof line, "t %6.2f s  vx %5.2f m/s  z %.3f m  mpc %6.1f ms  wbc %5.0f us  failures %d",
-                    d_->time, d_->qvel[0], d_->qpos[2], l.last_mpc_ms, l.last_wbc_us, mpc_->failures());
+      std::snprintf(line, sizeof line,
+                    "t %6.2f s  vx %5.2f m/s  z %.3f m  mpc %6.1f ms  wbc %5.0f us  failures %d",
+                    d_->time, d_->qvel[0], d_->qpos[2], l.last_mpc_ms, l.last_wbc_us,
+                    mpc_->failures());
       status(line);
     }
     if (sum.fell) break;
@@ -489,7 +515,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   sum.sim_time = d_->time;
   const Eigen::Vector3d end(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
   sum.distance_m = (end - l.start).head<2>().norm();
-  sum.mean_forward_velocity = sum.sim_time > 0 ? (end - l.start).dot(l.heading) / sum.sim_time : 0.0;
+  sum.mean_forward_velocity =
+      sum.sim_time > 0 ? (end - l.start).dot(l.heading) / sum.sim_time : 0.0;
   sum.mpc_solve_ms = Distribution::of(l.mpc_ms);
   sum.mpc_prepare_ms = Distribution::of(l.prepare_ms);
   sum.wbc_solve_ms = Distribution::of(l.wbc_ms);
@@ -507,10 +534,13 @@ void LeggedSimulation::write_log_header(std::string* log) const {
   for (int a = 0; a < m_->nu; ++a) *log += ",tau_" + name_of(m_, mjOBJ_ACTUATOR, a);
   std::vector<std::string> names = options_.feet;
   names.insert(names.end(), options_.soles.begin(), options_.soles.end());
-  for (const std::string& f : names) *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
+  for (const std::string& f : names)
+    *log += ",plan_" + f + "_fx,plan_" + f + "_fy,plan_" + f + "_fz";
   for (const std::string& f : names) *log += "," + f + "_x," + f + "_y," + f + "_z";
   for (const std::string& f : names) *log += ",plan_" + f + "_x,plan_" + f + "_y,plan_" + f + "_z";
-  *log += ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_failures,wbc_us";
+  *log +=
+      ",plan_base_x,plan_base_y,plan_base_z,plan_vx,plan_vy,plan_vz,stance,contact,mpc_ms,mpc_"
+      "failures,wbc_us";
   *log += ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading\n";
 }
 
@@ -522,8 +552,9 @@ void LeggedSimulation::apply_commands(Loop& l, double t, double dt) {
     if (at.time > t + 1e-12) continue;
     l.scheduled = at.command;
     if (c >= l.gaits_applied && !at.gait.empty()) {
-      mpc_->set_gait(at.time, at.gait,
-                     std::isfinite(at.phase_duration) ? at.phase_duration : options_.phase_duration);
+      mpc_->set_gait(
+          at.time, at.gait,
+          std::isfinite(at.phase_duration) ? at.phase_duration : options_.phase_duration);
     }
     l.gaits_applied = std::max(l.gaits_applied, c + 1);
   }
@@ -556,7 +587,9 @@ void LeggedSimulation::mpc_tick(Loop& l, int i, double t, double dt) {
       // The update of the first tick after this plan and a preparation as long as the last,
       // prepared once this plan is out; the heading it starts from is the command's there.
       const double period = l.mpc_every * dt;
-      const double ticks = options_.compute_delay ? std::ceil((plan_out + l.last_prepare_s - t) / period - 1e-9) : 1.0;
+      const double ticks = options_.compute_delay
+                               ? std::ceil((plan_out + l.last_prepare_s - t) / period - 1e-9)
+                               : 1.0;
       const double t_next = t + std::max(1.0, ticks) * period;
       Mpc::Command next = l.command;
       next.heading += l.command.yaw_rate * (t_next - t);
@@ -597,7 +630,8 @@ void LeggedSimulation::track(Loop& l, double t, double dt) {
     l.active = l.pending;
     l.pending.valid = false;
   }
-  if (!Mpc::sample(l.active, t, &l.x, &l.u, &l.stance)) throw Error("the MPC's first solve failed: nothing to track");
+  if (!Mpc::sample(l.active, t, &l.x, &l.u, &l.stance))
+    throw Error("the MPC's first solve failed: nothing to track");
   if (centroidal_) Mpc::sample(l.active, t + dt, &l.x_ahead, &l.u_ahead, &l.stance_ahead);
   reference(l.x, l.u, l.x_ahead, l.stance, &l.ref);
   const WholeBodyController::Summary w = wbc_->compute(d_, l.ref, d_->ctrl);
@@ -611,16 +645,19 @@ void LeggedSimulation::track(Loop& l, double t, double dt) {
 void LeggedSimulation::record(Loop& l) {
   const int nf = static_cast<int>(contacts_.size());
   const Eigen::Quaterniond q(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
-  const double tilt = std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+  const double tilt =
+      std::acos(std::clamp((q.normalized() * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
   if (d_->qpos[2] < 0.5 * l.start.z() || tilt > 1.0) l.sum.fell = true;
   l.sum.min_base_height = std::min(l.sum.min_base_height, d_->qpos[2]);
   l.sum.max_tilt = std::max(l.sum.max_tilt, tilt);
   for (int f = 0; f < nf; ++f) {
     const double* pf = d_->site_xpos + 3 * contacts_[f].site;
-    l.sum.max_foot_lift[f] = std::max(l.sum.max_foot_lift[f], pf[2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
+    l.sum.max_foot_lift[f] =
+        std::max(l.sum.max_foot_lift[f], pf[2] - (contacts_[f].flat ? 0.0 : options_.foot_radius));
     for (int g = f + 1; g < nf; ++g) {
       const double* pg = d_->site_xpos + 3 * contacts_[g].site;
-      l.sum.min_foot_separation = std::min(l.sum.min_foot_separation, std::hypot(pf[0] - pg[0], pf[1] - pg[1]));
+      l.sum.min_foot_separation =
+          std::min(l.sum.min_foot_separation, std::hypot(pf[0] - pg[0], pf[1] - pg[1]));
     }
   }
 }

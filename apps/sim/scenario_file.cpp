@@ -28,7 +28,8 @@ void read_robot(const Config& robot, const fs::path& dir, SimulationOptions* out
   o.model = (model.is_absolute() ? model : dir / model).lexically_normal().string();
   // Here, where the key's place is known; the simulation loads (and checks) it later.
   std::error_code ec;
-  if (!fs::is_regular_file(o.model, ec)) robot.at("model").fail("robot model '" + o.model + "' does not exist");
+  if (!fs::is_regular_file(o.model, ec))
+    robot.at("model").fail("robot model '" + o.model + "' does not exist");
   if (const Config* f = robot.find("feet")) o.feet = f->as_strings();
   o.foot_radius = robot.get("foot_radius", 0.0);
   if (const Config* s = robot.find("soles")) o.soles = s->as_strings();
@@ -69,7 +70,8 @@ void read_mpc(const Config& mpc, SimulationOptions* out) {
   }
   if (const Config* r = mpc.find("real_time_iteration"); r != nullptr && r->as_bool()) {
     for (const char* key : {"max_iterations", "backend_options", "usable_violation"})
-      if (mpc.has(key)) mpc.find(key)->fail(std::string("'") + key + "' is set by real_time_iteration");
+      if (mpc.has(key))
+        mpc.find(key)->fail(std::string("'") + key + "' is set by real_time_iteration");
     o.use_real_time_iteration();
   }
   if (const Config* b = mpc.find("backend_options")) {
@@ -117,7 +119,8 @@ void read_terrain(const Config& terrain, SimulationOptions* out) {
   if (!steps.is_sequence() || steps.size() == 0) steps.fail("steps: a list of {x, height}");
   for (std::size_t i = 0; i < steps.size(); ++i) {
     o.steps.at.push_back({steps[i].at("x").as_double(), steps[i].at("height").as_double()});
-    if (!(o.steps.at.back().height > 0)) steps[i].at("height").fail("a step's height must be positive");
+    if (!(o.steps.at.back().height > 0))
+      steps[i].at("height").fail("a step's height must be positive");
     if (i > 0 && !(o.steps.at[i].x > o.steps.at[i - 1].x))
       steps[i].at("x").fail("steps go by increasing x");
   }
@@ -137,12 +140,20 @@ void read_wbc(const Config& wbc, SimulationOptions* out) {
     c.max_force = f->as_double();
     if (!(c.max_force > 0)) f->fail("max_force must be positive");
   }
-  const std::pair<const char*, double*> gains[] = {
-      {"w_base", &c.w_base}, {"kp_base", &c.kp_base}, {"kd_base", &c.kd_base},
-      {"w_orientation", &c.w_orientation}, {"kp_orientation", &c.kp_orientation},
-      {"kd_orientation", &c.kd_orientation}, {"w_swing", &c.w_swing}, {"kp_swing", &c.kp_swing},
-      {"kd_swing", &c.kd_swing}, {"w_posture", &c.w_posture}, {"kp_posture", &c.kp_posture},
-      {"kd_posture", &c.kd_posture}, {"w_force", &c.w_force}, {"w_regularization", &c.w_regularization}};
+  const std::pair<const char*, double*> gains[] = {{"w_base", &c.w_base},
+                                                   {"kp_base", &c.kp_base},
+                                                   {"kd_base", &c.kd_base},
+                                                   {"w_orientation", &c.w_orientation},
+                                                   {"kp_orientation", &c.kp_orientation},
+                                                   {"kd_orientation", &c.kd_orientation},
+                                                   {"w_swing", &c.w_swing},
+                                                   {"kp_swing", &c.kp_swing},
+                                                   {"kd_swing", &c.kd_swing},
+                                                   {"w_posture", &c.w_posture},
+                                                   {"kp_posture", &c.kp_posture},
+                                                   {"kd_posture", &c.kd_posture},
+                                                   {"w_force", &c.w_force},
+                                                   {"w_regularization", &c.w_regularization}};
   for (const auto& [key, value] : gains) {
     *value = wbc.get(key, *value);
     if (!(*value >= 0)) wbc.at(key).fail(std::string(key) + " must not be negative");
@@ -165,10 +176,13 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   if (!(o.duration > 0)) root.at("duration").fail("duration must be positive");
   if (const Config* cs = root.find("commands")) read_commands(*cs, &o);
   if (const Config* r = root.find("command_ramp")) {
-    if (!r->is_map()) r->fail("command_ramp: a map {forward, lateral, yaw_rate, height} of rates per second");
+    if (!r->is_map())
+      r->fail("command_ramp: a map {forward, lateral, yaw_rate, height} of rates per second");
     auto& ramp = o.command_ramp;
-    for (auto [key, rate] : {std::pair<const char*, double*>{"forward", &ramp.forward}, {"lateral", &ramp.lateral},
-                             {"yaw_rate", &ramp.yaw_rate}, {"height", &ramp.height}})
+    for (auto [key, rate] : {std::pair<const char*, double*>{"forward", &ramp.forward},
+                             {"lateral", &ramp.lateral},
+                             {"yaw_rate", &ramp.yaw_rate},
+                             {"height", &ramp.height}})
       if (const Config* v = r->find(key)) {
         *rate = v->as_double();
         if (!(*rate > 0)) v->fail(std::string(key) + ": a ramp rate must be positive");

@@ -28,7 +28,8 @@ WholeBodyController::WholeBodyController(const mjModel* m, const std::vector<std
                                          Options options)
     : m_(m), scratch_(mj_makeData(m)), options_(options), nv_(m->nv) {
   if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE)
-    throw std::invalid_argument("the whole-body controller needs a model whose first joint is free");
+    throw std::invalid_argument(
+        "the whole-body controller needs a model whose first joint is free");
   for (const std::string& f : feet) {
     const int s = mj_name2id(m, mjOBJ_SITE, f.c_str());
     if (s < 0) throw std::invalid_argument("the model has no site '" + f + "'");
@@ -73,7 +74,8 @@ int WholeBodyController::stance_feet_before(const std::vector<bool>& stance, int
   return before;
 }
 
-WholeBodyController::MaskProblem& WholeBodyController::problem_for(const std::vector<bool>& stance) {
+WholeBodyController::MaskProblem& WholeBodyController::problem_for(
+    const std::vector<bool>& stance) {
   std::size_t mask = 0;
   int ns = 0;
   for (std::size_t i = 0; i < stance.size(); ++i)
@@ -83,7 +85,8 @@ WholeBodyController::MaskProblem& WholeBodyController::problem_for(const std::ve
     }
   if (!problems_[mask]) {
     int rows = 6;
-    for (int f = 0; f < num_feet(); ++f) rows += stance[f] && stance_feet_before(stance, f) < 2 ? 3 : 0;
+    for (int f = 0; f < num_feet(); ++f)
+      rows += stance[f] && stance_feet_before(stance, f) < 2 ? 3 : 0;
     problems_[mask] = std::make_unique<MaskProblem>(nv_ + 3 * ns, rows, 5 * ns + m_->nu);
   }
   return *problems_[mask];
@@ -104,7 +107,8 @@ WholeBodyController::Summary WholeBodyController::compute(const mjData* d, const
   const int ns = add_stance(ref, &P);
   add_torque_limits(ref, ns, &P);
   solve_into(ns, &P, &sum, ctrl);
-  sum.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  sum.solve_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }
 
@@ -144,7 +148,8 @@ void WholeBodyController::model_at(const mjData* d, const std::vector<bool>& sta
   mj_kinematics(m_, scratch_);
   mj_comPos(m_, scratch_);
   // Jdot qd = (J(q + h qd) - J(q)) qd / h, as two products (no 3 x nv temporary per tick).
-  auto jdot_qd = [&](const std::vector<double>& shifted, const Eigen::MatrixXd& J, Eigen::Vector3d* bias) {
+  auto jdot_qd = [&](const std::vector<double>& shifted, const Eigen::MatrixXd& J,
+                     Eigen::Vector3d* bias) {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < nv_; ++c) J2_(r, c) = shifted[r * nv_ + c];
     bias->noalias() = J2_ * qd_;

@@ -230,8 +230,7 @@ void AlModel::check_bounds() const {
   for (int j = 0; j < m; ++j)
     if (std::isnan(gl[j]) || std::isnan(gu[j]) || gl[j] > gu[j] ||
         (gl[j] == gu[j] && !has_bound(gl[j])))
-      throw galileo::Error("constraint bounds of " + nlp_.constraint_name(j) +
-                           " are empty or NaN");
+      throw galileo::Error("constraint bounds of " + nlp_.constraint_name(j) + " are empty or NaN");
 }
 
 void AlModel::build_rows() {
@@ -295,8 +294,7 @@ bool AlModel::evaluate_derivatives() {
     for (int p = rjac_.start[k]; p < rjac_.start[k + 1]; ++p)
       grad_rest[rjac_.vars[p]] -= rjac_.values[p] * r[k];
   note_support_growth();
-  if (!all_finite(grad_rest) || !all_finite(jac_.values) || !all_finite(rjac_.values))
-    return false;
+  if (!all_finite(grad_rest) || !all_finite(jac_.values) || !all_finite(rjac_.values)) return false;
   update_al_gradient();
   if (!use_curvature) return true;
   for (int t = 0; t < num_active_rows(); ++t) mu_[row_[t]] = lambda[t] + rho * h[t];

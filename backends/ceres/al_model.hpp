@@ -75,8 +75,7 @@ struct Curvature {
   std::vector<int> gn_entry, gn_a, gn_b;  // J_r^T J_r products: entry, residual-Jacobian slots
   std::vector<double> value, w_first, w_second;
 
-  void build(int n, const std::vector<int>& hr, const std::vector<int>& hc,
-             const SparseRows& rjac);
+  void build(int n, const std::vector<int>& hr, const std::vector<int>& hc, const SparseRows& rjac);
   // W from the Hessian values (with grad^2 f when with_objective; then J_r^T J_r, which
   // Gauss-Newton has already, comes off), then its factor weights.
   void update(int n, const std::vector<double>& hess, const SparseRows& rjac, bool with_objective);

@@ -23,8 +23,8 @@ using galileo::SolverOptions;
 using galileo::SolverStatus;
 using galileo::ceres_backend::AugmentedLagrangian;
 using galileo::ceres_backend::Clock;
-using galileo::ceres_backend::Settings;
 using galileo::ceres_backend::parse_settings;
+using galileo::ceres_backend::Settings;
 
 // f(x) and the constraint violation of the final point, whatever the status; NaN where the
 // NLP fails or throws there, and *threw set when it throws.

@@ -57,8 +57,8 @@ class IpoptAdapter final : public Ipopt::TNLP {
   IpoptAdapter(galileo::TimedNlp& nlp, const SolverOptions& options, Clock::time_point start)
       : nlp_(nlp), options_(options), start_(start) {}
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
-                    Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = nlp_.num_variables();
     m = nlp_.num_constraints();
     nnz_jac = nlp_.jacobian_nonzeros();
@@ -94,8 +94,9 @@ class IpoptAdapter final : public Ipopt::TNLP {
 
   // Multipliers (warm_start_init_point) as taken, zeros where the Nlp has none (Ipopt then
   // pushes the bound multipliers off zero, warm_start_mult_bound_push).
-  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z, Ipopt::Number* z_L,
-                          Ipopt::Number* z_U, Ipopt::Index, bool init_lambda, Ipopt::Number* lambda) override {
+  bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number* z_L, Ipopt::Number* z_U, Ipopt::Index, bool init_lambda,
+                          Ipopt::Number* lambda) override {
     if (init_z) {
       std::copy(z_lower_.begin(), z_lower_.end(), z_L);
       std::copy(z_upper_.begin(), z_upper_.end(), z_U);
@@ -159,9 +160,8 @@ class IpoptAdapter final : public Ipopt::TNLP {
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number* z_L, const Ipopt::Number* z_U, Ipopt::Index m,
-                         const Ipopt::Number*, const Ipopt::Number* lambda,
-                         Ipopt::Number obj_value, const Ipopt::IpoptData*,
-                         Ipopt::IpoptCalculatedQuantities*) override {
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj_value,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     solution.x.assign(x, x + n);
     solution.lower_bound_multipliers.assign(z_L, z_L + n);
     solution.upper_bound_multipliers.assign(z_U, z_U + n);
@@ -204,7 +204,8 @@ class IpoptBackend final : public galileo::NlpBackendBase {
     const Config& bo = options.backend_options;
     const auto unset = [&](const char* key) { return bo.is_null() || bo.find(key) == nullptr; };
     if (adapter->take_initial_multipliers()) {
-      if (unset("warm_start_init_point")) app->Options()->SetStringValue("warm_start_init_point", "yes");
+      if (unset("warm_start_init_point"))
+        app->Options()->SetStringValue("warm_start_init_point", "yes");
       if (unset("mu_init")) app->Options()->SetNumericValue("mu_init", 1e-3);
     }
     Ipopt::ApplicationReturnStatus rc;
@@ -255,13 +256,15 @@ class IpoptBackend final : public galileo::NlpBackendBase {
       switch (reg.Type()) {
         case Ipopt::OT_Number: {
           const double d = v.as_double();
-          if (!reg.IsValidNumberSetting(d)) v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
+          if (!reg.IsValidNumberSetting(d))
+            v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
           ok = o.SetNumericValue(key, d);
           break;
         }
         case Ipopt::OT_Integer: {
           const int i = v.as_int();
-          if (!reg.IsValidIntegerSetting(i)) v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
+          if (!reg.IsValidIntegerSetting(i))
+            v.fail("value " + v.as_string() + " is out of range for Ipopt option '" + key + "'");
           ok = o.SetIntegerValue(key, i);
           break;
         }
@@ -269,8 +272,10 @@ class IpoptBackend final : public galileo::NlpBackendBase {
           const std::string str = v.as_string();
           if (!reg.IsValidStringSetting(str)) {
             std::string valid;
-            for (const auto& e : reg.GetValidStrings()) valid += (valid.empty() ? "" : ", ") + e.value_;
-            v.fail("'" + str + "' is not a valid value of Ipopt option '" + key + "' (valid: " + valid + ")");
+            for (const auto& e : reg.GetValidStrings())
+              valid += (valid.empty() ? "" : ", ") + e.value_;
+            v.fail("'" + str + "' is not a valid value of Ipopt option '" + key +
+                   "' (valid: " + valid + ")");
           }
           if (key == "linear_solver") {
             std::string why;
@@ -361,7 +366,7 @@ class IpoptBackend final : public galileo::NlpBackendBase {
 }  // namespace galileo
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_backend("ipopt", IPOPT_VERSION,
-                        "Ipopt interior-point NLP solver (MUMPS); options pass through",
-                        [](const galileo::Config& p) { return galileo::make_backend<galileo::IpoptBackend>(p); });
+  registrar.add_backend(
+      "ipopt", IPOPT_VERSION, "Ipopt interior-point NLP solver (MUMPS); options pass through",
+      [](const galileo::Config& p) { return galileo::make_backend<galileo::IpoptBackend>(p); });
 }

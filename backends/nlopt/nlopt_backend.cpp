@@ -111,8 +111,10 @@ void read_option(const std::string& key, const Config& v, Settings* s) {
 // The backend options; false with a located reason on the first bad one.
 bool read_settings(const SolverOptions& options, Settings* s, std::string* error) {
   if (options.hessian != galileo::HessianStrategy::kExact) {
-    *error = "nlopt's algorithms use no Hessian (they build their own quasi-Newton model): "
-             "solver.hessian must be exact, not " + galileo::to_string(options.hessian);
+    *error =
+        "nlopt's algorithms use no Hessian (they build their own quasi-Newton model): "
+        "solver.hessian must be exact, not " +
+        galileo::to_string(options.hessian);
     return false;
   }
   const auto read = [&](const std::string& key, const Config& v) { read_option(key, v, s); };
@@ -564,8 +566,10 @@ double stationarity_residual(Nlp& nlp, const std::vector<double>& x, double acti
   Eigen::VectorXd r = gf;
   if (k > 0) {
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, k);
-    for (std::size_t c = 0; c < active_rows.size(); ++c) A.col(c) = J.row(active_rows[c]).transpose();
-    for (std::size_t c = 0; c < active_vars.size(); ++c) A(active_vars[c], active_rows.size() + c) = 1;
+    for (std::size_t c = 0; c < active_rows.size(); ++c)
+      A.col(c) = J.row(active_rows[c]).transpose();
+    for (std::size_t c = 0; c < active_vars.size(); ++c)
+      A(active_vars[c], active_rows.size() + c) = 1;
     const Eigen::VectorXd lambda = A.colPivHouseholderQr().solve(-gf);
     r = gf + A * lambda;
   }
@@ -742,7 +746,8 @@ class NloptBackend final : public galileo::NlpBackendBase {
       if (residual > stationarity_threshold(options)) {
         s->status = SolverStatus::kNumericalError;
         not_stationary = true;
-        s->message += "; but the point is not stationary (relative KKT residual " + format_number(residual) +
+        s->message += "; but the point is not stationary (relative KKT residual " +
+                      format_number(residual) +
                       "): the objective may still decrease, or the problem be unbounded";
       }
     }
@@ -768,8 +773,9 @@ std::string nlopt_version_string() {
 }  // namespace galileo
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_backend("nlopt", galileo::nlopt_version_string(),
-                        "NLopt: SLSQP (dense SQP, small problems) and AUGLAG (augmented "
-                        "Lagrangian with L-BFGS or MMA, larger ones)",
-                        [](const galileo::Config& p) { return galileo::make_backend<galileo::NloptBackend>(p); });
+  registrar.add_backend(
+      "nlopt", galileo::nlopt_version_string(),
+      "NLopt: SLSQP (dense SQP, small problems) and AUGLAG (augmented "
+      "Lagrangian with L-BFGS or MMA, larger ones)",
+      [](const galileo::Config& p) { return galileo::make_backend<galileo::NloptBackend>(p); });
 }

@@ -47,8 +47,8 @@ OcpIpm::OcpIpm(const OcpQp& qp, Options options)
     Hbar_[k].resize(nz, nz);
     gbar_[k].resize(nz);
     rb_[k].resize(q.b.size());
-    for (auto* v : {&s.lo, &s.hi, &s.ml, &s.mu, &s.me, &s.y, &s.dy, &s.re, &s.v, &s.tl, &s.tu, &s.ll, &s.lu, &s.rl, &s.ru,
-                    &s.w, &s.dv, &s.dtl, &s.dtu, &s.dll, &s.dlu})
+    for (auto* v : {&s.lo, &s.hi, &s.ml, &s.mu, &s.me, &s.y,  &s.dy,  &s.re,  &s.v,   &s.tl, &s.tu,
+                    &s.ll, &s.lu, &s.rl, &s.ru, &s.w,  &s.dv, &s.dtl, &s.dtu, &s.dll, &s.dlu})
       v->resize(nc);
     s.rg.resize(nz);
     s.W.resize(s.ng, s.nu + s.nx);
@@ -106,11 +106,13 @@ void OcpIpm::add_rows_term(const OcpQpStage& q, Stage& s, Eigen::MatrixXd* Hbar)
     s.W.row(i).head(nu) = w * q.D.row(r);
     s.W.row(i).tail(nx) = w * q.C.row(r);
   }
-  if (s.n_dense > 0) Hbar->selfadjointView<Eigen::Lower>().rankUpdate(s.W.topRows(s.n_dense).transpose());
+  if (s.n_dense > 0)
+    Hbar->selfadjointView<Eigen::Lower>().rankUpdate(s.W.topRows(s.n_dense).transpose());
   for (int i = 0; i < s.n_sparse; ++i) {
     const double sg = sigma[s.sparse_rows[i]];
     for (int a = s.sparse_start[i]; a < s.sparse_start[i + 1]; ++a)
-      for (int b = s.sparse_start[i]; b <= a; ++b)  // columns ascend: (a, b) is in the lower triangle
+      for (int b = s.sparse_start[i]; b <= a;
+           ++b)  // columns ascend: (a, b) is in the lower triangle
         (*Hbar)(s.sparse_col[a], s.sparse_col[b]) += sg * s.sparse_val[a] * s.sparse_val[b];
   }
 }
@@ -226,8 +228,8 @@ double OcpIpm::max_step() const {
   return a;
 }
 
-// The reduced Newton system [Rao, Wright & Rawlings 1998; HPIPM eq. 6]: with complementarity residuals
-// r_m = t lambda - sigma mu (+ dt_aff dlambda_aff), the row steps are eliminated through
+// The reduced Newton system [Rao, Wright & Rawlings 1998; HPIPM eq. 6]: with complementarity
+// residuals r_m = t lambda - sigma mu (+ dt_aff dlambda_aff), the row steps are eliminated through
 // dt_l = V dz + r_l, dt_u = r_u - V dz, dlambda = -(r_m + lambda dt) / t, leaving the LQ
 // with gradient r_g - V^T w, w = (r_mu + lambda_u r_u) / t_u - (r_ml + lambda_l r_l) / t_l.
 void OcpIpm::direction(const OcpQp& qp, double sigma_mu, bool with_correction) {
@@ -284,10 +286,14 @@ void OcpIpm::refine(const OcpQp& qp) {
     // Hbar's lower triangle is the stage's (see iterate); empty blocks are skipped, as
     // Eigen's self-adjoint product binds a reference into their null data (UBSan).
     const Eigen::MatrixXd& H = Hbar_[k];
-    if (s.nu > 0) rz.head(s.nu).noalias() += H.topLeftCorner(s.nu, s.nu).selfadjointView<Eigen::Lower>() * step_.u[k];
+    if (s.nu > 0)
+      rz.head(s.nu).noalias() +=
+          H.topLeftCorner(s.nu, s.nu).selfadjointView<Eigen::Lower>() * step_.u[k];
     rz.head(s.nu).noalias() += H.bottomLeftCorner(s.nx, s.nu).transpose() * step_.x[k];
     rz.tail(s.nx).noalias() += H.bottomLeftCorner(s.nx, s.nu) * step_.u[k];
-    if (s.nx > 0) rz.tail(s.nx).noalias() += H.bottomRightCorner(s.nx, s.nx).selfadjointView<Eigen::Lower>() * step_.x[k];
+    if (s.nx > 0)
+      rz.tail(s.nx).noalias() +=
+          H.bottomRightCorner(s.nx, s.nx).selfadjointView<Eigen::Lower>() * step_.x[k];
     if (k < N) {
       rz.head(s.nu).noalias() += q.B.transpose() * step_.pi[k];
       rz.tail(s.nx).noalias() += q.A.transpose() * step_.pi[k];
@@ -372,7 +378,8 @@ void OcpIpm::iterate(const OcpQp& qp, OcpQpSolution* z, Summary* out, bool warm)
   clear(&sum);
   if (warm) {
     for (int k = 0; k <= N; ++k)
-      for (auto* v : {&z->u[k], &z->x[k], &z->pi[k], &z->lam_u[k], &z->lam_x[k], &z->lam_g[k]}) v->setZero();
+      for (auto* v : {&z->u[k], &z->x[k], &z->pi[k], &z->lam_u[k], &z->lam_x[k], &z->lam_g[k]})
+        v->setZero();
   } else {
     z->resize(qp);
   }
@@ -475,7 +482,8 @@ void OcpIpm::start(const OcpQp& qp, const OcpQpSolution& z, bool warm) {
 
 // The residuals at z into *sum; true when the iteration ends here (its status set).
 // *is_feasible: whether the dynamics and the rows hold to tol_feasibility.
-bool OcpIpm::stop(const OcpQp& qp, const OcpQpSolution& z, int it, Summary* out, bool* is_feasible) {
+bool OcpIpm::stop(const OcpQp& qp, const OcpQpSolution& z, int it, Summary* out,
+                  bool* is_feasible) {
   Summary& sum = *out;
   const int N = qp.horizon();
   residuals(qp, z);
@@ -490,8 +498,8 @@ bool OcpIpm::stop(const OcpQp& qp, const OcpQpSolution& z, int it, Summary* out,
   }
   sum.mu = complementarity();
   sum.iterations = it;
-  const bool feasible = sum.res_dynamics <= options_.tol_feasibility &&
-                        sum.res_rows <= options_.tol_feasibility;
+  const bool feasible =
+      sum.res_dynamics <= options_.tol_feasibility && sum.res_rows <= options_.tol_feasibility;
   *is_feasible = feasible;
   if (!std::isfinite(sum.res_stationarity + sum.res_dynamics + sum.res_rows + sum.mu)) {
     sum.status = Status::kNumerical;
@@ -524,8 +532,8 @@ void OcpIpm::barrier_hessians(const OcpQp& qp) {
     Stage& s = st_[k];
     const int nu = s.nu, nx = s.nx, ng = s.ng;
     Hbar_[k] = s.H;
-    s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) + s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) +
-           s.me / options_.equality_regularization;
+    s.dv = s.ml.cwiseProduct(s.ll.cwiseQuotient(s.tl)) +
+           s.mu.cwiseProduct(s.lu.cwiseQuotient(s.tu)) + s.me / options_.equality_regularization;
     Hbar_[k].diagonal() += s.dv.head(nu + nx);
     // [D C]^T Sigma [D C] into the lower triangle: the recursion and the refinement read
     // no other (mirroring it was 7% of an iteration on the Go1's MPC).

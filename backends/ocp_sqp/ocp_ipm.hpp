@@ -3,10 +3,10 @@
 // A primal-dual interior-point solver for the stage QP (ocp_qp.hpp): Mehrotra's
 // predictor-corrector [Nocedal & Wright, 2nd ed., section 16.6], each Newton system reduced
 // to the equality-constrained stage LQ and solved by the Riccati recursion [Rao, Wright & Rawlings,
-// JOTA 99(3), 1998; Frison & Diehl, HPIPM, IFAC 2020]. Every bound and general row is a pair of one-sided rows with slacks t
-// and multipliers lambda >= 0; sides at +-infinity are masked out; rows with equal bounds
-// are regularized equalities (Options::equality_regularization). Cold start (z = 0,
-// pi = 0) or warm from given multipliers (Options::warm_start), one step length for primal
+// JOTA 99(3), 1998; Frison & Diehl, HPIPM, IFAC 2020]. Every bound and general row is a pair of
+// one-sided rows with slacks t and multipliers lambda >= 0; sides at +-infinity are masked out;
+// rows with equal bounds are regularized equalities (Options::equality_regularization). Cold start
+// (z = 0, pi = 0) or warm from given multipliers (Options::warm_start), one step length for primal
 // and dual. Workspaces are sized at construction and a
 // solve into a solution already sized for the QP allocates nothing (solve(qp, z, summary);
 // tests/backends/ocp_sqp/no_allocation_test.cpp checks it under EIGEN_RUNTIME_NO_MALLOC).
@@ -24,11 +24,11 @@ class OcpIpm {
  public:
   struct Options {
     int max_iterations = 50;
-    double tol_stationarity = 1e-8;   ///< |H z + g + A^T pi + V^T lambda|_inf
-    double tol_feasibility = 1e-8;    ///< dynamics and row residuals, inf-norm
+    double tol_stationarity = 1e-8;     ///< |H z + g + A^T pi + V^T lambda|_inf
+    double tol_feasibility = 1e-8;      ///< dynamics and row residuals, inf-norm
     double tol_complementarity = 1e-8;  ///< mean of t_i lambda_i
-    double initial_mu = 10.0;         ///< lambda = initial_mu / t at the start
-    double initial_slack = 0.1;       ///< smallest starting slack
+    double initial_mu = 10.0;           ///< lambda = initial_mu / t at the start
+    double initial_slack = 0.1;         ///< smallest starting slack
     double min_step = 1e-12;
     /// A multiplier above this while the rows stay violated: reported as infeasible
     /// (an interior-point method has no certificate of infeasibility).
@@ -67,12 +67,12 @@ class OcpIpm {
   enum class Status {
     kSolved,
     kMaxIterations,
-    kMinStep,      ///< the step to the boundary became too short
-    kInfeasible,   ///< multipliers diverged while the constraints stayed violated
-    kSingular,     ///< the Riccati recursion failed even with regularization
-    kUnbounded,    ///< a feasible downhill ray without curvature (Options::unbounded_step)
-    kNumerical,    ///< a non-finite number appeared
-    kInvalid,      ///< the QP was refused (OcpQp::check)
+    kMinStep,     ///< the step to the boundary became too short
+    kInfeasible,  ///< multipliers diverged while the constraints stayed violated
+    kSingular,    ///< the Riccati recursion failed even with regularization
+    kUnbounded,   ///< a feasible downhill ray without curvature (Options::unbounded_step)
+    kNumerical,   ///< a non-finite number appeared
+    kInvalid,     ///< the QP was refused (OcpQp::check)
   };
   struct Summary {
     Status status = Status::kInvalid;
@@ -108,19 +108,19 @@ class OcpIpm {
   static const char* name(Status s);
   struct Stage {
     int nu = 0, nx = 0, ng = 0;
-    Eigen::MatrixXd H;                // [R S; S^T Q] + V^T Sigma V
+    Eigen::MatrixXd H;                   // [R S; S^T Q] + V^T Sigma V
     Eigen::VectorXd lo, hi, ml, mu, me;  // row bounds over v = (u, x, D u + C x); masks 1/0
     Eigen::VectorXd y, dy, re;           // equality rows: multiplier, step, residual
-    Eigen::VectorXd v, tl, tu, ll, lu;  // row values, slacks, multipliers
+    Eigen::VectorXd v, tl, tu, ll, lu;   // row values, slacks, multipliers
     Eigen::VectorXd rl, ru, rg, gbar, w, dv, dtl, dtu, dll, dlu;
-    Eigen::VectorXd rb;               // dynamics residual to the next stage
-    Eigen::MatrixXd W;                // Sigma^(1/2) [D C] of the dense general rows
+    Eigen::VectorXd rb;  // dynamics residual to the next stage
+    Eigen::MatrixXd W;   // Sigma^(1/2) [D C] of the dense general rows
     // The general rows by density, sorted once per solve: dense ones go into W, sparse ones
     // (kSparseRow entries or fewer, e.g. a friction cone on one force) by their entries.
     Eigen::VectorXi dense_rows, sparse_rows, sparse_start, sparse_col;
     Eigen::VectorXd sparse_val;
     int n_dense = 0, n_sparse = 0;
-    Eigen::VectorXd Ru, Sx, Qx;       // objective_of's products
+    Eigen::VectorXd Ru, Sx, Qx;  // objective_of's products
   };
 
   // The iterations from z = 0 and the cold or warm start of the slacks and multipliers
@@ -143,7 +143,8 @@ class OcpIpm {
   void row_values(const OcpQpStage& q, const Eigen::VectorXd& u, const Eigen::VectorXd& x,
                   Eigen::VectorXd* v) const;
   // V^T y added to out (size nu + nx).
-  void add_rows_transposed(const OcpQpStage& q, const Eigen::VectorXd& y, Eigen::VectorXd* out) const;
+  void add_rows_transposed(const OcpQpStage& q, const Eigen::VectorXd& y,
+                           Eigen::VectorXd* out) const;
   // Newton direction into step_ for the complementarity targets (affine: sigma_mu = 0,
   // with_correction: Mehrotra's second-order term from the last affine step).
   void direction(const OcpQp& qp, double sigma_mu, bool with_correction);

@@ -11,7 +11,9 @@ namespace {
 
 // A template, not const MatrixXd&: a vector bound to that would be copied into a matrix.
 template <class Derived>
-bool finite(const Eigen::DenseBase<Derived>& m) { return m.allFinite(); }
+bool finite(const Eigen::DenseBase<Derived>& m) {
+  return m.allFinite();
+}
 
 std::string sized(const char* name, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
                   Eigen::Index want_cols) {
@@ -29,8 +31,8 @@ std::string check_bounds(const char* name, const Eigen::VectorXd& lo, const Eige
     if (std::isnan(lo[i]) || std::isnan(hi[i]) || lo[i] == kInfinity || hi[i] == -kInfinity)
       return std::string(name) + " bound " + std::to_string(i) + " is NaN or on the wrong side";
     if (lo[i] > hi[i])
-      return std::string(name) + " bound " + std::to_string(i) + ": lower " + std::to_string(lo[i]) +
-             " > upper " + std::to_string(hi[i]);
+      return std::string(name) + " bound " + std::to_string(i) + ": lower " +
+             std::to_string(lo[i]) + " > upper " + std::to_string(hi[i]);
   }
   return {};
 }
@@ -105,8 +107,8 @@ bool OcpQpSolution::fits(const OcpQp& qp) const {
     if (v->size() != n) return false;
   for (std::size_t k = 0; k < n; ++k) {
     const OcpQpStage& s = qp.stages[k];
-    if (u[k].size() != s.nu() || lam_u[k].size() != s.nu() || x[k].size() != s.nx() || lam_x[k].size() != s.nx() ||
-        pi[k].size() != s.b.size() || lam_g[k].size() != s.ng())
+    if (u[k].size() != s.nu() || lam_u[k].size() != s.nu() || x[k].size() != s.nx() ||
+        lam_x[k].size() != s.nx() || pi[k].size() != s.b.size() || lam_g[k].size() != s.ng())
       return false;
   }
   return true;
@@ -120,7 +122,8 @@ int OcpQpSolution::carry(const std::vector<int>& from) {
     const int j = from[k];
     if (j <= static_cast<int>(k) || static_cast<std::size_t>(j) >= u.size()) continue;
     bool same = true;
-    for (auto* v : {&u, &x, &pi, &lam_u, &lam_x, &lam_g}) same = same && (*v)[k].size() == (*v)[j].size();
+    for (auto* v : {&u, &x, &pi, &lam_u, &lam_x, &lam_g})
+      same = same && (*v)[k].size() == (*v)[j].size();
     if (!same) continue;
     for (auto* v : {&u, &x, &pi, &lam_u, &lam_x, &lam_g}) (*v)[k] = (*v)[j];
     ++moved;
@@ -134,7 +137,8 @@ double objective(const OcpQp& qp, const OcpQpSolution& s) {
     const OcpQpStage& st = qp.stages[k];
     const Eigen::VectorXd& u = s.u[k];
     const Eigen::VectorXd& x = s.x[k];
-    f += 0.5 * u.dot(st.R * u) + u.dot(st.S * x) + 0.5 * x.dot(st.Q * x) + st.r.dot(u) + st.q.dot(x);
+    f +=
+        0.5 * u.dot(st.R * u) + u.dot(st.S * x) + 0.5 * x.dot(st.Q * x) + st.r.dot(u) + st.q.dot(x);
   }
   return f;
 }

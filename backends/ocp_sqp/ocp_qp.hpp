@@ -18,12 +18,12 @@
 namespace galileo::ocp {
 
 struct OcpQpStage {
-  Eigen::MatrixXd Q, S, R;   ///< nx x nx, nu x nx, nu x nu; Q and R symmetric
+  Eigen::MatrixXd Q, S, R;  ///< nx x nx, nu x nx, nu x nu; Q and R symmetric
   Eigen::VectorXd q, r;
-  Eigen::MatrixXd A, B;      ///< nx_{k+1} x nx, nx_{k+1} x nu (empty at the last stage)
+  Eigen::MatrixXd A, B;  ///< nx_{k+1} x nx, nx_{k+1} x nu (empty at the last stage)
   Eigen::VectorXd b;
   Eigen::VectorXd lbx, ubx, lbu, ubu;
-  Eigen::MatrixXd C, D;      ///< ng x nx, ng x nu
+  Eigen::MatrixXd C, D;  ///< ng x nx, ng x nu
   Eigen::VectorXd lg, ug;
 
   int nx() const { return static_cast<int>(q.size()); }

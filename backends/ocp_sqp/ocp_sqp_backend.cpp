@@ -73,8 +73,8 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
     *error = "ocp_sqp has no limited-memory Hessian (use exact or gauss-newton)";
     return false;
   }
-  const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo", "min_step",
-                                           "line_search", "qp_warm_start"};
+  const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo",
+                                          "min_step",          "line_search",  "qp_warm_start"};
   const auto read = [&](const std::string& key, const Config& v) {
     if (key == "qp_max_iterations") {
       s->qp_max_iterations = v.as_int();
@@ -92,13 +92,18 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
       s->line_search = v.as_bool();
     } else if (key == "qp_warm_start") {
       const std::string w = v.as_string();
-      if (w == "within") s->qp_warm_start = SqpSettings::WarmStart::kWithin;
-      else if (w == "across") s->qp_warm_start = SqpSettings::WarmStart::kAcross;
-      else if (w == "none") s->qp_warm_start = SqpSettings::WarmStart::kNone;
-      else v.fail("qp_warm_start is within, across or none, got '" + w + "'");
+      if (w == "within")
+        s->qp_warm_start = SqpSettings::WarmStart::kWithin;
+      else if (w == "across")
+        s->qp_warm_start = SqpSettings::WarmStart::kAcross;
+      else if (w == "none")
+        s->qp_warm_start = SqpSettings::WarmStart::kNone;
+      else
+        v.fail("qp_warm_start is within, across or none, got '" + w + "'");
     } else {
       v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
-             " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, qp_warm_start)");
+             " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, "
+             "qp_warm_start)");
     }
   };
   return galileo::read_backend_options(o, read, error);
@@ -128,7 +133,8 @@ class Convexifier {
       M.bottomRightCorner(nx, nx) = s.Q;
       const double eps = 1e-8 * std::max(1.0, M.diagonal().cwiseAbs().maxCoeff());
       b.llt.compute(M);
-      if (b.llt.info() == Eigen::Success && (b.llt.matrixLLT().diagonal().array().square() > eps).all())
+      if (b.llt.info() == Eigen::Success &&
+          (b.llt.matrixLLT().diagonal().array().square() > eps).all())
         continue;
       b.es.compute(M);
       b.lam = b.es.eigenvalues().cwiseMax(eps);
@@ -209,7 +215,8 @@ class Sqp {
         stat = stationarity();
       }
       if (!report(f, viol, stat, alpha, message)) return SolverStatus::kInterrupted;
-      if (iterations_ > 0 && viol <= o_.constraint_tolerance && stat <= o_.tolerance * dual_scale()) {
+      if (iterations_ > 0 && viol <= o_.constraint_tolerance &&
+          stat <= o_.tolerance * dual_scale()) {
         *message = "converged: stationarity " + fmt(stat) + ", constraint violation " + fmt(viol);
         return SolverStatus::kSuccess;
       }
@@ -222,7 +229,8 @@ class Sqp {
         return SolverStatus::kTimeLimit;
       }
       if (last) {
-        *message = "iteration limit reached (" + (std::isnan(stat) ? std::string() : "stationarity " + fmt(stat) + ", ") +
+        *message = "iteration limit reached (" +
+                   (std::isnan(stat) ? std::string() : "stationarity " + fmt(stat) + ", ") +
                    "violation " + fmt(viol) + ")";
         return SolverStatus::kMaxIterations;
       }
@@ -239,7 +247,8 @@ class Sqp {
     iterations_ = 0;
     double f = 0.0;
     if (!evaluate(&f, message) || !differentiate(message)) return SolverStatus::kEvaluationError;
-    if (!report(f, violation(g_.data(), false), stationarity(), 0.0, message)) return SolverStatus::kInterrupted;
+    if (!report(f, violation(g_.data(), false), stationarity(), 0.0, message))
+      return SolverStatus::kInterrupted;
     prepared_f_ = f;
     const SolverStatus st = linearize(cond, message);
     if (st == SolverStatus::kSuccess) ensure_ipm();  // the feedback then allocates nothing
@@ -251,11 +260,14 @@ class Sqp {
     start_ = Clock::now();
     nlp_.bounds(xl_.data(), xu_.data(), gl_new_.data(), gu_new_.data());
     if (gl_new_ != gl_ || gu_new_ != gu_) {
-      *message = "the constraint bounds changed between prepare and feedback (only variable bounds may)";
+      *message =
+          "the constraint bounds changed between prepare and feedback (only variable bounds may)";
       return SolverStatus::kInvalidProblem;
     }
-    if (!cond.rebind(xl_.data(), xu_.data(), gl_new_.data(), gu_new_.data()) || !cond.update_bounds(x_.data(), &qp_)) {
-      *message = "the variable bounds changed kind between prepare and feedback (a bound gained or lost)";
+    if (!cond.rebind(xl_.data(), xu_.data(), gl_new_.data(), gu_new_.data()) ||
+        !cond.update_bounds(x_.data(), &qp_)) {
+      *message =
+          "the variable bounds changed kind between prepare and feedback (a bound gained or lost)";
       return SolverStatus::kInvalidProblem;
     }
     if (const SolverStatus st = solve_qp(cond, message); st != SolverStatus::kSuccess) return st;
@@ -314,20 +326,24 @@ class Sqp {
       f_ = *f;
       return true;
     }
-    *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
+    *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
+               nlp_.failure_message();
     return false;
   }
 
   bool differentiate(std::string* message) {
-    if (nlp_.gradient(x_.data(), grad_.data()) && nlp_.jacobian(x_.data(), jac_.data())) return true;
-    *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
+    if (nlp_.gradient(x_.data(), grad_.data()) && nlp_.jacobian(x_.data(), jac_.data()))
+      return true;
+    *message = "an evaluation failed at iteration " + std::to_string(iterations_) + ": " +
+               nlp_.failure_message();
     return false;
   }
 
   // The iteration callback; false when it stops the solve.
   bool report(double f, double viol, double stat, double alpha, std::string* message) {
     if (!o_.on_iteration) return true;
-    const IterationInfo info{iterations_, f, viol, stat, std::nan(""), alpha, seconds_since(start_)};
+    const IterationInfo info{iterations_,          f, viol, stat, std::nan(""), alpha,
+                             seconds_since(start_)};
     if (o_.on_iteration(info)) return true;
     *message = "stopped by the iteration callback";
     return false;
@@ -336,7 +352,8 @@ class Sqp {
   // The Hessian at x_ and the condensed QP of the linearization there.
   SolverStatus linearize(galileo::ocp::StageCondenser& cond, std::string* message) {
     if (!nlp_.hessian(x_.data(), 1.0, lambda_.data(), hess_.data())) {
-      *message = "the Hessian failed at iteration " + std::to_string(iterations_) + ": " + nlp_.failure_message();
+      *message = "the Hessian failed at iteration " + std::to_string(iterations_) + ": " +
+                 nlp_.failure_message();
       return SolverStatus::kEvaluationError;
     }
     std::string why;
@@ -352,10 +369,13 @@ class Sqp {
   void ensure_ipm() {
     galileo::ocp::OcpIpm::Options io = ipm_ ? ipm_->options() : galileo::ocp::OcpIpm::Options();
     io.max_iterations = s_.qp_max_iterations;
-    const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
+    const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance
+                                         : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
     io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
-    if (ipm_) ipm_->options() = io;
-    else ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
+    if (ipm_)
+      ipm_->options() = io;
+    else
+      ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
     if (!qs_warm_ || !qs_.fits(qp_)) {
       qs_.resize(qp_);
       qs_warm_ = false;
@@ -389,9 +409,10 @@ class Sqp {
     }
     // A QP stopped at its limit with feasible rows and a small stationarity residual still
     // gives a usable step: SQP tolerates inexact subproblems.
-    const bool usable = (qr.status == QpStatus::kMaxIterations || qr.status == QpStatus::kMinStep) &&
-                        qr.res_dynamics <= o_.constraint_tolerance && qr.res_rows <= o_.constraint_tolerance &&
-                        qr.res_stationarity <= kInexactQpStationarity;
+    const bool usable =
+        (qr.status == QpStatus::kMaxIterations || qr.status == QpStatus::kMinStep) &&
+        qr.res_dynamics <= o_.constraint_tolerance && qr.res_rows <= o_.constraint_tolerance &&
+        qr.res_stationarity <= kInexactQpStationarity;
     if (usable) ++inexact_qps_;
     if (qr.status != QpStatus::kSolved && !usable) {
       *message = "the QP of iteration " + std::to_string(iterations_) + " failed: " + qr.message;
@@ -422,11 +443,14 @@ class Sqp {
     for (int i = 0; i < n_; ++i) slope += grad_[i] * dx_[i];
     double alpha = 1.0;
     for (;;) {
-      for (int i = 0; i < n_; ++i) x_try_[i] = std::min(std::max(x_[i] + alpha * dx_[i], xl_[i]), xu_[i]);
+      for (int i = 0; i < n_; ++i)
+        x_try_[i] = std::min(std::max(x_[i] + alpha * dx_[i], xl_[i]), xu_[i]);
       if (!line_search) break;  // the full step, even where the merit function rises
       double f_try = 0.0;
-      const bool ok = nlp_.objective(x_try_.data(), &f_try) && nlp_.constraints(x_try_.data(), g_try_.data());
-      if (ok && f_try + penalty_ * violation(g_try_.data(), true) <= phi + s_.armijo * alpha * std::min(slope, 0.0))
+      const bool ok =
+          nlp_.objective(x_try_.data(), &f_try) && nlp_.constraints(x_try_.data(), g_try_.data());
+      if (ok && f_try + penalty_ * violation(g_try_.data(), true) <=
+                    phi + s_.armijo * alpha * std::min(slope, 0.0))
         break;
       if (alpha * 0.5 < s_.min_step) break;  // take the short step: progress over stalling
       alpha *= 0.5;
@@ -519,7 +543,8 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     if (!p || p->nlp != &nlp)
       return refused(nlp, "ocp_sqp: feedback on an NLP that was not prepared (prepare it first)");
     galileo::BackendRun& run = p->run;
-    if (p->status == SolverStatus::kSuccess) p->status = p->sqp->feedback(*p->set.cond, &run.message);
+    if (p->status == SolverStatus::kSuccess)
+      p->status = p->sqp->feedback(*p->set.cond, &run.message);
     p->sqp->swap_workspace(&workspace_, false);
     last_labels_.swap(p->set.labels);
     run.status = p->status;
@@ -556,7 +581,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     galileo::ocp::StageCondenser* cond = nullptr;
     bool reused = false;  // cond is the last NLP's: so are the QP's sizes
     bool warm_across() const { return settings.qp_warm_start == SqpSettings::WarmStart::kAcross; }
-    std::string no_stages;  // why the NLP is one dense stage, if it is
+    std::string no_stages;            // why the NLP is one dense stage, if it is
     std::vector<std::string> labels;  // the stages' (StageStructure::Stage::label)
     // Per stage, the last NLP's stage of the same label (-1: none), whose QP solution the
     // warm start takes: at an MPC's phase switch the same phase is some stages earlier.
@@ -584,12 +609,15 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
       structure.stages[0].controls.resize(nlp.num_variables());
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);
     }
-    for (galileo::StageStructure::Stage& st : structure.stages) set->labels.push_back(std::move(st.label));
+    for (galileo::StageStructure::Stage& st : structure.stages)
+      set->labels.push_back(std::move(st.label));
     set->carry_from.assign(set->labels.size(), -1);
     for (std::size_t k = 0; k < set->labels.size(); ++k) {
-      if (set->labels[k].empty() || (k < last_labels_.size() && last_labels_[k] == set->labels[k])) continue;
+      if (set->labels[k].empty() || (k < last_labels_.size() && last_labels_[k] == set->labels[k]))
+        continue;
       const auto it = std::find(last_labels_.begin(), last_labels_.end(), set->labels[k]);
-      if (it != last_labels_.end()) set->carry_from[k] = static_cast<int>(it - last_labels_.begin());
+      if (it != last_labels_.end())
+        set->carry_from[k] = static_cast<int>(it - last_labels_.begin());
     }
     try {
       set->cond = condenser_for(nlp, structure, &set->reused);
@@ -606,11 +634,12 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     run->iterations = sqp.iterations();
     run->inner_iterations = sqp.qp_iterations();
     std::string& m = run->message;
-    m += " (" + std::to_string(sqp.iterations()) + " SQP iterations, " + std::to_string(sqp.qp_iterations()) +
-         " interior-point iterations, ";
+    m += " (" + std::to_string(sqp.iterations()) + " SQP iterations, " +
+         std::to_string(sqp.qp_iterations()) + " interior-point iterations, ";
     if (sqp.inexact_qps() > 0) m += std::to_string(sqp.inexact_qps()) + " QPs inexact, ";
     if (sqp.convexified() > 0) m += std::to_string(sqp.convexified()) + " convexified, ";
-    if (sqp.cold_restarts() > 0) m += std::to_string(sqp.cold_restarts()) + " warm starts restarted cold, ";
+    if (sqp.cold_restarts() > 0)
+      m += std::to_string(sqp.cold_restarts()) + " warm starts restarted cold, ";
     m += std::to_string(set.cond->num_stages()) + " stages";
     if (prepare_s > 0) m += "; prepared in " + fmt(1e3 * prepare_s) + " ms";
     if (!set.no_stages.empty()) m += "; one dense stage: " + set.no_stages;
@@ -634,7 +663,8 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
   // sparsity and bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a
   // real-time iteration. The sparsity is compared only if the NLPs' structure ids do not
   // tell. A backend object is therefore not for concurrent solves.
-  galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp, const galileo::StageStructure& structure,
+  galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp,
+                                              const galileo::StageStructure& structure,
                                               bool* reused) {
     const std::uint64_t id = nlp.structure_id();
     std::vector<int> jr, jc, hr, hc;
@@ -669,7 +699,8 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     if (a.stages.size() != b.stages.size()) return false;
     for (std::size_t k = 0; k < a.stages.size(); ++k) {
       const auto &x = a.stages[k], &y = b.stages[k];
-      if (x.state != y.state || x.controls != y.controls || x.interior != y.interior || x.transition != y.transition)
+      if (x.state != y.state || x.controls != y.controls || x.interior != y.interior ||
+          x.transition != y.transition)
         return false;
     }
     return true;
@@ -687,7 +718,8 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
 }  // namespace galileo
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_backend("ocp_sqp", "0.1",
-                        "SQP on the stage structure: condensed LGR segments, Riccati interior-point QP",
-                        [](const galileo::Config& p) { return galileo::make_backend<galileo::OcpSqpBackend>(p); });
+  registrar.add_backend(
+      "ocp_sqp", "0.1",
+      "SQP on the stage structure: condensed LGR segments, Riccati interior-point QP",
+      [](const galileo::Config& p) { return galileo::make_backend<galileo::OcpSqpBackend>(p); });
 }

@@ -8,8 +8,7 @@ namespace galileo::ocp {
 
 Riccati::Riccati(const OcpQp& qp) : Riccati(qp, Options()) {}
 
-Riccati::Riccati(const OcpQp& qp, Options options)
-    : options_(options) {
+Riccati::Riccati(const OcpQp& qp, Options options) : options_(options) {
   const std::size_t n = qp.stages.size();
   nx_.resize(n);
   nu_.resize(n);
@@ -36,7 +35,8 @@ Riccati::Riccati(const OcpQp& qp, Options options)
 
 void Riccati::mirror_lower(Eigen::MatrixXd* M) {
   const Eigen::Index n = M->rows();
-  for (Eigen::Index j = 0; j + 1 < n; ++j) M->row(j).tail(n - j - 1) = M->col(j).tail(n - j - 1).transpose();
+  for (Eigen::Index j = 0; j + 1 < n; ++j)
+    M->row(j).tail(n - j - 1) = M->col(j).tail(n - j - 1).transpose();
 }
 
 bool Riccati::cholesky(Eigen::MatrixXd* M, double* ratio) {
@@ -45,7 +45,8 @@ bool Riccati::cholesky(Eigen::MatrixXd* M, double* ratio) {
   *ratio = 1.0;
   for (Eigen::Index j = 0; j < n; ++j) {
     const double before = A(j, j);
-    if (j > 0) A.col(j).tail(n - j).noalias() -= A.block(j, 0, n - j, j) * A.row(j).head(j).transpose();
+    if (j > 0)
+      A.col(j).tail(n - j).noalias() -= A.block(j, 0, n - j, j) * A.row(j).head(j).transpose();
     const double d = A(j, j);
     // Each pivot against its own diagonal entry: the cancellation a near-dependent row
     // causes, independent of how rows are scaled (the IPM's Sigma spans many decades).
@@ -125,8 +126,8 @@ void Riccati::factorize(const OcpQp& qp, const std::vector<Eigen::MatrixXd>& H, 
   s->stage = -1;
   s->message.clear();
   if (factorize_once(qp, H, 0.0, s)) {
-    s->status = s->pivot_ratio < options_.ill_conditioned_pivot ? Status::kIllConditioned
-                                                                 : Status::kOk;
+    s->status =
+        s->pivot_ratio < options_.ill_conditioned_pivot ? Status::kIllConditioned : Status::kOk;
     return;
   }
   // Formatted into a fixed buffer and assigned: no allocation when message has the room.

@@ -81,8 +81,8 @@ double StageCondenser::rcond(Stage& st, double norm_1) {
   return inverse_norm == 0.0 ? 0.0 : (1.0 / inverse_norm) / norm_1;
 }
 
-std::vector<StageCondenser::Block> StageCondenser::cover(const std::vector<std::pair<int, int>>& entries,
-                                                         int rows, int nv, int nt) {
+std::vector<StageCondenser::Block> StageCondenser::cover(
+    const std::vector<std::pair<int, int>>& entries, int rows, int nv, int nt) {
   std::vector<std::vector<int>> in_col(nt);
   for (const auto& [r, c] : entries)
     if (c >= nv) in_col[c - nv].push_back(r);
@@ -173,7 +173,9 @@ void StageCondenser::assign_owners(const Nlp& nlp, const StageStructure& structu
     int r = 0;
     for (const auto* list : {&s.state, &s.controls, &s.interior}) {
       for (int v : *list) {
-        if (v < 0 || v >= n) throw Error("stage " + std::to_string(k) + " names variable " + std::to_string(v) + ", which does not exist");
+        if (v < 0 || v >= n)
+          throw Error("stage " + std::to_string(k) + " names variable " + std::to_string(v) +
+                      ", which does not exist");
         if (r == 0 && an.owner[v] == k - 1 && an.role[v] == 1) {
           ++an.carried[k];
           continue;
@@ -314,7 +316,9 @@ void StageCondenser::mark_first_triplets() {
     seen_e[k].assign(st_[k].rows.size() * nw, 0);
     seen_h[k].assign(nw * nw, 0);
   }
-  const auto first = [](std::vector<char>& seen, std::size_t i) { return seen[i] ? false : (seen[i] = 1); };
+  const auto first = [](std::vector<char>& seen, std::size_t i) {
+    return seen[i] ? false : (seen[i] = 1);
+  };
   jac_first_.resize(nnz);
   for (int t = 0; t < nnz; ++t) {
     const Entry& e = jac_[t];
@@ -325,14 +329,16 @@ void StageCondenser::mark_first_triplets() {
   for (int t = 0; t < nh; ++t) {
     const Entry& e = hess_[t];
     const std::size_t nw = st_[e.stage].vars.size();
-    hess_first_[t] = static_cast<char>(first(seen_h[e.stage], e.a * nw + e.b) |
-                                       (e.a != e.b && first(seen_h[e.stage], e.b * nw + e.a) ? 2 : 0));
+    hess_first_[t] =
+        static_cast<char>(first(seen_h[e.stage], e.a * nw + e.b) |
+                          (e.a != e.b && first(seen_h[e.stage], e.b * nw + e.a) ? 2 : 0));
   }
 }
 
 // The stages' matrices and workspaces, at their final sizes (solves allocate nothing).
-void StageCondenser::allocate_stages(const std::vector<std::vector<std::pair<int, int>>>& e_entries,
-                                     const std::vector<std::vector<std::pair<int, int>>>& h_entries) {
+void StageCondenser::allocate_stages(
+    const std::vector<std::vector<std::pair<int, int>>>& e_entries,
+    const std::vector<std::vector<std::pair<int, int>>>& h_entries) {
   const int N = static_cast<int>(st_.size());
   for (int k = 0; k < N; ++k) {
     Stage& st = st_[k];
@@ -389,7 +395,8 @@ bool StageCondenser::take_bounds() {
     std::size_t b = 0;
     for (int i = 0; i < st.ni; ++i) {
       const int v = st.vars[st.ns + st.nc + i];
-      const bool was = b < st.bounded_interior.size() && st.bounded_interior[b] == st.ns + st.nc + i;
+      const bool was =
+          b < st.bounded_interior.size() && st.bounded_interior[b] == st.ns + st.nc + i;
       if (bounded(xl[v], xu[v]) != was) return false;
       if (was) ++b;
     }
@@ -423,8 +430,8 @@ bool StageCondenser::condense(const double* x, const double* grad, const double*
     qp->stages.clear();
     for (int k = 0; k < N; ++k) {
       const Stage& st = st_[k];
-      qp->stages.push_back(OcpQpStage::zero(st.ns, st.nc, st.nn,
-                                            static_cast<int>(st.rows.size() + st.bounded_interior.size())));
+      qp->stages.push_back(OcpQpStage::zero(
+          st.ns, st.nc, st.nn, static_cast<int>(st.rows.size() + st.bounded_interior.size())));
     }
   }
   for (int k = 0; k < N; ++k) {
@@ -535,7 +542,8 @@ bool StageCondenser::update_bounds(const double* x, OcpQp* qp) const {
   return true;
 }
 
-void StageCondenser::expand(const OcpQpSolution& s, double* dx, double* lambda, double* bound_lambda) {
+void StageCondenser::expand(const OcpQpSolution& s, double* dx, double* lambda,
+                            double* bound_lambda) {
   const int N = num_stages();
   for (int k = 0; k < N; ++k) {
     Stage& st = st_[k];

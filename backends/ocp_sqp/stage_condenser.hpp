@@ -38,7 +38,8 @@ class StageCondenser {
   /// gains or loses a bound): the condenser must then be built anew. Allocates nothing.
   bool rebind(const Nlp& nlp);
   /// The same from bounds already read (n and m entries).
-  bool rebind(const double* x_lower, const double* x_upper, const double* g_lower, const double* g_upper);
+  bool rebind(const double* x_lower, const double* x_upper, const double* g_lower,
+              const double* g_upper);
 
   /// Builds *qp (sized by the first call) at x from the gradient, the constraint values g,
   /// and the Jacobian and Hessian values in nlp's triplet order. False (and *error) if a
@@ -73,9 +74,10 @@ class StageCondenser {
   // Rectangles covering the entries (row, column >= nv) of a matrix of `rows` rows and nv + nt
   // columns: runs of columns with the same rows, split into runs of rows; one rectangle of
   // everything where they would cover more than half of it.
-  static std::vector<Block> cover(const std::vector<std::pair<int, int>>& entries, int rows, int nv, int nt);
+  static std::vector<Block> cover(const std::vector<std::pair<int, int>>& entries, int rows, int nv,
+                                  int nt);
   struct Stage {
-    std::vector<int> vars;        // state, controls, interior, next state but its carried part
+    std::vector<int> vars;  // state, controls, interior, next state but its carried part
     int ns = 0, nc = 0, ni = 0, nn = 0;
     int nf = 0;                   // next state entries the transition determines (not carried)
     int carried = 0;              // own state entries carried from the previous stage's controls
@@ -83,13 +85,13 @@ class StageCondenser {
     std::vector<int> transition;  // rows
     std::vector<int> rows;        // other rows assigned here
     std::vector<int> bounded_interior;  // local indices of interior variables with bounds
-    Eigen::MatrixXd J, H, Gamma, T;  // transition Jacobian, Hessian, ds/dv, [I; Gamma]
-    Eigen::MatrixXd HT, Ht, ET;      // H T, T^T H T, E T
+    Eigen::MatrixXd J, H, Gamma, T;     // transition Jacobian, Hessian, ds/dv, [I; Gamma]
+    Eigen::MatrixXd HT, Ht, ET;         // H T, T^T H T, E T
     Eigen::VectorXd grad, c, gamma, w0, gw, gt, shift;
-    Eigen::VectorXd dv, dw, force, rhs;  // expand()'s workspace
-    Eigen::MatrixXd E;            // rows x vars
+    Eigen::VectorXd dv, dw, force, rhs;     // expand()'s workspace
+    Eigen::MatrixXd E;                      // rows x vars
     std::vector<Block> h_blocks, e_blocks;  // cover H's and E's columns nv on
-    Eigen::MatrixXd Js;           // J's square part, the one lu factorizes
+    Eigen::MatrixXd Js;                     // J's square part, the one lu factorizes
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
     Eigen::VectorXd rc_v, rc_t, rc_y, rc_sign, rc_old;  // rcond()'s workspace
   };
@@ -98,8 +100,10 @@ class StageCondenser {
   struct Analysis;
   void assign_owners(const Nlp& nlp, const StageStructure& structure, Analysis* an);
   void build_stages(const Nlp& nlp, const StageStructure& structure, Analysis* an);
-  void index_jacobian(const Nlp& nlp, Analysis* an, std::vector<std::vector<std::pair<int, int>>>* e_entries);
-  void index_hessian(const Nlp& nlp, const Analysis& an, std::vector<std::vector<std::pair<int, int>>>* h_entries);
+  void index_jacobian(const Nlp& nlp, Analysis* an,
+                      std::vector<std::vector<std::pair<int, int>>>* e_entries);
+  void index_hessian(const Nlp& nlp, const Analysis& an,
+                     std::vector<std::vector<std::pair<int, int>>>* h_entries);
   void mark_first_triplets();
   void allocate_stages(const std::vector<std::vector<std::pair<int, int>>>& e_entries,
                        const std::vector<std::vector<std::pair<int, int>>>& h_entries);
@@ -113,7 +117,7 @@ class StageCondenser {
   std::vector<double> xl_, xu_, gl_, gu_;
   std::vector<double> new_xl_, new_xu_, new_gl_, new_gu_;  // rebind()'s, swapped with the above
   std::vector<Stage> st_;
-  std::vector<Entry> jac_, hess_;   // per triplet; stage -1: not used (a row of no stage)
+  std::vector<Entry> jac_, hess_;       // per triplet; stage -1: not used (a row of no stage)
   std::vector<int> jac_is_transition_;  // per Jacobian triplet: 1 if into J, 0 if into E
   // Per triplet, whether it is the first to reach its entry (Hessian: bit 0 for (a, b), bit 1
   // for (b, a)): that one assigns, later ones add, and J, H and E need no zeroing (entries

@@ -37,9 +37,12 @@ std::string to_string(SolverStatus status) {
 
 std::string to_string(HessianStrategy h) {
   switch (h) {
-    case HessianStrategy::kExact: return "exact";
-    case HessianStrategy::kGaussNewton: return "gauss-newton";
-    case HessianStrategy::kLimitedMemory: return "limited-memory";
+    case HessianStrategy::kExact:
+      return "exact";
+    case HessianStrategy::kGaussNewton:
+      return "gauss-newton";
+    case HessianStrategy::kLimitedMemory:
+      return "limited-memory";
   }
   return "?";
 }
@@ -55,9 +58,12 @@ HessianStrategy hessian_strategy_from_string(const std::string& name) {
 
 std::string to_string(DerivativeStrategy s) {
   switch (s) {
-    case DerivativeStrategy::kAuto: return "auto";
-    case DerivativeStrategy::kTaped: return "taped";
-    case DerivativeStrategy::kDenseForward: return "dense_forward";
+    case DerivativeStrategy::kAuto:
+      return "auto";
+    case DerivativeStrategy::kTaped:
+      return "taped";
+    case DerivativeStrategy::kDenseForward:
+      return "dense_forward";
   }
   return "?";
 }
@@ -66,7 +72,8 @@ DerivativeStrategy derivative_strategy_from_string(const std::string& name) {
   if (name == "auto") return DerivativeStrategy::kAuto;
   if (name == "taped") return DerivativeStrategy::kTaped;
   if (name == "dense_forward") return DerivativeStrategy::kDenseForward;
-  throw Error("unknown derivative strategy '" + name + "'" + did_you_mean(name, {"auto", "taped", "dense_forward"}) +
+  throw Error("unknown derivative strategy '" + name + "'" +
+              did_you_mean(name, {"auto", "taped", "dense_forward"}) +
               " (auto, taped or dense_forward)");
 }
 
@@ -90,7 +97,8 @@ bool SolverSummary::converged() const {
 
 std::string SolverSummary::brief_report() const {
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s: %s after %d iterations, objective %.12g, violation %.2e, %.3f s",
+  std::snprintf(buf, sizeof buf,
+                "%s: %s after %d iterations, objective %.12g, violation %.2e, %.3f s",
                 backend.c_str(), to_string(status).c_str(), iterations, objective,
                 max_constraint_violation, wall_time_s);
   return buf;

@@ -8,9 +8,10 @@
 
 namespace galileo {
 
-bool read_backend_options(const SolverOptions& options,
-                          const std::function<void(const std::string& key, const Config& value)>& read,
-                          std::string* error, const std::function<void()>& after) {
+bool read_backend_options(
+    const SolverOptions& options,
+    const std::function<void(const std::string& key, const Config& value)>& read,
+    std::string* error, const std::function<void()>& after) {
   const Config& bo = options.backend_options;
   if (bo.is_null()) return true;
   if (!bo.is_map()) {
@@ -28,10 +29,12 @@ bool read_backend_options(const SolverOptions& options,
 }
 
 void NlpBackendBase::set_parameters(const Config& params) {
-  if (!params.is_map() && !params.is_null()) params.fail("backend parameters must be a map of option: value");
+  if (!params.is_map() && !params.is_null())
+    params.fail("backend parameters must be a map of option: value");
   parameters_ = params.is_map() ? params : Config::map();
   std::string why;
-  if (!check_options(with_parameters(SolverOptions()), &why)) throw Error("backend '" + name_ + "': " + why);
+  if (!check_options(with_parameters(SolverOptions()), &why))
+    throw Error("backend '" + name_ + "': " + why);
   parameters_.mark_used();  // checked: the host's unknown-key check has nothing to add
 }
 
@@ -93,7 +96,8 @@ SolverSummary NlpBackendBase::solve(Nlp& nlp, const SolverOptions& options, NlpS
 }
 
 SolverSummary NlpBackendBase::summarize(Nlp& nlp, const TimedNlp& timed, Clock::time_point start,
-                                        double prepare_s, BackendRun& run, NlpSolution* solution) const {
+                                        double prepare_s, BackendRun& run,
+                                        NlpSolution* solution) const {
   SolverSummary s;
   s.backend = name_;
   s.n_variables = nlp.num_variables();
@@ -113,7 +117,8 @@ SolverSummary NlpBackendBase::summarize(Nlp& nlp, const TimedNlp& timed, Clock::
     // A model that throws at the final point leaves them NaN: the status already says why.
     try {
       if (std::isnan(s.objective) && !nlp.objective(x.data(), &s.objective)) s.objective = kNaN;
-      if (std::isnan(s.max_constraint_violation)) s.max_constraint_violation = max_constraint_violation(nlp, x.data());
+      if (std::isnan(s.max_constraint_violation))
+        s.max_constraint_violation = max_constraint_violation(nlp, x.data());
     } catch (...) {
       if (std::isnan(run.objective)) s.objective = kNaN;
     }

@@ -40,8 +40,10 @@ std::vector<double> read_point(const Config& params, const std::string& key,
                                const TermContext& ctx) {
   const Config* c = params.find(key);
   std::vector<double> x(ctx.nx);
-  if (c == nullptr) ctx.manifold->identity(x.data());
-  else x = c->as_vector(ctx.nx);
+  if (c == nullptr)
+    ctx.manifold->identity(x.data());
+  else
+    x = c->as_vector(ctx.nx);
   return x;
 }
 
@@ -76,10 +78,14 @@ class TangentError {
  private:
   template <class T>
   std::vector<T>& scratch() const {
-    if constexpr (std::is_same_v<T, double>) return s0_;
-    else if constexpr (std::is_same_v<T, Jet1>) return s1_;
-    else if constexpr (std::is_same_v<T, Jet2>) return s2_;
-    else return s3_;
+    if constexpr (std::is_same_v<T, double>)
+      return s0_;
+    else if constexpr (std::is_same_v<T, Jet1>)
+      return s1_;
+    else if constexpr (std::is_same_v<T, Jet2>)
+      return s2_;
+    else
+      return s3_;
   }
   const Manifold* m_;
   std::vector<double> ref_;
@@ -123,9 +129,7 @@ class QuadraticRunningCost final : public LeastSquaresRunningCostT<QuadraticRunn
         err_(ctx.manifold, read_point(p, "state_reference", ctx)) {
     if (w_ < 0) p.at("weight").fail("the weight of a quadratic cost must be non-negative");
   }
-  int num_residuals() const override {
-    return static_cast<int>(Q_.index.size() + R_.index.size());
-  }
+  int num_residuals() const override { return static_cast<int>(Q_.index.size() + R_.index.size()); }
   template <class T>
   void residuals_t(double, const T* x, const T* u, T* r) const {
     int k = 0;
@@ -222,7 +226,8 @@ class LinearPathConstraint final : public PathConstraintT<LinearPathConstraint> 
   LinearPathConstraint(const Config& p, const TermContext& ctx) {
     const Config* a = p.find("state");
     const Config* b = p.find("control");
-    if (a == nullptr && b == nullptr) p.fail("a linear path constraint needs 'state' or 'control' rows");
+    if (a == nullptr && b == nullptr)
+      p.fail("a linear path constraint needs 'state' or 'control' rows");
     rows_ = static_cast<int>(a ? a->size() : b->size());
     A_ = a ? read_matrix(*a, rows_, ctx.nx) : Eigen::MatrixXd::Zero(rows_, ctx.nx);
     B_ = b ? read_matrix(*b, rows_, ctx.nu) : Eigen::MatrixXd::Zero(rows_, ctx.nu);
@@ -289,7 +294,8 @@ class LinearBoundaryConstraint final : public BoundaryConstraintT<LinearBoundary
 
 // x(point 2)[k] - x(point 1)[k] in [lower, upper] for the listed coordinates (default all):
 // periodicity and continuity conditions.
-class DifferenceBoundaryConstraint final : public BoundaryConstraintT<DifferenceBoundaryConstraint> {
+class DifferenceBoundaryConstraint final
+    : public BoundaryConstraintT<DifferenceBoundaryConstraint> {
  public:
   DifferenceBoundaryConstraint(const Config& p, const std::vector<TermContext>& pts) {
     if (pts.size() != 2) p.fail("a difference constraint needs exactly two points");

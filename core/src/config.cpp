@@ -26,8 +26,8 @@ std::string item_path(const std::string& parent, std::size_t index) {
 // Number syntax accepted: decimal floats and YAML 1.2 core infinities/NaN. Refuses what
 // strtod would also take (hex floats, "infinity", trailing junk).
 bool parse_number(const std::string& s, double* out) {
-  static const std::vector<std::string> pos_inf = {".inf", "+.inf", ".Inf", "+.Inf", ".INF",
-                                                   "+.INF", "inf", "+inf"};
+  static const std::vector<std::string> pos_inf = {".inf", "+.inf", ".Inf", "+.Inf",
+                                                   ".INF", "+.INF", "inf",  "+inf"};
   static const std::vector<std::string> neg_inf = {"-.inf", "-.Inf", "-.INF", "-inf"};
   static const std::vector<std::string> nan = {".nan", ".NaN", ".NAN", "nan", "NaN"};
   if (std::find(pos_inf.begin(), pos_inf.end(), s) != pos_inf.end()) {
@@ -144,7 +144,8 @@ std::vector<Config>& Config::Node::sequence_items(const std::shared_ptr<Node>& s
 }
 
 bool Config::Node::same_scalar(Node& a, Node& b) {
-  return a.numeric && b.numeric ? same_number(a.value, b.value) : a.scalar_text() == b.scalar_text();
+  return a.numeric && b.numeric ? same_number(a.value, b.value)
+                                : a.scalar_text() == b.scalar_text();
 }
 
 Config::Kind Config::kind() const { return node_->kind; }
@@ -153,7 +154,8 @@ void Config::Node::refresh_path() {
   const std::shared_ptr<Node> p = parent.lock();
   if (!p) return;
   p->refresh_path();
-  where.path = index >= 0 ? item_path(p->where.path, static_cast<std::size_t>(index)) : child_path(p->where.path, key);
+  where.path = index >= 0 ? item_path(p->where.path, static_cast<std::size_t>(index))
+                          : child_path(p->where.path, key);
 }
 
 const SourceLocation& Config::location() const {
@@ -200,9 +202,7 @@ Config& Config::set(const std::string& key, double value) { return set(key, numb
 Config& Config::set(const std::string& key, const std::string& value) {
   return set(key, scalar(value));
 }
-Config& Config::set(const std::string& key, const char* value) {
-  return set(key, scalar(value));
-}
+Config& Config::set(const std::string& key, const char* value) { return set(key, scalar(value)); }
 Config& Config::set(const std::string& key, const std::vector<double>& values) {
   return set(key, numbers(values));
 }
@@ -254,7 +254,8 @@ const Config* Config::find(const std::string& key) const {
       node_->known.push_back(key);
     return nullptr;
   }
-  if (node_->kind != Kind::kMap) fail("expected a map (looking up '" + key + "'), got " + kind_name());
+  if (node_->kind != Kind::kMap)
+    fail("expected a map (looking up '" + key + "'), got " + kind_name());
   if (std::find(node_->known.begin(), node_->known.end(), key) == node_->known.end())
     node_->known.push_back(key);
   for (const auto& e : node_->entries) {
@@ -279,7 +280,8 @@ std::vector<std::string> Config::keys() const {
 }
 
 std::size_t Config::size() const {
-  if (node_->kind == Kind::kSequence) return node_->packed ? node_->values.size() : node_->items.size();
+  if (node_->kind == Kind::kSequence)
+    return node_->packed ? node_->values.size() : node_->items.size();
   if (node_->kind == Kind::kMap) return node_->entries.size();
   return 0;
 }
@@ -288,7 +290,8 @@ const Config& Config::operator[](std::size_t index) const {
   if (node_->kind != Kind::kSequence) fail("expected a sequence, got " + kind_name());
   const std::vector<Config>& items = Node::sequence_items(node_);
   if (index >= items.size())
-    fail("index " + std::to_string(index) + " out of range (size " + std::to_string(items.size()) + ")");
+    fail("index " + std::to_string(index) + " out of range (size " + std::to_string(items.size()) +
+         ")");
   return items[index];
 }
 
@@ -300,7 +303,8 @@ const std::string& Config::as_string() const {
 double Config::as_double() const {
   if (node_->kind != Kind::kScalar) fail("expected a number, got " + kind_name());
   double v = node_->value;
-  if (!node_->numeric && !parse_number(node_->text, &v)) fail("expected a number, got '" + node_->text + "'");
+  if (!node_->numeric && !parse_number(node_->text, &v))
+    fail("expected a number, got '" + node_->text + "'");
   if (!std::isfinite(v)) fail("expected a finite number, got '" + node_->scalar_text() + "'");
   return v;
 }
@@ -410,9 +414,11 @@ bool Config::same_content(const Config& other) const {
   if (a.packed && b.packed)
     return std::equal(a.values.begin(), a.values.end(), b.values.begin(), same_number);
   for (std::size_t i = 0; i < a.entries.size(); ++i)
-    if (a.entries[i].first != b.entries[i].first || !a.entries[i].second.same_content(b.entries[i].second))
+    if (a.entries[i].first != b.entries[i].first ||
+        !a.entries[i].second.same_content(b.entries[i].second))
       return false;
-  const std::vector<Config>&ai = Node::sequence_items(node_), &bi = Node::sequence_items(other.node_);
+  const std::vector<Config>&ai = Node::sequence_items(node_),
+        &bi = Node::sequence_items(other.node_);
   for (std::size_t i = 0; i < ai.size(); ++i)
     if (!ai[i].same_content(bi[i])) return false;
   return true;

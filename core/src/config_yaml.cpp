@@ -99,7 +99,8 @@ Config Config::from_yaml_file(const std::string& path) {
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(st)) throw Error("cannot open '" + path + "': no such file");
   // An ifstream opens a folder without complaint and reads nothing from it.
-  if (!std::filesystem::is_regular_file(st)) throw Error("cannot open '" + path + "': not a regular file");
+  if (!std::filesystem::is_regular_file(st))
+    throw Error("cannot open '" + path + "': not a regular file");
   std::ifstream in(path);
   if (!in) throw Error("cannot open '" + path + "': not readable");
   std::stringstream buffer;

@@ -20,8 +20,8 @@ std::string SourceLocation::to_string() const {
 Error::Error(const std::string& message) : std::runtime_error(message) {}
 
 Error::Error(const SourceLocation& where, const std::string& message)
-    : std::runtime_error(where.to_string().empty() ? message
-                                                   : where.to_string() + ": " + message) {}
+    : std::runtime_error(where.to_string().empty() ? message : where.to_string() + ": " + message) {
+}
 
 int edit_distance(const std::string& a, const std::string& b) {
   std::vector<int> prev(b.size() + 1), cur(b.size() + 1);

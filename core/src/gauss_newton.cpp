@@ -23,8 +23,8 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
   } else {
     std::vector<int> res_rows(nnz), res_cols(nnz);
     if (nnz > 0) inner().residual_jacobian_structure(res_rows.data(), res_cols.data());
-    if (like != nullptr && like->res_.size() == res_.size() && like->pattern_->res_rows == res_rows &&
-        like->pattern_->res_cols == res_cols) {
+    if (like != nullptr && like->res_.size() == res_.size() &&
+        like->pattern_->res_rows == res_rows && like->pattern_->res_cols == res_cols) {
       pattern_ = like->pattern_;
       reused_ = true;
     } else {
@@ -37,8 +37,8 @@ GaussNewtonNlp::GaussNewtonNlp(Nlp& wrapped, const GaussNewtonNlp* like) : Forwa
   gram_.resize(pattern_->gram_size);
 }
 
-std::shared_ptr<const GaussNewtonNlp::Pattern> GaussNewtonNlp::make_pattern(std::vector<int> res_rows,
-                                                                            std::vector<int> res_cols, int m) {
+std::shared_ptr<const GaussNewtonNlp::Pattern> GaussNewtonNlp::make_pattern(
+    std::vector<int> res_rows, std::vector<int> res_cols, int m) {
   auto p = std::make_shared<Pattern>();
   p->res_rows = std::move(res_rows);
   p->res_cols = std::move(res_cols);

@@ -34,8 +34,8 @@ std::string format(double v) {
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const fs::path target(path);
-  const fs::path tmp = target.parent_path() /
-                       (target.filename().string() + ".tmp." + std::to_string(::getpid()));
+  const fs::path tmp =
+      target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
@@ -87,12 +87,14 @@ std::string trajectory_csv(const Trajectory& trajectory) {
       xs.push_back(static_cast<int>(std::find(ph.state_names.begin(), ph.state_names.end(), n) -
                                     ph.state_names.begin()));
     for (const auto& n : controls)
-      us.push_back(static_cast<int>(
-          std::find(ph.control_names.begin(), ph.control_names.end(), n) - ph.control_names.begin()));
+      us.push_back(static_cast<int>(std::find(ph.control_names.begin(), ph.control_names.end(), n) -
+                                    ph.control_names.begin()));
     for (std::size_t i = 0; i < ph.t.size(); ++i) {
       out << p << ',' << format(ph.t[i]);
-      for (int k : xs) out << ',' << (k < static_cast<int>(ph.x[i].size()) ? format(ph.x[i][k]) : "");
-      for (int k : us) out << ',' << (k < static_cast<int>(ph.u[i].size()) ? format(ph.u[i][k]) : "");
+      for (int k : xs)
+        out << ',' << (k < static_cast<int>(ph.x[i].size()) ? format(ph.x[i][k]) : "");
+      for (int k : us)
+        out << ',' << (k < static_cast<int>(ph.u[i].size()) ? format(ph.u[i][k]) : "");
       out << '\n';
     }
   }
@@ -134,7 +136,8 @@ std::string summary_json(const SolveResult& r, const Problem& problem) {
   return j.dump(2) + "\n";
 }
 
-void write_solve_outputs(const std::string& dir, const SolveResult& result, const Problem& problem) {
+void write_solve_outputs(const std::string& dir, const SolveResult& result,
+                         const Problem& problem) {
   make_output_dir(dir);
   const fs::path d(dir);
   write_file_atomically((d / "trajectory.csv").string(), trajectory_csv(result.trajectory));

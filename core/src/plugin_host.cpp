@@ -225,12 +225,13 @@ bool PluginHost::has(PluginKind kind, const std::string& name) {
 }
 
 std::shared_ptr<Manifold> PluginHost::make_manifold(const std::string& name, const Config& params,
-                                                   const ManifoldContext& ctx) {
+                                                    const ManifoldContext& ctx) {
   return impl_->make<Manifold>(PluginKind::kManifold, name, params,
                                [&](const PluginEntry& e) { return e.manifold(params, ctx); });
 }
 
-std::shared_ptr<Manifold> PluginHost::make_manifold(const Config& spec, const ManifoldContext& ctx) {
+std::shared_ptr<Manifold> PluginHost::make_manifold(const Config& spec,
+                                                    const ManifoldContext& ctx) {
   if (spec.is_sequence()) {
     if (spec.size() == 0) spec.fail("a product manifold needs at least one factor");
     std::vector<std::shared_ptr<const Manifold>> factors;
@@ -248,7 +249,8 @@ std::shared_ptr<Dynamics> PluginHost::make_dynamics(const std::string& name, con
                                [&](const PluginEntry& e) { return e.dynamics(params); });
 }
 
-std::shared_ptr<NlpBackend> PluginHost::make_backend(const std::string& name, const Config& params) {
+std::shared_ptr<NlpBackend> PluginHost::make_backend(const std::string& name,
+                                                     const Config& params) {
   return impl_->make<NlpBackend>(PluginKind::kBackend, name, params,
                                  [&](const PluginEntry& e) { return e.backend(params); });
 }
@@ -256,8 +258,9 @@ std::shared_ptr<NlpBackend> PluginHost::make_backend(const std::string& name, co
 std::shared_ptr<RunningCost> PluginHost::make_running_cost(const std::string& name,
                                                            const Config& params,
                                                            const TermContext& phase) {
-  return impl_->make<RunningCost>(PluginKind::kRunningCost, name, params,
-                                  [&](const PluginEntry& e) { return e.running_cost(params, phase); });
+  return impl_->make<RunningCost>(
+      PluginKind::kRunningCost, name, params,
+      [&](const PluginEntry& e) { return e.running_cost(params, phase); });
 }
 
 std::shared_ptr<TerminalCost> PluginHost::make_terminal_cost(const std::string& name,
@@ -289,7 +292,8 @@ std::shared_ptr<JumpMap> PluginHost::make_jump_map(const std::string& name, cons
                               [&](const PluginEntry& e) { return e.jump_map(params, from, to); });
 }
 
-Config PluginHost::run_schedule(const std::string& name, const Config& params, std::shared_ptr<Schedule>* keep) {
+Config PluginHost::run_schedule(const std::string& name, const Config& params,
+                                std::shared_ptr<Schedule>* keep) {
   std::shared_ptr<Schedule> made;
   std::shared_ptr<Schedule>& schedule = keep != nullptr ? *keep : made;
   Config out;

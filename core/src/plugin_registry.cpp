@@ -42,16 +42,16 @@ PluginEntry make_entry(PluginKind kind, const std::string& name, const std::stri
 }
 }  // namespace
 
-void PluginRegistrar::add_manifold(const std::string& n, const std::string& v,
-                                   const std::string& d, ManifoldFactory f) {
+void PluginRegistrar::add_manifold(const std::string& n, const std::string& v, const std::string& d,
+                                   ManifoldFactory f) {
   add(make_entry(PluginKind::kManifold, n, v, d, &PluginEntry::manifold, std::move(f)));
 }
-void PluginRegistrar::add_dynamics(const std::string& n, const std::string& v,
-                                   const std::string& d, DynamicsFactory f) {
+void PluginRegistrar::add_dynamics(const std::string& n, const std::string& v, const std::string& d,
+                                   DynamicsFactory f) {
   add(make_entry(PluginKind::kDynamics, n, v, d, &PluginEntry::dynamics, std::move(f)));
 }
-void PluginRegistrar::add_backend(const std::string& n, const std::string& v,
-                                  const std::string& d, BackendFactory f) {
+void PluginRegistrar::add_backend(const std::string& n, const std::string& v, const std::string& d,
+                                  BackendFactory f) {
   add(make_entry(PluginKind::kBackend, n, v, d, &PluginEntry::backend, std::move(f)));
 }
 void PluginRegistrar::add_running_cost(const std::string& n, const std::string& v,
@@ -72,13 +72,13 @@ void PluginRegistrar::add_boundary_constraint(const std::string& n, const std::s
   add(make_entry(PluginKind::kBoundaryConstraint, n, v, d, &PluginEntry::boundary_constraint,
                  std::move(f)));
 }
-void PluginRegistrar::add_jump_map(const std::string& n, const std::string& v,
-                                   const std::string& d, JumpMapFactory f) {
+void PluginRegistrar::add_jump_map(const std::string& n, const std::string& v, const std::string& d,
+                                   JumpMapFactory f) {
   add(make_entry(PluginKind::kJumpMap, n, v, d, &PluginEntry::jump_map, std::move(f)));
 }
 
-void PluginRegistrar::add_schedule(const std::string& n, const std::string& v,
-                                   const std::string& d, ScheduleFactory f) {
+void PluginRegistrar::add_schedule(const std::string& n, const std::string& v, const std::string& d,
+                                   ScheduleFactory f) {
   add(make_entry(PluginKind::kSchedule, n, v, d, &PluginEntry::schedule, std::move(f)));
 }
 
@@ -93,9 +93,11 @@ class FunctionSchedule final : public Schedule {
 };
 }  // namespace
 
-void PluginRegistrar::add_schedule(const std::string& n, const std::string& v,
-                                   const std::string& d, ScheduleFunction f) {
-  add_schedule(n, v, d, ScheduleFactory([f = std::move(f)] { return std::make_shared<FunctionSchedule>(f); }));
+void PluginRegistrar::add_schedule(const std::string& n, const std::string& v, const std::string& d,
+                                   ScheduleFunction f) {
+  add_schedule(n, v, d, ScheduleFactory([f = std::move(f)] {
+                 return std::make_shared<FunctionSchedule>(f);
+               }));
 }
 
 }  // namespace galileo

@@ -54,10 +54,10 @@ void Problem::validate() const {
       throw Error(label + ": dynamics has invalid dimensions nx=" + std::to_string(nx) +
                   " ndx=" + std::to_string(ndx) + " nu=" + std::to_string(nu));
     if (ph.manifold->nx() != nx || ph.manifold->ndx() != ndx)
-      throw Error(label + ": manifold " + ph.manifold->name() + " has nx=" +
-                  std::to_string(ph.manifold->nx()) + ", ndx=" + std::to_string(ph.manifold->ndx()) +
-                  " but the dynamics expects nx=" + std::to_string(nx) + ", ndx=" +
-                  std::to_string(ndx));
+      throw Error(label + ": manifold " + ph.manifold->name() +
+                  " has nx=" + std::to_string(ph.manifold->nx()) +
+                  ", ndx=" + std::to_string(ph.manifold->ndx()) + " but the dynamics expects nx=" +
+                  std::to_string(nx) + ", ndx=" + std::to_string(ndx));
     if (ph.segments < 1)
       throw Error(label + ": segments must be at least 1, got " + std::to_string(ph.segments));
     if (ph.state_degree < 1 || ph.state_degree > 40)
@@ -88,7 +88,8 @@ void Problem::validate() const {
       free_so_far = true;
     }
     if (free_so_far && phase_time_varying(ph))
-      throw Error(label + ": time-varying dynamics, costs or constraints need fixed durations in "
+      throw Error(label +
+                  ": time-varying dynamics, costs or constraints need fixed durations in "
                   "this and all earlier phases (derivatives with respect to time are not "
                   "propagated)");
     check_bounds(label + " state bounds", ph.state_lower, ph.state_upper, nx);
@@ -96,7 +97,8 @@ void Problem::validate() const {
     // Bounds on coordinates that are not Euclidean have no meaning on the manifold.
     std::set<int> euclidean;
     for (int i = 0; i < ndx; ++i)
-      if (ph.manifold->euclidean_coordinate(i) >= 0) euclidean.insert(ph.manifold->euclidean_coordinate(i));
+      if (ph.manifold->euclidean_coordinate(i) >= 0)
+        euclidean.insert(ph.manifold->euclidean_coordinate(i));
     for (int k = 0; k < nx; ++k) {
       const bool bounded = (!ph.state_lower.empty() && std::isfinite(ph.state_lower[k])) ||
                            (!ph.state_upper.empty() && std::isfinite(ph.state_upper[k]));
@@ -137,8 +139,8 @@ void Problem::validate() const {
     }
     for (const auto& x : g.x)
       if (static_cast<int>(x.size()) != nx)
-        throw Error(label + ": guess state has " + std::to_string(x.size()) + " entries, expected " +
-                    std::to_string(nx));
+        throw Error(label + ": guess state has " + std::to_string(x.size()) +
+                    " entries, expected " + std::to_string(nx));
     for (const auto& u : g.u)
       if (static_cast<int>(u.size()) != nu)
         throw Error(label + ": guess control has " + std::to_string(u.size()) +
@@ -166,7 +168,8 @@ void Problem::validate() const {
       if (pt.phase < 0 || pt.phase >= static_cast<int>(phases.size()))
         throw Error("boundary constraint '" + b.name + "': no phase " + std::to_string(pt.phase));
     const int n = b.term->size();
-    if (static_cast<int>(b.term->lower().size()) != n || static_cast<int>(b.term->upper().size()) != n)
+    if (static_cast<int>(b.term->lower().size()) != n ||
+        static_cast<int>(b.term->upper().size()) != n)
       throw Error("boundary constraint '" + b.name + "' has bounds of the wrong size");
     check_bounds("boundary constraint '" + b.name + "'", b.term->lower(), b.term->upper(), n);
   }

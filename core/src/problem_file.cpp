@@ -65,7 +65,8 @@ PhaseDuration read_duration(const Config* c) {
     if (d.value <= 0) c->fail("a phase duration must be positive");
     return d;
   }
-  if (!c->is_map()) c->fail("duration must be a number (fixed) or a map {lower, upper, guess} (free)");
+  if (!c->is_map())
+    c->fail("duration must be a number (fixed) or a map {lower, upper, guess} (free)");
   d.free = true;
   d.lower = c->get("lower", 0.0);
   d.upper = c->find("upper") ? c->at("upper").as_bound(kInfinity) : kInfinity;
@@ -98,8 +99,10 @@ void read_guess(const Config* c, Phase& ph) {
   if (!c->is_map()) c->fail("guess must be a map with 'time', 'state', 'control'");
   const int nx = ph.dynamics->nx(), nu = ph.dynamics->nu();
   PhaseGuess& g = ph.guess;
-  if (const Config* t = c->find("time")) g.s = t->as_vector();
-  else g.s = {0.0, 1.0};
+  if (const Config* t = c->find("time"))
+    g.s = t->as_vector();
+  else
+    g.s = {0.0, 1.0};
   for (std::size_t i = 0; i < g.s.size(); ++i)
     if (g.s[i] < 0 || g.s[i] > 1 || (i > 0 && g.s[i] <= g.s[i - 1]))
       c->at("time").fail("guess times are increasing fractions of the phase in [0, 1]");
@@ -127,9 +130,12 @@ EventPoint read_point(const Config& c, const std::vector<Phase>& phases) {
   EventPoint pt;
   pt.phase = phase_index(c.at("phase"), phases);
   const std::string at = c.at("at").as_string();
-  if (at == "start") pt.side = EventSide::kStart;
-  else if (at == "end") pt.side = EventSide::kEnd;
-  else c.at("at").fail("expected 'start' or 'end', got '" + at + "'");
+  if (at == "start")
+    pt.side = EventSide::kStart;
+  else if (at == "end")
+    pt.side = EventSide::kEnd;
+  else
+    c.at("at").fail("expected 'start' or 'end', got '" + at + "'");
   return pt;
 }
 
@@ -174,7 +180,8 @@ Config default_manifold(const std::string& text, const std::string& dynamics_typ
   const auto key = std::make_pair(dynamics_type, text);
   auto it = parsed.find(key);
   if (it == parsed.end())
-    it = parsed.emplace(key, Config::from_yaml_string(text, "default manifold of " + dynamics_type)).first;
+    it = parsed.emplace(key, Config::from_yaml_string(text, "default manifold of " + dynamics_type))
+             .first;
   return it->second.clone();
 }
 
@@ -244,7 +251,8 @@ void read_solver(const Config& root, ProblemFile& pf) {
 // Pass 1: dynamics and manifolds (jump maps need both neighbours). Phases given the same
 // dynamics node (a schedule writes one spec into every phase: an MPC's, every cycle)
 // share the objects made for the first of them, unless a phase names its own manifold.
-void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile* reuse, ProblemFile& pf) {
+void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile* reuse,
+                       ProblemFile& pf) {
   Problem& prob = pf.problem;
   std::vector<const Config*> made_from;  // per phase: its dynamics node, if it may be shared
   for (std::size_t p = 0; p < phases.size(); ++p) {
@@ -260,14 +268,16 @@ void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile
     const Phase* share = nullptr;
     if (!own_manifold) {
       const auto earlier = made_from.end() - 1;
-      const auto same = std::find_if(made_from.begin(), earlier,
-                                     [&](const Config* c) { return c != nullptr && c->same_node(dyn_node); });
+      const auto same = std::find_if(made_from.begin(), earlier, [&](const Config* c) {
+        return c != nullptr && c->same_node(dyn_node);
+      });
       if (same != earlier) {
         share = &prob.phases[same - made_from.begin()];
         pf.dynamics_specs.push_back(pf.dynamics_specs[same - made_from.begin()]);
       } else if (reuse != nullptr) {
         const auto& specs = reuse->dynamics_specs;
-        for (std::size_t q = 0; q < specs.size() && q < reuse->problem.phases.size() && share == nullptr; ++q)
+        for (std::size_t q = 0;
+             q < specs.size() && q < reuse->problem.phases.size() && share == nullptr; ++q)
           if (!specs[q].is_null() && specs[q].same_content(dyn_node)) {
             share = &reuse->problem.phases[q];
             pf.dynamics_specs.push_back(specs[q]);

@@ -77,17 +77,15 @@ void ProductManifold::minus(const double* y, const double* x, double* out, doubl
 void ProductManifold::exp(const double* dx, double* out, double* J_out_dx) const {
   each([&](const Manifold& m, int a, int t, int) { m.exp(dx + t, out + a); });
   std::vector<double> tmp(nx_);
-  block_diagonal(J_out_dx, [&](const Manifold& m, int, int t, double* B) {
-    m.exp(dx + t, tmp.data(), B);
-  });
+  block_diagonal(J_out_dx,
+                 [&](const Manifold& m, int, int t, double* B) { m.exp(dx + t, tmp.data(), B); });
 }
 
 void ProductManifold::log(const double* x, double* out, double* J_out_x) const {
   each([&](const Manifold& m, int a, int t, int) { m.log(x + a, out + t); });
   std::vector<double> tmp(ndx_);
-  block_diagonal(J_out_x, [&](const Manifold& m, int a, int, double* B) {
-    m.log(x + a, tmp.data(), B);
-  });
+  block_diagonal(J_out_x,
+                 [&](const Manifold& m, int a, int, double* B) { m.log(x + a, tmp.data(), B); });
 }
 
 void ProductManifold::compose(const double* a, const double* b, double* out, double* J_out_a,
@@ -105,9 +103,8 @@ void ProductManifold::compose(const double* a, const double* b, double* out, dou
 void ProductManifold::inverse(const double* x, double* out, double* J_out_x) const {
   each([&](const Manifold& m, int a, int, int) { m.inverse(x + a, out + a); });
   std::vector<double> tmp(nx_);
-  block_diagonal(J_out_x, [&](const Manifold& m, int a, int, double* B) {
-    m.inverse(x + a, tmp.data(), B);
-  });
+  block_diagonal(
+      J_out_x, [&](const Manifold& m, int a, int, double* B) { m.inverse(x + a, tmp.data(), B); });
 }
 
 void ProductManifold::right_jacobian(const double* dx, double* J) const {
@@ -115,9 +112,8 @@ void ProductManifold::right_jacobian(const double* dx, double* J) const {
 }
 
 void ProductManifold::right_jacobian_inverse(const double* dx, double* J) const {
-  block_diagonal(J, [&](const Manifold& m, int, int t, double* B) {
-    m.right_jacobian_inverse(dx + t, B);
-  });
+  block_diagonal(
+      J, [&](const Manifold& m, int, int t, double* B) { m.right_jacobian_inverse(dx + t, B); });
 }
 
 template <class T>
@@ -145,15 +141,29 @@ void ProductManifold::ambient_constraints_t(const T* x, T* c) const {
 
 template <class T>
 void ProductManifold::normals_times_t(const T* x, const T* mu, T* out) const {
-  each([&](const Manifold& m, int a, int, int k) { m.ambient_normals_times(x + a, mu + k, out + a); });
+  each([&](const Manifold& m, int a, int, int k) {
+    m.ambient_normals_times(x + a, mu + k, out + a);
+  });
 }
 
-void ProductManifold::plus(const double* x0, const Jet1* dx, Jet1* out) const { plus_t(x0, dx, out); }
-void ProductManifold::plus(const double* x0, const Jet2* dx, Jet2* out) const { plus_t(x0, dx, out); }
-void ProductManifold::minus(const Jet1* y, const double* x0, Jet1* out) const { minus_t(y, x0, out); }
-void ProductManifold::minus(const Jet2* y, const double* x0, Jet2* out) const { minus_t(y, x0, out); }
-void ProductManifold::plus(const double* x0, const Taped* dx, Taped* out) const { plus_t(x0, dx, out); }
-void ProductManifold::minus(const Taped* y, const double* x0, Taped* out) const { minus_t(y, x0, out); }
+void ProductManifold::plus(const double* x0, const Jet1* dx, Jet1* out) const {
+  plus_t(x0, dx, out);
+}
+void ProductManifold::plus(const double* x0, const Jet2* dx, Jet2* out) const {
+  plus_t(x0, dx, out);
+}
+void ProductManifold::minus(const Jet1* y, const double* x0, Jet1* out) const {
+  minus_t(y, x0, out);
+}
+void ProductManifold::minus(const Jet2* y, const double* x0, Jet2* out) const {
+  minus_t(y, x0, out);
+}
+void ProductManifold::plus(const double* x0, const Taped* dx, Taped* out) const {
+  plus_t(x0, dx, out);
+}
+void ProductManifold::minus(const Taped* y, const double* x0, Taped* out) const {
+  minus_t(y, x0, out);
+}
 void ProductManifold::right_jacobian_inverse_times(const double* dx, const double* v,
                                                    double* out) const {
   jr_inv_times_t(dx, v, out);
@@ -164,7 +174,8 @@ void ProductManifold::right_jacobian_inverse_times(const Jet1* dx, const Jet1* v
 void ProductManifold::right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const {
   jr_inv_times_t(dx, v, out);
 }
-void ProductManifold::right_jacobian_inverse_times(const Taped* dx, const Taped* v, Taped* out) const {
+void ProductManifold::right_jacobian_inverse_times(const Taped* dx, const Taped* v,
+                                                   Taped* out) const {
   jr_inv_times_t(dx, v, out);
 }
 void ProductManifold::ambient_velocity(const double* x, const double* xi, double* xdot) const {
@@ -182,9 +193,15 @@ void ProductManifold::ambient_velocity(const Taped* x, const Taped* xi, Taped* x
 void ProductManifold::ambient_constraints(const double* x, double* c) const {
   ambient_constraints_t(x, c);
 }
-void ProductManifold::ambient_constraints(const Jet1* x, Jet1* c) const { ambient_constraints_t(x, c); }
-void ProductManifold::ambient_constraints(const Jet2* x, Jet2* c) const { ambient_constraints_t(x, c); }
-void ProductManifold::ambient_constraints(const Taped* x, Taped* c) const { ambient_constraints_t(x, c); }
+void ProductManifold::ambient_constraints(const Jet1* x, Jet1* c) const {
+  ambient_constraints_t(x, c);
+}
+void ProductManifold::ambient_constraints(const Jet2* x, Jet2* c) const {
+  ambient_constraints_t(x, c);
+}
+void ProductManifold::ambient_constraints(const Taped* x, Taped* c) const {
+  ambient_constraints_t(x, c);
+}
 
 void ProductManifold::ambient_normals_times(const double* x, const double* mu, double* out) const {
   normals_times_t(x, mu, out);

@@ -21,8 +21,10 @@ struct Transcribed {
 // comparison of values at the guess missed a cost that vanishes there.
 void refuse_costs_without_residuals(const Problem& problem) {
   auto refuse = [](const std::string& term, const Phase& ph) {
-    throw Error("hessian: gauss-newton needs every cost to be a sum of squares (the built-in quadratic "
-                "costs); " + term + " in phase '" + ph.name + "' is not");
+    throw Error(
+        "hessian: gauss-newton needs every cost to be a sum of squares (the built-in quadratic "
+        "costs); " +
+        term + " in phase '" + ph.name + "' is not");
   };
   for (const Phase& ph : problem.phases) {
     for (const auto& c : ph.running_costs)
@@ -150,8 +152,8 @@ void sample(LgrTranscription& nlp, int dense_samples, SolveResult* r) {
 
 }  // namespace
 
-SolveResult solve_problem(const Problem& problem, NlpBackend& backend,
-                          const SolverOptions& options, int dense_samples, SolveWorkspace* workspace) {
+SolveResult solve_problem(const Problem& problem, NlpBackend& backend, const SolverOptions& options,
+                          int dense_samples, SolveWorkspace* workspace) {
   SolveWorkspace local;
   SolveWorkspace& ws = workspace != nullptr ? *workspace : local;
   Transcribed t = transcribe(problem, options, ws);
@@ -192,8 +194,8 @@ bool prepare_problem(const Problem& problem, NlpBackend& backend, const SolverOp
   return workspace->prepared;
 }
 
-SolveResult feedback_problem(NlpBackend& backend, const SolverOptions& options, SolveWorkspace* workspace,
-                             int dense_samples) {
+SolveResult feedback_problem(NlpBackend& backend, const SolverOptions& options,
+                             SolveWorkspace* workspace, int dense_samples) {
   SolveResult r;
   if (!workspace->prepared || !workspace->transcription) {
     r.summary.backend = backend.name();

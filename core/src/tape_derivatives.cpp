@@ -79,7 +79,9 @@ std::uint64_t tape_structure_hash(const Tape& tape, int n_in, const Taped* out, 
   std::uint64_t h = mix(static_cast<std::uint64_t>(n_in), static_cast<std::uint64_t>(L));
   for (std::uint64_t l : lane) h = mix(h, l);
   h = mix(h, static_cast<std::uint64_t>(n_out));
-  for (int r = 0; r < n_out; ++r) h = mix(h, static_cast<std::uint64_t>(static_cast<std::uint32_t>(out[r].active() ? out[r].i : -1)));
+  for (int r = 0; r < n_out; ++r)
+    h = mix(
+        h, static_cast<std::uint64_t>(static_cast<std::uint32_t>(out[r].active() ? out[r].i : -1)));
   return h;
 }
 
@@ -125,7 +127,8 @@ TapeSparsity tape_sparsity(const Tape& tape, int n_in, const Taped* out, int n_o
   }
   s.jacobian.resize(n_out);
   for (int r = 0; r < n_out; ++r)
-    if (out[r].active()) for_each_bit(dep_of(out[r].i), W, [&](int i) { s.jacobian[r].push_back(i); });
+    if (out[r].active())
+      for_each_bit(dep_of(out[r].i), W, [&](int i) { s.jacobian[r].push_back(i); });
   for (int r = 0; r < n_in; ++r)
     for (int c = 0; c <= r; ++c)
       if (H.test(r, c)) s.hessian.emplace_back(r, c);
@@ -135,12 +138,13 @@ TapeSparsity tape_sparsity(const Tape& tape, int n_in, const Taped* out, int n_o
 void TapeSparsity::merge(const TapeSparsity& other) {
   for (std::size_t r = 0; r < jacobian.size() && r < other.jacobian.size(); ++r) {
     std::vector<int> u;
-    std::set_union(jacobian[r].begin(), jacobian[r].end(), other.jacobian[r].begin(), other.jacobian[r].end(),
-                   std::back_inserter(u));
+    std::set_union(jacobian[r].begin(), jacobian[r].end(), other.jacobian[r].begin(),
+                   other.jacobian[r].end(), std::back_inserter(u));
     jacobian[r] = std::move(u);
   }
   std::vector<std::pair<int, int>> u;
-  std::set_union(hessian.begin(), hessian.end(), other.hessian.begin(), other.hessian.end(), std::back_inserter(u));
+  std::set_union(hessian.begin(), hessian.end(), other.hessian.begin(), other.hessian.end(),
+                 std::back_inserter(u));
   hessian = std::move(u);
   for (std::size_t i = 0; i < footprint.size() && i < other.footprint.size(); ++i)
     footprint[i] = std::max(footprint[i], other.footprint[i]);
@@ -150,7 +154,8 @@ void TapeSparsity::merge(const TapeSparsity& other) {
 bool TapeSparsity::contains(const TapeSparsity& other) const {
   if (other.jacobian.size() != jacobian.size()) return false;
   for (std::size_t r = 0; r < jacobian.size(); ++r)
-    if (!std::includes(jacobian[r].begin(), jacobian[r].end(), other.jacobian[r].begin(), other.jacobian[r].end()))
+    if (!std::includes(jacobian[r].begin(), jacobian[r].end(), other.jacobian[r].begin(),
+                       other.jacobian[r].end()))
       return false;
   return std::includes(hessian.begin(), hessian.end(), other.hessian.begin(), other.hessian.end());
 }
@@ -171,7 +176,8 @@ HessianSeeds hessian_seeds(const TapeSparsity& pattern) {
   std::vector<int> order;
   for (int v = 0; v < n; ++v)
     if (adj.degree(v) > 0) order.push_back(v);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return adj.degree(a) > adj.degree(b); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return adj.degree(a) > adj.degree(b); });
 
   // Greedy colouring: v joins the first group in which every entry that has both ends
   // coloured stays readable from one of its two columns (direct recovery); a new group
@@ -193,7 +199,8 @@ HessianSeeds hessian_seeds(const TapeSparsity& pattern) {
         if (count_adjacent(G, v, r) == 1) return true;  // from u's column (in G + v)
         // From r's column: its group is G + v when r is in it.
         const bool r_in = r == v || s.colour[r] == k;
-        return r_in ? count_adjacent(G, v, u) == 1 : count_adjacent(groups[s.colour[r]], -1, u) == 1;
+        return r_in ? count_adjacent(G, v, u) == 1
+                    : count_adjacent(groups[s.colour[r]], -1, u) == 1;
       };
       auto check_member = [&](int u) {
         for_each_bit(adj.row(u), adj.words(), [&](int r) {
@@ -289,19 +296,19 @@ struct Rows {
   static void set(double* __restrict t, double a, const double* __restrict x, int w) {
     for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] = a * x[d];
   }
-  static void set(double* __restrict t, double a, const double* __restrict x, double b, const double* __restrict y,
-                  int w) {
+  static void set(double* __restrict t, double a, const double* __restrict x, double b,
+                  const double* __restrict y, int w) {
     for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] = a * x[d] + b * y[d];
   }
   static void add(double* __restrict t, double a, const double* __restrict x, int w) {
     for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] += a * x[d];
   }
-  static void add(double* __restrict t, double a, const double* __restrict x, double b, const double* __restrict y,
-                  int w) {
+  static void add(double* __restrict t, double a, const double* __restrict x, double b,
+                  const double* __restrict y, int w) {
     for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] += a * x[d] + b * y[d];
   }
-  static void add(double* __restrict t, double a, const double* __restrict x, double b, const double* __restrict y,
-                  double c, const double* __restrict z, int w) {
+  static void add(double* __restrict t, double a, const double* __restrict x, double b,
+                  const double* __restrict y, double c, const double* __restrict z, int w) {
     for (int d = 0; d < (W > 0 ? W : w); ++d) t[d] += a * x[d] + b * y[d] + c * z[d];
   }
 };
@@ -319,14 +326,16 @@ struct Kernels {
       if (node.a < 0)  // an input recorded late: no seed
         for (int d = 0; d < w; ++d) t[d] = 0.0;
       else if (node.b >= 0)
-        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, node.db, T + static_cast<std::size_t>(node.b) * w, w);
+        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, node.db,
+               T + static_cast<std::size_t>(node.b) * w, w);
       else
         R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, w);
     }
   }
 
   // Forward tangents of every node after the n inputs, whose rows are set (touched).
-  static void forward(const TapeNode* nodes, int n, int L, double* T, unsigned char* touched, int s) {
+  static void forward(const TapeNode* nodes, int n, int L, double* T, unsigned char* touched,
+                      int s) {
     const int w = S > 0 ? S : s;
     for (int k = n; k < L; ++k) {
       const TapeNode& node = nodes[k];
@@ -336,16 +345,18 @@ struct Kernels {
       touched[k] = 1;
       double* t = T + static_cast<std::size_t>(k) * w;
       if (ta && tb)
-        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, node.db, T + static_cast<std::size_t>(node.b) * w, w);
+        R::set(t, node.da, T + static_cast<std::size_t>(node.a) * w, node.db,
+               T + static_cast<std::size_t>(node.b) * w, w);
       else
-        R::set(t, ta ? node.da : node.db, T + static_cast<std::size_t>(ta ? node.a : node.b) * w, w);
+        R::set(t, ta ? node.da : node.db, T + static_cast<std::size_t>(ta ? node.a : node.b) * w,
+               w);
     }
   }
 
   // Adds phi_x Adot + c1 r1 + c2 r2 to operand x's adjoint tangent row, zeroed on first use;
   // the terms with a zero coefficient are left out.
-  static void update(double* A, unsigned char* at, int x, double dx, const double* Ak, double c1, const double* r1,
-                     double c2, const double* r2, int w) {
+  static void update(double* A, unsigned char* at, int x, double dx, const double* Ak, double c1,
+                     const double* r1, double c2, const double* r2, int w) {
     double* r = A + static_cast<std::size_t>(x) * w;
     if (!at[x]) {
       for (int d = 0; d < w; ++d) r[d] = 0.0;
@@ -357,8 +368,10 @@ struct Kernels {
       c2 = 0.0;
     }
     if (Ak == nullptr) {
-      if (c2 != 0.0) R::add(r, c1, r1, c2, r2, w);
-      else R::add(r, c1, r1, w);
+      if (c2 != 0.0)
+        R::add(r, c1, r1, c2, r2, w);
+      else
+        R::add(r, c1, r1, w);
     } else if (c1 == 0.0) {
       R::add(r, dx, Ak, w);
     } else if (c2 == 0.0) {
@@ -371,8 +384,9 @@ struct Kernels {
   // Second-order adjoints (forward over reverse) for out = phi(a, b):
   //   abar_a += phi_a abar,  Adot_a += phi_a Adot + abar (phi_aa Tdot_a + phi_ab Tdot_b),
   // and the same for b.
-  static void reverse(const TapeNode* nodes, int n, int L, const double* T, const unsigned char* touched,
-                      double* abar, double* A, unsigned char* at, int s) {
+  static void reverse(const TapeNode* nodes, int n, int L, const double* T,
+                      const unsigned char* touched, double* abar, double* A, unsigned char* at,
+                      int s) {
     const int w = S > 0 ? S : s;
     for (int k = L - 1; k >= n; --k) {
       const double ak = abar[k];
@@ -402,24 +416,35 @@ struct Kernels {
 template <class F>
 void with_stride(int s, const F& f) {
   switch (s) {
-    case 4: return f(Kernels<4>{});
-    case 8: return f(Kernels<8>{});
-    case 12: return f(Kernels<12>{});
-    case 16: return f(Kernels<16>{});
-    case 20: return f(Kernels<20>{});
-    case 24: return f(Kernels<24>{});
-    case 32: return f(Kernels<32>{});
-    case 40: return f(Kernels<40>{});
-    case 48: return f(Kernels<48>{});
-    case 64: return f(Kernels<64>{});
-    default: return f(Kernels<0>{});
+    case 4:
+      return f(Kernels<4>{});
+    case 8:
+      return f(Kernels<8>{});
+    case 12:
+      return f(Kernels<12>{});
+    case 16:
+      return f(Kernels<16>{});
+    case 20:
+      return f(Kernels<20>{});
+    case 24:
+      return f(Kernels<24>{});
+    case 32:
+      return f(Kernels<32>{});
+    case 40:
+      return f(Kernels<40>{});
+    case 48:
+      return f(Kernels<48>{});
+    case 64:
+      return f(Kernels<64>{});
+    default:
+      return f(Kernels<0>{});
   }
 }
 
 }  // namespace
 
-int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
-                         int p, bool everywhere) {
+int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds,
+                         const std::vector<int>& inputs, bool coloured, int p, bool everywhere) {
   const int L = tape.size(), n = static_cast<int>(seeds.colour.size()), s = stride_for(p);
   const std::size_t need = static_cast<std::size_t>(L) * s;
   if (tangent_.size() < need) tangent_.resize(need);
@@ -428,9 +453,12 @@ int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std:
     std::fill(tangent_.begin(), tangent_.begin() + static_cast<std::size_t>(n) * s, 0.0);
     for (std::size_t d = 0; d < inputs.size(); ++d) {
       const int j = inputs[d];
-      tangent_[static_cast<std::size_t>(j) * s + (coloured ? seeds.colour[j] : static_cast<int>(d))] = 1.0;
+      tangent_[static_cast<std::size_t>(j) * s +
+               (coloured ? seeds.colour[j] : static_cast<int>(d))] = 1.0;
     }
-    with_stride(s, [&](auto kernels) { kernels.forward_everywhere(tape.nodes(), n, L, tangent_.data(), s); });
+    with_stride(s, [&](auto kernels) {
+      kernels.forward_everywhere(tape.nodes(), n, L, tangent_.data(), s);
+    });
     return s;
   }
   touched_.assign(L, 0);
@@ -441,11 +469,14 @@ int TapeSweeper::forward(const Tape& tape, const HessianSeeds& seeds, const std:
     t[coloured ? seeds.colour[j] : static_cast<int>(d)] = 1.0;
     touched_[j] = 1;
   }
-  with_stride(s, [&](auto kernels) { kernels.forward(tape.nodes(), n, L, tangent_.data(), touched_.data(), s); });
+  with_stride(s, [&](auto kernels) {
+    kernels.forward(tape.nodes(), n, L, tangent_.data(), touched_.data(), s);
+  });
   return s;
 }
 
-bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, double* J) {
+bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out,
+                           double* J) {
   const int n = static_cast<int>(seeds.colour.size());
   std::fill(J, J + static_cast<std::size_t>(n_out) * n, 0.0);
   for (std::size_t g = 0; g < seeds.groups.size(); ++g) {
@@ -460,7 +491,8 @@ bool TapeSweeper::jacobian(const Tape& tape, const HessianSeeds& seeds, const Ta
     }
   }
   bool finite = true;
-  for (std::size_t e = 0; e < static_cast<std::size_t>(n_out) * n; ++e) finite = finite && std::isfinite(J[e]);
+  for (std::size_t e = 0; e < static_cast<std::size_t>(n_out) * n; ++e)
+    finite = finite && std::isfinite(J[e]);
   return finite;
 }
 
@@ -480,15 +512,16 @@ bool TapeSweeper::hessian(const Tape& tape, const HessianSeeds& seeds, const Tap
   for (int r = 0; r < n_out; ++r)
     if (w[r] != 0.0 && out[r].active()) adjoint_[out[r].i] += w[r] * out[r].c;
   with_stride(s, [&](auto kernels) {
-    kernels.reverse(tape.nodes(), n, L, tangent_.data(), touched_.data(), adjoint_.data(), adjoint_tangent_.data(),
-                    adjoint_touched_.data(), s);
+    kernels.reverse(tape.nodes(), n, L, tangent_.data(), touched_.data(), adjoint_.data(),
+                    adjoint_tangent_.data(), adjoint_touched_.data(), s);
   });
   const double* A = adjoint_tangent_.data();
   bool finite = true;
   for (std::size_t e = 0; e < seeds.entries.size(); ++e) {
     const auto [r, c] = seeds.entries[e];
     const int i = seeds.read_input[e];
-    const double v = adjoint_touched_[i] ? A[static_cast<std::size_t>(i) * s + seeds.read_colour[e]] : 0.0;
+    const double v =
+        adjoint_touched_[i] ? A[static_cast<std::size_t>(i) * s + seeds.read_colour[e]] : 0.0;
     finite = finite && std::isfinite(v);
     H[static_cast<std::size_t>(r) * n + c] = v;
     H[static_cast<std::size_t>(c) * n + r] = v;

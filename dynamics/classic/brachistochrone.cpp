@@ -1,5 +1,5 @@
-// Brachistochrone (Bernoulli 1696; the optimum is a cycloid): a bead slides without friction under gravity g; the
-// control is the path angle theta from the vertical (y points down).
+// Brachistochrone (Bernoulli 1696; the optimum is a cycloid): a bead slides without friction under
+// gravity g; the control is the path angle theta from the vertical (y points down).
 //   x' = v sin(theta),  y' = v cos(theta),  v' = g cos(theta)
 #include <galileo/plugin/plugin.hpp>
 

@@ -50,8 +50,8 @@ struct DoubleIntegrator : Integrator {
 }  // namespace
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_dynamics<SingleIntegrator>(
-      "integrator", GALILEO_VERSION, "q^(order) = u; parameters order (1), dim (1)");
-  registrar.add_dynamics<DoubleIntegrator>(
-      "double_integrator", GALILEO_VERSION, "q'' = u; parameters dim (1), order (2)");
+  registrar.add_dynamics<SingleIntegrator>("integrator", GALILEO_VERSION,
+                                           "q^(order) = u; parameters order (1), dim (1)");
+  registrar.add_dynamics<DoubleIntegrator>("double_integrator", GALILEO_VERSION,
+                                           "q'' = u; parameters dim (1), order (2)");
 }

@@ -67,20 +67,22 @@ CentroidalModel CentroidalModel::from_config(const Config& p) {
     p.at("model").fail(e.what());
   }
   const std::string base = p.get("base", "r3xso3");
-  if (base != "r3xso3" && base != "se3") p.at("base").fail("base: r3xso3 or se3, got '" + base + "'");
+  if (base != "r3xso3" && base != "se3")
+    p.at("base").fail("base: r3xso3 or se3, got '" + base + "'");
   const std::vector<double> g = p.get("gravity", std::vector<double>{0, 0, -9.81}, 3);
   return CentroidalModel(std::move(robot), base, Eigen::Vector3d(g[0], g[1], g[2]));
 }
 
-CentroidalModel::CentroidalModel(RobotModel robot, std::string base_manifold, Eigen::Vector3d gravity)
+CentroidalModel::CentroidalModel(RobotModel robot, std::string base_manifold,
+                                 Eigen::Vector3d gravity)
     : robot_(std::move(robot)), base_(std::move(base_manifold)), gravity_(gravity) {
   offsets_.push_back(0);
   for (int i = 0; i < num_contacts(); ++i) offsets_.push_back(offsets_.back() + contact_inputs(i));
 }
 
 std::vector<std::string> CentroidalModel::state_names() const {
-  std::vector<std::string> n = {"Lx", "Ly", "Lz", "Kx", "Ky", "Kz", "px", "py", "pz",
-                                "qw", "qx", "qy", "qz"};
+  std::vector<std::string> n = {"Lx", "Ly", "Lz", "Kx", "Ky", "Kz", "px",
+                                "py", "pz", "qw", "qx", "qy", "qz"};
   for (const auto& j : robot_.joints) n.push_back(j.name);
   return n;
 }

@@ -25,7 +25,8 @@ struct PhaseSequence {
 
 PhaseSequence phase_sequence(const GaitRequest& r, int feet) {
   PhaseSequence seq;
-  for (int c = 0; c < r.cycles; ++c) seq.stances.insert(seq.stances.end(), r.gait.begin(), r.gait.end());
+  for (int c = 0; c < r.cycles; ++c)
+    seq.stances.insert(seq.stances.end(), r.gait.begin(), r.gait.end());
   for (std::size_t k = 0; k < seq.stances.size(); ++k)
     seq.durations.push_back(r.phase_duration[k % r.phase_duration.size()]);
   if (r.settle > 0) {
@@ -114,7 +115,8 @@ void read_start(const Config& params, const CentroidalModel& model, GaitRequest*
     start.state = x->as_vector(13 + (r->rigid_body ? 3 * model.num_contacts() : nj));
   start.feet_on_ground = s->get("feet_on_ground", false);
   if (start.feet_on_ground && (!r->rigid_body || start.state.empty()))
-    s->at("feet_on_ground").fail("feet_on_ground applies to a given rigid-body state (start.state)");
+    s->at("feet_on_ground")
+        .fail("feet_on_ground applies to a given rigid-body state (start.state)");
 }
 
 void read_goal(const Config& params, GaitGoal* goal) {
@@ -179,7 +181,8 @@ void read_swing_targets(const Config& params, const CentroidalModel& model, Gait
   if (targets == nullptr) return;
   if (!targets->is_map()) targets->fail("swing_targets: a map {foot site: [x, y]}");
   std::vector<std::string> sites;
-  for (int i = 0; i < model.num_contacts(); ++i) sites.push_back(model.robot().contacts[i].spec.site);
+  for (int i = 0; i < model.num_contacts(); ++i)
+    sites.push_back(model.robot().contacts[i].spec.site);
   const std::vector<int> stance = first_stance(*r, model.num_contacts());
   for (const std::string& site : targets->keys()) {
     const Config& xy = targets->at(site);
@@ -222,14 +225,16 @@ void check(const GaitRequest& r, const CentroidalModel& model) {
     need(target.first >= 0 && target.first < nc && !contains(stance, target.first),
          "swing_targets: only a foot swinging at the start has a target");
   const bool reach_ok = std::all_of(r.reach.begin(), r.reach.end(), [](double v) { return v > 0; });
-  need(r.reach.empty() || (r.reach.size() == 3 && reach_ok), "reach: three positive half sizes (m)");
+  need(r.reach.empty() || (r.reach.size() == 3 && reach_ok),
+       "reach: three positive half sizes (m)");
 }
 
 // ---- Writing ----
 
 // NaN entries (free) as nulls.
 Config numbers(const std::vector<double>& v) {
-  if (std::none_of(v.begin(), v.end(), [](double x) { return std::isnan(x); })) return Config::numbers(v);
+  if (std::none_of(v.begin(), v.end(), [](double x) { return std::isnan(x); }))
+    return Config::numbers(v);
   Config seq = Config::sequence();
   for (double x : v) seq.push_back(std::isnan(x) ? Config() : Config::number(x));
   return seq;
@@ -263,7 +268,9 @@ class GaitWriter {
     return "phase" + std::to_string(r_.first_phase_number + static_cast<int>(k));
   }
   bool in_stance(std::size_t k, int i) const { return contains(stances_[k], i); }
-  double ground(int region) const { return region < 0 ? terrain_.height : terrain_.regions[region].height; }
+  double ground(int region) const {
+    return region < 0 ? terrain_.height : terrain_.regions[region].height;
+  }
   Eigen::Vector2d nominal_foot(int i, double t) const;
   int beyond_region(int i, int step) const;
   int swing_region(std::size_t k, int i, int step) const;
@@ -337,14 +344,18 @@ void GaitWriter::plan_path() {
   const GaitStart& start = r_.start;
   const std::vector<double>& x = start.state;
   const bool start_position = !start.position.hasNaN();
-  p0_ = start_position ? start.position : Eigen::Vector3d(robot_.home[0], robot_.home[1], robot_.home[2]);
+  p0_ = start_position ? start.position
+                       : Eigen::Vector3d(robot_.home[0], robot_.home[1], robot_.home[2]);
   q0_.assign(robot_.home.begin() + 7, robot_.home.end());
-  if (!start.joints.empty()) q0_ = start.joints;
-  else if (!x.empty() && !srb_) q0_.assign(x.begin() + 13, x.end());
+  if (!start.joints.empty())
+    q0_ = start.joints;
+  else if (!x.empty() && !srb_)
+    q0_.assign(x.begin() + 13, x.end());
   yaw0_ = std::isnan(start.yaw) ? 0.0 : start.yaw;
   if (!x.empty() && std::isnan(start.yaw)) {
     const double* qb = x.data() + 9;  // the base's yaw, from its quaternion
-    yaw0_ = std::atan2(2 * (qb[0] * qb[3] + qb[1] * qb[2]), 1 - 2 * (qb[2] * qb[2] + qb[3] * qb[3]));
+    yaw0_ =
+        std::atan2(2 * (qb[0] * qb[3] + qb[1] * qb[2]), 1 - 2 * (qb[2] * qb[2] + qb[3] * qb[3]));
   }
   // A velocity goal in the start's heading frame becomes a displacement over the schedule.
   const Eigen::Vector3d velocity(r_.goal.velocity.x(), r_.goal.velocity.y(), 0.0);
@@ -417,7 +428,8 @@ void GaitWriter::choose_regions() {
       Eigen::Vector2d xy = nominal_foot(i, t);
       const bool given = k == 0 && !r_.start.state.empty();
       if (given) xy = feet[i];
-      const int r = landing && aimed_region_[i] != kNotAimed ? aimed_region_[i] : terrain_.region_for(xy);
+      const int r =
+          landing && aimed_region_[i] != kNotAimed ? aimed_region_[i] : terrain_.region_for(xy);
       landing = false;
       // A nominal foothold off its region (in the gap before a riser) is moved into it: the
       // costs pulled a rigid body's swing foot towards the gap, over the riser's edge.
@@ -479,7 +491,8 @@ std::vector<double> GaitWriter::nominal_state(double t, std::size_t k, double s_
   Eigen::Vector3d p = p0_ + s * displacement_;
   if (r_.home_height) {
     double ground_sum = 0.0;
-    for (int i = 0; i < nc_; ++i) ground_sum += foot_at(k, i, s_phase).z() - robot_.contacts[i].spec.radius;
+    for (int i = 0; i < nc_; ++i)
+      ground_sum += foot_at(k, i, s_phase).z() - robot_.contacts[i].spec.radius;
     p.z() = robot_.home[2] + ground_sum / nc_;
   }
   if (srb_) p += Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * com_offset_;
@@ -499,7 +512,8 @@ std::vector<double> GaitWriter::nominal_state(double t, std::size_t k, double s_
 // The weight shared by the stance feet.
 std::vector<double> GaitWriter::nominal_control(const std::vector<int>& stance) const {
   std::vector<double> u(nu_, 0.0);
-  for (int i : stance) u[model_.contact_offset(i) + 2] = stance.empty() ? 0 : weight_ / stance.size();
+  for (int i : stance)
+    u[model_.contact_offset(i) + 2] = stance.empty() ? 0 : weight_ / stance.size();
   return u;
 }
 
@@ -687,7 +701,8 @@ std::vector<double> GaitWriter::initial_state() const {
   // landed on its region, at its measured xy (or where it is, if lower: before a riser).
   if (r_.start.feet_on_ground)
     for (int i : stances_[0])
-      x0[15 + 3 * i] = std::min(x0[15 + 3 * i], ground(region_[0][i]) + robot_.contacts[i].spec.radius);
+      x0[15 + 3 * i] =
+          std::min(x0[15 + 3 * i], ground(region_[0][i]) + robot_.contacts[i].spec.radius);
   if (x0.empty()) {
     x0 = nominal_state(0.0, 0, 0.0);
     std::fill(x0.begin(), x0.begin() + 6, 0.0);
@@ -753,7 +768,8 @@ GaitRequest read_gait_request(const Config& params, const CentroidalModel& model
   r.rigid_body = r.dynamics.at("type").as_string() == "single_rigid_body";
   read_gait(params, model, &r);
   read_durations(params, &r);
-  if (model.robot().home.empty()) params.fail("the robot model has no 'home' keyframe to start from");
+  if (model.robot().home.empty())
+    params.fail("the robot model has no 'home' keyframe to start from");
   read_start(params, model, &r);
   read_goal(params, &r.goal);
   r.first_phase_elapsed = params.get("first_phase_elapsed", r.first_phase_elapsed);
@@ -767,14 +783,17 @@ GaitRequest read_gait_request(const Config& params, const CentroidalModel& model
   // The nominal base height: the start's, a number, or `home`, e.g. for an MPC that starts
   // from a measured state and should return to its standing height.
   if (const Config* h = params.find("height")) {
-    if (h->is_scalar() && h->as_string() == "home") r.home_height = true;
-    else r.height = h->as_double();
+    if (h->is_scalar() && h->as_string() == "home")
+      r.home_height = true;
+    else
+      r.height = h->as_double();
   }
   read_swing_targets(params, model, &r);
   return r;
 }
 
-Config write_gait(const GaitRequest& request, const CentroidalModel& model, const SourceLocation& where) {
+Config write_gait(const GaitRequest& request, const CentroidalModel& model,
+                  const SourceLocation& where) {
   check(request, model);
   return GaitWriter(request, model).write(where);
 }

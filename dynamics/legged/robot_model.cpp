@@ -27,7 +27,9 @@ std::string name_of(const mjModel* m, int type, int id) {
 // modification time of the file named (files it includes are not watched).
 std::shared_ptr<const mjModel> compiled(const std::string& path) {
   static std::mutex mutex;
-  static std::map<std::string, std::pair<std::filesystem::file_time_type, std::shared_ptr<const mjModel>>> cache;
+  static std::map<std::string,
+                  std::pair<std::filesystem::file_time_type, std::shared_ptr<const mjModel>>>
+      cache;
   std::error_code ec;
   const auto stamp = std::filesystem::last_write_time(path, ec);
   const std::lock_guard<std::mutex> lock(mutex);
@@ -36,12 +38,14 @@ std::shared_ptr<const mjModel> compiled(const std::string& path) {
   char err[1024] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, err, sizeof err);
   if (m == nullptr) throw Error("robot model '" + path + "' does not load: " + err);
-  std::shared_ptr<const mjModel> model(m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
+  std::shared_ptr<const mjModel> model(
+      m, [](const mjModel* p) { mj_deleteModel(const_cast<mjModel*>(p)); });
   if (!ec) cache[path] = {stamp, model};
   return model;
 }
 
-RobotModel build(const mjModel* m, const std::string& path, const std::vector<ContactSpec>& contacts);
+RobotModel build(const mjModel* m, const std::string& path,
+                 const std::vector<ContactSpec>& contacts);
 
 bool same_contacts(const std::vector<ContactSpec>& a, const std::vector<ContactSpec>& b) {
   if (a.size() != b.size()) return false;
@@ -82,7 +86,8 @@ RobotModel RobotModel::load(const std::string& path, const std::vector<ContactSp
 
 namespace {
 
-RobotModel build(const mjModel* m, const std::string& path, const std::vector<ContactSpec>& contacts) {
+RobotModel build(const mjModel* m, const std::string& path,
+                 const std::vector<ContactSpec>& contacts) {
   using Body = RobotModel::Body;
   using Joint = RobotModel::Joint;
   using Contact = RobotModel::Contact;
@@ -98,7 +103,8 @@ RobotModel build(const mjModel* m, const std::string& path, const std::vector<Co
                   name_of(m, mjOBJ_BODY, base) + "', '" + name_of(m, mjOBJ_BODY, b) + "')");
     base = b;
   }
-  if (base < 0) throw Error("robot model '" + path + "' has no floating base (a body with a free joint)");
+  if (base < 0)
+    throw Error("robot model '" + path + "' has no floating base (a body with a free joint)");
 
   // Bodies of the base's tree, parents before children (MuJoCo orders them so).
   std::vector<int> index(m->nbody, -1);
@@ -109,7 +115,8 @@ RobotModel build(const mjModel* m, const std::string& path, const std::vector<Co
     body.source_id = b;
     body.parent = b == base ? -1 : index[m->body_parentid[b]];
     body.pos = b == base ? Eigen::Vector3d::Zero() : vec_at(m->body_pos + 3 * b);
-    body.quat = b == base ? Eigen::Quaterniond::Identity() : quat_at(m->body_quat + 4 * b).normalized();
+    body.quat =
+        b == base ? Eigen::Quaterniond::Identity() : quat_at(m->body_quat + 4 * b).normalized();
     body.mass = m->body_mass[b];
     body.com = vec_at(m->body_ipos + 3 * b);
     const Eigen::Matrix3d Ri = quat_at(m->body_iquat + 4 * b).normalized().toRotationMatrix();
@@ -154,8 +161,8 @@ RobotModel build(const mjModel* m, const std::string& path, const std::vector<Co
       if (b < 0 || index[b] < 0) {
         std::string known;
         for (int i = 1; i < m->nbody; ++i) known += (i > 1 ? ", " : "") + name_of(m, mjOBJ_BODY, i);
-        throw Error("robot model '" + path + "' has no body '" + spec.body + "' on the robot (bodies: " +
-                    known + ")");
+        throw Error("robot model '" + path + "' has no body '" + spec.body +
+                    "' on the robot (bodies: " + known + ")");
       }
       Contact c;
       c.spec = spec;
@@ -169,12 +176,11 @@ RobotModel build(const mjModel* m, const std::string& path, const std::vector<Co
     if (s < 0) {
       std::string known;
       for (int i = 0; i < m->nsite; ++i) known += (i ? ", " : "") + name_of(m, mjOBJ_SITE, i);
-      throw Error("robot model '" + path + "' has no site '" + spec.site + "' (sites: " +
-                  (known.empty() ? "none" : known) + ")");
+      throw Error("robot model '" + path + "' has no site '" + spec.site +
+                  "' (sites: " + (known.empty() ? "none" : known) + ")");
     }
     const int b = m->site_bodyid[s];
-    if (index[b] < 0)
-      throw Error("site '" + spec.site + "' is not on the robot of '" + path + "'");
+    if (index[b] < 0) throw Error("site '" + spec.site + "' is not on the robot of '" + path + "'");
     Contact c;
     c.spec = spec;
     c.body = index[b];

@@ -61,9 +61,9 @@ class Circle final : public galileo::ManifoldT<Circle> {
 }  // namespace
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_manifold(
-      "circle", "1.0.0", "example: S^1 as a unit complex number (cos a, sin a); tangent: the angle",
-      [](const galileo::Config&, const galileo::ManifoldContext&) {
-        return std::make_shared<Circle>();
-      });
+  registrar.add_manifold("circle", "1.0.0",
+                         "example: S^1 as a unit complex number (cos a, sin a); tangent: the angle",
+                         [](const galileo::Config&, const galileo::ManifoldContext&) {
+                           return std::make_shared<Circle>();
+                         });
 }

@@ -24,9 +24,10 @@ int main(int argc, char** argv) {
     root.check_all_used();
     const galileo::sim::SimulationSummary s = simulation.run([](const std::string&) {}, nullptr);
     const bool stood = !s.fell && s.mpc_failures == 0 && s.sim_time >= options.duration - 1e-9;
-    std::printf("%s after %.2f s: base height >= %.3f m, tilt <= %.3f rad, %d MPC updates, %d failed\n",
-                stood ? "stood" : "did not stand", s.sim_time, s.min_base_height, s.max_tilt,
-                s.mpc_updates, s.mpc_failures);
+    std::printf(
+        "%s after %.2f s: base height >= %.3f m, tilt <= %.3f rad, %d MPC updates, %d failed\n",
+        stood ? "stood" : "did not stand", s.sim_time, s.min_base_height, s.max_tilt, s.mpc_updates,
+        s.mpc_failures);
     return stood ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stand: %s\n", e.what());

@@ -51,14 +51,14 @@ class Euclidean final : public galileo::ManifoldT<Euclidean> {
 }  // namespace
 
 GALILEO_PLUGIN(registrar) {
-  registrar.add_manifold(
-      "euclidean", GALILEO_VERSION, "R^n with x (+) dx = x + dx; parameter dim (default: the dynamics' nx)",
-      [](const galileo::Config& p, const galileo::ManifoldContext& ctx) {
-        const int dim = p.get("dim", ctx.nx);
-        if (dim < 1) {
-          if (p.has("dim")) p.at("dim").fail("dim must be at least 1");
-          p.fail("euclidean needs 'dim' (no dynamics to take it from)");
-        }
-        return std::make_shared<Euclidean>(dim);
-      });
+  registrar.add_manifold("euclidean", GALILEO_VERSION,
+                         "R^n with x (+) dx = x + dx; parameter dim (default: the dynamics' nx)",
+                         [](const galileo::Config& p, const galileo::ManifoldContext& ctx) {
+                           const int dim = p.get("dim", ctx.nx);
+                           if (dim < 1) {
+                             if (p.has("dim")) p.at("dim").fail("dim must be at least 1");
+                             p.fail("euclidean needs 'dim' (no dynamics to take it from)");
+                           }
+                           return std::make_shared<Euclidean>(dim);
+                         });
 }

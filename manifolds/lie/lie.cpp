@@ -175,7 +175,8 @@ class R3xSo3 final : public PoseBase<R3xSo3> {
 
 template <class M>
 galileo::ManifoldFactory no_parameters() {
-  return [](const galileo::Config&, const galileo::ManifoldContext&) { return std::make_shared<M>(); };
+  return
+      [](const galileo::Config&, const galileo::ManifoldContext&) { return std::make_shared<M>(); };
 }
 
 }  // namespace

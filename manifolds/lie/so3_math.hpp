@@ -96,8 +96,7 @@ void quat_exp(const T* theta, T* q) {
   T w, s;  // cos(n/2), sin(n/2) / n
   if (value_of(t) < kTaylorBelow) {
     static constexpr double kCos[] = {1.0, -1.0 / 8, 1.0 / 384, -1.0 / 46080, 1.0 / 10321920};
-    static constexpr double kSinc[] = {0.5, -1.0 / 48, 1.0 / 3840, -1.0 / 645120,
-                                       1.0 / 185794560};
+    static constexpr double kSinc[] = {0.5, -1.0 / 48, 1.0 / 3840, -1.0 / 645120, 1.0 / 185794560};
     w = series(t, kCos);
     s = series(t, kSinc);
   } else {
@@ -127,7 +126,7 @@ void quat_log(const T* q_in, T* theta) {
   if (value_of(n2) < kTaylorBelow * value_of(w) * value_of(w)) {
     // atan(z) / z = sum (-1)^k z^2k / (2k + 1) with z = n / w; its terms decay slowly, so
     // ten of them (truncation < 5e-22 for z^2 < 0.01).
-    static constexpr double kAtan[] = {1.0,      -1.0 / 3,  1.0 / 5,  -1.0 / 7,  1.0 / 9,
+    static constexpr double kAtan[] = {1.0,       -1.0 / 3, 1.0 / 5,   -1.0 / 7, 1.0 / 9,
                                        -1.0 / 11, 1.0 / 13, -1.0 / 15, 1.0 / 17, -1.0 / 19};
     const T z2 = n2 / (w * w);
     f = (2.0 / w) * series(z2, kAtan);
@@ -177,8 +176,7 @@ void se3_v_times(const T* theta, const T* rho, T* out) {
   T a, b;
   if (value_of(t) < kTaylorBelow) {
     static constexpr double kA[] = {0.5, -1.0 / 24, 1.0 / 720, -1.0 / 40320, 1.0 / 3628800};
-    static constexpr double kB[] = {1.0 / 6, -1.0 / 120, 1.0 / 5040, -1.0 / 362880,
-                                    1.0 / 39916800};
+    static constexpr double kB[] = {1.0 / 6, -1.0 / 120, 1.0 / 5040, -1.0 / 362880, 1.0 / 39916800};
     a = series(t, kA);
     b = series(t, kB);
   } else {
@@ -204,7 +202,8 @@ void se3_v_inverse_times(const T* theta, const T* p, T* out) {
 /// (Barfoot, State Estimation for Robotics, eq. 7.86), as cross products:
 ///   1/2 r^ + a1 (t^r^ + r^t^ + t^r^t^) + a2 (t^t^r^ + r^t^t^ - 3 t^r^t^)
 ///   + a3 (t^r^t^t^ + t^t^r^t^),
-/// a1 = (n - sin n) / n^3, a2 = (n^2 + 2 cos n - 2) / (2 n^4), a3 = (2n - 3 sin n + n cos n) / (2 n^5).
+/// a1 = (n - sin n) / n^3, a2 = (n^2 + 2 cos n - 2) / (2 n^4), a3 = (2n - 3 sin n + n cos n) / (2
+/// n^5).
 template <class T>
 void se3_q_left_times(const T* rho, const T* theta, const T* w, T* out) {
   using std::cos;
@@ -213,7 +212,8 @@ void se3_q_left_times(const T* rho, const T* theta, const T* w, T* out) {
   const T t = theta[0] * theta[0] + theta[1] * theta[1] + theta[2] * theta[2];
   T a1, a2, a3;
   if (value_of(t) < kTaylorBelow) {
-    static constexpr double kA1[] = {1.0 / 6, -1.0 / 120, 1.0 / 5040, -1.0 / 362880, 1.0 / 39916800};
+    static constexpr double kA1[] = {1.0 / 6, -1.0 / 120, 1.0 / 5040, -1.0 / 362880,
+                                     1.0 / 39916800};
     static constexpr double kA2[] = {1.0 / 24, -1.0 / 720, 1.0 / 40320, -1.0 / 3628800,
                                      1.0 / 479001600};
     static constexpr double kA3[] = {1.0 / 120, -1.0 / 2520, 1.0 / 120960, -1.0 / 9979200,
@@ -230,14 +230,14 @@ void se3_q_left_times(const T* rho, const T* theta, const T* w, T* out) {
   }
   // Products applied right to left: X^Y^w = X x (Y x w).
   T rw[3], tw[3], trw[3], rtw[3], ttw[3], trtw[3], ttrw[3], rttw[3], trttw[3], ttrtw[3];
-  cross(rho, w, rw);       // r^ w
-  cross(theta, w, tw);     // t^ w
-  cross(theta, rw, trw);   // t^ r^ w
-  cross(rho, tw, rtw);     // r^ t^ w
-  cross(theta, tw, ttw);   // t^ t^ w
-  cross(theta, rtw, trtw);   // t^ r^ t^ w
-  cross(theta, trw, ttrw);   // t^ t^ r^ w
-  cross(rho, ttw, rttw);     // r^ t^ t^ w
+  cross(rho, w, rw);          // r^ w
+  cross(theta, w, tw);        // t^ w
+  cross(theta, rw, trw);      // t^ r^ w
+  cross(rho, tw, rtw);        // r^ t^ w
+  cross(theta, tw, ttw);      // t^ t^ w
+  cross(theta, rtw, trtw);    // t^ r^ t^ w
+  cross(theta, trw, ttrw);    // t^ t^ r^ w
+  cross(rho, ttw, rttw);      // r^ t^ t^ w
   cross(theta, rttw, trttw);  // t^ r^ t^ t^ w
   cross(theta, trtw, ttrtw);  // t^ t^ r^ t^ w
   for (int i = 0; i < 3; ++i)

@@ -21,7 +21,8 @@ class SameOptimum : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SameOptimum, WithEitherDerivativeStrategy) {
   PluginHost host;
-  const ProblemFile pf = load_problem_file(testing::SourcePath("examples/" + GetParam().example + ".yaml"), host);
+  const ProblemFile pf =
+      load_problem_file(testing::SourcePath("examples/" + GetParam().example + ".yaml"), host);
   const std::string name = GetParam().backend.empty() ? pf.backend : GetParam().backend;
   double objective[2];
   int k = 0;
@@ -41,14 +42,16 @@ TEST_P(SameOptimum, WithEitherDerivativeStrategy) {
   EXPECT_NEAR(objective[0], objective[1], 1e-8 * std::fabs(objective[1]));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Examples, SameOptimum,
-    ::testing::Values(Case{"brachistochrone", ""}, Case{"bryson_denham", ""}, Case{"hypersensitive", ""},
-                      Case{"van_der_pol", ""}, Case{"lqr_fixed_end", ""}, Case{"interior_point", ""},
-                      Case{"two_phase_jump", ""}, Case{"attitude_slew", ""}, Case{"torque_free_body", ""},
-                      Case{"free_flyer_drift", ""}, Case{"go1_trot_forward_srb", ""},
-                      Case{"go1_trot_in_place", "ocp_sqp"}),
-    [](const ::testing::TestParamInfo<Case>& i) { return i.param.example; });
+INSTANTIATE_TEST_SUITE_P(Examples, SameOptimum,
+                         ::testing::Values(Case{"brachistochrone", ""}, Case{"bryson_denham", ""},
+                                           Case{"hypersensitive", ""}, Case{"van_der_pol", ""},
+                                           Case{"lqr_fixed_end", ""}, Case{"interior_point", ""},
+                                           Case{"two_phase_jump", ""}, Case{"attitude_slew", ""},
+                                           Case{"torque_free_body", ""},
+                                           Case{"free_flyer_drift", ""},
+                                           Case{"go1_trot_forward_srb", ""},
+                                           Case{"go1_trot_in_place", "ocp_sqp"}),
+                         [](const ::testing::TestParamInfo<Case>& i) { return i.param.example; });
 
 }  // namespace
 }  // namespace galileo

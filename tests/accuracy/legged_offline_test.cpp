@@ -30,8 +30,8 @@ Solved solve_example(const std::string& name, PluginHost& host) {
 constexpr int kSamples = 80;  // dense samples per segment
 
 // The first dense sample of a phase that the collocation determines: with d_u = d the
-// phase's first control node enters no equation (docs/architecture.md, "The transcribed NLP"), so u on
-// [t0, t0 + tau_1 h) is an extrapolation that no constraint sees; checks start at tau_1.
+// phase's first control node enters no equation (docs/architecture.md, "The transcribed NLP"), so u
+// on [t0, t0 + tau_1 h) is an extrapolation that no constraint sees; checks start at tau_1.
 std::size_t first_determined(const Phase& ph) {
   if (ph.effective_control_degree() < ph.state_degree) return 0;
   return static_cast<std::size_t>(std::ceil(flipped_radau_points(ph.state_degree)[0] * kSamples));
@@ -74,7 +74,8 @@ double reintegration_error(const Problem& problem, const Trajectory& dense) {
         deriv(tmp, tr.u[i + 1], &k[2 * n]);
         for (int j = 0; j < n; ++j) tmp[j] = dx[j] + h * k[2 * n + j];
         deriv(tmp, tr.u[i + 2], &k[3 * n]);
-        for (int j = 0; j < n; ++j) dx[j] += h / 6 * (k[j] + 2 * k[n + j] + 2 * k[2 * n + j] + k[3 * n + j]);
+        for (int j = 0; j < n; ++j)
+          dx[j] += h / 6 * (k[j] + 2 * k[n + j] + 2 * k[2 * n + j] + k[3 * n + j]);
       }
       M.plus(xs.data(), dx.data(), x.data());
       std::vector<double> e(n);
@@ -97,7 +98,7 @@ struct Box {
 
 struct LeggedCase {
   std::string example;
-  std::string robot;  // the dynamics parameters, as the example gives them
+  std::string robot;                      // the dynamics parameters, as the example gives them
   std::vector<std::vector<bool>> stance;  // per phase, per foot
   double clearance;                       // m, the schedule's swing-height profile peak
   double rk4_tolerance;                   // measured error with margin
@@ -123,10 +124,9 @@ struct LeggedCase {
   friend void PrintTo(const LeggedCase& c, std::ostream* os) { *os << c.example; }
 };
 
-const std::string kGo1 =
-    "{model: " + testing::SourcePath("models/go1/go1.xml") +
-    ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
-    " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
+const std::string kGo1 = "{model: " + testing::SourcePath("models/go1/go1.xml") +
+                         ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+                         " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
 const std::string kHumanoid =
     "{model: " + testing::SourcePath("models/humanoid/humanoid.xml") +
     ", feet: [{site: l_sole, type: flat, half_length: 0.13, half_width: 0.064},"
@@ -144,16 +144,16 @@ std::vector<std::vector<bool>> schedule(int feet, const std::vector<std::vector<
 // Worst violations of the contact and limit conditions over a set of samples, measured
 // independently of the transcription (our kinematics, the robot's limits, mu = 0.7).
 struct Violations {
-  double force = 0;   // N: unilateral, friction pyramid, centre of pressure, unloaded swing feet
-  double slide = 0;   // m: stance foot moved from where the phase's first sample put it
-  double height = 0;  // m: stance foot off the ground of its region
-  double foothold = 0;  // m: stance foot less than the margin inside its region
+  double force = 0;      // N: unilateral, friction pyramid, centre of pressure, unloaded swing feet
+  double slide = 0;      // m: stance foot moved from where the phase's first sample put it
+  double height = 0;     // m: stance foot off the ground of its region
+  double foothold = 0;   // m: stance foot less than the margin inside its region
   double clearance = 0;  // m: swing foot below clearance 4 s (1 - s) over the floor
-  double turn = 0;    // stance sole turned or tilted (rotation-matrix entries)
-  double joint = 0;   // rad: outside the joint limits
-  double rate = 0;    // rad/s or m/s: joint rates (rigid body: foot velocities) over their limit
+  double turn = 0;       // stance sole turned or tilted (rotation-matrix entries)
+  double joint = 0;      // rad: outside the joint limits
+  double rate = 0;       // rad/s or m/s: joint rates (rigid body: foot velocities) over their limit
   std::vector<std::vector<double>> lift;  // per phase, per foot: highest swing-foot lift, m
-  std::string force_where;                 // where the worst force violation is
+  std::string force_where;                // where the worst force violation is
   void force_at(double value, std::size_t phase, double t, int foot) {
     if (value <= force) return;
     force = value;
@@ -169,7 +169,8 @@ struct Feet {
   bool rigid_body;
   legged::KinematicsData<double> kd{robot};
   void at(const std::vector<double>& x) {
-    if (!rigid_body) legged::compute_kinematics(robot, x.data() + 6, x.data() + 9, x.data() + 13, kd);
+    if (!rigid_body)
+      legged::compute_kinematics(robot, x.data() + 6, x.data() + 9, x.data() + 13, kd);
     x_ = &x;
   }
   Eigen::Vector3d position(int f) const {
@@ -205,13 +206,15 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
     // The dense samples before the first determined one, and the phase's first control node
     // in the collocation trajectory, are extrapolations no constraint sees (first_determined).
     const std::size_t start = dense ? first_determined(problem.phases[p]) : 0;
-    const bool skip_u0 = !dense && problem.phases[p].effective_control_degree() >= problem.phases[p].state_degree;
+    const bool skip_u0 =
+        !dense && problem.phases[p].effective_control_degree() >= problem.phases[p].state_degree;
     for (std::size_t i = start; i < tr.t.size(); ++i) {
       const auto& x = tr.x[i];
       const auto& u = tr.u[i];
       const bool check_u = !(skip_u0 && i == 0);
       for (int j = 0; j < robot.num_joints() && !c.rigid_body; ++j)
-        v.joint = std::max({v.joint, robot.joints[j].lower - x[13 + j], x[13 + j] - robot.joints[j].upper});
+        v.joint = std::max(
+            {v.joint, robot.joints[j].lower - x[13 + j], x[13 + j] - robot.joints[j].upper});
       // The schedule's default limits: 20 rad/s per joint, 5 m/s per rigid-body foot.
       const double rate_limit = c.rigid_body ? 5.0 : 20.0;
       for (std::size_t j = model.num_contact_inputs(); j < u.size() && check_u; ++j)
@@ -224,7 +227,8 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
         const Eigen::Matrix3d rot = feet.rotation(f);
         if (!c.stance[p][f]) {
           if (check_u)
-            for (int a = 0; a < model.contact_inputs(f); ++a) v.force_at(std::fabs(F[a]), p, tr.t[i], f);
+            for (int a = 0; a < model.contact_inputs(f); ++a)
+              v.force_at(std::fabs(F[a]), p, tr.t[i], f);
           const double s = (tr.t[i] - t0) / T, h0 = lift_off[f], h1 = touch_down[f];
           v.lift[p][f] = std::max(v.lift[p][f], pos.z() - spec.radius - std::min(h0, h1));
           // Up from the lift-off height to the peak, down to the landing height.
@@ -242,7 +246,8 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
         v.height = std::max(v.height, std::fabs(pos.z() - spec.radius - c.ground(pos)));
         v.foothold = std::max(v.foothold, c.foothold_violation(pos));
         if (check_u) {
-          v.force_at(std::max({-F[2], std::fabs(F[0]) - mu * F[2], std::fabs(F[1]) - mu * F[2]}), p, tr.t[i], f);
+          v.force_at(std::max({-F[2], std::fabs(F[0]) - mu * F[2], std::fabs(F[1]) - mu * F[2]}), p,
+                     tr.t[i], f);
         }
         if (spec.type != legged::ContactType::kFlat) continue;
         v.turn = std::max({v.turn, (rot - first_rot[f]).norm(), std::hypot(rot(0, 2), rot(1, 2))});
@@ -251,7 +256,8 @@ Violations measure(const legged::CentroidalModel& model, const LeggedCase& c,
         const Eigen::Vector3d tau = rot.transpose() * Eigen::Vector3d(F[3], F[4], F[5]);
         const double fz = (rot.transpose() * Eigen::Vector3d(F[0], F[1], F[2])).z();
         v.force_at(std::max(std::fabs(tau.x()) - spec.half_width * fz,
-                            std::fabs(tau.y()) - spec.half_length * fz), p, tr.t[i], f);
+                            std::fabs(tau.y()) - spec.half_length * fz),
+                   p, tr.t[i], f);
       }
     }
   }
@@ -276,17 +282,19 @@ TEST_P(LeggedOffline, SolvesAndTheSolutionHolds) {
   const legged::CentroidalModel model =
       legged::CentroidalModel::from_config(Config::from_yaml_string(c.robot));
   const double weight = model.robot().total_mass * 9.81;
-  const Violations at_nodes = measure(model, c, s.pf.problem, nlp.collocation_trajectory(r.solution.x.data()), false);
+  const Violations at_nodes =
+      measure(model, c, s.pf.problem, nlp.collocation_trajectory(r.solution.x.data()), false);
   const Violations between = measure(model, c, s.pf.problem, fine, true);
   std::printf(
       "%s: %d iterations, %.1f s; RK4 re-integration error %.2e\n"
-      "  worst violation      force [N]  slide [m]  height [m]  foothold [m]  clearance [m]  sole turn  joint [rad]  rate\n"
+      "  worst violation      force [N]  slide [m]  height [m]  foothold [m]  clearance [m]  sole "
+      "turn  joint [rad]  rate\n"
       "  collocation points   %9.2e  %9.2e  %10.2e  %12.2e  %13.2e  %9.2e  %11.2e  %9.2e\n"
       "  dense samples        %9.2e  %9.2e  %10.2e  %12.2e  %13.2e  %9.2e  %11.2e  %9.2e  %s\n",
       c.example.c_str(), r.summary.iterations, r.summary.wall_time_s, err, at_nodes.force,
       at_nodes.slide, at_nodes.height, at_nodes.foothold, at_nodes.clearance, at_nodes.turn,
-      at_nodes.joint, at_nodes.rate, between.force, between.slide, between.height,
-      between.foothold, between.clearance, between.turn, between.joint, between.rate,
+      at_nodes.joint, at_nodes.rate, between.force, between.slide, between.height, between.foothold,
+      between.clearance, between.turn, between.joint, between.rate,
       between.force > 0 ? ("(worst force: " + between.force_where + ")").c_str() : "");
   EXPECT_LT(err, c.rk4_tolerance);
 
@@ -315,29 +323,48 @@ TEST_P(LeggedOffline, SolvesAndTheSolutionHolds) {
     feet.at(r.trajectory.phases.back().x.back());
     for (int f = 0; f < model.num_contacts(); ++f)
       if (c.stance.back()[f])
-        EXPECT_NEAR(feet.position(f).z() - model.robot().contacts[f].spec.radius,
-                    c.final_height, 1e-3) << "foot " << f;
+        EXPECT_NEAR(feet.position(f).z() - model.robot().contacts[f].spec.radius, c.final_height,
+                    1e-3)
+            << "foot " << f;
   }
   // Swing feet lift off (in flight phases they may be lifted by the whole body).
   for (std::size_t p = 0; p < c.stance.size(); ++p)
     for (int f = 0; f < model.num_contacts(); ++f)
-      if (!c.stance[p][f]) EXPECT_GT(between.lift[p][f], 0.02) << "swing foot " << f << ", phase " << p;
+      if (!c.stance[p][f])
+        EXPECT_GT(between.lift[p][f], 0.02) << "swing foot " << f << ", phase " << p;
   EXPECT_NEAR(model.robot().total_mass, c.example.rfind("go1", 0) == 0 ? 12.743448 : 130.131, 1e-6);
 }
 
-const std::vector<std::vector<bool>> kTrot = {{false, true, true, false}, {true, false, false, true}};
+const std::vector<std::vector<bool>> kTrot = {{false, true, true, false},
+                                              {true, false, false, true}};
 
 INSTANTIATE_TEST_SUITE_P(
     Examples, LeggedOffline,
     ::testing::Values(
         LeggedCase{"go1_trot_in_place", kGo1, schedule(4, kTrot, 2, false), 0.08, 5e-4, 1e-6, 1e-3},
         LeggedCase{"go1_trot_forward", kGo1, schedule(4, kTrot, 3, false), 0.08, 1e-2, 1e-6, 5e-3},
-        LeggedCase{"go1_trot_forward_srb", kGo1, schedule(4, kTrot, 3, false), 0.08, 5e-3, 1e-6, 1e-3, {}, 0.0, true},
+        LeggedCase{"go1_trot_forward_srb",
+                   kGo1,
+                   schedule(4, kTrot, 3, false),
+                   0.08,
+                   5e-3,
+                   1e-6,
+                   1e-3,
+                   {},
+                   0.0,
+                   true},
         LeggedCase{"go1_pronk", kGo1,
                    schedule(4, {{true, true, true, true}, {false, false, false, false}}, 2, true),
                    0.08, 1e-2, 1e-6, 1e-3},
-        LeggedCase{"go1_step_climb", kGo1, schedule(4, kTrot, 4, true), 0.05, 1e-2, 1e-6, 5e-3,
-                   {{-0.6, 0.30, -0.5, 0.5, 0.0}, {0.36, 1.2, -0.5, 0.5, 0.1}}, 0.1},
+        LeggedCase{"go1_step_climb",
+                   kGo1,
+                   schedule(4, kTrot, 4, true),
+                   0.05,
+                   1e-2,
+                   1e-6,
+                   5e-3,
+                   {{-0.6, 0.30, -0.5, 0.5, 0.0}, {0.36, 1.2, -0.5, 0.5, 0.1}},
+                   0.1},
         LeggedCase{"humanoid_walk", kHumanoid,
                    schedule(2, {{true, true}, {true, false}, {true, true}, {false, true}}, 2, true),
                    0.05, 5e-2, 3e-3, 1e-3}),

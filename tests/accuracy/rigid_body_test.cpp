@@ -46,7 +46,8 @@ double unit_norm_error(const Trajectory& t) {
   double worst = 0;
   for (const auto& ph : t.phases)
     for (const auto& x : ph.x)
-      worst = std::max(worst, std::fabs(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]) - 1));
+      worst = std::max(
+          worst, std::fabs(std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3]) - 1));
   return worst;
 }
 
@@ -111,9 +112,13 @@ Quat integrate_top(const TopReference& top, double T, int steps, Vec3* w_end) {
     const Quat q = {s[0], s[1], s[2], s[3]};
     const Quat dq = mul(q, {0, s[4], s[5], s[6]});
     const double w1 = s[4], w2 = s[5], w3 = s[6];
-    return std::array<double, 7>{0.5 * dq[0], 0.5 * dq[1], 0.5 * dq[2], 0.5 * dq[3],
+    return std::array<double, 7>{0.5 * dq[0],
+                                 0.5 * dq[1],
+                                 0.5 * dq[2],
+                                 0.5 * dq[3],
                                  -(top.Ia - top.It) * w2 * w3 / top.It,
-                                 -(top.It - top.Ia) * w3 * w1 / top.It, 0.0};
+                                 -(top.It - top.Ia) * w3 * w1 / top.It,
+                                 0.0};
   };
   std::array<double, 7> s = {1, 0, 0, 0, top.w0[0], top.w0[1], top.w0[2]};
   const double h = T / steps;
@@ -157,10 +162,12 @@ TEST(RigidBody, ExactTangentOdeIsAtLeast100TimesMoreAccurateThanFirstOrder) {
   PluginHost host;
   double norm_exact = 0, norm_first = 0, rate_exact = 0, rate_first = 0;
   const double exact = final_attitude_error(TangentOde::kExact, host, &norm_exact, &rate_exact);
-  const double first = final_attitude_error(TangentOde::kFirstOrder, host, &norm_first, &rate_first);
-  std::printf("torque-free top, 4 segments of degree 6 over 3 s: final attitude error "
-              "exact %.3e rad, first_order %.3e rad; body rate error %.3e, %.3e rad/s\n",
-              exact, first, rate_exact, rate_first);
+  const double first =
+      final_attitude_error(TangentOde::kFirstOrder, host, &norm_first, &rate_first);
+  std::printf(
+      "torque-free top, 4 segments of degree 6 over 3 s: final attitude error "
+      "exact %.3e rad, first_order %.3e rad; body rate error %.3e, %.3e rad/s\n",
+      exact, first, rate_exact, rate_first);
   EXPECT_LT(exact, 1e-8);
   EXPECT_LT(rate_exact, 1e-8);
   EXPECT_GT(first, 100 * exact);

@@ -30,8 +30,8 @@ Errors solve_with_degree(int d, PluginHost& host) {
   double state_error = 0;
   const PhaseTrajectory& tr = r.dense.phases[0];
   for (std::size_t i = 0; i < tr.t.size(); ++i)
-    state_error = std::max(state_error,
-                           std::fabs(tr.x[i][0] - (A * std::exp(tr.t[i]) + B * std::exp(-tr.t[i]))));
+    state_error = std::max(
+        state_error, std::fabs(tr.x[i][0] - (A * std::exp(tr.t[i]) + B * std::exp(-tr.t[i]))));
   return {std::fabs(r.summary.objective - 0.510461418068826), state_error};
 }
 

@@ -41,7 +41,8 @@ class Cli : public testing::ScratchTest {
   }
   // `galileo mpc` on a scenario written as `name`, which must be refused as bad input.
   CliRun mpc_refuses(const std::string& name, const std::string& text) {
-    const CliRun r = run("mpc " + write(name, text) + " --out " + (dir_ / ("out_" + name)).string());
+    const CliRun r =
+        run("mpc " + write(name, text) + " --out " + (dir_ / ("out_" + name)).string());
     EXPECT_EQ(r.code, 2) << r.output;
     return r;
   }
@@ -65,7 +66,8 @@ std::string go1_standing_scenario() {
 
 TEST_F(Cli, SolveWritesSummaryAndTrajectories) {
   const std::string out = (dir_ / "out").string();
-  const CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out);
+  const CliRun r =
+      run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_TRUE(contains(r.output, "iter")) << "progress lines";
   std::ifstream js(out + "/summary.json");
@@ -99,9 +101,10 @@ TEST_F(Cli, SolveWritesPathConstraintValuesAndBounds) {
   std::string text = read(testing::SourcePath("examples/bryson_denham.yaml"));
   const std::string bound = "    state_bounds:\n      upper: [0.1111111111111111, null, null]\n";
   ASSERT_NE(text.find(bound), std::string::npos);
-  text.replace(text.find(bound), bound.size(),
-               "    control_bounds: {lower: [-10]}\n    path_constraints:\n"
-               "      - {type: linear, state: [[1, 0, 0]], upper: [0.1111111111111111], at_start: true}\n");
+  text.replace(
+      text.find(bound), bound.size(),
+      "    control_bounds: {lower: [-10]}\n    path_constraints:\n"
+      "      - {type: linear, state: [[1, 0, 0]], upper: [0.1111111111111111], at_start: true}\n");
   const std::string out = (dir_ / "out").string();
   const CliRun r = run("solve " + write("path.yaml", text) + " --out " + out + " -q");
   ASSERT_EQ(r.code, 0) << r.output;
@@ -167,7 +170,8 @@ TEST_F(Cli, WrongTypeNamesTheLine) {
 }
 
 TEST_F(Cli, UnknownPluginListsTheAvailableOnes) {
-  const CliRun r = run("solve " + variant("{type: brachistochrone, g: 9.8}", "{type: brachistochrome}"));
+  const CliRun r =
+      run("solve " + variant("{type: brachistochrone, g: 9.8}", "{type: brachistochrome}"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "unknown dynamics 'brachistochrome'")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'brachistochrone'")) << r.output;
@@ -182,30 +186,36 @@ TEST_F(Cli, WrongDimensionsNameTheKey) {
 }
 
 TEST_F(Cli, UnknownBackendOnTheCommandLine) {
-  const CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --backend snopt");
+  const CliRun r =
+      run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --backend snopt");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "unknown backend 'snopt'")) << r.output;
 }
 
 TEST_F(Cli, UnknownIpoptOptionIsRefusedBeforeSolving) {
-  const CliRun r = run("solve " + variant("backend: ipopt", "backend: ipopt\nbackend_options: {tol_x: 1e-3}"));
+  const CliRun r =
+      run("solve " + variant("backend: ipopt", "backend: ipopt\nbackend_options: {tol_x: 1e-3}"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "unknown Ipopt option 'tol_x'")) << r.output;
   EXPECT_FALSE(contains(r.output, "iter ")) << "must not start solving";
 }
 
 TEST_F(Cli, BackendParametersAreItsOptions) {
-  CliRun r = run("solve " + variant("backend: ipopt", "backend: {type: ipopt, max_iter: 2}") + " -q");
+  CliRun r =
+      run("solve " + variant("backend: ipopt", "backend: {type: ipopt, max_iter: 2}") + " -q");
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_TRUE(contains(r.output, "max_iterations after 2 iterations")) << r.output;
   r = run("solve " + variant("backend: ipopt", "backend: {type: ipopt, max_itr: 2}"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, ":4:")) << r.output;
-  EXPECT_TRUE(contains(r.output, "unknown Ipopt option 'max_itr' (did you mean 'max_iter'?)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "unknown Ipopt option 'max_itr' (did you mean 'max_iter'?)"))
+      << r.output;
 }
 
 TEST_F(Cli, UnavailableLinearSolverIsRefusedInsteadOfExiting) {
-  const CliRun r = run("solve " + variant("backend: ipopt", "backend: ipopt\nbackend_options: {linear_solver: ma97}"));
+  const CliRun r =
+      run("solve " +
+          variant("backend: ipopt", "backend: ipopt\nbackend_options: {linear_solver: ma97}"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "ma97")) << r.output;
   EXPECT_TRUE(contains(r.output, "HSL")) << r.output;
@@ -213,7 +223,8 @@ TEST_F(Cli, UnavailableLinearSolverIsRefusedInsteadOfExiting) {
 
 TEST_F(Cli, OutputFolderThatCannotBeWritten) {
   const std::string file = write("plain_file", "x");
-  const CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + file + "/sub");
+  const CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " +
+                       file + "/sub");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "cannot be created")) << r.output;
 }
@@ -241,7 +252,8 @@ phases:
 
 // Runs galileo with args, sends SIGINT once `marker` has appeared `count` times in its
 // output, and returns its exit code (-1 if it did not exit normally).
-int interrupted_exit_code(const std::vector<std::string>& args, const std::string& marker, int count) {
+int interrupted_exit_code(const std::vector<std::string>& args, const std::string& marker,
+                          int count) {
   int pipefd[2];
   if (pipe(pipefd) != 0) return -1;
   const pid_t pid = fork();
@@ -260,7 +272,8 @@ int interrupted_exit_code(const std::vector<std::string>& args, const std::strin
   int found = 0;
   for (int ch; found < count && (ch = fgetc(child)) != EOF;) {
     seen += static_cast<char>(ch);
-    if (seen.size() >= marker.size() && seen.compare(seen.size() - marker.size(), marker.size(), marker) == 0)
+    if (seen.size() >= marker.size() &&
+        seen.compare(seen.size() - marker.size(), marker.size(), marker) == 0)
       ++found;
   }
   kill(pid, SIGINT);
@@ -293,9 +306,9 @@ TEST_F(Cli, BenchFormulationsPrintsAndWritesTheTable) {
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j.size(), 9u);
   for (const auto& rec : j) {
-    for (const char* key : {"problem", "formulation", "status", "n_variables",
-                            "n_equality_constraints", "iterations", "wall_time_s", "error",
-                            "unit_norm_error"})
+    for (const char* key :
+         {"problem", "formulation", "status", "n_variables", "n_equality_constraints", "iterations",
+          "wall_time_s", "error", "unit_norm_error"})
       EXPECT_TRUE(rec.contains(key)) << key;
     EXPECT_EQ(rec["backend"], "ipopt");
     if (rec["formulation"] == "exact") {
@@ -314,9 +327,9 @@ TEST_F(Cli, BenchClassicAcrossBackendsReportsMedians) {
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j.size(), 6u);
   for (const auto& rec : j) {
-    for (const char* key : {"problem", "backend", "status", "objective", "rel_error",
-                            "max_violation", "iterations", "wall_time_s", "eval_time_s",
-                            "solver_time_s"})
+    for (const char* key :
+         {"problem", "backend", "status", "objective", "rel_error", "max_violation", "iterations",
+          "wall_time_s", "eval_time_s", "solver_time_s"})
       EXPECT_TRUE(rec.contains(key)) << key;
     EXPECT_EQ(rec["status"], "success") << rec["problem"];
     EXPECT_LT(rec["rel_error"].get<double>(), 1e-4) << rec["problem"];
@@ -327,7 +340,8 @@ TEST_F(Cli, UnknownBenchSuite) {
   const CliRun r = run("bench --suite formulation");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "did you mean 'formulations'")) << r.output;
-  EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, derivatives, qp")) << r.output;
+  EXPECT_TRUE(contains(r.output, "available: classic, formulations, legged, derivatives, qp"))
+      << r.output;
 }
 
 TEST_F(Cli, AFolderGivenAsTheProblemFile) {
@@ -340,14 +354,17 @@ TEST_F(Cli, AFolderGivenAsTheProblemFile) {
 TEST_F(Cli, NonFiniteNumbersNameTheirKey) {
   CliRun r = run("solve " + variant("g: 9.8", "g: .nan"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "phases[0].dynamics.g: expected a finite number, got '.nan'")) << r.output;
+  EXPECT_TRUE(contains(r.output, "phases[0].dynamics.g: expected a finite number, got '.nan'"))
+      << r.output;
   r = run("solve " + variant("final_state: [2, 2, null]", "final_state: [2, .inf, null]"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "phases[0].final_state[1]: expected a finite number, got '.inf'")) << r.output;
+  EXPECT_TRUE(contains(r.output, "phases[0].final_state[1]: expected a finite number, got '.inf'"))
+      << r.output;
 }
 
 TEST_F(Cli, LowerBoundAboveUpperBoundNamesTheIndex) {
-  const CliRun r = run("solve " + variant("{lower: [-3.2], upper: [3.2]}", "{lower: [3.2], upper: [-3.2]}"));
+  const CliRun r =
+      run("solve " + variant("{lower: [-3.2], upper: [3.2]}", "{lower: [3.2], upper: [-3.2]}"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, at(21))) << r.output;
   EXPECT_TRUE(contains(r.output, "control_bounds: lower bound 3.2")) << r.output;
@@ -367,16 +384,19 @@ TEST_F(Cli, ZeroSegmentsOrDegreeZeroAreRefused) {
 TEST_F(Cli, AGuessOfTheWrongSizeNamesTheRow) {
   CliRun r = run("solve " + variant("state: [[0, 0, 0], [2, 2, 6]]", "state: [[0, 0], [2, 2]]"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "phases[0].guess.state[0]: expected 3 numbers, got 2")) << r.output;
+  EXPECT_TRUE(contains(r.output, "phases[0].guess.state[0]: expected 3 numbers, got 2"))
+      << r.output;
   r = run("solve " + variant("control: [[1.5], [0.5]]", "control: [[1.5], [0.5], [1]]"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "guess.control: expected 2 rows (one per guess time), got 3")) << r.output;
+  EXPECT_TRUE(contains(r.output, "guess.control: expected 2 rows (one per guess time), got 3"))
+      << r.output;
 }
 
 TEST_F(Cli, PluginFilesThatAreNotPluginsAreRefusedAtTheirPlace) {
   const std::string dir = GALILEO_TEST_PLUGIN_DIR;
   const auto problem = [&](const std::string& library) {
-    return write("plugin.yaml", "plugins: [" + library + "]\nphases:\n  - dynamics: brachistochrone\n");
+    return write("plugin.yaml",
+                 "plugins: [" + library + "]\nphases:\n  - dynamics: brachistochrone\n");
   };
   CliRun r = run("solve " + problem(dir + "/test_wrong_abi.so"));
   EXPECT_EQ(r.code, 2);
@@ -385,7 +405,8 @@ TEST_F(Cli, PluginFilesThatAreNotPluginsAreRefusedAtTheirPlace) {
   EXPECT_TRUE(contains(r.output, "rebuild the plugin")) << r.output;
   r = run("solve " + problem(dir + "/test_not_a_plugin.so"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "is not a Galileo plugin (no galileo_plugin_abi_version symbol)")) << r.output;
+  EXPECT_TRUE(contains(r.output, "is not a Galileo plugin (no galileo_plugin_abi_version symbol)"))
+      << r.output;
   r = run("solve " + problem(testing::SourcePath("README.md")));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "cannot be loaded as a shared library")) << r.output;
@@ -436,11 +457,13 @@ phases:
 TEST_F(Cli, ARobotModelThatDoesNotLoadIsNamedAtItsKey) {
   const std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
   const auto with_model = [&](const std::string& path) {
-    return write("legged.yaml", testing::Replaced(text, "model: ../models/go1/go1.xml", "model: " + path));
+    return write("legged.yaml",
+                 testing::Replaced(text, "model: ../models/go1/go1.xml", "model: " + path));
   };
   CliRun r = run("solve " + with_model("missing.xml"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "legged.yaml:13:12: schedule.dynamics.model: robot model")) << r.output;
+  EXPECT_TRUE(contains(r.output, "legged.yaml:13:12: schedule.dynamics.model: robot model"))
+      << r.output;
   EXPECT_TRUE(contains(r.output, "missing.xml' does not exist")) << r.output;
   write("broken.xml", "<mujoco><worldbody></mujoco>");
   r = run("solve " + with_model("broken.xml"));
@@ -450,12 +473,14 @@ TEST_F(Cli, ARobotModelThatDoesNotLoadIsNamedAtItsKey) {
 
 TEST_F(Cli, AFootNotInTheModelListsTheSites) {
   std::string text = read(testing::SourcePath("examples/go1_trot_in_place.yaml"));
-  text = testing::Replaced(text, "../models/go1/go1.xml", testing::SourcePath("models/go1/go1.xml"));
+  text =
+      testing::Replaced(text, "../models/go1/go1.xml", testing::SourcePath("models/go1/go1.xml"));
   text = testing::Replaced(text, "site: RL_foot", "site: RL_fot");
   const CliRun r = run("solve " + write("feet.yaml", text));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(contains(r.output, "feet.yaml:")) << r.output;
-  EXPECT_TRUE(contains(r.output, "has no site 'RL_fot' (sites: imu, FR_foot, FL_foot, RR_foot, RL_foot)"))
+  EXPECT_TRUE(
+      contains(r.output, "has no site 'RL_fot' (sites: imu, FR_foot, FL_foot, RR_foot, RL_foot)"))
       << r.output;
 }
 
@@ -467,13 +492,22 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   ASSERT_EQ(r.code, 0) << r.output;
   const std::string json = read(fs::path(out) / "summary.json");
   const std::vector<std::string> keys = {
-      "\"status\": \"completed\"", "\"fell\": false", "\"distance_m\"", "\"mean_forward_velocity\"", "\"mpc_solve_ms\": {\"median\"",
-      "\"wbc_solve_ms\": {\"median\"", "\"mpc_failures\": 0", "\"real_time_factor\"", "\"terrain\": null",
-      "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\"", "\"backend\": \"ocp_sqp\"",
+      "\"status\": \"completed\"",
+      "\"fell\": false",
+      "\"distance_m\"",
+      "\"mean_forward_velocity\"",
+      "\"mpc_solve_ms\": {\"median\"",
+      "\"wbc_solve_ms\": {\"median\"",
+      "\"mpc_failures\": 0",
+      "\"real_time_factor\"",
+      "\"terrain\": null",
+      "\"model\": \"" + testing::SourcePath("models/go1/go1.xml") + "\"",
+      "\"backend\": \"ocp_sqp\"",
       "\"planner\": \"single_rigid_body\"",
-      "\"mpc_iterations\": ", "\"mpc_prepare_ms\": {\"median\": ", "\"min_foot_separation_m\": 0."};
-  for (const std::string& key : keys)
-    EXPECT_TRUE(contains(json, key)) << key << " in " << json;
+      "\"mpc_iterations\": ",
+      "\"mpc_prepare_ms\": {\"median\": ",
+      "\"min_foot_separation_m\": 0."};
+  for (const std::string& key : keys) EXPECT_TRUE(contains(json, key)) << key << " in " << json;
   // The first update is whole, most later ones prepared (the stand's real-time iteration,
   // mpc.prepare_ahead by default; with the compute delay, ticks while busy are skipped).
   const auto count = [&json](const std::string& key) {
@@ -490,7 +524,8 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
   std::getline(log, header);
   EXPECT_TRUE(contains(header, "t,base_x,base_y,base_z")) << header;
   EXPECT_TRUE(contains(header, "tau_FR_hip")) << header;
-  EXPECT_TRUE(contains(header, ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading")) << header;
+  EXPECT_TRUE(contains(header, ",cmd_forward,cmd_lateral,cmd_yaw_rate,cmd_height,cmd_heading"))
+      << header;
   int rows = 0;
   while (std::getline(log, line)) ++rows;
   EXPECT_EQ(rows, 30);  // every 10 ms for 0.3 s
@@ -499,8 +534,9 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
 TEST_F(Cli, CtrlCStopsAnMpcRunAndStillWritesItsOutputs) {
   // SIGINT after the second status line (0.1 s of simulated time) of a 10 s stand.
   const std::string out = (dir_ / "stand").string();
-  EXPECT_EQ(interrupted_exit_code({"mpc", testing::SourcePath("examples/scenarios/go1_stand.yaml"), "--out", out},
-                                  "failures", 2),
+  EXPECT_EQ(interrupted_exit_code(
+                {"mpc", testing::SourcePath("examples/scenarios/go1_stand.yaml"), "--out", out},
+                "failures", 2),
             130);
   const nlohmann::json j = nlohmann::json::parse(read(fs::path(out) / "summary.json"));
   EXPECT_EQ(j["status"], "interrupted");
@@ -540,7 +576,8 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
   CliRun r = mpc_refuses("typo.yaml", head + "planner: {weights: {fet: 10}}\n");
   EXPECT_TRUE(contains(r.output, "typo.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'feet'")) << r.output;
-  EXPECT_FALSE(fs::exists(dir_ / "out_typo.yaml")) << "an output folder was made for a refused scenario";
+  EXPECT_FALSE(fs::exists(dir_ / "out_typo.yaml"))
+      << "an output folder was made for a refused scenario";
   // A key the MPC writes itself.
   r = mpc_refuses("owned.yaml", head + "planner: {segments: 4}\n");
   EXPECT_TRUE(contains(r.output, "owned.yaml:3:")) << r.output;
@@ -552,8 +589,7 @@ TEST_F(Cli, MpcRefusesABadPlannerKeyBeforeItSimulates) {
 }
 
 TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
-  const std::string text = go1_standing_scenario() +
-                           "mpc: {backend: ocp_sqq}\n";
+  const std::string text = go1_standing_scenario() + "mpc: {backend: ocp_sqq}\n";
   CliRun r = mpc_refuses("backend.yaml", text);
   EXPECT_TRUE(contains(r.output, "backend.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'ocp_sqp'")) << r.output;
@@ -567,25 +603,28 @@ TEST_F(Cli, MpcRefusesAnUnknownBackendAtItsPlace) {
 
 TEST_F(Cli, MpcRefusesARealTimeIterationItCannotRun) {
   const std::string head = go1_standing_scenario();
-  CliRun r = mpc_refuses("bound.yaml", head + "mpc: {real_time_iteration: true, max_iterations: 3}\n");
+  CliRun r =
+      mpc_refuses("bound.yaml", head + "mpc: {real_time_iteration: true, max_iterations: 3}\n");
   EXPECT_TRUE(contains(r.output, "bound.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "'max_iterations' is set by real_time_iteration")) << r.output;
-  r = run("mpc " + write("rti.yaml", head + "mpc: {real_time_iteration: true}\n") + " --backend ipopt --out " +
-          (dir_ / "out_rti").string());
+  r = run("mpc " + write("rti.yaml", head + "mpc: {real_time_iteration: true}\n") +
+          " --backend ipopt --out " + (dir_ / "out_rti").string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "rti.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "the real-time iteration is ocp_sqp's")) << r.output;
 }
 
 TEST_F(Cli, MpcRefusesAGaitChangeWithAnUnknownFoot) {
-  const std::string text = go1_standing_scenario() +
-                           "commands:\n"
-                           "  - {time: 1.0, gait: {cycle: [[FL_foot, RR_fot], [FR_foot, RL_foot]]}}\n";
+  const std::string text =
+      go1_standing_scenario() +
+      "commands:\n"
+      "  - {time: 1.0, gait: {cycle: [[FL_foot, RR_fot], [FR_foot, RL_foot]]}}\n";
   CliRun r = mpc_refuses("gait.yaml", text);
   EXPECT_TRUE(contains(r.output, "gait.yaml:4:")) << r.output;
   EXPECT_TRUE(contains(r.output, "'RR_fot' is not one of the robot's feet or soles")) << r.output;
-  r = mpc_refuses("duration.yaml", text.substr(0, text.find("commands:")) +
-                                       "commands: [{time: 1.0, gait: {cycle: [[FR_foot]], phase_duration: 0}}]\n");
+  r = mpc_refuses("duration.yaml",
+                  text.substr(0, text.find("commands:")) +
+                      "commands: [{time: 1.0, gait: {cycle: [[FR_foot]], phase_duration: 0}}]\n");
   EXPECT_TRUE(contains(r.output, "duration.yaml:3:")) << r.output;
   EXPECT_TRUE(contains(r.output, "phase_duration must be positive")) << r.output;
 }
@@ -601,15 +640,17 @@ TEST_F(Cli, MpcRefusesACommandRampThatIsNotAPositiveRate) {
 }
 
 TEST_F(Cli, MpcRefusesARobotModelThatDoesNotExistAtItsKey) {
-  const CliRun r = mpc_refuses("model.yaml", "robot: {model: missing.xml, feet: [FR_foot]}\n"
-                                             "gait: {cycle: [[FR_foot]]}\n");
+  const CliRun r = mpc_refuses("model.yaml",
+                               "robot: {model: missing.xml, feet: [FR_foot]}\n"
+                               "gait: {cycle: [[FR_foot]]}\n");
   EXPECT_TRUE(contains(r.output, "model.yaml:1:")) << r.output;
   EXPECT_TRUE(contains(r.output, "robot.model: robot model '")) << r.output;
   EXPECT_TRUE(contains(r.output, "missing.xml' does not exist")) << r.output;
 }
 
 TEST_F(Cli, MpcRefusesARobotWithoutContacts) {
-  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") + "}\n"
+  const std::string text = "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
+                           "}\n"
                            "gait: {cycle: [[FR_foot]]}\n";
   const CliRun r = mpc_refuses("nofeet.yaml", text);
   EXPECT_TRUE(contains(r.output, "nofeet.yaml:1:")) << r.output;

@@ -20,23 +20,28 @@ namespace fs = std::filesystem;
 using testing::CliRun;
 
 // `env` goes before the command: VAR=value settings for this run only.
-CliRun run(const std::string& args, const std::string& env = "") { return testing::RunGalileo(args, env); }
+CliRun run(const std::string& args, const std::string& env = "") {
+  return testing::RunGalileo(args, env);
+}
 
 std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 class Plot : public testing::ScratchTest {
  protected:
   Plot() : ScratchTest("galileo_plot_") {}
   // Each figure as SVG and PNG, neither trivial; the SVG names its panels (matplotlib writes
   // each text as a comment beside its glyphs).
-  void expect_figure(const fs::path& plots, const std::string& stem, const std::vector<std::string>& panels,
-                     bool png = true) {
+  void expect_figure(const fs::path& plots, const std::string& stem,
+                     const std::vector<std::string>& panels, bool png = true) {
     const std::string svg = read(plots / (stem + ".svg"));
     EXPECT_GT(svg.size(), 10000u) << stem;
     EXPECT_TRUE(contains(svg, "<svg")) << stem;
-    for (const std::string& title : panels) EXPECT_TRUE(contains(svg, "<!-- " + title + " -->")) << stem << ": " << title;
+    for (const std::string& title : panels)
+      EXPECT_TRUE(contains(svg, "<!-- " + title + " -->")) << stem << ": " << title;
     if (!png) return;
     const std::string image = read(plots / (stem + ".png"));
     EXPECT_GT(image.size(), 10000u) << stem;
@@ -65,7 +70,8 @@ TEST_F(Plot, SolveGivesStatesControlsAndConstraintsAgainstTheirBounds) {
   EXPECT_TRUE(contains(r.output, "wrote " + (plots / "constraints.png").string())) << r.output;
   const auto term = text.find("      - {type: linear");
   const std::string line = std::to_string(1 + std::count(text.begin(), text.begin() + term, '\n'));
-  expect_figure(plots, "states", {"x1", "x2", "cost", "bryson_denham: states", "collocation points"});
+  expect_figure(plots, "states",
+                {"x1", "x2", "cost", "bryson_denham: states", "collocation points"});
   expect_figure(plots, "controls", {"u", "bound"});
   expect_figure(plots, "constraints", {"linear (path.yaml:" + line + ") row 0", "value", "bound"});
   expect_no_temporaries(plots);
@@ -73,14 +79,16 @@ TEST_F(Plot, SolveGivesStatesControlsAndConstraintsAgainstTheirBounds) {
 
 TEST_F(Plot, FormatAndOutputFolderCanBeChosen) {
   const std::string out = (dir_ / "brach").string(), figures = (dir_ / "figures").string();
-  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out + " -q");
+  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out +
+                 " -q");
   ASSERT_EQ(r.code, 0) << r.output;
   r = run("plot " + out + " --out " + figures + " --format svg");
   ASSERT_EQ(r.code, 0) << r.output;
   expect_figure(figures, "states", {"x", "y", "v"}, false);
   expect_figure(figures, "controls", {"theta"}, false);
   EXPECT_FALSE(fs::exists(fs::path(figures) / "states.png"));
-  EXPECT_FALSE(fs::exists(fs::path(figures) / "constraints.svg")) << "the brachistochrone has no path constraint";
+  EXPECT_FALSE(fs::exists(fs::path(figures) / "constraints.svg"))
+      << "the brachistochrone has no path constraint";
   EXPECT_FALSE(fs::exists(fs::path(out) / "plots"));
 }
 
@@ -91,7 +99,8 @@ TEST_F(Plot, MpcRunGivesBaseForcesFeetAndTimes) {
                        " --duration 0.3 -q --plot --out " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const fs::path plots = fs::path(out) / "plots";
-  expect_figure(plots, "base", {"base height [m]", "forward velocity [m/s]", "yaw rate [rad/s]", "command"});
+  expect_figure(plots, "base",
+                {"base height [m]", "forward velocity [m/s]", "yaw rate [rad/s]", "command"});
   expect_figure(plots, "forces", {"FR_foot [N]", "RL_foot [N]", "planned stance", "fz"});
   expect_figure(plots, "feet", {"FL_foot z [m]", "plan"});
   expect_figure(plots, "timing", {"MPC solve [ms] (the last one)", "WBC tick [ms]"});
@@ -111,25 +120,30 @@ TEST_F(Plot, MalformedLogNamesItsLine) {
 TEST_F(Plot, MissingFolder) {
   const CliRun r = run("plot " + (dir_ / "nope").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "run folder '" + (dir_ / "nope").string() + "' does not exist")) << r.output;
+  EXPECT_TRUE(contains(r.output, "run folder '" + (dir_ / "nope").string() + "' does not exist"))
+      << r.output;
 }
 
 TEST_F(Plot, FolderWithoutKnownOutputs) {
   write("notes.txt", "not a run");
   const CliRun r = run("plot " + dir_.string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "holds no known outputs: expected trajectory.csv (galileo solve --out) or "
-                                 "log.csv (galileo mpc --out)")) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "holds no known outputs: expected trajectory.csv (galileo solve --out) or "
+                       "log.csv (galileo mpc --out)"))
+      << r.output;
 }
 
 TEST_F(Plot, MissingPythonOrMatplotlibIsAMessage) {
   const std::string out = (dir_ / "brach").string();
-  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out + " -q");
+  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out +
+                 " -q");
   ASSERT_EQ(r.code, 0) << r.output;
   r = run("plot " + out, "GALILEO_PYTHON=" + (dir_ / "no_python").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "no python3 with matplotlib to plot with (tried " + (dir_ / "no_python").string() +
-                                     " (not found))")) << r.output;
+  EXPECT_TRUE(contains(r.output, "no python3 with matplotlib to plot with (tried " +
+                                     (dir_ / "no_python").string() + " (not found))"))
+      << r.output;
   // A matplotlib that does not import, ahead of the real one on every interpreter's path.
   fs::create_directories(dir_ / "shadow" / "matplotlib");
   write("shadow/matplotlib/__init__.py", "raise ImportError('hidden by the test')\n");
@@ -142,7 +156,8 @@ TEST_F(Plot, MissingPythonOrMatplotlibIsAMessage) {
 
 TEST_F(Plot, UnknownFormat) {
   const std::string out = (dir_ / "brach").string();
-  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out + " -q");
+  CliRun r = run("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " --out " + out +
+                 " -q");
   ASSERT_EQ(r.code, 0) << r.output;
   r = run("plot " + out + " --format svg,gif");
   EXPECT_EQ(r.code, 2) << r.output;

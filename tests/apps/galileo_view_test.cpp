@@ -27,7 +27,9 @@ CliRun run(const std::string& args, const std::string& executable = "") {
 
 std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 int count(const std::string& s, const std::string& part) {
   int n = 0;
@@ -50,8 +52,8 @@ class View : public testing::ScratchTest {
   // A short `galileo mpc` run of a bundled scenario.
   std::string mpc(const std::string& scenario, double duration) {
     const std::string out = (dir_ / fs::path(scenario).stem()).string();
-    const CliRun r = run("mpc " + testing::SourcePath("examples/scenarios/" + scenario) + " --duration " +
-                         std::to_string(duration) + " -q --out " + out);
+    const CliRun r = run("mpc " + testing::SourcePath("examples/scenarios/" + scenario) +
+                         " --duration " + std::to_string(duration) + " -q --out " + out);
     EXPECT_EQ(r.code, 0) << r.output;
     return out;
   }
@@ -120,21 +122,26 @@ TEST_F(View, DrawsTheScenarioStepsAndTheirSteppableRegions) {
   EXPECT_EQ(world_boxes, 2) << "the two steps";
   ASSERT_EQ(replay["regions"].size(), 3u);
   const double heights[] = {0.0, 0.08, 0.16};
-  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(replay["regions"][i]["height"].get<double>(), heights[i]);
-  EXPECT_EQ(replay["regions"][1]["vertices"][0], json({0.64, -1.0})) << "0.04 m clear of the first riser";
+  for (int i = 0; i < 3; ++i)
+    EXPECT_DOUBLE_EQ(replay["regions"][i]["height"].get<double>(), heights[i]);
+  EXPECT_EQ(replay["regions"][1]["vertices"][0], json({0.64, -1.0}))
+      << "0.04 m clear of the first riser";
 }
 
 TEST_F(View, MissingFolder) {
   const CliRun r = run("view " + (dir_ / "nope").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "run folder '" + (dir_ / "nope").string() + "' does not exist")) << r.output;
+  EXPECT_TRUE(contains(r.output, "run folder '" + (dir_ / "nope").string() + "' does not exist"))
+      << r.output;
 }
 
 TEST_F(View, FolderWithoutALog) {
   write("solve/summary.json", "{}");
   const CliRun r = run("view " + (dir_ / "solve").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "has no log.csv: galileo view replays what galileo mpc --out DIR writes")) << r.output;
+  EXPECT_TRUE(
+      contains(r.output, "has no log.csv: galileo view replays what galileo mpc --out DIR writes"))
+      << r.output;
 }
 
 TEST_F(View, SummaryThatNamesNoModel) {
@@ -166,8 +173,10 @@ TEST_F(View, MissingThreeJsSaysHowToGetIt) {
   write("run/log.csv", "t\n0\n");
   const CliRun r = run("view " + (dir_ / "run").string(), (prefix / "bin" / "galileo").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "three.js is missing: '" + (prefix / "share/galileo/viewer/three.module.min.js").string() +
-                                     "' not found")) << r.output;
+  EXPECT_TRUE(contains(
+      r.output, "three.js is missing: '" +
+                    (prefix / "share/galileo/viewer/three.module.min.js").string() + "' not found"))
+      << r.output;
   EXPECT_TRUE(contains(r.output, "scripts/setup installs it")) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "run" / "replay.html"));
 }

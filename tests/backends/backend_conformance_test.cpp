@@ -91,17 +91,24 @@ TEST_P(Conformance, MeetsItsExpectation) {
   SolverSummary summary;
   double f_star = NAN;
   if (c.problem == "brachistochrone" || c.problem == "bryson_denham") {
-    ProblemFile pf = load_problem_file(testing::SourcePath("examples/" + c.problem + ".yaml"), host);
+    ProblemFile pf =
+        load_problem_file(testing::SourcePath("examples/" + c.problem + ".yaml"), host);
     f_star = c.problem == "brachistochrone" ? 0.824759143157 : 4.0;
     summary = solve_problem(pf.problem, *backend, pf.solver).summary;
   } else {
     testing::KnownProblem kp;
-    if (c.problem == "linear_program") kp = testing::LinearProgram();
-    else if (c.problem == "convex_qp") kp = testing::ConvexQp();
-    else if (c.problem == "hs071") kp = testing::Hs071();
-    else if (c.problem == "bounded_least_squares") kp = testing::BoundedLeastSquares();
-    else if (c.problem == "infeasible") kp = testing::InfeasibleProblem();
-    else kp = testing::UnboundedProblem();
+    if (c.problem == "linear_program")
+      kp = testing::LinearProgram();
+    else if (c.problem == "convex_qp")
+      kp = testing::ConvexQp();
+    else if (c.problem == "hs071")
+      kp = testing::Hs071();
+    else if (c.problem == "bounded_least_squares")
+      kp = testing::BoundedLeastSquares();
+    else if (c.problem == "infeasible")
+      kp = testing::InfeasibleProblem();
+    else
+      kp = testing::UnboundedProblem();
     f_star = kp.objective;
     NlpSolution sol;
     summary = backend->solve(*kp.nlp, SolverOptions{}, &sol);
@@ -117,12 +124,14 @@ TEST_P(Conformance, MeetsItsExpectation) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(all_cases()),
-                         [](const auto& info) { return info.param.backend + "_" + info.param.problem; });
+                         [](const auto& info) {
+                           return info.param.backend + "_" + info.param.problem;
+                         });
 
 TEST(KnownProblems, DerivativesAreExact) {
-  for (auto make : {testing::LinearProgram, testing::ConvexQp, testing::Hs071,
-                    testing::BoundedLeastSquares, testing::InfeasibleProblem,
-                    testing::UnboundedProblem}) {
+  for (auto make :
+       {testing::LinearProgram, testing::ConvexQp, testing::Hs071, testing::BoundedLeastSquares,
+        testing::InfeasibleProblem, testing::UnboundedProblem}) {
     testing::KnownProblem kp = make();
     SCOPED_TRACE(kp.name);
     std::vector<double> x(kp.nlp->num_variables());

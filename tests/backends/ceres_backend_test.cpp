@@ -37,7 +37,9 @@ class WrappedNlp final : public ForwardingNlp {
     throws_at(x);
     return ok(x) && ForwardingNlp::objective(x, f);
   }
-  bool gradient(const double* x, double* g) override { return ok(x) && ForwardingNlp::gradient(x, g); }
+  bool gradient(const double* x, double* g) override {
+    return ok(x) && ForwardingNlp::gradient(x, g);
+  }
   int num_residuals() const override { return hide_residuals ? 0 : ForwardingNlp::num_residuals(); }
   bool residuals(const double* x, double* r) override {
     ++residual_calls;

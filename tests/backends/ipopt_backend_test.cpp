@@ -51,10 +51,12 @@ TEST_F(IpoptBackendTest, StartsFromTheLastSolvesMultipliersInAWorkspace) {
   const SolveResult cold = solve_problem(moved.problem, *backend_, moved.solver);
   ASSERT_TRUE(warm.summary.converged()) << warm.summary.message;
   ASSERT_TRUE(cold.summary.converged()) << cold.summary.message;
-  EXPECT_NEAR(warm.summary.objective, cold.summary.objective, 1e-6 * std::max(1.0, std::fabs(cold.summary.objective)));
+  EXPECT_NEAR(warm.summary.objective, cold.summary.objective,
+              1e-6 * std::max(1.0, std::fabs(cold.summary.objective)));
   EXPECT_LT(warm.summary.iterations, cold.summary.iterations);
-  std::printf("van der Pol from a nearby start: %d Ipopt iterations from the last multipliers, %d cold\n",
-              warm.summary.iterations, cold.summary.iterations);
+  std::printf(
+      "van der Pol from a nearby start: %d Ipopt iterations from the last multipliers, %d cold\n",
+      warm.summary.iterations, cold.summary.iterations);
 }
 
 TEST_F(IpoptBackendTest, AcceptsValidOptionsOfEachType) {
@@ -69,7 +71,8 @@ TEST_F(IpoptBackendTest, RefusesUnknownOptionsWithASuggestion) {
 }
 
 TEST_F(IpoptBackendTest, RefusesWrongTypesRangesAndValues) {
-  EXPECT_TRUE(contains(validate("{max_iter: many}"), "expected an integer")) << validate("{max_iter: many}");
+  EXPECT_TRUE(contains(validate("{max_iter: many}"), "expected an integer"))
+      << validate("{max_iter: many}");
   EXPECT_TRUE(contains(validate("{tol: -1}"), "out of range"));
   const std::string e = validate("{mu_strategy: fastest}");
   EXPECT_TRUE(contains(e, "valid: monotone, adaptive")) << e;

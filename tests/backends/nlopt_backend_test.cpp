@@ -55,9 +55,9 @@ std::unique_ptr<Nlp> MixedConstraintsNlp() {
     for (int i = 0; i < 4; ++i) H[i * 5] = 2 * sigma;
   };
   return std::make_unique<testing::SmallNlp>(
-      4, 3, std::vector<double>{-kInfinity, 0, -1e20, -kInfinity}, std::vector<double>{kInfinity, 0, 1e20, kInfinity},
-      std::vector<double>{3, -1.5, -10}, std::vector<double>{3, 5, 3.5},
-      std::vector<double>{0, 0, 0, 0}, fns);
+      4, 3, std::vector<double>{-kInfinity, 0, -1e20, -kInfinity},
+      std::vector<double>{kInfinity, 0, 1e20, kInfinity}, std::vector<double>{3, -1.5, -10},
+      std::vector<double>{3, 5, 3.5}, std::vector<double>{0, 0, 0, 0}, fns);
 }
 constexpr double kMixedObjective = 4.875;
 
@@ -239,8 +239,8 @@ TEST_F(NloptBackendTest, RefusesProblemsThatCannotBeSolved) {
   EXPECT_TRUE(contains(s.message, "variable x[1] has lower bound 2")) << s.message;
 
   // Three equalities on two unknowns.
-  std::unique_ptr<Nlp> over =
-      LinearEqualitiesNlp({-kInfinity, -kInfinity}, {kInfinity, kInfinity}, {{1, 0}, {0, 1}, {1, 1}});
+  std::unique_ptr<Nlp> over = LinearEqualitiesNlp({-kInfinity, -kInfinity}, {kInfinity, kInfinity},
+                                                  {{1, 0}, {0, 1}, {1, 1}});
   const SolverSummary o = solve(*over, SolverOptions{});
   EXPECT_EQ(o.status, SolverStatus::kInvalidProblem);
   EXPECT_TRUE(contains(o.message, "3 equality constraints but 2 free variables")) << o.message;

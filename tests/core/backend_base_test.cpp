@@ -28,14 +28,16 @@ class ToyBackend final : public NlpBackendBase {
       const Config& bo = options.backend_options;
       for (const std::string& key : bo.keys())
         if (key != "step") bo.find(key)->fail("unknown toy option '" + key + "'");
-      if (const Config* s = bo.find("step"); s != nullptr && s->as_double() < 0) s->fail("step must be >= 0");
+      if (const Config* s = bo.find("step"); s != nullptr && s->as_double() < 0)
+        s->fail("step must be >= 0");
     } catch (const Error& e) {
       *error = e.what();
       return false;
     }
     return true;
   }
-  void do_solve(TimedNlp& nlp, const SolverOptions& options, Clock::time_point, BackendRun* run) override {
+  void do_solve(TimedNlp& nlp, const SolverOptions& options, Clock::time_point,
+                BackendRun* run) override {
     ++runs;
     const Config* s = options.backend_options.find("step");
     seen_step = s != nullptr ? s->as_double() : kNaN;
@@ -78,7 +80,8 @@ TEST(NlpBackendBase, ABadParameterIsAnErrorAtItsPlaceInTheFile) {
     FAIL() << "a misspelled parameter was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("problem.yaml:2:"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("unknown toy option 'stp'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown toy option 'stp'"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(make_toy("{type: toy, step: -1}"), Error);
 }
@@ -105,11 +108,15 @@ TEST(NlpBackendBase, RefusedOptionsAreAStatusAndTheSolverDoesNotRun) {
 TEST(NlpBackendBase, ExceptionsFromTheSolverAreStatuses) {
   testing::KnownProblem qp = testing::ConvexQp();
   auto toy = make_toy("{}");
-  toy->body = [](TimedNlp&, const SolverOptions&, BackendRun*) { throw Error("a refused structure"); };
+  toy->body = [](TimedNlp&, const SolverOptions&, BackendRun*) {
+    throw Error("a refused structure");
+  };
   SolverSummary s = toy->solve(*qp.nlp, SolverOptions(), nullptr);
   EXPECT_EQ(s.status, SolverStatus::kInvalidProblem);
   EXPECT_EQ(s.message, "a refused structure");
-  toy->body = [](TimedNlp&, const SolverOptions&, BackendRun*) { throw std::runtime_error("lost"); };
+  toy->body = [](TimedNlp&, const SolverOptions&, BackendRun*) {
+    throw std::runtime_error("lost");
+  };
   s = toy->solve(*qp.nlp, SolverOptions(), nullptr);
   EXPECT_EQ(s.status, SolverStatus::kFailure);
   EXPECT_NE(s.message.find("toy failed: lost"), std::string::npos) << s.message;

@@ -23,7 +23,8 @@ bool contains(const std::string& s, const std::string& part) {
 }
 
 TEST(Config, SyntaxErrorsNameLineAndColumn) {
-  const std::string e = error_of([] { Config::from_yaml_string("a: 1\nb: [1, 2\nc: 3\n", "f.yaml"); });
+  const std::string e =
+      error_of([] { Config::from_yaml_string("a: 1\nb: [1, 2\nc: 3\n", "f.yaml"); });
   EXPECT_TRUE(contains(e, "f.yaml:")) << e;
   EXPECT_TRUE(contains(e, "YAML syntax error")) << e;
   EXPECT_TRUE(contains(e, ":3:") || contains(e, ":2:")) << e;
@@ -44,12 +45,14 @@ TEST(Config, NestedUnknownKeysNameTheirPath) {
   p.get("name", "x");
   p.get("degree", 4);
   const std::string e = error_of([&] { c.check_all_used(); });
-  EXPECT_TRUE(contains(e, "f.yaml:3:5: phases[0]: unknown key 'degre' (did you mean 'degree'?)")) << e;
+  EXPECT_TRUE(contains(e, "f.yaml:3:5: phases[0]: unknown key 'degre' (did you mean 'degree'?)"))
+      << e;
 }
 
 TEST(Config, TypeErrorsSayWhatWasExpected) {
   const Config c = Config::from_yaml_string("n: four\nv: [1, x]\nb: maybe\n", "f.yaml");
-  EXPECT_TRUE(contains(error_of([&] { c.get("n", 1); }), "f.yaml:1:4: n: expected an integer, got 'four'"));
+  EXPECT_TRUE(
+      contains(error_of([&] { c.get("n", 1); }), "f.yaml:1:4: n: expected an integer, got 'four'"));
   EXPECT_TRUE(contains(error_of([&] { c.at("v").as_vector(); }), "expected a number, got 'x'"));
   EXPECT_TRUE(contains(error_of([&] { c.get("b", true); }), "expected true or false"));
   EXPECT_TRUE(contains(error_of([&] { c.at("v").as_vector(3); }), "expected 3 numbers, got 2"));
@@ -131,7 +134,8 @@ TEST(Config, WrittenNumbersReadAsTheTextOfTheirShortestForm) {
   w.set("v", std::vector<double>{1.5, -0.0, 1e-300, 3});
   w.set("b", std::vector<double>{-INFINITY, 2});
   w.set("n", std::vector<double>{1, NAN});
-  const Config y = Config::from_yaml_string("x: 0.1\nv: [1.5, -0, 1e-300, 3]\nb: [-.inf, 2]\nn: [1, .nan]\n");
+  const Config y =
+      Config::from_yaml_string("x: 0.1\nv: [1.5, -0, 1e-300, 3]\nb: [-.inf, 2]\nn: [1, .nan]\n");
   EXPECT_EQ(w.at("x").as_string(), "0.1");
   EXPECT_EQ(w.at("x").as_double(), y.at("x").as_double());
   EXPECT_EQ(w.at("v").size(), 4u);
@@ -146,9 +150,11 @@ TEST(Config, WrittenNumbersReadAsTheTextOfTheirShortestForm) {
   // Refusals name the item, as for parsed text.
   const std::string e = error_of([&] { w.at("b").as_vector(); });
   EXPECT_TRUE(contains(e, "b[0]: expected a finite number, got '-.inf'")) << e;
-  EXPECT_TRUE(contains(error_of([&] { w.at("n").as_bounds(2, 0.0); }), "n[1]: expected a number or null, got '.nan'"));
+  EXPECT_TRUE(contains(error_of([&] { w.at("n").as_bounds(2, 0.0); }),
+                       "n[1]: expected a number or null, got '.nan'"));
   EXPECT_TRUE(contains(error_of([&] { w.at("v").as_vector(3); }), "expected 3 numbers, got 4"));
-  EXPECT_TRUE(contains(error_of([&] { w.at("x").as_bool(); }), "expected true or false, got '0.1'"));
+  EXPECT_TRUE(
+      contains(error_of([&] { w.at("x").as_bool(); }), "expected true or false, got '0.1'"));
   // Content: as number() items would be; -0 is not 0, NaN is NaN; clones are deep.
   Config items = Config::sequence();
   for (double v : {1.5, -0.0, 1e-300, 3.0}) items.push_back(Config::number(v));

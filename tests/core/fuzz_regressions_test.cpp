@@ -86,8 +86,10 @@ void check_seeds(Load load, const std::string& kind, const std::string& examples
     SCOPED_TRACE(p.string());
     const std::string e = outcome(load, read(p));
     // The examples and good seeds load; the bad_ seeds are refused with a message.
-    if (p.filename().string().rfind("bad_", 0) == 0) EXPECT_NE(e, "") << "loaded";
-    else EXPECT_EQ(e, "");
+    if (p.filename().string().rfind("bad_", 0) == 0)
+      EXPECT_NE(e, "") << "loaded";
+    else
+      EXPECT_EQ(e, "");
   }
 }
 
@@ -104,11 +106,15 @@ void check_regressions(Load load, const std::string& kind) {
   }
 }
 
-TEST(FuzzRegressions, ProblemSeedsLoadOrAreRefused) { check_seeds(load_as_problem, "problem", "examples"); }
+TEST(FuzzRegressions, ProblemSeedsLoadOrAreRefused) {
+  check_seeds(load_as_problem, "problem", "examples");
+}
 TEST(FuzzRegressions, ProblemCrashesAreErrors) { check_regressions(load_as_problem, "problem"); }
 
 #ifdef GALILEO_HAVE_SCENARIO
-TEST(FuzzRegressions, ScenarioSeedsLoadOrAreRefused) { check_seeds(load_as_scenario, "scenario", "examples/scenarios"); }
+TEST(FuzzRegressions, ScenarioSeedsLoadOrAreRefused) {
+  check_seeds(load_as_scenario, "scenario", "examples/scenarios");
+}
 TEST(FuzzRegressions, ScenarioCrashesAreErrors) { check_regressions(load_as_scenario, "scenario"); }
 #endif
 

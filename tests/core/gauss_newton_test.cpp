@@ -29,7 +29,8 @@ Eigen::MatrixXd dense(Nlp& nlp, const double* x, const std::vector<double>& lamb
 
 TEST(GaussNewton, EqualsTheExactHessianOnALinearQuadraticProblem) {
   PluginHost host;
-  const ProblemFile pf = load_problem_file(testing::SourcePath("examples/lqr_fixed_end.yaml"), host);
+  const ProblemFile pf =
+      load_problem_file(testing::SourcePath("examples/lqr_fixed_end.yaml"), host);
   LgrTranscription nlp(pf.problem);
   GaussNewtonNlp gn(nlp);
   std::mt19937 rng(3);
@@ -114,13 +115,16 @@ TEST(GaussNewton, IsRefusedForCostsThatAreNotSumsOfSquares) {
     FAIL() << "a minimum-time problem was solved with a Gauss-Newton Hessian";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("sum of squares"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("duration at "), std::string::npos) << "the term is not named: " << e.what();
+    EXPECT_NE(std::string(e.what()).find("duration at "), std::string::npos)
+        << "the term is not named: " << e.what();
   }
   // A linear cost that vanishes at the guess (x = 0 throughout) is still no sum of squares.
   ProblemFile linear = testing::LoadProblem(
       "solver: {hessian: gauss-newton}\n"
-      "phases: [{name: p, dynamics: integrator, segments: 1, degree: 2, duration: 1, initial_state: [0],"
-      " running_cost: [{type: quadratic, control_weights: [1]}, {type: linear, state_coefficients: [1]}]}]\n",
+      "phases: [{name: p, dynamics: integrator, segments: 1, degree: 2, duration: 1, "
+      "initial_state: [0],"
+      " running_cost: [{type: quadratic, control_weights: [1]}, {type: linear, state_coefficients: "
+      "[1]}]}]\n",
       host);
   try {
     solve_problem(linear.problem, *ipopt, linear.solver, 1);
@@ -142,7 +146,8 @@ TEST(GaussNewton, IsReadFromTheProblemFileAndCheckedThere) {
     testing::LoadProblem("solver: {hessian: gauss_newton}\n" + phase, host);
     FAIL() << "an unknown Hessian strategy was accepted";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("did you mean 'gauss-newton'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'gauss-newton'"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -158,7 +163,8 @@ TEST(GaussNewton, BackendsWithTheirOwnCurvatureRefuseTheOtherStrategies) {
       const bool ok = backend->validate(o, &why);
       // Ipopt has both; ocp_sqp takes the Gauss-Newton matrix as its Hessian, the others
       // build their own curvature.
-      const bool accepts = name == "ipopt" || (name == "ocp_sqp" && h == HessianStrategy::kGaussNewton);
+      const bool accepts =
+          name == "ipopt" || (name == "ocp_sqp" && h == HessianStrategy::kGaussNewton);
       EXPECT_EQ(ok, accepts) << name << ", " << to_string(h) << ": " << why;
       if (!ok) EXPECT_NE(why.find(to_string(h)), std::string::npos) << why;
     }

@@ -43,7 +43,8 @@ TEST(ProblemFile, PhasesOfOneDynamicsNodeShareItsObjects) {
   nlp.initial_point(x.data());
   EXPECT_TRUE(nlp.constraints(x.data(), g.data())) << nlp.failure_message();
   // An unknown key in the shared spec is still reported, once, at its place.
-  const Config typo = Config::from_yaml_string("{type: double_integrator, dimm: 2}", "dynamics.yaml");
+  const Config typo =
+      Config::from_yaml_string("{type: double_integrator, dimm: 2}", "dynamics.yaml");
   try {
     load_problem(phases_sharing(typo, 2), host, ".");
     ADD_FAILURE() << "the unknown key went unreported";
@@ -61,12 +62,14 @@ TEST(ProblemFile, ALaterLoadSharesTheObjectsOfADynamicsNodeOfTheSameContent) {
     return Config::from_yaml_string("{type: van_der_pol, mu: " + mu + "}", file);
   };
   const ProblemFile first = load_problem(phases_sharing(dynamics("0.7", "d.yaml"), 2), host, ".");
-  const ProblemFile again = load_problem(phases_sharing(dynamics("0.7", "d.yaml"), 3), host, ".", &first);
+  const ProblemFile again =
+      load_problem(phases_sharing(dynamics("0.7", "d.yaml"), 3), host, ".", &first);
   for (const Phase& ph : again.problem.phases) {
     EXPECT_EQ(ph.dynamics.get(), first.problem.phases[0].dynamics.get()) << ph.name;
     EXPECT_EQ(ph.manifold.get(), first.problem.phases[0].manifold.get()) << ph.name;
   }
-  const ProblemFile other = load_problem(phases_sharing(dynamics("0.8", "d.yaml"), 2), host, ".", &again);
+  const ProblemFile other =
+      load_problem(phases_sharing(dynamics("0.8", "d.yaml"), 2), host, ".", &again);
   EXPECT_NE(other.problem.phases[0].dynamics.get(), first.problem.phases[0].dynamics.get());
   // Its own mu: the rate of the second state differs at the same point.
   const std::vector<double> x = {0.5, 1.0}, u = {0.0};
@@ -76,7 +79,8 @@ TEST(ProblemFile, ALaterLoadSharesTheObjectsOfADynamicsNodeOfTheSameContent) {
   first.problem.phases[0].dynamics->evaluate(0.0, x.data(), u.data(), f7.data(), data7.get());
   other.problem.phases[0].dynamics->evaluate(0.0, x.data(), u.data(), f8.data(), data8.get());
   EXPECT_NE(f7[1], f8[1]);
-  const ProblemFile elsewhere = load_problem(phases_sharing(dynamics("0.7", "e.yaml"), 2), host, ".", &first);
+  const ProblemFile elsewhere =
+      load_problem(phases_sharing(dynamics("0.7", "e.yaml"), 2), host, ".", &first);
   EXPECT_NE(elsewhere.problem.phases[0].dynamics.get(), first.problem.phases[0].dynamics.get());
 }
 
@@ -114,7 +118,8 @@ phases:
     EXPECT_NE(what.find("solver.derivatives"), std::string::npos) << what;
     EXPECT_NE(what.find("did you mean 'dense_forward'"), std::string::npos) << what;
   }
-  const ProblemFile pf = testing::LoadProblem(testing::Replaced(text, "dense_forwad", "dense_forward"), host);
+  const ProblemFile pf =
+      testing::LoadProblem(testing::Replaced(text, "dense_forwad", "dense_forward"), host);
   EXPECT_EQ(pf.solver.derivatives, DerivativeStrategy::kDenseForward);
   auto backend = host.make_backend("ipopt", Config::map());
   const SolveResult r = solve_problem(pf.problem, *backend, pf.solver, 2);

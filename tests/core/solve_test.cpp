@@ -22,7 +22,8 @@ class RecordingBackend final : public NlpBackend {
     const int n = nlp.num_variables(), m = nlp.num_constraints();
     started.assign(m, -1.0);
     started_lower.assign(n, -1.0);
-    had_start = nlp.initial_multipliers(started.data(), started_lower.data(), std::vector<double>(n).data());
+    had_start = nlp.initial_multipliers(started.data(), started_lower.data(),
+                                        std::vector<double>(n).data());
     solution->x.resize(n);
     nlp.initial_point(solution->x.data());
     solution->constraint_multipliers.resize(m);
@@ -46,7 +47,8 @@ std::string horizon(const std::vector<std::string>& names) {
   std::string text = "phases:";
   for (const std::string& name : names)
     text += R"(
-  - name: )" + name + R"(
+  - name: )" +
+            name + R"(
     dynamics: double_integrator
     segments: 2
     degree: 3
@@ -65,8 +67,8 @@ std::string timeless(const std::string& name) {
 // Checks that each row of `now` started from the multiplier of the row of the same name
 // in `earlier` (RecordingBackend numbers row k's k + 1) when it is a row of `phase` other
 // than its linkage, else from zero; returns how many were carried.
-int expect_rows_carried(const LgrTranscription& now, const LgrTranscription& earlier, const std::string& phase,
-                        const RecordingBackend& backend) {
+int expect_rows_carried(const LgrTranscription& now, const LgrTranscription& earlier,
+                        const std::string& phase, const RecordingBackend& backend) {
   int carried = 0;
   for (int j = 0; j < now.num_constraints(); ++j) {
     const std::string name = timeless(now.constraint_name(j));
@@ -115,8 +117,10 @@ TEST(SolveWorkspace, BindsTheThirdProblemOfAShapeIntoTheFirstOnesTranscription) 
   PluginHost host;
   const ProblemFile first = testing::LoadProblem(horizon({"p1", "p2"}), host);
   const ProblemFile second = testing::LoadProblem(horizon({"p2", "p3"}), host);
-  const ProblemFile third = testing::LoadProblem(
-      testing::Replaced(horizon({"p3", "p4"}), "duration: 0.5", "duration: 0.4\n    initial_state: [0.3, -0.1]"), host);
+  const ProblemFile third =
+      testing::LoadProblem(testing::Replaced(horizon({"p3", "p4"}), "duration: 0.5",
+                                             "duration: 0.4\n    initial_state: [0.3, -0.1]"),
+                           host);
   RecordingBackend backend;
   SolveWorkspace ws;
   ws.warm_multipliers = true;

@@ -19,22 +19,23 @@ struct Mixed {
   static constexpr int kIn = 7, kOut = 6;
   template <class T>
   void operator()(const T* z, T* out) const {
+    using std::abs;
     using std::atan2;
     using std::cos;
     using std::exp;
+    using std::fmax;
     using std::log;
     using std::pow;
     using std::sin;
     using std::sqrt;
     using std::tanh;
-    using std::fmax;
-    using std::abs;
     Eigen::Matrix<T, 3, 3> R;
     R << cos(z[0]), -sin(z[0]), T(0.0), sin(z[0]), cos(z[0]), T(0.0), T(0.0), T(0.0), T(1.0);
     const Eigen::Matrix<T, 3, 1> v(z[1], z[2], T(2.0));
     const Eigen::Matrix<T, 3, 1> Rv = R * v;
     out[0] = Rv[0] * z[4] + Rv[1] * z[5];  // bilinear in (z0..z2) and (z4, z5)
-    out[1] = exp(0.3 * z[1]) / (1.0 + z[2] * z[2]) + log(2.0 + z[3] * z[3]) - sqrt(1.5 + z[0] * z[0]);
+    out[1] =
+        exp(0.3 * z[1]) / (1.0 + z[2] * z[2]) + log(2.0 + z[3] * z[3]) - sqrt(1.5 + z[0] * z[0]);
     out[2] = atan2(z[2], 1.0 + z[1] * z[1]) + pow(1.2 + z[3] * z[3], 1.7) + tanh(z[6] * z[0]);
     out[3] = fmax(z[4], z[5] * z[5]) + abs(z[6]) * 2.0 - 3.0 / (2.0 + z[1] * z[1]);
     out[4] = T(4.0);
@@ -74,19 +75,25 @@ TEST(Tape, ValuesJacobianAndHessianMatchDualNumbersAndDifferences) {
     const TapeSparsity pattern = tape_sparsity(rec.tape, Mixed::kIn, rec.out.data(), Mixed::kOut);
     const HessianSeeds seeds = hessian_seeds(pattern);
 
-    std::vector<double> f(Mixed::kOut), J_dual(Mixed::kOut * Mixed::kIn), J(Mixed::kOut * Mixed::kIn);
-    ASSERT_TRUE(ad_jacobian(Mixed{}, Mixed::kIn, Mixed::kOut, z.data(), f.data(), J_dual.data(), scratch, true));
-    for (int r = 0; r < Mixed::kOut; ++r) EXPECT_NEAR(rec.out[r].v, f[r], 1e-12 * (1.0 + std::abs(f[r])));
+    std::vector<double> f(Mixed::kOut), J_dual(Mixed::kOut * Mixed::kIn),
+        J(Mixed::kOut * Mixed::kIn);
+    ASSERT_TRUE(ad_jacobian(Mixed{}, Mixed::kIn, Mixed::kOut, z.data(), f.data(), J_dual.data(),
+                            scratch, true));
+    for (int r = 0; r < Mixed::kOut; ++r)
+      EXPECT_NEAR(rec.out[r].v, f[r], 1e-12 * (1.0 + std::abs(f[r])));
     ASSERT_TRUE(sweeper.jacobian(rec.tape, seeds, rec.out.data(), Mixed::kOut, J.data()));
-    for (std::size_t e = 0; e < J.size(); ++e) EXPECT_NEAR(J[e], J_dual[e], 1e-12 * (1.0 + std::abs(J_dual[e])));
+    for (std::size_t e = 0; e < J.size(); ++e)
+      EXPECT_NEAR(J[e], J_dual[e], 1e-12 * (1.0 + std::abs(J_dual[e])));
 
     std::vector<double> w(Mixed::kOut);
     std::normal_distribution<double> g;
     for (double& v : w) v = g(rng);
     std::vector<double> H_dual(Mixed::kIn * Mixed::kIn), H(Mixed::kIn * Mixed::kIn);
-    ASSERT_TRUE(ad_hessian(Mixed{}, Mixed::kIn, Mixed::kOut, z.data(), w.data(), H_dual.data(), scratch));
+    ASSERT_TRUE(
+        ad_hessian(Mixed{}, Mixed::kIn, Mixed::kOut, z.data(), w.data(), H_dual.data(), scratch));
     ASSERT_TRUE(sweeper.hessian(rec.tape, seeds, rec.out.data(), Mixed::kOut, w.data(), H.data()));
-    for (std::size_t e = 0; e < H.size(); ++e) EXPECT_NEAR(H[e], H_dual[e], 1e-11 * (1.0 + std::abs(H_dual[e])));
+    for (std::size_t e = 0; e < H.size(); ++e)
+      EXPECT_NEAR(H[e], H_dual[e], 1e-11 * (1.0 + std::abs(H_dual[e])));
 
     // Central differences of the Jacobian's weighted rows: w^T J(z + h e_c) column by column.
     const double h = 1e-5;
@@ -98,8 +105,10 @@ TEST(Tape, ValuesJacobianAndHessianMatchDualNumbersAndDifferences) {
       ad_jacobian(Mixed{}, Mixed::kIn, Mixed::kOut, zm.data(), fp.data(), Jm.data(), scratch, true);
       for (int r = 0; r < Mixed::kIn; ++r) {
         double fd = 0.0;
-        for (int o = 0; o < Mixed::kOut; ++o) fd += w[o] * (Jp[o * Mixed::kIn + r] - Jm[o * Mixed::kIn + r]) / (2 * h);
-        EXPECT_NEAR(H[r * Mixed::kIn + c], fd, 1e-6 * (1.0 + std::abs(fd))) << "entry " << r << ", " << c;
+        for (int o = 0; o < Mixed::kOut; ++o)
+          fd += w[o] * (Jp[o * Mixed::kIn + r] - Jm[o * Mixed::kIn + r]) / (2 * h);
+        EXPECT_NEAR(H[r * Mixed::kIn + c], fd, 1e-6 * (1.0 + std::abs(fd)))
+            << "entry " << r << ", " << c;
       }
     }
   }
@@ -116,7 +125,8 @@ TEST(Tape, PatternCoversEveryNonzeroAndLinearInputsGetNoSeed) {
   EXPECT_EQ(pattern.jacobian[5], (std::vector<int>{3, 4, 6}));
   for (int trial = 0; trial < 200; ++trial) {
     const std::vector<double> z = random_point(rng);
-    std::vector<double> f(Mixed::kOut), J(Mixed::kOut * Mixed::kIn), H(Mixed::kIn * Mixed::kIn), w(Mixed::kOut, 1.0);
+    std::vector<double> f(Mixed::kOut), J(Mixed::kOut * Mixed::kIn), H(Mixed::kIn * Mixed::kIn),
+        w(Mixed::kOut, 1.0);
     ad_jacobian(Mixed{}, Mixed::kIn, Mixed::kOut, z.data(), f.data(), J.data(), scratch, true);
     for (int r = 0; r < Mixed::kOut; ++r)
       for (int c = 0; c < Mixed::kIn; ++c)
@@ -131,7 +141,8 @@ TEST(Tape, PatternCoversEveryNonzeroAndLinearInputsGetNoSeed) {
       for (int r = 0; r < Mixed::kIn; ++r)
         for (int c = 0; c <= r; ++c)
           if (H[r * Mixed::kIn + c] != 0.0)
-            EXPECT_TRUE(std::binary_search(pattern.hessian.begin(), pattern.hessian.end(), std::make_pair(r, c)))
+            EXPECT_TRUE(std::binary_search(pattern.hessian.begin(), pattern.hessian.end(),
+                                           std::make_pair(r, c)))
                 << "output " << k << " entry " << r << ", " << c;
     }
   }

@@ -59,7 +59,8 @@ Entries triplets(int nnz, const std::function<void(int*, int*)>& structure,
   return e;
 }
 
-Matrices evaluate(LgrTranscription& nlp, const std::vector<double>& x, double sigma, const std::vector<double>& lambda) {
+Matrices evaluate(LgrTranscription& nlp, const std::vector<double>& x, double sigma,
+                  const std::vector<double>& lambda) {
   Matrices m;
   m.g.resize(nlp.num_constraints());
   m.r.resize(nlp.num_residuals());
@@ -73,7 +74,8 @@ Matrices evaluate(LgrTranscription& nlp, const std::vector<double>& x, double si
       nlp.hessian_nonzeros(), [&](int* r, int* c) { nlp.hessian_structure(r, c); },
       [&](double* v) { return nlp.hessian(x.data(), sigma, lambda.data(), v); });
   m.res_jac = triplets(
-      nlp.residual_jacobian_nonzeros(), [&](int* r, int* c) { nlp.residual_jacobian_structure(r, c); },
+      nlp.residual_jacobian_nonzeros(),
+      [&](int* r, int* c) { nlp.residual_jacobian_structure(r, c); },
       [&](double* v) { return nlp.residual_jacobian(x.data(), v); });
   return m;
 }
@@ -81,7 +83,8 @@ Matrices evaluate(LgrTranscription& nlp, const std::vector<double>& x, double si
 double scale(double v) { return 1.0 + std::fabs(v); }
 
 // Taped against dense: equal where the taped structure has an entry, zero where it has none.
-void expect_same(const Entries& taped, const Entries& dense, const std::string& what, LgrTranscription& nlp) {
+void expect_same(const Entries& taped, const Entries& dense, const std::string& what,
+                 LgrTranscription& nlp) {
   int missed = 0;
   for (const auto& [k, v] : taped) {
     const auto it = dense.find(k);
@@ -91,14 +94,16 @@ void expect_same(const Entries& taped, const Entries& dense, const std::string& 
   }
   for (const auto& [k, v] : dense)
     if (taped.find(k) == taped.end() && v != 0.0 && ++missed <= 5)
-      ADD_FAILURE() << what << ": the taped sparsity misses (" << k.first << ", " << k.second << ") = " << v;
+      ADD_FAILURE() << what << ": the taped sparsity misses (" << k.first << ", " << k.second
+                    << ") = " << v;
   EXPECT_EQ(missed, 0);
 }
 
 // Richardson-extrapolated central difference of a vector function along v:
 // (4 D(h / 2) - D(h)) / 3 with D(h) = (F(x + h v) - F(x - h v)) / 2h, error O(h^4).
-std::vector<double> directional(const std::function<std::vector<double>(const std::vector<double>&)>& F,
-                                const std::vector<double>& x, const std::vector<double>& v, double h) {
+std::vector<double> directional(
+    const std::function<std::vector<double>(const std::vector<double>&)>& F,
+    const std::vector<double>& x, const std::vector<double>& v, double h) {
   auto central = [&](double step) {
     std::vector<double> xp = x, xm = x;
     for (std::size_t i = 0; i < x.size(); ++i) {
@@ -116,7 +121,8 @@ std::vector<double> directional(const std::function<std::vector<double>(const st
   return d;
 }
 
-std::vector<double> times(const Entries& A, int rows, const std::vector<double>& v, bool symmetric) {
+std::vector<double> times(const Entries& A, int rows, const std::vector<double>& v,
+                          bool symmetric) {
   std::vector<double> out(rows, 0.0);
   for (const auto& [k, a] : A) {
     out[k.first] += a * v[k.second];
@@ -125,7 +131,8 @@ std::vector<double> times(const Entries& A, int rows, const std::vector<double>&
   return out;
 }
 
-void expect_close(const std::vector<double>& a, const std::vector<double>& b, const std::string& what) {
+void expect_close(const std::vector<double>& a, const std::vector<double>& b,
+                  const std::string& what) {
   double norm = 0.0;
   for (double x : b) norm = std::max(norm, std::fabs(x));
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -139,7 +146,8 @@ TEST_P(DerivativeStrategies, AgreeWithEachOtherAndWithDifferences) {
   std::string text = load_text(c.example);
   for (const auto& [from, to] : c.edits) text = testing::Replaced(text, from, to);
   PluginHost host;
-  const Config root = Config::from_yaml_string(text, testing::SourcePath("examples/" + c.example + ".yaml"));
+  const Config root =
+      Config::from_yaml_string(text, testing::SourcePath("examples/" + c.example + ".yaml"));
   const ProblemFile pf = load_problem(root, host, testing::SourcePath("examples"));
   LgrTranscription::Options dense_options, taped_options;
   dense_options.derivatives = DerivativeStrategy::kDenseForward;
@@ -160,12 +168,14 @@ TEST_P(DerivativeStrategies, AgreeWithEachOtherAndWithDifferences) {
     std::vector<double> x = x0;
     if (point > 0)
       for (int i = 0; i < n; ++i)
-        if (xl[i] < xu[i]) x[i] = std::min(xu[i], std::max(xl[i], x0[i] + 0.2 * scale(x0[i]) * u(rng)));
+        if (xl[i] < xu[i])
+          x[i] = std::min(xu[i], std::max(xl[i], x0[i] + 0.2 * scale(x0[i]) * u(rng)));
     std::vector<double> lambda(m);
     for (double& l : lambda) l = u(rng);
     const Matrices a = evaluate(taped, x, 0.8, lambda), b = evaluate(dense, x, 0.8, lambda);
     EXPECT_NEAR(a.f, b.f, 1e-12 * scale(b.f));
-    for (int r = 0; r < m; ++r) EXPECT_NEAR(a.g[r], b.g[r], 1e-12 * scale(b.g[r])) << taped.constraint_name(r);
+    for (int r = 0; r < m; ++r)
+      EXPECT_NEAR(a.g[r], b.g[r], 1e-12 * scale(b.g[r])) << taped.constraint_name(r);
     for (std::size_t r = 0; r < a.r.size(); ++r) EXPECT_NEAR(a.r[r], b.r[r], 1e-12 * scale(b.r[r]));
     expect_same(a.jac, b.jac, "Jacobian", taped);
     expect_same(a.hess, b.hess, "Hessian", taped);
@@ -202,17 +212,23 @@ TEST_P(DerivativeStrategies, AgreeWithEachOtherAndWithDifferences) {
 
 std::vector<Case> cases() {
   std::vector<Case> out;
-  for (const char* e : {"brachistochrone", "bryson_denham", "hypersensitive", "van_der_pol", "lqr_fixed_end",
-                        "interior_point", "two_phase_jump", "attitude_slew", "torque_free_body",
-                        "free_flyer_drift", "go1_trot_forward_srb", "go1_trot_in_place", "go1_trot_forward",
-                        "go1_pronk", "go1_step_climb", "humanoid_walk"})
+  for (const char* e :
+       {"brachistochrone", "bryson_denham", "hypersensitive", "van_der_pol", "lqr_fixed_end",
+        "interior_point", "two_phase_jump", "attitude_slew", "torque_free_body", "free_flyer_drift",
+        "go1_trot_forward_srb", "go1_trot_in_place", "go1_trot_forward", "go1_pronk",
+        "go1_step_climb", "humanoid_walk"})
     out.push_back({e, {}, e});
   // The smooth friction cone (the guess's forces sit at its apex, f_x = f_y = 0) and the
   // full kinematics' feet targets.
   // Random tangential forces of tenths of a newton lie where the cone bends on that scale:
   // smaller steps.
-  out.push_back({"go1_trot_in_place", {{"  friction: 0.7", "  friction: 0.7\n  cone: smooth"}}, "go1_smooth_cone", 1e-5});
-  out.push_back({"go1_trot_in_place", {{"  friction: 0.7", "  friction: 0.7\n  weights: {feet: 5.0}"}}, "go1_legged_feet"});
+  out.push_back({"go1_trot_in_place",
+                 {{"  friction: 0.7", "  friction: 0.7\n  cone: smooth"}},
+                 "go1_smooth_cone",
+                 1e-5});
+  out.push_back({"go1_trot_in_place",
+                 {{"  friction: 0.7", "  friction: 0.7\n  weights: {feet: 5.0}"}},
+                 "go1_legged_feet"});
   return out;
 }
 

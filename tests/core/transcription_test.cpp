@@ -80,8 +80,8 @@ TEST(Transcription, VariableCountFollowsOurVariantOfThePaperFormula) {
   int duplicated = 0;
   for (const Phase& ph : pf.problem.phases) {
     const int N = ph.segments, du = ph.effective_control_degree();
-    duplicated += N * ph.dynamics->ndx() +
-                  ph.dynamics->nu() * (N + 1 - (du < ph.state_degree ? 1 : 0));
+    duplicated +=
+        N * ph.dynamics->ndx() + ph.dynamics->nu() * (N + 1 - (du < ph.state_degree ? 1 : 0));
   }
   EXPECT_EQ(paper - (expected - c.duration_variables), duplicated);
   // Defects: N d ndx per phase; linkage: ndx of each next phase.
@@ -106,7 +106,9 @@ void expect_derivatives_near_the_guess(const std::string& yaml) {
   testing::ExpectNlpDerivatives(nlp, x, 2e-6);
 }
 
-TEST(Transcription, DerivativesMatchFiniteDifferences) { expect_derivatives_near_the_guess(kRichProblem); }
+TEST(Transcription, DerivativesMatchFiniteDifferences) {
+  expect_derivatives_near_the_guess(kRichProblem);
+}
 
 // Everything a backend reads from an Nlp at x, so that two transcriptions can be compared.
 struct NlpSnapshot {
@@ -116,7 +118,8 @@ struct NlpSnapshot {
   bool operator==(const NlpSnapshot& o) const {
     return jr == o.jr && jc == o.jc && hr == o.hr && hc == o.hc && xl == o.xl && xu == o.xu &&
            gl == o.gl && gu == o.gu && x0 == o.x0 && g == o.g && jac == o.jac && grad == o.grad &&
-           hess == o.hess && f == o.f && rr == o.rr && rc == o.rc && res == o.res && res_jac == o.res_jac;
+           hess == o.hess && f == o.f && rr == o.rr && rc == o.rc && res == o.res &&
+           res_jac == o.res_jac;
   }
 };
 NlpSnapshot snapshot(Nlp& nlp) {
@@ -142,7 +145,8 @@ NlpSnapshot snapshot(Nlp& nlp) {
   nlp.residual_jacobian_structure(s.rr.data(), s.rc.data());
   s.res.resize(nlp.num_residuals());
   s.res_jac.resize(s.rr.size());
-  EXPECT_TRUE(nlp.residuals(x.data(), s.res.data()) && nlp.residual_jacobian(x.data(), s.res_jac.data()));
+  EXPECT_TRUE(nlp.residuals(x.data(), s.res.data()) &&
+              nlp.residual_jacobian(x.data(), s.res_jac.data()));
   EXPECT_FALSE(s.res.empty());
   return s;
 }
@@ -154,7 +158,8 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   PluginHost host;
   const ProblemFile first = testing::LoadProblem(kRichProblem, host);
   const LgrTranscription like(first.problem);
-  std::string text = testing::Replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
+  std::string text =
+      testing::Replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
   text = testing::Replaced(text, "duration: 0.8", "duration: 0.65");
   text = testing::Replaced(text, "state_weights: [1, 0.5]", "state_weights: [2, 0.25]");
   const ProblemFile same = testing::LoadProblem(text, host);
@@ -166,9 +171,12 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
   EXPECT_EQ(reused.structure_id(), like.structure_id());
   EXPECT_NE(fresh.structure_id(), like.structure_id());
   EXPECT_TRUE(snapshot(reused) == snapshot(fresh));
-  EXPECT_FALSE(snapshot(reused) == snapshot(const_cast<LgrTranscription&>(like))) << "the values did not change";
+  EXPECT_FALSE(snapshot(reused) == snapshot(const_cast<LgrTranscription&>(like)))
+      << "the values did not change";
 
-  const ProblemFile other = testing::LoadProblem(testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
+  const ProblemFile other = testing::LoadProblem(
+      testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"),
+      host);
   LgrTranscription analysed(other.problem, &like), alone(other.problem);
   EXPECT_FALSE(analysed.reused_structure());
   EXPECT_NE(analysed.structure_id(), like.structure_id());
@@ -185,14 +193,17 @@ TEST(Transcription, ReusesTheSparsityOfAnEarlierProblemOfTheSameShape) {
 TEST(Transcription, RebindsToAProblemOfTheSameShapeInPlace) {
   PluginHost host;
   const ProblemFile first = testing::LoadProblem(kRichProblem, host);
-  std::string text = testing::Replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
+  std::string text =
+      testing::Replaced(kRichProblem, "initial_state: [1.0, 0.0]", "initial_state: [0.4, -0.2]");
   text = testing::Replaced(text, "duration: 0.8", "duration: 0.65");
   text = testing::Replaced(text, "state_weights: [1, 0.5]", "state_weights: [2, 0.25]");
   text = testing::Replaced(text, "segment_fractions: [1, 2, 1.5]", "segment_fractions: [2, 1, 1]");
   text = testing::Replaced(text, "upper: [3, 3]}", "upper: [2.5, 3]}");
   text = testing::Replaced(text, "lower: [-4], upper: [4]", "lower: [-3.5], upper: [4.5]");
   text = testing::Replaced(text, "indices: [2], lower: [-5]", "indices: [2], lower: [-6]");
-  text = testing::Replaced(text, "terminal_cost:\n", "guess: {time: [0, 1], state: [[0, 1], [0.5, 0]], control: [[0.2], [-0.1]]}\n    terminal_cost:\n");
+  text = testing::Replaced(text, "terminal_cost:\n",
+                           "guess: {time: [0, 1], state: [[0, 1], [0.5, 0]], control: [[0.2], "
+                           "[-0.1]]}\n    terminal_cost:\n");
   const ProblemFile second = testing::LoadProblem(text, host);
   ASSERT_FALSE(second.problem.phases[2].guess.u.empty());
 
@@ -219,7 +230,9 @@ TEST(Transcription, RebindsToAProblemOfTheSameShapeInPlace) {
   ASSERT_TRUE(nlp.rebind(first.problem));
   EXPECT_TRUE(snapshot(nlp) == as_first);
 
-  const ProblemFile other = testing::LoadProblem(testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"), host);
+  const ProblemFile other = testing::LoadProblem(
+      testing::Replaced(kRichProblem, "segments: 2\n    degree: 3", "segments: 3\n    degree: 3"),
+      host);
   EXPECT_FALSE(nlp.rebind(other.problem));
   EXPECT_EQ(nlp.num_variables(), static_cast<int>(x.size()));
   EXPECT_TRUE(snapshot(nlp) == as_first);
@@ -250,11 +263,14 @@ phases:
   ASSERT_TRUE(like.stage_structure(&st, &why)) << why;
   std::vector<std::string> labels;
   for (const auto& s : st.stages) labels.push_back(s.label);
-  EXPECT_EQ(labels, (std::vector<std::string>{"stand/0", "stand/1", "stand/end", "walk/0", "walk/end"}));
+  EXPECT_EQ(labels,
+            (std::vector<std::string>{"stand/0", "stand/1", "stand/end", "walk/0", "walk/end"}));
   // An MPC's next horizon names its phases anew; the NLP's shape, and so its sparsity, is
   // the same.
-  const ProblemFile renamed = testing::LoadProblem(
-      testing::Replaced(testing::Replaced(text, "name: walk", "name: stand3"), "name: stand\n", "name: walk2\n"), host);
+  const ProblemFile renamed =
+      testing::LoadProblem(testing::Replaced(testing::Replaced(text, "name: walk", "name: stand3"),
+                                             "name: stand\n", "name: walk2\n"),
+                           host);
   const LgrTranscription next(renamed.problem, &like);
   EXPECT_TRUE(next.reused_structure());
   ASSERT_TRUE(next.stage_structure(&st, &why)) << why;
@@ -297,7 +313,8 @@ TEST(Transcription, CorrespondenceFollowsPhasesByNameAcrossAShiftedHorizon) {
   int vars = 0, rows = 0;
   for (int i = 0; i < now.num_variables(); ++i) {
     // Only p2 is alike in both (p3 has another mesh, p4 is new).
-    EXPECT_EQ(c.variables[i] >= 0, phase_of(now.variable_name(i)) == "phase 'p2'") << now.variable_name(i);
+    EXPECT_EQ(c.variables[i] >= 0, phase_of(now.variable_name(i)) == "phase 'p2'")
+        << now.variable_name(i);
     if (c.variables[i] < 0) continue;
     ++vars;
     EXPECT_EQ(now.variable_name(i), earlier.variable_name(c.variables[i]));
@@ -305,7 +322,8 @@ TEST(Transcription, CorrespondenceFollowsPhasesByNameAcrossAShiftedHorizon) {
   for (int j = 0; j < now.num_constraints(); ++j) {
     if (c.constraints[j] < 0) continue;
     ++rows;
-    EXPECT_EQ(timeless(now.constraint_name(j)), timeless(earlier.constraint_name(c.constraints[j])));
+    EXPECT_EQ(timeless(now.constraint_name(j)),
+              timeless(earlier.constraint_name(c.constraints[j])));
     EXPECT_EQ(phase_of(now.constraint_name(j)), "phase 'p2'") << now.constraint_name(j);
   }
   // p2's variables: 2 segments of degree 3 (6 more state nodes, 6 control nodes) and its
@@ -324,7 +342,8 @@ TEST(Transcription, CorrespondenceFollowsPhasesByNameAcrossAShiftedHorizon) {
 // A Lie-group problem in each formulation: two phases on SO(3) x R^3 and SE(3) x R^6.
 std::string lie_problem(const std::string& ode) {
   return R"(
-tangent_ode: )" + ode + R"(
+tangent_ode: )" +
+         ode + R"(
 phases:
   - name: turn
     dynamics: {type: rigid_body_attitude, inertia: [1, 2, 3]}
@@ -469,7 +488,8 @@ TEST(Transcription, SetFixedStateGivesTheBoundsOfTheChangedProblem) {
   const std::vector<double> b = bounds_of(changed), b_fresh = bounds_of(fresh);
   ASSERT_EQ(b.size(), b_fresh.size());
   for (std::size_t k = 0; k < b.size(); ++k)
-    if (b[k] != b_fresh[k]) EXPECT_NEAR(b[k], b_fresh[k], 1e-15) << "bound " << k;  // infinities equal
+    if (b[k] != b_fresh[k])
+      EXPECT_NEAR(b[k], b_fresh[k], 1e-15) << "bound " << k;  // infinities equal
   EXPECT_NE(b, bounds_of(before)) << "the bounds did not change";
   std::vector<double> x(n);
   changed.initial_point(x.data());
@@ -527,7 +547,8 @@ TEST(Transcription, ABranchOutsideTheDetectedSparsityIsReportedNotDropped) {
   auto text = [](bool same) {
     return std::string(R"(
 phases:
-  - dynamics: {type: branch_above, threshold: 5.0, same_sparsity: )") + (same ? "true" : "false") + R"(}
+  - dynamics: {type: branch_above, threshold: 5.0, same_sparsity: )") +
+           (same ? "true" : "false") + R"(}
     segments: 2
     degree: 3
     duration: 1.0
@@ -550,11 +571,13 @@ phases:
     EXPECT_TRUE(dense.jacobian(x.data(), dense_jac.data()));
     if (same) {
       EXPECT_TRUE(taped.jacobian(x.data(), jac.data())) << taped.failure_message();
-      EXPECT_TRUE(taped.hessian(x.data(), 1.0, lambda.data(), hess.data())) << taped.failure_message();
+      EXPECT_TRUE(taped.hessian(x.data(), 1.0, lambda.data(), hess.data()))
+          << taped.failure_message();
     } else {
       EXPECT_FALSE(taped.jacobian(x.data(), jac.data()));
       const std::string why = taped.failure_message();
-      EXPECT_NE(why.find("did not depend on where the sparsity was detected"), std::string::npos) << why;
+      EXPECT_NE(why.find("did not depend on where the sparsity was detected"), std::string::npos)
+          << why;
       EXPECT_NE(why.find("collocation point"), std::string::npos) << why;
       EXPECT_NE(why.find("dense_forward"), std::string::npos) << why;
     }

@@ -46,7 +46,8 @@ TEST(Docs, TheBadInputTableNamesOnlyTestsThatExist) {
     int named = 0;
     for (std::sregex_iterator m(cell.begin(), cell.end(), name), end; m != end; ++m, ++named) {
       const std::string test = (*m)[1].str() + "." + (*m)[2].str();
-      EXPECT_TRUE(tests.count(test)) << "docs/errors.md names " << test << ", which is no test:\n" << line;
+      EXPECT_TRUE(tests.count(test)) << "docs/errors.md names " << test << ", which is no test:\n"
+                                     << line;
     }
     EXPECT_GT(named, 0) << "a row without a test:\n" << line;
   }

@@ -127,7 +127,7 @@ TEST(Centroidal, FreeFallKeepsTheAngularMomentum) {
   std::uniform_real_distribution<double> unif(-1, 1);
   std::vector<double> x(25), u(24, 0.0), xi(24);
   for (double& v : x) v = unif(rng);
-  x[9] = 1;  // a quaternion (normalized by the kinematics)
+  x[9] = 1;                                        // a quaternion (normalized by the kinematics)
   for (int k = 12; k < 24; ++k) u[k] = unif(rng);  // joint rates do not matter
   dyn->evaluate(0, x.data(), u.data(), xi.data(), nullptr);
   EXPECT_NEAR(xi[0], 0.0, 1e-12);
@@ -140,14 +140,14 @@ TEST(Centroidal, FreeFallKeepsTheAngularMomentum) {
 TEST(Centroidal, FlatFeetTakeWrenches) {
   PluginHost host;
   const auto dyn = host.make_dynamics(
-      "centroidal",
-      Config::from_yaml_string("{model: " + testing::SourcePath("models/humanoid/humanoid.xml") +
-                               ", feet: [{site: l_sole, type: flat, half_length: 0.13, half_width: 0.064},"
-                               " {site: r_sole, type: flat, half_length: 0.13, half_width: 0.064}]}"));
+      "centroidal", Config::from_yaml_string(
+                        "{model: " + testing::SourcePath("models/humanoid/humanoid.xml") +
+                        ", feet: [{site: l_sole, type: flat, half_length: 0.13, half_width: 0.064},"
+                        " {site: r_sole, type: flat, half_length: 0.13, half_width: 0.064}]}"));
   EXPECT_EQ(dyn->nu(), 2 * 6 + 12);
   std::vector<double> x(25, 0.0), u(24, 0.0), xi(24);
   x[9] = 1;
-  u[3] = 1.5;   // a pure torque at the left sole
+  u[3] = 1.5;    // a pure torque at the left sole
   u[11] = -0.5;  // and at the right sole, about z
   dyn->evaluate(0, x.data(), u.data(), xi.data(), nullptr);
   EXPECT_NEAR(xi[3], 1.5, 1e-12);
@@ -165,8 +165,10 @@ TEST(Centroidal, BadParametersAreLocatedErrors) {
     }
   };
   expect("{model: nowhere.xml, feet: [FR_foot]}", "does not exist");
-  expect("{model: " + testing::SourcePath("models/go1/go1.xml") + ", feet: [FR_toe]}", "no site 'FR_toe'");
-  expect("{model: " + testing::SourcePath("models/go1/go1.xml") + ", feet: [{site: FR_foot, type: hoof}]}",
+  expect("{model: " + testing::SourcePath("models/go1/go1.xml") + ", feet: [FR_toe]}",
+         "no site 'FR_toe'");
+  expect("{model: " + testing::SourcePath("models/go1/go1.xml") +
+             ", feet: [{site: FR_foot, type: hoof}]}",
          "'point' or 'flat'");
   expect("{model: " + testing::SourcePath("models/go1/go1.xml") + ", feet: [FR_foot], base: so3}",
          "r3xso3 or se3");
@@ -178,10 +180,11 @@ TEST(Centroidal, BadParametersAreLocatedErrors) {
 TEST(Centroidal, UrdfFeetArePointsOnBodies) {
   PluginHost host;
   const auto f = host.make_dynamics(
-      "centroidal", Config::from_yaml_string(
-                        "{model: " + testing::SourcePath("tests/dynamics/data/biped.urdf") +
-                        ", feet: [{body: l_shank, offset: [0, 0, -0.3], name: l_foot, radius: 0.02},"
-                        " {body: r_shank, offset: [0, 0, -0.3]}]}"));
+      "centroidal",
+      Config::from_yaml_string(
+          "{model: " + testing::SourcePath("tests/dynamics/data/biped.urdf") +
+          ", feet: [{body: l_shank, offset: [0, 0, -0.3], name: l_foot, radius: 0.02},"
+          " {body: r_shank, offset: [0, 0, -0.3]}]}"));
   const auto names = f->control_names();
   ASSERT_EQ(names.size(), 2u * 3 + 4);
   EXPECT_EQ(names[0], "l_foot_fx");

@@ -14,7 +14,9 @@ struct DynamicsCase {
   std::string params;    // YAML map
   double range;          // tangent states and controls sampled in [-range, range]
   std::string manifold;  // YAML spec; empty: the plugin's default
-  friend void PrintTo(const DynamicsCase& c, std::ostream* os) { *os << c.plugin << " " << c.params; }
+  friend void PrintTo(const DynamicsCase& c, std::ostream* os) {
+    *os << c.plugin << " " << c.params;
+  }
 };
 
 class DynamicsConformance : public ::testing::TestWithParam<DynamicsCase> {};
@@ -22,8 +24,8 @@ class DynamicsConformance : public ::testing::TestWithParam<DynamicsCase> {};
 void ExpectConformance(PluginHost& host, const DynamicsCase& c) {
   const auto dyn = host.make_dynamics(c.plugin, Config::from_yaml_string(c.params));
   const std::string spec = c.manifold.empty() ? dyn->default_manifold() : c.manifold;
-  const auto man = host.make_manifold(Config::from_yaml_string(spec),
-                                      ManifoldContext{dyn->nx(), dyn->ndx()});
+  const auto man =
+      host.make_manifold(Config::from_yaml_string(spec), ManifoldContext{dyn->nx(), dyn->ndx()});
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> unif(-c.range, c.range);
   for (int sample = 0; sample < 10; ++sample) {

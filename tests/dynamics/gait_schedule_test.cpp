@@ -67,9 +67,10 @@ TEST(GaitSchedule, ExplicitListsAndDurationsCycle) {
       go1_schedule("  gait: [[FR_foot, FL_foot, RR_foot], [FL_foot, RR_foot, RL_foot], []]\n"
                    "  settle: 0\n  phase_duration: [0.2, 0.1]\n"),
       host);
-  EXPECT_EQ(loaded_feet(pf.problem, 4),
-            (std::vector<std::vector<bool>>{{true, true, true, false}, {false, true, true, true},
-                                            {false, false, false, false}}));
+  EXPECT_EQ(
+      loaded_feet(pf.problem, 4),
+      (std::vector<std::vector<bool>>{
+          {true, true, true, false}, {false, true, true, true}, {false, false, false, false}}));
   ASSERT_EQ(pf.problem.phases.size(), 3u);
   EXPECT_EQ(pf.problem.phases[0].duration.value, 0.2);
   EXPECT_EQ(pf.problem.phases[1].duration.value, 0.1);
@@ -78,14 +79,16 @@ TEST(GaitSchedule, ExplicitListsAndDurationsCycle) {
 
 TEST(GaitSchedule, PhasesAreNamedFromTheFirstPhaseNumber) {
   PluginHost host;
-  const ProblemFile pf = testing::LoadProblem(go1_schedule("  gait: trot\n  settle: 0\n  first_phase_number: 7\n"), host);
+  const ProblemFile pf = testing::LoadProblem(
+      go1_schedule("  gait: trot\n  settle: 0\n  first_phase_number: 7\n"), host);
   ASSERT_EQ(pf.problem.phases.size(), 2u);
   EXPECT_EQ(pf.problem.phases[0].name, "phase7");
   EXPECT_EQ(pf.problem.phases[1].name, "phase8");
   // The feet that land at the second phase's start are put down there.
   ASSERT_EQ(pf.problem.boundary.size(), 1u);
   EXPECT_EQ(pf.problem.boundary[0].points[0].phase, 1);
-  EXPECT_THROW(testing::LoadProblem(go1_schedule("  gait: trot\n  first_phase_number: -1\n"), host), Error);
+  EXPECT_THROW(testing::LoadProblem(go1_schedule("  gait: trot\n  first_phase_number: -1\n"), host),
+               Error);
 }
 
 TEST(GaitSchedule, BadGaitsAreLocatedErrors) {
@@ -102,7 +105,8 @@ TEST(GaitSchedule, BadGaitsAreLocatedErrors) {
   expect("  gait: [[FR_foot, FL_fot]]\n", "'FL_fot' is not one of the feet");
   expect("  gait: trot\n  cycles: 0\n", "cycles must be at least 1");
   expect("  gait: trot\n  phase_duration: [0.3, -0.1]\n", "phase durations must be positive");
-  expect("  gait: trot\n  terrain: {regions: [{vertices: [[0, 0], [1, 0]]}]}\n", "at least 3 vertices");
+  expect("  gait: trot\n  terrain: {regions: [{vertices: [[0, 0], [1, 0]]}]}\n",
+         "at least 3 vertices");
 }
 
 TEST(GaitSchedule, StartsFromAGivenStateTowardsAVelocityForAnMpc) {
@@ -117,7 +121,9 @@ TEST(GaitSchedule, StartsFromAGivenStateTowardsAVelocityForAnMpc) {
   state.back() = ']';
   const ProblemFile pf = testing::LoadProblem(
       go1_schedule("  gait: trot\n  settle: 0\n  first_phase_elapsed: 0.1\n  height: home\n"
-                   "  start: {state: " + state + "}\n"
+                   "  start: {state: " +
+                   state +
+                   "}\n"
                    "  goal: {velocity: [0.3, 0], at_rest: false}\n"),
       host);
   ASSERT_EQ(pf.problem.fixed_states.size(), 1u) << "a final state was fixed";
@@ -148,7 +154,8 @@ TEST(GaitSchedule, AGivenStatesJointsAreThePostureUnlessJointsAreGiven) {
   state.back() = ']';
   for (const std::string joints : {"", ", joints: home"}) {
     const ProblemFile pf = testing::LoadProblem(
-        go1_schedule("  gait: stand\n  settle: 0\n  start: {state: " + state + joints + "}\n"), host);
+        go1_schedule("  gait: stand\n  settle: 0\n  start: {state: " + state + joints + "}\n"),
+        host);
     // The nominal guess's end: the posture held; the start: the given state.
     const std::vector<double>& end = pf.problem.phases.back().guess.x.back();
     const std::vector<double> q_end(end.begin() + 13, end.end());
@@ -157,7 +164,8 @@ TEST(GaitSchedule, AGivenStatesJointsAreThePostureUnlessJointsAreGiven) {
     } else {
       for (std::size_t j = 0; j < q_home.size(); ++j) EXPECT_NEAR(q_end[j], q_home[j], 1e-9) << j;
     }
-    EXPECT_NEAR(pf.problem.fixed_states.front().value[13 + 1], x[13 + 1], 1e-5) << "the start moved";
+    EXPECT_NEAR(pf.problem.fixed_states.front().value[13 + 1], x[13 + 1], 1e-5)
+        << "the start moved";
   }
 }
 
@@ -169,11 +177,12 @@ TEST(GaitSchedule, ASwingLandsInTheRegionItIsAimedAt) {
   PluginHost host;
   const std::string base =
       "  gait: trot\n  settle: 0\n  height: home\n"
-      "  terrain: {margin: 0.02, regions: [{height: 0, vertices: [[-1, -1], [0.25, -1], [0.25, 1], [-1, 1]]},"
+      "  terrain: {margin: 0.02, regions: [{height: 0, vertices: [[-1, -1], [0.25, -1], [0.25, 1], "
+      "[-1, 1]]},"
       " {height: 0.05, vertices: [[0.3, -1], [2, -1], [2, 1], [0.3, 1]]}]}\n";
   const ProblemFile nominal = testing::LoadProblem(srb_schedule(base), host);
-  const ProblemFile aimed =
-      testing::LoadProblem(srb_schedule(base + "  start: {swing_targets: {FR_foot: [0.4, -0.13]}}\n"), host);
+  const ProblemFile aimed = testing::LoadProblem(
+      srb_schedule(base + "  start: {swing_targets: {FR_foot: [0.4, -0.13]}}\n"), host);
   ASSERT_EQ(nominal.problem.phases.size(), 2u);
   // The trot's first phase stands on FL and RR; FR (state 13-15) lands at the second's start.
   const std::vector<double>& x_nominal = nominal.problem.phases[1].guess.x.front();
@@ -186,7 +195,8 @@ TEST(GaitSchedule, ASwingLandsInTheRegionItIsAimedAt) {
   // Of the four feet one is 0.05 higher at that instant.
   EXPECT_NEAR(x_aimed[8] - x_nominal[8], 0.05 / 4, 1e-12);
   // A swing the schedule does not see land ends over its aimed region too.
-  const std::string one_phase = "  gait: [[FL_foot, RR_foot]]\n" + base.substr(base.find("  settle"));
+  const std::string one_phase =
+      "  gait: [[FL_foot, RR_foot]]\n" + base.substr(base.find("  settle"));
   const ProblemFile in_air = testing::LoadProblem(
       srb_schedule(one_phase + "  start: {swing_targets: {FR_foot: [0.4, -0.13]}}\n"), host);
   ASSERT_EQ(in_air.problem.phases.size(), 1u);
@@ -212,13 +222,15 @@ TEST(GaitSchedule, AGivenStatesStanceFeetGetNoRegion) {
   PluginHost host;
   const std::string base =
       "  gait: trot\n  settle: 0\n"
-      "  terrain: {margin: 0.02, regions: [{height: 0, vertices: [[-1, -1], [2, -1], [2, 1], [-1, 1]]}]}\n";
+      "  terrain: {margin: 0.02, regions: [{height: 0, vertices: [[-1, -1], [2, -1], [2, 1], [-1, "
+      "1]]}]}\n";
   const ProblemFile nominal = testing::LoadProblem(go1_schedule(base), host);
   std::vector<double> x = nominal.problem.fixed_states.front().value;
   std::string state = "[";
   for (double v : x) state += std::to_string(v) + ",";
   state.back() = ']';
-  const ProblemFile given = testing::LoadProblem(go1_schedule(base + "  start: {state: " + state + "}\n"), host);
+  const ProblemFile given =
+      testing::LoadProblem(go1_schedule(base + "  start: {state: " + state + "}\n"), host);
   // The first phase stands on two feet, each with four edges.
   const int rows_nominal = nominal.problem.phases[0].path_constraints.front().term->size();
   const int rows_given = given.problem.phases[0].path_constraints.front().term->size();
@@ -235,12 +247,14 @@ TEST(GaitSchedule, AGivenStatesStanceFeetGetNoRegion) {
 // refused each time, not only when its model is first built.
 TEST(GaitSchedule, AKeptScheduleWritesWhatANewOneWrites) {
   PluginHost host;
-  const std::string reordered = testing::Replaced(go1_schedule("  gait: trot\n  cycles: 1\n"),
-                                                  "{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023}",
-                                                  "{site: FL_foot, radius: 0.023}, {site: FR_foot, radius: 0.023}");
-  const std::vector<std::string> texts = {go1_schedule("  gait: trot\n  cycles: 1\n"),
-                                          go1_schedule("  gait: trot\n  cycles: 2\n  settle: 0.2\n"), reordered,
-                                          go1_schedule("  gait: trot\n  cycles: 1\n")};
+  const std::string reordered =
+      testing::Replaced(go1_schedule("  gait: trot\n  cycles: 1\n"),
+                        "{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023}",
+                        "{site: FL_foot, radius: 0.023}, {site: FR_foot, radius: 0.023}");
+  const std::vector<std::string> texts = {
+      go1_schedule("  gait: trot\n  cycles: 1\n"),
+      go1_schedule("  gait: trot\n  cycles: 2\n  settle: 0.2\n"), reordered,
+      go1_schedule("  gait: trot\n  cycles: 1\n")};
   auto params = [](const std::string& text) {
     Config c = Config::from_yaml_string(text, "test.yaml").at("schedule");
     c.at("type");
@@ -260,7 +274,8 @@ TEST(GaitSchedule, AKeptScheduleWritesWhatANewOneWrites) {
   EXPECT_FALSE(written[0].same_content(written[2])) << "the feet's order made no difference";
   EXPECT_TRUE(written[0].same_content(written[3]));
 
-  const std::string typo = testing::Replaced(texts[0], "    type: centroidal\n", "    type: centroidal\n    modle: x\n");
+  const std::string typo =
+      testing::Replaced(texts[0], "    type: centroidal\n", "    type: centroidal\n    modle: x\n");
   for (int attempt = 0; attempt < 2; ++attempt) {
     try {
       host.run_schedule("gait", params(typo), &kept);
@@ -271,8 +286,10 @@ TEST(GaitSchedule, AKeptScheduleWritesWhatANewOneWrites) {
   }
 
   // Through the loader: the next load asks the last one's object.
-  const ProblemFile first = load_problem(Config::from_yaml_string(texts[0], "test.yaml"), host, ".");
-  const ProblemFile next = load_problem(Config::from_yaml_string(texts[1], "test.yaml"), host, ".", &first);
+  const ProblemFile first =
+      load_problem(Config::from_yaml_string(texts[0], "test.yaml"), host, ".");
+  const ProblemFile next =
+      load_problem(Config::from_yaml_string(texts[1], "test.yaml"), host, ".", &first);
   ASSERT_NE(first.schedule, nullptr);
   EXPECT_EQ(next.schedule.get(), first.schedule.get());
   EXPECT_EQ(next.problem.phases[0].dynamics.get(), first.problem.phases[0].dynamics.get());
@@ -296,7 +313,9 @@ TEST(GaitSchedule, TheSmoothConeHoldsWhereThePyramidsCornersWouldNot) {
     const SolveResult r = testing::SolveYaml(
         "solver: {tolerance: 1.0e-6, constraint_tolerance: 1.0e-6, max_iterations: 300}\n" +
             go1_schedule("  gait: stand\n  settle: 0\n  phase_duration: 0.6\n  segments: 2\n"
-                         "  cone: " + cone + "\n  friction: 0.1\n"
+                         "  cone: " +
+                         cone +
+                         "\n  friction: 0.1\n"
                          "  goal: {displacement: [0.04, 0.04, 0]}\n"),
         host);
     EXPECT_EQ(r.summary.status, SolverStatus::kSuccess) << cone << ": " << r.summary.message;

@@ -73,7 +73,8 @@ TEST_P(VersusMujoco, FramesComMomentumAndContactsAgree) {
     for (std::size_t b = 0; b < r.bodies.size(); ++b) {
       const int id = r.bodies[b].source_id;
       const Eigen::Vector3d p = kd.base + kd.p[b];
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(p[i], d_->xpos[3 * id + i], 1e-10) << r.bodies[b].name;
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(p[i], d_->xpos[3 * id + i], 1e-10) << r.bodies[b].name;
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) EXPECT_NEAR(kd.R[b](i, j), d_->xmat[9 * id + 3 * i + j], 1e-10);
     }
@@ -135,8 +136,10 @@ TEST_P(VersusMujoco, FramesComMomentumAndContactsAgree) {
         mj_jac(m_, d_, jacp.data(), jacr.data(), point, b);
       }
       const Eigen::Vector3d w_world = R * w_b;
-      const Eigen::Vector3d v = contact_velocity(r, kd, static_cast<int>(i), v_world, w_world, d_->qvel + 6);
-      const Eigen::Vector3d w = contact_angular_velocity(r, kd, static_cast<int>(i), w_world, d_->qvel + 6);
+      const Eigen::Vector3d v =
+          contact_velocity(r, kd, static_cast<int>(i), v_world, w_world, d_->qvel + 6);
+      const Eigen::Vector3d w =
+          contact_angular_velocity(r, kd, static_cast<int>(i), w_world, d_->qvel + 6);
       for (int k = 0; k < 3; ++k) {
         double vm = 0, wm = 0;
         for (int j = 0; j < m_->nv; ++j) {
@@ -151,7 +154,8 @@ TEST_P(VersusMujoco, FramesComMomentumAndContactsAgree) {
     std::vector<double> jcom(3 * m_->nv);
     mj_jacSubtreeCom(m_, d_, jcom.data(), base);
     for (int k = 0; k < r.num_joints(); ++k)
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(kd.A(i, k) / kd.mass, jcom[i * m_->nv + 6 + k], 1e-10);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(kd.A(i, k) / kd.mass, jcom[i * m_->nv + 6 + k], 1e-10);
   }
 }
 
@@ -180,15 +184,15 @@ TEST_P(VersusMujoco, AutomaticDerivativesOfTheCentreOfMassMatchMujoco) {
 
 INSTANTIATE_TEST_SUITE_P(
     Robots, VersusMujoco,
-    ::testing::Values(Case{"models/go1/go1.xml",
-                           {{"FR_foot"}, {"FL_foot"}, {"RR_foot"}, {"RL_foot"}}},
-                      Case{"models/humanoid/humanoid.xml",
-                           {{"l_sole", ContactType::kFlat, 0, 0.1302, 0.0643},
-                            {"r_sole", ContactType::kFlat, 0, 0.1302, 0.0643}}},
-                      // URDF: feet as points on bodies.
-                      Case{"tests/dynamics/data/biped.urdf",
-                           {{"l_foot", ContactType::kPoint, 0.02, 0, 0, "l_shank", {0.01, 0, -0.3}},
-                            {"r_foot", ContactType::kPoint, 0.02, 0, 0, "r_shank", {0, 0.01, -0.3}}}}),
+    ::testing::Values(
+        Case{"models/go1/go1.xml", {{"FR_foot"}, {"FL_foot"}, {"RR_foot"}, {"RL_foot"}}},
+        Case{"models/humanoid/humanoid.xml",
+             {{"l_sole", ContactType::kFlat, 0, 0.1302, 0.0643},
+              {"r_sole", ContactType::kFlat, 0, 0.1302, 0.0643}}},
+        // URDF: feet as points on bodies.
+        Case{"tests/dynamics/data/biped.urdf",
+             {{"l_foot", ContactType::kPoint, 0.02, 0, 0, "l_shank", {0.01, 0, -0.3}},
+              {"r_foot", ContactType::kPoint, 0.02, 0, 0, "r_shank", {0, 0.01, -0.3}}}}),
     [](const auto& info) {
       return std::string(info.index == 0 ? "go1" : info.index == 1 ? "humanoid" : "urdf_biped");
     });
@@ -221,7 +225,8 @@ TEST(RobotModelLoad, ErrorsNameTheProblem) {
 
 TEST(RobotModelLoad, AChangedFileIsReadAgain) {
   // Compiled models are cached per file; editing the file must not serve the old model.
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "galileo_model_cache_test";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "galileo_model_cache_test";
   std::filesystem::create_directories(dir);
   const std::filesystem::path copy = dir / "go1.xml";
   std::filesystem::copy_file(testing::SourcePath("models/go1/go1.xml"), copy,
@@ -235,7 +240,8 @@ TEST(RobotModelLoad, AChangedFileIsReadAgain) {
   ASSERT_NE(text.find(trunk), std::string::npos);
   text.replace(text.find(trunk), trunk.size(), "mass=\"6.204\"");
   std::ofstream(copy) << text;
-  std::filesystem::last_write_time(copy, std::filesystem::last_write_time(copy) + std::chrono::seconds(2));
+  std::filesystem::last_write_time(
+      copy, std::filesystem::last_write_time(copy) + std::chrono::seconds(2));
   EXPECT_NEAR(RobotModel::load(copy.string(), {}).total_mass, m1 + 1.0, 1e-12);
   std::filesystem::remove_all(dir);
 }

@@ -22,7 +22,8 @@ const char* kFeet[] = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
 
 std::string schedule(const std::string& type, const std::string& weights) {
   return "schedule:\n  type: gait\n  gait: trot\n  settle: 0\n  weights: " + weights +
-         "\n  dynamics:\n    type: " + type + "\n    model: " + testing::SourcePath("models/go1/go1.xml") +
+         "\n  dynamics:\n    type: " + type +
+         "\n    model: " + testing::SourcePath("models/go1/go1.xml") +
          "\n    feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
          " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]\n";
 }
@@ -36,7 +37,8 @@ TEST(LeggedFeet, ResidualsAreTheFeetsOffsetsWhereMujocoPutsThem) {
   ASSERT_EQ(cost.num_residuals(), 8);
 
   char err[1000];
-  mjModel* m = mj_loadXML(testing::SourcePath("models/go1/go1.xml").c_str(), nullptr, err, sizeof err);
+  mjModel* m =
+      mj_loadXML(testing::SourcePath("models/go1/go1.xml").c_str(), nullptr, err, sizeof err);
   ASSERT_NE(m, nullptr) << err;
   mjData* d = mj_makeData(m);
   mjData* dh = mj_makeData(m);  // at home
@@ -61,7 +63,8 @@ TEST(LeggedFeet, ResidualsAreTheFeetsOffsetsWhereMujocoPutsThem) {
     for (int f = 0; f < 4; ++f) {
       const int site = mj_name2id(m, mjOBJ_SITE, kFeet[f]);
       for (int a = 0; a < 2; ++a)
-        EXPECT_NEAR(r[2 * f + a] - r_home[2 * f + a], 2.0 * (d->site_xpos[3 * site + a] - dh->site_xpos[3 * site + a]), 1e-9)
+        EXPECT_NEAR(r[2 * f + a] - r_home[2 * f + a],
+                    2.0 * (d->site_xpos[3 * site + a] - dh->site_xpos[3 * site + a]), 1e-9)
             << "foot " << f << " axis " << a;
     }
     // The cost is half the residuals' squared norm; its derivative along a random direction
@@ -78,7 +81,9 @@ TEST(LeggedFeet, ResidualsAreTheFeetsOffsetsWhereMujocoPutsThem) {
     const double h = 1e-6;
     std::vector<double> xp = x, xm = x;
     for (std::size_t i = 0; i < x.size(); ++i) xp[i] += h * dir[i], xm[i] -= h * dir[i];
-    const double fd = (cost.evaluate(0.0, xp.data(), u.data()) - cost.evaluate(0.0, xm.data(), u.data())) / (2 * h);
+    const double fd =
+        (cost.evaluate(0.0, xp.data(), u.data()) - cost.evaluate(0.0, xm.data(), u.data())) /
+        (2 * h);
     EXPECT_NEAR(L.v[0], fd, 1e-6 * (1.0 + std::fabs(fd))) << "trial " << trial;
   }
   mj_deleteData(dh);
@@ -97,16 +102,20 @@ TEST(LeggedFeet, IsRefusedWhereItCannotApply) {
     return std::string();
   };
   const std::string model = testing::SourcePath("models/go1/go1.xml");
-  const std::string dyn = "{type: centroidal, model: " + model + ", feet: [{site: FR_foot, radius: 0.023}]}";
+  const std::string dyn =
+      "{type: centroidal, model: " + model + ", feet: [{site: FR_foot, radius: 0.023}]}";
   const std::string head = "phases:\n  - dynamics: " + dyn + "\n    running_cost: ";
-  std::string e = error_of(head + "{type: legged_feet, feet: [FR_foot], targets: [[0, 0], [1, 1]]}\n");
+  std::string e =
+      error_of(head + "{type: legged_feet, feet: [FR_foot], targets: [[0, 0], [1, 1]]}\n");
   EXPECT_NE(e.find("one target [x, y] per foot: 1 feet, 2 targets"), std::string::npos) << e;
   e = error_of(head + "{type: legged_feet, feet: [FR_foot], targets: [[0, 0]], weight: -1}\n");
   EXPECT_NE(e.find("must not be negative"), std::string::npos) << e;
   e = error_of("phases:\n  - dynamics: {type: single_rigid_body, model: " + model +
-               ", feet: [{site: FR_foot, radius: 0.023}]}\n    running_cost: {type: legged_feet, feet: [FR_foot], "
+               ", feet: [{site: FR_foot, radius: 0.023}]}\n    running_cost: {type: legged_feet, "
+               "feet: [FR_foot], "
                "targets: [[0, 0]]}\n");
-  EXPECT_NE(e.find("legged_feet needs the phase's dynamics to be 'centroidal'"), std::string::npos) << e;
+  EXPECT_NE(e.find("legged_feet needs the phase's dynamics to be 'centroidal'"), std::string::npos)
+      << e;
   // Written by the gait schedule only when the feet weigh something.
   const ProblemFile plain = testing::LoadProblem(schedule("centroidal", "{joints: 1}"), host);
   EXPECT_EQ(plain.problem.phases.front().running_costs.size(), 1u);

@@ -65,7 +65,8 @@ TEST_P(VersusCentroidal, AgreesInTheHomePose) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unif(-1, 1);
   for (int sample = 0; sample < 10; ++sample) {
-    const Eigen::Quaterniond q = Eigen::Quaterniond(unif(rng), unif(rng), unif(rng), unif(rng)).normalized();
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(unif(rng), unif(rng), unif(rng), unif(rng)).normalized();
     std::vector<double> xc(13 + nj), uc(nc + nj, 0.0), xic(12 + nj);
     for (int k = 0; k < 6; ++k) xc[k] = 10 * unif(rng);
     xc[6] = unif(rng), xc[7] = unif(rng), xc[8] = 0.5 + unif(rng);

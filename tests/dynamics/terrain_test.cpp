@@ -80,7 +80,8 @@ TEST(Terrain, BadRegionsAreLocatedErrors) {
     EXPECT_NE(m.find("terrain.yaml:2"), std::string::npos) << m;
     EXPECT_NE(m.find("convex"), std::string::npos) << m;
   }
-  const Config typo = Config::from_yaml_string("{regions: [{height: 0, vertices: [[0, 0], [1, 0], [0, 1]]}], margn: 1}");
+  const Config typo = Config::from_yaml_string(
+      "{regions: [{height: 0, vertices: [[0, 0], [1, 0], [0, 1]]}], margn: 1}");
   EXPECT_THROW(Terrain::from_config(&typo), Error);
 }
 

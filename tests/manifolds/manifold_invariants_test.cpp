@@ -10,8 +10,8 @@ namespace {
 
 struct ManifoldCase {
   std::string name;
-  std::string spec;    // YAML: a name, {type: ..., ...} or a list (a product)
-  double radius;       // sample tangent vectors within this norm
+  std::string spec;                          // YAML: a name, {type: ..., ...} or a list (a product)
+  double radius;                             // sample tangent vectors within this norm
   std::vector<std::vector<double>> special;  // extra tangent steps: tiny, near pi, ...
   friend void PrintTo(const ManifoldCase& c, std::ostream* os) { *os << c.name; }
 };
@@ -44,15 +44,19 @@ INSTANTIATE_TEST_SUITE_P(
         ManifoldCase{"euclidean1", "{type: euclidean, dim: 1}", 2.0, {}},
         ManifoldCase{"euclidean5", "{type: euclidean, dim: 5}", 10.0, {}},
         ManifoldCase{"so3", "so3", 3.0, {kNearPi, kTiny, kAtBranch}},
-        ManifoldCase{"se3", "se3", 3.0,
+        ManifoldCase{"se3",
+                     "se3",
+                     3.0,
                      {cat({kTranslation, kNearPi}), cat({kTranslation, kTiny}),
                       cat({kTranslation, kAtBranch})}},
-        ManifoldCase{"r3xso3", "r3xso3", 3.0,
-                     {cat({kTranslation, kNearPi}), cat({kTranslation, kTiny})}},
-        ManifoldCase{"so3_x_r3", "[so3, {type: euclidean, dim: 3}]", 3.0,
-                     {cat({kNearPi, kTranslation})}},
+        ManifoldCase{
+            "r3xso3", "r3xso3", 3.0, {cat({kTranslation, kNearPi}), cat({kTranslation, kTiny})}},
+        ManifoldCase{
+            "so3_x_r3", "[so3, {type: euclidean, dim: 3}]", 3.0, {cat({kNearPi, kTranslation})}},
         ManifoldCase{"r6_x_se3_x_r12",
-                     "[{type: euclidean, dim: 6}, se3, {type: euclidean, dim: 12}]", 2.5, {}}),
+                     "[{type: euclidean, dim: 6}, se3, {type: euclidean, dim: 12}]",
+                     2.5,
+                     {}}),
     [](const auto& info) { return info.param.name; });
 
 // The example manifold plugin (examples/plugins/circle.cpp), alone and in the product its

@@ -12,10 +12,10 @@ namespace {
 
 struct ModelCase {
   std::string path;
-  double total_mass;          // summed from the public descriptions the model was written from
+  double total_mass;  // summed from the public descriptions the model was written from
   std::vector<std::string> feet;
-  double foot_height;         // site height above the floor when standing
-  double kp, kd;              // a joint PD hold that keeps it standing
+  double foot_height;  // site height above the floor when standing
+  double kp, kd;       // a joint PD hold that keeps it standing
   friend void PrintTo(const ModelCase& c, std::ostream* os) { *os << c.path; }
 };
 
@@ -51,7 +51,8 @@ TEST_P(RobotModels, LoadAndStandInTheHomeKeyframe) {
       const int j = m->actuator_trnid[2 * a];
       const int qa = m->jnt_qposadr[j], va = m->jnt_dofadr[j];
       const double tau = c.kp * (m->key_qpos[key * m->nq + qa] - d->qpos[qa]) - c.kd * d->qvel[va];
-      d->ctrl[a] = std::min(std::max(tau, m->actuator_ctrlrange[2 * a]), m->actuator_ctrlrange[2 * a + 1]);
+      d->ctrl[a] =
+          std::min(std::max(tau, m->actuator_ctrlrange[2 * a]), m->actuator_ctrlrange[2 * a + 1]);
     }
     mj_step(m, d);
   }
@@ -61,11 +62,17 @@ TEST_P(RobotModels, LoadAndStandInTheHomeKeyframe) {
 
 INSTANTIATE_TEST_SUITE_P(
     Bundled, RobotModels,
-    ::testing::Values(ModelCase{"models/go1/go1.xml", 12.743448,
-                                {"FR_foot", "FL_foot", "RR_foot", "RL_foot"}, 0.023, 60, 2},
-                      ModelCase{"models/humanoid/humanoid.xml", 130.131,
-                                {"l_sole", "r_sole"}, 0.0, 3000, 100}),
-    [](const auto& info) { return info.index == 0 ? std::string("go1") : std::string("humanoid"); });
+    ::testing::Values(
+        ModelCase{"models/go1/go1.xml",
+                  12.743448,
+                  {"FR_foot", "FL_foot", "RR_foot", "RL_foot"},
+                  0.023,
+                  60,
+                  2},
+        ModelCase{"models/humanoid/humanoid.xml", 130.131, {"l_sole", "r_sole"}, 0.0, 3000, 100}),
+    [](const auto& info) {
+      return info.index == 0 ? std::string("go1") : std::string("humanoid");
+    });
 
 }  // namespace
 }  // namespace galileo

@@ -59,8 +59,14 @@ void add_residuals(SmallNlp::Functions& fns, int n, int nr, R r) {
 SmallNlp::SmallNlp(int n, int m, std::vector<double> xl, std::vector<double> xu,
                    std::vector<double> gl, std::vector<double> gu, std::vector<double> x0,
                    Functions fns)
-    : n_(n), m_(m), xl_(std::move(xl)), xu_(std::move(xu)), gl_(std::move(gl)),
-      gu_(std::move(gu)), x0_(std::move(x0)), fns_(std::move(fns)) {}
+    : n_(n),
+      m_(m),
+      xl_(std::move(xl)),
+      xu_(std::move(xu)),
+      gl_(std::move(gl)),
+      gu_(std::move(gu)),
+      x0_(std::move(x0)),
+      fns_(std::move(fns)) {}
 
 void SmallNlp::bounds(double* xl, double* xu, double* gl, double* gu) const {
   std::copy(xl_.begin(), xl_.end(), xl);
@@ -134,9 +140,10 @@ KnownProblem LinearProgram() {
     c[1] = x[0] + 3.0 * x[1];
   };
   return {"linear_program",
-          std::make_unique<SmallNlp>(2, 2, std::vector<double>{0, 0}, std::vector<double>{kInfinity, kInfinity},
-                                     std::vector<double>{-kInfinity, -kInfinity}, std::vector<double>{4, 6},
-                                     std::vector<double>{0.5, 0.5}, functions(2, 2, f, g)),
+          std::make_unique<SmallNlp>(
+              2, 2, std::vector<double>{0, 0}, std::vector<double>{kInfinity, kInfinity},
+              std::vector<double>{-kInfinity, -kInfinity}, std::vector<double>{4, 6},
+              std::vector<double>{0.5, 0.5}, functions(2, 2, f, g)),
           -5.0, "vertex (3, 1), by hand"};
 }
 
@@ -149,9 +156,9 @@ KnownProblem ConvexQp() {
   auto g = [](const auto* x, auto* c) { c[0] = x[0] + x[1] + x[2]; };
   return {"convex_qp",
           std::make_unique<SmallNlp>(3, 1, std::vector<double>{-kInfinity, -kInfinity, 0},
-                                     std::vector<double>{kInfinity, kInfinity, kInfinity}, std::vector<double>{1},
-                                     std::vector<double>{1}, std::vector<double>{0, 0, 1},
-                                     functions(3, 1, f, g)),
+                                     std::vector<double>{kInfinity, kInfinity, kInfinity},
+                                     std::vector<double>{1}, std::vector<double>{1},
+                                     std::vector<double>{0, 0, 1}, functions(3, 1, f, g)),
           -2.0 / 3.0, "KKT conditions, by hand"};
 }
 
@@ -162,11 +169,12 @@ KnownProblem Hs071() {
     c[0] = x[0] * x[1] * x[2] * x[3];
     c[1] = x[0] * x[0] + x[1] * x[1] + x[2] * x[2] + x[3] * x[3];
   };
-  return {"hs071",
-          std::make_unique<SmallNlp>(4, 2, std::vector<double>(4, 1.0), std::vector<double>(4, 5.0),
-                                     std::vector<double>{25, 40}, std::vector<double>{kInfinity, 40},
-                                     std::vector<double>{1, 5, 5, 1}, functions(4, 2, f, g)),
-          17.0140172891518, "Hock and Schittkowski 1981, problem 71"};
+  return {
+      "hs071",
+      std::make_unique<SmallNlp>(4, 2, std::vector<double>(4, 1.0), std::vector<double>(4, 5.0),
+                                 std::vector<double>{25, 40}, std::vector<double>{kInfinity, 40},
+                                 std::vector<double>{1, 5, 5, 1}, functions(4, 2, f, g)),
+      17.0140172891518, "Hock and Schittkowski 1981, problem 71"};
 }
 
 KnownProblem BoundedLeastSquares() {
@@ -201,9 +209,10 @@ KnownProblem InfeasibleProblem() {
   };
   return {"infeasible",
           std::make_unique<SmallNlp>(2, 2, std::vector<double>{-kInfinity, -kInfinity},
-                                     std::vector<double>{kInfinity, kInfinity}, std::vector<double>{-kInfinity, 3},
-                                     std::vector<double>{1, kInfinity}, std::vector<double>{0.2, 0.3},
-                                     functions(2, 2, f, g)),
+                                     std::vector<double>{kInfinity, kInfinity},
+                                     std::vector<double>{-kInfinity, 3},
+                                     std::vector<double>{1, kInfinity},
+                                     std::vector<double>{0.2, 0.3}, functions(2, 2, f, g)),
           kNaN, "no feasible point"};
 }
 
@@ -213,9 +222,9 @@ KnownProblem UnboundedProblem() {
   auto g = [](const auto* x, auto* c) { c[0] = x[0] - x[1]; };
   return {"unbounded",
           std::make_unique<SmallNlp>(2, 1, std::vector<double>{-kInfinity, -kInfinity},
-                                     std::vector<double>{kInfinity, kInfinity}, std::vector<double>{0},
-                                     std::vector<double>{0}, std::vector<double>{0, 0},
-                                     functions(2, 1, f, g)),
+                                     std::vector<double>{kInfinity, kInfinity},
+                                     std::vector<double>{0}, std::vector<double>{0},
+                                     std::vector<double>{0, 0}, functions(2, 1, f, g)),
           kNaN, "f -> -infinity along x1 = x2"};
 }
 

@@ -20,11 +20,11 @@ class SmallNlp : public Nlp {
     std::function<double(const double*)> f;
     std::function<void(const double*, double* grad)> grad;
     std::function<void(const double*, double* g)> g;
-    std::function<void(const double*, double* jac)> jac;                 // m x n, row-major
+    std::function<void(const double*, double* jac)> jac;                      // m x n, row-major
     std::function<void(const double*, double, const double*, double*)> hess;  // n x n
     int num_residuals = 0;
     std::function<void(const double*, double* r)> r;
-    std::function<void(const double*, double* jac)> rjac;                // nr x n, row-major
+    std::function<void(const double*, double* jac)> rjac;  // nr x n, row-major
   };
   SmallNlp(int n, int m, std::vector<double> xl, std::vector<double> xu, std::vector<double> gl,
            std::vector<double> gu, std::vector<double> x0, Functions fns);
@@ -58,15 +58,15 @@ class SmallNlp : public Nlp {
 struct KnownProblem {
   std::string name;
   std::unique_ptr<Nlp> nlp;
-  double objective = 0;   ///< f* (NaN when there is none: infeasible, unbounded)
-  std::string source;     ///< where the value comes from
+  double objective = 0;  ///< f* (NaN when there is none: infeasible, unbounded)
+  std::string source;    ///< where the value comes from
 };
 
-KnownProblem LinearProgram();       ///< min -x1 - 2 x2, two inequalities, x >= 0: f* = -5
-KnownProblem ConvexQp();            ///< equality and an active bound: f* = -2/3
-KnownProblem Hs071();               ///< Hock-Schittkowski 71: f* = 17.0140172891518
-KnownProblem BoundedLeastSquares(); ///< a Rosenbrock pair of residuals with x1 <= 0.5: f* = 1/8
-KnownProblem InfeasibleProblem();   ///< inside the unit disc and x1 + x2 >= 3
-KnownProblem UnboundedProblem();    ///< min -x1 with x1 = x2 free
+KnownProblem LinearProgram();        ///< min -x1 - 2 x2, two inequalities, x >= 0: f* = -5
+KnownProblem ConvexQp();             ///< equality and an active bound: f* = -2/3
+KnownProblem Hs071();                ///< Hock-Schittkowski 71: f* = 17.0140172891518
+KnownProblem BoundedLeastSquares();  ///< a Rosenbrock pair of residuals with x1 <= 0.5: f* = 1/8
+KnownProblem InfeasibleProblem();    ///< inside the unit disc and x1 + x2 >= 3
+KnownProblem UnboundedProblem();     ///< min -x1 with x1 = x2 free
 
 }  // namespace galileo::testing

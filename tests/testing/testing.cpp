@@ -19,7 +19,8 @@ std::string Replaced(std::string text, const std::string& from, const std::strin
 
 std::size_t StartStateIndex(const Problem& p) {
   for (std::size_t i = 0; i < p.fixed_states.size(); ++i)
-    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart) return i;
+    if (p.fixed_states[i].point.phase == 0 && p.fixed_states[i].point.side == EventSide::kStart)
+      return i;
   ADD_FAILURE() << "no fixed start state";
   return 0;
 }
@@ -47,8 +48,10 @@ struct TangentDynamics {
   template <class T>
   void operator()(const T* z, T* out) const {
     std::vector<T> x(dyn.nx()), xi(dyn.ndx());
-    if constexpr (std::is_same_v<T, double>) man.plus(x0.data(), z, x.data(), nullptr, nullptr);
-    else man.plus(x0.data(), z, x.data());
+    if constexpr (std::is_same_v<T, double>)
+      man.plus(x0.data(), z, x.data(), nullptr, nullptr);
+    else
+      man.plus(x0.data(), z, x.data());
     dyn.evaluate(0.0, x.data(), z + dyn.ndx(), xi.data(), nullptr);
     man.right_jacobian_inverse_times(z, xi.data(), out);
   }
@@ -99,7 +102,8 @@ void ExpectDynamicsDerivatives(const Dynamics& dyn, const Manifold& manifold,
     for (int r = 0; r < nz; ++r) {
       double fd = 0;
       for (int k = 0; k < nout; ++k) fd += w[k] * (Jp[k + r * nout] - Jm[k + r * nout]) / (2 * h);
-      EXPECT_NEAR(H[r + c * nz], fd, tolerance * scale_of(fd)) << "Hessian (" << r << ", " << c << ")";
+      EXPECT_NEAR(H[r + c * nz], fd, tolerance * scale_of(fd))
+          << "Hessian (" << r << ", " << c << ")";
     }
   }
   ExpectTapedDerivatives(f, nz, nout, z, w);
@@ -108,8 +112,8 @@ void ExpectDynamicsDerivatives(const Dynamics& dyn, const Manifold& manifold,
 void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_taped,
                             const std::function<void(const Jet1*, Jet1*)>& f_jet1,
                             const std::function<void(const Jet2*, Jet2*)>& f_jet2,
-                            const std::function<void(const double*, double*)>& f_double, int nz, int nout,
-                            const std::vector<double>& z, const std::vector<double>& w) {
+                            const std::function<void(const double*, double*)>& f_double, int nz,
+                            int nout, const std::vector<double>& z, const std::vector<double>& w) {
   Tape tape;
   std::vector<Taped> in(nz), out(nout);
   for (int i = 0; i < nz; ++i) in[i] = tape.input(z[i]);
@@ -121,9 +125,12 @@ void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_t
   AdScratch s;
   auto j1 = [&](const auto* a, auto* b) {
     using T = std::remove_cv_t<std::remove_reference_t<decltype(*a)>>;
-    if constexpr (std::is_same_v<T, double>) f_double(a, b);
-    else if constexpr (std::is_same_v<T, Jet1>) f_jet1(a, b);
-    else f_jet2(a, b);
+    if constexpr (std::is_same_v<T, double>)
+      f_double(a, b);
+    else if constexpr (std::is_same_v<T, Jet1>)
+      f_jet1(a, b);
+    else
+      f_jet2(a, b);
   };
   ASSERT_TRUE(ad_jacobian(j1, nz, nout, z.data(), val.data(), J.data(), s, true));
   ASSERT_TRUE(ad_hessian(j1, nz, nout, z.data(), w.data(), H.data(), s));
@@ -135,7 +142,8 @@ void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_t
   for (int r = 0; r < nout; ++r)
     for (int c = 0; c < nz; ++c) {
       const double d = J[r * nz + c];
-      EXPECT_NEAR(Jt[r * nz + c], d, 1e-10 * scale_of(d)) << "taped Jacobian (" << r << ", " << c << ")";
+      EXPECT_NEAR(Jt[r * nz + c], d, 1e-10 * scale_of(d))
+          << "taped Jacobian (" << r << ", " << c << ")";
       if (d != 0.0)
         EXPECT_TRUE(std::binary_search(pattern.jacobian[r].begin(), pattern.jacobian[r].end(), c))
             << "the pattern misses Jacobian (" << r << ", " << c << ")";
@@ -143,10 +151,12 @@ void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_t
   for (int r = 0; r < nz; ++r)
     for (int c = 0; c < nz; ++c) {
       const double d = H[r * nz + c];
-      EXPECT_NEAR(Ht[r * nz + c], d, 1e-10 * scale_of(d)) << "taped Hessian (" << r << ", " << c << ")";
+      EXPECT_NEAR(Ht[r * nz + c], d, 1e-10 * scale_of(d))
+          << "taped Hessian (" << r << ", " << c << ")";
       EXPECT_EQ(Ht[r * nz + c], Ht[c * nz + r]);
       if (d != 0.0 && r >= c)
-        EXPECT_TRUE(std::binary_search(pattern.hessian.begin(), pattern.hessian.end(), std::make_pair(r, c)))
+        EXPECT_TRUE(std::binary_search(pattern.hessian.begin(), pattern.hessian.end(),
+                                       std::make_pair(r, c)))
             << "the pattern misses Hessian (" << r << ", " << c << ")";
     }
 }
@@ -154,7 +164,8 @@ void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_t
 namespace {
 
 // Central-difference Jacobian of a tangent-valued function of a tangent perturbation e.
-Eigen::MatrixXd numeric_jacobian(int n, const std::function<void(const double* e, double* out)>& f) {
+Eigen::MatrixXd numeric_jacobian(int n,
+                                 const std::function<void(const double* e, double* out)>& f) {
   const double h = 1e-6;
   Eigen::MatrixXd J(n, n);
   std::vector<double> ep(n, 0.0), em(n, 0.0), fp(n), fm(n);
@@ -224,60 +235,78 @@ void check_point(const Manifold& m, const std::vector<double>& x, const std::vec
   auto around = [&](const std::vector<double>& p, const double* ev, std::vector<double>& to) {
     m.plus(p.data(), ev, to.data());
   };
-  expect_matrix_near(Jx, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(x, ev, tmp);
-                       m.plus(tmp.data(), dx.data(), tmp2.data());
-                       m.minus(tmp2.data(), out.data(), r);
-                     }),
+  expect_matrix_near(Jx,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(x, ev, tmp);
+                                        m.plus(tmp.data(), dx.data(), tmp2.data());
+                                        m.minus(tmp2.data(), out.data(), r);
+                                      }),
                      tol, "J_plus_x");
-  expect_matrix_near(Jd, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       std::vector<double> a(n);
-                       for (int i = 0; i < n; ++i) a[i] = dx[i] + ev[i];
-                       m.plus(x.data(), a.data(), tmp.data());
-                       m.minus(tmp.data(), out.data(), r);
-                     }),
+  expect_matrix_near(Jd,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        std::vector<double> a(n);
+                                        for (int i = 0; i < n; ++i) a[i] = dx[i] + ev[i];
+                                        m.plus(x.data(), a.data(), tmp.data());
+                                        m.minus(tmp.data(), out.data(), r);
+                                      }),
                      tol, "J_plus_dx");
-  expect_matrix_near(Jy, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(y, ev, tmp);
-                       m.minus(tmp.data(), x.data(), r);
-                     }),
+  expect_matrix_near(Jy,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(y, ev, tmp);
+                                        m.minus(tmp.data(), x.data(), r);
+                                      }),
                      tol, "J_minus_y");
-  expect_matrix_near(Jm, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(x, ev, tmp);
-                       m.minus(y.data(), tmp.data(), r);
-                     }),
+  expect_matrix_near(Jm,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(x, ev, tmp);
+                                        m.minus(y.data(), tmp.data(), r);
+                                      }),
                      tol, "J_minus_x");
-  expect_matrix_near(Je, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       std::vector<double> a(n);
-                       for (int i = 0; i < n; ++i) a[i] = dx[i] + ev[i];
-                       m.exp(a.data(), tmp.data());
-                       m.minus(tmp.data(), ex.data(), r);
-                     }),
+  expect_matrix_near(Je,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        std::vector<double> a(n);
+                                        for (int i = 0; i < n; ++i) a[i] = dx[i] + ev[i];
+                                        m.exp(a.data(), tmp.data());
+                                        m.minus(tmp.data(), ex.data(), r);
+                                      }),
                      tol, "J_exp");
   expect_matrix_near(Jr, Je, tol, "J_r = J_exp");
-  expect_matrix_near(Jl, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(x, ev, tmp);
-                       m.log(tmp.data(), r);
-                       for (int i = 0; i < n; ++i) r[i] -= lx[i];
-                     }),
+  expect_matrix_near(Jl,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(x, ev, tmp);
+                                        m.log(tmp.data(), r);
+                                        for (int i = 0; i < n; ++i) r[i] -= lx[i];
+                                      }),
                      tol, "J_log");
-  expect_matrix_near(Ja, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(x, ev, tmp);
-                       m.compose(tmp.data(), y.data(), tmp2.data());
-                       m.minus(tmp2.data(), cxy.data(), r);
-                     }),
+  expect_matrix_near(Ja,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(x, ev, tmp);
+                                        m.compose(tmp.data(), y.data(), tmp2.data());
+                                        m.minus(tmp2.data(), cxy.data(), r);
+                                      }),
                      tol, "J_compose_a");
-  expect_matrix_near(Jb, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(y, ev, tmp);
-                       m.compose(x.data(), tmp.data(), tmp2.data());
-                       m.minus(tmp2.data(), cxy.data(), r);
-                     }),
+  expect_matrix_near(Jb,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(y, ev, tmp);
+                                        m.compose(x.data(), tmp.data(), tmp2.data());
+                                        m.minus(tmp2.data(), cxy.data(), r);
+                                      }),
                      tol, "J_compose_b");
-  expect_matrix_near(Ji, numeric_jacobian(n, [&](const double* ev, double* r) {
-                       around(x, ev, tmp);
-                       m.inverse(tmp.data(), tmp2.data());
-                       m.minus(tmp2.data(), ix.data(), r);
-                     }),
+  expect_matrix_near(Ji,
+                     numeric_jacobian(n,
+                                      [&](const double* ev, double* r) {
+                                        around(x, ev, tmp);
+                                        m.inverse(tmp.data(), tmp2.data());
+                                        m.minus(tmp2.data(), ix.data(), r);
+                                      }),
                      tol, "J_inverse");
   expect_matrix_near(Jr * Jri, Eigen::MatrixXd::Identity(n, n), tol, "J_r J_r^-1 = I");
 
@@ -294,7 +323,8 @@ void check_point(const Manifold& m, const std::vector<double>& x, const std::vec
   Eigen::VectorXd sp = v * h, sm = -v * h;
   m.plus(x.data(), sp.data(), xp.data());
   m.plus(x.data(), sm.data(), xm.data());
-  for (int k = 0; k < nx; ++k) EXPECT_NEAR(xdot[k], (xp[k] - xm[k]) / (2 * h), tol) << "ambient velocity";
+  for (int k = 0; k < nx; ++k)
+    EXPECT_NEAR(xdot[k], (xp[k] - xm[k]) / (2 * h), tol) << "ambient velocity";
 }
 
 }  // namespace

@@ -34,15 +34,16 @@ void ExpectDynamicsDerivatives(const Dynamics& dyn, const Manifold& manifold,
 void ExpectTapedDerivatives(const std::function<void(const Taped*, Taped*)>& f_taped,
                             const std::function<void(const Jet1*, Jet1*)>& f_jet1,
                             const std::function<void(const Jet2*, Jet2*)>& f_jet2,
-                            const std::function<void(const double*, double*)>& f_double, int nz, int nout,
-                            const std::vector<double>& z, const std::vector<double>& w);
+                            const std::function<void(const double*, double*)>& f_double, int nz,
+                            int nout, const std::vector<double>& z, const std::vector<double>& w);
 /// The same for a callable f(const T* z, T* out) written once for every scalar type.
 template <class F>
 void ExpectTapedDerivatives(const F& f, int nz, int nout, const std::vector<double>& z,
                             const std::vector<double>& w) {
-  ExpectTapedDerivatives([&](const Taped* a, Taped* b) { f(a, b); }, [&](const Jet1* a, Jet1* b) { f(a, b); },
-                         [&](const Jet2* a, Jet2* b) { f(a, b); }, [&](const double* a, double* b) { f(a, b); },
-                         nz, nout, z, w);
+  ExpectTapedDerivatives([&](const Taped* a, Taped* b) { f(a, b); },
+                         [&](const Jet1* a, Jet1* b) { f(a, b); },
+                         [&](const Jet2* a, Jet2* b) { f(a, b); },
+                         [&](const double* a, double* b) { f(a, b); }, nz, nout, z, w);
 }
 
 /// Checks a manifold's invariants on random samples x = e (+) r, |r| <= radius, with random

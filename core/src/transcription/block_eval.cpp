@@ -85,7 +85,8 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
       T* x = buf.data();
       T* y = x + pd.nx;
       to_state(pd, z, x);
-      if (ph.jump) ph.jump->evaluate(x, y);
+      if (ph.jump)
+        ph.jump->evaluate(x, y);
       else
         for (int i = 0; i < pd.nx; ++i) y[i] = x[i];
       from_state(next, y, out);

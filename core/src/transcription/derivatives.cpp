@@ -40,8 +40,8 @@ std::uint64_t LgrTranscription::Impl::record(const Block& b, const double* z, Ta
   return tape_structure_hash(t, b.nz, out, b.nout);
 }
 
-bool LgrTranscription::Impl::inside(Block& b, const BlockPattern& p, std::uint64_t hash, const Tape& t,
-                                    const Taped* out) {
+bool LgrTranscription::Impl::inside(Block& b, const BlockPattern& p, std::uint64_t hash,
+                                    const Tape& t, const Taped* out) {
   if (std::binary_search(p.hashes.begin(), p.hashes.end(), hash) ||
       std::find(b.verified.begin(), b.verified.end(), hash) != b.verified.end())
     return true;
@@ -53,12 +53,14 @@ bool LgrTranscription::Impl::inside(Block& b, const BlockPattern& p, std::uint64
   return true;
 }
 
-bool LgrTranscription::Impl::check_structure(Block& b, std::uint64_t hash, const Tape& t, const Taped* out) {
+bool LgrTranscription::Impl::check_structure(Block& b, std::uint64_t hash, const Tape& t,
+                                             const Taped* out) {
   if (inside(b, *b.ix->pattern, hash, t, out)) return true;
-  failure = "the derivatives of " + describe_block(b, -1) +
-            " depend on variables they did not depend on where the sparsity was detected (a branch on "
-            "values that changes which variables an output uses?); solver.derivatives: dense_forward "
-            "takes every entry of each block";
+  failure =
+      "the derivatives of " + describe_block(b, -1) +
+      " depend on variables they did not depend on where the sparsity was detected (a branch on "
+      "values that changes which variables an output uses?); solver.derivatives: dense_forward "
+      "takes every entry of each block";
   return false;
 }
 
@@ -102,7 +104,8 @@ void LgrTranscription::Impl::give_tapes(bool keep, const Impl* hint) {
 
 void LgrTranscription::Impl::detect_patterns(const Impl* like) {
   if (like != nullptr && like->cache) cache = like->cache;
-  if (!cache || cache->by_hash.size() > PatternCache::kMaxRecordings) cache = std::make_shared<PatternCache>();
+  if (!cache || cache->by_hash.size() > PatternCache::kMaxRecordings)
+    cache = std::make_shared<PatternCache>();
   std::vector<std::vector<double>> points{x_init};
   std::mt19937_64 rng(0x6A11EE0);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -166,7 +169,8 @@ void LgrTranscription::Impl::detect_patterns(const Impl* like) {
         p->sparsity = dense_sparsity(b.nz, b.nout);
       } else {
         p->sparsity = *cache->by_hash[hashes.front()];
-        for (std::size_t k = 1; k < hashes.size(); ++k) p->sparsity.merge(*cache->by_hash[hashes[k]]);
+        for (std::size_t k = 1; k < hashes.size(); ++k)
+          p->sparsity.merge(*cache->by_hash[hashes[k]]);
       }
       p->seeds = hessian_seeds(p->sparsity);
       shared = std::move(p);
@@ -258,7 +262,8 @@ bool LgrTranscription::Impl::block_hessian(Block& b, const double* w) {
   if (strategy == DerivativeStrategy::kTaped) {
     // The first-order point's recording, where it was kept (the caller evaluated there).
     if (b.kept) {
-      ok = sweeper.hessian(*b.kept, b.ix->pattern->seeds, b.kept_out.data(), b.nout, w, hz_buf.data());
+      ok = sweeper.hessian(*b.kept, b.ix->pattern->seeds, b.kept_out.data(), b.nout, w,
+                           hz_buf.data());
     } else {
       if (!check_structure(b, record(b, b.z.data()), tape, tape_out.data())) return false;
       ok = sweeper.hessian(tape, b.ix->pattern->seeds, tape_out.data(), b.nout, w, hz_buf.data());

@@ -37,12 +37,15 @@ std::string LgrTranscription::Impl::describe_block(const Block& b, int output) c
     case BlockKind::kCollocation: {
       os << pd.label << ", segment " << b.segment << ", collocation point " << b.point
          << " (t = " << point_time(pd, b.segment, pd.seg.nodes[b.point]) << "): ";
-      if (output < 0) os << "evaluation";
+      if (output < 0)
+        os << "evaluation";
       else if (output < pd.nv)
         os << "dynamics '" << (ph.dynamics_name.empty() ? std::string("?") : ph.dynamics_name)
            << "' (state rate " << output << ")";
-      else if (output == pd.nv) os << "running cost";
-      else if (output > pd.nv + pd.n_path) os << "manifold equality " << output - pd.nv - pd.n_path - 1;
+      else if (output == pd.nv)
+        os << "running cost";
+      else if (output > pd.nv + pd.n_path)
+        os << "manifold equality " << output - pd.nv - pd.n_path - 1;
       else {
         int o = output - pd.nv - 1;
         for (const auto& c : ph.path_constraints) {
@@ -274,7 +277,8 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
     }
     const double* Hb = b.identity_z ? I.hz_buf.data() : I.hv_buf.data();  // nv x nv, column-major
     const Block::Index& ix = *b.ix;
-    for (std::size_t e = 0; e < ix.hess_src.size(); ++e) values[ix.hess_dst[e]] += Hb[ix.hess_src[e]];
+    for (std::size_t e = 0; e < ix.hess_src.size(); ++e)
+      values[ix.hess_dst[e]] += Hb[ix.hess_src[e]];
   }
   return true;
 }
@@ -289,10 +293,9 @@ bool LgrTranscription::residuals(const double* x, double* r) {
   for (const Block& b : I.blocks) {
     if (b.n_res == 0) continue;
     const PhaseData& pd = I.P[b.phase];
-    const double scale =
-        b.kind == BlockKind::kCollocation
-            ? std::sqrt(pd.T * pd.frac[b.segment] * pd.seg.weights[b.point - 1])
-            : 1.0;
+    const double scale = b.kind == BlockKind::kCollocation
+                             ? std::sqrt(pd.T * pd.frac[b.segment] * pd.seg.weights[b.point - 1])
+                             : 1.0;
     for (int i = 0; i < b.n_res; ++i) r[b.ix->res_begin + i] = scale * b.Fv[b.res_out + i];
   }
   return true;

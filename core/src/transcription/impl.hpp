@@ -67,7 +67,8 @@ class TripletIndex {
     int index = -1;
   };
   static unsigned long long pack(int r, int c) {
-    return (static_cast<unsigned long long>(static_cast<unsigned>(r)) << 32) | static_cast<unsigned>(c);
+    return (static_cast<unsigned long long>(static_cast<unsigned>(r)) << 32) |
+           static_cast<unsigned>(c);
   }
   // Fibonacci hashing: the product's top bits depend on every bit of the key.
   std::size_t slot_of(unsigned long long key) const {
@@ -125,9 +126,9 @@ struct Block {
   // collocation point's state and control). Its derivatives are then the variables' own, with
   // no product by Z: the Go1's 200 Hz real-time iteration prepared in 15% less time.
   bool identity_z = false;
-  std::vector<int> row;       // per output: constraint row, or -1 (objective terms)
-  int other = -1;   // linkage: next phase; boundary: index
-  int res_out = 0;  // the first objective residual's output
+  std::vector<int> row;  // per output: constraint row, or -1 (objective terms)
+  int other = -1;        // linkage: next phase; boundary: index
+  int res_out = 0;       // the first objective residual's output
   int n_res = 0;
   // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
   // with the block of a transcription of the same shape (an MPC's last cycle), not copied.
@@ -173,8 +174,8 @@ struct PhaseData {
   int n_amb = 0;         // manifold equalities per collocation point (ambient only)
   LgrSegment seg{1};
   std::vector<double> unodes;
-  MatrixXd Iu;                                      // d x (du + 1)
-  std::vector<std::pair<int, double>> start_ctrl;   // u(t0) = sum coef * u_node
+  MatrixXd Iu;                                     // d x (du + 1)
+  std::vector<std::pair<int, double>> start_ctrl;  // u(t0) = sum coef * u_node
   bool has_initial_control = true;
   std::vector<double> frac, cum;
   int T_index = -1;
@@ -200,28 +201,36 @@ struct PhaseData {
 
 template <class T>
 void plus_m(const Manifold& m, const double* x0, const T* dx, T* out) {
-  if constexpr (std::is_same_v<T, double>) m.plus(x0, dx, out, nullptr, nullptr);
-  else m.plus(x0, dx, out);
+  if constexpr (std::is_same_v<T, double>)
+    m.plus(x0, dx, out, nullptr, nullptr);
+  else
+    m.plus(x0, dx, out);
 }
 
 template <class T>
 void minus_m(const Manifold& m, const T* y, const double* x0, T* out) {
-  if constexpr (std::is_same_v<T, double>) m.minus(y, x0, out, nullptr, nullptr);
-  else m.minus(y, x0, out);
+  if constexpr (std::is_same_v<T, double>)
+    m.minus(y, x0, out, nullptr, nullptr);
+  else
+    m.minus(y, x0, out);
 }
 
 // The ambient state at a node from its variables: x0 (+) dx, or the variables themselves.
 template <class T>
 void to_state(const PhaseData& pd, const T* z, T* x) {
-  if (pd.ambient) std::copy(z, z + pd.nx, x);
-  else plus_m(*pd.ph->manifold, pd.x0.data(), z, x);
+  if (pd.ambient)
+    std::copy(z, z + pd.nx, x);
+  else
+    plus_m(*pd.ph->manifold, pd.x0.data(), z, x);
 }
 
 // The variables of a node that holds the ambient state x: x (-) x0, or x itself.
 template <class T>
 void from_state(const PhaseData& pd, const T* x, T* z) {
-  if (pd.ambient) std::copy(x, x + pd.nx, z);
-  else minus_m(*pd.ph->manifold, x, pd.x0.data(), z);
+  if (pd.ambient)
+    std::copy(x, x + pd.nx, z);
+  else
+    minus_m(*pd.ph->manifold, x, pd.x0.data(), z);
 }
 
 }  // namespace transcription_detail
@@ -235,7 +244,7 @@ struct LgrTranscription::Impl {
   int n = 0, m = 0;
   std::vector<double> xl, xu, gl, gu, x_init;
   TripletIndex jac, hess, res_jac;
-  int n_res = 0;  // objective residuals of least-squares costs
+  int n_res = 0;               // objective residuals of least-squares costs
   std::vector<int> row_block;  // constraint row -> block (for names)
   std::vector<int> col_of;     // make_block's scratch: variable -> column, else -1
   std::vector<double> values_x, first_x;
@@ -262,17 +271,25 @@ struct LgrTranscription::Impl {
 
   template <class T>
   std::vector<T>& pool() {
-    if constexpr (std::is_same_v<T, double>) return pool_d;
-    else if constexpr (std::is_same_v<T, Jet1>) return pool_1;
-    else if constexpr (std::is_same_v<T, Jet2>) return pool_2;
-    else return pool_3;
+    if constexpr (std::is_same_v<T, double>)
+      return pool_d;
+    else if constexpr (std::is_same_v<T, Jet1>)
+      return pool_1;
+    else if constexpr (std::is_same_v<T, Jet2>)
+      return pool_2;
+    else
+      return pool_3;
   }
   template <class T>
   std::vector<const T*>& ptrs() {
-    if constexpr (std::is_same_v<T, double>) return ptr_d;
-    else if constexpr (std::is_same_v<T, Jet1>) return ptr_1;
-    else if constexpr (std::is_same_v<T, Jet2>) return ptr_2;
-    else return ptr_3;
+    if constexpr (std::is_same_v<T, double>)
+      return ptr_d;
+    else if constexpr (std::is_same_v<T, Jet1>)
+      return ptr_1;
+    else if constexpr (std::is_same_v<T, Jet2>)
+      return ptr_2;
+    else
+      return ptr_3;
   }
 
   double point_time(const PhaseData& pd, int k, double tau) const {
@@ -295,10 +312,13 @@ struct LgrTranscription::Impl {
   bool block_hessian(Block& b, const double* w);
   // Taped: records b's evaluation at z into t, tape_in and out; the structure hash.
   std::uint64_t record(const Block& b, const double* z, Tape& t, Taped* out);
-  std::uint64_t record(const Block& b, const double* z) { return record(b, z, tape, tape_out.data()); }
+  std::uint64_t record(const Block& b, const double* z) {
+    return record(b, z, tape, tape_out.data());
+  }
   // Whether the recording in t (of b, with outputs out and that hash) lies inside
   // `pattern`; remembered in b.verified.
-  bool inside(Block& b, const BlockPattern& pattern, std::uint64_t hash, const Tape& t, const Taped* out);
+  bool inside(Block& b, const BlockPattern& pattern, std::uint64_t hash, const Tape& t,
+              const Taped* out);
   bool check_structure(Block& b, std::uint64_t hash, const Tape& t, const Taped* out);
   // Blocks keep their first-order recordings (Block::kept) when all of them together fit in
   // kKeptTapeBytes; decided by the layout from the recordings' sizes at the initial point.

@@ -19,8 +19,8 @@ bool LgrTranscription::Impl::same_shape(const Impl& o) const {
     return false;
   for (std::size_t p = 0; p < P.size(); ++p) {
     const PhaseData &a = P[p], &b = o.P[p];
-    if (a.nv != b.nv || a.d != b.d || a.N != b.N || a.T_index != b.T_index || a.state_var != b.state_var ||
-        a.control_var != b.control_var)
+    if (a.nv != b.nv || a.d != b.d || a.N != b.N || a.T_index != b.T_index ||
+        a.state_var != b.state_var || a.control_var != b.control_var)
       return false;
   }
   for (std::size_t i = 0; i < blocks.size(); ++i) {
@@ -50,7 +50,8 @@ void LgrTranscription::Impl::make_block(
     for (const auto& [v, c] : comps[i]) b.Z(i, col_of[v]) += c;
   b.identity_z = b.nz == static_cast<int>(b.vars.size());
   for (int i = 0; i < b.nz && b.identity_z; ++i)
-    b.identity_z = comps[i].size() == 1 && comps[i][0].second == 1.0 && col_of[comps[i][0].first] == i;
+    b.identity_z =
+        comps[i].size() == 1 && comps[i][0].second == 1.0 && col_of[comps[i][0].first] == i;
   for (int v : b.vars) col_of[v] = -1;
   b.z.assign(b.nz, 0.0);
   b.Fv.assign(b.nout, 0.0);
@@ -91,7 +92,8 @@ void add_rows(Block& b, int count, int* row) {
 }
 
 // A block's inputs, each a linear combination of variables: the state node g...
-void state_comps(const PhaseData& pd, int g, std::vector<std::vector<std::pair<int, double>>>& comps) {
+void state_comps(const PhaseData& pd, int g,
+                 std::vector<std::vector<std::pair<int, double>>>& comps) {
   for (int i = 0; i < pd.nv; ++i) comps.push_back({{pd.state_var[g] + i, 1.0}});
 }
 
@@ -132,7 +134,8 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   pool_1.resize(pool_size);
   pool_2.resize(pool_size);
   pool_3.resize(pool_size);
-  if (like != nullptr && same_shape(*like) && (strategy != DerivativeStrategy::kTaped || patterns_fit(*like))) {
+  if (like != nullptr && same_shape(*like) &&
+      (strategy != DerivativeStrategy::kTaped || patterns_fit(*like))) {
     reused = true;
     structure_id = like->structure_id;
     jac.adopt(like->jac);
@@ -169,8 +172,8 @@ void LgrTranscription::Impl::layout_phase(int p, int* next_var) {
   pd.du = ph.effective_control_degree();
   pd.seg = LgrSegment(pd.d);
   pd.unodes = control_nodes(pd.du);
-  pd.Iu = interpolation_matrix(
-      pd.unodes, std::vector<double>(pd.seg.nodes.begin() + 1, pd.seg.nodes.end()));
+  pd.Iu = interpolation_matrix(pd.unodes,
+                               std::vector<double>(pd.seg.nodes.begin() + 1, pd.seg.nodes.end()));
   pd.has_initial_control = pd.du < pd.d;
   if (pd.has_initial_control) {
     pd.start_ctrl = {{0, 1.0}};
@@ -256,8 +259,10 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
       b.n_res = pd.n_res_terminal;
       std::vector<std::vector<std::pair<int, double>>> comps;
       state_comps(pd, pd.N * pd.d, comps);
-      if (pd.T_index >= 0) comps.push_back({{pd.T_index, 1.0}});
-      else comps.push_back({});
+      if (pd.T_index >= 0)
+        comps.push_back({{pd.T_index, 1.0}});
+      else
+        comps.push_back({});
       make_block(b, comps);
       blocks.push_back(std::move(b));
     }
@@ -315,8 +320,10 @@ Block LgrTranscription::Impl::collocation_block(int p, int k, int j, int* row) {
   const int var0 = pd.state_var[k * pd.d + j];
   bool fixed = true;
   for (int i = 0; i < pd.nv; ++i) fixed = fixed && xl[var0 + i] == xu[var0 + i];
-  if (fixed) b.row.insert(b.row.end(), pd.n_amb, -1);
-  else add_rows(b, pd.n_amb, row);
+  if (fixed)
+    b.row.insert(b.row.end(), pd.n_amb, -1);
+  else
+    add_rows(b, pd.n_amb, row);
   b.row.insert(b.row.end(), pd.n_res, -1);  // objective residuals
   b.res_out = pd.off_res;
   b.n_res = pd.n_res;
@@ -336,7 +343,8 @@ void LgrTranscription::Impl::index_blocks(const Impl* like) {
   structure_id = Nlp::new_structure_id();
   row_block.assign(m, -1);
   for (Block& b : blocks) b.ix = std::make_shared<Block::Index>();
-  if (strategy == DerivativeStrategy::kTaped) detect_patterns(like != nullptr && like->strategy == strategy ? like : nullptr);
+  if (strategy == DerivativeStrategy::kTaped)
+    detect_patterns(like != nullptr && like->strategy == strategy ? like : nullptr);
   std::vector<char> jac_mask, hess_mask;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     Block& b = blocks[bi];
@@ -350,22 +358,26 @@ void LgrTranscription::Impl::index_blocks(const Impl* like) {
       b.ix->jac_extra.assign((pd.d + 1) * pd.nv, -1);
       for (int i = 0; i <= pd.d; ++i)
         for (int r = 0; r < pd.nv; ++r)
-          b.ix->jac_extra[i * pd.nv + r] = jac.get(b.row[r], pd.state_var[b.segment * pd.d + i] + r);
+          b.ix->jac_extra[i * pd.nv + r] =
+              jac.get(b.row[r], pd.state_var[b.segment * pd.d + i] + r);
       if (pd.T_index >= 0) {
         for (int r = 0; r < pd.nv; ++r) b.ix->jac_T.push_back(jac.get(b.row[r], pd.T_index));
         for (int c = 0; c < nv; ++c) b.ix->hess_T.push_back(hess.lower(pd.T_index, b.vars[c]));
       }
     } else if (b.kind == BlockKind::kLinkage) {
       const PhaseData& next = P[b.other];
-      for (int r = 0; r < next.nv; ++r) b.ix->jac_extra.push_back(jac.get(b.row[r], next.state_var[0] + r));
+      for (int r = 0; r < next.nv; ++r)
+        b.ix->jac_extra.push_back(jac.get(b.row[r], next.state_var[0] + r));
     }
     if (b.n_res > 0) {
       b.ix->res_begin = n_res;
       for (int r = 0; r < b.n_res; ++r)
         for (int c = 0; c < nv; ++c)
-          b.ix->res_jac_idx.push_back(jac_mask[(b.res_out + r) * nv + c] ? res_jac.get(n_res + r, b.vars[c]) : -1);
+          b.ix->res_jac_idx.push_back(
+              jac_mask[(b.res_out + r) * nv + c] ? res_jac.get(n_res + r, b.vars[c]) : -1);
       if (b.kind == BlockKind::kCollocation && pd.T_index >= 0)
-        for (int r = 0; r < b.n_res; ++r) b.ix->res_jac_idx.push_back(res_jac.get(n_res + r, pd.T_index));
+        for (int r = 0; r < b.n_res; ++r)
+          b.ix->res_jac_idx.push_back(res_jac.get(n_res + r, pd.T_index));
       n_res += b.n_res;
     }
   }
@@ -377,9 +389,10 @@ bool LgrTranscription::Impl::fits(const Problem& q) const {
     const PhaseData& pd = P[p];
     const Phase &a = q.phases[p], &b = problem.phases[p];
     // A normalized phase's rows depend on which nodes its fixed states fix whole.
-    if (pd.ambient || a.tangent_ode != pd.form || a.dynamics->nx() != pd.nx || a.dynamics->ndx() != pd.ndx ||
-        a.dynamics->nu() != pd.nu || a.segments != pd.N || a.state_degree != pd.d ||
-        a.effective_control_degree() != pd.du || a.duration.free != (pd.T_index >= 0) ||
+    if (pd.ambient || a.tangent_ode != pd.form || a.dynamics->nx() != pd.nx ||
+        a.dynamics->ndx() != pd.ndx || a.dynamics->nu() != pd.nu || a.segments != pd.N ||
+        a.state_degree != pd.d || a.effective_control_degree() != pd.du ||
+        a.duration.free != (pd.T_index >= 0) ||
         a.path_constraints.size() != b.path_constraints.size() ||
         a.terminal_costs.empty() != b.terminal_costs.empty())
       return false;
@@ -396,7 +409,8 @@ bool LgrTranscription::Impl::fits(const Problem& q) const {
     const BoundaryEntry &a = q.boundary[i], &b = problem.boundary[i];
     if (a.term->size() != b.term->size() || a.points.size() != b.points.size()) return false;
     for (std::size_t k = 0; k < a.points.size(); ++k)
-      if (a.points[k].phase != b.points[k].phase || a.points[k].side != b.points[k].side) return false;
+      if (a.points[k].phase != b.points[k].phase || a.points[k].side != b.points[k].side)
+        return false;
   }
   return true;
 }

@@ -18,7 +18,8 @@ LgrTranscription::Counts LgrTranscription::counts() const {
     if (b.kind == BlockKind::kBoundary) c.boundary_constraints += b.nout;
     if (b.kind == BlockKind::kCollocation) {
       const PhaseData& pd = impl_->P[b.phase];
-      for (int q = pd.off_amb; q < pd.off_amb + pd.n_amb; ++q) c.manifold_constraints += b.row[q] >= 0;
+      for (int q = pd.off_amb; q < pd.off_amb + pd.n_amb; ++q)
+        c.manifold_constraints += b.row[q] >= 0;
     }
   }
   return c;

@@ -6,8 +6,10 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
   out->stages.clear();
   for (const PhaseData& pd : impl_->P) {
     std::string reason;
-    if (pd.T_index >= 0) reason = "its duration is free";
-    else if (pd.ambient) reason = "it is normalized";
+    if (pd.T_index >= 0)
+      reason = "its duration is free";
+    else if (pd.ambient)
+      reason = "it is normalized";
     if (!reason.empty()) {
       *why_not = pd.label + " has no stage structure: " + reason;
       out->stages.clear();
@@ -61,17 +63,21 @@ bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not
 
 namespace {
 
-std::string phase_key(const Phase& ph, std::size_t p) { return ph.name.empty() ? "#" + std::to_string(p) : ph.name; }
+std::string phase_key(const Phase& ph, std::size_t p) {
+  return ph.name.empty() ? "#" + std::to_string(p) : ph.name;
+}
 
 // Two phases whose variables and rows are laid out alike (layout()).
 bool alike(const PhaseData& a, const PhaseData& b) {
   if (a.nx != b.nx || a.nv != b.nv || a.nu != b.nu || a.N != b.N || a.d != b.d || a.du != b.du ||
-      a.form != b.form || (a.T_index < 0) != (b.T_index < 0) || a.var_end - a.var_begin != b.var_end - b.var_begin ||
+      a.form != b.form || (a.T_index < 0) != (b.T_index < 0) ||
+      a.var_end - a.var_begin != b.var_end - b.var_begin ||
       a.ph->path_constraints.size() != b.ph->path_constraints.size())
     return false;
   for (std::size_t i = 0; i < a.ph->path_constraints.size(); ++i) {
     const PathConstraintEntry &x = a.ph->path_constraints[i], &y = b.ph->path_constraints[i];
-    if (typeid(*x.term) != typeid(*y.term) || x.include_start != y.include_start || x.term->size() != y.term->size())
+    if (typeid(*x.term) != typeid(*y.term) || x.include_start != y.include_start ||
+        x.term->size() != y.term->size())
       return false;
   }
   return true;
@@ -79,7 +85,8 @@ bool alike(const PhaseData& a, const PhaseData& b) {
 
 }  // namespace
 
-LgrTranscription::Correspondence LgrTranscription::correspondence(const LgrTranscription& earlier) const {
+LgrTranscription::Correspondence LgrTranscription::correspondence(
+    const LgrTranscription& earlier) const {
   const Impl &now = *impl_, &old = *earlier.impl_;
   Correspondence c;
   c.variables.assign(now.n, -1);
@@ -101,14 +108,18 @@ LgrTranscription::Correspondence LgrTranscription::correspondence(const LgrTrans
   // Blocks of corresponding phases (a linkage: both of its phases; a boundary constraint:
   // its type, size and every point), row by row.
   auto same_points = [&](const BoundaryEntry& x, const BoundaryEntry& y) {
-    if (typeid(*x.term) != typeid(*y.term) || x.term->size() != y.term->size() || x.points.size() != y.points.size())
+    if (typeid(*x.term) != typeid(*y.term) || x.term->size() != y.term->size() ||
+        x.points.size() != y.points.size())
       return false;
     for (std::size_t k = 0; k < x.points.size(); ++k)
-      if (phase[x.points[k].phase] != y.points[k].phase || x.points[k].side != y.points[k].side) return false;
+      if (phase[x.points[k].phase] != y.points[k].phase || x.points[k].side != y.points[k].side)
+        return false;
     return true;
   };
   auto matches = [&](const Block& b, const Block& o) {
-    if (b.kind != o.kind || phase[b.phase] != o.phase || b.segment != o.segment || b.point != o.point) return false;
+    if (b.kind != o.kind || phase[b.phase] != o.phase || b.segment != o.segment ||
+        b.point != o.point)
+      return false;
     if (b.kind == BlockKind::kLinkage) return phase[b.other] == o.other;
     if (b.kind == BlockKind::kBoundary)
       return same_points(now.problem.boundary[b.other], old.problem.boundary[o.other]);

@@ -7,8 +7,10 @@ namespace galileo {
 
 LgrTranscription::LgrTranscription(const Problem& problem, const Options& options)
     : impl_(std::make_unique<Impl>(problem, nullptr, options.derivatives)) {}
-LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like, const Options& options)
-    : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr, options.derivatives)) {}
+LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like,
+                                   const Options& options)
+    : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr,
+                                   options.derivatives)) {}
 bool LgrTranscription::reused_structure() const { return impl_->reused; }
 DerivativeStrategy LgrTranscription::derivatives() const { return impl_->strategy; }
 
@@ -69,8 +71,8 @@ std::string LgrTranscription::variable_name(int i) const {
     if (i == pd.T_index) return pd.label + " duration";
     for (std::size_t g = 0; g < pd.state_var.size(); ++g)
       if (i >= pd.state_var[g] && i < pd.state_var[g] + pd.nv)
-        return pd.label + " state node " + std::to_string(g) + (pd.ambient ? " ambient " : " tangent ") +
-               std::to_string(i - pd.state_var[g]);
+        return pd.label + " state node " + std::to_string(g) +
+               (pd.ambient ? " ambient " : " tangent ") + std::to_string(i - pd.state_var[g]);
     for (std::size_t c = 0; c < pd.control_var.size(); ++c)
       if (pd.control_var[c] >= 0 && i >= pd.control_var[c] && i < pd.control_var[c] + pd.nu)
         return pd.label + " control node " + std::to_string(c) + " " +

@@ -67,7 +67,8 @@ void LgrTranscription::Impl::variable_values() {
 void LgrTranscription::Impl::row_bounds() {
   gl.assign(m, 0.0);
   gu.assign(m, 0.0);
-  auto put = [&](const Block& b, int out, const std::vector<double>& lo, const std::vector<double>& hi) {
+  auto put = [&](const Block& b, int out, const std::vector<double>& lo,
+                 const std::vector<double>& hi) {
     for (std::size_t r = 0; r < lo.size(); ++r, ++out) {
       gl[b.row[out]] = lo[r];
       gu[b.row[out]] = hi[r];
@@ -81,7 +82,8 @@ void LgrTranscription::Impl::row_bounds() {
         if (c.include_start) out = put(b, out, c.term->lower(), c.term->upper());
     } else if (b.kind == BlockKind::kCollocation) {
       out = P[b.phase].nv + 1;
-      for (const auto& c : P[b.phase].ph->path_constraints) out = put(b, out, c.term->lower(), c.term->upper());
+      for (const auto& c : P[b.phase].ph->path_constraints)
+        out = put(b, out, c.term->lower(), c.term->upper());
     } else if (b.kind == BlockKind::kBoundary) {
       const BoundaryConstraint& t = *problem.boundary[b.other].term;
       put(b, out, t.lower(), t.upper());
@@ -109,9 +111,12 @@ void LgrTranscription::Impl::build_guess(PhaseData& pd) {
   end = start;
   apply_ambient(end, EventSide::kEnd);
 
-  if (!ph.reference.empty()) pd.x0 = ph.reference;
-  else if (!g.x.empty()) pd.x0 = g.x.front();
-  else pd.x0 = start;
+  if (!ph.reference.empty())
+    pd.x0 = ph.reference;
+  else if (!g.x.empty())
+    pd.x0 = g.x.front();
+  else
+    pd.x0 = start;
 
   std::vector<double> dx(pd.ndx);
   pd.guess_dx.clear();
@@ -234,8 +239,8 @@ void LgrTranscription::Impl::fixed_node_values(const PhaseData& pd, const FixedS
 
 namespace {
 // Piecewise-linear interpolation of samples at increasing s (constant outside).
-void interpolate(const std::vector<double>& s, const std::vector<std::vector<double>>& v,
-                 double at, double* out) {
+void interpolate(const std::vector<double>& s, const std::vector<std::vector<double>>& v, double at,
+                 double* out) {
   const std::size_t n = v.front().size();
   if (s.size() == 1 || at <= s.front()) {
     std::copy(v.front().begin(), v.front().end(), out);
@@ -273,12 +278,12 @@ void LgrTranscription::set_fixed_state(std::size_t index, const std::vector<doub
   Impl& m = *impl_;
   const std::size_t count = m.problem.fixed_states.size();
   if (index >= count)
-    throw Error("set_fixed_state: there is no fixed state " + std::to_string(index) + " (the problem has " +
-                std::to_string(count) + ")");
+    throw Error("set_fixed_state: there is no fixed state " + std::to_string(index) +
+                " (the problem has " + std::to_string(count) + ")");
   FixedState f = m.problem.fixed_states[index];
   if (value.size() != f.value.size())
-    throw Error("set_fixed_state: '" + f.name + "' has " + std::to_string(f.value.size()) + " entries, got " +
-                std::to_string(value.size()));
+    throw Error("set_fixed_state: '" + f.name + "' has " + std::to_string(f.value.size()) +
+                " entries, got " + std::to_string(value.size()));
   for (std::size_t i = 0; i < value.size(); ++i)
     if (std::isnan(value[i]) != std::isnan(f.value[i]))
       throw Error("set_fixed_state: entry " + std::to_string(i) + " of '" + f.name +

@@ -19,12 +19,13 @@ class Centroidal final : public Dynamics {
   std::vector<std::string> state_names() const override { return model_.state_names(); }
   std::vector<std::string> control_names() const override { return model_.control_names(); }
   std::string default_manifold() const override {
-    return "[{type: euclidean, dim: 6}, " + model_.base_manifold() + ", {type: euclidean, dim: " +
-           std::to_string(model_.robot().num_joints()) + "}]";
+    return "[{type: euclidean, dim: 6}, " + model_.base_manifold() +
+           ", {type: euclidean, dim: " + std::to_string(model_.robot().num_joints()) + "}]";
   }
   // The model's shared data serves the dynamics and the legged terms of this phase alike,
   // so that a collocation point computes its kinematics once.
-  void evaluate(double, const double* x, const double* u, double* xi, DynamicsData*) const override {
+  void evaluate(double, const double* x, const double* u, double* xi,
+                DynamicsData*) const override {
     model_.evaluate(x, u, xi, model_.shared_data());
   }
   void evaluate(double, const Jet1* x, const Jet1* u, Jet1* xi, DynamicsData*) const override {

@@ -28,13 +28,13 @@ T smooth_cone(const Vec3<T>& f, double mu) {
 }
 
 struct ContactSettings {
-  std::vector<bool> stance;              // per foot
-  double mu = 0.7, yaw_mu = 0.05;        // friction; flat feet's yaw-torque coefficient
-  bool smooth = false;                   // smooth cone instead of the pyramid
+  std::vector<bool> stance;        // per foot
+  double mu = 0.7, yaw_mu = 0.05;  // friction; flat feet's yaw-torque coefficient
+  bool smooth = false;             // smooth cone instead of the pyramid
   double terrain = 0.0, clearance = 0.0, start = 0.0, duration = 1.0;
-  std::vector<double> lift, land;        // per foot: ground heights a swing leaves and reaches
-  std::vector<SteppableRegion> region;   // per stance foot: its foothold (no edges: anywhere)
-  std::vector<double> margin;            // per foot: how far inside the region
+  std::vector<double> lift, land;       // per foot: ground heights a swing leaves and reaches
+  std::vector<SteppableRegion> region;  // per stance foot: its foothold (no edges: anywhere)
+  std::vector<double> margin;           // per foot: how far inside the region
 
   /// From the parameters stance, friction, cone, yaw_friction, terrain_height, clearance,
   /// start_time, duration, swing_heights, footholds.
@@ -48,7 +48,8 @@ struct ContactSettings {
   int foothold_rows(int i, const Vec3<T>& pos, T* c) const {
     const SteppableRegion& reg = region[i];
     for (std::size_t e = 0; e < reg.normals.size(); ++e)
-      c[e] = reg.normals[e].x() * pos.x() + reg.normals[e].y() * pos.y() - (reg.offsets[e] - margin[i]);
+      c[e] = reg.normals[e].x() * pos.x() + reg.normals[e].y() * pos.y() -
+             (reg.offsets[e] - margin[i]);
     return static_cast<int>(reg.normals.size());
   }
   /// Rows (<= 0) of a sole's wrench in its frame (f, tau): the centre of pressure inside the

@@ -14,7 +14,8 @@ class GaitSchedule final : public Schedule {
  public:
   Config write(const Config& params) override {
     const Config& dyn_spec = params.at("dynamics");
-    if (!dyn_spec.is_map()) dyn_spec.fail("dynamics: a legged dynamics spec {type: centroidal, ...}");
+    if (!dyn_spec.is_map())
+      dyn_spec.fail("dynamics: a legged dynamics spec {type: centroidal, ...}");
     if (model_ != nullptr && spec_.same_content(dyn_spec)) {
       dyn_spec.mark_used();  // a spec that passed the check below
     } else {

@@ -79,11 +79,11 @@ class LeggedContact final : public LeggedContactT<LeggedContact> {
       return;
     }
     const bool flat = model_->robot().contacts[i].spec.type == ContactType::kFlat;
-    rows(3, 0.0, 0.0);                                                // no slip
+    rows(3, 0.0, 0.0);                                                     // no slip
     rows(static_cast<int>(c_.region[i].normals.size()), -kInfinity, 0.0);  // inside the foothold
-    if (flat) rows(3, 0.0, 0.0);                                      // no turning
-    if (flat) rows(6, -kInfinity, 0.0);          // centre of pressure, yaw torque
-    rows(c_.smooth ? 1 : 4, -kInfinity, 0.0);      // friction
+    if (flat) rows(3, 0.0, 0.0);                                           // no turning
+    if (flat) rows(6, -kInfinity, 0.0);        // centre of pressure, yaw torque
+    rows(c_.smooth ? 1 : 4, -kInfinity, 0.0);  // friction
   }
 
   const CentroidalModel* model_ = nullptr;
@@ -136,7 +136,8 @@ class LeggedTouchdown final : public BoundaryConstraintT<LeggedTouchdown> {
       rows_ += r.contacts[found].spec.type == ContactType::kFlat ? 3 : 1;
     }
     heights_.assign(feet_.size(), p.get("terrain_height", 0.0));
-    if (const Config* h = p.find("heights")) heights_ = h->as_vector(static_cast<int>(feet_.size()));
+    if (const Config* h = p.find("heights"))
+      heights_ = h->as_vector(static_cast<int>(feet_.size()));
   }
   int size() const override { return rows_; }
   int num_points() const override { return 1; }
@@ -179,7 +180,8 @@ void register_legged_terms(PluginRegistrar& registrar) {
         if (const auto* dyn = dynamic_cast<const Centroidal*>(ctx.dynamics))
           return std::make_shared<LeggedContact>(p, dyn->model());
         if (auto srb = make_srb_contact(p, ctx)) return srb;
-        p.fail("legged_contact needs the phase's dynamics to be 'centroidal' or 'single_rigid_body'");
+        p.fail(
+            "legged_contact needs the phase's dynamics to be 'centroidal' or 'single_rigid_body'");
       });
   registrar.add_running_cost(
       "legged_feet", GALILEO_VERSION,
@@ -194,12 +196,15 @@ void register_legged_terms(PluginRegistrar& registrar) {
       "legged_touchdown", GALILEO_VERSION,
       "feet landing at a phase start are on the terrain, flat soles level; parameters feet, "
       "terrain_height, heights",
-      [](const Config& p, const std::vector<TermContext>& points) -> std::shared_ptr<BoundaryConstraint> {
+      [](const Config& p,
+         const std::vector<TermContext>& points) -> std::shared_ptr<BoundaryConstraint> {
         if (points.size() != 1) p.fail("legged_touchdown takes one point (a phase start)");
         if (const auto* dyn = dynamic_cast<const Centroidal*>(points[0].dynamics))
           return std::make_shared<LeggedTouchdown>(p, dyn->model());
         if (auto srb = make_srb_touchdown(p, points[0])) return srb;
-        p.fail("legged_touchdown needs the phase's dynamics to be 'centroidal' or 'single_rigid_body'");
+        p.fail(
+            "legged_touchdown needs the phase's dynamics to be 'centroidal' or "
+            "'single_rigid_body'");
       });
   registrar.add_schedule("gait", GALILEO_VERSION,
                          "a legged robot's contact schedule as phases (stand, trot, pace, bound, "

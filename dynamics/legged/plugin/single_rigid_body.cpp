@@ -27,7 +27,8 @@ namespace {
 struct SrbModel {
   explicit SrbModel(const Config& p) : legs(CentroidalModel::from_config(p)) {
     const RobotModel& r = legs.robot();
-    if (r.home.empty()) p.at("model").fail("single_rigid_body needs a 'home' keyframe for its inertia");
+    if (r.home.empty())
+      p.at("model").fail("single_rigid_body needs a 'home' keyframe for its inertia");
     // The home pose with the base at the origin, level: its CoM and composite inertia.
     KinematicsData<double> kd(r);
     const double pos[3] = {0, 0, 0}, quat[4] = {1, 0, 0, 0};
@@ -70,8 +71,8 @@ struct SrbModel {
   }
 
   std::vector<std::string> state_names() const {
-    std::vector<std::string> n = {"Lx", "Ly", "Lz", "Kx", "Ky", "Kz", "px", "py", "pz",
-                                  "qw", "qx", "qy", "qz"};
+    std::vector<std::string> n = {"Lx", "Ly", "Lz", "Kx", "Ky", "Kz", "px",
+                                  "py", "pz", "qw", "qx", "qy", "qz"};
     for (const auto& c : legs.robot().contacts)
       for (const char* a : {"_x", "_y", "_z"}) n.push_back(c.spec.site + a);
     return n;
@@ -84,13 +85,13 @@ struct SrbModel {
     return n;
   }
   std::string default_manifold() const {
-    return "[{type: euclidean, dim: 6}, " + legs.base_manifold() + ", {type: euclidean, dim: " +
-           std::to_string(3 * nf()) + "}]";
+    return "[{type: euclidean, dim: 6}, " + legs.base_manifold() +
+           ", {type: euclidean, dim: " + std::to_string(3 * nf()) + "}]";
   }
 
   CentroidalModel legs;  // the robot, its contacts and the input layout
   double mass = 0;
-  Eigen::Matrix3d inertia, inertia_inv;   // about the CoM, base axes, home pose
+  Eigen::Matrix3d inertia, inertia_inv;    // about the CoM, base axes, home pose
   std::vector<Eigen::Vector3d> home_feet;  // relative to the CoM, base axes, home pose
 };
 
@@ -153,9 +154,11 @@ class SrbTouchdown final : public BoundaryConstraintT<SrbTouchdown> {
  public:
   SrbTouchdown(const Config& p, const SrbModel& m) : m_(&m) {
     const RobotModel& r = m.legs.robot();
-    for (const std::string& name : p.at("feet").as_strings()) feet_.push_back(foot_index(r, p.at("feet"), name));
+    for (const std::string& name : p.at("feet").as_strings())
+      feet_.push_back(foot_index(r, p.at("feet"), name));
     heights_.assign(feet_.size(), p.get("terrain_height", 0.0));
-    if (const Config* h = p.find("heights")) heights_ = h->as_vector(static_cast<int>(feet_.size()));
+    if (const Config* h = p.find("heights"))
+      heights_ = h->as_vector(static_cast<int>(feet_.size()));
   }
   int size() const override { return static_cast<int>(feet_.size()); }
   int num_points() const override { return 1; }
@@ -196,7 +199,9 @@ void register_single_rigid_body(PluginRegistrar& registrar) {
       "single_rigid_body", GALILEO_VERSION,
       "a legged robot as one rigid body with its home-pose inertia and massless legs; foot "
       "positions are states; parameters model, feet, base, gravity",
-      [](const Config& p) -> std::shared_ptr<Dynamics> { return std::make_shared<DynamicsT<SrbModel>>(p); });
+      [](const Config& p) -> std::shared_ptr<Dynamics> {
+        return std::make_shared<DynamicsT<SrbModel>>(p);
+      });
 }
 
 }  // namespace galileo::legged

@@ -20,10 +20,10 @@ namespace {
 
 Mpc::Options go1_options(std::vector<std::vector<std::string>> gait) {
   Mpc::Options o;
-  o.dynamics = Config::from_yaml_string("{type: single_rigid_body, model: " +
-                                        testing::SourcePath("models/go1/go1.xml") +
-                                        ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
-                                        " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}");
+  o.dynamics = Config::from_yaml_string(
+      "{type: single_rigid_body, model: " + testing::SourcePath("models/go1/go1.xml") +
+      ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+      " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}");
   o.gait = std::move(gait);
   o.phase_duration = 0.3;
   o.horizon_phases = 2;
@@ -34,7 +34,8 @@ Mpc::Options go1_options(std::vector<std::vector<std::string>> gait) {
 }
 
 const std::vector<std::vector<std::string>> kStand = {{"FR_foot", "FL_foot", "RR_foot", "RL_foot"}};
-const std::vector<std::vector<std::string>> kTrot = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
+const std::vector<std::vector<std::string>> kTrot = {{"FL_foot", "RR_foot"},
+                                                     {"FR_foot", "RL_foot"}};
 
 // The rigid body's state at the Go1's home pose (from a one-phase stand the MPC plans).
 std::vector<double> home_state(PluginHost& host) {
@@ -50,8 +51,8 @@ std::vector<double> home_state(PluginHost& host) {
 TEST(Mpc, ReplansFromADisturbedStateAndWarmStartsFromItsPlan) {
   PluginHost host;
   std::vector<double> x = home_state(host);
-  x[8] -= 0.02;            // 2 cm low
-  x[1] = 12.74 * 0.1;      // drifting sideways at 0.1 m/s
+  x[8] -= 0.02;        // 2 cm low
+  x[1] = 12.74 * 0.1;  // drifting sideways at 0.1 m/s
   Mpc mpc(host, go1_options(kStand));
   const Mpc::Summary cold = mpc.update(0.0, x, {});
   ASSERT_TRUE(cold.used) << cold.solver.message;
@@ -114,10 +115,14 @@ TEST(Mpc, APlanAtAPhaseBoundaryIsTheNextPhaseAndItsLeftLimitTheLast) {
   EXPECT_EQ(stance, (std::vector<bool>{true, false, false, true}));
   // Forces first (3 per foot): the ending phase's stance feet carry the body at its end.
   for (int f = 0; f < 4; ++f) {
-    if (stance_left[f]) EXPECT_GT(u_left[3 * f + 2], 20.0) << "foot " << f;
-    else EXPECT_EQ(u_left[3 * f + 2], 0.0) << "foot " << f;
-    if (stance[f]) EXPECT_GT(u[3 * f + 2], 20.0) << "foot " << f;
-    else EXPECT_EQ(u[3 * f + 2], 0.0) << "foot " << f;
+    if (stance_left[f])
+      EXPECT_GT(u_left[3 * f + 2], 20.0) << "foot " << f;
+    else
+      EXPECT_EQ(u_left[3 * f + 2], 0.0) << "foot " << f;
+    if (stance[f])
+      EXPECT_GT(u[3 * f + 2], 20.0) << "foot " << f;
+    else
+      EXPECT_EQ(u[3 * f + 2], 0.0) << "foot " << f;
   }
 }
 
@@ -234,11 +239,13 @@ void swing_keeps_its_region(bool full_kinematics) {
   const int fr = mj_name2id(m, mjOBJ_SITE, "FR_foot");
   std::vector<double> x0 = home_state(host);
   if (full_kinematics) {
-    const std::string dynamics = "{type: centroidal, model: " + model_path +
-                                 ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
-                                 " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
+    const std::string dynamics =
+        "{type: centroidal, model: " + model_path +
+        ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+        " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
     o.dynamics = Config::from_yaml_string(dynamics);
-    x0 = testing::LoadProblem("schedule: {type: gait, gait: stand, settle: 0, dynamics: " + dynamics + "}\n", host)
+    x0 = testing::LoadProblem(
+             "schedule: {type: gait, gait: stand, settle: 0, dynamics: " + dynamics + "}\n", host)
              .problem.fixed_states.front()
              .value;
     o.feet_positions = [m, d](const std::vector<double>& x) {
@@ -267,12 +274,13 @@ void swing_keeps_its_region(bool full_kinematics) {
   const double lower_end = 0.31, upper_start = 0.35, height = 0.03, radius = 0.023;
   auto region = [](double h, double x0, double x1) {
     const std::string a = std::to_string(x0), b = std::to_string(x1);
-    return "{height: " + std::to_string(h) + ", vertices: [[" + a + ", -1], [" + b + ", -1], [" + b + ", 1], [" +
-           a + ", 1]]}";
+    return "{height: " + std::to_string(h) + ", vertices: [[" + a + ", -1], [" + b + ", -1], [" +
+           b + ", 1], [" + a + ", 1]]}";
   };
-  o.schedule = Config::from_yaml_string("{terrain: {margin: 0.02, regions: [" + region(0, -1, lower_end) + ", " +
-                                        region(height, upper_start, 2) + "]}" +
-                                        (full_kinematics ? ", weights: {joints: 300, feet: 1000}" : "") + "}");
+  o.schedule = Config::from_yaml_string(
+      "{terrain: {margin: 0.02, regions: [" + region(0, -1, lower_end) + ", " +
+      region(height, upper_start, 2) + "]}" +
+      (full_kinematics ? ", weights: {joints: 300, feet: 1000}" : "") + "}");
   Mpc mpc(host, o);
   const Mpc::Command walk{0.3, 0.0, 0.0};
   const Mpc::Summary s0 = mpc.update(0.0, x0, walk);
@@ -284,7 +292,8 @@ void swing_keeps_its_region(bool full_kinematics) {
   std::vector<bool> stance;
   ASSERT_TRUE(mpc.sample(0.1, &x, &u, &stance));
   // 6 cm back: the rigid body's CoM and feet, the full kinematics' base (the feet with it).
-  for (int i : full_kinematics ? std::vector<int>{6} : std::vector<int>{6, 13, 16, 19, 22}) x[i] -= 0.06;
+  for (int i : full_kinematics ? std::vector<int>{6} : std::vector<int>{6, 13, 16, 19, 22})
+    x[i] -= 0.06;
   const Mpc::Summary s = mpc.update(0.1, x, walk);
   ASSERT_TRUE(s.used) << s.solver.message;
   const std::vector<double> second = landing(mpc);
@@ -330,9 +339,12 @@ TEST(Mpc, WithIpoptEachUpdateStartsFromTheLastOnesMultipliers) {
   };
   const Run dual = run(true), primal = run(false);
   EXPECT_LT(dual.iterations, primal.iterations);
-  for (int i = 6; i < 9; ++i) EXPECT_NEAR(dual.com[i], primal.com[i], 2e-3) << "CoM coordinate " << i;
-  std::printf("Ipopt over 4 warm updates: %d iterations from the last multipliers too, %d from the plan alone\n",
-              dual.iterations, primal.iterations);
+  for (int i = 6; i < 9; ++i)
+    EXPECT_NEAR(dual.com[i], primal.com[i], 2e-3) << "CoM coordinate " << i;
+  std::printf(
+      "Ipopt over 4 warm updates: %d iterations from the last multipliers too, %d from the plan "
+      "alone\n",
+      dual.iterations, primal.iterations);
 }
 
 TEST(Mpc, AFailedUpdateKeepsTheLastPlanAndIsCounted) {
@@ -400,7 +412,8 @@ TEST(Mpc, APreparedUpdateIsTheWholeOneAndStartsAtTheMeasuredState) {
   EXPECT_TRUE(moved.prepared);
   std::vector<double> start;
   ASSERT_TRUE(split.sample(0.06, &start, &u, &stance));
-  for (std::size_t i = 0; i < start.size(); ++i) EXPECT_NEAR(start[i], measured[i], 1e-9) << "state " << i;
+  for (std::size_t i = 0; i < start.size(); ++i)
+    EXPECT_NEAR(start[i], measured[i], 1e-9) << "state " << i;
 }
 
 // What cannot be prepared is a whole update, and says why.
@@ -433,7 +446,8 @@ TEST(Mpc, WhatIsNotPreparedIsAWholeUpdate) {
   EXPECT_FALSE(ipopt.prepare(0.02, {}, &why));
   EXPECT_NE(why.find("ipopt has no preparation/feedback split"), std::string::npos) << why;
   EXPECT_FALSE(ipopt.prepare(0.04, {}, &why));
-  EXPECT_NE(why.find("ipopt has no preparation/feedback split"), std::string::npos) << "asked again: " << why;
+  EXPECT_NE(why.find("ipopt has no preparation/feedback split"), std::string::npos)
+      << "asked again: " << why;
 }
 
 // On the full kinematics, a measured joint beyond its limit (MuJoCo's limits are soft) is
@@ -441,9 +455,10 @@ TEST(Mpc, WhatIsNotPreparedIsAWholeUpdate) {
 // within their limits start where measured.
 TEST(Mpc, AMeasuredJointBeyondItsLimitIsPlannedFromTheLimit) {
   PluginHost host;
-  const std::string dynamics = "{type: centroidal, model: " + testing::SourcePath("models/go1/go1.xml") +
-                               ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
-                               " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
+  const std::string dynamics =
+      "{type: centroidal, model: " + testing::SourcePath("models/go1/go1.xml") +
+      ", feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
+      " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]}";
   const ProblemFile home = testing::LoadProblem(
       "schedule: {type: gait, gait: stand, settle: 0, dynamics: " + dynamics + "}\n", host);
   std::vector<double> x = home.problem.fixed_states.front().value;

@@ -36,7 +36,8 @@ SimulationOptions go1(std::vector<std::vector<std::string>> gait, double duratio
   return o;
 }
 
-const std::vector<std::vector<std::string>> kTrot = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
+const std::vector<std::vector<std::string>> kTrot = {{"FL_foot", "RR_foot"},
+                                                     {"FR_foot", "RL_foot"}};
 
 // One command, held from the start.
 void command_from_start(SimulationOptions* o, const Mpc::Command& command) {
@@ -52,11 +53,12 @@ Mpc::Command forward_at(double velocity) {
 }
 
 void print(const char* name, const SimulationSummary& s) {
-  std::printf("%s: lowest base %.3f m, tilt %.3f rad, lifts %.3f %.3f %.3f %.3f m, MPC median %.0f ms, "
-              "%d failures, WBC median %.3f ms\n",
-              name, s.min_base_height, s.max_tilt, s.max_foot_lift[0], s.max_foot_lift[1],
-              s.max_foot_lift[2], s.max_foot_lift[3], s.mpc_solve_ms.median, s.mpc_failures,
-              s.wbc_solve_ms.median);
+  std::printf(
+      "%s: lowest base %.3f m, tilt %.3f rad, lifts %.3f %.3f %.3f %.3f m, MPC median %.0f ms, "
+      "%d failures, WBC median %.3f ms\n",
+      name, s.min_base_height, s.max_tilt, s.max_foot_lift[0], s.max_foot_lift[1],
+      s.max_foot_lift[2], s.max_foot_lift[3], s.mpc_solve_ms.median, s.mpc_failures,
+      s.wbc_solve_ms.median);
 }
 
 TEST(Go1ClosedLoop, Stands) {
@@ -79,7 +81,8 @@ TEST(Go1ClosedLoop, TrotsInPlace) {
   EXPECT_FALSE(s.fell);
   EXPECT_GT(s.min_base_height, 0.25);
   EXPECT_LT(s.max_tilt, 0.1);  // measured 0.056 rad
-  for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
+  for (int f = 0; f < 4; ++f)
+    EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
   EXPECT_EQ(s.mpc_failures, 0);
   EXPECT_EQ(s.wbc_failures, 0);
 }
@@ -89,7 +92,8 @@ struct Commanded {
   SimulationSummary summary;
   double yaw = 0.0, lateral = 0.0;  ///< at the end: rad, m
 };
-Commanded trot_with(const Mpc::Command& command, const char* name, bool real_time_iteration = false) {
+Commanded trot_with(const Mpc::Command& command, const char* name,
+                    bool real_time_iteration = false) {
   PluginHost host;
   SimulationOptions o = go1(kTrot, 3.0);
   if (real_time_iteration) o.use_real_time_iteration();
@@ -196,7 +200,8 @@ TEST(Go1ClosedLoop, TrotsForwardOnTheFullKinematics) {
   EXPECT_FALSE(s.fell);
   EXPECT_EQ(s.mpc_failures, 0);
   EXPECT_EQ(s.wbc_failures, 0);
-  for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
+  for (int f = 0; f < 4; ++f)
+    EXPECT_GT(s.max_foot_lift[f], 0.05) << "foot " << f << " never lifted";
   // Measured 0.50 m/s from standing (0.42 without the feet's weight towards their footholds).
   EXPECT_GE(s.mean_forward_velocity, 0.8 * forward.forward);
   EXPECT_LT(s.mean_forward_velocity, 1.2 * forward.forward);
@@ -284,7 +289,8 @@ TEST(Go1ClosedLoop, ChangesItsGaitAtRunTime) {
   EXPECT_GT(trotting, 0);
   EXPECT_GT(after, 0);
   EXPECT_EQ(wrong, 0) << "plans out of step with the gait changes";
-  for (int f = 0; f < 4; ++f) EXPECT_GT(s.max_foot_lift[f], 0.03) << "foot " << f << " never lifted";
+  for (int f = 0; f < 4; ++f)
+    EXPECT_GT(s.max_foot_lift[f], 0.03) << "foot " << f << " never lifted";
   EXPECT_LT(std::fabs(sim.data()->qvel[0]), 0.1) << "still moving after it stood again";
 }
 
@@ -292,9 +298,12 @@ TEST(Go1ClosedLoop, ChangesItsGaitAtRunTime) {
 // model gives a non-finite number. The others go to the real backend.
 class FaultyBackend final : public NlpBackend {
  public:
-  FaultyBackend(std::shared_ptr<NlpBackend> inner, int every) : inner_(std::move(inner)), every_(every) {}
+  FaultyBackend(std::shared_ptr<NlpBackend> inner, int every)
+      : inner_(std::move(inner)), every_(every) {}
   std::string name() const override { return inner_->name(); }
-  bool validate(const SolverOptions& o, std::string* why) const override { return inner_->validate(o, why); }
+  bool validate(const SolverOptions& o, std::string* why) const override {
+    return inner_->validate(o, why);
+  }
   SolverSummary solve(Nlp& nlp, const SolverOptions& options, NlpSolution* solution) override {
     if (++calls_ % every_ != 0) return inner_->solve(nlp, options, solution);
     switch ((calls_ / every_) % 3) {
@@ -341,8 +350,9 @@ TEST(Go1ClosedLoop, KeepsTrottingThroughFailedLateAndNonFiniteSolves) {
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
   print("faults", s);
-  std::printf("faults: %d failed, %d timed out, %d non-finite of %d updates; %d counted\n", faulty->failed_,
-              faulty->timed_out_, faulty->non_finite_, s.mpc_updates, s.mpc_failures);
+  std::printf("faults: %d failed, %d timed out, %d non-finite of %d updates; %d counted\n",
+              faulty->failed_, faulty->timed_out_, faulty->non_finite_, s.mpc_updates,
+              s.mpc_failures);
   EXPECT_FALSE(s.fell);
   EXPECT_GE(s.mpc_updates, 40);
   EXPECT_GE(faulty->failed_ + faulty->timed_out_ + faulty->non_finite_, s.mpc_updates / 4 - 1);
@@ -397,8 +407,9 @@ TEST(HumanoidClosedLoop, Stands) {
   o.schedule = Config::from_yaml_string("{weights: {momentum: 100}}");
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
-  std::printf("humanoid stand: lowest base %.3f m, tilt %.4f rad, drift %.4f m, MPC median %.0f ms\n",
-              s.min_base_height, s.max_tilt, s.distance_m, s.mpc_solve_ms.median);
+  std::printf(
+      "humanoid stand: lowest base %.3f m, tilt %.4f rad, drift %.4f m, MPC median %.0f ms\n",
+      s.min_base_height, s.max_tilt, s.distance_m, s.mpc_solve_ms.median);
   EXPECT_FALSE(s.fell);
   EXPECT_LT(s.max_tilt, 0.02);
   EXPECT_LT(s.distance_m, 0.01);
@@ -421,13 +432,16 @@ TEST(HumanoidClosedLoop, StepsInPlace) {
   o.phase_duration = 0.4;
   o.horizon_phases = 4;
   o.duration = 5.0;  // three steps of each sole
-  o.schedule = Config::from_yaml_string("{weights: {momentum: 1, feet: 1.0e4, orientation: 1.0e4}}");
+  o.schedule =
+      Config::from_yaml_string("{weights: {momentum: 1, feet: 1.0e4, orientation: 1.0e4}}");
   o.use_real_time_iteration();
   LeggedSimulation sim(host, o);
   const SimulationSummary s = sim.run(nullptr, nullptr);
-  std::printf("humanoid steps: lowest base %.3f m, tilt %.4f rad, drift %.4f m, lifts %.3f %.3f m, soles %.3f m apart, MPC median %.0f ms\n",
-              s.min_base_height, s.max_tilt, s.distance_m, s.max_foot_lift[0], s.max_foot_lift[1],
-              s.min_foot_separation, s.mpc_solve_ms.median);
+  std::printf(
+      "humanoid steps: lowest base %.3f m, tilt %.4f rad, drift %.4f m, lifts %.3f %.3f m, soles "
+      "%.3f m apart, MPC median %.0f ms\n",
+      s.min_base_height, s.max_tilt, s.distance_m, s.max_foot_lift[0], s.max_foot_lift[1],
+      s.min_foot_separation, s.mpc_solve_ms.median);
   EXPECT_FALSE(s.fell);
   EXPECT_GT(s.max_foot_lift[0], 0.04) << "the left sole never lifted";
   EXPECT_GT(s.max_foot_lift[1], 0.04) << "the right sole never lifted";

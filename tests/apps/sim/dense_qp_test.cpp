@@ -43,7 +43,8 @@ std::unique_ptr<Nlp> as_nlp(const Qp& qp) {
     return 0.5 * v.dot(qp.H * v) + qp.g.dot(v);
   };
   f.grad = [qp](const double* x, double* out) {
-    Eigen::Map<Eigen::VectorXd>(out, qp.n()) = qp.H * Eigen::Map<const Eigen::VectorXd>(x, qp.n()) + qp.g;
+    Eigen::Map<Eigen::VectorXd>(out, qp.n()) =
+        qp.H * Eigen::Map<const Eigen::VectorXd>(x, qp.n()) + qp.g;
   };
   f.g = [G, n](const double* x, double* out) {
     Eigen::Map<Eigen::VectorXd>(out, G.rows()) = G * Eigen::Map<const Eigen::VectorXd>(x, n);
@@ -56,8 +57,8 @@ std::unique_ptr<Nlp> as_nlp(const Qp& qp) {
     Eigen::Map<Eigen::MatrixXd>(out, qp.n(), qp.n()) = sigma * qp.H;
   };
   return std::make_unique<testing::SmallNlp>(n, me + mi, std::vector<double>(n, -kInfinity),
-                                              std::vector<double>(n, kInfinity), gl, gu,
-                                              std::vector<double>(n, 0.0), f);
+                                             std::vector<double>(n, kInfinity), gl, gu,
+                                             std::vector<double>(n, 0.0), f);
 }
 
 // A random strictly convex QP with a known feasible point x_f: equalities through x_f,
@@ -199,7 +200,9 @@ TEST(DenseQp, AgreesWithIpoptOnRandomFeasibleQps) {
       if (zi > 1e-9) EXPECT_NEAR(cx[i], qp.lower[i], 1e-7 * (1 + std::fabs(qp.lower[i]))) << k;
       if (zi < -1e-9) EXPECT_NEAR(cx[i], qp.upper[i], 1e-7 * (1 + std::fabs(qp.upper[i]))) << k;
     }
-    EXPECT_LT((qp.A * x - qp.b).lpNorm<Eigen::Infinity>(), 1e-8 * (1 + qp.b.lpNorm<Eigen::Infinity>())) << k;
+    EXPECT_LT((qp.A * x - qp.b).lpNorm<Eigen::Infinity>(),
+              1e-8 * (1 + qp.b.lpNorm<Eigen::Infinity>()))
+        << k;
     // Ipopt's answer.
     auto nlp = as_nlp(qp);
     NlpSolution sol;

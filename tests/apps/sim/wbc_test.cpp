@@ -103,7 +103,8 @@ TEST_F(Go1Wbc, StandsStill) {
               (foot(0) - home_feet_[0]).head<2>().norm(), worst_us_);
   EXPECT_LT((base() - ref_.base_position).norm(), 1e-3);
   EXPECT_LT(orientation_error(), 1e-3);
-  for (int f = 0; f < 4; ++f) EXPECT_LT((foot(f) - home_feet_[f]).head<2>().norm(), 1e-3) << kFeet[f];
+  for (int f = 0; f < 4; ++f)
+    EXPECT_LT((foot(f) - home_feet_[f]).head<2>().norm(), 1e-3) << kFeet[f];
 }
 
 TEST_F(HumanoidWbc, StandsStillOnItsSoleCorners) {
@@ -133,8 +134,8 @@ TEST_F(HumanoidWbc, StandsOnOneSoleAndLiftsTheOther) {
   double slip = 0, swing = 0;
   for (int f = 0; f < 4; ++f) slip = std::max(slip, (foot(f) - home_feet_[f]).norm());
   for (int f = 4; f < 8; ++f) swing = std::max(swing, (foot(f) - ref_.foot_positions[f]).norm());
-  std::printf("humanoid on one sole: swing error %.2e m, slip %.2e m, base error %.2e m\n", swing, slip,
-              (base() - ref_.base_position).norm());
+  std::printf("humanoid on one sole: swing error %.2e m, slip %.2e m, base error %.2e m\n", swing,
+              slip, (base() - ref_.base_position).norm());
   EXPECT_LT(swing, 5e-3);
   EXPECT_LT(slip, 5e-3);
   EXPECT_LT((base() - ref_.base_position).norm(), 1e-2);  // measured 4.3 mm
@@ -184,7 +185,8 @@ TEST_F(Go1Wbc, LiftsAFootOnThreeLegs) {
   double slip = 0;
   for (int f = 1; f < 4; ++f) slip = std::max(slip, (foot(f) - home_feet_[f]).head<2>().norm());
   std::printf("lift: swing foot error %.2e m, slip %.2e m, base error %.2e m\n",
-              (foot(0) - ref_.foot_positions[0]).norm(), slip, (base() - ref_.base_position).norm());
+              (foot(0) - ref_.foot_positions[0]).norm(), slip,
+              (base() - ref_.base_position).norm());
   EXPECT_LT((foot(0) - ref_.foot_positions[0]).norm(), 5e-3);
   EXPECT_LT(slip, 5e-3);
   EXPECT_LT((base() - ref_.base_position).norm(), 5e-3);

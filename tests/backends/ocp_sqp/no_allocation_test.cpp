@@ -275,7 +275,8 @@ TEST(NoAllocation, InInteriorPointSolvesAfterTheFirst) {
     OcpIpm::Status expected;
   };
   std::vector<Case> cases;
-  for (int i = 0; i < 3; ++i) cases.push_back({"bounds and rows", constrained_qp(rng), OcpIpm::Status::kSolved});
+  for (int i = 0; i < 3; ++i)
+    cases.push_back({"bounds and rows", constrained_qp(rng), OcpIpm::Status::kSolved});
   cases.push_back({"unconstrained", random_lq(rng, false, 0), OcpIpm::Status::kSolved});
   OcpQp infeasible = constrained_qp(rng);
   for (OcpQpStage& s : infeasible.stages) {
@@ -324,14 +325,16 @@ TEST(NoAllocation, InTheCondensingAndExpansionAfterTheFirst) {
   const int n = nlp.num_variables(), m = nlp.num_constraints();
   testing::Linearization lin;
   ASSERT_TRUE(testing::linearize(nlp, false, &lin));
-  const std::vector<double> &x = lin.x, &grad = lin.grad, &g = lin.g, &jac = lin.jac, &hess = lin.hess;
+  const std::vector<double>&x = lin.x, &grad = lin.grad, &g = lin.g, &jac = lin.jac,
+        &hess = lin.hess;
   StageStructure structure;
   std::string why;
   ASSERT_TRUE(nlp.stage_structure(&structure, &why)) << why;
 
   StageCondenser cond(nlp, structure);
   OcpQp qp;
-  ASSERT_TRUE(cond.condense(x.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why)) << why;
+  ASSERT_TRUE(cond.condense(x.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why))
+      << why;
   OcpIpm ipm(qp);
   OcpQpSolution qs;
   const OcpIpm::Summary r = ipm.solve(qp, &qs);
@@ -353,7 +356,8 @@ TEST(NoAllocation, InTheCondensingAndExpansionAfterTheFirst) {
   for (std::size_t k = 0; k < qp.stages.size(); ++k) {
     const OcpQpStage &a = qp.stages[k], &b = first_qp.stages[k];
     EXPECT_TRUE(a.Q == b.Q && a.S == b.S && a.R == b.R && a.q == b.q && a.r == b.r && a.A == b.A &&
-                a.B == b.B && a.b == b.b && a.C == b.C && a.D == b.D && a.lg == b.lg && a.ug == b.ug)
+                a.B == b.B && a.b == b.b && a.C == b.C && a.D == b.D && a.lg == b.lg &&
+                a.ug == b.ug)
         << "stage " << k;
   }
 }
@@ -378,8 +382,10 @@ TEST(NoAllocation, InSqpIterationsAfterTheFirst) {
   ASSERT_TRUE(backend);
   // Gauss-Newton where every cost is a sum of squares (Bryson-Denham's is linear).
   const std::pair<const char*, HessianStrategy> runs[] = {
-      {"van_der_pol", HessianStrategy::kExact},    {"van_der_pol", HessianStrategy::kGaussNewton},
-      {"bryson_denham", HessianStrategy::kExact},  {"hypersensitive", HessianStrategy::kExact},
+      {"van_der_pol", HessianStrategy::kExact},
+      {"van_der_pol", HessianStrategy::kGaussNewton},
+      {"bryson_denham", HessianStrategy::kExact},
+      {"hypersensitive", HessianStrategy::kExact},
       {"hypersensitive", HessianStrategy::kGaussNewton}};
   for (const auto& [name, h] : runs) {
     SCOPED_TRACE(std::string(name) + ", " + to_string(h));
@@ -424,10 +430,12 @@ TEST(NoAllocation, InAFeedbackOnItsPreparation) {
   for (const HessianStrategy h : {HessianStrategy::kExact, HessianStrategy::kGaussNewton}) {
     SCOPED_TRACE(to_string(h));
     PluginHost host;
-    ProblemFile pf = load_problem_file(::galileo::testing::SourcePath("examples/hypersensitive.yaml"), host);
+    ProblemFile pf =
+        load_problem_file(::galileo::testing::SourcePath("examples/hypersensitive.yaml"), host);
     LgrTranscription transcription(pf.problem);
     std::unique_ptr<GaussNewtonNlp> gauss_newton;
-    if (h == HessianStrategy::kGaussNewton) gauss_newton = std::make_unique<GaussNewtonNlp>(transcription);
+    if (h == HessianStrategy::kGaussNewton)
+      gauss_newton = std::make_unique<GaussNewtonNlp>(transcription);
     UnguardedNlp nlp(gauss_newton ? *gauss_newton : static_cast<Nlp&>(transcription));
     SolverOptions o = pf.solver;
     o.hessian = h;

@@ -179,7 +179,8 @@ TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
     if (std::fabs(r.objective - is.objective) > scale ||
         (w - wi).lpNorm<Eigen::Infinity>() > 1e-6 * (1 + wi.lpNorm<Eigen::Infinity>())) {
       std::printf("QP %d differs from Ipopt (%s): objective %.12g vs %.12g, solution by %.2e\n", c,
-                  is.message.c_str(), r.objective, is.objective, (w - wi).lpNorm<Eigen::Infinity>());
+                  is.message.c_str(), r.objective, is.objective,
+                  (w - wi).lpNorm<Eigen::Infinity>());
       ++disagreements;
     }
   }
@@ -189,9 +190,10 @@ TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
   EXPECT_LE(unsolved, 3);
   EXPECT_GT(active, count) << "too few active constraints to exercise the solver";
   EXPECT_LE(max_iterations, 40);
-  std::printf("OcpIpm: %d QPs, %d solved in %.1f iterations on average, at most %d; %d active rows\n",
-              count, count - unsolved, static_cast<double>(total_iterations) / (count - unsolved),
-              max_iterations, active);
+  std::printf(
+      "OcpIpm: %d QPs, %d solved in %.1f iterations on average, at most %d; %d active rows\n",
+      count, count - unsolved, static_cast<double>(total_iterations) / (count - unsolved),
+      max_iterations, active);
 }
 
 TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
@@ -245,7 +247,8 @@ TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
     const double scale = 1e-6 * (1 + std::fabs(is.objective));
     if (is.converged()) EXPECT_LE(r.objective, is.objective + scale) << c;
     if (is.status == SolverStatus::kSuccess && std::fabs(r.objective - is.objective) > scale) {
-      std::printf("QP %d differs from Ipopt: objective %.12g vs %.12g\n", c, r.objective, is.objective);
+      std::printf("QP %d differs from Ipopt: objective %.12g vs %.12g\n", c, r.objective,
+                  is.objective);
       ++disagreements;
     }
     EXPECT_NEAR(row.dot(sol.u[0]), val, 1e-8) << c;
@@ -311,7 +314,8 @@ TEST(OcpIpm, ReportsInfeasibleQpsAsIpoptDoes) {
     max_iterations = std::max(max_iterations, r.iterations);
     auto nlp = as_nlp(qp);
     NlpSolution ip;
-    EXPECT_FALSE(ipopt->solve(*nlp, ::galileo::testing::StrictIpoptOptions(1e-9), &ip).converged()) << c;
+    EXPECT_FALSE(ipopt->solve(*nlp, ::galileo::testing::StrictIpoptOptions(1e-9), &ip).converged())
+        << c;
   }
   std::printf("OcpIpm: infeasible QPs reported after at most %d iterations\n", max_iterations);
 }
@@ -343,14 +347,16 @@ TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
     EXPECT_NEAR(rw.objective, rc.objective, 1e-8 * (1 + std::fabs(rc.objective))) << c;
     EXPECT_LT(kkt_violation(nearby, from_warm), 1e-7) << c;
     for (int k = 0; k <= nearby.horizon(); ++k)
-      for (Eigen::VectorXd* l : {&from_nonsense.lam_u[k], &from_nonsense.lam_x[k], &from_nonsense.lam_g[k]})
+      for (Eigen::VectorXd* l :
+           {&from_nonsense.lam_u[k], &from_nonsense.lam_x[k], &from_nonsense.lam_g[k]})
         *l = 1e3 * testing::random_matrix(rng, static_cast<int>(l->size()), 1);
     const OcpIpm::Summary rn = warm.solve(nearby, &from_nonsense);
     ASSERT_EQ(rn.status, OcpIpm::Status::kSolved) << c << ": " << rn.message;
     EXPECT_NEAR(rn.objective, rc.objective, 1e-8 * (1 + std::fabs(rc.objective))) << c;
     restarts += rn.cold_restart ? 1 : 0;
     if (rw.cold_restart)
-      std::printf("QP %d: the neighbour's start restarted cold (%d iterations in all)\n", c, rw.iterations);
+      std::printf("QP %d: the neighbour's start restarted cold (%d iterations in all)\n", c,
+                  rw.iterations);
     near_restarts += rw.cold_restart ? 1 : 0;
     cold_total += rc.iterations;
     warm_total += rw.iterations;
@@ -362,10 +368,12 @@ TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
   // solution (checked above), and its iterations count in warm_total.
   EXPECT_LE(near_restarts, 1);
   EXPECT_LT(warm_total, cold_total);
-  std::printf("OcpIpm: %d nearby QPs in %.1f iterations from the neighbour's multipliers, %.1f cold; %d of the "
-              "nonsense starts restarted cold\n",
-              compared, static_cast<double>(warm_total) / compared, static_cast<double>(cold_total) / compared,
-              restarts);
+  std::printf(
+      "OcpIpm: %d nearby QPs in %.1f iterations from the neighbour's multipliers, %.1f cold; %d of "
+      "the "
+      "nonsense starts restarted cold\n",
+      compared, static_cast<double>(warm_total) / compared,
+      static_cast<double>(cold_total) / compared, restarts);
 }
 
 // Multipliers of another QP's shape are no start: the solve is the cold one, bit for bit.

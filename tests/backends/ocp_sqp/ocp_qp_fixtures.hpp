@@ -21,7 +21,7 @@ struct Sizes {
   int N = 5;
   int nx_min = 1, nx_max = 6;
   int nu_min = 0, nu_max = 4;
-  bool eliminate_x0 = false;  ///< nx_0 = 0
+  bool eliminate_x0 = false;    ///< nx_0 = 0
   bool no_last_control = true;  ///< nu_N = 0
   int ng_max = 0;
 };
@@ -120,7 +120,8 @@ inline void dense_dynamics(const OcpQp& qp, Eigen::MatrixXd* E, Eigen::VectorXd*
 }
 
 /// The general rows as dense rows over w.
-inline void dense_rows(const OcpQp& qp, Eigen::MatrixXd* G, Eigen::VectorXd* lo, Eigen::VectorXd* hi) {
+inline void dense_rows(const OcpQp& qp, Eigen::MatrixXd* G, Eigen::VectorXd* lo,
+                       Eigen::VectorXd* hi) {
   int n = 0;
   const std::vector<int> off = offsets(qp, &n);
   int m = 0;
@@ -199,7 +200,8 @@ inline bool linearize(Nlp& nlp, bool keep_fixed, Linearization* out) {
   l.jac.resize(nlp.jacobian_nonzeros());
   l.hess.resize(nlp.hessian_nonzeros());
   return nlp.gradient(l.x.data(), l.grad.data()) && nlp.constraints(l.x.data(), l.g.data()) &&
-         nlp.jacobian(l.x.data(), l.jac.data()) && nlp.hessian(l.x.data(), 1.0, l.lambda0.data(), l.hess.data());
+         nlp.jacobian(l.x.data(), l.jac.data()) &&
+         nlp.hessian(l.x.data(), 1.0, l.lambda0.data(), l.hess.data());
 }
 
 inline Eigen::VectorXd stack(const OcpQpSolution& s) {

@@ -56,7 +56,8 @@ class OcpSqpBackendTest : public ::testing::Test {
 };
 
 TEST_F(OcpSqpBackendTest, ChecksItsOptions) {
-  EXPECT_EQ(validate("{qp_max_iterations: 20, qp_tolerance: 1e-9, armijo: 1e-3, min_step: 0.01}"), "");
+  EXPECT_EQ(validate("{qp_max_iterations: 20, qp_tolerance: 1e-9, armijo: 1e-3, min_step: 0.01}"),
+            "");
   std::string e = validate("{qp_max_iteratons: 20}");
   EXPECT_TRUE(contains(e, "unknown ocp_sqp option 'qp_max_iteratons'")) << e;
   EXPECT_TRUE(contains(e, "did you mean 'qp_max_iterations'")) << e;
@@ -90,7 +91,8 @@ TEST_F(OcpSqpBackendTest, FullStepsWithoutALineSearch) {
   EXPECT_EQ(one.summary.iterations, 1);
   const SolveResult theirs = solve_problem(pf.problem, *ipopt_, pf.solver);
   ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
-  EXPECT_NEAR(one.summary.objective, theirs.summary.objective, 1e-8 * std::max(1.0, theirs.summary.objective));
+  EXPECT_NEAR(one.summary.objective, theirs.summary.objective,
+              1e-8 * std::max(1.0, theirs.summary.objective));
   EXPECT_LT(one.summary.max_constraint_violation, 1e-9);
 
   ProblemFile vdp = example("van_der_pol");
@@ -99,7 +101,8 @@ TEST_F(OcpSqpBackendTest, FullStepsWithoutALineSearch) {
   const SolveResult ours = solve_problem(vdp.problem, *backend_, full);
   ASSERT_EQ(ours.summary.status, SolverStatus::kSuccess) << ours.summary.message;
   const SolveResult ref = solve_problem(vdp.problem, *ipopt_, vdp.solver);
-  EXPECT_NEAR(ours.summary.objective, ref.summary.objective, 1e-7 * std::max(1.0, ref.summary.objective));
+  EXPECT_NEAR(ours.summary.objective, ref.summary.objective,
+              1e-7 * std::max(1.0, ref.summary.objective));
 }
 
 TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaOnTranscribedProblems) {
@@ -112,13 +115,15 @@ TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaOnTranscribedProblems) {
 // Controls of a lower degree than the states: a control node two segments share rides in
 // the second one's state (StageStructure), so the NLP keeps its stages.
 TEST_F(OcpSqpBackendTest, ReachesIpoptsOptimaWithControlsBelowTheStateDegree) {
-  for (const auto& [name, degree] : {std::pair<const char*, int>{"van_der_pol", 5}, {"bryson_denham", 4},
+  for (const auto& [name, degree] : {std::pair<const char*, int>{"van_der_pol", 5},
+                                     {"bryson_denham", 4},
                                      {"hypersensitive", 6}}) {
     SCOPED_TRACE(name);
     const std::string d = "    degree: " + std::to_string(degree) + "\n";
     ProblemFile pf = testing::LoadProblem(
-        testing::Replaced(testing::ReadFile(testing::SourcePath(std::string("examples/") + name + ".yaml")), d,
-                          d + "    control_degree: " + std::to_string(degree - 2) + "\n"),
+        testing::Replaced(
+            testing::ReadFile(testing::SourcePath(std::string("examples/") + name + ".yaml")), d,
+            d + "    control_degree: " + std::to_string(degree - 2) + "\n"),
         host_);
     ASSERT_EQ(pf.problem.phases.front().effective_control_degree(), degree - 2);
     expect_ipopts_optimum_on_stages(pf);
@@ -138,9 +143,10 @@ TEST_F(OcpSqpBackendTest, SolvesWithTheGaussNewtonMatrixAsItsHessian) {
 // van_der_pol with another start and control bounds: an NLP of the same structure.
 ProblemFile moved_van_der_pol(PluginHost& host) {
   return testing::LoadProblem(
-      testing::Replaced(testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml")),
-                        "initial_state: [1.0, 0.0]\n    control_bounds: {lower: [-1], upper: [1]}",
-                        "initial_state: [0.8, 0.3]\n    control_bounds: {lower: [-0.4], upper: [0.4]}"),
+      testing::Replaced(
+          testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml")),
+          "initial_state: [1.0, 0.0]\n    control_bounds: {lower: [-1], upper: [1]}",
+          "initial_state: [0.8, 0.3]\n    control_bounds: {lower: [-0.4], upper: [0.4]}"),
       host);
 }
 
@@ -151,7 +157,8 @@ TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
   const std::string text = testing::ReadFile(testing::SourcePath("examples/van_der_pol.yaml"));
   const ProblemFile first = example("van_der_pol");
   const ProblemFile moved = moved_van_der_pol(host_);
-  const ProblemFile finer = testing::LoadProblem(testing::Replaced(text, "segments: 10", "segments: 12"), host_);
+  const ProblemFile finer =
+      testing::LoadProblem(testing::Replaced(text, "segments: 10", "segments: 12"), host_);
   const SolveResult a = solve_problem(first.problem, *backend_, first.solver);
   ASSERT_EQ(a.summary.status, SolverStatus::kSuccess) << a.summary.message;
   const SolveResult b = solve_problem(moved.problem, *backend_, moved.solver);  // reused
@@ -170,7 +177,8 @@ TEST_F(OcpSqpBackendTest, ReusesItsAnalysisForAnNlpOfTheSameStructure) {
   // analysis is reused without comparing the sparsity: still the fresh backend's solve.
   auto kept = host_.make_backend("ocp_sqp", Config::map());
   SolveWorkspace ws;
-  ASSERT_EQ(solve_problem(first.problem, *kept, first.solver, 10, &ws).summary.status, SolverStatus::kSuccess);
+  ASSERT_EQ(solve_problem(first.problem, *kept, first.solver, 10, &ws).summary.status,
+            SolverStatus::kSuccess);
   const std::uint64_t id = ws.transcription->structure_id();
   const SolveResult e = solve_problem(moved.problem, *kept, moved.solver, 10, &ws);
   EXPECT_EQ(ws.transcription->structure_id(), id);
@@ -190,21 +198,28 @@ TEST_F(OcpSqpBackendTest, StartsEachQpFromTheMultipliersOfTheLastOne) {
     o.backend_options = Config::from_yaml_string(std::string("{qp_warm_start: ") + mode + "}");
     return o;
   };
-  ASSERT_EQ(solve_problem(first.problem, *backend_, first.solver).summary.status, SolverStatus::kSuccess);
+  ASSERT_EQ(solve_problem(first.problem, *backend_, first.solver).summary.status,
+            SolverStatus::kSuccess);
   const SolveResult across = solve_problem(moved.problem, *backend_, with("across"));
-  const SolveResult within = solve_problem(moved.problem, *host_.make_backend("ocp_sqp", Config::map()), moved.solver);
-  const SolveResult cold = solve_problem(moved.problem, *host_.make_backend("ocp_sqp", Config::map()), with("none"));
+  const SolveResult within =
+      solve_problem(moved.problem, *host_.make_backend("ocp_sqp", Config::map()), moved.solver);
+  const SolveResult cold =
+      solve_problem(moved.problem, *host_.make_backend("ocp_sqp", Config::map()), with("none"));
   for (const SolveResult* r : {&cold, &within, &across}) {
     ASSERT_EQ(r->summary.status, SolverStatus::kSuccess) << r->summary.message;
-    EXPECT_NEAR(r->summary.objective, cold.summary.objective, 1e-8 * std::max(1.0, cold.summary.objective));
+    EXPECT_NEAR(r->summary.objective, cold.summary.objective,
+                1e-8 * std::max(1.0, cold.summary.objective));
     EXPECT_LT(r->summary.max_constraint_violation, 1e-8);
   }
   EXPECT_LT(within.summary.inner_iterations, cold.summary.inner_iterations);
   EXPECT_LT(across.summary.inner_iterations, within.summary.inner_iterations)
       << across.summary.message << " against " << within.summary.message;
-  std::printf("van der Pol, interior-point iterations: %d cold, %d warm within the solve, %d also from the last "
-              "solve\n",
-              cold.summary.inner_iterations, within.summary.inner_iterations, across.summary.inner_iterations);
+  std::printf(
+      "van der Pol, interior-point iterations: %d cold, %d warm within the solve, %d also from the "
+      "last "
+      "solve\n",
+      cold.summary.inner_iterations, within.summary.inner_iterations,
+      across.summary.inner_iterations);
 }
 
 // At the solution, grad f + J^T lambda + bound multipliers = 0, with the multipliers returned.
@@ -223,10 +238,12 @@ TEST_F(OcpSqpBackendTest, ReturnsMultipliersThatSatisfyTheKktConditions) {
   ASSERT_TRUE(nlp.gradient(sol.x.data(), grad.data()));
   ASSERT_TRUE(nlp.jacobian(sol.x.data(), jac.data()));
   nlp.jacobian_structure(r.data(), c.data());
-  for (std::size_t t = 0; t < jac.size(); ++t) grad[c[t]] += jac[t] * sol.constraint_multipliers[r[t]];
+  for (std::size_t t = 0; t < jac.size(); ++t)
+    grad[c[t]] += jac[t] * sol.constraint_multipliers[r[t]];
   double worst = 0.0, size = 0.0;
   for (int i = 0; i < n; ++i)
-    worst = std::max(worst, std::fabs(grad[i] + sol.upper_bound_multipliers[i] - sol.lower_bound_multipliers[i]));
+    worst = std::max(worst, std::fabs(grad[i] + sol.upper_bound_multipliers[i] -
+                                      sol.lower_bound_multipliers[i]));
   for (double l : sol.constraint_multipliers) size = std::max(size, std::fabs(l));
   EXPECT_GT(size, 1e-3);
   EXPECT_LT(worst, 1e-8);
@@ -246,7 +263,9 @@ TEST_F(OcpSqpBackendTest, LimitsAndInterruptsAreStatuses) {
   EXPECT_EQ(solve_problem(pf.problem, *backend_, o).summary.status, SolverStatus::kInterrupted);
   o = pf.solver;
   int calls = 0;
-  o.on_iteration = [&calls](const IterationInfo& info) { return ++calls < 2 && info.iteration >= 0; };
+  o.on_iteration = [&calls](const IterationInfo& info) {
+    return ++calls < 2 && info.iteration >= 0;
+  };
   EXPECT_EQ(solve_problem(pf.problem, *backend_, o).summary.status, SolverStatus::kInterrupted);
   EXPECT_EQ(calls, 2);
 }
@@ -279,9 +298,10 @@ TEST_F(OcpSqpBackendTest, AFeedbackFromANewStartSolvesTheProblemFromThere) {
     SCOPED_TRACE(carried ? "control_degree 5 on 3 segments" : "one segment");
     expect_feedback_solves_from_a_new_start(
         carried ? testing::LoadProblem(
-                      testing::Replaced(testing::ReadFile(testing::SourcePath("examples/lqr_fixed_end.yaml")),
-                                        "segments: 1\n    degree: 8\n",
-                                        "segments: 3\n    degree: 8\n    control_degree: 5\n"),
+                      testing::Replaced(
+                          testing::ReadFile(testing::SourcePath("examples/lqr_fixed_end.yaml")),
+                          "segments: 1\n    degree: 8\n",
+                          "segments: 3\n    degree: 8\n    control_degree: 5\n"),
                       host_)
                 : example("lqr_fixed_end"));
   }
@@ -310,11 +330,13 @@ void OcpSqpBackendTest::expect_feedback_solves_from_a_new_start(ProblemFile pf) 
   moved.fixed_states[i].value = {0.3};
   const SolveResult theirs = solve_problem(moved, *ipopt_, pf.solver);
   ASSERT_TRUE(theirs.summary.converged()) << theirs.summary.message;
-  EXPECT_NEAR(fb.summary.objective, theirs.summary.objective, 1e-8 * std::max(1.0, theirs.summary.objective));
+  EXPECT_NEAR(fb.summary.objective, theirs.summary.objective,
+              1e-8 * std::max(1.0, theirs.summary.objective));
   EXPECT_LT(fb.summary.max_constraint_violation, 1e-9);
   EXPECT_NEAR(fb.trajectory.phases[0].x.front()[0], 0.3, 1e-12);
   const SolveResult from_one = solve_problem(pf.problem, *ipopt_, pf.solver);
-  EXPECT_GT(std::fabs(from_one.summary.objective - theirs.summary.objective), 1e-3) << "the start does not matter";
+  EXPECT_GT(std::fabs(from_one.summary.objective - theirs.summary.objective), 1e-3)
+      << "the start does not matter";
 }
 
 // With the bounds unchanged, the split is the real-time iteration's solve (one full step),
@@ -387,7 +409,8 @@ TEST_F(OcpSqpBackendTest, AFeedbackNeedsItsPreparation) {
   SolveWorkspace ws;
   EXPECT_FALSE(prepare_problem(pf.problem, *ipopt_, pf.solver, &ws, &why));
   EXPECT_TRUE(contains(why, "ipopt has no preparation/feedback split")) << why;
-  EXPECT_EQ(feedback_problem(*ipopt_, pf.solver, &ws).summary.status, SolverStatus::kInvalidProblem);
+  EXPECT_EQ(feedback_problem(*ipopt_, pf.solver, &ws).summary.status,
+            SolverStatus::kInvalidProblem);
   EXPECT_TRUE(ws.transcription != nullptr) << "the transcription is kept for a solve";
 }
 

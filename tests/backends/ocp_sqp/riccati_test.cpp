@@ -249,7 +249,8 @@ TEST(Riccati, RegularizesASingularSystemAndSaysSo) {
   EXPECT_NEAR(r.solution.u[2][1], 0.0, 1e-12);
   for (int k = 0; k < qp.horizon(); ++k) {
     const OcpQpStage& s = qp.stages[k];
-    const Eigen::VectorXd d = s.A * r.solution.x[k] + s.B * r.solution.u[k] + s.b - r.solution.x[k + 1];
+    const Eigen::VectorXd d =
+        s.A * r.solution.x[k] + s.B * r.solution.u[k] + s.b - r.solution.x[k + 1];
     EXPECT_LT(d.lpNorm<Eigen::Infinity>(), 1e-10) << k;
   }
 }
@@ -323,8 +324,7 @@ TEST(Riccati, ReadsOnlyTheLowerTriangleOfTheStageHessians) {
     z.N = N;
     const OcpQp qp = testing::random_lq(rng, z);
     std::vector<Eigen::MatrixXd> H = testing::hessians(qp), upper_nan = H;
-    for (Eigen::MatrixXd& M : upper_nan)
-      M.triangularView<Eigen::StrictlyUpper>().setConstant(kNaN);
+    for (Eigen::MatrixXd& M : upper_nan) M.triangularView<Eigen::StrictlyUpper>().setConstant(kNaN);
     OcpQpSolution a, b;
     a.resize(qp);
     b.resize(qp);

@@ -126,14 +126,16 @@ void expect_dense_kkt_step(const std::string& yaml) {
   nlp.bounds(xl.data(), xu.data(), gl.data(), gu.data());
   testing::Linearization lin;
   ASSERT_TRUE(testing::linearize(nlp, true, &lin));
-  const std::vector<double> &x = lin.x, &grad = lin.grad, &g = lin.g, &jac = lin.jac, &hess = lin.hess;
+  const std::vector<double>&x = lin.x, &grad = lin.grad, &g = lin.g, &jac = lin.jac,
+        &hess = lin.hess;
 
   StageStructure s;
   std::string why;
   ASSERT_TRUE(nlp.stage_structure(&s, &why)) << why;
   StageCondenser cond(nlp, s);
   OcpQp qp;
-  ASSERT_TRUE(cond.condense(x.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why)) << why;
+  ASSERT_TRUE(cond.condense(x.data(), grad.data(), g.data(), jac.data(), hess.data(), &qp, &why))
+      << why;
   OcpIpm::Options o;
   o.tol_stationarity = o.tol_feasibility = o.tol_complementarity = 1e-12;
   OcpIpm ipm(qp, o);
@@ -214,9 +216,13 @@ class Repeated final : public ForwardingNlp {
  public:
   using ForwardingNlp::ForwardingNlp;
   int jacobian_nonzeros() const override { return 2 * inner().jacobian_nonzeros(); }
-  void jacobian_structure(int* r, int* c) const override { twice(inner().jacobian_nonzeros(), r, c, false); }
+  void jacobian_structure(int* r, int* c) const override {
+    twice(inner().jacobian_nonzeros(), r, c, false);
+  }
   int hessian_nonzeros() const override { return 2 * inner().hessian_nonzeros(); }
-  void hessian_structure(int* r, int* c) const override { twice(inner().hessian_nonzeros(), r, c, true); }
+  void hessian_structure(int* r, int* c) const override {
+    twice(inner().hessian_nonzeros(), r, c, true);
+  }
   // Values of the inner NLP's triplets, halved into both copies.
   static std::vector<double> halved(const std::vector<double>& v) {
     std::vector<double> out(2 * v.size());
@@ -239,10 +245,16 @@ double largest_difference(const OcpQp& a, const OcpQp& b) {
   };
   for (std::size_t k = 0; k < a.stages.size(); ++k) {
     const OcpQpStage &p = a.stages[k], &q = b.stages[k];
-    for (auto [x, y] : {std::pair{&p.Q, &q.Q}, {&p.S, &q.S}, {&p.R, &q.R}, {&p.A, &q.A}, {&p.B, &q.B},
-                        {&p.C, &q.C}, {&p.D, &q.D}})
+    for (auto [x, y] : {std::pair{&p.Q, &q.Q},
+                        {&p.S, &q.S},
+                        {&p.R, &q.R},
+                        {&p.A, &q.A},
+                        {&p.B, &q.B},
+                        {&p.C, &q.C},
+                        {&p.D, &q.D}})
       diff(*x, *y);
-    for (auto [x, y] : {std::pair{&p.q, &q.q}, {&p.r, &q.r}, {&p.b, &q.b}, {&p.lg, &q.lg}, {&p.ug, &q.ug}})
+    for (auto [x, y] :
+         {std::pair{&p.q, &q.q}, {&p.r, &q.r}, {&p.b, &q.b}, {&p.lg, &q.lg}, {&p.ug, &q.ug}})
       diff(*x, *y);
   }
   return d;
@@ -267,9 +279,12 @@ TEST(StageCondenser, SumsRepeatedTripletsAndKeepsNothingOfTheLastLinearization) 
     for (double& v : jac) v *= scale;
     for (double& v : hess) v *= scale * scale;
     OcpQp a, b;
-    ASSERT_TRUE(plain.condense(lin.x.data(), lin.grad.data(), lin.g.data(), jac.data(), hess.data(), &a, &why)) << why;
-    ASSERT_TRUE(twice.condense(lin.x.data(), lin.grad.data(), lin.g.data(), Repeated::halved(jac).data(),
-                               Repeated::halved(hess).data(), &b, &why))
+    ASSERT_TRUE(plain.condense(lin.x.data(), lin.grad.data(), lin.g.data(), jac.data(), hess.data(),
+                               &a, &why))
+        << why;
+    ASSERT_TRUE(twice.condense(lin.x.data(), lin.grad.data(), lin.g.data(),
+                               Repeated::halved(jac).data(), Repeated::halved(hess).data(), &b,
+                               &why))
         << why;
     ASSERT_EQ(a.stages.size(), b.stages.size());
     EXPECT_LT(largest_difference(a, b), 1e-10) << "scale " << scale;

@@ -42,8 +42,10 @@ struct BranchAbove {
   int nu() const { return 1; }
   template <class T>
   void operator()(double, const T* x, const T* u, T* xdot) const {
-    if (!(x[0] > threshold)) xdot[0] = 1.5 * u[0];
-    else xdot[0] = same ? 0.5 * u[0] + u[0] : u[0] * x[0];
+    if (!(x[0] > threshold))
+      xdot[0] = 1.5 * u[0];
+    else
+      xdot[0] = same ? 0.5 * u[0] + u[0] : u[0] * x[0];
   }
   double threshold;
   bool same;
@@ -54,5 +56,6 @@ struct BranchAbove {
 GALILEO_PLUGIN(registrar) {
   registrar.add_dynamics<BranchAbove>("branch_above", "0.0.1", "test: a branch on a value");
   registrar.add_dynamics<NanAbove>("nan_above", "0.0.1", "test: NaN above a threshold");
-  registrar.add_dynamics<KinkAt>("kink_at", "0.0.1", "test: a non-finite derivative at a finite value");
+  registrar.add_dynamics<KinkAt>("kink_at", "0.0.1",
+                                 "test: a non-finite derivative at a finite value");
 }

@@ -13,18 +13,22 @@ namespace galileo::legged {
 namespace {
 
 std::string dynamics_yaml(const std::string& type) {
-  return "  dynamics:\n    type: " + type + "\n    model: " + testing::SourcePath("models/go1/go1.xml") +
+  return "  dynamics:\n    type: " + type +
+         "\n    model: " + testing::SourcePath("models/go1/go1.xml") +
          "\n    feet: [{site: FR_foot, radius: 0.023}, {site: FL_foot, radius: 0.023},"
          " {site: RR_foot, radius: 0.023}, {site: RL_foot, radius: 0.023}]\n";
 }
 
 // The schedule's parameters, as the problem loader hands them over.
 Config schedule(const std::string& extra, const std::string& type = "centroidal") {
-  return Config::from_yaml_string("schedule:\n  type: gait\n" + dynamics_yaml(type) + extra, "test.yaml")
+  return Config::from_yaml_string("schedule:\n  type: gait\n" + dynamics_yaml(type) + extra,
+                                  "test.yaml")
       .at("schedule");
 }
 
-CentroidalModel model_of(const Config& params) { return CentroidalModel::from_config(params.at("dynamics")); }
+CentroidalModel model_of(const Config& params) {
+  return CentroidalModel::from_config(params.at("dynamics"));
+}
 
 // Every documented default but the gait's and the control degree's.
 void expect_documented_defaults(const GaitRequest& r) {
@@ -84,7 +88,8 @@ TEST(GaitRequest, AMinimalRequestHasTheDocumentedDefaults) {
   // In code the defaults write what the reader's defaults write.
   built.dynamics = params.at("dynamics");
   built.gait = named_gait("trot", 4);
-  EXPECT_TRUE(write_gait(built, model, params.location()).same_content(write_gait(read, model, params.location())));
+  EXPECT_TRUE(write_gait(built, model, params.location())
+                  .same_content(write_gait(read, model, params.location())));
 }
 
 TEST(GaitRequest, NamedGaitsAndFeet) {
@@ -105,10 +110,12 @@ TEST(GaitRequest, ReadFromYamlItWritesWhatTheOneBuiltInCodeWrites) {
       "  settle: 0.1\n  finish: 0.15\n  first_phase_elapsed: 0.05\n  first_phase_number: 4\n"
       "  segments: 2\n  degree: 4\n  control_degree: 3\n"
       "  start: {position: [0.1, 0.2, 0.3], yaw: 0.2, joints: home}\n"
-      "  goal: {displacement: [0.3, 0.1, 0.05], velocity: [0.2, 0], yaw: 0.1, yaw_rate: 0.2, at_rest: false}\n"
+      "  goal: {displacement: [0.3, 0.1, 0.05], velocity: [0.2, 0], yaw: 0.1, yaw_rate: 0.2, "
+      "at_rest: false}\n"
       "  height: home\n  friction: 0.5\n  cone: smooth\n  clearance: 0.06\n  max_force: 300\n"
       "  joint_velocity_limit: 15\n"
-      "  terrain: {margin: 0.03, regions: [{height: 0, vertices: [[-1, -1], [0.4, -1], [0.4, 1], [-1, 1]]},"
+      "  terrain: {margin: 0.03, regions: [{height: 0, vertices: [[-1, -1], [0.4, -1], [0.4, 1], "
+      "[-1, 1]]},"
       " {height: 0.05, vertices: [[0.45, -1], [2, -1], [2, 1], [0.45, 1]]}]}\n"
       "  weights: {momentum: 2, position: 1.0e4, orientation: 1.0e3, force: 1.0e-3, joints: 3,"
       " joint_rate: 0.5, feet: 4}\n");
@@ -169,7 +176,8 @@ TEST(GaitRequest, ARigidBodysRequestFromAStateAsAnMpcWritesIt) {
   const Config params = schedule(
       "  gait: trot\n  settle: 0\n  start: {state: " + state +
           ", feet_on_ground: true, swing_targets: {FR_foot: [0.5, -0.13]}}\n"
-          "  goal: {velocity: [0.3, 0], at_rest: false}\n  foot_velocity_limit: 3\n  reach: [0.2, 0.1, 0.12]\n"
+          "  goal: {velocity: [0.3, 0], at_rest: false}\n  foot_velocity_limit: 3\n  reach: [0.2, "
+          "0.1, 0.12]\n"
           "  weights: {feet: 3, foot_velocity: 0.2}\n"
           "  terrain: {regions: [{height: 0, vertices: [[-1, -1], [0.4, -1], [0.4, 1], [-1, 1]]},"
           " {height: 0.05, vertices: [[0.45, -1], [2, -1], [2, 1], [0.45, 1]]}]}\n",
@@ -184,9 +192,9 @@ TEST(GaitRequest, ARigidBodysRequestFromAStateAsAnMpcWritesIt) {
   r.rigid_body = true;
   r.gait = named_gait("trot", 4);
   r.settle = 0.0;
-  r.start.state = {0.5,  0.1,  -0.2, 0.01,  0.02,  0.03,  0.05, 0.02,  0.2588,
-                   0.998, 0.01, -0.02, 0.06, 0.24,  -0.12, 0.04, 0.23, 0.13,
-                   0.023, -0.14, -0.12, 0.023, -0.13, 0.13, 0.05};
+  r.start.state = {0.5,   0.1,   -0.2,  0.01,  0.02,  0.03,  0.05, 0.02, 0.2588,
+                   0.998, 0.01,  -0.02, 0.06,  0.24,  -0.12, 0.04, 0.23, 0.13,
+                   0.023, -0.14, -0.12, 0.023, -0.13, 0.13,  0.05};
   r.start.feet_on_ground = true;
   r.start.swing_targets[0] = Eigen::Vector2d(0.5, -0.13);
   r.goal.velocity = Eigen::Vector2d(0.3, 0);
@@ -197,7 +205,8 @@ TEST(GaitRequest, ARigidBodysRequestFromAStateAsAnMpcWritesIt) {
   r.weights.foot_velocity = 0.2;
   r.terrain.regions = {SteppableRegion::make({{-1, -1}, {0.4, -1}, {0.4, 1}, {-1, 1}}, 0.0),
                        SteppableRegion::make({{0.45, -1}, {2, -1}, {2, 1}, {0.45, 1}}, 0.05)};
-  EXPECT_TRUE(write_gait(read, model, params.location()).same_content(write_gait(r, model, params.location())));
+  EXPECT_TRUE(write_gait(read, model, params.location())
+                  .same_content(write_gait(r, model, params.location())));
 }
 
 // The message of reading `extra`, which must fail.
@@ -213,15 +222,19 @@ std::string error_of(const std::string& extra, const std::string& type = "centro
   return "";
 }
 
-// Each error names the file, the line (the parameters after the spec start on line 7) and the key path.
+// Each error names the file, the line (the parameters after the spec start on line 7) and the key
+// path.
 TEST(GaitRequest, BadParametersAreLocatedErrors) {
   EXPECT_EQ(error_of("  gait: gallop\n"),
-            "test.yaml:7:9: schedule.gait: gait 'gallop' is not known for 4 feet (four feet: stand, trot, pace, "
+            "test.yaml:7:9: schedule.gait: gait 'gallop' is not known for 4 feet (four feet: "
+            "stand, trot, pace, "
             "bound, pronk; two feet: stand, walk; or a list of stance sets)");
-  EXPECT_EQ(error_of("  gait: [[FR_foot], [FL_fot]]\n"), "test.yaml:7:21: schedule.gait[1]: 'FL_fot' is not one of the feet");
+  EXPECT_EQ(error_of("  gait: [[FR_foot], [FL_fot]]\n"),
+            "test.yaml:7:21: schedule.gait[1]: 'FL_fot' is not one of the feet");
   EXPECT_EQ(error_of("  gait: trot\n  phase_duration: [0.3, -0.1]\n"),
             "test.yaml:8:19: schedule.phase_duration: phase durations must be positive");
-  EXPECT_EQ(error_of("  gait: trot\n  settle: -0.1\n"), "test.yaml:2:3: schedule: settle and finish must not be negative");
+  EXPECT_EQ(error_of("  gait: trot\n  settle: -0.1\n"),
+            "test.yaml:2:3: schedule: settle and finish must not be negative");
   EXPECT_EQ(error_of("  gait: trot\n  start: {position: [0, 0]}\n"),
             "test.yaml:8:21: schedule.start.position: expected 3 numbers, got 2");
   EXPECT_EQ(error_of("  gait: trot\n  start: {state: [0, 0, 0]}\n"),
@@ -229,14 +242,16 @@ TEST(GaitRequest, BadParametersAreLocatedErrors) {
   EXPECT_EQ(error_of("  gait: trot\n  goal: {velocity: [1, 0, 0]}\n"),
             "test.yaml:8:20: schedule.goal.velocity: expected 2 numbers, got 3");
   EXPECT_EQ(error_of("  gait: trot\n  settle: 0\n  start: {swing_targets: {FL_foot: [0, 0]}}\n"),
-            "test.yaml:9:36: schedule.start.swing_targets.FL_foot: 'FL_foot' is in stance at the start: only a "
+            "test.yaml:9:36: schedule.start.swing_targets.FL_foot: 'FL_foot' is in stance at the "
+            "start: only a "
             "swinging foot has a target");
   EXPECT_EQ(error_of("  gait: trot\n  reach: [0.1, 0]\n", "single_rigid_body"),
             "test.yaml:8:10: schedule.reach: expected 3 numbers, got 2");
   EXPECT_EQ(error_of("  gait: trot\n  reach: [0.1, 0, 0.1]\n", "single_rigid_body"),
             "test.yaml:8:10: schedule.reach: reach: three positive half sizes (m)");
   EXPECT_EQ(error_of("  gait: []\n  settle: 0\n"),
-            "test.yaml:7:9: schedule.gait: no phases: the gait is empty and there is no settle or finish phase");
+            "test.yaml:7:9: schedule.gait: no phases: the gait is empty and there is no settle or "
+            "finish phase");
 }
 
 // A request built in code is checked when written.

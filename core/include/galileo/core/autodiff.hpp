@@ -4,9 +4,9 @@
 //
 // Models, costs and constraints are written once as templates on the scalar and are
 // evaluated on three scalar types: double (values), Jet1 (first derivatives) and Jet2 =
-// Dual<Jet1> (second derivatives, forward over forward; see galileo/core/dual.hpp). Blocks wider than kJetWidth are
-// differentiated in chunks of kJetWidth directions, so a block of any size works with the
-// same compiled scalar types. These types are part of the plugin ABI.
+// Dual<Jet1> (second derivatives, forward over forward; see galileo/core/dual.hpp). Blocks wider
+// than kJetWidth are differentiated in chunks of kJetWidth directions, so a block of any size works
+// with the same compiled scalar types. These types are part of the plugin ABI.
 
 #include <Eigen/Core>
 #include <algorithm>

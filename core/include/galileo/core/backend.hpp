@@ -16,17 +16,17 @@ namespace galileo {
 
 /// How a solve ended. Solver failures are statuses, never aborts.
 enum class SolverStatus {
-  kSuccess,           ///< Converged to the requested tolerances.
-  kAcceptable,        ///< Converged to the backend's looser "acceptable" tolerances.
-  kMaxIterations,     ///< Iteration limit reached.
-  kTimeLimit,         ///< Wall-time limit reached.
-  kInfeasible,        ///< The solver found the constraints locally infeasible.
-  kUnbounded,         ///< The objective decreases without bound (diverging iterates).
-  kInterrupted,       ///< Stopped by the user (Ctrl-C or the iteration callback).
-  kEvaluationError,   ///< A model returned a non-finite value where the solver could not recover.
-  kNumericalError,    ///< The solver failed numerically (restoration failure, tiny steps...).
-  kInvalidProblem,    ///< The NLP or the options were refused (too few degrees of freedom...).
-  kFailure,           ///< Any other failure; the message says more.
+  kSuccess,          ///< Converged to the requested tolerances.
+  kAcceptable,       ///< Converged to the backend's looser "acceptable" tolerances.
+  kMaxIterations,    ///< Iteration limit reached.
+  kTimeLimit,        ///< Wall-time limit reached.
+  kInfeasible,       ///< The solver found the constraints locally infeasible.
+  kUnbounded,        ///< The objective decreases without bound (diverging iterates).
+  kInterrupted,      ///< Stopped by the user (Ctrl-C or the iteration callback).
+  kEvaluationError,  ///< A model returned a non-finite value where the solver could not recover.
+  kNumericalError,   ///< The solver failed numerically (restoration failure, tiny steps...).
+  kInvalidProblem,   ///< The NLP or the options were refused (too few degrees of freedom...).
+  kFailure,          ///< Any other failure; the message says more.
 };
 
 /// "success", "acceptable", "max_iterations", "time_limit", "infeasible", "unbounded",

@@ -68,8 +68,8 @@ class GALILEO_API NlpBackendBase : public NlpBackend {
   /// A summary for nlp from a finished run: the counts, the times (wall from start, plus
   /// prepare_s of a preparation), f and the violation at the final point; moves the run's
   /// solution into *solution when it is not null.
-  SolverSummary summarize(Nlp& nlp, const TimedNlp& timed, Clock::time_point start, double prepare_s,
-                          BackendRun& run, NlpSolution* solution) const;
+  SolverSummary summarize(Nlp& nlp, const TimedNlp& timed, Clock::time_point start,
+                          double prepare_s, BackendRun& run, NlpSolution* solution) const;
 
   /// A summary of a solve refused before it ran (status kInvalidProblem).
   SolverSummary refused(const Nlp& nlp, const std::string& why) const;
@@ -86,9 +86,10 @@ class GALILEO_API NlpBackendBase : public NlpBackend {
 /// Reads options.backend_options (a map; null: none) key by key with read(key, value), then
 /// calls after() (checks across keys) if given. Both throw Error (Config::fail) for a bad
 /// option; false with that located message in *error.
-GALILEO_API bool read_backend_options(const SolverOptions& options,
-                                      const std::function<void(const std::string& key, const Config& value)>& read,
-                                      std::string* error, const std::function<void()>& after = {});
+GALILEO_API bool read_backend_options(
+    const SolverOptions& options,
+    const std::function<void(const std::string& key, const Config& value)>& read,
+    std::string* error, const std::function<void()>& after = {});
 
 /// A backend factory's body: `[](const Config& p) { return make_backend<IpoptBackend>(p); }`.
 /// The backend reads and checks its own parameters here, so a bad one is an error located

@@ -194,18 +194,18 @@ const U& value_part(const U& x) {
   return x;
 }
 
-#define GALILEO_DUAL_COMPARE(op)                                                        \
-  template <class S, int N>                                                             \
-  bool operator op(const Dual<S, N>& x, const Dual<S, N>& y) {                          \
-    return x.a op y.a;                                                                  \
-  }                                                                                     \
-  template <class S, int N, class U, EnableLower<U, S, N> = 0>                          \
-  bool operator op(const Dual<S, N>& x, const U& y) {                                   \
-    return x.a op y;                                                                    \
-  }                                                                                     \
-  template <class S, int N, class U, EnableLower<U, S, N> = 0>                          \
-  bool operator op(const U& y, const Dual<S, N>& x) {                                   \
-    return y op x.a;                                                                    \
+#define GALILEO_DUAL_COMPARE(op)                               \
+  template <class S, int N>                                    \
+  bool operator op(const Dual<S, N>& x, const Dual<S, N>& y) { \
+    return x.a op y.a;                                         \
+  }                                                            \
+  template <class S, int N, class U, EnableLower<U, S, N> = 0> \
+  bool operator op(const Dual<S, N>& x, const U& y) {          \
+    return x.a op y;                                           \
+  }                                                            \
+  template <class S, int N, class U, EnableLower<U, S, N> = 0> \
+  bool operator op(const U& y, const Dual<S, N>& x) {          \
+    return y op x.a;                                           \
   }
 GALILEO_DUAL_COMPARE(<)
 GALILEO_DUAL_COMPARE(>)

@@ -96,25 +96,35 @@ class DynamicsT final : public Dynamics {
 
   int nx() const override { return model_.nx(); }
   int ndx() const override {
-    if constexpr (detail::has_ndx<Model>::value) return model_.ndx();
-    else return model_.nx();
+    if constexpr (detail::has_ndx<Model>::value)
+      return model_.ndx();
+    else
+      return model_.nx();
   }
   int nu() const override { return model_.nu(); }
   std::vector<std::string> state_names() const override {
-    if constexpr (detail::has_state_names<Model>::value) return model_.state_names();
-    else return Dynamics::state_names();
+    if constexpr (detail::has_state_names<Model>::value)
+      return model_.state_names();
+    else
+      return Dynamics::state_names();
   }
   std::vector<std::string> control_names() const override {
-    if constexpr (detail::has_control_names<Model>::value) return model_.control_names();
-    else return Dynamics::control_names();
+    if constexpr (detail::has_control_names<Model>::value)
+      return model_.control_names();
+    else
+      return Dynamics::control_names();
   }
   std::string default_manifold() const override {
-    if constexpr (detail::has_default_manifold<Model>::value) return model_.default_manifold();
-    else return Dynamics::default_manifold();
+    if constexpr (detail::has_default_manifold<Model>::value)
+      return model_.default_manifold();
+    else
+      return Dynamics::default_manifold();
   }
   bool time_varying() const override {
-    if constexpr (detail::has_time_varying<Model>::value) return model_.time_varying();
-    else return false;
+    if constexpr (detail::has_time_varying<Model>::value)
+      return model_.time_varying();
+    else
+      return false;
   }
   void evaluate(double t, const double* x, const double* u, double* xi,
                 DynamicsData*) const override {

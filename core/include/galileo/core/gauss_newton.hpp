@@ -60,7 +60,8 @@ class GALILEO_API GaussNewtonNlp final : public ForwardingNlp {
     std::vector<Pair> pairs;
     std::size_t block_size = 0, gram_size = 0;
   };
-  static std::shared_ptr<const Pattern> make_pattern(std::vector<int> res_rows, std::vector<int> res_cols, int m);
+  static std::shared_ptr<const Pattern> make_pattern(std::vector<int> res_rows,
+                                                     std::vector<int> res_cols, int m);
   std::shared_ptr<const Pattern> pattern_;
   std::vector<double> jac_, res_;
   std::vector<double> block_, gram_;  // hessian()'s workspace: a run's Jacobian block, J^T J

@@ -103,15 +103,16 @@ using PromotedScalar = std::conditional_t<std::is_same_v<A, double>, B, A>;
 ///
 ///   void identity(double* x) const;
 ///   int euclidean_coordinate(int i) const;
-///   template <class X, class D> void plus_t(const X* x, const D* dx, PromotedScalar<X, D>* out) const;
-///   template <class Y, class X> void minus_t(const Y* y, const X* x, PromotedScalar<Y, X>* out) const;
-///   template <class T> void compose_t(const T* a, const T* b, T* out) const;
-///   template <class T> void inverse_t(const T* x, T* out) const;
+///   template <class X, class D> void plus_t(const X* x, const D* dx, PromotedScalar<X, D>* out)
+///   const; template <class Y, class X> void minus_t(const Y* y, const X* x, PromotedScalar<Y, X>*
+///   out) const; template <class T> void compose_t(const T* a, const T* b, T* out) const; template
+///   <class T> void inverse_t(const T* x, T* out) const;
 ///
 /// and optionally, when a closed form is cheaper than the generic one below:
 ///
 ///   template <class T> void jr_inv_times_t(const T* dx, const T* v, T* out) const;
-///   int num_ambient_constraints() const;  template <class T> void ambient_constraints_t(const T* x, T* c) const;
+///   int num_ambient_constraints() const;  template <class T> void ambient_constraints_t(const T*
+///   x, T* c) const;
 ///
 /// Exp(dx) = e (+) dx and Log(x) = x (-) e. All Jacobians come from forward-mode AD of the
 /// primitives; J_r(dx)^-1 v and the ambient velocity by default too, as the directional
@@ -227,12 +228,24 @@ class ManifoldT : public Manifold {
     }
   }
 
-  void plus(const double* x0, const Jet1* dx, Jet1* out) const override { self().plus_t(x0, dx, out); }
-  void plus(const double* x0, const Jet2* dx, Jet2* out) const override { self().plus_t(x0, dx, out); }
-  void minus(const Jet1* y, const double* x0, Jet1* out) const override { self().minus_t(y, x0, out); }
-  void minus(const Jet2* y, const double* x0, Jet2* out) const override { self().minus_t(y, x0, out); }
-  void plus(const double* x0, const Taped* dx, Taped* out) const override { self().plus_t(x0, dx, out); }
-  void minus(const Taped* y, const double* x0, Taped* out) const override { self().minus_t(y, x0, out); }
+  void plus(const double* x0, const Jet1* dx, Jet1* out) const override {
+    self().plus_t(x0, dx, out);
+  }
+  void plus(const double* x0, const Jet2* dx, Jet2* out) const override {
+    self().plus_t(x0, dx, out);
+  }
+  void minus(const Jet1* y, const double* x0, Jet1* out) const override {
+    self().minus_t(y, x0, out);
+  }
+  void minus(const Jet2* y, const double* x0, Jet2* out) const override {
+    self().minus_t(y, x0, out);
+  }
+  void plus(const double* x0, const Taped* dx, Taped* out) const override {
+    self().plus_t(x0, dx, out);
+  }
+  void minus(const Taped* y, const double* x0, Taped* out) const override {
+    self().minus_t(y, x0, out);
+  }
   void right_jacobian_inverse_times(const double* dx, const double* v, double* out) const override {
     self().jr_inv_times_t(dx, v, out);
   }
@@ -261,9 +274,15 @@ class ManifoldT : public Manifold {
   void ambient_constraints(const double* x, double* c) const override {
     self().ambient_constraints_t(x, c);
   }
-  void ambient_constraints(const Jet1* x, Jet1* c) const override { self().ambient_constraints_t(x, c); }
-  void ambient_constraints(const Jet2* x, Jet2* c) const override { self().ambient_constraints_t(x, c); }
-  void ambient_constraints(const Taped* x, Taped* c) const override { self().ambient_constraints_t(x, c); }
+  void ambient_constraints(const Jet1* x, Jet1* c) const override {
+    self().ambient_constraints_t(x, c);
+  }
+  void ambient_constraints(const Jet2* x, Jet2* c) const override {
+    self().ambient_constraints_t(x, c);
+  }
+  void ambient_constraints(const Taped* x, Taped* c) const override {
+    self().ambient_constraints_t(x, c);
+  }
   void ambient_normals_times(const double* x, const double* mu, double* out) const override {
     normals_times(x, mu, out);
   }

@@ -52,8 +52,7 @@ class GALILEO_API Nlp {
 
   virtual int num_variables() const = 0;
   virtual int num_constraints() const = 0;
-  virtual void bounds(double* x_lower, double* x_upper, double* g_lower,
-                      double* g_upper) const = 0;
+  virtual void bounds(double* x_lower, double* x_upper, double* g_lower, double* g_upper) const = 0;
   virtual void initial_point(double* x) const = 0;
 
   virtual bool objective(const double* x, double* f) = 0;
@@ -135,7 +134,9 @@ class GALILEO_API ForwardingNlp : public Nlp {
   void residual_jacobian_structure(int* r, int* c) const override {
     inner_.residual_jacobian_structure(r, c);
   }
-  bool residual_jacobian(const double* x, double* v) override { return inner_.residual_jacobian(x, v); }
+  bool residual_jacobian(const double* x, double* v) override {
+    return inner_.residual_jacobian(x, v);
+  }
   bool stage_structure(StageStructure* out, std::string* why_not) const override {
     return inner_.stage_structure(out, why_not);
   }

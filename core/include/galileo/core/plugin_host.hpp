@@ -72,7 +72,8 @@ class GALILEO_API PluginHost {
   /// Runs a schedule plugin; its result is a map with `phases` and maybe `boundary`. With
   /// `keep`, the schedule object *keep is asked when set (one of this name), else a new one
   /// is made and left there.
-  Config run_schedule(const std::string& name, const Config& params, std::shared_ptr<Schedule>* keep = nullptr);
+  Config run_schedule(const std::string& name, const Config& params,
+                      std::shared_ptr<Schedule>* keep = nullptr);
 
  private:
   struct Impl;

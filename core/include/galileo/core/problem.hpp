@@ -79,7 +79,9 @@ struct Phase {
   /// Reference state x0 of the tangent deviations (nx); empty = the guess at the phase start.
   std::vector<double> reference;
 
-  int effective_control_degree() const { return control_degree > 0 ? control_degree : state_degree; }
+  int effective_control_degree() const {
+    return control_degree > 0 ? control_degree : state_degree;
+  }
 };
 
 enum class EventSide { kStart, kEnd };

@@ -39,7 +39,8 @@ struct ProblemFile {
 /// them made again (a legged model: its checks and kinematic tables). A model file changed
 /// on disk in between is therefore not read again. The two problems share the objects'
 /// caches: they are not for concurrent solves.
-GALILEO_API ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
+GALILEO_API ProblemFile load_problem(const Config& root, PluginHost& host,
+                                     const std::string& base_dir,
                                      const ProblemFile* reuse = nullptr);
 
 /// Reads and builds a problem file.

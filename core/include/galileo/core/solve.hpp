@@ -65,8 +65,9 @@ GALILEO_API SolveResult solve_problem(const Problem& problem, NlpBackend& backen
 /// states through workspace->transcription->set_fixed_state. False (and why_not) when the
 /// backend has no split; the workspace keeps the transcription either way. Bad input
 /// throws Error, as for solve_problem.
-GALILEO_API bool prepare_problem(const Problem& problem, NlpBackend& backend, const SolverOptions& options,
-                                 SolveWorkspace* workspace, std::string* why_not);
+GALILEO_API bool prepare_problem(const Problem& problem, NlpBackend& backend,
+                                 const SolverOptions& options, SolveWorkspace* workspace,
+                                 std::string* why_not);
 /// Finishes the prepared iteration (NlpBackend::feedback) and samples its result as
 /// solve_problem does. Without a preparation: status kInvalidProblem.
 GALILEO_API SolveResult feedback_problem(NlpBackend& backend, const SolverOptions& options,

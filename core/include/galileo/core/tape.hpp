@@ -169,8 +169,8 @@ GALILEO_TAPE_INLINE Taped linear2(const Taped& x, const Taped& y, double v, doub
   return make(x.tape, k, v);
 }
 
-GALILEO_TAPE_INLINE Taped binary(const Taped& x, const Taped& y, double v, double dx, double dy, double hxx,
-                                 double hxy, double hyy, std::uint32_t kind) {
+GALILEO_TAPE_INLINE Taped binary(const Taped& x, const Taped& y, double v, double dx, double dy,
+                                 double hxx, double hxy, double hyy, std::uint32_t kind) {
   const int k = x.tape->append();
   TapeNode& n = x.tape->at(k);
   n.a = x.i;
@@ -262,9 +262,9 @@ inline bool carries_no_derivative(const Taped& x, bool and_zero = false) {
   return !x.active() && (!and_zero || x.v == 0.0);
 }
 
-#define GALILEO_TAPED_COMPARE(op)                                                    \
-  inline bool operator op(const Taped& x, const Taped& y) { return x.v op y.v; }     \
-  inline bool operator op(const Taped& x, double y) { return x.v op y; }             \
+#define GALILEO_TAPED_COMPARE(op)                                                \
+  inline bool operator op(const Taped& x, const Taped& y) { return x.v op y.v; } \
+  inline bool operator op(const Taped& x, double y) { return x.v op y; }         \
   inline bool operator op(double x, const Taped& y) { return x op y.v; }
 GALILEO_TAPED_COMPARE(<)
 GALILEO_TAPED_COMPARE(>)
@@ -333,7 +333,8 @@ inline Taped sqrt(const Taped& x) {
 }
 inline Taped pow(const Taped& x, double p) {
   const double f = std::pow(x.v, p);
-  return tape_detail::apply(x, f, p * std::pow(x.v, p - 1.0), p * (p - 1.0) * std::pow(x.v, p - 2.0));
+  return tape_detail::apply(x, f, p * std::pow(x.v, p - 1.0),
+                            p * (p - 1.0) * std::pow(x.v, p - 2.0));
 }
 inline Taped pow(double b, const Taped& x) {
   const double f = std::pow(b, x.v), l = std::log(b);

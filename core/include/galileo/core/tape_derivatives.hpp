@@ -22,7 +22,7 @@ namespace galileo {
 /// operations. Constant outputs depend on nothing.
 struct GALILEO_API TapeSparsity {
   int n_in = 0;
-  std::vector<std::vector<int>> jacobian;   ///< per output: its inputs, increasing
+  std::vector<std::vector<int>> jacobian;    ///< per output: its inputs, increasing
   std::vector<std::pair<int, int>> hessian;  ///< (r, c) with r >= c, sorted
   /// Nodes that depend on each input: what a forward sweep along it costs; and all nodes.
   std::vector<int> footprint;
@@ -39,7 +39,8 @@ GALILEO_API TapeSparsity tape_sparsity(const Tape& tape, int n_in, const Taped* 
 
 /// A hash of what the sparsity depends on (each node's operands and kind, the outputs'
 /// nodes): equal hashes mean equal patterns, up to collisions of 64-bit hashes.
-GALILEO_API std::uint64_t tape_structure_hash(const Tape& tape, int n_in, const Taped* out, int n_out);
+GALILEO_API std::uint64_t tape_structure_hash(const Tape& tape, int n_in, const Taped* out,
+                                              int n_out);
 
 /// The seeds of one forward-over-reverse sweep, H S, and how H is read off from it: inputs
 /// of one colour share a seed column (a greedy star colouring with direct recovery,
@@ -48,7 +49,7 @@ GALILEO_API std::uint64_t tape_structure_hash(const Tape& tape, int n_in, const 
 /// those whose entries are all read from their neighbours' columns (the controls a model
 /// is linear in), get no seed (colour -1).
 struct GALILEO_API HessianSeeds {
-  std::vector<int> colour;            ///< per input
+  std::vector<int> colour;  ///< per input
   int colours = 0;
   std::vector<std::pair<int, int>> entries;  ///< the pattern (r, c), r >= c
   std::vector<int> read_input, read_colour;  ///< per entry
@@ -69,18 +70,19 @@ GALILEO_API HessianSeeds hessian_seeds(const TapeSparsity& pattern);
 class GALILEO_API TapeSweeper {
  public:
   /// J of the recording. Returns false when an entry is not finite.
-  bool jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, double* J);
+  bool jacobian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out,
+                double* J);
   /// H = d^2/dz^2 sum_r w_r F_r(z) for a recording whose pattern is contained in the one
   /// `seeds` was made from. Returns false when an entry is not finite.
-  bool hessian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out, const double* w,
-               double* H);
+  bool hessian(const Tape& tape, const HessianSeeds& seeds, const Taped* out, int n_out,
+               const double* w, double* H);
 
  private:
   // Forward tangents of `inputs` (one direction each, or their colours with `coloured`),
   // width p, in rows of the stride it returns: tangent_[k * stride + d]; touched_[k] says
   // whether node k has any.
-  int forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs, bool coloured,
-               int p, bool everywhere);
+  int forward(const Tape& tape, const HessianSeeds& seeds, const std::vector<int>& inputs,
+              bool coloured, int p, bool everywhere);
   std::vector<double> tangent_, adjoint_, adjoint_tangent_;
   std::vector<unsigned char> touched_, adjoint_touched_;
   std::vector<int> direction_;

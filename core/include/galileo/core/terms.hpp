@@ -112,9 +112,15 @@ class RunningCostT : public RunningCost {
   double evaluate(double t, const double* x, const double* u) const override {
     return self().eval(t, x, u);
   }
-  Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const override { return self().eval(t, x, u); }
-  Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const override { return self().eval(t, x, u); }
-  Taped evaluate(double t, const Taped* x, const Taped* u) const override { return self().eval(t, x, u); }
+  Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const override {
+    return self().eval(t, x, u);
+  }
+  Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const override {
+    return self().eval(t, x, u);
+  }
+  Taped evaluate(double t, const Taped* x, const Taped* u) const override {
+    return self().eval(t, x, u);
+  }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }
@@ -139,10 +145,14 @@ class TerminalCostT : public TerminalCost {
 template <class Derived>
 class LeastSquaresRunningCostT : public RunningCost {
  public:
-  double evaluate(double t, const double* x, const double* u) const override { return half_sq(t, x, u); }
+  double evaluate(double t, const double* x, const double* u) const override {
+    return half_sq(t, x, u);
+  }
   Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const override { return half_sq(t, x, u); }
   Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const override { return half_sq(t, x, u); }
-  Taped evaluate(double t, const Taped* x, const Taped* u) const override { return half_sq(t, x, u); }
+  Taped evaluate(double t, const Taped* x, const Taped* u) const override {
+    return half_sq(t, x, u);
+  }
   void residuals(double t, const double* x, const double* u, double* r) const override {
     self().residuals_t(t, x, u, r);
   }
@@ -177,10 +187,18 @@ class LeastSquaresTerminalCostT : public TerminalCost {
   Jet1 evaluate(const Jet1* x, const Jet1& T) const override { return half_sq(x, T); }
   Jet2 evaluate(const Jet2* x, const Jet2& T) const override { return half_sq(x, T); }
   Taped evaluate(const Taped* x, const Taped& T) const override { return half_sq(x, T); }
-  void residuals(const double* x, const double& T, double* r) const override { self().residuals_t(x, T, r); }
-  void residuals(const Jet1* x, const Jet1& T, Jet1* r) const override { self().residuals_t(x, T, r); }
-  void residuals(const Jet2* x, const Jet2& T, Jet2* r) const override { self().residuals_t(x, T, r); }
-  void residuals(const Taped* x, const Taped& T, Taped* r) const override { self().residuals_t(x, T, r); }
+  void residuals(const double* x, const double& T, double* r) const override {
+    self().residuals_t(x, T, r);
+  }
+  void residuals(const Jet1* x, const Jet1& T, Jet1* r) const override {
+    self().residuals_t(x, T, r);
+  }
+  void residuals(const Jet2* x, const Jet2& T, Jet2* r) const override {
+    self().residuals_t(x, T, r);
+  }
+  void residuals(const Taped* x, const Taped& T, Taped* r) const override {
+    self().residuals_t(x, T, r);
+  }
 
  private:
   const Derived& self() const { return static_cast<const Derived&>(*this); }

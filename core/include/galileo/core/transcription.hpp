@@ -67,7 +67,8 @@ class GALILEO_API LgrTranscription final : public Nlp {
   /// the same order. An MPC transcribes a problem of one shape cycle after cycle, with only
   /// values changed. Another shape is analysed anew. `like` may be null and need not outlive
   /// this object.
-  LgrTranscription(const Problem& problem, const LgrTranscription* like, const Options& options = {});
+  LgrTranscription(const Problem& problem, const LgrTranscription* like,
+                   const Options& options = {});
   /// Whether the sparsity came from `like` (which must have the same derivative strategy).
   bool reused_structure() const;
   /// The strategy in use (kAuto resolved).

@@ -21,9 +21,9 @@
 #include "galileo/core/terms.hpp"
 #include "galileo/core/version.hpp"
 
-#define GALILEO_PLUGIN(registrar_name)                                                     \
-  extern "C" BOOST_SYMBOL_EXPORT const int galileo_plugin_abi_version;                     \
-  extern "C" const int galileo_plugin_abi_version = GALILEO_PLUGIN_ABI_VERSION;            \
-  static void galileo_register_plugins_impl(::galileo::PluginRegistrar& registrar_name);   \
-  BOOST_DLL_ALIAS(galileo_register_plugins_impl, galileo_register_plugins)                 \
+#define GALILEO_PLUGIN(registrar_name)                                                   \
+  extern "C" BOOST_SYMBOL_EXPORT const int galileo_plugin_abi_version;                   \
+  extern "C" const int galileo_plugin_abi_version = GALILEO_PLUGIN_ABI_VERSION;          \
+  static void galileo_register_plugins_impl(::galileo::PluginRegistrar& registrar_name); \
+  BOOST_DLL_ALIAS(galileo_register_plugins_impl, galileo_register_plugins)               \
   static void galileo_register_plugins_impl(::galileo::PluginRegistrar& registrar_name)

@@ -73,20 +73,20 @@ class Mpc {
   };
   struct Command {
     double forward = 0.0, lateral = 0.0, yaw_rate = 0.0;  ///< m/s in the heading frame, rad/s
-    double height = kNaN;  ///< base, m; NaN: the home pose's
+    double height = kNaN;                                 ///< base, m; NaN: the home pose's
     /// rad: the heading the plan's path starts from (the integral of the commanded yaw rate,
     /// so that drift is turned back); NaN: the measured one.
     double heading = kNaN;
   };
   struct Plan {
     bool valid = false;
-    double t0 = 0.0;                          ///< when it was made
-    std::vector<double> phase_start;          ///< absolute times, one per phase, and the end
-    std::vector<std::vector<bool>> stance;    ///< per phase, per foot
+    double t0 = 0.0;                        ///< when it was made
+    std::vector<double> phase_start;        ///< absolute times, one per phase, and the end
+    std::vector<std::vector<bool>> stance;  ///< per phase, per foot
     /// The gait clock's number of the first phase (phases begun since t = 0): the problem's
     /// phases are named by it (the gait schedule's first_phase_number).
     long first_number = 0;
-    Trajectory dense;                         ///< times are absolute
+    Trajectory dense;  ///< times are absolute
   };
   struct Summary {
     SolverSummary solver;
@@ -120,7 +120,8 @@ class Mpc {
   Summary feedback(double t, const std::vector<double>& x_measured, const Command& command);
   const Plan& plan() const { return plan_; }
   /// The plan at time t (clamped to its span): state, control and the feet in stance.
-  bool sample(double t, std::vector<double>* x, std::vector<double>* u, std::vector<bool>* stance) const {
+  bool sample(double t, std::vector<double>* x, std::vector<double>* u,
+              std::vector<bool>* stance) const {
     return sample(plan_, t, x, u, stance);
   }
   /// The same on any plan (e.g. one kept while a newer one waits out its compute delay). At
@@ -159,7 +160,8 @@ class Mpc {
   // Whether the update at t is skipped (the end of a phase), and else its problem, with the
   // previous plan as its guess.
   bool skip(double t, const Plan& next) const;
-  ProblemFile problem_at(double t, const Plan& next, const std::vector<double>& x_start, const Command& command);
+  ProblemFile problem_at(double t, const Plan& next, const std::vector<double>& x_start,
+                         const Command& command);
   // Takes a solve's result as the plan if it is usable, else counts a failure.
   void accept(const SolveResult& r, double t, Plan next, Summary* sum);
   struct Prepared {

@@ -53,7 +53,7 @@ class DenseQp {
   double normal_dot(int j, const Eigen::VectorXd& v) const;
   void normal(int j, Eigen::VectorXd* out) const;
   double rhs(int j) const;
-  bool add_to_active(int j);  // false if n_j depends on the active normals
+  bool add_to_active(int j);     // false if n_j depends on the active normals
   void drop_from_active(int k);  // k: position in the active list
   void step_directions(int j);   // d = J^T n_j, z = J2 d2, r = R^-1 d1
 

@@ -44,7 +44,7 @@ struct SimulationOptions {
   SolverOptions solver;
   /// A plan stopped at the work bound is used below this violation (Mpc::Options).
   double usable_violation = 1e-3;
-  std::string backend = "ocp_sqp";  ///< the MPC's NLP backend (mpc.backend)
+  std::string backend = "ocp_sqp";               ///< the MPC's NLP backend (mpc.backend)
   std::shared_ptr<NlpBackend> backend_instance;  ///< instead of `backend`, when set
   /// The MPC's gait-schedule keys (Mpc::Options::schedule); missing ones from
   /// default_schedule(planner).
@@ -85,7 +85,7 @@ struct SimulationOptions {
     struct Step {
       double x = 0.0, height = 0.0;
     };
-    std::vector<Step> at;  ///< by increasing x
+    std::vector<Step> at;     ///< by increasing x
     double width = 2.0;       ///< m, across y, centred on 0
     double clearance = 0.04;  ///< m kept free on both sides of a riser
     double margin = 0.02;     ///< m footholds keep inside their region
@@ -132,11 +132,11 @@ struct SimulationSummary {
   /// mpc_prepare_ms: the preparations those feedbacks used.
   Distribution mpc_solve_ms, mpc_prepare_ms, wbc_solve_ms;
   int mpc_updates = 0, mpc_failures = 0;
-  int mpc_prepared = 0;  ///< updates that were feedbacks on a preparation
-  int mpc_iterations = 0;      ///< the backend's iterations over all updates
+  int mpc_prepared = 0;          ///< updates that were feedbacks on a preparation
+  int mpc_iterations = 0;        ///< the backend's iterations over all updates
   int mpc_inner_iterations = 0;  ///< its inner iterations (SolverSummary::inner_iterations)
   double mpc_backend_s = 0.0;  ///< the backend's wall time over all updates, preparations included
-  double mpc_evaluation_s = 0.0;  ///< of which in the NLP's evaluations (SolverSummary)
+  double mpc_evaluation_s = 0.0;          ///< of which in the NLP's evaluations (SolverSummary)
   int wbc_failures = 0, wbc_relaxed = 0;  ///< QPs without a solution; torque limits relaxed
   double real_time_factor = 0.0;          ///< simulated time / wall time
   double min_base_height = 0.0, max_tilt = 0.0;  ///< m; rad of the base's z axis from vertical
@@ -173,8 +173,9 @@ class LeggedSimulation {
   std::vector<double> measure();
   /// What the WBC tracks from the plan at t: x and u there, and (centroidal) x_ahead a
   /// control step later, whose kinematics give the velocities.
-  void reference(const std::vector<double>& x, const std::vector<double>& u, const std::vector<double>& x_ahead,
-                 const std::vector<bool>& stance, WholeBodyController::Reference* ref);
+  void reference(const std::vector<double>& x, const std::vector<double>& u,
+                 const std::vector<double>& x_ahead, const std::vector<bool>& stance,
+                 WholeBodyController::Reference* ref);
   /// The centroidal plan's configuration into plan_data_ (mj_kinematics), and where it puts
   /// each contact's site.
   void plan_kinematics(const std::vector<double>& x, std::vector<Eigen::Vector3d>* feet);
@@ -204,10 +205,10 @@ class LeggedSimulation {
   int num_points() const;
 
   std::vector<Contact> contacts_;
-  int contact_inputs_ = 0;       // all forces and wrenches
+  int contact_inputs_ = 0;  // all forces and wrenches
   bool centroidal_ = false;
-  mjData* plan_data_ = nullptr;  // the centroidal plan's kinematics
-  std::vector<Eigen::Vector3d> planned_feet_;  // per contact, its site in the plan (logged)
+  mjData* plan_data_ = nullptr;                 // the centroidal plan's kinematics
+  std::vector<Eigen::Vector3d> planned_feet_;   // per contact, its site in the plan (logged)
   std::vector<Eigen::Vector3d> planned_ahead_;  // the same a control step later (centroidal)
   std::unique_ptr<WholeBodyController> wbc_;
   std::unique_ptr<Mpc> mpc_;

@@ -97,7 +97,7 @@ class WholeBodyController {
   mjData* scratch_;  // for Jdot qd by a finite difference
   Options options_;
   std::vector<int> sites_;
-  std::vector<int> actuator_dof_;     // per actuator: its joint's dof
+  std::vector<int> actuator_dof_;  // per actuator: its joint's dof
   std::vector<double> gear_, lo_tau_, hi_tau_;
   int nv_;
   std::vector<std::unique_ptr<MaskProblem>> problems_;  // indexed by the stance bit mask
@@ -107,11 +107,11 @@ class WholeBodyController {
   /// body's rotation (1), or none (more).
   int stance_feet_before(const std::vector<bool>& stance, int f) const;
 
-  std::vector<int> body_;              // per foot, the body it is on
-  std::vector<Eigen::MatrixXd> J_, Jr_;     // per foot, 3 x nv: translation, rotation
+  std::vector<int> body_;                       // per foot, the body it is on
+  std::vector<Eigen::MatrixXd> J_, Jr_;         // per foot, 3 x nv: translation, rotation
   std::vector<Eigen::Vector3d> bias_, bias_r_;  // per foot, Jdot qd of both
-  std::vector<double> jacr_;                   // MuJoCo's row-major 3 x nv
-  std::vector<double> jac_;            // MuJoCo's row-major 3 x nv
+  std::vector<double> jacr_;                    // MuJoCo's row-major 3 x nv
+  std::vector<double> jac_;                     // MuJoCo's row-major 3 x nv
 };
 
 }  // namespace galileo::sim

@@ -31,17 +31,25 @@ struct CentroidalData final : DynamicsData {
   std::vector<double> config;  // a dual configuration's values
   template <class T>
   KinematicsData<T>& get() {
-    if constexpr (std::is_same_v<T, double>) return d0;
-    else if constexpr (std::is_same_v<T, Jet1>) return d1;
-    else if constexpr (std::is_same_v<T, Jet2>) return d2;
-    else return d3;
+    if constexpr (std::is_same_v<T, double>)
+      return d0;
+    else if constexpr (std::is_same_v<T, Jet1>)
+      return d1;
+    else if constexpr (std::is_same_v<T, Jet2>)
+      return d2;
+    else
+      return d3;
   }
   template <class T>
   std::vector<T>& last() {
-    if constexpr (std::is_same_v<T, double>) return x0;
-    else if constexpr (std::is_same_v<T, Jet1>) return x1;
-    else if constexpr (std::is_same_v<T, Jet2>) return x2;
-    else return x3;
+    if constexpr (std::is_same_v<T, double>)
+      return x0;
+    else if constexpr (std::is_same_v<T, Jet1>)
+      return x1;
+    else if constexpr (std::is_same_v<T, Jet2>)
+      return x2;
+    else
+      return x3;
   }
 };
 
@@ -56,7 +64,9 @@ class CentroidalModel {
   const Eigen::Vector3d& gravity() const { return gravity_; }
   int num_contacts() const { return static_cast<int>(robot_.contacts.size()); }
   /// 3 per point contact, 6 per flat contact.
-  int contact_inputs(int i) const { return robot_.contacts[i].spec.type == ContactType::kFlat ? 6 : 3; }
+  int contact_inputs(int i) const {
+    return robot_.contacts[i].spec.type == ContactType::kFlat ? 6 : 3;
+  }
   int contact_offset(int i) const { return offsets_[i]; }
   int num_contact_inputs() const { return offsets_.back(); }
   std::vector<std::string> state_names() const;
@@ -87,8 +97,9 @@ class CentroidalModel {
       // A pass of derivatives along directions the configuration does not move in (a
       // control's): the kinematics' derivatives vanish and its values are the doubles', a
       // quarter of the dual passes per collocation point of a full-kinematics NLP.
-      if (std::all_of(x + kPosition, x + kPosition + n, [](const T& v) { return carries_no_derivative(v); })) {
-        std::vector<double> &xd = cd.last<double>(), &q = cd.config;
+      if (std::all_of(x + kPosition, x + kPosition + n,
+                      [](const T& v) { return carries_no_derivative(v); })) {
+        std::vector<double>&xd = cd.last<double>(), &q = cd.config;
         q.resize(n);
         for (int i = 0; i < n; ++i) q[i] = value_of(x[kPosition + i]);
         if (xd != q) {
@@ -150,6 +161,5 @@ class CentroidalModel {
   std::vector<int> offsets_;  // per contact, into u; the last entry is the total
   mutable std::unique_ptr<DynamicsData> shared_;
 };
-
 
 }  // namespace galileo::legged

@@ -121,11 +121,11 @@ struct GaitRequest {
   /// The nominal base height is the home keyframe's over the mean ground of the feet (it
   /// climbs with them on steps), instead of `height`.
   bool home_height = false;
-  double friction = 0.7;          ///< the friction coefficient
-  std::string cone = "pyramid";   ///< the friction cone: pyramid or smooth
-  double clearance = 0.08;        ///< m: a swing's peak above its ground
-  Terrain terrain;                ///< flat ground at 0 by default
-  double max_force = kNaN;        ///< N: a stance foot's force bound; NaN: twice the weight
+  double friction = 0.7;               ///< the friction coefficient
+  std::string cone = "pyramid";        ///< the friction cone: pyramid or smooth
+  double clearance = 0.08;             ///< m: a swing's peak above its ground
+  Terrain terrain;                     ///< flat ground at 0 by default
+  double max_force = kNaN;             ///< N: a stance foot's force bound; NaN: twice the weight
   double joint_velocity_limit = 20.0;  ///< rad/s (full kinematics)
   double foot_velocity_limit = 5.0;    ///< m/s (rigid body)
   /// m: the rigid body's box on each foot about its home stance (3 half sizes); empty:

@@ -104,21 +104,27 @@ void add_symmetric(Mat3<T>& S, const Mat3<T>& A) {
 template <class T>
 struct KinematicsData {
   explicit KinematicsData(const RobotModel& r)
-      : R(r.bodies.size()), p(r.bodies.size()), c(r.bodies.size()), sub_mass(r.bodies.size()),
-        sub_mc(r.bodies.size()), sub_J(r.bodies.size()), axis(r.joints.size()),
-        anchor(r.joints.size()), A(6, r.joints.size()) {}
-  Vec3<T> base;                   ///< p, the base origin in the world
-  std::vector<Mat3<T>> R;         ///< body orientations in the world
-  std::vector<Vec3<T>> p;         ///< body origins, relative to the base origin
-  std::vector<Vec3<T>> c;         ///< body centres of mass, relative to the base origin
-  std::vector<T> sub_mass;        ///< subtree masses
-  std::vector<Vec3<T>> sub_mc;    ///< subtree sum of m c
-  std::vector<Mat3<T>> sub_J;     ///< subtree inertia about the base origin
-  std::vector<Vec3<T>> axis;      ///< joint axes in the world
-  std::vector<Vec3<T>> anchor;    ///< points on the joint axes, relative to the base origin
+      : R(r.bodies.size()),
+        p(r.bodies.size()),
+        c(r.bodies.size()),
+        sub_mass(r.bodies.size()),
+        sub_mc(r.bodies.size()),
+        sub_J(r.bodies.size()),
+        axis(r.joints.size()),
+        anchor(r.joints.size()),
+        A(6, r.joints.size()) {}
+  Vec3<T> base;                 ///< p, the base origin in the world
+  std::vector<Mat3<T>> R;       ///< body orientations in the world
+  std::vector<Vec3<T>> p;       ///< body origins, relative to the base origin
+  std::vector<Vec3<T>> c;       ///< body centres of mass, relative to the base origin
+  std::vector<T> sub_mass;      ///< subtree masses
+  std::vector<Vec3<T>> sub_mc;  ///< subtree sum of m c
+  std::vector<Mat3<T>> sub_J;   ///< subtree inertia about the base origin
+  std::vector<Vec3<T>> axis;    ///< joint axes in the world
+  std::vector<Vec3<T>> anchor;  ///< points on the joint axes, relative to the base origin
   T mass;
-  Vec3<T> com;                    ///< CoM relative to the base origin
-  Mat3<T> Ic;                     ///< composite inertia about the CoM, world axes
+  Vec3<T> com;                            ///< CoM relative to the base origin
+  Mat3<T> Ic;                             ///< composite inertia about the CoM, world axes
   Eigen::Matrix<T, 6, Eigen::Dynamic> A;  ///< joint columns of the centroidal momentum matrix
 };
 

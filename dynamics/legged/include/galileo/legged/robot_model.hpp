@@ -59,8 +59,8 @@ struct RobotModel {
 
   std::string name;
   std::string path;
-  std::vector<Body> bodies;  ///< bodies[0] is the floating base; parents before children
-  std::vector<Joint> joints; ///< the actuated hinge joints, in the model's qpos order
+  std::vector<Body> bodies;   ///< bodies[0] is the floating base; parents before children
+  std::vector<Joint> joints;  ///< the actuated hinge joints, in the model's qpos order
   std::vector<Contact> contacts;
   double total_mass = 0.0;
   /// qpos of the keyframe "home" if the model has one: base position, quaternion
