@@ -10,7 +10,7 @@ galileo_warnings(galileo_dynamics_rigid_body)
 # (headers galileo/legged/), shared by the legged plugin, programs of one's own and the tests.
 if(GALILEO_HAVE_MUJOCO)
   add_library(galileo_legged SHARED legged/robot_model.cpp legged/centroidal_model.cpp
-              legged/terrain.cpp legged/gait.cpp)
+              legged/terrain.cpp legged/gait.cpp legged/gait_reader.cpp)
   add_library(galileo::legged ALIAS galileo_legged)
   target_include_directories(galileo_legged PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/legged/include>
