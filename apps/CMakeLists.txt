@@ -1,15 +1,18 @@
-# galileo::mpc: the receding-horizon MPC on a legged model (no MuJoCo).
-add_library(galileo_mpc SHARED mpc/mpc.cpp)
-add_library(galileo::mpc ALIAS galileo_mpc)
-target_include_directories(galileo_mpc PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/mpc/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(galileo_mpc PUBLIC galileo_core Eigen3::Eigen)
-target_compile_features(galileo_mpc PUBLIC cxx_std_17)
-set_target_properties(galileo_mpc PROPERTIES EXPORT_NAME mpc VERSION ${PROJECT_VERSION})
-galileo_warnings(galileo_mpc)
-install(TARGETS galileo_mpc EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY mpc/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# galileo::mpc: the receding-horizon MPC on a legged model. It writes each horizon with
+# galileo::legged's gait schedule (whose types its header names), which needs MuJoCo.
+if(GALILEO_HAVE_MUJOCO)
+  add_library(galileo_mpc SHARED mpc/mpc.cpp)
+  add_library(galileo::mpc ALIAS galileo_mpc)
+  target_include_directories(galileo_mpc PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/mpc/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(galileo_mpc PUBLIC galileo_core galileo_legged Eigen3::Eigen)
+  target_compile_features(galileo_mpc PUBLIC cxx_std_17)
+  set_target_properties(galileo_mpc PROPERTIES EXPORT_NAME mpc VERSION ${PROJECT_VERSION})
+  galileo_warnings(galileo_mpc)
+  install(TARGETS galileo_mpc EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY mpc/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
 
 # galileo::sim: the whole-body controller, the closed loop in MuJoCo and the scenario reader
 # (which the fuzz target and the tests use without simulating). MuJoCo stays private: the
@@ -39,9 +42,9 @@ add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivati
 if(GALILEO_HAVE_MUJOCO)
   target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
-  target_link_libraries(galileo PRIVATE galileo_sim mujoco::mujoco)
+  target_link_libraries(galileo PRIVATE galileo_sim galileo_mpc mujoco::mujoco)
 endif()
-target_link_libraries(galileo PRIVATE galileo_core galileo_mpc galileo_dense_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(galileo PRIVATE galileo_core galileo_dense_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
 galileo_warnings(galileo)
 install(TARGETS galileo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
