@@ -35,12 +35,25 @@ void clamp_into_bounds(const Phase& first, std::vector<double>* x) {
   }
 }
 
-}  // namespace
-
-Config Mpc::default_schedule() {
-  return Config::from_yaml_string("{weights: {position: 1.0e4, orientation: 1.0e3}}",
-                                  "MPC defaults");
+// The MPC's defaults, each where the user's keys do not give it: without a terminal state
+// the costs alone pull the plan back, so the pose weighs more than the offline defaults.
+void apply_defaults(const Config& params, legged::GaitWeights* w) {
+  const Config* given = params.find("weights");
+  const auto unset = [given](const char* key) { return given == nullptr || !given->has(key); };
+  if (unset("position")) w->position = 1.0e4;
+  if (unset("orientation")) w->orientation = 1.0e3;
 }
+
+// A measurement or command that is not finite is refused rather than planned from.
+void check_finite(const std::vector<double>* x, const Mpc::Command& command) {
+  if (x != nullptr && !std::all_of(x->begin(), x->end(), [](double v) { return std::isfinite(v); }))
+    throw Error("the MPC's start state is not finite");
+  if (!std::isfinite(command.forward) || !std::isfinite(command.lateral) ||
+      !std::isfinite(command.yaw_rate))
+    throw Error("the MPC's command (forward, lateral, yaw_rate) is not finite");
+}
+
+}  // namespace
 
 double heading_of(const double* q) {
   return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
@@ -78,16 +91,50 @@ Mpc::Mpc(PluginHost& host, Options options) : host_(host), options_(std::move(op
   rigid_body_ = options_.dynamics.at("type").as_string() == "single_rigid_body";
   if (options_.horizon_phases < 1) throw Error("the MPC needs at least one horizon phase");
   set_gait(0.0, options_.gait, options_.phase_duration);
-  if (!options_.schedule.is_map()) options_.schedule.fail("the MPC's schedule keys must be a map");
+  read_schedule();
+}
+
+void Mpc::read_schedule() {
+  // The user's node itself, under `schedule` as the problem loader had it: its keys are read
+  // and checked here, and its messages name the user's file.
+  Config params = options_.schedule;
+  if (!params.is_map()) params.fail("the MPC's schedule keys must be a map");
   for (const char* key :
        {"type", "dynamics", "gait", "phase_duration", "settle", "finish", "first_phase_elapsed",
         "first_phase_number", "segments", "degree", "start", "goal", "height"})
-    if (options_.schedule.has(key))
-      options_.schedule.find(key)->fail(
+    if (params.has(key))
+      params.find(key)->fail(
           std::string("'") + key +
           "' is set by the MPC (from the gait, the mesh, the measured state and the command)");
-  merge_defaults(options_.schedule, default_schedule());
-  write_problem(horizon(0.0), 0.0, nullptr, Command{});
+  // The reader needs a gait; each update replaces it, as it does the mesh.
+  Config gait = Config::sequence();
+  for (const auto& set : options_.gait) {
+    Config stance = Config::sequence();
+    for (const std::string& name : set) stance.push_back(Config::scalar(name));
+    gait.push_back(stance);
+  }
+  params.set("dynamics", options_.dynamics);
+  params.set("gait", gait);
+  Config root = Config::map();
+  root.set("schedule", params);
+  const Config& dyn_spec = params.at("dynamics");
+  if (!dyn_spec.is_map()) dyn_spec.fail("dynamics: a legged dynamics spec {type: centroidal, ...}");
+  const std::string dyn_type = dyn_spec.at("type").as_string();
+  if (dyn_type != "centroidal" && dyn_type != "single_rigid_body")
+    dyn_spec.at("type").fail("the gait schedule needs type: centroidal or single_rigid_body");
+  model_ = std::make_unique<const legged::CentroidalModel>(
+      legged::CentroidalModel::from_config(dyn_spec));
+  dyn_spec.check_all_used();
+  gait_template_ = legged::read_gait_request(params, *model_);
+  // Unset, the controls' degree follows the mesh's, which the updates set.
+  if (!params.has("control_degree")) gait_template_.control_degree.reset();
+  apply_defaults(params, &gait_template_.weights);
+  schedule_where_ = params.location();
+  // One problem from the home pose checks the keys' values before any update.
+  const Config first =
+      legged::write_gait(request(horizon(0.0), 0.0, nullptr, Command{}), *model_, schedule_where_);
+  params.check_all_used();
+  load_problem(first, host_, ".", &last_problem_);
 }
 
 void Mpc::set_gait(double t, const std::vector<std::vector<std::string>>& gait,
@@ -158,59 +205,56 @@ Mpc::Plan Mpc::horizon(double t) const {
   return next;
 }
 
-ProblemFile Mpc::write_problem(const Plan& next, double elapsed,
-                               const std::vector<double>* x_measured, const Command& command) {
-  Config gait = Config::sequence(), durations = Config::sequence();
+legged::GaitRequest Mpc::request(const Plan& next, double elapsed,
+                                 const std::vector<double>* x_measured,
+                                 const Command& command) const {
+  check_finite(x_measured, command);
+  legged::GaitRequest r = gait_template_;
+  r.gait.clear();
+  r.phase_duration.clear();
   for (std::size_t p = 0; p < next.stance.size(); ++p) {
-    Config stance = Config::sequence();
+    std::vector<int> stance;
     for (std::size_t f = 0; f < feet_.size(); ++f)
-      if (next.stance[p][f]) stance.push_back(Config::scalar(feet_[f]));
-    gait.push_back(stance);
-    durations.push_back(Config::number(next.phase_start[p + 1] - next.phase_start[p]));
+      if (next.stance[p][f]) stance.push_back(static_cast<int>(f));
+    r.gait.push_back(stance);
+    r.phase_duration.push_back(next.phase_start[p + 1] - next.phase_start[p]);
   }
-  // The user's node itself: its keys are read (and checked) by the schedule.
-  Config schedule = options_.schedule;
-  schedule.set("type", "gait");
-  schedule.set("dynamics", options_.dynamics);
-  schedule.set("gait", gait);
-  schedule.set("phase_duration", durations);
-  schedule.set("settle", 0.0);
-  schedule.set("first_phase_elapsed", elapsed);
-  schedule.set("first_phase_number", static_cast<double>(next.first_number));
-  schedule.set("segments", static_cast<double>(options_.segments));
-  schedule.set("degree", static_cast<double>(options_.degree));
-  Config start_cfg = Config::map();
+  r.settle = 0.0;
+  r.first_phase_elapsed = elapsed;
+  r.first_phase_number = static_cast<int>(next.first_number);
+  r.segments = options_.segments;
+  r.degree = options_.degree;
   if (x_measured != nullptr) {
-    start_cfg.set("state", *x_measured);
+    r.start.state = *x_measured;
+    const std::vector<double>& home = model_->robot().home;
     if (rigid_body_)
-      start_cfg.set("feet_on_ground", Config::scalar("true"));
+      r.start.feet_on_ground = true;
     else
-      start_cfg.set("joints", "home");  // the posture to return to, not the measured one
-    const Config targets = swing_targets(next);
-    if (targets.size() > 0) start_cfg.set("swing_targets", targets);
+      r.start.joints.assign(home.begin() + 7, home.end());  // the posture to return to
+    r.start.swing_targets = swing_targets(next);
     if (std::isfinite(command.heading)) {
       // The same heading within half a turn of the measured one: the path turns the short way.
       const double yaw = heading_of(x_measured->data() + 9);
-      start_cfg.set("yaw", yaw + std::remainder(command.heading - yaw, 2 * M_PI));
+      r.start.yaw = yaw + std::remainder(command.heading - yaw, 2 * M_PI);
     }
   }
-  schedule.set("start", start_cfg);
-  Config goal = Config::map();
-  goal.set("velocity", std::vector<double>{command.forward, command.lateral});
-  goal.set("yaw_rate", command.yaw_rate);
-  goal.set("at_rest", Config::scalar("false"));
-  schedule.set("goal", goal);
+  r.goal.velocity = Eigen::Vector2d(command.forward, command.lateral);
+  r.goal.yaw_rate = command.yaw_rate;
+  r.goal.at_rest = false;
   if (std::isfinite(command.height))
-    schedule.set("height", command.height);
+    r.height = command.height;
   else
-    schedule.set("height", "home");
-  Config root = Config::map();
-  root.set("schedule", schedule);
-  return load_problem(root, host_, ".", &last_problem_);
+    r.home_height = true;
+  return r;
 }
 
-Config Mpc::swing_targets(const Plan& next) const {
-  Config targets = Config::map();
+ProblemFile Mpc::write_problem(const legged::GaitRequest& request) {
+  return load_problem(legged::write_gait(request, *model_, schedule_where_), host_, ".",
+                      &last_problem_);
+}
+
+std::map<int, Eigen::Vector2d> Mpc::swing_targets(const Plan& next) const {
+  std::map<int, Eigen::Vector2d> targets;
   // The rigid body's feet are states; the full kinematics' are where feet_positions says.
   if (!plan_.valid || (!rigid_body_ && !options_.feet_positions)) return targets;
   std::size_t p = 0;  // the plan's phase at next's start
@@ -224,13 +268,13 @@ Config Mpc::swing_targets(const Plan& next) const {
     std::vector<bool> stance;
     sample(plan_, plan_.phase_start[q], &x, &u, &stance);
     if (rigid_body_) {
-      targets.set(feet_[f], std::vector<double>{x[13 + 3 * f], x[14 + 3 * f]});
+      targets[static_cast<int>(f)] = Eigen::Vector2d(x[13 + 3 * f], x[14 + 3 * f]);
     } else {
       const std::vector<double> p = options_.feet_positions(x);
       if (p.size() != 3 * feet_.size())
         throw Error("feet_positions gave " + std::to_string(p.size()) + " numbers for " +
                     std::to_string(feet_.size()) + " feet (x, y, z each)");
-      targets.set(feet_[f], std::vector<double>{p[3 * f], p[3 * f + 1]});
+      targets[static_cast<int>(f)] = Eigen::Vector2d(p[3 * f], p[3 * f + 1]);
     }
   }
   return targets;
@@ -246,7 +290,7 @@ bool Mpc::skip(double t, const Plan& next) const {
 ProblemFile Mpc::problem_at(double t, const Plan& next, const std::vector<double>& x_start,
                             const Command& command) {
   const double elapsed = std::max(0.0, gaits_[span_at(t)].duration - (next.phase_start[1] - t));
-  ProblemFile pf = write_problem(next, elapsed, &x_start, command);
+  ProblemFile pf = write_problem(request(next, elapsed, &x_start, command));
   for (FixedState& f : pf.problem.fixed_states)
     if (f.point.phase == 0 && f.point.side == EventSide::kStart && !f.tangent)
       clamp_into_bounds(pf.problem.phases[0], &f.value);

@@ -1,11 +1,13 @@
 #pragma once
 
 // Receding-horizon MPC on a legged model (docs/mpc.md). Every update takes the
-// measured state and the gait clock, writes the horizon's phases with the `gait` schedule
-// (the current contact phase's remaining time first, then whole phases; in a phase's last
-// min_first_phase seconds it does not replan), warm-starts the NLP from the previous plan
-// sampled at the new phases' times, and solves within a work bound. A solve that fails, or
-// stops at its bound without a usable iterate, keeps the last good plan and is counted.
+// measured state and the gait clock, fills the gait schedule's request with the horizon's
+// phases (the current contact phase's remaining time first, then whole phases; in a phase's
+// last min_first_phase seconds it does not replan) and writes the problem from it
+// (legged::write_gait; the user's schedule keys are read into it once), warm-starts the NLP
+// from the previous plan sampled at the new phases' times, and solves within a work bound. A solve
+// that fails, or stops at its bound without a usable iterate, keeps the last good plan and is
+// counted.
 //
 // Each update writes the problem's values anew, with the last one's dynamics and manifold
 // objects (load_problem's reuse); it is bound into an earlier cycle's transcription, and the
@@ -19,8 +21,10 @@
 // predicted state; feedback() then only takes the measured state as the first knot's bounds
 // and solves the prepared QP.
 
+#include <Eigen/Core>
 #include <functional>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +36,7 @@
 #include "galileo/core/solve.hpp"
 #include "galileo/core/transcription.hpp"
 #include "galileo/core/constants.hpp"
+#include "galileo/legged/gait.hpp"
 
 namespace galileo::mpc {
 
@@ -51,10 +56,10 @@ class Mpc {
     int horizon_phases = 2;
     int segments = 2, degree = 3;
     double min_first_phase = 0.04;  ///< s: a shorter remainder of a phase is not planned for
-    /// More gait-schedule keys (friction, weights, reach, terrain, ...); the keys the MPC
-    /// writes itself (gait, start, goal, mesh, ...) are refused. Missing entries are taken
-    /// from default_schedule(). The node is used as given, so that keys nobody reads are
-    /// reported against the user's file.
+    /// More gait-schedule keys (friction, weights, reach, terrain, ...), read once when the
+    /// MPC is made; the keys the MPC writes itself (gait, start, goal, mesh, ...) are
+    /// refused. Unset, weights.position is 1e4 and weights.orientation 1e3. The node is used
+    /// as given, so that keys nobody reads are reported against the user's file.
     Config schedule = Config::map();
     SolverOptions solver;
     std::string backend = "ocp_sqp";  ///< the NLP backend, by name (ocp_sqp, ipopt, ...)
@@ -103,10 +108,6 @@ class Mpc {
     double prepare_s = 0.0;
   };
 
-  /// Without a terminal state the costs alone pull the plan back: the pose weighs more than
-  /// the offline defaults.
-  static Config default_schedule();
-
   /// Checks the options by writing one problem from the home pose (errors name the key).
   Mpc(PluginHost& host, Options options);
 
@@ -151,12 +152,17 @@ class Mpc {
     double duration = 0.0;
   };
   std::size_t span_at(double t) const;
-  ProblemFile write_problem(const Plan& next, double elapsed, const std::vector<double>* x_measured,
-                            const Command& command);
+  // Reads the user's schedule keys into gait_template_ and checks them on one problem.
+  void read_schedule();
+  // The template filled in for the horizon next, from the measured state (null: at rest in
+  // the home pose) and the command.
+  legged::GaitRequest request(const Plan& next, double elapsed,
+                              const std::vector<double>* x_measured, const Command& command) const;
   // Where the last plan lands each foot that swings at next's start and was swinging in it
-  // there, by foot name: the gait schedule keeps a swing's region (start.swing_targets), so
-  // that a robot behind its command does not re-aim a swing over a riser midway.
-  Config swing_targets(const Plan& next) const;
+  // there, by contact index: the gait schedule keeps a swing's region (start.swing_targets),
+  // so that a robot behind its command does not re-aim a swing over a riser midway.
+  std::map<int, Eigen::Vector2d> swing_targets(const Plan& next) const;
+  ProblemFile write_problem(const legged::GaitRequest& request);
   // Whether the update at t is skipped (the end of a phase), and else its problem, with the
   // previous plan as its guess.
   bool skip(double t, const Plan& next) const;
@@ -174,6 +180,10 @@ class Mpc {
 
   PluginHost& host_;
   Options options_;
+  std::unique_ptr<const legged::CentroidalModel> model_;
+  // The user's schedule keys, read once with the MPC's defaults; each update fills in the rest.
+  legged::GaitRequest gait_template_;
+  SourceLocation schedule_where_;  // the user's keys' place, for the written problem's messages
   std::shared_ptr<NlpBackend> backend_;
   std::vector<std::string> feet_;
   bool rigid_body_ = false;  // the feet are states: measured ones in stance are put down
