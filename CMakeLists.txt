@@ -74,6 +74,7 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 include(cmake/GalileoPlugin.cmake)
 include(cmake/GalileoMujoco.cmake)
 include(cmake/GalileoWarnings.cmake)
+include(cmake/GalileoLibrary.cmake)
 
 add_subdirectory(core)
 add_subdirectory(plugins)

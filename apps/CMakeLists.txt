@@ -1,17 +1,8 @@
 # galileo::mpc: the receding-horizon MPC on a legged model. It writes each horizon with
 # galileo::legged's gait schedule (whose types its header names), which needs MuJoCo.
 if(GALILEO_HAVE_MUJOCO)
-  add_library(galileo_mpc SHARED mpc/mpc.cpp)
-  add_library(galileo::mpc ALIAS galileo_mpc)
-  target_include_directories(galileo_mpc PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/mpc/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(galileo_mpc PUBLIC galileo_core galileo_legged Eigen3::Eigen)
-  target_compile_features(galileo_mpc PUBLIC cxx_std_17)
-  set_target_properties(galileo_mpc PROPERTIES EXPORT_NAME mpc VERSION ${PROJECT_VERSION})
-  galileo_warnings(galileo_mpc)
-  install(TARGETS galileo_mpc EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY mpc/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  galileo_library(mpc INCLUDE mpc/include SOURCES mpc/mpc.cpp
+                  PUBLIC galileo_core galileo_legged Eigen3::Eigen)
 endif()
 
 # galileo::sim: the whole-body controller, the closed loop in MuJoCo and the scenario reader
@@ -25,17 +16,9 @@ target_include_directories(galileo_dense_qp PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
 target_link_libraries(galileo_dense_qp PUBLIC galileo_core Eigen3::Eigen)
 galileo_warnings(galileo_dense_qp)
 if(GALILEO_HAVE_MUJOCO)
-  add_library(galileo_sim SHARED sim/wbc.cpp sim/legged_simulation.cpp sim/scenario_file.cpp)
-  add_library(galileo::sim ALIAS galileo_sim)
-  target_include_directories(galileo_sim PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sim/include>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(galileo_sim PUBLIC galileo_mpc PRIVATE galileo_dense_qp mujoco::mujoco)
-  target_compile_features(galileo_sim PUBLIC cxx_std_17)
-  set_target_properties(galileo_sim PROPERTIES EXPORT_NAME sim VERSION ${PROJECT_VERSION})
-  galileo_warnings(galileo_sim)
-  install(TARGETS galileo_sim EXPORT galileoTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY sim/include/galileo DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  galileo_library(sim INCLUDE sim/include
+                  SOURCES sim/wbc.cpp sim/legged_simulation.cpp sim/scenario_file.cpp
+                  PUBLIC galileo_mpc PRIVATE galileo_dense_qp mujoco::mujoco)
 endif()
 
 add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
