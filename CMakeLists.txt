@@ -95,12 +95,21 @@ endif()
 include(CMakePackageConfigHelpers)
 install(EXPORT galileoTargets NAMESPACE galileo:: DESTINATION ${GALILEO_CMAKE_INSTALL_DIR})
 configure_package_config_file(cmake/galileoConfig.cmake.in
-  ${PROJECT_BINARY_DIR}/galileoConfig.cmake
+  ${PROJECT_BINARY_DIR}/install-config/galileoConfig.cmake
   INSTALL_DESTINATION ${GALILEO_CMAKE_INSTALL_DIR}
   PATH_VARS GALILEO_PLUGIN_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/galileoConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
-install(FILES ${PROJECT_BINARY_DIR}/galileoConfig.cmake
+install(FILES ${PROJECT_BINARY_DIR}/install-config/galileoConfig.cmake
               ${PROJECT_BINARY_DIR}/galileoConfigVersion.cmake
               cmake/GalileoPlugin.cmake
         DESTINATION ${GALILEO_CMAKE_INSTALL_DIR})
+# The same package from the build tree, which mirrors the install tree (plugins in
+# lib/galileo/plugins): -DCMAKE_PREFIX_PATH=<build> works without installing.
+export(EXPORT galileoTargets NAMESPACE galileo:: FILE ${PROJECT_BINARY_DIR}/galileoTargets.cmake)
+configure_package_config_file(cmake/galileoConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/galileoConfig.cmake
+  INSTALL_DESTINATION .
+  INSTALL_PREFIX ${PROJECT_BINARY_DIR}
+  PATH_VARS GALILEO_PLUGIN_INSTALL_DIR)
+configure_file(cmake/GalileoPlugin.cmake ${PROJECT_BINARY_DIR}/GalileoPlugin.cmake COPYONLY)

@@ -162,6 +162,10 @@ if(TARGET galileo_sim)
   add_test(NAME Install.OutOfTreeProgram
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_sim_test.sh ${PROJECT_BINARY_DIR}
             ${PROJECT_BINARY_DIR}/tests/install_sim_scratch)
+  add_test(NAME Install.BuildTreeProgram
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_sim_test.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_BINARY_DIR}/tests/build_tree_sim_scratch --build-tree)
+  set_tests_properties(Install.BuildTreeProgram PROPERTIES LABELS install TIMEOUT 300)
 else()
   add_test(NAME Install.OutOfTreeProgram
     COMMAND ${CMAKE_COMMAND} -E echo "skipped: galileo::sim is not built (MuJoCo not found)")
