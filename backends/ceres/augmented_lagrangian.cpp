@@ -18,10 +18,6 @@ constexpr double kNearShift = 0.1;
 // Ceres's own default cap on a solve; used when there is no time limit.
 constexpr double kCeresMaxTime = 1e9;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 std::string format(const char* fmt, double a, double b = 0.0) {
   char buf[160];
   std::snprintf(buf, sizeof buf, fmt, a, b);
@@ -36,7 +32,7 @@ std::string format(const char* fmt, double a, double b = 0.0) {
 ceres::CallbackReturnType Progress::operator()(const ceres::IterationSummary& s) {
   if (s.iteration > 0) ++state_.inner;
   const SolverOptions& o = *state_.options;
-  const double elapsed = seconds_since(state_.start);
+  const double elapsed = NlpBackendBase::seconds_since(state_.start);
   if (o.on_iteration && (s.iteration > 0 || !state_.reported_zero)) {
     state_.reported_zero = true;
     IterationInfo info{state_.inner,
@@ -167,7 +163,7 @@ bool AugmentedLagrangian::solve_inner(Inner* result, std::string* message, Solve
   for (int restart = 0;; ++restart) {
     const int budget =
         std::min(settings_.inner_max_iterations, options_.max_iterations - state_.inner);
-    const double time_left = options_.time_limit_s - seconds_since(state_.start);
+    const double time_left = options_.time_limit_s - NlpBackendBase::seconds_since(state_.start);
     if (budget <= 0) {
       *status = SolverStatus::kMaxIterations;
       *message = "iteration limit (max_iterations = " + std::to_string(options_.max_iterations) +

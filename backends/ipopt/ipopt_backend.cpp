@@ -139,7 +139,7 @@ class IpoptAdapter final : public Ipopt::TNLP {
                              Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double elapsed = NlpBackendBase::seconds_since(start_);
     if (options_.on_iteration) {
       IterationInfo info{iter, obj, inf_pr, inf_du, mu, alpha_pr, elapsed};
       if (!options_.on_iteration(info)) {
@@ -245,12 +245,13 @@ class IpoptBackend final : public galileo::NlpBackendBase {
     if (options.hessian == galileo::HessianStrategy::kLimitedMemory)
       o.SetStringValue("hessian_approximation", "limited-memory");
     const auto& registered = app.RegOptions()->RegisteredOptionsList();
-    std::vector<std::string> names;
-    for (const auto& kv : registered) names.push_back(kv.first);
     const auto read = [&](const std::string& key, const Config& v) {
       auto it = registered.find(key);
-      if (it == registered.end())
+      if (it == registered.end()) {
+        std::vector<std::string> names;
+        for (const auto& kv : registered) names.push_back(kv.first);
         v.fail("unknown Ipopt option '" + key + "'" + galileo::did_you_mean(key, names));
+      }
       const Ipopt::RegisteredOption& reg = *it->second;
       bool ok = false;
       switch (reg.Type()) {

@@ -297,7 +297,7 @@ class Evaluator {
     stop(SolverStatus::kEvaluationError);
   }
 
-  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  double elapsed() const { return NlpBackendBase::seconds_since(start_); }
   int evaluations() const { return evaluations_; }
   bool stopped() const { return stopped_; }
   SolverStatus stop_reason() const { return stop_reason_; }

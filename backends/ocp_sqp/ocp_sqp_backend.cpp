@@ -67,8 +67,8 @@ struct SqpSettings {
   enum class WarmStart { kNone, kWithin, kAcross } qp_warm_start = WarmStart::kWithin;
 };
 
+// The backend's options (the generic ones are checked by the caller: the base, or prepare()).
 bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
-  if (!o.is_valid(error)) return false;
   if (o.hessian == galileo::HessianStrategy::kLimitedMemory) {
     *error = "ocp_sqp has no limited-memory Hessian (use exact or gauss-newton)";
     return false;
@@ -165,10 +165,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 class Sqp {
  public:
   Sqp(galileo::TimedNlp& nlp, const SolverOptions& o, const SqpSettings& s)
@@ -224,7 +220,7 @@ class Sqp {
         *message = "interrupted";
         return SolverStatus::kInterrupted;
       }
-      if (seconds_since(start_) > o_.time_limit_s) {
+      if (NlpBackendBase::seconds_since(start_) > o_.time_limit_s) {
         *message = "time limit reached";
         return SolverStatus::kTimeLimit;
       }
@@ -342,8 +338,8 @@ class Sqp {
   // The iteration callback; false when it stops the solve.
   bool report(double f, double viol, double stat, double alpha, std::string* message) {
     if (!o_.on_iteration) return true;
-    const IterationInfo info{iterations_,          f, viol, stat, std::nan(""), alpha,
-                             seconds_since(start_)};
+    const IterationInfo info{
+        iterations_, f, viol, stat, std::nan(""), alpha, NlpBackendBase::seconds_since(start_)};
     if (o_.on_iteration(info)) return true;
     *message = "stopped by the iteration callback";
     return false;

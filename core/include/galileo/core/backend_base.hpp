@@ -36,6 +36,11 @@ class GALILEO_API NlpBackendBase : public NlpBackend {
 
   std::string name() const final { return name_; }
 
+  /// Seconds since start: backends' time limits and IterationInfo::elapsed_s.
+  static double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  }
+
   /// The generic options (SolverOptions::is_valid), then the backend's (check_options) on
   /// its backend_options over the backend's parameters.
   bool validate(const SolverOptions& options, std::string* error) const final;
@@ -73,10 +78,6 @@ class GALILEO_API NlpBackendBase : public NlpBackend {
 
   /// A summary of a solve refused before it ran (status kInvalidProblem).
   SolverSummary refused(const Nlp& nlp, const std::string& why) const;
-
-  static double seconds_since(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-  }
 
  private:
   std::string name_;
