@@ -39,6 +39,12 @@ target_include_directories(galileo_core PUBLIC
 target_link_libraries(galileo_core
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::filesystem ${CMAKE_DL_LIBS})
+# One Eigen ABI for every instruction set: Eigen sizes the alignment of heap blocks and of
+# fixed-size types by the vector width it is compiled for (16 bytes portable, 64 with
+# AVX-512), so a block allocated by portable code and read with aligned loads, or freed, by
+# native code (ocp_sqp's kernels, the tape's sweeps, a user's -march=native plugin) breaks.
+# Fixed here for everything built against galileo::core; 64 is the widest x86-64 vector.
+target_compile_definitions(galileo_core PUBLIC EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
 # Consumers of the installed headers need C++17 too (find_package users set no standard).
 target_compile_features(galileo_core PUBLIC cxx_std_17)
 galileo_warnings(galileo_core)
