@@ -8,17 +8,10 @@ endif()
 # galileo::sim: the whole-body controller, the closed loop in MuJoCo and the scenario reader
 # (which the fuzz target and the tests use without simulating). MuJoCo stays private: the
 # headers name its types only (galileo/sim/mujoco_fwd.hpp).
-# The WBC's QP solver needs no MuJoCo: a library of its own, which its tests (and the
-# sanitizer subset) build alone.
-add_library(galileo_dense_qp STATIC sim/dense_qp.cpp)
-set_target_properties(galileo_dense_qp PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(galileo_dense_qp PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sim/include>)
-target_link_libraries(galileo_dense_qp PUBLIC galileo_core Eigen3::Eigen)
-galileo_warnings(galileo_dense_qp)
 if(GALILEO_HAVE_MUJOCO)
   galileo_library(sim INCLUDE sim/include
                   SOURCES sim/wbc.cpp sim/legged_simulation.cpp sim/scenario_file.cpp
-                  PUBLIC galileo_mpc PRIVATE galileo_dense_qp mujoco::mujoco)
+                  PUBLIC galileo_mpc galileo_qp PRIVATE mujoco::mujoco)
 endif()
 
 add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
@@ -27,7 +20,7 @@ if(GALILEO_HAVE_MUJOCO)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
   target_link_libraries(galileo PRIVATE galileo_sim galileo_mpc mujoco::mujoco)
 endif()
-target_link_libraries(galileo PRIVATE galileo_core galileo_dense_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(galileo PRIVATE galileo_core galileo_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
 galileo_warnings(galileo)
 install(TARGETS galileo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

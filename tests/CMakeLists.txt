@@ -15,9 +15,9 @@ target_compile_definitions(galileo_testing PUBLIC
 # within CI's time.
 set(GALILEO_SANITIZE_SUBSET core_config_test core_lgr_test core_plugin_host_test core_problem_file_test
     core_transcription_test core_solve_test core_gauss_newton_test manifolds_manifold_invariants_test
-    manifolds_lie_groups_test backends_backend_conformance_test backends_ocp_sqp_riccati_test
-    backends_ocp_sqp_ocp_ipm_test backends_ocp_sqp_stage_condenser_test
-    backends_ocp_sqp_ocp_sqp_backend_test apps_sim_dense_qp_test)
+    manifolds_lie_groups_test backends_backend_conformance_test backends_qp_riccati_test
+    backends_qp_ocp_ipm_test backends_qp_stage_condenser_test
+    backends_ocp_sqp_ocp_sqp_backend_test backends_qp_dense_qp_test)
 
 # galileo_test(<dir/name_test.cpp> [LABELS ...]): one test file, one executable.
 function(galileo_test source)
@@ -121,8 +121,6 @@ galileo_test(apps/galileo_cli_test.cpp)
 if(GALILEO_HAVE_MUJOCO)
   target_compile_definitions(apps_galileo_cli_test PRIVATE GALILEO_HAVE_MPC=1)
 endif()
-galileo_test(apps/sim/dense_qp_test.cpp)
-target_link_libraries(apps_sim_dense_qp_test PRIVATE galileo_dense_qp)
 if(TARGET galileo_dynamics_centroidal)
   galileo_test(apps/mpc/mpc_test.cpp)
   target_link_libraries(apps_mpc_mpc_test PRIVATE galileo_mpc mujoco::mujoco)
@@ -194,25 +192,27 @@ if(TARGET galileo_backend_ceres)
 else()
   galileo_test_skipped("Ceres not found" backends/ceres_backend_test.cpp)
 endif()
-# The ocp_sqp backend's QP pieces; the Riccati test factorizes densely with LAPACK's dsytrf.
+# galileo::qp; the Riccati test factorizes densely with LAPACK's dsytrf.
 find_package(LAPACK REQUIRED)
-galileo_test(backends/ocp_sqp/ocp_qp_test.cpp)
-target_link_libraries(backends_ocp_sqp_ocp_qp_test PRIVATE galileo_ocp_qp)
-galileo_test(backends/ocp_sqp/riccati_test.cpp)
-target_link_libraries(backends_ocp_sqp_riccati_test PRIVATE galileo_ocp_qp LAPACK::LAPACK)
-galileo_test(backends/ocp_sqp/ocp_ipm_test.cpp)
-target_link_libraries(backends_ocp_sqp_ocp_ipm_test PRIVATE galileo_ocp_qp)
-galileo_test(backends/ocp_sqp/stage_condenser_test.cpp)
-target_link_libraries(backends_ocp_sqp_stage_condenser_test PRIVATE galileo_ocp_qp)
+galileo_test(backends/qp/ocp_qp_test.cpp)
+target_link_libraries(backends_qp_ocp_qp_test PRIVATE galileo_qp)
+galileo_test(backends/qp/riccati_test.cpp)
+target_link_libraries(backends_qp_riccati_test PRIVATE galileo_qp LAPACK::LAPACK)
+galileo_test(backends/qp/ocp_ipm_test.cpp)
+target_link_libraries(backends_qp_ocp_ipm_test PRIVATE galileo_qp)
+galileo_test(backends/qp/stage_condenser_test.cpp)
+target_link_libraries(backends_qp_stage_condenser_test PRIVATE galileo_qp)
+galileo_test(backends/qp/dense_qp_test.cpp)
+target_link_libraries(backends_qp_dense_qp_test PRIVATE galileo_qp)
 galileo_test(backends/ocp_sqp/ocp_sqp_backend_test.cpp)
 # No allocation inside an iteration: the backend's sources (the plugin's too) compiled into
 # the test with EIGEN_RUNTIME_NO_MALLOC, whose heap check is an assertion (so no NDEBUG).
 galileo_test(backends/ocp_sqp/no_allocation_test.cpp)
-set(ocp_sqp_dir ${PROJECT_SOURCE_DIR}/backends/ocp_sqp)
-target_sources(backends_ocp_sqp_no_allocation_test PRIVATE ${ocp_sqp_dir}/ocp_qp.cpp
-  ${ocp_sqp_dir}/riccati.cpp ${ocp_sqp_dir}/ocp_ipm.cpp ${ocp_sqp_dir}/stage_condenser.cpp
-  ${ocp_sqp_dir}/ocp_sqp_backend.cpp)
-target_include_directories(backends_ocp_sqp_no_allocation_test PRIVATE ${ocp_sqp_dir})
+set(qp_dir ${PROJECT_SOURCE_DIR}/backends/qp)
+target_sources(backends_ocp_sqp_no_allocation_test PRIVATE ${qp_dir}/ocp_qp.cpp
+  ${qp_dir}/riccati.cpp ${qp_dir}/ocp_ipm.cpp ${qp_dir}/stage_condenser.cpp
+  ${PROJECT_SOURCE_DIR}/backends/ocp_sqp/ocp_sqp_backend.cpp)
+target_include_directories(backends_ocp_sqp_no_allocation_test PRIVATE ${qp_dir}/include)
 target_link_libraries(backends_ocp_sqp_no_allocation_test PRIVATE galileo_plugin_sdk)
 target_compile_definitions(backends_ocp_sqp_no_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 # Built for the CPU the plugin is built for (backends/CMakeLists.txt): the code it checks.

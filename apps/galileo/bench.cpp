@@ -29,7 +29,7 @@
 #include "galileo/core/output.hpp"
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
-#include "galileo/sim/dense_qp.hpp"
+#include "galileo/qp/dense_qp.hpp"
 #ifdef GALILEO_HAVE_MPC
 #include "galileo/sim/legged_simulation.hpp"
 #include "galileo/core/constants.hpp"
@@ -328,7 +328,7 @@ int run_qp(const BenchArgs& args) {
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> unif(0, 1);
   for (const QpSize& q : sizes) {
-    sim::DenseQp solver(q.n, q.n_eq, q.n_in);
+    qp::DenseQp solver(q.n, q.n_eq, q.n_in);
     Eigen::VectorXd x;
     std::vector<double> us;
     double active = 0;
@@ -347,9 +347,9 @@ int run_qp(const BenchArgs& args) {
           C * xf - Eigen::VectorXd::NullaryExpr(q.n_in, [&] { return unif(rng); });
       const Eigen::VectorXd hi = Eigen::VectorXd::Constant(q.n_in, kInfinity);
       const auto t0 = std::chrono::steady_clock::now();
-      const sim::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
+      const qp::DenseQp::Summary s = solver.solve(H, g, A, b, C, lo, hi, &x);
       const auto t1 = std::chrono::steady_clock::now();
-      if (s.status != sim::DenseQp::Status::kSolved) continue;
+      if (s.status != qp::DenseQp::Status::kSolved) continue;
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
       active += s.active - q.n_eq;
     }

@@ -635,7 +635,8 @@ void LeggedSimulation::track(Loop& l, double t, double dt) {
   if (centroidal_) Mpc::sample(l.active, t + dt, &l.x_ahead, &l.u_ahead, &l.stance_ahead);
   reference(l.x, l.u, l.x_ahead, l.stance, &l.ref);
   const WholeBodyController::Summary w = wbc_->compute(d_, l.ref, d_->ctrl);
-  if (w.status != DenseQp::Status::kSolved) ++l.sum.wbc_failures;  // ctrl keeps the last torques
+  if (w.status != qp::DenseQp::Status::kSolved)
+    ++l.sum.wbc_failures;  // ctrl keeps the last torques
   l.sum.wbc_relaxed += w.torque_limits_relaxed;
   l.last_wbc_us = w.solve_us;
   l.wbc_ms.push_back(1e-3 * w.solve_us);

@@ -19,7 +19,7 @@ constexpr double kJdotStep = 1e-6;  // s: Jdot qd by a forward difference along 
 struct WholeBodyController::MaskProblem {
   MaskProblem(int nx, int ne, int ni)
       : qp(nx, ne, ni), H(nx, nx), A(ne, nx), C(ni, nx), g(nx), b(ne), lo(ni), hi(ni), x(nx) {}
-  DenseQp qp;
+  qp::DenseQp qp;
   Eigen::MatrixXd H, A, C;
   Eigen::VectorXd g, b, lo, hi, x;
 };
@@ -283,8 +283,8 @@ void WholeBodyController::add_torque_limits(const Reference& ref, int ns, MaskPr
 void WholeBodyController::solve_into(int ns, MaskProblem* problem, Summary* out, double* ctrl) {
   MaskProblem& P = *problem;
   Summary& sum = *out;
-  DenseQp::Summary s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
-  if (s.status == DenseQp::Status::kInfeasible) {
+  qp::DenseQp::Summary s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
+  if (s.status == qp::DenseQp::Status::kInfeasible) {
     // The torque limits cannot be met with the feet and base as asked: solve without them
     // and clip the torques (reported), rather than leave the robot without a command.
     for (int a = 0; a < m_->nu; ++a) {
@@ -294,12 +294,12 @@ void WholeBodyController::solve_into(int ns, MaskProblem* problem, Summary* out,
     const int first = s.iterations;
     s = P.qp.solve(P.H, P.g, P.A, P.b, P.C, P.lo, P.hi, &P.x);
     s.iterations += first;
-    sum.torque_limits_relaxed = s.status == DenseQp::Status::kSolved;
+    sum.torque_limits_relaxed = s.status == qp::DenseQp::Status::kSolved;
   }
   sum.status = s.status;
   sum.message = s.message;
   sum.qp_iterations = s.iterations;
-  if (s.status == DenseQp::Status::kSolved) {
+  if (s.status == qp::DenseQp::Status::kSolved) {
     x_ = P.x;
     for (int a = 0; a < m_->nu; ++a) {
       const double tau = P.C.row(5 * ns + a).dot(P.x) + h_[actuator_dof_[a]];

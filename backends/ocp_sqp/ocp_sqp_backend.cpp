@@ -47,8 +47,8 @@
 
 #include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
-#include "ocp_ipm.hpp"
-#include "stage_condenser.hpp"
+#include "galileo/qp/ocp_ipm.hpp"
+#include "galileo/qp/stage_condenser.hpp"
 
 namespace galileo {
 namespace {
@@ -115,14 +115,14 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
 // on the first call; Eigen's eigensolver still allocates a vector per projected block.
 class Convexifier {
  public:
-  void operator()(galileo::ocp::OcpQp* qp) {
+  void operator()(galileo::qp::OcpQp* qp) {
     if (st_.size() != qp->stages.size()) {
       st_.clear();
       st_.reserve(qp->stages.size());  // built in place: an LLT copy reads its unset status
-      for (const galileo::ocp::OcpQpStage& s : qp->stages) st_.emplace_back(s.nu() + s.nx());
+      for (const galileo::qp::OcpQpStage& s : qp->stages) st_.emplace_back(s.nu() + s.nx());
     }
     for (std::size_t k = 0; k < qp->stages.size(); ++k) {
-      galileo::ocp::OcpQpStage& s = qp->stages[k];
+      galileo::qp::OcpQpStage& s = qp->stages[k];
       Block& b = st_[k];
       const int nu = s.nu(), nx = s.nx(), nz = nu + nx;
       if (nz == 0) continue;
@@ -191,10 +191,10 @@ class Sqp {
     gu_new_.resize(m_);
     lambda_.assign(m_, 0.0);
     bound_lambda_.assign(n_, 0.0);
-    qr_.message.reserve(galileo::ocp::OcpIpm::kMessageCapacity);
+    qr_.message.reserve(galileo::qp::OcpIpm::kMessageCapacity);
   }
 
-  SolverStatus run(galileo::ocp::StageCondenser& cond, std::string* message) {
+  SolverStatus run(galileo::qp::StageCondenser& cond, std::string* message) {
     start_ = Clock::now();
     start_point();
     double alpha = 0.0;
@@ -237,7 +237,7 @@ class Sqp {
   }
 
   /// The real-time iteration's first half: everything of iteration 0 up to its QP.
-  SolverStatus prepare(galileo::ocp::StageCondenser& cond, std::string* message) {
+  SolverStatus prepare(galileo::qp::StageCondenser& cond, std::string* message) {
     start_ = Clock::now();
     start_point();
     iterations_ = 0;
@@ -252,7 +252,7 @@ class Sqp {
   }
 
   /// Its second half, with the nlp's new variable bounds: the QP and the full step.
-  SolverStatus feedback(galileo::ocp::StageCondenser& cond, std::string* message) {
+  SolverStatus feedback(galileo::qp::StageCondenser& cond, std::string* message) {
     start_ = Clock::now();
     nlp_.bounds(xl_.data(), xu_.data(), gl_new_.data(), gu_new_.data());
     if (gl_new_ != gl_ || gu_new_ != gu_) {
@@ -296,9 +296,9 @@ class Sqp {
   /// its preparation. With warm_qp the solution's multipliers start the first QP
   /// (qp_warm_start across).
   struct Workspace {
-    galileo::ocp::OcpQp qp;
-    std::unique_ptr<galileo::ocp::OcpIpm> ipm;
-    galileo::ocp::OcpQpSolution solution;
+    galileo::qp::OcpQp qp;
+    std::unique_ptr<galileo::qp::OcpIpm> ipm;
+    galileo::qp::OcpQpSolution solution;
   };
   void swap_workspace(Workspace* other, bool warm_qp) {
     std::swap(qp_, other->qp);
@@ -346,7 +346,7 @@ class Sqp {
   }
 
   // The Hessian at x_ and the condensed QP of the linearization there.
-  SolverStatus linearize(galileo::ocp::StageCondenser& cond, std::string* message) {
+  SolverStatus linearize(galileo::qp::StageCondenser& cond, std::string* message) {
     if (!nlp_.hessian(x_.data(), 1.0, lambda_.data(), hess_.data())) {
       *message = "the Hessian failed at iteration " + std::to_string(iterations_) + ": " +
                  nlp_.failure_message();
@@ -363,7 +363,7 @@ class Sqp {
   // The interior-point solver, sized by the first condensed QP (or adopted, see
   // swap_workspace), with this solve's settings.
   void ensure_ipm() {
-    galileo::ocp::OcpIpm::Options io = ipm_ ? ipm_->options() : galileo::ocp::OcpIpm::Options();
+    galileo::qp::OcpIpm::Options io = ipm_ ? ipm_->options() : galileo::qp::OcpIpm::Options();
     io.max_iterations = s_.qp_max_iterations;
     const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance
                                          : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
@@ -371,7 +371,7 @@ class Sqp {
     if (ipm_)
       ipm_->options() = io;
     else
-      ipm_ = std::make_unique<galileo::ocp::OcpIpm>(qp_, io);
+      ipm_ = std::make_unique<galileo::qp::OcpIpm>(qp_, io);
     if (!qs_warm_ || !qs_.fits(qp_)) {
       qs_.resize(qp_);
       qs_warm_ = false;
@@ -379,8 +379,8 @@ class Sqp {
   }
 
   // One QP, from the last one's multipliers if so set (the IPM restarts cold if that fails).
-  void solve_ipm(galileo::ocp::OcpIpm::Summary* qr) {
-    using QpStatus = galileo::ocp::OcpIpm::Status;
+  void solve_ipm(galileo::qp::OcpIpm::Summary* qr) {
+    using QpStatus = galileo::qp::OcpIpm::Status;
     ipm_->options().warm_start = s_.qp_warm_start != SqpSettings::WarmStart::kNone && qs_warm_;
     ipm_->solve(qp_, &qs_, qr);
     qp_iterations_ += qr->iterations;
@@ -389,13 +389,13 @@ class Sqp {
   }
 
   // Solves the QP into dx_, lam_new_ and blam_new_; kSuccess, or the status of its failure.
-  SolverStatus solve_qp(galileo::ocp::StageCondenser& cond, std::string* message) {
+  SolverStatus solve_qp(galileo::qp::StageCondenser& cond, std::string* message) {
     ensure_ipm();
-    galileo::ocp::OcpIpm::Summary& qr = qr_;
+    galileo::qp::OcpIpm::Summary& qr = qr_;
     solve_ipm(&qr);
     // An exact Hessian whose QP needed regularization or failed is not convex on the
     // constraints' null space: solve again on the convexified stage blocks.
-    using QpStatus = galileo::ocp::OcpIpm::Status;
+    using QpStatus = galileo::qp::OcpIpm::Status;
     const bool qp_verdict = qr.status == QpStatus::kUnbounded || qr.status == QpStatus::kInfeasible;
     if (o_.hessian == galileo::HessianStrategy::kExact && !qp_verdict &&
         (qr.regularized || qr.status != QpStatus::kSolved)) {
@@ -493,11 +493,11 @@ class Sqp {
   std::vector<int> jr_, jc_;
   std::vector<double> grad_, g_, jac_, hess_, dx_, lam_new_, blam_new_, x_try_, g_try_;
   std::vector<double> gl_new_, gu_new_;  // the feedback's constraint bounds, to compare
-  galileo::ocp::OcpQp qp_;
-  galileo::ocp::OcpQpSolution qs_;
-  std::unique_ptr<galileo::ocp::OcpIpm> ipm_;
+  galileo::qp::OcpQp qp_;
+  galileo::qp::OcpQpSolution qs_;
+  std::unique_ptr<galileo::qp::OcpIpm> ipm_;
   // One summary for every QP, its message's room reserved: the solves allocate nothing.
-  galileo::ocp::OcpIpm::Summary qr_;
+  galileo::qp::OcpIpm::Summary qr_;
   Convexifier convexify_;
   Clock::time_point start_;
   double penalty_ = 1.0, prepared_f_ = 0.0, f_ = 0.0;
@@ -574,7 +574,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
  private:
   struct Setup {
     SqpSettings settings;
-    galileo::ocp::StageCondenser* cond = nullptr;
+    galileo::qp::StageCondenser* cond = nullptr;
     bool reused = false;  // cond is the last NLP's: so are the QP's sizes
     bool warm_across() const { return settings.qp_warm_start == SqpSettings::WarmStart::kAcross; }
     std::string no_stages;            // why the NLP is one dense stage, if it is
@@ -659,9 +659,9 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
   // sparsity and bounds of the same kinds (an MPC's cycles): its analysis costs a tenth of a
   // real-time iteration. The sparsity is compared only if the NLPs' structure ids do not
   // tell. A backend object is therefore not for concurrent solves.
-  galileo::ocp::StageCondenser* condenser_for(const Nlp& nlp,
-                                              const galileo::StageStructure& structure,
-                                              bool* reused) {
+  galileo::qp::StageCondenser* condenser_for(const Nlp& nlp,
+                                             const galileo::StageStructure& structure,
+                                             bool* reused) {
     const std::uint64_t id = nlp.structure_id();
     std::vector<int> jr, jc, hr, hc;
     const auto fetch = [&] {
@@ -680,7 +680,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     *reused = same && cached_->rebind(nlp);
     if (!*reused) {
       cached_.reset();  // a failed analysis leaves nothing behind
-      cached_ = std::make_unique<galileo::ocp::StageCondenser>(nlp, structure);
+      cached_ = std::make_unique<galileo::qp::StageCondenser>(nlp, structure);
       cached_structure_ = structure;
       if (jr.empty()) fetch();
       cached_jr_.swap(jr);
@@ -701,7 +701,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     }
     return true;
   }
-  std::unique_ptr<galileo::ocp::StageCondenser> cached_;
+  std::unique_ptr<galileo::qp::StageCondenser> cached_;
   galileo::StageStructure cached_structure_;
   std::vector<std::string> last_labels_;  // the stage labels of the workspace's last QP
   std::vector<int> cached_jr_, cached_jc_, cached_hr_, cached_hc_;

@@ -5,7 +5,7 @@ cmake_minimum_required(VERSION 3.18)
 project(galileo_stand LANGUAGES CXX)
 
 find_package(galileo REQUIRED)
-foreach(target core plugin_sdk legged mpc sim)
+foreach(target core plugin_sdk legged qp mpc sim)
   if(NOT TARGET galileo::${target})
     message(FATAL_ERROR "find_package(galileo) gave no galileo::${target}")
   endif()

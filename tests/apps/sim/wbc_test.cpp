@@ -52,7 +52,7 @@ class WbcTest : public ::testing::Test {
   void step() {
     mj_step1(m_, d_);
     const WholeBodyController::Summary s = wbc_->compute(d_, ref_, d_->ctrl);
-    ASSERT_EQ(s.status, DenseQp::Status::kSolved) << "t = " << d_->time << ": " << s.message;
+    ASSERT_EQ(s.status, qp::DenseQp::Status::kSolved) << "t = " << d_->time << ": " << s.message;
     worst_us_ = std::max(worst_us_, s.solve_us);
     mj_step2(m_, d_);
     min_height_ = std::min(min_height_, d_->qpos[2]);
@@ -205,7 +205,7 @@ TEST_F(Go1Wbc, ClipsTorquesWhenTheirLimitsMakeTheQpInfeasible) {
   WholeBodyController weak(m_, kFeet, o);
   mj_step1(m_, d_);
   const WholeBodyController::Summary s = weak.compute(d_, ref_, d_->ctrl);
-  EXPECT_EQ(s.status, DenseQp::Status::kSolved) << s.message;
+  EXPECT_EQ(s.status, qp::DenseQp::Status::kSolved) << s.message;
   EXPECT_TRUE(s.torque_limits_relaxed);
   double largest = 0;
   for (int a = 0; a < m_->nu; ++a) {

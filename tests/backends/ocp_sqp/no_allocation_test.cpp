@@ -24,10 +24,10 @@
 #include "galileo/core/gauss_newton.hpp"
 #include "galileo/core/plugin_registry.hpp"
 #include "galileo/core/transcription.hpp"
-#include "ocp_ipm.hpp"
-#include "ocp_qp_fixtures.hpp"
-#include "riccati.hpp"
-#include "stage_condenser.hpp"
+#include "galileo/qp/ocp_ipm.hpp"
+#include "backends/qp/ocp_qp_fixtures.hpp"
+#include "galileo/qp/riccati.hpp"
+#include "galileo/qp/stage_condenser.hpp"
 #include "testing/testing.hpp"
 #include "galileo/core/constants.hpp"
 
@@ -67,7 +67,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 // what PluginHost finds in the plugin library.
 extern "C" const void* galileo_register_plugins;
 
-namespace galileo::ocp {
+namespace galileo::qp {
 namespace {
 
 // Between its construction and stop(), Eigen's heap allocations abort and operator new is
@@ -466,4 +466,4 @@ TEST(NoAllocation, InAFeedbackOnItsPreparation) {
 }
 
 }  // namespace
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "galileo/sim/dense_qp.hpp"
+#include "galileo/qp/dense_qp.hpp"
 #include "galileo/core/constants.hpp"
 
 namespace galileo::sim {
@@ -58,7 +58,7 @@ class WholeBodyController {
     std::vector<Eigen::Vector3d> foot_positions, foot_velocities, foot_accelerations;  ///< swing
   };
   struct Summary {
-    DenseQp::Status status = DenseQp::Status::kInvalid;
+    qp::DenseQp::Status status = qp::DenseQp::Status::kInvalid;
     std::string message;
     double solve_us = 0.0;  ///< the whole tick: assembly and QP
     int qp_iterations = 0;

@@ -3,7 +3,7 @@
 // duplicated rows) and on infeasible ones (both must say so), plus its own KKT conditions,
 // warm starts from a nearby QP's multipliers, the unconstrained case (one Newton step) and
 // refused input.
-#include "ocp_ipm.hpp"
+#include "galileo/qp/ocp_ipm.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@
 #include "testing/testing.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 namespace {
 
 using testing::Sizes;
@@ -452,4 +452,4 @@ TEST(OcpIpm, RefusesAnInvalidQpAndSaysWhere) {
 }
 
 }  // namespace
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

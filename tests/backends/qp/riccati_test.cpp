@@ -3,7 +3,7 @@
 // controls, an indefinite state cost with a positive definite reduced Hessian (checked by
 // the LDL^T's inertia), singular and ill-conditioned systems, and the LQR gain of a scalar
 // system with its Riccati equation's closed-form solution as terminal cost.
-#include "riccati.hpp"
+#include "galileo/qp/riccati.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +21,7 @@ void dsytrs_(const char* uplo, const int* n, const int* nrhs, const double* a, c
              const int* ipiv, double* b, const int* ldb, int* info);
 }
 
-namespace galileo::ocp {
+namespace galileo::qp {
 namespace {
 
 using testing::Sizes;
@@ -339,4 +339,4 @@ TEST(Riccati, ReadsOnlyTheLowerTriangleOfTheStageHessians) {
 }
 
 }  // namespace
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -1,10 +1,10 @@
-#include "riccati.hpp"
+#include "galileo/qp/riccati.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 Riccati::Riccati(const OcpQp& qp) : Riccati(qp, Options()) {}
 
@@ -211,4 +211,4 @@ std::string Riccati::to_string(Status s) {
   return "unknown";
 }
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 struct OcpQpStage {
   Eigen::MatrixXd Q, S, R;  ///< nx x nx, nu x nx, nu x nu; Q and R symmetric
@@ -66,4 +66,4 @@ struct OcpQpSolution {
 /// The cost of (u, x) in qp. Its products are temporaries: not for inner loops.
 double objective(const OcpQp& qp, const OcpQpSolution& s);
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -1,7 +1,7 @@
 // The LGR transcription's stage structure, and one SQP subproblem condensed stage by stage,
 // solved by the interior-point method and expanded, against the same Newton-KKT system
 // assembled densely over all variables and constraints and solved by LU.
-#include "stage_condenser.hpp"
+#include "galileo/qp/stage_condenser.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +10,11 @@
 #include <set>
 
 #include "galileo/core/transcription.hpp"
-#include "ocp_ipm.hpp"
+#include "galileo/qp/ocp_ipm.hpp"
 #include "ocp_qp_fixtures.hpp"
 #include "testing/testing.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 namespace {
 
 struct Loaded {
@@ -27,7 +27,7 @@ struct Loaded {
 };
 
 TEST(StageStructure, CoversEveryVariableOnceInTimeOrder) {
-  Loaded l(ocp::testing::kTwoPhases);
+  Loaded l(qp::testing::kTwoPhases);
   StageStructure s;
   std::string why;
   ASSERT_TRUE(l.nlp->stage_structure(&s, &why)) << why;
@@ -75,7 +75,7 @@ TEST(StageStructure, IsRefusedWhereStagesWouldCouple) {
 
 // Both phases with controls of degree 2: each segment's control nodes include both knots'.
 std::string below_state_degree() {
-  std::string yaml = ocp::testing::kTwoPhases;
+  std::string yaml = qp::testing::kTwoPhases;
   for (const char* d : {"    degree: 4\n", "    degree: 3\n"}) {
     const std::size_t at = yaml.find(d) + std::string(d).size();
     yaml.insert(at, "    control_degree: 2\n");
@@ -202,7 +202,7 @@ void expect_dense_kkt_step(const std::string& yaml) {
 }
 
 TEST(StageCondenser, GivesTheStepAndMultipliersOfTheDenseKktSystem) {
-  expect_dense_kkt_step(ocp::testing::kTwoPhases);
+  expect_dense_kkt_step(qp::testing::kTwoPhases);
 }
 
 // The carried control nodes: a control of one stage, copied into the next one's state.
@@ -264,7 +264,7 @@ double largest_difference(const OcpQp& a, const OcpQp& b) {
 // first triplet into an entry assigns it): repeated triplets must still sum, and a second
 // linearization must not keep anything of the first.
 TEST(StageCondenser, SumsRepeatedTripletsAndKeepsNothingOfTheLastLinearization) {
-  Loaded l(ocp::testing::kTwoPhases);
+  Loaded l(qp::testing::kTwoPhases);
   Nlp& nlp = *l.nlp;
   testing::Linearization lin;
   ASSERT_TRUE(testing::linearize(nlp, true, &lin));
@@ -292,4 +292,4 @@ TEST(StageCondenser, SumsRepeatedTripletsAndKeepsNothingOfTheLastLinearization) 
 }
 
 }  // namespace
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

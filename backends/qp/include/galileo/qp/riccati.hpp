@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "ocp_qp.hpp"
+#include "galileo/qp/ocp_qp.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 class Riccati {
  public:
@@ -86,4 +86,4 @@ class Riccati {
   std::vector<Eigen::VectorXd> p_, k_, h_, se_, qe_;
 };
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -1,7 +1,7 @@
 // The whole-body controller's QP solver (Goldfarb-Idnani) against Ipopt on random strictly
 // convex QPs, feasible (same solution and objective, and its own KKT conditions) and
 // infeasible by construction (both say so), plus small cases solved by hand.
-#include "galileo/sim/dense_qp.hpp"
+#include "galileo/qp/dense_qp.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "testing/testing.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::sim {
+namespace galileo::qp {
 namespace {
 
 struct Qp {
@@ -233,4 +233,4 @@ TEST(DenseQp, ReportsInfeasibleQpsAsIpoptDoes) {
 }
 
 }  // namespace
-}  // namespace galileo::sim
+}  // namespace galileo::qp

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "galileo/core/nlp.hpp"
-#include "ocp_qp.hpp"
+#include "galileo/qp/ocp_qp.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::ocp::testing {
+namespace galileo::qp::testing {
 
 struct Sizes {
   int N = 5;
@@ -218,4 +218,4 @@ inline Eigen::VectorXd stack(const OcpQpSolution& s) {
   return w;
 }
 
-}  // namespace galileo::ocp::testing
+}  // namespace galileo::qp::testing

@@ -1,10 +1,10 @@
-#include "ocp_ipm.hpp"
+#include "galileo/qp/ocp_ipm.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 namespace {
 
@@ -604,4 +604,4 @@ const char* OcpIpm::name(Status s) {
   return "unknown";
 }
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

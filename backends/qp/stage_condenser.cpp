@@ -1,4 +1,4 @@
-#include "stage_condenser.hpp"
+#include "galileo/qp/stage_condenser.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "galileo/core/error.hpp"
 #include "galileo/core/constants.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 namespace {
 
@@ -582,4 +582,4 @@ void StageCondenser::expand(const OcpQpSolution& s, double* dx, double* lambda,
   }
 }
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "galileo/core/nlp.hpp"
-#include "ocp_qp.hpp"
+#include "galileo/qp/ocp_qp.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 class StageCondenser {
  public:
@@ -126,4 +126,4 @@ class StageCondenser {
   std::vector<int> grad_stage_, grad_local_;
 };
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

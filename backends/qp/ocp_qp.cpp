@@ -1,11 +1,11 @@
-#include "ocp_qp.hpp"
+#include "galileo/qp/ocp_qp.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include "galileo/core/constants.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 namespace {
 
@@ -143,4 +143,4 @@ double objective(const OcpQp& qp, const OcpQpSolution& s) {
   return f;
 }
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "ocp_qp.hpp"
-#include "riccati.hpp"
+#include "galileo/qp/ocp_qp.hpp"
+#include "galileo/qp/riccati.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 
 class OcpIpm {
  public:
@@ -167,4 +167,4 @@ class OcpIpm {
   int n_ineq_ = 0;
 };
 
-}  // namespace galileo::ocp
+}  // namespace galileo::qp

@@ -1,10 +1,10 @@
-#include "galileo/sim/dense_qp.hpp"
+#include "galileo/qp/dense_qp.hpp"
 
 #include <cmath>
 #include <limits>
 #include "galileo/core/constants.hpp"
 
-namespace galileo::sim {
+namespace galileo::qp {
 namespace {
 
 // Relative size below which a step direction is zero, i.e. a normal depends on the active ones.
@@ -272,4 +272,4 @@ DenseQp::Summary DenseQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd&
   return sum;
 }
 
-}  // namespace galileo::sim
+}  // namespace galileo::qp

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace galileo::sim {
+namespace galileo::qp {
 
 /// min 1/2 x^T H x + g^T x   s.t.   A x = b,   lower <= C x <= upper
 /// with H symmetric positive definite (n x n), A (n_eq x n), C (n_in x n); infinite entries of
@@ -72,4 +72,4 @@ class DenseQp {
   int q_ = 0;  // active count
 };
 
-}  // namespace galileo::sim
+}  // namespace galileo::qp

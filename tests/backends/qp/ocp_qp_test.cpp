@@ -1,10 +1,10 @@
 // The stage QP's solution: carrying a warm start to a horizon that moved on by some stages.
 #include <gtest/gtest.h>
 
-#include "ocp_qp.hpp"
+#include "galileo/qp/ocp_qp.hpp"
 #include "ocp_qp_fixtures.hpp"
 
-namespace galileo::ocp {
+namespace galileo::qp {
 namespace {
 
 TEST(OcpQpSolution, CarryMovesLaterStagesForwardWhereTheSizesAgree) {
@@ -39,4 +39,4 @@ TEST(OcpQpSolution, CarryMovesLaterStagesForwardWhereTheSizesAgree) {
 }
 
 }  // namespace
-}  // namespace galileo::ocp
+}  // namespace galileo::qp
