@@ -31,7 +31,8 @@ endif()
 # FMA's other rounding, Ipopt's path on the go1_pronk example took 500 iterations instead
 # of 37.
 galileo_library(qp INCLUDE qp/include NATIVE
-                SOURCES qp/ocp_qp.cpp qp/riccati.cpp qp/ocp_ipm.cpp qp/stage_condenser.cpp qp/dense_qp.cpp
+                SOURCES qp/ocp_qp.cpp qp/riccati.cpp qp/ocp_ipm.cpp qp/stage_condenser.cpp qp/fixed_variables.cpp
+                        qp/dense_qp.cpp
                 PUBLIC galileo_core Eigen3::Eigen)
 galileo_add_plugin(galileo_backend_ocp_sqp SOURCES ocp_sqp/ocp_sqp_backend.cpp LINK galileo_qp)
 galileo_warnings(galileo_backend_ocp_sqp)

@@ -24,6 +24,11 @@
 //                       a solve's first QP too, from the last solve's final one when this
 //                       NLP has its stages and sparsity (an MPC's next cycle); a result then
 //                       depends on the solve before. none: every QP starts cold
+//   qp_eliminate_fixed  true (default) | false. true: the QP's variables fixed by equal
+//                       bounds (a swinging foot's force, a standing foot's velocity, the
+//                       initial state) are removed before the interior point
+//                       (galileo/qp/fixed_variables.hpp); a reduced QP that fails is solved
+//                       again whole. false: they stay as regularized equality rows
 //
 // prepare() and feedback() split one full-step iteration around the new variable bounds
 // (NlpBackend); the feedback rewrites only the condensed QP's bounds (StageCondenser::
@@ -47,6 +52,7 @@
 
 #include "galileo/core/backend_base.hpp"
 #include "galileo/core/error.hpp"
+#include "galileo/qp/fixed_variables.hpp"
 #include "galileo/qp/ocp_ipm.hpp"
 #include "galileo/qp/stage_condenser.hpp"
 
@@ -64,6 +70,7 @@ struct SqpSettings {
   double armijo = 1e-4;
   double min_step = 1e-4;
   bool line_search = true;
+  bool eliminate_fixed = true;
   enum class WarmStart { kNone, kWithin, kAcross } qp_warm_start = WarmStart::kWithin;
 };
 
@@ -74,7 +81,8 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
     return false;
   }
   const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo",
-                                          "min_step",          "line_search",  "qp_warm_start"};
+                                          "min_step",          "line_search",  "qp_warm_start",
+                                          "qp_eliminate_fixed"};
   const auto read = [&](const std::string& key, const Config& v) {
     if (key == "qp_max_iterations") {
       s->qp_max_iterations = v.as_int();
@@ -90,6 +98,8 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
       if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
     } else if (key == "line_search") {
       s->line_search = v.as_bool();
+    } else if (key == "qp_eliminate_fixed") {
+      s->eliminate_fixed = v.as_bool();
     } else if (key == "qp_warm_start") {
       const std::string w = v.as_string();
       if (w == "within")
@@ -103,7 +113,7 @@ bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
     } else {
       v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
              " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, "
-             "qp_warm_start)");
+             "qp_warm_start, qp_eliminate_fixed)");
     }
   };
   return galileo::read_backend_options(o, read, error);
@@ -290,6 +300,9 @@ class Sqp {
   int inexact_qps() const { return inexact_qps_; }
   int convexified() const { return convexified_; }
   int cold_restarts() const { return cold_restarts_; }
+  int whole_qp_fallbacks() const { return whole_qp_fallbacks_; }
+  /// The last QP's variables removed as fixed (qp_eliminate_fixed), 0 if none.
+  int fixed_eliminated() const { return fixed_eliminated_; }
   /// The condensed QP's and the interior-point solver's buffers and the last QP's solution,
   /// exchanged with *other (moved, not copied), so that the next solve on the same stages (an
   /// MPC's next cycle) sizes nothing: the workspaces of a real-time iteration were a tenth of
@@ -299,11 +312,15 @@ class Sqp {
     galileo::qp::OcpQp qp;
     std::unique_ptr<galileo::qp::OcpIpm> ipm;
     galileo::qp::OcpQpSolution solution;
+    std::unique_ptr<galileo::qp::FixedVariables> fixed;
+    galileo::qp::OcpQpSolution reduced_solution;
   };
   void swap_workspace(Workspace* other, bool warm_qp) {
     std::swap(qp_, other->qp);
     std::swap(ipm_, other->ipm);
     std::swap(qs_, other->solution);
+    std::swap(fixed_, other->fixed);
+    std::swap(qs_reduced_, other->reduced_solution);
     qs_warm_ = warm_qp && !qs_.u.empty();
   }
   /// Moves the carried QP solution's stages (OcpQpSolution::carry) to where the same part of
@@ -360,18 +377,38 @@ class Sqp {
     return SolverStatus::kSuccess;
   }
 
-  // The interior-point solver, sized by the first condensed QP (or adopted, see
-  // swap_workspace), with this solve's settings.
-  void ensure_ipm() {
+  // The QP's fixed variables, when they are eliminated: their pattern follows qp_'s bounds,
+  // which allocates only when the reduced QP's sizes change.
+  bool eliminating() {
+    if (!s_.eliminate_fixed) return false;
+    if (!fixed_)
+      fixed_ = std::make_unique<galileo::qp::FixedVariables>(qp_);
+    else if (!fixed_->matches(qp_))
+      fixed_->update_pattern(qp_);
+    return fixed_->num_fixed() > 0;
+  }
+
+  // The interior-point solver for the QP solved (the reduced one when eliminating), sized by
+  // the first one (or adopted, see swap_workspace), with this solve's settings.
+  galileo::qp::OcpIpm::Options ipm_options() const {
     galileo::qp::OcpIpm::Options io = ipm_ ? ipm_->options() : galileo::qp::OcpIpm::Options();
     io.max_iterations = s_.qp_max_iterations;
     const double t = s_.qp_tolerance > 0 ? s_.qp_tolerance
                                          : 0.1 * std::min(o_.tolerance, o_.constraint_tolerance);
     io.tol_stationarity = io.tol_feasibility = io.tol_complementarity = t;
-    if (ipm_)
-      ipm_->options() = io;
+    return io;
+  }
+  static void fit(const galileo::qp::OcpQp& qp, const galileo::qp::OcpIpm::Options& io,
+                  std::unique_ptr<galileo::qp::OcpIpm>* ipm) {
+    if (*ipm && (*ipm)->fits(qp))
+      (*ipm)->options() = io;
     else
-      ipm_ = std::make_unique<galileo::qp::OcpIpm>(qp_, io);
+      *ipm = std::make_unique<galileo::qp::OcpIpm>(qp, io);
+  }
+  void ensure_ipm() {
+    const bool reduced = eliminating();
+    fit(reduced ? fixed_->reduced() : qp_, ipm_options(), &ipm_);
+    if (reduced && !qs_reduced_.fits(fixed_->reduced())) qs_reduced_.resize(fixed_->reduced());
     if (!qs_warm_ || !qs_.fits(qp_)) {
       qs_.resize(qp_);
       qs_warm_ = false;
@@ -381,11 +418,44 @@ class Sqp {
   // One QP, from the last one's multipliers if so set (the IPM restarts cold if that fails).
   void solve_ipm(galileo::qp::OcpIpm::Summary* qr) {
     using QpStatus = galileo::qp::OcpIpm::Status;
-    ipm_->options().warm_start = s_.qp_warm_start != SqpSettings::WarmStart::kNone && qs_warm_;
-    ipm_->solve(qp_, &qs_, qr);
+    const bool warm = s_.qp_warm_start != SqpSettings::WarmStart::kNone && qs_warm_;
+    ipm_->options().warm_start = warm;
+    if (s_.eliminate_fixed && fixed_->num_fixed() > 0) {
+      fixed_eliminated_ = fixed_->num_fixed();
+      solve_reduced(qr);
+      // Pinned variables can leave the reduced QP without an interior where the whole
+      // one's regularized equality rows still give it one.
+      if (qr->status != QpStatus::kSolved && qr->status != QpStatus::kMaxIterations) {
+        ++whole_qp_fallbacks_;
+        qp_iterations_ += qr->iterations;
+        fit(qp_, ipm_->options(), &whole_ipm_);
+        whole_ipm_->options().warm_start = false;
+        whole_ipm_->solve(qp_, &qs_, qr);
+      }
+    } else {
+      ipm_->solve(qp_, &qs_, qr);
+    }
     qp_iterations_ += qr->iterations;
     cold_restarts_ += qr->cold_restart ? 1 : 0;
     qs_warm_ = qr->status == QpStatus::kSolved || qr->status == QpStatus::kMaxIterations;
+  }
+
+  // qp_ without its fixed variables, from qs_'s multipliers if warm, expanded into qs_.
+  void solve_reduced(galileo::qp::OcpIpm::Summary* qr) {
+    fixed_->reduce(qp_);
+    const double violation = fixed_->constant_violation();
+    if (violation > ipm_->options().tol_feasibility) {
+      // The rows of a stage whose variables are all fixed are numbers outside their bounds.
+      qr->status = galileo::qp::OcpIpm::Status::kInfeasible;
+      qr->iterations = 0;
+      char m[160];
+      std::snprintf(m, sizeof m, "fixed variables put rows %g outside their bounds", violation);
+      qr->message.assign(m);
+      return;
+    }
+    fixed_->restrict(qs_, &qs_reduced_);
+    ipm_->solve(fixed_->reduced(), &qs_reduced_, qr);
+    fixed_->expand(qp_, qs_reduced_, &qs_);
   }
 
   // Solves the QP into dx_, lam_new_ and blam_new_; kSuccess, or the status of its failure.
@@ -496,6 +566,9 @@ class Sqp {
   galileo::qp::OcpQp qp_;
   galileo::qp::OcpQpSolution qs_;
   std::unique_ptr<galileo::qp::OcpIpm> ipm_;
+  std::unique_ptr<galileo::qp::FixedVariables> fixed_;  // with eliminate_fixed
+  galileo::qp::OcpQpSolution qs_reduced_;
+  std::unique_ptr<galileo::qp::OcpIpm> whole_ipm_;  // for a reduced QP that failed
   // One summary for every QP, its message's room reserved: the solves allocate nothing.
   galileo::qp::OcpIpm::Summary qr_;
   Convexifier convexify_;
@@ -504,6 +577,7 @@ class Sqp {
   bool evaluated_ = false;  // f_ and g_ are at x_
   bool qs_warm_ = false;    // qs_ holds the multipliers of a QP of this NLP's shape
   int iterations_ = 0, qp_iterations_ = 0, inexact_qps_ = 0, convexified_ = 0, cold_restarts_ = 0;
+  int whole_qp_fallbacks_ = 0, fixed_eliminated_ = 0;
 };
 
 class OcpSqpBackend final : public galileo::NlpBackendBase {
@@ -636,7 +710,11 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     if (sqp.convexified() > 0) m += std::to_string(sqp.convexified()) + " convexified, ";
     if (sqp.cold_restarts() > 0)
       m += std::to_string(sqp.cold_restarts()) + " warm starts restarted cold, ";
+    if (sqp.whole_qp_fallbacks() > 0)
+      m += std::to_string(sqp.whole_qp_fallbacks()) + " reduced QPs solved again whole, ";
     m += std::to_string(set.cond->num_stages()) + " stages";
+    if (sqp.fixed_eliminated() > 0)
+      m += ", " + std::to_string(sqp.fixed_eliminated()) + " fixed QP variables eliminated";
     if (prepare_s > 0) m += "; prepared in " + fmt(1e3 * prepare_s) + " ms";
     if (!set.no_stages.empty()) m += "; one dense stage: " + set.no_stages;
     m += ")";

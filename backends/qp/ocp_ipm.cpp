@@ -333,6 +333,15 @@ bool OcpIpm::unbounded_ray(const OcpQp& qp, const OcpQpSolution& z) const {
   return slope < 0.0 && step > options_.unbounded_step * (1.0 + size);
 }
 
+bool OcpIpm::fits(const OcpQp& qp) const {
+  if (qp.stages.size() != st_.size()) return false;
+  for (std::size_t k = 0; k < st_.size(); ++k) {
+    const OcpQpStage& q = qp.stages[k];
+    if (q.nu() != st_[k].nu || q.nx() != st_[k].nx || q.ng() != st_[k].ng) return false;
+  }
+  return true;
+}
+
 OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
   Summary sum;
   solve(qp, z, &sum);

@@ -75,6 +75,9 @@ TEST_F(OcpSqpBackendTest, ChecksItsOptions) {
   e = validate("{line_search: maybe}");
   EXPECT_TRUE(contains(e, "line_search")) << e;
   EXPECT_TRUE(contains(e, "expected true or false")) << e;
+  EXPECT_EQ(validate("{qp_eliminate_fixed: false}"), "");
+  e = validate("{qp_eliminate_fixed: 2}");
+  EXPECT_TRUE(contains(e, "qp_eliminate_fixed")) << e;
 }
 
 // The real-time iteration's step: one full step on a linear-quadratic problem is the QP's
@@ -247,6 +250,40 @@ TEST_F(OcpSqpBackendTest, ReturnsMultipliersThatSatisfyTheKktConditions) {
   for (double l : sol.constraint_multipliers) size = std::max(size, std::fabs(l));
   EXPECT_GT(size, 1e-3);
   EXPECT_LT(worst, 1e-8);
+}
+
+// The QP's fixed variables (the fixed initial state, here) eliminated or kept as equality
+// rows: the same optimum and multipliers, and the eliminated solve says what it removed.
+TEST_F(OcpSqpBackendTest, EliminatingTheQpsFixedVariablesKeepsTheSolution) {
+  for (const char* name : {"van_der_pol", "hypersensitive", "bryson_denham", "lqr_fixed_end"}) {
+    SCOPED_TRACE(name);
+    ProblemFile pf = example(name);
+    LgrTranscription nlp(pf.problem);
+    SolverOptions o = pf.solver;
+    o.tolerance = 1e-10;
+    NlpSolution eliminated, kept;
+    const SolverSummary se = backend_->solve(nlp, o, &eliminated);
+    o.backend_options = Config::from_yaml_string("{qp_eliminate_fixed: false}");
+    const SolverSummary sk = backend_->solve(nlp, o, &kept);
+    ASSERT_EQ(se.status, SolverStatus::kSuccess) << se.message;
+    ASSERT_EQ(sk.status, SolverStatus::kSuccess) << sk.message;
+    EXPECT_TRUE(contains(se.message, "fixed QP variables eliminated")) << se.message;
+    EXPECT_FALSE(contains(sk.message, "eliminated")) << sk.message;
+    EXPECT_NEAR(se.objective, sk.objective, 1e-8 * std::max(1.0, std::fabs(sk.objective)));
+    double dx = 0.0, dl = 0.0, size = 1.0;
+    for (std::size_t i = 0; i < kept.x.size(); ++i)
+      dx = std::max(dx, std::fabs(eliminated.x[i] - kept.x[i]));
+    for (const auto& [a, b] :
+         {std::pair{&eliminated.constraint_multipliers, &kept.constraint_multipliers},
+          {&eliminated.lower_bound_multipliers, &kept.lower_bound_multipliers},
+          {&eliminated.upper_bound_multipliers, &kept.upper_bound_multipliers}})
+      for (std::size_t i = 0; i < b->size(); ++i) {
+        dl = std::max(dl, std::fabs((*a)[i] - (*b)[i]));
+        size = std::max(size, std::fabs((*b)[i]));
+      }
+    EXPECT_LT(dx, 1e-6);
+    EXPECT_LT(dl, 1e-5 * size);
+  }
 }
 
 TEST_F(OcpSqpBackendTest, LimitsAndInterruptsAreStatuses) {

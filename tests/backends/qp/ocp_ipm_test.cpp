@@ -65,82 +65,6 @@ std::unique_ptr<Nlp> as_nlp(const OcpQp& qp) {
   return std::make_unique<::galileo::testing::SmallNlp>(n, me + mg, xl, xu, gl, gu, x0, f);
 }
 
-// Bounds around a value: none, one side or both, some tight (active at the optimum likely).
-void bounds_around(std::mt19937& rng, double v, double* lo, double* hi) {
-  std::uniform_real_distribution<double> unif(0, 1);
-  const double kind = unif(rng);
-  *lo = kind < 0.3 ? -kInfinity : v - (kind < 0.45 ? 0.0 : unif(rng));
-  *hi = kind > 0.8 ? kInfinity : v + (kind > 0.65 ? 0.0 : unif(rng));
-}
-
-// A random stage QP with a known feasible trajectory inside its bounds and rows.
-OcpQp random_feasible_qp(std::mt19937& rng, bool fix_x0) {
-  Sizes z;
-  z.N = std::uniform_int_distribution<int>(1, 10)(rng);
-  z.nx_max = 5;
-  z.nu_min = 1;
-  z.nu_max = 4;
-  z.ng_max = 3;
-  z.no_last_control = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
-  OcpQp qp = testing::random_lq(rng, z);
-  OcpQpSolution f;
-  f.resize(qp);
-  f.x[0] = testing::random_matrix(rng, qp.stages[0].nx(), 1);
-  for (int k = 0; k <= qp.horizon(); ++k) {
-    OcpQpStage& s = qp.stages[k];
-    f.u[k] = testing::random_matrix(rng, s.nu(), 1);
-    if (k < qp.horizon()) f.x[k + 1] = s.A * f.x[k] + s.B * f.u[k] + s.b;
-    for (int i = 0; i < s.nu(); ++i) bounds_around(rng, f.u[k][i], &s.lbu[i], &s.ubu[i]);
-    for (int i = 0; i < s.nx(); ++i) bounds_around(rng, f.x[k][i], &s.lbx[i], &s.ubx[i]);
-    const Eigen::VectorXd rows = s.C * f.x[k] + s.D * f.u[k];
-    for (int i = 0; i < s.ng(); ++i) bounds_around(rng, rows[i], &s.lg[i], &s.ug[i]);
-  }
-  if (fix_x0) qp.stages[0].lbx = qp.stages[0].ubx = f.x[0];
-  return qp;
-}
-
-OcpIpm::Options tight() {
-  OcpIpm::Options o;
-  o.tol_stationarity = 1e-9;
-  o.tol_feasibility = o.tol_complementarity = 1e-10;
-  return o;
-}
-
-// The solver's own KKT conditions in the dense layout, as the largest violation.
-double kkt_violation(const OcpQp& qp, const OcpQpSolution& s) {
-  Eigen::MatrixXd H, E, G;
-  Eigen::VectorXd g, e, glo, ghi;
-  testing::dense_cost(qp, &H, &g);
-  testing::dense_dynamics(qp, &E, &e);
-  testing::dense_rows(qp, &G, &glo, &ghi);
-  const Eigen::VectorXd w = testing::stack(s);
-  Eigen::VectorXd pi(E.rows()), lw(w.size()), lg(G.rows());
-  Eigen::Index o = 0, ow = 0, og = 0;
-  for (int k = 0; k <= qp.horizon(); ++k) {
-    if (k < qp.horizon()) pi.segment(o, s.pi[k].size()) = s.pi[k], o += s.pi[k].size();
-    lw.segment(ow, s.lam_u[k].size()) = s.lam_u[k], ow += s.lam_u[k].size();
-    lw.segment(ow, s.lam_x[k].size()) = s.lam_x[k], ow += s.lam_x[k].size();
-    lg.segment(og, s.lam_g[k].size()) = s.lam_g[k], og += s.lam_g[k].size();
-  }
-  double v = (H * w + g + E.transpose() * pi + lw + G.transpose() * lg).lpNorm<Eigen::Infinity>();
-  v = std::max(v, (E * w - e).lpNorm<Eigen::Infinity>());
-  // Signs: an upper side's multiplier is >= 0, a lower side's <= 0, zero off an active side.
-  std::vector<double> lo, hi;
-  for (const OcpQpStage& st : qp.stages) {
-    for (int i = 0; i < st.nu(); ++i) lo.push_back(st.lbu[i]), hi.push_back(st.ubu[i]);
-    for (int i = 0; i < st.nx(); ++i) lo.push_back(st.lbx[i]), hi.push_back(st.ubx[i]);
-  }
-  auto side = [&v](double val, double lam, double l, double h) {
-    v = std::max({v, l - val, val - h});
-    if (lam > 0) v = std::max(v, lam * std::fabs(h - val));  // complementarity
-    if (lam < 0) v = std::max(v, -lam * std::fabs(val - l));
-  };
-  for (Eigen::Index i = 0; i < w.size(); ++i) side(w[i], lw[i], lo[i], hi[i]);
-  const Eigen::VectorXd gw = G * w;
-  for (Eigen::Index i = 0; i < gw.size(); ++i) side(gw[i], lg[i], glo[i], ghi[i]);
-  return v;
-}
-
 TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
   PluginHost host;
   auto ipopt = host.make_backend("ipopt", Config::map());
@@ -149,8 +73,8 @@ TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
   int max_iterations = 0, total_iterations = 0, active = 0, unsolved = 0, disagreements = 0;
   const int count = 300;
   for (int c = 0; c < count; ++c) {
-    const OcpQp qp = random_feasible_qp(rng, c % 3 == 0);
-    OcpIpm ipm(qp, tight());
+    const OcpQp qp = testing::random_feasible_qp(rng, c % 3 == 0);
+    OcpIpm ipm(qp, testing::tight());
     OcpQpSolution sol;
     const OcpIpm::Summary r = ipm.solve(qp, &sol);
     if (r.status != OcpIpm::Status::kSolved) {
@@ -162,7 +86,7 @@ TEST(OcpIpm, AgreesWithIpoptOnRandomFeasibleStageQps) {
     }
     max_iterations = std::max(max_iterations, r.iterations);
     total_iterations += r.iterations;
-    EXPECT_LT(kkt_violation(qp, sol), 1e-8) << c;
+    EXPECT_LT(testing::kkt_violation(qp, sol), 1e-8) << c;
     for (int k = 0; k <= qp.horizon(); ++k)
       active += static_cast<int>((sol.lam_u[k].array().abs() > 1e-6).count() +
                                  (sol.lam_x[k].array().abs() > 1e-6).count() +
@@ -230,7 +154,7 @@ TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
     auto nlp = as_nlp(qp);
     NlpSolution ip;
     const SolverSummary is = ipopt->solve(*nlp, ::galileo::testing::StrictIpoptOptions(1e-10), &ip);
-    OcpIpm ipm(qp, tight());
+    OcpIpm ipm(qp, testing::tight());
     OcpQpSolution sol;
     const OcpIpm::Summary r = ipm.solve(qp, &sol);
     ASSERT_EQ(r.status, OcpIpm::Status::kSolved) << "QP " << c << ": " << r.message;
@@ -253,7 +177,7 @@ TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
     }
     EXPECT_NEAR(row.dot(sol.u[0]), val, 1e-8) << c;
     EXPECT_NEAR(sol.u[1][0], 0.5, 1e-8) << c;
-    EXPECT_LT(kkt_violation(qp, sol), 1e-8) << c;
+    EXPECT_LT(testing::kkt_violation(qp, sol), 1e-8) << c;
   }
   EXPECT_LE(disagreements, 2);
   EXPECT_LE(ipopt_unsolved, 2);
@@ -261,8 +185,8 @@ TEST(OcpIpm, SolvesDegenerateQpsAsIpoptDoes) {
 
 // Infeasible by construction: x_0 fixed, u_0 in [-1, 1], and a bound on x_1 beyond reach.
 OcpQp unreachable_qp(std::mt19937& rng) {
-  OcpQp qp = random_feasible_qp(rng, true);
-  while (qp.horizon() < 1) qp = random_feasible_qp(rng, true);
+  OcpQp qp = testing::random_feasible_qp(rng, true);
+  while (qp.horizon() < 1) qp = testing::random_feasible_qp(rng, true);
   OcpQpStage& s = qp.stages[0];
   s.lbu = Eigen::VectorXd::Constant(s.nu(), -1.0);
   s.ubu = Eigen::VectorXd::Constant(s.nu(), 1.0);
@@ -281,7 +205,7 @@ OcpQp unreachable_qp(std::mt19937& rng) {
 // Infeasible by Farkas: rows c_i z >= l_i of one stage and their negated positive
 // combination above the negated combination of the bounds.
 OcpQp contradictory_rows_qp(std::mt19937& rng) {
-  OcpQp qp = random_feasible_qp(rng, false);
+  OcpQp qp = testing::random_feasible_qp(rng, false);
   OcpQpStage& s = qp.stages[0];
   const int k = std::uniform_int_distribution<int>(1, 3)(rng);
   std::uniform_real_distribution<double> unif(0.1, 1);
@@ -326,17 +250,17 @@ TEST(OcpIpm, ReportsInfeasibleQpsAsIpoptDoes) {
 // such a start the multipliers can diverge as on an infeasible QP).
 TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
   std::mt19937 rng(41);
-  OcpIpm::Options warm_options = tight();
+  OcpIpm::Options warm_options = testing::tight();
   warm_options.warm_start = true;
   int cold_total = 0, warm_total = 0, compared = 0, restarts = 0, near_restarts = 0;
   for (int c = 0; c < 100; ++c) {
-    const OcpQp qp = random_feasible_qp(rng, c % 3 == 0);
+    const OcpQp qp = testing::random_feasible_qp(rng, c % 3 == 0);
     OcpQp nearby = qp;
     for (OcpQpStage& s : nearby.stages) {
       s.q += 0.05 * testing::random_matrix(rng, s.nx(), 1);
       s.r += 0.05 * testing::random_matrix(rng, s.nu(), 1);
     }
-    OcpIpm cold(qp, tight()), warm(qp, warm_options);
+    OcpIpm cold(qp, testing::tight()), warm(qp, warm_options);
     OcpQpSolution neighbour, from_cold;
     if (cold.solve(qp, &neighbour).status != OcpIpm::Status::kSolved) continue;
     const OcpIpm::Summary rc = cold.solve(nearby, &from_cold);
@@ -345,7 +269,7 @@ TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
     const OcpIpm::Summary rw = warm.solve(nearby, &from_warm);
     ASSERT_EQ(rw.status, OcpIpm::Status::kSolved) << c << ": " << rw.message;
     EXPECT_NEAR(rw.objective, rc.objective, 1e-8 * (1 + std::fabs(rc.objective))) << c;
-    EXPECT_LT(kkt_violation(nearby, from_warm), 1e-7) << c;
+    EXPECT_LT(testing::kkt_violation(nearby, from_warm), 1e-7) << c;
     for (int k = 0; k <= nearby.horizon(); ++k)
       for (Eigen::VectorXd* l :
            {&from_nonsense.lam_u[k], &from_nonsense.lam_x[k], &from_nonsense.lam_g[k]})
@@ -379,10 +303,10 @@ TEST(OcpIpm, AWarmStartFromANearbyQpsMultipliersReachesTheColdStartsSolution) {
 // Multipliers of another QP's shape are no start: the solve is the cold one, bit for bit.
 TEST(OcpIpm, AWarmStartOfAnotherShapeIsTheColdStart) {
   std::mt19937 rng(43);
-  const OcpQp qp = random_feasible_qp(rng, true);
-  OcpIpm::Options warm_options = tight();
+  const OcpQp qp = testing::random_feasible_qp(rng, true);
+  OcpIpm::Options warm_options = testing::tight();
   warm_options.warm_start = true;
-  OcpIpm cold(qp, tight()), warm(qp, warm_options);
+  OcpIpm cold(qp, testing::tight()), warm(qp, warm_options);
   OcpQpSolution a, b;
   b.resize(qp);
   b.lam_u.pop_back();
@@ -397,12 +321,12 @@ TEST(OcpIpm, SolvesAnUnconstrainedQpInOneNewtonStep) {
   Sizes z;
   z.N = 8;
   const OcpQp qp = testing::random_lq(rng, z);
-  OcpIpm ipm(qp, tight());
+  OcpIpm ipm(qp, testing::tight());
   OcpQpSolution sol;
   const OcpIpm::Summary r = ipm.solve(qp, &sol);
   ASSERT_EQ(r.status, OcpIpm::Status::kSolved) << r.message;
   EXPECT_EQ(r.iterations, 1);
-  EXPECT_LT(kkt_violation(qp, sol), 1e-10);
+  EXPECT_LT(testing::kkt_violation(qp, sol), 1e-10);
 }
 
 TEST(OcpIpm, ReportsAQpUnboundedAlongAFeasibleRay) {

@@ -6,12 +6,14 @@
 // the dynamics multipliers pi_0..pi_{N-1} after it.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "galileo/core/nlp.hpp"
+#include "galileo/qp/ocp_ipm.hpp"
 #include "galileo/qp/ocp_qp.hpp"
 #include "galileo/core/constants.hpp"
 
@@ -216,6 +218,84 @@ inline Eigen::VectorXd stack(const OcpQpSolution& s) {
     o += s.x[k].size();
   }
   return w;
+}
+
+// Bounds around a value: none, one side or both, some tight (active at the optimum likely).
+inline void bounds_around(std::mt19937& rng, double v, double* lo, double* hi) {
+  std::uniform_real_distribution<double> unif(0, 1);
+  const double kind = unif(rng);
+  *lo = kind < 0.3 ? -kInfinity : v - (kind < 0.45 ? 0.0 : unif(rng));
+  *hi = kind > 0.8 ? kInfinity : v + (kind > 0.65 ? 0.0 : unif(rng));
+}
+
+/// A random stage QP with a known feasible trajectory inside its bounds and rows (into
+/// *feasible if given).
+inline OcpQp random_feasible_qp(std::mt19937& rng, bool fix_x0, OcpQpSolution* feasible = nullptr) {
+  Sizes z;
+  z.N = std::uniform_int_distribution<int>(1, 10)(rng);
+  z.nx_max = 5;
+  z.nu_min = 1;
+  z.nu_max = 4;
+  z.ng_max = 3;
+  z.no_last_control = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
+  OcpQp qp = random_lq(rng, z);
+  OcpQpSolution f;
+  f.resize(qp);
+  f.x[0] = random_matrix(rng, qp.stages[0].nx(), 1);
+  for (int k = 0; k <= qp.horizon(); ++k) {
+    OcpQpStage& s = qp.stages[k];
+    f.u[k] = random_matrix(rng, s.nu(), 1);
+    if (k < qp.horizon()) f.x[k + 1] = s.A * f.x[k] + s.B * f.u[k] + s.b;
+    for (int i = 0; i < s.nu(); ++i) bounds_around(rng, f.u[k][i], &s.lbu[i], &s.ubu[i]);
+    for (int i = 0; i < s.nx(); ++i) bounds_around(rng, f.x[k][i], &s.lbx[i], &s.ubx[i]);
+    const Eigen::VectorXd rows = s.C * f.x[k] + s.D * f.u[k];
+    for (int i = 0; i < s.ng(); ++i) bounds_around(rng, rows[i], &s.lg[i], &s.ug[i]);
+  }
+  if (fix_x0) qp.stages[0].lbx = qp.stages[0].ubx = f.x[0];
+  if (feasible) *feasible = f;
+  return qp;
+}
+
+inline OcpIpm::Options tight() {
+  OcpIpm::Options o;
+  o.tol_stationarity = 1e-9;
+  o.tol_feasibility = o.tol_complementarity = 1e-10;
+  return o;
+}
+
+// The solver's own KKT conditions in the dense layout, as the largest violation.
+inline double kkt_violation(const OcpQp& qp, const OcpQpSolution& s) {
+  Eigen::MatrixXd H, E, G;
+  Eigen::VectorXd g, e, glo, ghi;
+  dense_cost(qp, &H, &g);
+  dense_dynamics(qp, &E, &e);
+  dense_rows(qp, &G, &glo, &ghi);
+  const Eigen::VectorXd w = stack(s);
+  Eigen::VectorXd pi(E.rows()), lw(w.size()), lg(G.rows());
+  Eigen::Index o = 0, ow = 0, og = 0;
+  for (int k = 0; k <= qp.horizon(); ++k) {
+    if (k < qp.horizon()) pi.segment(o, s.pi[k].size()) = s.pi[k], o += s.pi[k].size();
+    lw.segment(ow, s.lam_u[k].size()) = s.lam_u[k], ow += s.lam_u[k].size();
+    lw.segment(ow, s.lam_x[k].size()) = s.lam_x[k], ow += s.lam_x[k].size();
+    lg.segment(og, s.lam_g[k].size()) = s.lam_g[k], og += s.lam_g[k].size();
+  }
+  double v = (H * w + g + E.transpose() * pi + lw + G.transpose() * lg).lpNorm<Eigen::Infinity>();
+  v = std::max(v, (E * w - e).lpNorm<Eigen::Infinity>());
+  // Signs: an upper side's multiplier is >= 0, a lower side's <= 0, zero off an active side.
+  std::vector<double> lo, hi;
+  for (const OcpQpStage& st : qp.stages) {
+    for (int i = 0; i < st.nu(); ++i) lo.push_back(st.lbu[i]), hi.push_back(st.ubu[i]);
+    for (int i = 0; i < st.nx(); ++i) lo.push_back(st.lbx[i]), hi.push_back(st.ubx[i]);
+  }
+  auto side = [&v](double val, double lam, double l, double h) {
+    v = std::max({v, l - val, val - h});
+    if (lam > 0) v = std::max(v, lam * std::fabs(h - val));  // complementarity
+    if (lam < 0) v = std::max(v, -lam * std::fabs(val - l));
+  };
+  for (Eigen::Index i = 0; i < w.size(); ++i) side(w[i], lw[i], lo[i], hi[i]);
+  const Eigen::VectorXd gw = G * w;
+  for (Eigen::Index i = 0; i < gw.size(); ++i) side(gw[i], lg[i], glo[i], ghi[i]);
+  return v;
 }
 
 }  // namespace galileo::qp::testing

@@ -102,6 +102,9 @@ class OcpIpm {
   static constexpr std::size_t kMessageCapacity = 512;
 
   Options& options() { return options_; }
+  const Options& options() const { return options_; }
+  /// Whether qp has the sizes this solver was made for.
+  bool fits(const OcpQp& qp) const;
   static std::string to_string(Status s);
 
  private:
