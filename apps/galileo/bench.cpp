@@ -8,9 +8,7 @@
 //                 (bench_derivatives.cpp).
 //   qp:           the whole-body controller's dense QP solver on random strictly convex QPs
 //                 of the controller's sizes (solve-time distribution).
-//   mpc:          the Go1 trotting forward closed-loop (MPC on the rigid body, WBC, MuJoCo),
-//                 once per backend at two horizons and two meshes, and on the full
-//                 kinematics: MPC and WBC solve times, real-time factor.
+//   mpc:          the Go1 trotting forward closed-loop (bench_mpc.cpp).
 // Every configuration is solved --repeat times; times are medians, the rest is from the
 // first run (solves are deterministic).
 #include "bench.hpp"
@@ -30,10 +28,7 @@
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
 #include "galileo/qp/dense_qp.hpp"
-#ifdef GALILEO_HAVE_MPC
-#include "galileo/sim/legged_simulation.hpp"
 #include "galileo/core/constants.hpp"
-#endif
 
 namespace galileo::app {
 namespace {
@@ -371,143 +366,6 @@ int run_qp(const BenchArgs& args) {
   if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
   return 0;
 }
-
-// ---- mpc ----
-
-#ifdef GALILEO_HAVE_MPC
-// The MPC's model in the tables: the single rigid body, or the full kinematics.
-const char* model_tag(const std::string& planner) {
-  return planner == "centroidal" ? "full" : "srb";
-}
-
-int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
-  struct Case {
-    int phases, segments, degree;
-    std::string planner = "single_rigid_body";
-  };
-  // Phases of 0.25 s: horizons of 0.5 s and 1.0 s; 2 or 3 segments of degree 3 per phase,
-  // and the scenarios' mesh (2 segments of degree 2), also on the full kinematics.
-  const std::vector<Case> cases = {{2, 2, 3}, {2, 3, 3}, {4, 2, 3},
-                                   {4, 3, 3}, {2, 2, 2}, {2, 2, 2, "centroidal"}};
-  const double seconds = 1.0 * std::max(1, args.repeat);
-  std::vector<JsonRecord> records;
-  // mpc_*: from the measurement to the plan; prep_ms: the preparation before it (rti);
-  // ms/kkt: the backend's time per Newton system (Ipopt's iterations, ocp_sqp's
-  // interior-point iterations).
-  std::printf(
-      "%-8s %-9s %-4s %-7s %-4s %-3s %5s %4s %6s %10s %8s %8s %7s %8s %6s %6s %6s %9s %8s %6s\n",
-      "backend", "mode", "model", "horizon", "seg", "deg", "vars", "fell", "v_m_s", "mpc_med_ms",
-      "mpc_p95", "mpc_max", "prep_ms", "it/solve", "ms/it", "ms/kkt", "eval%", "wbc_med_ms",
-      "failures", "rtf");
-  // Per case, each backend's sqp row: the ratios printed at the end.
-  struct Row {
-    double ms_per_it = 0.0, ms_per_kkt = 0.0, median_ms = 0.0;
-  };
-  std::vector<std::map<std::string, Row>> sqp_rows(cases.size());
-  // Case by case, every backend and mode back to back: the machine's slow and fast spells
-  // last tens of seconds, and rows compared with each other should share one.
-  for (std::size_t ci = 0; ci < cases.size(); ++ci) {
-    const Case& c = cases[ci];
-    for (const std::string& backend : args.backends) {
-      // Converged SQP solves ("sqp"); for ocp_sqp also the real-time iteration, prepared
-      // ahead of its measurement ("rti") and whole after it ("rti-whole").
-      std::vector<std::string> modes = {"sqp"};
-      if (backend == "ocp_sqp") modes.insert(modes.end(), {"rti", "rti-whole"});
-      for (const std::string& mode : modes) {
-        sim::SimulationOptions o;
-        o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml")
-                      .lexically_normal()
-                      .string();
-        o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
-        o.foot_radius = 0.023;
-        o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
-        o.phase_duration = 0.25;
-        o.horizon_phases = c.phases;
-        o.segments = c.segments;
-        o.degree = c.degree;
-        o.planner = c.planner;
-        o.compute_delay = false;
-        o.duration = seconds;
-        o.backend = backend;
-        if (!args.derivatives.empty())
-          o.solver.derivatives = derivative_strategy_from_string(args.derivatives);
-        if (mode != "sqp") o.use_real_time_iteration();
-        o.prepare_ahead = mode == "rti";
-        mpc::Mpc::Command forward;  // the demo's trot
-        forward.forward = 0.5;
-        sim::SimulationOptions::CommandAt at;
-        at.command = forward;
-        o.commands.push_back(at);
-        PluginHost host;
-        sim::LeggedSimulation sim(host, o);
-        const sim::SimulationSummary s = sim.run(nullptr, nullptr);
-        // Variables of one horizon's NLP: (ndx + nu) per collocation point, about.
-        const int vars = c.phases * c.segments * c.degree * (24 + 24);
-        const double per_solve =
-            s.mpc_updates > 0 ? static_cast<double>(s.mpc_iterations) / s.mpc_updates : 0.0;
-        const double ms_per_it =
-            s.mpc_iterations > 0 ? 1e3 * s.mpc_backend_s / s.mpc_iterations : 0.0;
-        const int kkt = s.mpc_inner_iterations > 0 ? s.mpc_inner_iterations : s.mpc_iterations;
-        const double ms_per_kkt = kkt > 0 ? 1e3 * s.mpc_backend_s / kkt : 0.0;
-        if (mode == "sqp") sqp_rows[ci][backend] = {ms_per_it, ms_per_kkt, s.mpc_solve_ms.median};
-        const double share =
-            s.mpc_backend_s > 0 ? 100.0 * s.mpc_evaluation_s / s.mpc_backend_s : 0.0;
-        std::printf(
-            "%-8s %-9s %-4s %-7.2f %-4d %-3d %5d %4s %6.3f %10.1f %8.1f %8.1f %7.1f %8.1f %6.2f "
-            "%6.3f %6.1f %9.4f %8d %6.3f\n",
-            backend.c_str(), mode.c_str(), model_tag(c.planner), 0.25 * c.phases, c.segments,
-            c.degree, vars, s.fell ? "yes" : "no", s.mean_forward_velocity, s.mpc_solve_ms.median,
-            s.mpc_solve_ms.p95, s.mpc_solve_ms.max, s.mpc_prepare_ms.median, per_solve, ms_per_it,
-            ms_per_kkt, share, s.wbc_solve_ms.median, s.mpc_failures, s.real_time_factor);
-        std::fflush(stdout);
-        records.push_back({{"backend", backend},
-                           {"mode", mode},
-                           {"planner", c.planner},
-                           {"horizon_s", 0.25 * c.phases},
-                           {"segments_per_phase", static_cast<long long>(c.segments)},
-                           {"degree", static_cast<long long>(c.degree)},
-                           {"approx_variables", static_cast<long long>(vars)},
-                           {"fell", std::string(s.fell ? "true" : "false")},
-                           {"mean_forward_velocity", s.mean_forward_velocity},
-                           {"mpc_median_ms", s.mpc_solve_ms.median},
-                           {"mpc_p95_ms", s.mpc_solve_ms.p95},
-                           {"mpc_max_ms", s.mpc_solve_ms.max},
-                           {"iterations_per_solve", per_solve},
-                           {"ms_per_iteration", ms_per_it},
-                           {"ms_per_kkt_system", ms_per_kkt},
-                           {"eval_share_percent", share},
-                           {"mpc_prepare_median_ms", s.mpc_prepare_ms.median},
-                           {"mpc_prepared", static_cast<long long>(s.mpc_prepared)},
-                           {"wbc_median_ms", s.wbc_solve_ms.median},
-                           {"wbc_p95_ms", s.wbc_solve_ms.p95},
-                           {"mpc_updates", static_cast<long long>(s.mpc_updates)},
-                           {"mpc_failures", static_cast<long long>(s.mpc_failures)},
-                           {"real_time_factor", s.real_time_factor},
-                           {"sim_time_s", s.sim_time}});
-      }
-    }
-  }
-  // Ipopt's time over ocp_sqp's on the same case, converged SQP solves.
-  const bool both =
-      std::find(args.backends.begin(), args.backends.end(), "ipopt") != args.backends.end() &&
-      std::find(args.backends.begin(), args.backends.end(), "ocp_sqp") != args.backends.end();
-  if (both) {
-    std::printf("\nipopt / ocp_sqp (sqp), case by case:\n%-4s %-7s %-4s %-3s %11s %12s %13s\n",
-                "model", "horizon", "seg", "deg", "per_kkt", "per_iteration", "median_cycle");
-    for (std::size_t ci = 0; ci < cases.size(); ++ci) {
-      const Row& ip = sqp_rows[ci]["ipopt"];
-      const Row& oc = sqp_rows[ci]["ocp_sqp"];
-      auto ratio = [](double a, double b) { return b > 0 ? a / b : std::nan(""); };
-      std::printf("%-4s %-7.2f %-4d %-3d %11.2f %12.2f %13.2f\n", model_tag(cases[ci].planner),
-                  0.25 * cases[ci].phases, cases[ci].segments, cases[ci].degree,
-                  ratio(ip.ms_per_kkt, oc.ms_per_kkt), ratio(ip.ms_per_it, oc.ms_per_it),
-                  ratio(ip.median_ms, oc.median_ms));
-    }
-  }
-  if (!args.json.empty()) write_file_atomically(args.json, records_json(records));
-  return 0;
-}
-#endif
 
 }  // namespace
 

@@ -21,4 +21,7 @@ int run_bench(const BenchArgs& args);
 /// The derivatives suite (bench_derivatives.cpp), on the problem files in `examples`.
 int run_derivatives_suite(const BenchArgs& args, const std::string& examples);
 
+/// The mpc suite (bench_mpc.cpp; built with MuJoCo).
+int run_mpc_suite(const BenchArgs& args, const std::string& examples);
+
 }  // namespace galileo::app
