@@ -32,9 +32,11 @@ endif()
 # of 37.
 galileo_library(qp INCLUDE qp/include NATIVE
                 SOURCES qp/ocp_qp.cpp qp/riccati.cpp qp/ocp_ipm.cpp qp/stage_condenser.cpp qp/fixed_variables.cpp
+                        qp/ocp_qp_file.cpp
                         qp/dense_qp.cpp
                 PUBLIC galileo_core Eigen3::Eigen)
-galileo_add_plugin(galileo_backend_ocp_sqp SOURCES ocp_sqp/ocp_sqp_backend.cpp LINK galileo_qp)
+galileo_add_plugin(galileo_backend_ocp_sqp SOURCES ocp_sqp/ocp_sqp_backend.cpp ocp_sqp/settings.cpp
+                   LINK galileo_qp)
 galileo_warnings(galileo_backend_ocp_sqp)
 # Its SQP steps' vector code, as the QP's.
 galileo_native(galileo_backend_ocp_sqp)

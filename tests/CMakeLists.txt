@@ -17,6 +17,7 @@ set(GALILEO_SANITIZE_SUBSET core_config_test core_lgr_test core_plugin_host_test
     core_transcription_test core_solve_test core_gauss_newton_test manifolds_manifold_invariants_test
     manifolds_lie_groups_test backends_backend_conformance_test backends_qp_riccati_test
     backends_qp_ocp_ipm_test backends_qp_stage_condenser_test backends_qp_fixed_variables_test
+    backends_qp_ocp_qp_file_test
     backends_ocp_sqp_ocp_sqp_backend_test backends_qp_dense_qp_test)
 
 # galileo_test(<dir/name_test.cpp> [LABELS ...]): one test file, one executable.
@@ -204,16 +205,20 @@ galileo_test(backends/qp/stage_condenser_test.cpp)
 target_link_libraries(backends_qp_stage_condenser_test PRIVATE galileo_qp)
 galileo_test(backends/qp/fixed_variables_test.cpp)
 target_link_libraries(backends_qp_fixed_variables_test PRIVATE galileo_qp)
+galileo_test(backends/qp/ocp_qp_file_test.cpp)
+target_link_libraries(backends_qp_ocp_qp_file_test PRIVATE galileo_qp)
 galileo_test(backends/qp/dense_qp_test.cpp)
 target_link_libraries(backends_qp_dense_qp_test PRIVATE galileo_qp)
 galileo_test(backends/ocp_sqp/ocp_sqp_backend_test.cpp)
+target_link_libraries(backends_ocp_sqp_ocp_sqp_backend_test PRIVATE galileo_qp)
 # No allocation inside an iteration: the backend's sources (the plugin's too) compiled into
 # the test with EIGEN_RUNTIME_NO_MALLOC, whose heap check is an assertion (so no NDEBUG).
 galileo_test(backends/ocp_sqp/no_allocation_test.cpp)
 set(qp_dir ${PROJECT_SOURCE_DIR}/backends/qp)
 target_sources(backends_ocp_sqp_no_allocation_test PRIVATE ${qp_dir}/ocp_qp.cpp
   ${qp_dir}/riccati.cpp ${qp_dir}/ocp_ipm.cpp ${qp_dir}/stage_condenser.cpp ${qp_dir}/fixed_variables.cpp
-  ${PROJECT_SOURCE_DIR}/backends/ocp_sqp/ocp_sqp_backend.cpp)
+  ${qp_dir}/ocp_qp_file.cpp ${PROJECT_SOURCE_DIR}/backends/ocp_sqp/ocp_sqp_backend.cpp
+  ${PROJECT_SOURCE_DIR}/backends/ocp_sqp/settings.cpp)
 target_include_directories(backends_ocp_sqp_no_allocation_test PRIVATE ${qp_dir}/include)
 target_link_libraries(backends_ocp_sqp_no_allocation_test PRIVATE galileo_plugin_sdk)
 target_compile_definitions(backends_ocp_sqp_no_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)

@@ -8,27 +8,7 @@
 // The Hessian is the Nlp's: exact (with the QP's multipliers), or Gauss-Newton when the
 // options ask for it (solve_problem wraps the Nlp). limited-memory is refused.
 //
-// backend_options (all optional; anything else is refused):
-//   qp_max_iterations   interior-point iterations per QP (default 50)
-//   qp_tolerance        the QP's stationarity, feasibility and complementarity tolerance
-//                       (default: a tenth of the SQP's tolerances)
-//   armijo              sufficient-decrease factor (default 1e-4)
-//   min_step            smallest line-search step before the step is taken anyway (1e-4)
-//   line_search         true (default) | false: full steps. With max_iterations 1 this is
-//                       the real-time iteration [Diehl, Bock, Schloeder 2005]: one QP per
-//                       MPC cycle from the shifted previous solution, its initial value fixed
-//                       by the bounds (initial-value embedding)
-//   qp_warm_start       within (default) | across | none. within: each QP after a solve's
-//                       first starts from the multipliers of the QP before it
-//                       (OcpIpm::Options::warm_start; one that fails restarts cold). across:
-//                       a solve's first QP too, from the last solve's final one when this
-//                       NLP has its stages and sparsity (an MPC's next cycle); a result then
-//                       depends on the solve before. none: every QP starts cold
-//   qp_eliminate_fixed  true (default) | false. true: the QP's variables fixed by equal
-//                       bounds (a swinging foot's force, a standing foot's velocity, the
-//                       initial state) are removed before the interior point
-//                       (galileo/qp/fixed_variables.hpp); a reduced QP that fails is solved
-//                       again whole. false: they stay as regularized equality rows
+// backend_options: settings.hpp.
 //
 // prepare() and feedback() split one full-step iteration around the new variable bounds
 // (NlpBackend); the feedback rewrites only the condensed QP's bounds (StageCondenser::
@@ -55,69 +35,18 @@
 #include "galileo/qp/fixed_variables.hpp"
 #include "galileo/qp/ocp_ipm.hpp"
 #include "galileo/qp/stage_condenser.hpp"
+#include "settings.hpp"
 
 namespace galileo {
 namespace {
 
 using Clock = NlpBackendBase::Clock;
+using ocp_sqp::QpDump;
+using ocp_sqp::read_settings;
+using ocp_sqp::SqpSettings;
 
 constexpr double kInconsistentMultiplier = 1e5;
 constexpr double kInexactQpStationarity = 1e-6;
-
-struct SqpSettings {
-  int qp_max_iterations = 50;
-  double qp_tolerance = 0.0;  // 0: a tenth of the SQP's
-  double armijo = 1e-4;
-  double min_step = 1e-4;
-  bool line_search = true;
-  bool eliminate_fixed = true;
-  enum class WarmStart { kNone, kWithin, kAcross } qp_warm_start = WarmStart::kWithin;
-};
-
-// The backend's options (the generic ones are checked by the caller: the base, or prepare()).
-bool read_settings(const SolverOptions& o, SqpSettings* s, std::string* error) {
-  if (o.hessian == galileo::HessianStrategy::kLimitedMemory) {
-    *error = "ocp_sqp has no limited-memory Hessian (use exact or gauss-newton)";
-    return false;
-  }
-  const std::vector<std::string> known = {"qp_max_iterations", "qp_tolerance", "armijo",
-                                          "min_step",          "line_search",  "qp_warm_start",
-                                          "qp_eliminate_fixed"};
-  const auto read = [&](const std::string& key, const Config& v) {
-    if (key == "qp_max_iterations") {
-      s->qp_max_iterations = v.as_int();
-      if (s->qp_max_iterations < 1) v.fail("qp_max_iterations must be at least 1");
-    } else if (key == "qp_tolerance") {
-      s->qp_tolerance = v.as_double();
-      if (!(s->qp_tolerance > 0)) v.fail("qp_tolerance must be positive");
-    } else if (key == "armijo") {
-      s->armijo = v.as_double();
-      if (!(s->armijo > 0 && s->armijo < 0.5)) v.fail("armijo must be in (0, 0.5)");
-    } else if (key == "min_step") {
-      s->min_step = v.as_double();
-      if (!(s->min_step > 0 && s->min_step <= 1)) v.fail("min_step must be in (0, 1]");
-    } else if (key == "line_search") {
-      s->line_search = v.as_bool();
-    } else if (key == "qp_eliminate_fixed") {
-      s->eliminate_fixed = v.as_bool();
-    } else if (key == "qp_warm_start") {
-      const std::string w = v.as_string();
-      if (w == "within")
-        s->qp_warm_start = SqpSettings::WarmStart::kWithin;
-      else if (w == "across")
-        s->qp_warm_start = SqpSettings::WarmStart::kAcross;
-      else if (w == "none")
-        s->qp_warm_start = SqpSettings::WarmStart::kNone;
-      else
-        v.fail("qp_warm_start is within, across or none, got '" + w + "'");
-    } else {
-      v.fail("unknown ocp_sqp option '" + key + "'" + galileo::did_you_mean(key, known) +
-             " (known: qp_max_iterations, qp_tolerance, armijo, min_step, line_search, "
-             "qp_warm_start, qp_eliminate_fixed)");
-    }
-  };
-  return galileo::read_backend_options(o, read, error);
-}
 
 // An exact Hessian may be indefinite: each stage block [R S; S^T Q] that is not positive
 // definite gets its eigenvalues projected onto [eps, inf) (acados' "project"), which keeps
@@ -326,6 +255,8 @@ class Sqp {
   /// Moves the carried QP solution's stages (OcpQpSolution::carry) to where the same part of
   /// the problem is now; how many moved.
   int carry_qp_solution(const std::vector<int>& from) { return qs_warm_ ? qs_.carry(from) : 0; }
+  /// Where the QPs go with qp_dump (the backend's, across its solves).
+  void dump_into(QpDump* dump) { dump_ = dump; }
 
  private:
   void start_point() {
@@ -460,6 +391,7 @@ class Sqp {
 
   // Solves the QP into dx_, lam_new_ and blam_new_; kSuccess, or the status of its failure.
   SolverStatus solve_qp(galileo::qp::StageCondenser& cond, std::string* message) {
+    if (dump_ && !dump_->add(qp_, s_, message)) return SolverStatus::kFailure;
     ensure_ipm();
     galileo::qp::OcpIpm::Summary& qr = qr_;
     solve_ipm(&qr);
@@ -569,6 +501,7 @@ class Sqp {
   std::unique_ptr<galileo::qp::FixedVariables> fixed_;  // with eliminate_fixed
   galileo::qp::OcpQpSolution qs_reduced_;
   std::unique_ptr<galileo::qp::OcpIpm> whole_ipm_;  // for a reduced QP that failed
+  QpDump* dump_ = nullptr;
   // One summary for every QP, its message's room reserved: the solves allocate nothing.
   galileo::qp::OcpIpm::Summary qr_;
   Convexifier convexify_;
@@ -596,6 +529,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     }
     p->timed = std::make_unique<galileo::TimedNlp>(nlp);
     p->sqp = std::make_unique<Sqp>(*p->timed, p->options, p->set.settings);
+    p->sqp->dump_into(&dump_);
     if (p->set.reused) {
       p->sqp->swap_workspace(&workspace_, p->set.warm_across());
       p->sqp->carry_qp_solution(p->set.carry_from);
@@ -635,6 +569,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     run->status = SolverStatus::kInvalidProblem;
     if (!begin(nlp, options, &set, &run->message)) return;
     Sqp sqp(nlp, options, set.settings);
+    sqp.dump_into(&dump_);
     if (set.reused) {
       sqp.swap_workspace(&workspace_, set.warm_across());
       sqp.carry_qp_solution(set.carry_from);
@@ -786,6 +721,7 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
   std::uint64_t cached_id_ = 0;  // the cached NLP's structure_id (0: unknown)
   std::unique_ptr<Prepared> prepared_;
   Sqp::Workspace workspace_;  // the last solve's, for the next on cached_
+  QpDump dump_;               // qp_dump, across solves
 };
 
 }  // namespace

@@ -8,8 +8,12 @@
 #include <cmath>
 #include <limits>
 
+#include <filesystem>
+#include <unistd.h>
+
 #include "galileo/core/gauss_newton.hpp"
 #include "galileo/core/transcription.hpp"
+#include "galileo/qp/ocp_qp_file.hpp"
 #include "testing/cli.hpp"
 #include "testing/testing.hpp"
 #include "galileo/core/constants.hpp"
@@ -284,6 +288,40 @@ TEST_F(OcpSqpBackendTest, EliminatingTheQpsFixedVariablesKeepsTheSolution) {
     EXPECT_LT(dx, 1e-6);
     EXPECT_LT(dl, 1e-5 * size);
   }
+}
+
+// qp_dump: the condensed QPs of a solve in the QP file format, as many as asked; a file that
+// cannot be written is a failed solve that says why.
+TEST_F(OcpSqpBackendTest, DumpsItsQpsIntoAQpFile) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("galileo_qp_dump_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  ProblemFile pf = example("van_der_pol");
+  LgrTranscription nlp(pf.problem);
+  SolverOptions o = pf.solver;
+  for (int count : {2, 100}) {
+    // A file per count: the dump goes on across solves into the same file.
+    const std::string file = (dir / ("qps" + std::to_string(count) + ".bin")).string();
+    o.backend_options = Config::from_yaml_string(
+        "{qp_dump: '" + file + "', qp_dump_count: " + std::to_string(count) + "}");
+    NlpSolution sol;
+    const SolverSummary s = backend_->solve(nlp, o, &sol);
+    ASSERT_EQ(s.status, SolverStatus::kSuccess) << s.message;
+    const std::vector<qp::OcpQp> qps = qp::read_ocp_qps_file(file);
+    // One QP per SQP iteration, the count reached first.
+    EXPECT_EQ(static_cast<int>(qps.size()), std::min(count, s.iterations));
+    for (const qp::OcpQp& q : qps) {
+      EXPECT_TRUE(q.check().empty()) << q.check();
+      EXPECT_TRUE(contains(s.message, std::to_string(q.stages.size()) + " stages")) << s.message;
+    }
+  }
+  o.backend_options =
+      Config::from_yaml_string("{qp_dump: '" + (dir / "no" / "such" / "q.bin").string() + "'}");
+  NlpSolution sol;
+  const SolverSummary s = backend_->solve(nlp, o, &sol);
+  EXPECT_EQ(s.status, SolverStatus::kFailure);
+  EXPECT_TRUE(contains(s.message, "qp_dump")) << s.message;
+  std::filesystem::remove_all(dir);
 }
 
 TEST_F(OcpSqpBackendTest, LimitsAndInterruptsAreStatuses) {
