@@ -8,6 +8,8 @@
 //                 (bench_derivatives.cpp).
 //   qp:           the whole-body controller's dense QP solver on random strictly convex QPs
 //                 of the controller's sizes (solve-time distribution).
+//   ocp_qp:       the MPC's stage QPs with their fixed variables kept and eliminated
+//                 (bench_ocp_qp.cpp).
 //   mpc:          the Go1 trotting forward closed-loop (bench_mpc.cpp).
 // Every configuration is solved --repeat times; times are medians, the rest is from the
 // first run (solves are deterministic).
@@ -395,17 +397,19 @@ int run_bench(const BenchArgs& args) {
     rc = run_derivatives_suite(args, examples);
   else if (args.suite == "qp")
     rc = run_qp(args);
+  else if (args.suite == "ocp_qp")
+    rc = run_ocp_qp_suite(args, examples);
 #ifdef GALILEO_HAVE_MPC
   else if (args.suite == "mpc")
     rc = run_mpc_suite(args, examples);
 #endif
   else {
 #ifdef GALILEO_HAVE_MPC
-    const std::vector<std::string> suites = {"classic",     "formulations", "legged",
-                                             "derivatives", "qp",           "mpc"};
-#else
     const std::vector<std::string> suites = {"classic", "formulations", "legged", "derivatives",
-                                             "qp"};
+                                             "qp",      "ocp_qp",       "mpc"};
+#else
+    const std::vector<std::string> suites = {"classic",     "formulations", "legged",
+                                             "derivatives", "qp",           "ocp_qp"};
 #endif
     std::string list;
     for (const auto& name : suites) list += (list.empty() ? "" : ", ") + name;

@@ -6,12 +6,13 @@
 namespace galileo::app {
 
 struct BenchArgs {
-  std::string suite;  // "classic", "formulations", "legged", "derivatives", "qp" or "mpc"
+  std::string suite;  // "classic", "formulations", "legged", "derivatives", "qp", "ocp_qp" or "mpc"
   std::vector<std::string> backends{"ipopt"};
   std::string json;         // write the table as JSON here when not empty
   int repeat = 5;           // each configuration runs this often; times are medians
   std::string examples;     // folder of the bundled problem files; default next to the binary
   std::string derivatives;  // the solves' solver.derivatives (classic, legged, mpc); empty: theirs
+  std::string qps;          // ocp_qp: a QP file to time; empty: the MPC's (with MuJoCo)
 };
 
 /// Runs a named benchmark suite across backends, prints its table and optionally writes it
@@ -20,6 +21,9 @@ int run_bench(const BenchArgs& args);
 
 /// The derivatives suite (bench_derivatives.cpp), on the problem files in `examples`.
 int run_derivatives_suite(const BenchArgs& args, const std::string& examples);
+
+/// The ocp_qp suite (bench_ocp_qp.cpp).
+int run_ocp_qp_suite(const BenchArgs& args, const std::string& examples);
 
 /// The mpc suite (bench_mpc.cpp; built with MuJoCo).
 int run_mpc_suite(const BenchArgs& args, const std::string& examples);

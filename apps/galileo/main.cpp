@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
   galileo::app::BenchArgs bench;
   CLI::App* b = app.add_subcommand("bench", "run a benchmark suite and print its table");
   b->add_option("--suite", bench.suite,
-                "suite: classic, formulations, legged, derivatives, qp or mpc")
+                "suite: classic, formulations, legged, derivatives, qp, ocp_qp or mpc")
       ->required();
   b->add_option("--backends", bench.backends, "comma-separated backends (default: ipopt)")
       ->delimiter(',');
@@ -184,6 +184,8 @@ int main(int argc, char** argv) {
                 "auto, taped or dense_forward for the solves of classic, legged and mpc (default: "
                 "the files')");
   b->add_option("--examples", bench.examples, "folder of the problem files (default: installed)");
+  b->add_option("--qps", bench.qps,
+                "ocp_qp: a QP file (ocp_sqp's qp_dump) to time instead of the MPC's");
 
 #ifdef GALILEO_HAVE_MPC
   galileo::app::MpcArgs mpc;

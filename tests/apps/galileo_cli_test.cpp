@@ -336,6 +336,32 @@ TEST_F(Cli, BenchClassicAcrossBackendsReportsMedians) {
   }
 }
 
+// A solve's QPs dumped by ocp_sqp (qp_dump), then timed from the file both ways.
+TEST_F(Cli, BenchOcpQpTimesTheQpsOfADumpFile) {
+  const std::string qps = (dir_ / "qps.bin").string();
+  const std::string problem =
+      write("vdp.yaml", "backend: {type: ocp_sqp, qp_dump: '" + qps + "'}\n" +
+                            read(testing::SourcePath("examples/van_der_pol.yaml")));
+  const CliRun solved = run("solve " + problem + " -q");
+  ASSERT_EQ(solved.code, 0) << solved.output;
+  const std::string json = (dir_ / "ocp_qp.json").string();
+  const CliRun r = run("bench --suite ocp_qp --qps " + qps + " --repeat 1 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "kept / eliminated")) << r.output;
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.size(), 4u);  // the file's QPs and the random ones, kept and eliminated
+  for (const auto& rec : j) {
+    EXPECT_EQ(rec["failed"], 0) << rec;
+    EXPECT_GT(rec["median_us_per_qp"].get<double>(), 0.0) << rec;
+    EXPECT_GT(rec["fixed_per_qp"].get<double>(), 0.0) << rec;
+    if (rec["set"] == "file") EXPECT_GE(rec["qps"].get<int>(), 1) << rec;
+  }
+  const CliRun missing = run("bench --suite ocp_qp --qps " + (dir_ / "none.bin").string());
+  EXPECT_EQ(missing.code, 2) << missing.output;
+  EXPECT_TRUE(contains(missing.output, "cannot open the QP file")) << missing.output;
+}
+
 TEST_F(Cli, UnknownBenchSuite) {
   const CliRun r = run("bench --suite formulation");
   EXPECT_EQ(r.code, 2);
