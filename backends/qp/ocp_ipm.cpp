@@ -8,6 +8,13 @@ namespace galileo::qp {
 
 namespace {
 
+bool all_finite(const OcpQpSolution& z) {
+  for (const auto* vs : {&z.u, &z.x, &z.pi, &z.lam_u, &z.lam_x, &z.lam_g})
+    for (const Eigen::VectorXd& v : *vs)
+      if (!v.allFinite()) return false;
+  return true;
+}
+
 // Slacks and multipliers are kept off zero (as HPIPM does, at 1e-16).
 constexpr double kTiny = 1e-16;
 // Steps stop short of the boundary by this fraction [Nocedal & Wright, eq. 16.66].
@@ -352,7 +359,10 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
   Summary& sum = *out;
   clear(&sum);
   sum.cold_restart = false;
-  if (std::string e = qp.check(); !e.empty()) {
+  // The sizes and bounds before the iterations; the pass over all of the QP's entries for
+  // non-finite numbers only after a solve that failed: such a number spreads to the
+  // residuals, which then never meet the tolerances.
+  if (std::string e = qp.check_sizes_and_bounds(); !e.empty()) {
     sum.message = "invalid QP: " + e;
     return;
   }
@@ -378,6 +388,18 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
     iterate(qp, z, &sum, false);
     sum.iterations += warm_iterations;
     sum.cold_restart = true;
+  }
+  // A residual's norm can pass over a NaN (Eigen's max keeps the number it compares it
+  // with), so a solve is taken as solved only with a finite point.
+  if (sum.status == Status::kSolved && !all_finite(*z)) {
+    sum.status = Status::kNumerical;
+    sum.message.assign("the solution holds a non-finite number");
+  }
+  if (sum.status != Status::kSolved) {
+    if (std::string e = qp.check(); !e.empty()) {
+      sum.status = Status::kInvalid;
+      sum.message = "invalid QP: " + e;
+    }
   }
 }
 

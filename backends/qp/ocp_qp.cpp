@@ -60,7 +60,7 @@ OcpQpStage OcpQpStage::zero(int nx, int nu, int nx_next, int ng) {
   return s;
 }
 
-std::string OcpQp::check() const {
+std::string OcpQp::check_sizes_and_bounds() const {
   if (stages.empty()) return "the QP has no stages";
   for (std::size_t k = 0; k < stages.size(); ++k) {
     const OcpQpStage& s = stages[k];
@@ -76,10 +76,18 @@ std::string OcpQp::check() const {
           check_bounds("general row", s.lg, s.ug, ng)}) {
       if (e.empty()) e = m;
     }
-    if (e.empty() && !(finite(s.Q) && finite(s.S) && finite(s.R) && finite(s.q) && finite(s.r) &&
-                       finite(s.A) && finite(s.B) && finite(s.b) && finite(s.C) && finite(s.D)))
-      e = "a matrix or vector holds a non-finite number";
     if (!e.empty()) return "stage " + std::to_string(k) + ": " + e;
+  }
+  return {};
+}
+
+std::string OcpQp::check() const {
+  if (std::string e = check_sizes_and_bounds(); !e.empty()) return e;
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const OcpQpStage& s = stages[k];
+    if (!(finite(s.Q) && finite(s.S) && finite(s.R) && finite(s.q) && finite(s.r) && finite(s.A) &&
+          finite(s.B) && finite(s.b) && finite(s.C) && finite(s.D)))
+      return "stage " + std::to_string(k) + ": a matrix or vector holds a non-finite number";
   }
   return {};
 }

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
 
 #include "galileo/core/plugin_host.hpp"
@@ -373,6 +375,44 @@ TEST(OcpIpm, RefusesAnInvalidQpAndSaysWhere) {
   r = ipm.solve(qp, &sol);
   EXPECT_EQ(r.status, OcpIpm::Status::kInvalid);
   EXPECT_NE(r.message.find("non-finite"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("stage 1"), std::string::npos) << r.message;
+}
+
+// Entries are checked for non-finite numbers only after a solve that failed (OcpIpm::solve):
+// wherever one sits (a row without bounds, the dynamics, a warm start's QP), it fails the
+// solve, which then says where.
+TEST(OcpIpm, ANonFiniteEntryAnywhereIsAnInvalidQp) {
+  std::mt19937 rng(37);
+  Sizes z;
+  z.N = 4;
+  z.nx_min = 2;
+  z.nu_min = 1;
+  z.ng_max = 2;
+  const OcpQp clean = testing::random_lq(rng, z);
+  int k_row = -1;
+  for (int k = 0; k <= clean.horizon() && k_row < 0; ++k)
+    if (clean.stages[k].ng() > 0 && clean.stages[k].nu() > 0) k_row = k;
+  ASSERT_GE(k_row, 0);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::function<void(OcpQp*)>> spoil = {
+      [&](OcpQp* q) { q->stages[k_row].C(0, 0) = std::nan(""); },  // row with no bounds
+      [&](OcpQp* q) { q->stages[k_row].D(0, 0) = inf; },
+      [](OcpQp* q) { q->stages[0].b[0] = std::nan(""); },
+      [](OcpQp* q) { q->stages[2].R(0, 0) = inf; }, [](OcpQp* q) { q->stages[3].q[1] = -inf; }};
+  for (bool warm : {false, true}) {
+    for (std::size_t i = 0; i < spoil.size(); ++i) {
+      OcpQp qp = clean;
+      spoil[i](&qp);
+      OcpIpm::Options o;
+      o.warm_start = warm;
+      OcpIpm ipm(qp, o);
+      OcpQpSolution sol;
+      if (warm) ASSERT_EQ(OcpIpm(clean).solve(clean, &sol).status, OcpIpm::Status::kSolved);
+      const OcpIpm::Summary r = ipm.solve(qp, &sol);
+      EXPECT_EQ(r.status, OcpIpm::Status::kInvalid) << i << " warm " << warm << ": " << r.message;
+      EXPECT_NE(r.message.find("non-finite"), std::string::npos) << r.message;
+    }
+  }
 }
 
 }  // namespace

@@ -42,6 +42,9 @@ struct OcpQp {
   /// Empty when sizes agree, all numbers are finite (bounds may be infinite) and no lower
   /// bound exceeds its upper bound; else what is wrong and at which stage.
   std::string check() const;
+  /// check() without the pass over every matrix entry for non-finite numbers: what a solver
+  /// needs before it starts (a non-finite entry then makes its solve fail, see OcpIpm).
+  std::string check_sizes_and_bounds() const;
 };
 
 /// The primal-dual point of an OcpQp, with the multipliers of the Lagrangian
