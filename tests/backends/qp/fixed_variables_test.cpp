@@ -11,7 +11,14 @@
 #include <string>
 #include <tuple>
 
+#include <Eigen/Eigenvalues>
+
 #include "galileo/core/constants.hpp"
+#include "galileo/core/plugin_host.hpp"
+#include "galileo/core/problem_file.hpp"
+#include "galileo/core/transcription.hpp"
+#include "galileo/qp/stage_condenser.hpp"
+#include "testing/testing.hpp"
 #include "galileo/qp/ocp_ipm.hpp"
 #include "ocp_qp_fixtures.hpp"
 
@@ -162,6 +169,56 @@ TEST(FixedVariables, FixedControlsAndInitialStatesGiveTheFullQpsMultipliers) {
       EXPECT_LT(largest_difference(*a, *b), tol * largest(*b)) << where << ": " << name;
   }
   EXPECT_GT(compared, 200);
+}
+
+// Real QPs: the condensed linearizations of transcribed problems (fixed initial states,
+// bounds, path constraints), their stage blocks shifted to be convex.
+TEST(FixedVariables, CondensedTranscriptionsGiveTheFullQpsSolution) {
+  int compared = 0;
+  for (const char* name : {"van_der_pol", "hypersensitive", "bryson_denham", "lqr_fixed_end"}) {
+    SCOPED_TRACE(name);
+    PluginHost host;
+    ProblemFile pf = load_problem_file(
+        ::galileo::testing::SourcePath(std::string("examples/") + name + ".yaml"), host);
+    LgrTranscription nlp(pf.problem);
+    testing::Linearization lin;
+    ASSERT_TRUE(testing::linearize(nlp, true, &lin));
+    StageStructure structure;
+    std::string why;
+    ASSERT_TRUE(nlp.stage_structure(&structure, &why)) << why;
+    StageCondenser cond(nlp, structure);
+    OcpQp qp;
+    ASSERT_TRUE(cond.condense(lin.x.data(), lin.grad.data(), lin.g.data(), lin.jac.data(),
+                              lin.hess.data(), &qp, &why))
+        << why;
+    for (OcpQpStage& st : qp.stages) {
+      Eigen::MatrixXd H(st.nu() + st.nx(), st.nu() + st.nx());
+      H << st.R, st.S, st.S.transpose(), st.Q;
+      const double shift = 1.0 - std::min(0.0, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(
+                                                   H, Eigen::EigenvaluesOnly)
+                                                   .eigenvalues()
+                                                   .minCoeff());
+      st.R += shift * Eigen::MatrixXd::Identity(st.nu(), st.nu());
+      st.Q += shift * Eigen::MatrixXd::Identity(st.nx(), st.nx());
+    }
+    for (bool equalities_only : {false, true}) {
+      OcpQp q = qp;
+      if (equalities_only) drop_inequalities(&q);
+      const Solved s = solve_both(q, name);
+      ASSERT_GT(s.fixed, 0);
+      ASSERT_EQ(s.full_summary.status, OcpIpm::Status::kSolved) << s.full_summary.message;
+      ++compared;
+      EXPECT_LT(testing::kkt_violation(q, s.expanded), 1e-9);
+      for (auto [what, a, b] : {std::tuple{"u", &s.expanded.u, &s.full.u},
+                                {"x", &s.expanded.x, &s.full.x},
+                                {"pi", &s.expanded.pi, &s.full.pi},
+                                {"lam_u", &s.expanded.lam_u, &s.full.lam_u},
+                                {"lam_x", &s.expanded.lam_x, &s.full.lam_x},
+                                {"lam_g", &s.expanded.lam_g, &s.full.lam_g}})
+        EXPECT_LT(largest_difference(*a, *b), 1e-9 * largest(*b)) << what;  // observed 9e-13
+    }
+  }
+  EXPECT_EQ(compared, 8);
 }
 
 TEST(FixedVariables, RestrictTakesTheFreeEntriesExpandPutsBack) {
