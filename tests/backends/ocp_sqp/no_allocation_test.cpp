@@ -24,6 +24,7 @@
 #include "galileo/core/gauss_newton.hpp"
 #include "galileo/core/plugin_registry.hpp"
 #include "galileo/core/transcription.hpp"
+#include "galileo/qp/fixed_variables.hpp"
 #include "galileo/qp/ocp_ipm.hpp"
 #include "backends/qp/ocp_qp_fixtures.hpp"
 #include "galileo/qp/riccati.hpp"
@@ -315,6 +316,49 @@ TEST(NoAllocation, InInteriorPointSolvesAfterTheFirst) {
     EXPECT_EQ(sum.iterations, first_sum.iterations);
     EXPECT_EQ(sum.message, first_sum.message);
     EXPECT_TRUE(identical(z, first));
+  }
+}
+
+// The elimination of fixed variables as an MPC's horizon moves along its contacts: which
+// controls are fixed changes, their number does not. After the first QP of that many, the
+// pattern's update, the reduction, the warm start's restriction, the solve and the expansion
+// allocate nothing.
+TEST(NoAllocation, InTheEliminationAsItsPatternMoves) {
+  std::mt19937 rng(9);
+  const OcpQp base = random_lq(rng, false, 0);
+  auto fixing = [&](int which) {
+    OcpQp qp = base;
+    qp.stages[0].lbx = qp.stages[0].ubx = Eigen::VectorXd::Constant(qp.stages[0].nx(), 0.2);
+    for (OcpQpStage& st : qp.stages)
+      if (st.nu() >= 2) st.lbu[which] = st.ubu[which] = 0.1 * (which + 1);
+    return qp;
+  };
+  const OcpQp a = fixing(0), b = fixing(1);
+  FixedVariables elim(a);
+  elim.reduce(a);
+  OcpIpm::Options o;
+  o.warm_start = true;
+  OcpIpm ipm(elim.reduced(), o);
+  OcpQpSolution reduced, full;
+  OcpIpm::Summary sum;
+  sum.message.reserve(OcpIpm::kMessageCapacity);
+  ipm.solve(elim.reduced(), &reduced, &sum);
+  ASSERT_EQ(sum.status, OcpIpm::Status::kSolved) << sum.message;
+  elim.expand(a, reduced, &full);
+  for (const OcpQp* qp : {&b, &a, &b}) {
+    Forbidden f("the elimination");
+    ASSERT_FALSE(elim.matches(*qp));
+    ASSERT_TRUE(elim.update_pattern(*qp));
+    elim.reduce(*qp);
+    elim.restrict(full, &reduced);
+    ipm.solve(elim.reduced(), &reduced, &sum);
+    elim.expand(*qp, reduced, &full);
+    EXPECT_EQ(f.stop(), 0);
+    EXPECT_EQ(sum.status, OcpIpm::Status::kSolved) << sum.message;
+    for (int k = 0; k <= qp->horizon(); ++k)
+      for (int i = 0; i < qp->stages[k].nu(); ++i)
+        if (qp->stages[k].lbu[i] == qp->stages[k].ubu[i])
+          EXPECT_EQ(full.u[k][i], qp->stages[k].lbu[i]);
   }
 }
 
