@@ -13,28 +13,31 @@ using Index = std::vector<int>;
 
 int size_of(const Index& i) { return static_cast<int>(i.size()); }
 
-// out(i, j) = M(rows[i], cols[j]); out already sized.
+// out(i, j) = M(rows[i], cols[j]); out already sized. Runs of consecutive rows (a foot's
+// three forces) are copied as column segments.
 void gather(const Eigen::MatrixXd& M, const Index& rows, const Index& cols, Eigen::MatrixXd* out) {
-  for (int j = 0; j < size_of(cols); ++j)
-    for (int i = 0; i < size_of(rows); ++i) (*out)(i, j) = M(rows[i], cols[j]);
+  for (int i0 = 0, i1 = 0; i0 < size_of(rows); i0 = i1) {
+    for (i1 = i0 + 1; i1 < size_of(rows) && rows[i1] == rows[i1 - 1] + 1;) ++i1;
+    for (int j = 0; j < size_of(cols); ++j)
+      out->col(j).segment(i0, i1 - i0) = M.col(cols[j]).segment(rows[i0], i1 - i0);
+  }
+}
+
+// out(:, j) = M(:, cols[j]) over all of M's rows.
+template <class Out>
+void gather_columns(const Eigen::MatrixXd& M, const Index& cols, Out&& out) {
+  for (int j = 0; j < size_of(cols); ++j) out.col(j) = M.col(cols[j]);
 }
 
 void gather(const Eigen::VectorXd& v, const Index& at, Eigen::VectorXd* out) {
   for (int i = 0; i < size_of(at); ++i) (*out)[i] = v[at[i]];
 }
 
-// sum_j M(row, cols[j]) v[j]
-double row_times(const Eigen::MatrixXd& M, int row, const Index& cols, const Eigen::VectorXd& v) {
-  double s = 0.0;
-  for (int j = 0; j < size_of(cols); ++j) s += M(row, cols[j]) * v[j];
-  return s;
-}
-
-// sum_j M(rows[j], col) v[j]
-double col_times(const Eigen::MatrixXd& M, const Index& rows, int col, const Eigen::VectorXd& v) {
-  double s = 0.0;
-  for (int j = 0; j < size_of(rows); ++j) s += M(rows[j], col) * v[j];
-  return s;
+// out += M(:, cols) v, a column at a time.
+template <class Out>
+void add_columns_times(const Eigen::MatrixXd& M, const Index& cols, const Eigen::VectorXd& v,
+                       Out&& out) {
+  for (int j = 0; j < size_of(cols); ++j) out += v[j] * M.col(cols[j]);
 }
 
 // Whether the entries of lo == hi are exactly `fixed` (ascending).
@@ -120,6 +123,16 @@ void FixedVariables::size_reduced(const OcpQp& qp) {
     uc_[k].resize(size_of(p.cu));
     xc_[k].resize(size_of(p.cx));
   }
+  Eigen::Index nu = 0, nx = 0, ng = 0;
+  for (const OcpQpStage& s : qp.stages) {
+    nu = std::max<Eigen::Index>(nu, s.nu());
+    nx = std::max<Eigen::Index>(nx, s.nx());
+    ng = std::max<Eigen::Index>(ng, s.ng());
+  }
+  work_u_.resize(nu);
+  work_x_.resize(nx);
+  work_n_.resize(nx);
+  work_g_.resize(ng);
 }
 
 void FixedVariables::reduce(const OcpQp& qp) {
@@ -148,10 +161,17 @@ void FixedVariables::reduce_cost(const OcpQp& qp, std::size_t k) {
   gather(q.R, p.fu, p.fu, &r.R);
   gather(q.S, p.fu, p.fx, &r.S);
   gather(q.Q, p.fx, p.fx, &r.Q);
-  for (int i = 0; i < size_of(p.fu); ++i)
-    r.r[i] = q.r[p.fu[i]] + row_times(q.R, p.fu[i], p.cu, uc) + row_times(q.S, p.fu[i], p.cx, xc);
-  for (int i = 0; i < size_of(p.fx); ++i)
-    r.q[i] = q.q[p.fx[i]] + col_times(q.S, p.cu, p.fx[i], uc) + row_times(q.Q, p.fx[i], p.cx, xc);
+  // h_f + H_fc z_c: (R u_c + S x_c) over the controls, (S^T u_c + Q x_c) over the states.
+  auto wu = work_u_.head(q.nu());
+  wu = q.r;
+  add_columns_times(q.R, p.cu, uc, wu);
+  add_columns_times(q.S, p.cx, xc, wu);
+  auto wx = work_x_.head(q.nx());
+  wx = q.q;
+  add_columns_times(q.Q, p.cx, xc, wx);
+  for (int j = 0; j < size_of(p.cu); ++j) wx += uc[j] * q.S.row(p.cu[j]).transpose();
+  for (int i = 0; i < size_of(p.fu); ++i) r.r[i] = wu[p.fu[i]];
+  for (int i = 0; i < size_of(p.fx); ++i) r.q[i] = wx[p.fx[i]];
   gather(q.lbu, p.fu, &r.lbu);
   gather(q.ubu, p.fu, &r.ubu);
   gather(q.lbx, p.fx, &r.lbx);
@@ -178,24 +198,41 @@ void FixedVariables::reduce_rows(const OcpQp& qp, std::size_t k) {
   const OcpQpStage& q = qp.stages[k];
   OcpQpStage& r = reduced_.stages[k];
   const Pattern& p = pattern_[k];
-  const Eigen::VectorXd &uc = uc_[k], &xc = xc_[k];
   const int ng = q.ng();
-  for (int i = 0; i < ng; ++i) {
-    for (int j = 0; j < size_of(p.fx); ++j) r.C(i, j) = q.C(i, p.fx[j]);
-    for (int j = 0; j < size_of(p.fu); ++j) r.D(i, j) = q.D(i, p.fu[j]);
-    const double fixed_part = row_times(q.C, i, p.cx, xc) + row_times(q.D, i, p.cu, uc);
-    set_row_bounds(i, fixed_part, q.lg[i], q.ug[i], &r);
-  }
+  gather_columns(q.C, p.fx, r.C.topRows(ng));
+  gather_columns(q.D, p.fu, r.D.topRows(ng));
+  const auto g = fixed_rows(q, p, k);
+  for (int i = 0; i < ng; ++i) set_row_bounds(i, g[i], q.lg[i], q.ug[i], &r);
   if (k + 1 == qp.stages.size()) return;
   const Pattern& next = pattern_[k + 1];
+  const auto n = fixed_dynamics(q, p, k);
   for (int i = 0; i < size_of(next.cx); ++i) {
     const int row = next.cx[i];
     for (int j = 0; j < size_of(p.fx); ++j) r.C(ng + i, j) = q.A(row, p.fx[j]);
     for (int j = 0; j < size_of(p.fu); ++j) r.D(ng + i, j) = q.B(row, p.fu[j]);
-    const double fixed_part =
-        q.b[row] + row_times(q.A, row, p.cx, xc) + row_times(q.B, row, p.cu, uc);
-    set_row_bounds(ng + i, fixed_part, xc_[k + 1][i], xc_[k + 1][i], &r);
+    set_row_bounds(ng + i, n[row], xc_[k + 1][i], xc_[k + 1][i], &r);
   }
+}
+
+// C x_c + D u_c over the stage's general rows, in a work vector.
+Eigen::VectorBlock<Eigen::VectorXd> FixedVariables::fixed_rows(const OcpQpStage& q,
+                                                               const Pattern& p, std::size_t k) {
+  auto g = work_g_.head(q.ng());
+  g.setZero();
+  add_columns_times(q.C, p.cx, xc_[k], g);
+  add_columns_times(q.D, p.cu, uc_[k], g);
+  return g;
+}
+
+// b + A x_c + B u_c over the next stage's states, in a work vector.
+Eigen::VectorBlock<Eigen::VectorXd> FixedVariables::fixed_dynamics(const OcpQpStage& q,
+                                                                   const Pattern& p,
+                                                                   std::size_t k) {
+  auto n = work_n_.head(q.b.size());
+  n = q.b;
+  add_columns_times(q.A, p.cx, xc_[k], n);
+  add_columns_times(q.B, p.cu, uc_[k], n);
+  return n;
 }
 
 // The dynamics rows to free next states.
@@ -203,13 +240,10 @@ void FixedVariables::reduce_dynamics(const OcpQp& qp, std::size_t k) {
   const OcpQpStage& q = qp.stages[k];
   OcpQpStage& r = reduced_.stages[k];
   const Pattern &p = pattern_[k], &next = pattern_[k + 1];
-  const Eigen::VectorXd &uc = uc_[k], &xc = xc_[k];
-  for (int i = 0; i < size_of(next.fx); ++i) {
-    const int row = next.fx[i];
-    for (int j = 0; j < size_of(p.fx); ++j) r.A(i, j) = q.A(row, p.fx[j]);
-    for (int j = 0; j < size_of(p.fu); ++j) r.B(i, j) = q.B(row, p.fu[j]);
-    r.b[i] = q.b[row] + row_times(q.A, row, p.cx, xc) + row_times(q.B, row, p.cu, uc);
-  }
+  gather(q.A, next.fx, p.fx, &r.A);
+  gather(q.B, next.fx, p.fu, &r.B);
+  const auto n = fixed_dynamics(q, p, k);
+  for (int i = 0; i < size_of(next.fx); ++i) r.b[i] = n[next.fx[i]];
 }
 
 // A stage without free variables: its rows and those to fixed next states are numbers,
@@ -217,19 +251,15 @@ void FixedVariables::reduce_dynamics(const OcpQp& qp, std::size_t k) {
 void FixedVariables::constant_rows(const OcpQp& qp, std::size_t k) {
   const OcpQpStage& q = qp.stages[k];
   const Pattern& p = pattern_[k];
-  const Eigen::VectorXd &uc = uc_[k], &xc = xc_[k];
   auto outside = [this](double v, double lo, double hi) {
     constant_violation_ = std::max({constant_violation_, lo - v, v - hi});
   };
-  for (int i = 0; i < q.ng(); ++i) {
-    const double v = row_times(q.C, i, p.cx, xc) + row_times(q.D, i, p.cu, uc);
-    outside(v, q.lg[i], q.ug[i]);
-  }
+  const auto g = fixed_rows(q, p, k);
+  for (int i = 0; i < q.ng(); ++i) outside(g[i], q.lg[i], q.ug[i]);
   if (k + 1 == qp.stages.size()) return;
-  for (int row : pattern_[k + 1].cx) {
-    const double v = q.b[row] + row_times(q.A, row, p.cx, xc) + row_times(q.B, row, p.cu, uc);
-    outside(v, qp.stages[k + 1].lbx[row], qp.stages[k + 1].ubx[row]);
-  }
+  const auto n = fixed_dynamics(q, p, k);
+  for (int row : pattern_[k + 1].cx)
+    outside(n[row], qp.stages[k + 1].lbx[row], qp.stages[k + 1].ubx[row]);
 }
 
 void FixedVariables::expand(const OcpQp& qp, const OcpQpSolution& r, OcpQpSolution* full) const {

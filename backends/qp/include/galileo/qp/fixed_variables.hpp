@@ -72,9 +72,15 @@ class FixedVariables {
   void reduce_dynamics(const OcpQp& qp, std::size_t k);
   void constant_rows(const OcpQp& qp, std::size_t k);
   void set_row_bounds(int i, double fixed_part, double lo, double hi, OcpQpStage* r);
+  Eigen::VectorBlock<Eigen::VectorXd> fixed_rows(const OcpQpStage& q, const Pattern& p,
+                                                 std::size_t k);
+  Eigen::VectorBlock<Eigen::VectorXd> fixed_dynamics(const OcpQpStage& q, const Pattern& p,
+                                                     std::size_t k);
 
   std::vector<Pattern> pattern_;
   std::vector<Eigen::VectorXd> uc_, xc_;  // the fixed entries' values
+  // The fixed entries' parts over a stage's controls, states, next states and rows.
+  Eigen::VectorXd work_u_, work_x_, work_n_, work_g_;
   OcpQp reduced_;
   int num_fixed_ = 0;
   double constant_violation_ = 0.0;
