@@ -23,7 +23,6 @@
 //                       initial state) are removed before the interior point
 //                       (galileo/qp/fixed_variables.hpp); a reduced QP that fails is solved
 //                       again whole. false: they stay as regularized equality rows
-//
 //   qp_dump             a file: the first qp_dump_count QPs solved (condensed, before the
 //                       elimination) are written there in galileo/qp/ocp_qp_file.hpp's format,
 //                       the whole file again after each, atomically (for galileo bench --suite

@@ -209,13 +209,17 @@ TEST(FixedVariables, CondensedTranscriptionsGiveTheFullQpsSolution) {
       ASSERT_EQ(s.full_summary.status, OcpIpm::Status::kSolved) << s.full_summary.message;
       ++compared;
       EXPECT_LT(testing::kkt_violation(q, s.expanded), 1e-9);
+      // Equality-constrained, both solves are exact up to rounding (observed 9e-13); with
+      // an active state bound (bryson_denham) both interior-point solves stop at their
+      // tolerance (observed 9e-13 in a release build, 5e-9 under the sanitizers).
+      const double tol = equalities_only ? 1e-9 : 1e-7;
       for (auto [what, a, b] : {std::tuple{"u", &s.expanded.u, &s.full.u},
                                 {"x", &s.expanded.x, &s.full.x},
                                 {"pi", &s.expanded.pi, &s.full.pi},
                                 {"lam_u", &s.expanded.lam_u, &s.full.lam_u},
                                 {"lam_x", &s.expanded.lam_x, &s.full.lam_x},
                                 {"lam_g", &s.expanded.lam_g, &s.full.lam_g}})
-        EXPECT_LT(largest_difference(*a, *b), 1e-9 * largest(*b)) << what;  // observed 9e-13
+        EXPECT_LT(largest_difference(*a, *b), tol * largest(*b)) << what;
     }
   }
   EXPECT_EQ(compared, 8);
