@@ -33,13 +33,13 @@
 #include "galileo/core/constants.hpp"
 
 namespace galileo::app {
-namespace {
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return n == 0 ? std::nan("") : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
+
+namespace {
 
 // A record's own fields, then what every solve reports.
 JsonRecord with_summary(JsonRecord record, const SolverSummary& s) {

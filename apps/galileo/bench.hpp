@@ -15,6 +15,9 @@ struct BenchArgs {
   std::string qps;          // ocp_qp: a QP file to time; empty: the MPC's (with MuJoCo)
 };
 
+/// The median of v (NaN when empty): the suites' times.
+double median(std::vector<double> v);
+
 /// Runs a named benchmark suite across backends, prints its table and optionally writes it
 /// as JSON (one record per row, keys as the column names).
 int run_bench(const BenchArgs& args);

@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "bench_go1.hpp"
 #include "galileo/core/output.hpp"
-#include "galileo/sim/legged_simulation.hpp"
 
 namespace galileo::app {
 namespace {
@@ -57,20 +57,8 @@ std::vector<Variant> variants(const std::vector<std::string>& backends) {
 
 sim::SimulationSummary simulate(const Case& c, const Variant& v, const BenchArgs& args,
                                 const std::string& examples) {
-  sim::SimulationOptions o;
-  o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml")
-                .lexically_normal()
-                .string();
-  o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
-  o.foot_radius = 0.023;
-  o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
-  o.phase_duration = 0.25;
-  o.horizon_phases = c.phases;
-  o.segments = c.segments;
-  o.degree = c.degree;
-  o.planner = c.planner;
-  o.compute_delay = false;
-  o.duration = 1.0 * std::max(1, args.repeat);
+  sim::SimulationOptions o =
+      go1_trot(examples, c.phases, c.segments, c.degree, c.planner, 1.0 * std::max(1, args.repeat));
   o.backend = v.backend;
   if (!args.derivatives.empty())
     o.solver.derivatives = derivative_strategy_from_string(args.derivatives);
@@ -78,11 +66,6 @@ sim::SimulationSummary simulate(const Case& c, const Variant& v, const BenchArgs
   o.prepare_ahead = v.mode == "rti";
   if (v.backend == "ocp_sqp" && !v.eliminate)
     o.solver.backend_options.set("qp_eliminate_fixed", Config::scalar("false"));
-  mpc::Mpc::Command forward;  // the demo's trot
-  forward.forward = 0.5;
-  sim::SimulationOptions::CommandAt at;
-  at.command = forward;
-  o.commands.push_back(at);
   PluginHost host;
   sim::LeggedSimulation sim(host, o);
   return sim.run(nullptr, nullptr);
@@ -139,6 +122,30 @@ Row report(const Case& c, const Variant& v, const sim::SimulationSummary& s,
 double ratio(double a, double b) { return b > 0 ? a / b : std::nan(""); }
 
 }  // namespace
+
+sim::SimulationOptions go1_trot(const std::string& examples, int phases, int segments, int degree,
+                                const std::string& planner, double duration) {
+  sim::SimulationOptions o;
+  o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml")
+                .lexically_normal()
+                .string();
+  o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
+  o.foot_radius = 0.023;
+  o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
+  o.phase_duration = 0.25;
+  o.horizon_phases = phases;
+  o.segments = segments;
+  o.degree = degree;
+  o.planner = planner;
+  o.compute_delay = false;
+  o.duration = duration;
+  mpc::Mpc::Command forward;
+  forward.forward = 0.5;
+  sim::SimulationOptions::CommandAt at;
+  at.command = forward;
+  o.commands.push_back(at);
+  return o;
+}
 
 int run_mpc_suite(const BenchArgs& args, const std::string& examples) {
   // Phases of 0.25 s: horizons of 0.5 s and 1.0 s; 2 or 3 segments of degree 3 per phase,

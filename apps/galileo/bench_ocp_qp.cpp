@@ -26,7 +26,7 @@
 #ifdef GALILEO_HAVE_MPC
 #include <unistd.h>
 
-#include "galileo/sim/legged_simulation.hpp"
+#include "bench_go1.hpp"
 #endif
 
 namespace galileo::app {
@@ -38,40 +38,16 @@ using qp::OcpQpSolution;
 using qp::OcpQpStage;
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n == 0 ? std::nan("") : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 #ifdef GALILEO_HAVE_MPC
 // The QPs of a 2 s Go1 trot (the scenarios' mesh, real-time iteration) on `planner`
 // through ocp_sqp's qp_dump.
 std::vector<OcpQp> mpc_qps(const std::string& examples, const std::string& planner, int count) {
   const std::filesystem::path file = std::filesystem::temp_directory_path() /
                                      ("galileo_bench_qps_" + std::to_string(::getpid()) + ".bin");
-  sim::SimulationOptions o;
-  o.model = (std::filesystem::path(examples) / ".." / "models" / "go1" / "go1.xml")
-                .lexically_normal()
-                .string();
-  o.feet = {"FR_foot", "FL_foot", "RR_foot", "RL_foot"};
-  o.foot_radius = 0.023;
-  o.gait = {{"FL_foot", "RR_foot"}, {"FR_foot", "RL_foot"}};
-  o.phase_duration = 0.25;
-  o.horizon_phases = 2;
-  o.segments = 2;
-  o.degree = 2;
-  o.planner = planner;
-  o.compute_delay = false;
-  o.duration = 2.0;
+  sim::SimulationOptions o = go1_trot(examples, 2, 2, 2, planner, 2.0);
   o.use_real_time_iteration();
   o.solver.backend_options.set("qp_dump", Config::scalar(file.string()));
   o.solver.backend_options.set("qp_dump_count", Config::number(count));
-  mpc::Mpc::Command forward;
-  forward.forward = 0.5;
-  sim::SimulationOptions::CommandAt at;
-  at.command = forward;
-  o.commands.push_back(at);
   PluginHost host;
   sim::LeggedSimulation(host, o).run(nullptr, nullptr);
   std::vector<OcpQp> qps = qp::read_ocp_qps_file(file.string());

@@ -61,8 +61,7 @@ FixedVariables::FixedVariables(const OcpQp& qp) {
     for (Index* v : {&p.fu, &p.cu}) v->reserve(s.nu());
     for (Index* v : {&p.fx, &p.cx}) v->reserve(s.nx());
   }
-  update_pattern(qp);
-  size_reduced(qp);
+  update_pattern(qp);  // sizes the reduced QP: it has no stages yet
 }
 
 void FixedVariables::split(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, Index* free,
@@ -84,14 +83,10 @@ bool FixedVariables::update_pattern(const OcpQp& qp) {
     split(s.lbx, s.ubx, &p.fx, &p.cx);
     num_fixed_ += size_of(p.cu) + size_of(p.cx);
   }
-  const std::size_t n = qp.stages.size();
-  for (std::size_t k = 0; same && k < n; ++k) {
+  for (std::size_t k = 0; same && k < qp.stages.size(); ++k) {
     const OcpQpStage& r = reduced_.stages[k];
-    const Pattern& p = pattern_[k];
-    const int converted = k + 1 < n ? size_of(pattern_[k + 1].cx) : 0;
-    const int nx_next = k + 1 < n ? size_of(pattern_[k + 1].fx) : 0;
-    same = r.nu() == size_of(p.fu) && r.nx() == size_of(p.fx) &&
-           r.ng() == (has_free(p) ? qp.stages[k].ng() + converted : 0) && r.b.size() == nx_next;
+    const ReducedSizes z = reduced_sizes(qp, k);
+    same = r.nu() == z.nu && r.nx() == z.nx && r.ng() == z.ng && r.b.size() == z.nx_next;
   }
   if (!same) size_reduced(qp);
   return same;
@@ -109,6 +104,16 @@ bool FixedVariables::matches(const OcpQp& qp) const {
   return true;
 }
 
+// A stage without free entries keeps no rows; one with keeps its own and gains one per
+// fixed next state.
+FixedVariables::ReducedSizes FixedVariables::reduced_sizes(const OcpQp& qp, std::size_t k) const {
+  const Pattern& p = pattern_[k];
+  const bool last = k + 1 == qp.stages.size();
+  const int converted = last ? 0 : size_of(pattern_[k + 1].cx);
+  return {size_of(p.fx), size_of(p.fu), last ? 0 : size_of(pattern_[k + 1].fx),
+          has_free(p) ? qp.stages[k].ng() + converted : 0};
+}
+
 void FixedVariables::size_reduced(const OcpQp& qp) {
   const std::size_t n = qp.stages.size();
   reduced_.stages.resize(n);
@@ -116,10 +121,8 @@ void FixedVariables::size_reduced(const OcpQp& qp) {
   xc_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const Pattern& p = pattern_[k];
-    const int converted = k + 1 < n ? size_of(pattern_[k + 1].cx) : 0;
-    const int nx_next = k + 1 < n ? size_of(pattern_[k + 1].fx) : 0;
-    reduced_.stages[k] = OcpQpStage::zero(size_of(p.fx), size_of(p.fu), nx_next,
-                                          has_free(p) ? qp.stages[k].ng() + converted : 0);
+    const ReducedSizes z = reduced_sizes(qp, k);
+    reduced_.stages[k] = OcpQpStage::zero(z.nx, z.nu, z.nx_next, z.ng);
     uc_[k].resize(size_of(p.cu));
     xc_[k].resize(size_of(p.cx));
   }
@@ -145,11 +148,15 @@ void FixedVariables::reduce(const OcpQp& qp) {
   }
   for (std::size_t k = 0; k < n; ++k) {
     reduce_cost(qp, k);
+    const bool last = k + 1 == n;
+    // b + A x_c + B u_c over the next stage's states, for both kinds of its rows.
+    const Eigen::Ref<const Eigen::VectorXd> next =
+        last ? work_n_.head(0) : fixed_dynamics(qp.stages[k], pattern_[k], k);
     if (has_free(pattern_[k]))
-      reduce_rows(qp, k);
+      reduce_rows(qp, k, next);
     else
-      constant_rows(qp, k);
-    if (k + 1 < n) reduce_dynamics(qp, k);
+      constant_rows(qp, k, next);
+    if (!last) reduce_dynamics(qp, k, next);
   }
 }
 
@@ -194,7 +201,8 @@ void FixedVariables::set_row_bounds(int i, double fixed_part, double lo, double 
 }
 
 // The general rows on the free entries, then the dynamics rows to fixed next states.
-void FixedVariables::reduce_rows(const OcpQp& qp, std::size_t k) {
+void FixedVariables::reduce_rows(const OcpQp& qp, std::size_t k,
+                                 const Eigen::Ref<const Eigen::VectorXd>& next_fixed) {
   const OcpQpStage& q = qp.stages[k];
   OcpQpStage& r = reduced_.stages[k];
   const Pattern& p = pattern_[k];
@@ -205,12 +213,11 @@ void FixedVariables::reduce_rows(const OcpQp& qp, std::size_t k) {
   for (int i = 0; i < ng; ++i) set_row_bounds(i, g[i], q.lg[i], q.ug[i], &r);
   if (k + 1 == qp.stages.size()) return;
   const Pattern& next = pattern_[k + 1];
-  const auto n = fixed_dynamics(q, p, k);
   for (int i = 0; i < size_of(next.cx); ++i) {
     const int row = next.cx[i];
     for (int j = 0; j < size_of(p.fx); ++j) r.C(ng + i, j) = q.A(row, p.fx[j]);
     for (int j = 0; j < size_of(p.fu); ++j) r.D(ng + i, j) = q.B(row, p.fu[j]);
-    set_row_bounds(ng + i, n[row], xc_[k + 1][i], xc_[k + 1][i], &r);
+    set_row_bounds(ng + i, next_fixed[row], xc_[k + 1][i], xc_[k + 1][i], &r);
   }
 }
 
@@ -236,19 +243,20 @@ Eigen::VectorBlock<Eigen::VectorXd> FixedVariables::fixed_dynamics(const OcpQpSt
 }
 
 // The dynamics rows to free next states.
-void FixedVariables::reduce_dynamics(const OcpQp& qp, std::size_t k) {
+void FixedVariables::reduce_dynamics(const OcpQp& qp, std::size_t k,
+                                     const Eigen::Ref<const Eigen::VectorXd>& next_fixed) {
   const OcpQpStage& q = qp.stages[k];
   OcpQpStage& r = reduced_.stages[k];
   const Pattern &p = pattern_[k], &next = pattern_[k + 1];
   gather(q.A, next.fx, p.fx, &r.A);
   gather(q.B, next.fx, p.fu, &r.B);
-  const auto n = fixed_dynamics(q, p, k);
-  for (int i = 0; i < size_of(next.fx); ++i) r.b[i] = n[next.fx[i]];
+  for (int i = 0; i < size_of(next.fx); ++i) r.b[i] = next_fixed[next.fx[i]];
 }
 
 // A stage without free variables: its rows and those to fixed next states are numbers,
 // left out of the reduced QP; how far outside their bounds they are.
-void FixedVariables::constant_rows(const OcpQp& qp, std::size_t k) {
+void FixedVariables::constant_rows(const OcpQp& qp, std::size_t k,
+                                   const Eigen::Ref<const Eigen::VectorXd>& next_fixed) {
   const OcpQpStage& q = qp.stages[k];
   const Pattern& p = pattern_[k];
   auto outside = [this](double v, double lo, double hi) {
@@ -257,9 +265,8 @@ void FixedVariables::constant_rows(const OcpQp& qp, std::size_t k) {
   const auto g = fixed_rows(q, p, k);
   for (int i = 0; i < q.ng(); ++i) outside(g[i], q.lg[i], q.ug[i]);
   if (k + 1 == qp.stages.size()) return;
-  const auto n = fixed_dynamics(q, p, k);
   for (int row : pattern_[k + 1].cx)
-    outside(n[row], qp.stages[k + 1].lbx[row], qp.stages[k + 1].ubx[row]);
+    outside(next_fixed[row], qp.stages[k + 1].lbx[row], qp.stages[k + 1].ubx[row]);
 }
 
 void FixedVariables::expand(const OcpQp& qp, const OcpQpSolution& r, OcpQpSolution* full) const {

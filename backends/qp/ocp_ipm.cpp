@@ -340,14 +340,17 @@ bool OcpIpm::unbounded_ray(const OcpQp& qp, const OcpQpSolution& z) const {
   return slope < 0.0 && step > options_.unbounded_step * (1.0 + size);
 }
 
-bool OcpIpm::fits(const OcpQp& qp) const {
-  if (qp.stages.size() != st_.size()) return false;
+int OcpIpm::misfit(const OcpQp& qp) const {
+  if (qp.stages.size() != st_.size()) return kOtherHorizon;
   for (std::size_t k = 0; k < st_.size(); ++k) {
     const OcpQpStage& q = qp.stages[k];
-    if (q.nu() != st_[k].nu || q.nx() != st_[k].nx || q.ng() != st_[k].ng) return false;
+    if (q.nu() != st_[k].nu || q.nx() != st_[k].nx || q.ng() != st_[k].ng)
+      return static_cast<int>(k);
   }
-  return true;
+  return kFits;
 }
+
+bool OcpIpm::fits(const OcpQp& qp) const { return misfit(qp) == kFits; }
 
 OcpIpm::Summary OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z) {
   Summary sum;
@@ -360,24 +363,18 @@ void OcpIpm::solve(const OcpQp& qp, OcpQpSolution* z, Summary* out) {
   clear(&sum);
   sum.cold_restart = false;
   // The sizes and bounds before the iterations; the pass over all of the QP's entries for
-  // non-finite numbers only after a solve that failed: such a number spreads to the
-  // residuals, which then never meet the tolerances.
+  // non-finite numbers only after a solve that failed: such a number spreads to the point,
+  // and a solve is solved only with a finite one (below).
   if (std::string e = qp.check_sizes_and_bounds(); !e.empty()) {
     sum.message = "invalid QP: " + e;
     return;
   }
-  if (qp.stages.size() != st_.size()) {
+  if (const int k = misfit(qp); k == kOtherHorizon) {
     sum.message = "invalid QP: sizes differ from the ones the solver was made for";
     return;
-  }
-  const int N = qp.horizon();
-  for (int k = 0; k <= N; ++k) {
-    const Stage& s = st_[k];
-    const OcpQpStage& q = qp.stages[k];
-    if (q.nu() != s.nu || q.nx() != s.nx || q.ng() != s.ng) {
-      sum.message = "invalid QP: stage " + std::to_string(k) + " sizes differ from the solver's";
-      return;
-    }
+  } else if (k != kFits) {
+    sum.message = "invalid QP: stage " + std::to_string(k) + " sizes differ from the solver's";
+    return;
   }
   const bool warm = options_.warm_start && take_multipliers(qp, *z);
   iterate(qp, z, &sum, warm);

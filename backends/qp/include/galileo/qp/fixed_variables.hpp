@@ -66,11 +66,18 @@ class FixedVariables {
   static void split(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, std::vector<int>* free,
                     std::vector<int>* fixed);
   void size_reduced(const OcpQp& qp);
-  // reduce()'s pieces for stage k.
+  struct ReducedSizes {
+    int nx, nu, nx_next, ng;
+  };
+  ReducedSizes reduced_sizes(const OcpQp& qp, std::size_t k) const;
+  // reduce()'s pieces for stage k; next_fixed: b + A x_c + B u_c over the next stage's states.
   void reduce_cost(const OcpQp& qp, std::size_t k);
-  void reduce_rows(const OcpQp& qp, std::size_t k);
-  void reduce_dynamics(const OcpQp& qp, std::size_t k);
-  void constant_rows(const OcpQp& qp, std::size_t k);
+  void reduce_rows(const OcpQp& qp, std::size_t k,
+                   const Eigen::Ref<const Eigen::VectorXd>& next_fixed);
+  void reduce_dynamics(const OcpQp& qp, std::size_t k,
+                       const Eigen::Ref<const Eigen::VectorXd>& next_fixed);
+  void constant_rows(const OcpQp& qp, std::size_t k,
+                     const Eigen::Ref<const Eigen::VectorXd>& next_fixed);
   void set_row_bounds(int i, double fixed_part, double lo, double hi, OcpQpStage* r);
   Eigen::VectorBlock<Eigen::VectorXd> fixed_rows(const OcpQpStage& q, const Pattern& p,
                                                  std::size_t k);

@@ -109,6 +109,10 @@ class OcpIpm {
 
  private:
   static const char* name(Status s);
+  // The first stage whose sizes differ from the solver's; kFits, or kOtherHorizon when the
+  // stage counts differ.
+  static constexpr int kFits = -1, kOtherHorizon = -2;
+  int misfit(const OcpQp& qp) const;
   struct Stage {
     int nu = 0, nx = 0, ng = 0;
     Eigen::MatrixXd H;                   // [R S; S^T Q] + V^T Sigma V
