@@ -381,6 +381,17 @@ int run_bench(const BenchArgs& args) {
   if (!std::filesystem::is_directory(examples))
     throw Error("benchmark problems not found in '" + examples + "' (give --examples DIR)");
   if (args.backends.empty()) throw Error("--backends needs at least one backend");
+  if (args.repeat < 1)
+    throw Error("--repeat must be at least 1, got " + std::to_string(args.repeat));
+  if (!args.json.empty()) {
+    // Refused before the suite runs, not after.
+    const std::filesystem::path json = std::filesystem::absolute(args.json);
+    if (std::filesystem::is_directory(json))
+      throw Error("--json '" + args.json + "': it is a folder (a file name is needed)");
+    if (!std::filesystem::is_directory(json.parent_path()))
+      throw Error("--json '" + args.json + "': the folder '" + json.parent_path().string() +
+                  "' does not exist");
+  }
   {
     // Unknown backends are refused before anything runs.
     PluginHost host;

@@ -1,13 +1,17 @@
 // The `galileo` command line. The only translation unit that sees CLI11.
 //
 // Exit codes: 0 converged; 1 the solver did not converge (outputs are still written);
-// 2 bad input or usage (nothing is solved); 130 interrupted by Ctrl-C (outputs written).
+// 2 bad input or usage (nothing is solved); 128 + the signal's number when stopped by
+// SIGINT (130), SIGTERM, SIGHUP or SIGPIPE (outputs written, status interrupted).
+#include <signal.h>
+
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
@@ -26,14 +30,50 @@
 namespace {
 
 std::atomic<bool> g_interrupt{false};
+volatile std::sig_atomic_t g_signal = 0;
 
-extern "C" void on_sigint(int) { g_interrupt.store(true); }
+extern "C" void on_stop_signal(int sig) {
+  if (g_signal == 0) g_signal = sig;
+  g_interrupt.store(true);
+}
+
+// While a solve or an MPC run is alive, SIGINT, SIGTERM, SIGHUP and SIGPIPE stop it at its
+// next iteration or control step; it then writes its outputs with status `interrupted`. A
+// second SIGINT, SIGTERM or SIGHUP ends the process at once (SA_RESETHAND; its staging folder
+// is removed by the next run). After SIGPIPE (`galileo solve ... | head`) writes to the
+// closed pipe just fail.
+class StopOnSignals {
+ public:
+  StopOnSignals() {
+    for (std::size_t i = 0; i < kSignals.size(); ++i) {
+      struct sigaction sa {};
+      sa.sa_handler = on_stop_signal;
+      sigemptyset(&sa.sa_mask);
+      sa.sa_flags = kSignals[i] == SIGPIPE ? 0 : SA_RESETHAND;
+      sigaction(kSignals[i], &sa, &previous_[i]);
+    }
+  }
+  ~StopOnSignals() {
+    std::fflush(stdout);  // while SIGPIPE is still caught: exit() would flush into a closed pipe
+    for (std::size_t i = 0; i < kSignals.size(); ++i)
+      sigaction(kSignals[i], &previous_[i], nullptr);
+  }
+  StopOnSignals(const StopOnSignals&) = delete;
+  StopOnSignals& operator=(const StopOnSignals&) = delete;
+  /// The exit code of a stopped run: 128 + the first signal's number.
+  static int exit_code() { return 128 + (g_signal != 0 ? static_cast<int>(g_signal) : SIGINT); }
+
+ private:
+  static constexpr std::array<int, 4> kSignals{SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+  std::array<struct sigaction, 4> previous_{};
+};
 
 struct SolveArgs {
   std::string file;
   std::string backend;
   std::string derivatives;
   std::string out;
+  bool out_given = false;
   bool quiet = false;
   bool verbose = false;
   bool plot = false;
@@ -42,9 +82,11 @@ struct SolveArgs {
 int run_solve(const SolveArgs& a) {
   galileo::PluginHost host;
   galileo::ProblemFile pf = galileo::load_problem_file(a.file, host);
+  if (a.out_given && a.out.empty()) throw galileo::Error("--out needs a folder name");
   if (a.plot && a.out.empty())
     throw galileo::Error("--plot needs --out: the figures are made from its files");
-  if (!a.out.empty()) galileo::make_output_dir(a.out);  // fail before solving, not after
+  std::optional<galileo::OutputFolder> out;  // made before solving, to fail before, not after
+  if (!a.out.empty()) out.emplace(a.out);
 
   galileo::Config backend_params = pf.backend_params;
   std::string backend_name = pf.backend;
@@ -76,11 +118,8 @@ int run_solve(const SolveArgs& a) {
     };
   }
   opts.interrupt = &g_interrupt;
-  std::signal(SIGINT, on_sigint);
-
   const galileo::SolveResult r =
       galileo::solve_problem(pf.problem, *backend, opts, pf.dense_samples);
-  std::signal(SIGINT, SIG_DFL);
 
   if (!a.quiet) {
     std::printf("\n%s", r.summary.full_report().c_str());
@@ -91,14 +130,11 @@ int run_solve(const SolveArgs& a) {
   } else {
     std::printf("%s\n", r.summary.brief_report().c_str());
   }
-  if (!a.out.empty()) {
-    // Before core's outputs, whose summary.json, written last, says the folder is complete.
-    const std::filesystem::path out(a.out);
-    galileo::write_file_atomically((out / "constraints.csv").string(),
-                                   galileo::app::constraints_csv(pf.problem, r.trajectory));
-    galileo::write_file_atomically((out / "bounds.csv").string(),
-                                   galileo::app::bounds_csv(pf.problem, r.trajectory));
-    galileo::write_solve_outputs(a.out, r, pf.problem);
+  if (out) {
+    out->write("constraints.csv", galileo::app::constraints_csv(pf.problem, r.trajectory));
+    out->write("bounds.csv", galileo::app::bounds_csv(pf.problem, r.trajectory));
+    galileo::write_solve_outputs(*out, r, pf.problem);
+    out->commit();
     if (!a.quiet)
       std::printf(
           "Wrote "
@@ -110,7 +146,7 @@ int run_solve(const SolveArgs& a) {
     figures.dir = a.out;
     if (galileo::app::run_plot(figures) != 0) return 2;
   }
-  if (r.summary.status == galileo::SolverStatus::kInterrupted) return 130;
+  if (r.summary.status == galileo::SolverStatus::kInterrupted) return StopOnSignals::exit_code();
   if (!r.summary.converged()) {
     std::fprintf(stderr, "galileo: the solver did not converge: %s (%s)\n",
                  galileo::to_string(r.summary.status).c_str(), r.summary.message.c_str());
@@ -215,17 +251,22 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
-    if (s->parsed()) return run_solve(solve);
+    if (s->parsed()) {
+      solve.out_given = s->count("--out") > 0;
+      const StopOnSignals stop;
+      return run_solve(solve);
+    }
     if (pl->parsed()) return run_plugins(json);
     if (pt->parsed()) return galileo::app::run_plot(plot);
     if (b->parsed()) return galileo::app::run_bench(bench);
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) {
+      if (mp->count("--out") > 0 && mpc.out.empty())
+        throw galileo::Error("--out needs a folder name");
       mpc.interrupt = &g_interrupt;
-      std::signal(SIGINT, on_sigint);
+      const StopOnSignals stop;
       const int rc = galileo::app::run_mpc(mpc);
-      std::signal(SIGINT, SIG_DFL);
-      return rc;
+      return rc == 130 ? StopOnSignals::exit_code() : rc;
     }
     if (vw->parsed()) return galileo::app::run_view(view);
 #endif

@@ -118,7 +118,7 @@ int run_mpc(const MpcArgs& args) {
   o.interrupt = args.interrupt;
   sim::LeggedSimulation sim(host, o);
   root.check_all_used();
-  make_output_dir(out);
+  OutputFolder folder(out);  // before the run: a folder it may not replace fails now
   std::string log;
   const SimulationSummary s = sim.run(
       [&](const std::string& line) {
@@ -129,10 +129,10 @@ int run_mpc(const MpcArgs& args) {
       },
       &log);
   if (!args.quiet) std::printf("\n");
-  write_file_atomically((fs::path(out) / "log.csv").string(), log);
+  folder.write("log.csv", log);
   const std::string scenario_file = fs::absolute(args.scenario).lexically_normal().string();
-  write_file_atomically((fs::path(out) / "summary.json").string(),
-                        summary_json(name, scenario_file, o, s));
+  folder.write("summary.json", summary_json(name, scenario_file, o, s));
+  folder.commit();
   char prepared[96] = "";
   if (s.mpc_prepared > 0)
     std::snprintf(prepared, sizeof prepared, " after %.1f ms of preparation (%d of %d updates)",

@@ -1,9 +1,12 @@
 // The only translation unit that sees nlohmann/json.
 #include "galileo/core/output.hpp"
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -30,10 +33,50 @@ std::string format(double v) {
   return buf;
 }
 
+std::string host_name() {
+  char buf[256] = "";
+  if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "host";
+  return buf;
+}
+
+// ".NAME.partial.HOST." : the prefix of this host's staging folders for `dir`.
+std::string staging_prefix(const fs::path& dir, const char* what) {
+  return "." + dir.filename().string() + "." + what + "." + host_name() + ".";
+}
+
+// Removes staging folders that runs killed on this host left beside `dir` (their process
+// is gone); a folder of a live process or of another host is left alone.
+void remove_stale_staging(const fs::path& dir) {
+  std::error_code ec;
+  for (const char* what : {"partial", "old"}) {
+    const std::string prefix = staging_prefix(dir, what);
+    for (const auto& entry : fs::directory_iterator(dir.parent_path(), ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind(prefix, 0) != 0) continue;
+      char* end = nullptr;
+      const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
+      if (pid <= 0 || end == nullptr || *end != '.') continue;
+      if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+      std::error_code rm;
+      fs::remove_all(entry.path(), rm);
+    }
+  }
+}
+
+// `dir`'s own name for the staging folder: this process, and a counter for runs in threads.
+fs::path staging_path(const fs::path& dir, const char* what) {
+  static std::atomic<int> counter{0};
+  return dir.parent_path() / (staging_prefix(dir, what) + std::to_string(::getpid()) + "." +
+                              std::to_string(counter.fetch_add(1)));
+}
+
 }  // namespace
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const fs::path target(path);
+  std::error_code is_dir;
+  if (fs::is_directory(target, is_dir))
+    throw Error("cannot write '" + path + "': it is a folder (a file name is needed)");
   const fs::path tmp =
       target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
   {
@@ -63,6 +106,84 @@ void make_output_dir(const std::string& dir) {
                 (ec ? ec.message() : std::string("a file of that name exists")));
   if (::access(dir.c_str(), W_OK) != 0)
     throw Error("output folder '" + dir + "' is not writable: " + std::strerror(errno));
+}
+
+OutputFolder::OutputFolder(const std::string& dir) {
+  if (dir.empty()) throw Error("the output folder's name is empty");
+  std::error_code ec;
+  fs::path target = fs::absolute(dir, ec).lexically_normal();
+  if (target.has_parent_path() && target.filename().empty()) target = target.parent_path();
+  // A symbolic link to a folder: the folder it names is replaced, the link kept.
+  if (fs::is_symlink(target, ec)) target = fs::weakly_canonical(target, ec);
+  dir_ = target.string();
+  if (fs::exists(target, ec)) {
+    if (!fs::is_directory(target, ec))
+      throw Error("output folder '" + dir + "' exists and is not a folder");
+    if (!fs::is_empty(target, ec) && !fs::exists(target / "summary.json", ec))
+      throw Error("output folder '" + dir +
+                  "' exists and is not a Galileo output folder (it is not empty and has no "
+                  "summary.json): name a new or empty folder, it is replaced whole");
+  }
+  make_output_dir(target.parent_path().string());
+  remove_stale_staging(target);
+  const fs::path staging = staging_path(target, "partial");
+  if (!fs::create_directory(staging, ec) || ec)
+    throw Error("output folder '" + dir + "' cannot be written: cannot create '" +
+                staging.string() + "': " + (ec ? ec.message() : "it exists"));
+  staging_ = staging.string();
+}
+
+OutputFolder::~OutputFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+}
+
+std::string OutputFolder::staged(const std::string& name) const {
+  return (fs::path(staging_) / name).string();
+}
+
+void OutputFolder::write(const std::string& name, const std::string& content) const {
+  const std::string path = staged(name);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+  out << content;
+  out.flush();
+  if (!out) throw Error("writing '" + path + "' failed: " + std::strerror(errno));
+}
+
+void OutputFolder::commit() {
+  if (committed_) return;
+  const char* from = staging_.c_str();
+  const char* to = dir_.c_str();
+  // An empty folder of the same name (often made by hand) is not worth a swap.
+  std::error_code ec;
+  if (fs::is_directory(dir_, ec) && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
+  if (::renameat2(AT_FDCWD, from, AT_FDCWD, to, RENAME_NOREPLACE) == 0) {
+    committed_ = true;
+    return;
+  }
+  const bool exists = errno == EEXIST || errno == ENOTEMPTY;
+  if (exists && ::renameat2(AT_FDCWD, from, AT_FDCWD, to, RENAME_EXCHANGE) == 0) {
+    committed_ = true;  // the staging path now holds the replaced run
+    fs::remove_all(staging_, ec);
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS)
+    throw Error("cannot put the outputs in place of '" + dir_ + "': " + std::strerror(errno));
+  // A file system without exchange: the old folder aside, the new one in, the old one out.
+  const fs::path old = staging_path(dir_, "old");
+  fs::rename(dir_, old, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw Error("cannot move '" + dir_ + "' aside: " + ec.message());
+  fs::rename(staging_, dir_, ec);
+  if (ec) {
+    std::error_code back;
+    fs::rename(old, dir_, back);
+    throw Error("cannot put the outputs in place of '" + dir_ + "': " + ec.message());
+  }
+  committed_ = true;
+  fs::remove_all(old, ec);
 }
 
 std::string trajectory_csv(const Trajectory& trajectory) {
@@ -136,14 +257,11 @@ std::string summary_json(const SolveResult& r, const Problem& problem) {
   return j.dump(2) + "\n";
 }
 
-void write_solve_outputs(const std::string& dir, const SolveResult& result,
+void write_solve_outputs(const OutputFolder& out, const SolveResult& result,
                          const Problem& problem) {
-  make_output_dir(dir);
-  const fs::path d(dir);
-  write_file_atomically((d / "trajectory.csv").string(), trajectory_csv(result.trajectory));
-  write_file_atomically((d / "trajectory_dense.csv").string(), trajectory_csv(result.dense));
-  // The summary last: its presence says the run's outputs are complete.
-  write_file_atomically((d / "summary.json").string(), summary_json(result, problem));
+  out.write("trajectory.csv", trajectory_csv(result.trajectory));
+  out.write("trajectory_dense.csv", trajectory_csv(result.dense));
+  out.write("summary.json", summary_json(result, problem));
 }
 
 std::string records_json(const std::vector<JsonRecord>& records) {

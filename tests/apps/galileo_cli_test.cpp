@@ -250,47 +250,12 @@ phases:
   EXPECT_EQ(j["status"], "infeasible");
 }
 
-// Runs galileo with args, sends SIGINT once `marker` has appeared `count` times in its
-// output, and returns its exit code (-1 if it did not exit normally).
-int interrupted_exit_code(const std::vector<std::string>& args, const std::string& marker,
-                          int count) {
-  int pipefd[2];
-  if (pipe(pipefd) != 0) return -1;
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(pipefd[1], 1);
-    close(pipefd[0]);
-    std::vector<char*> argv{const_cast<char*>("galileo")};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(testing::GalileoExecutable().c_str(), argv.data());
-    _exit(127);
-  }
-  close(pipefd[1]);
-  FILE* child = fdopen(pipefd[0], "r");
-  std::string seen;
-  int found = 0;
-  for (int ch; found < count && (ch = fgetc(child)) != EOF;) {
-    seen += static_cast<char>(ch);
-    if (seen.size() >= marker.size() &&
-        seen.compare(seen.size() - marker.size(), marker.size(), marker) == 0)
-      ++found;
-  }
-  kill(pid, SIGINT);
-  while (fgetc(child) != EOF) {
-  }
-  fclose(child);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST_F(Cli, CtrlCStopsTheSolveAndStillWritesTheOutputs) {
   // A solve of a few seconds (1500 segments); SIGINT once three iteration lines are out.
   std::string text = read(testing::SourcePath("examples/van_der_pol.yaml"));
   text.replace(text.find("segments: 10"), 12, "segments: 1500");
   const std::string file = write("long.yaml", text), out = (dir_ / "out").string();
-  EXPECT_EQ(interrupted_exit_code({"solve", file, "--out", out}, "e+", 3), 130);
+  EXPECT_EQ(testing::StoppedExitCode({"solve", file, "--out", out}, "e+", 3), 130);
   std::ifstream js(out + "/summary.json");
   const nlohmann::json j = nlohmann::json::parse(js);
   EXPECT_EQ(j["status"], "interrupted");
@@ -560,7 +525,7 @@ TEST_F(Cli, MpcRunsAScenarioAndWritesItsLogAndSummary) {
 TEST_F(Cli, CtrlCStopsAnMpcRunAndStillWritesItsOutputs) {
   // SIGINT after the second status line (0.1 s of simulated time) of a 10 s stand.
   const std::string out = (dir_ / "stand").string();
-  EXPECT_EQ(interrupted_exit_code(
+  EXPECT_EQ(testing::StoppedExitCode(
                 {"mpc", testing::SourcePath("examples/scenarios/go1_stand.yaml"), "--out", out},
                 "failures", 2),
             130);

@@ -24,6 +24,42 @@ CliRun RunGalileo(const std::string& args, const std::string& env, const std::st
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
+int StoppedExitCode(const std::vector<std::string>& args, const std::string& marker, int count,
+                    int sig) {
+  int pipefd[2];
+  if (pipe(pipefd) != 0) return -1;
+  const std::string exe = GalileoExecutable();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(pipefd[1], 1);
+    close(pipefd[0]);
+    std::vector<char*> argv{const_cast<char*>("galileo")};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(exe.c_str(), argv.data());
+    _exit(127);
+  }
+  close(pipefd[1]);
+  FILE* child = fdopen(pipefd[0], "r");
+  std::string seen;
+  int found = 0;
+  for (int ch; found < count && (ch = fgetc(child)) != EOF;) {
+    seen += static_cast<char>(ch);
+    if (seen.size() >= marker.size() &&
+        seen.compare(seen.size() - marker.size(), marker.size(), marker) == 0)
+      ++found;
+  }
+  if (sig != SIGPIPE) {
+    kill(pid, sig);
+    while (fgetc(child) != EOF) {
+    }
+  }
+  fclose(child);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;

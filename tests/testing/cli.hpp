@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace galileo::testing {
 
@@ -19,6 +21,12 @@ struct CliRun {
 /// executable defaults to the built galileo.
 CliRun RunGalileo(const std::string& args, const std::string& env = "",
                   const std::string& executable = "");
+
+/// Runs the built galileo with args and stops it once `marker` has appeared `count` times in
+/// its standard output: by sending `sig`, or for SIGPIPE by closing the pipe it writes to.
+/// Returns its exit code (-1 if it did not exit normally).
+int StoppedExitCode(const std::vector<std::string>& args, const std::string& marker, int count,
+                    int sig = SIGINT);
 
 /// The whole file as bytes; empty if it cannot be read.
 std::string ReadFile(const std::filesystem::path& path);

@@ -18,6 +18,35 @@ GALILEO_API void write_file_atomically(const std::string& path, const std::strin
 /// Creates `dir` (and parents) or throws Error saying why it cannot be written.
 GALILEO_API void make_output_dir(const std::string& dir);
 
+/// A run's output folder, written aside and put in place whole (docs/errors.md, "outputs").
+///
+/// The files go to a staging folder of this run beside `dir` (`.NAME.partial.HOST.PID`);
+/// commit() swaps it with `dir` in one rename and removes what was there, so a reader sees the
+/// previous complete run or this one, never a mix, also with two runs into one folder at once.
+/// Dropped without commit() (an error, a full disk) the staging folder is removed and `dir`
+/// left as it was. An existing `dir` is replaced only if it is empty or an earlier run's (it
+/// has a summary.json); a staging folder left by a killed run on this host is removed.
+class GALILEO_API OutputFolder {
+ public:
+  /// Checks that `dir` may be replaced and creates the staging folder; throws Error why not.
+  explicit OutputFolder(const std::string& dir);
+  ~OutputFolder();
+  OutputFolder(const OutputFolder&) = delete;
+  OutputFolder& operator=(const OutputFolder&) = delete;
+
+  const std::string& dir() const { return dir_; }
+  /// The path `name` will have inside the folder before commit().
+  std::string staged(const std::string& name) const;
+  /// Writes one file into the staging folder; throws Error (with the reason) on failure.
+  void write(const std::string& name, const std::string& content) const;
+  /// Puts the staging folder in place of `dir`. Throws Error; then `dir` is as it was.
+  void commit();
+
+ private:
+  std::string dir_, staging_;
+  bool committed_ = false;
+};
+
 /// CSV with a header row: phase (index), t, then the state and control names (the union
 /// over phases, empty cells where a phase lacks a column).
 GALILEO_API std::string trajectory_csv(const Trajectory& trajectory);
@@ -27,8 +56,8 @@ GALILEO_API std::string trajectory_csv(const Trajectory& trajectory);
 /// problem, durations, phases.
 GALILEO_API std::string summary_json(const SolveResult& result, const Problem& problem);
 
-/// Writes DIR/summary.json, DIR/trajectory.csv and DIR/trajectory_dense.csv.
-GALILEO_API void write_solve_outputs(const std::string& dir, const SolveResult& result,
+/// Writes summary.json, trajectory.csv and trajectory_dense.csv into `out` (not committed).
+GALILEO_API void write_solve_outputs(const OutputFolder& out, const SolveResult& result,
                                      const Problem& problem);
 
 /// One row of a results table: ordered (key, value) pairs; NaN and infinities become null.
