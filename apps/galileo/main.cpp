@@ -159,7 +159,7 @@ int run_plugins(bool json) {
   galileo::PluginHost host;
   const auto plugins = host.list();
   if (json) {
-    std::cout << galileo::plugins_json(plugins);
+    std::cout << galileo::plugins_json(plugins, host.problems(), host.search_path());
     return 0;
   }
   std::printf("%-20s %-20s %-10s %s\n", "kind", "name", "version", "path");
@@ -171,7 +171,7 @@ int run_plugins(bool json) {
   const auto problems = host.problems();
   if (!problems.empty()) {
     std::printf("\nRefused:\n");
-    for (const auto& p : problems) std::printf("  %s\n", p.c_str());
+    for (const auto& p : problems) std::printf("  %s\n", p.reason.c_str());
   }
   return 0;
 }
@@ -204,7 +204,9 @@ int main(int argc, char** argv) {
 
   bool json = false;
   CLI::App* pl = app.add_subcommand("plugins", "list the plugins found on the search path");
-  pl->add_flag("--json", json, "print a JSON array of {name, kind, version, path}");
+  pl->add_flag("--json", json,
+               "print {plugins: [{name, kind, version, path, description}], refused: [{path, "
+               "reason}], search_path}");
 
   galileo::app::BenchArgs bench;
   CLI::App* b = app.add_subcommand("bench", "run a benchmark suite and print its table");

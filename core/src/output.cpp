@@ -281,15 +281,23 @@ std::string records_json(const std::vector<JsonRecord>& records) {
   return arr.dump(2) + "\n";
 }
 
-std::string plugins_json(const std::vector<PluginInfo>& plugins) {
-  nlohmann::json arr = nlohmann::json::array();
+std::string plugins_json(const std::vector<PluginInfo>& plugins,
+                         const std::vector<PluginRefusal>& refused,
+                         const std::vector<std::string>& search_path) {
+  nlohmann::ordered_json found = nlohmann::ordered_json::array();
   for (const auto& p : plugins)
-    arr.push_back({{"name", p.name},
-                   {"kind", p.kind},
-                   {"version", p.version},
-                   {"path", p.path},
-                   {"description", p.description}});
-  return arr.dump(2) + "\n";
+    found.push_back({{"name", p.name},
+                     {"kind", p.kind},
+                     {"version", p.version},
+                     {"path", p.path},
+                     {"description", p.description}});
+  nlohmann::ordered_json not_loaded = nlohmann::ordered_json::array();
+  for (const auto& r : refused) not_loaded.push_back({{"path", r.path}, {"reason", r.reason}});
+  nlohmann::ordered_json j;
+  j["plugins"] = found;
+  j["refused"] = not_loaded;
+  j["search_path"] = search_path;
+  return j.dump(2) + "\n";
 }
 
 }  // namespace galileo

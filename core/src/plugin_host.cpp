@@ -9,6 +9,7 @@
 
 #include "galileo/core/error.hpp"
 #include "galileo/core/product_manifold.hpp"
+#include "plugin_file.hpp"
 #include "galileo/core/version.hpp"
 
 namespace galileo {
@@ -51,6 +52,23 @@ std::string join(const std::vector<std::string>& items, const std::string& sep) 
   return out;
 }
 
+std::string abi_mismatch(const std::string& file, int abi) {
+  return "'" + file + "' was built against plugin ABI version " + std::to_string(abi) +
+         ", but this Galileo uses version " + std::to_string(GALILEO_PLUGIN_ABI_VERSION) +
+         "; rebuild the plugin against this Galileo";
+}
+
+// A plugin's code may throw anything; the host reports it and goes on.
+std::string current_exception_text() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
 }  // namespace
 
 struct PluginHost::Impl {
@@ -58,7 +76,7 @@ struct PluginHost::Impl {
   std::vector<std::string> env_dirs;
   std::string install_dir;
   std::vector<Provider> builtin, explicit_loads, scanned;
-  std::vector<std::string> refused;
+  std::vector<PluginRefusal> refused;
   bool scan_done = false;
 
   std::vector<std::string> dirs() const {
@@ -68,8 +86,13 @@ struct PluginHost::Impl {
     return out;
   }
 
-  // Opens one library and reads its manifest; throws Error with the reason on refusal.
+  // Checks one library, opens it and reads its manifest; throws Error with the reason on
+  // refusal. Nothing of a file that is not a plugin of this ABI runs (detail::check_plugin_file).
   std::vector<Provider> open(const std::string& file) const {
+    const detail::PluginFileCheck check = detail::check_plugin_file(file);
+    if (!check.refusal.empty()) throw Error("'" + file + "' " + check.refusal);
+    if (check.abi_version && *check.abi_version != GALILEO_PLUGIN_ABI_VERSION)
+      throw Error(abi_mismatch(file, *check.abi_version));
     Library lib;
     try {
       lib = std::make_shared<boost::dll::shared_library>(
@@ -86,18 +109,15 @@ struct PluginHost::Impl {
     if (!lib->has("galileo_plugin_abi_version"))
       throw Error("'" + file + "' is not a Galileo plugin (no galileo_plugin_abi_version symbol)");
     const int abi = lib->get<const int>("galileo_plugin_abi_version");
-    if (abi != GALILEO_PLUGIN_ABI_VERSION)
-      throw Error("'" + file + "' was built against plugin ABI version " + std::to_string(abi) +
-                  ", but this Galileo uses version " + std::to_string(GALILEO_PLUGIN_ABI_VERSION) +
-                  "; rebuild the plugin against this Galileo");
+    if (abi != GALILEO_PLUGIN_ABI_VERSION) throw Error(abi_mismatch(file, abi));
     if (!lib->has("galileo_register_plugins"))
       throw Error("'" + file + "' has no galileo_register_plugins function");
     PluginRegistrar registrar;
     try {
       auto& reg = lib->get_alias<void(PluginRegistrar&)>("galileo_register_plugins");
       reg(registrar);
-    } catch (const std::exception& e) {
-      throw Error("'" + file + "' failed to register its plugins: " + e.what());
+    } catch (...) {
+      throw Error("'" + file + "' failed to register its plugins: " + current_exception_text());
     }
     std::vector<Provider> out;
     for (const auto& e : registrar.entries()) out.push_back(Provider{lib, e, file});
@@ -122,7 +142,9 @@ struct PluginHost::Impl {
         try {
           for (auto& p : open(f)) scanned.push_back(std::move(p));
         } catch (const Error& e) {
-          refused.push_back(e.what());
+          refused.push_back(PluginRefusal{f, e.what()});
+        } catch (...) {
+          refused.push_back(PluginRefusal{f, "'" + f + "' failed: " + current_exception_text()});
         }
       }
     }
@@ -151,7 +173,13 @@ struct PluginHost::Impl {
     std::string msg = "unknown " + to_string(kind) + " '" + name + "'" + did_you_mean(name, avail) +
                       "; available: " + (avail.empty() ? "none" : join(avail, ", ")) +
                       ". Searched: " + join(dirs(), ":");
-    if (!refused.empty()) msg += ". Refused: " + join(refused, "; ");
+    // A folder of foreign libraries would make this message hundreds of lines.
+    constexpr std::size_t kListed = 5;
+    for (std::size_t i = 0; i < refused.size() && i < kListed; ++i)
+      msg += (i == 0 ? ". Refused: " : "; ") + refused[i].reason;
+    if (refused.size() > kListed)
+      msg += "; and " + std::to_string(refused.size() - kListed) +
+             " more (galileo plugins lists them)";
     throw Error(params.location(), msg);
   }
 
@@ -165,8 +193,9 @@ struct PluginHost::Impl {
       obj = call(p->entry);
     } catch (const Error&) {
       throw;
-    } catch (const std::exception& e) {
-      throw Error(params.location(), to_string(kind) + " '" + name + "' failed: " + e.what());
+    } catch (...) {
+      throw Error(params.location(),
+                  to_string(kind) + " '" + name + "' failed: " + current_exception_text());
     }
     if (!obj) throw Error(params.location(), to_string(kind) + " '" + name + "' created nothing");
     params.check_all_used();
@@ -213,7 +242,7 @@ std::vector<PluginInfo> PluginHost::list() {
   return out;
 }
 
-std::vector<std::string> PluginHost::problems() {
+std::vector<PluginRefusal> PluginHost::problems() {
   impl_->scan();
   return impl_->refused;
 }
@@ -308,8 +337,8 @@ Config PluginHost::run_schedule(const std::string& name, const Config& params,
     out = schedule->write(params);
   } catch (const Error&) {
     throw;
-  } catch (const std::exception& e) {
-    throw Error(params.location(), "schedule '" + name + "' failed: " + e.what());
+  } catch (...) {
+    throw Error(params.location(), "schedule '" + name + "' failed: " + current_exception_text());
   }
   params.check_all_used();
   if (!out.is_map() || !out.has("phases"))

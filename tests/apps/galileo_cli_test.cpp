@@ -132,13 +132,39 @@ TEST_F(Cli, PluginsJsonListsNameKindVersionPath) {
   const CliRun r = run("plugins --json");
   ASSERT_EQ(r.code, 0) << r.output;
   const nlohmann::json j = nlohmann::json::parse(r.output);
-  ASSERT_TRUE(j.is_array());
+  ASSERT_TRUE(j["plugins"].is_array());
+  ASSERT_TRUE(j["refused"].is_array());
+  ASSERT_FALSE(j["search_path"].empty());
   bool ipopt = false;
-  for (const auto& p : j) {
+  for (const auto& p : j["plugins"]) {
     for (const char* key : {"name", "kind", "version", "path"}) EXPECT_TRUE(p.contains(key)) << key;
     ipopt = ipopt || (p["name"] == "ipopt" && p["kind"] == "backend");
   }
   EXPECT_TRUE(ipopt);
+}
+
+TEST_F(Cli, DamagedPluginsOnTheSearchPathAreListedAsRefusedAndEveryCommandGoesOn) {
+  // A truncated library (SIGBUS inside dlopen when loaded) and one whose registration throws
+  // an int (std::terminate when not caught) on GALILEO_PLUGIN_PATH.
+  const std::string good = read(std::string(GALILEO_TEST_PLUGIN_DIR) + "/test_nan_dynamics.so");
+  write("plugins/truncated.so", good.substr(0, 3000));
+  fs::copy_file(std::string(GALILEO_TEST_PLUGIN_DIR) + "/test_throws_int.so",
+                dir_ / "plugins/throws.so");
+  const std::string env = "GALILEO_PLUGIN_PATH=" + (dir_ / "plugins").string();
+  CliRun r = testing::RunGalileo("plugins", env);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "truncated.so' is truncated")) << r.output;
+  EXPECT_TRUE(contains(r.output, "throws.so' failed to register its plugins")) << r.output;
+  r = testing::RunGalileo("plugins --json", env);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["refused"].size(), 2u) << r.output;
+  for (const auto& refused : j["refused"])
+    EXPECT_TRUE(contains(refused["path"], dir_.string())) << refused;
+  r = testing::RunGalileo("solve " + testing::SourcePath("examples/brachistochrone.yaml") + " -q",
+                          env);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "success")) << r.output;
 }
 
 TEST_F(Cli, MissingFile) {
@@ -400,8 +426,7 @@ TEST_F(Cli, PluginFilesThatAreNotPluginsAreRefusedAtTheirPlace) {
       << r.output;
   r = run("solve " + problem(testing::SourcePath("README.md")));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(contains(r.output, "cannot be loaded as a shared library")) << r.output;
-  EXPECT_TRUE(contains(r.output, "invalid ELF header")) << r.output;
+  EXPECT_TRUE(contains(r.output, "README.md' is not a shared library (no ELF header)")) << r.output;
 }
 
 TEST_F(Cli, NonFiniteDynamicsIsAStatusNamingPhaseSegmentAndPoint) {

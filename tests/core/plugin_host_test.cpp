@@ -4,7 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -85,11 +89,72 @@ TEST(PluginHost, ScanReportsRefusedFilesButKeepsTheGoodOnes) {
   const auto problems = host.problems();
   bool abi = false, not_plugin = false;
   for (const auto& p : problems) {
-    abi = abi || contains(p, "test_wrong_abi.so");
-    not_plugin = not_plugin || contains(p, "test_not_a_plugin.so");
+    abi = abi || contains(p.reason, "test_wrong_abi.so");
+    not_plugin = not_plugin || contains(p.reason, "test_not_a_plugin.so");
   }
   EXPECT_TRUE(abi);
   EXPECT_TRUE(not_plugin);
+}
+
+// Damaged plugin files in a folder of their own: each is refused with its reason, without
+// being loaded (a truncated library would raise SIGBUS inside dlopen), and the host goes on.
+class DamagedPlugins : public testing::ScratchTest {
+ protected:
+  DamagedPlugins() : ScratchTest("galileo_damaged_plugins_") {}
+  void SetUp() override {
+    ScratchTest::SetUp();
+    const std::string good = testing::ReadFile(kTestPlugins + "/test_nan_dynamics.so");
+    ASSERT_GT(good.size(), 3000u);
+    write("truncated.so", good.substr(0, 3000));
+    std::string other = good;
+    other[18] = static_cast<char>(183);  // e_machine: AArch64 on x86-64, x86-64 elsewhere
+    other[19] = 0;
+    if (good[18] == static_cast<char>(183)) other[18] = 62;
+    write("other_machine.so", other);
+    write("empty.so", "");
+    write("text.so", "not a library\n");
+    std::filesystem::copy_file(kTestPlugins + "/test_throws_int.so", dir_ / "throws_int.so");
+  }
+  std::string reason(const std::vector<PluginRefusal>& refused, const std::string& file) const {
+    for (const auto& r : refused)
+      if (r.path == (dir_ / file).string()) return r.reason;
+    return "";
+  }
+};
+
+TEST_F(DamagedPlugins, AreRefusedWithTheirReasonAndTheHostGoesOn) {
+  PluginHost host;
+  host.prepend_search_path(dir_.string());
+  EXPECT_TRUE(host.has(PluginKind::kBackend, "ipopt"));
+  const auto refused = host.problems();
+  EXPECT_TRUE(contains(reason(refused, "truncated.so"), "is truncated: its"))
+      << reason(refused, "truncated.so");
+  EXPECT_TRUE(contains(reason(refused, "truncated.so"), "the file has 3000 bytes"));
+  EXPECT_TRUE(contains(reason(refused, "other_machine.so"), "a library for another machine"))
+      << reason(refused, "other_machine.so");
+  EXPECT_TRUE(contains(reason(refused, "empty.so"), "no ELF header"));
+  EXPECT_TRUE(contains(reason(refused, "text.so"), "no ELF header"));
+  EXPECT_TRUE(contains(reason(refused, "throws_int.so"),
+                       "failed to register its plugins: an "
+                       "exception that is not a std::exception"))
+      << reason(refused, "throws_int.so");
+  EXPECT_THROW(host.load_library((dir_ / "truncated.so").string()), Error);
+}
+
+TEST(PluginHost, LibrariesThatAreNotPluginsOfThisAbiAreNeverLoaded) {
+  // Both test libraries abort in their initializers: refusing them from their files alone is
+  // what lets this test finish.
+  PluginHost host;
+  for (const char* file : {"/test_wrong_abi.so", "/test_not_a_plugin.so"}) {
+    try {
+      host.load_library(kTestPlugins + file);
+      ADD_FAILURE() << file << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_TRUE(contains(e.what(), "ABI version 999") ||
+                  contains(e.what(), "no galileo_plugin_abi_version symbol"))
+          << e.what();
+    }
+  }
 }
 
 TEST(PluginHost, ObjectsOutliveTheHostThatMadeThem) {

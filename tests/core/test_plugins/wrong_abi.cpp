@@ -1,7 +1,10 @@
 // A library that claims another plugin ABI version: the host must refuse it before calling
-// anything in it.
+// anything in it, and before loading it (its initializer aborts).
 #include <boost/config.hpp>
 #include <boost/dll/alias.hpp>
+#include <cstdlib>
+
+[[maybe_unused]] static const bool kLoaded = (std::abort(), true);
 
 extern "C" BOOST_SYMBOL_EXPORT const int galileo_plugin_abi_version;
 extern "C" const int galileo_plugin_abi_version = 999;

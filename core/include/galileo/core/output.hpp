@@ -67,7 +67,10 @@ using JsonRecord = std::vector<std::pair<std::string, JsonValue>>;
 /// A JSON array of objects, one per record, keys in record order.
 GALILEO_API std::string records_json(const std::vector<JsonRecord>& records);
 
-/// JSON array of {name, kind, version, path, description}.
-GALILEO_API std::string plugins_json(const std::vector<PluginInfo>& plugins);
+/// `galileo plugins --json`: {"plugins": [{name, kind, version, path, description}],
+/// "refused": [{path, reason}], "search_path": [folders]}.
+GALILEO_API std::string plugins_json(const std::vector<PluginInfo>& plugins,
+                                     const std::vector<PluginRefusal>& refused,
+                                     const std::vector<std::string>& search_path);
 
 }  // namespace galileo

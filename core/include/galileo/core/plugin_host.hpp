@@ -17,13 +17,20 @@ struct PluginInfo {
   std::string path;  ///< The library file, or "<built-in>".
 };
 
+/// A file in the search path that was not loaded, and why.
+struct PluginRefusal {
+  std::string path;
+  std::string reason;  ///< The whole message, naming the file.
+};
+
 /// Finds, loads and instantiates plugins by kind and name (docs/writing-plugins.md).
 ///
 /// Search order: folders added with prepend_search_path() (the problem file's
 /// plugin_paths), then the folders in GALILEO_PLUGIN_PATH (':'-separated), then the
 /// install's plugin folder <libdir>/galileo/plugins next to libgalileo_core. The first
 /// provider of a (kind, name) wins. Each library must export the ABI version it was built
-/// against; a mismatch is refused with a message saying so.
+/// against; a mismatch is refused with a message saying so. A file is loaded only after its
+/// ELF headers and symbols, read by the host, show a whole plugin for this machine.
 ///
 /// Objects a plugin creates keep its library loaded (they may outlive the host).
 class GALILEO_API PluginHost {
@@ -44,7 +51,7 @@ class GALILEO_API PluginHost {
   /// Everything found (built-ins first), scanning the search path on first use.
   std::vector<PluginInfo> list();
   /// Files in the search path that were refused, each with the reason.
-  std::vector<std::string> problems();
+  std::vector<PluginRefusal> problems();
   std::vector<std::string> available(PluginKind kind);
   bool has(PluginKind kind, const std::string& name);
 
