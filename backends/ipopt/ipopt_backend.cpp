@@ -196,6 +196,11 @@ class IpoptBackend final : public galileo::NlpBackendBase {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     std::string why;
     if (!configure(*app, options, &why)) throw galileo::Error(why);
+    if (!evaluates_at_start(nlp)) {
+      run->status = SolverStatus::kEvaluationError;
+      run->message = "the NLP cannot be evaluated at the initial point";
+      return;
+    }
     Ipopt::SmartPtr<IpoptAdapter> adapter = new IpoptAdapter(nlp, options, start);
     // An Nlp with multipliers to start from is warm-started, with a small initial barrier
     // (unless the options say otherwise): at Ipopt's default mu_init 0.1 the barrier pushes
@@ -226,6 +231,18 @@ class IpoptBackend final : public galileo::NlpBackendBase {
   }
 
  private:
+  // Ipopt 3.11 with MUMPS frees memory twice (an abort) when it stops before its first
+  // factorization, which is what it does on an NLP it cannot evaluate at the starting
+  // point: such an NLP is an evaluation error found here, before Ipopt runs.
+  static bool evaluates_at_start(galileo::Nlp& nlp) {
+    const int n = nlp.num_variables(), m = nlp.num_constraints();
+    std::vector<double> x(n), grad(n), g(m), jac(nlp.jacobian_nonzeros());
+    nlp.initial_point(x.data());
+    double f = 0.0;
+    return nlp.objective(x.data(), &f) && nlp.gradient(x.data(), grad.data()) &&
+           nlp.constraints(x.data(), g.data()) && nlp.jacobian(x.data(), jac.data());
+  }
+
   // Applies generic and pass-through options; false with a reason on the first bad one.
   static bool configure(Ipopt::IpoptApplication& app, const SolverOptions& options,
                         std::string* error) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 
+#include "testing/cli.hpp"
 #include "testing/test_nlps.hpp"
 #include "testing/testing.hpp"
 
@@ -127,6 +128,36 @@ INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(all_cases())
                          [](const auto& info) {
                            return info.param.backend + "_" + info.param.problem;
                          });
+
+class ConformanceOverflow : public ::testing::TestWithParam<std::string> {};
+
+// A duration of 1e308 makes every model output finite but the collocation defects (the
+// duration times the state rates) infinite: each backend must end with a status (Ipopt 3.11
+// aborted the process in MUMPS's clean-up), naming the entry.
+TEST_P(ConformanceOverflow, AProblemThatOverflowsAtItsStartIsAnEvaluationError) {
+  PluginHost host;
+  if (!host.has(PluginKind::kBackend, GetParam()))
+    GTEST_SKIP() << "backend '" << GetParam() << "' is not built here";
+  const std::string base = testing::ReadFile(testing::SourcePath("examples/brachistochrone.yaml"));
+  const std::string free_duration = "duration: {lower: 0.1, upper: 5.0, guess: 1.0}";
+  ASSERT_NE(base.find(free_duration), std::string::npos);
+  for (const char* duration : {"duration: 1e308", "duration: {lower: 0.1, guess: 1e308}"}) {
+    SCOPED_TRACE(duration);
+    std::string text = base;
+    text.replace(text.find(free_duration), free_duration.size(), duration);
+    ProblemFile pf = load_problem(Config::from_yaml_string(text, "overflow.yaml"), host,
+                                  testing::SourcePath("examples"));
+    auto backend = host.make_backend(GetParam(), Config::map());
+    const SolverSummary s = solve_problem(pf.problem, *backend, pf.solver).summary;
+    EXPECT_EQ(s.status, SolverStatus::kEvaluationError) << to_string(s.status) << ": " << s.message;
+    EXPECT_NE(s.message.find("non-finite constraint value"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find("phase durations are 1e+308"), std::string::npos) << s.message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, ConformanceOverflow,
+                         ::testing::Values("ipopt", "nlopt", "ceres", "ocp_sqp"),
+                         [](const auto& info) { return info.param; });
 
 TEST(KnownProblems, DerivativesAreExact) {
   for (auto make :

@@ -5,6 +5,47 @@ namespace galileo {
 // ---------------------------------------------------------------------------------------
 // Evaluation.
 
+namespace {
+
+// The first entry of v[0..n) that is not finite, or n: a NaN or an infinity times 0 is NaN,
+// so the common all-finite case costs one vectorized multiply-add per entry.
+std::size_t first_non_finite(const double* v, std::size_t n) {
+  double probe = 0.0;
+  for (std::size_t i = 0; i < n; ++i) probe += v[i] * 0.0;
+  if (probe == 0.0) return n;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return i;
+  return n;
+}
+
+}  // namespace
+
+std::string LgrTranscription::Impl::describe_row(int j) const {
+  if (j < 0 || j >= m || row_block[j] < 0) return "constraint row " + std::to_string(j);
+  const Block& b = blocks[row_block[j]];
+  int output = 0;
+  for (int r = 0; r < b.nout; ++r)
+    if (b.row[r] == j) output = r;
+  return describe_block(b, output);
+}
+
+// Every model output is checked where it is computed, but the NLP's values are products and
+// sums with the phase durations and quadrature weights, which overflow on their own (a
+// duration of 1e308): an evaluation whose result is not finite fails, naming the entry, and
+// no backend is handed an infinity (Ipopt 3.11 aborts on one at its first point).
+template <class Where>
+bool LgrTranscription::Impl::finite_result(const double* v, std::size_t n, const char* what,
+                                           const Where& where) {
+  const std::size_t bad = first_non_finite(v, n);
+  if (bad == n) return true;
+  std::ostringstream os;
+  os << "non-finite " << what << " (" << v[bad] << ") at " << where(bad)
+     << "; the phase durations are";
+  for (const PhaseData& pd : P) os << ' ' << pd.T;
+  failure = os.str();
+  return false;
+}
+
 void LgrTranscription::Impl::refresh_times(const double* x) {
   double t = problem.start_time;
   for (auto& pd : P) {
@@ -136,7 +177,7 @@ bool LgrTranscription::objective(const double* x, double* f) {
       sum += b.Fv[0];
   }
   *f = sum;
-  return true;
+  return I.finite_result(f, 1, "objective", [](std::size_t) { return std::string("the sum"); });
 }
 
 bool LgrTranscription::gradient(const double* x, double* grad) {
@@ -155,7 +196,8 @@ bool LgrTranscription::gradient(const double* x, double* grad) {
       for (int c = 0; c < nv; ++c) grad[b.vars[c]] += b.Jv[c];
     }
   }
-  return true;
+  return I.finite_result(grad, I.n, "gradient entry",
+                         [this](std::size_t i) { return variable_name(static_cast<int>(i)); });
 }
 
 bool LgrTranscription::constraints(const double* x, double* g) {
@@ -188,7 +230,8 @@ bool LgrTranscription::constraints(const double* x, double* g) {
         for (int r = 0; r < b.nout; ++r) g[b.row[r]] = b.Fv[r];
     }
   }
-  return true;
+  return I.finite_result(g, I.m, "constraint value",
+                         [&I](std::size_t j) { return I.describe_row(static_cast<int>(j)); });
 }
 
 int LgrTranscription::jacobian_nonzeros() const { return static_cast<int>(impl_->jac.size()); }
@@ -221,7 +264,9 @@ bool LgrTranscription::jacobian(const double* x, double* values) {
     for (int e = 0; e < ix.jac_scaled; ++e) values[ix.jac_dst[e]] += scale * b.Jv[ix.jac_src[e]];
     for (int e = ix.jac_scaled; e < entries; ++e) values[ix.jac_dst[e]] += b.Jv[ix.jac_src[e]];
   }
-  return true;
+  return I.finite_result(values, I.jac.size(), "Jacobian entry", [this, &I](std::size_t e) {
+    return I.describe_row(I.jac.rows()[e]) + ", " + variable_name(I.jac.cols()[e]);
+  });
 }
 
 int LgrTranscription::hessian_nonzeros() const { return static_cast<int>(impl_->hess.size()); }
@@ -280,7 +325,9 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
     for (std::size_t e = 0; e < ix.hess_src.size(); ++e)
       values[ix.hess_dst[e]] += Hb[ix.hess_src[e]];
   }
-  return true;
+  return I.finite_result(values, I.hess.size(), "Hessian entry", [this, &I](std::size_t e) {
+    return variable_name(I.hess.rows()[e]) + " and " + variable_name(I.hess.cols()[e]);
+  });
 }
 
 int LgrTranscription::num_residuals() const { return impl_->n_res; }
@@ -298,7 +345,8 @@ bool LgrTranscription::residuals(const double* x, double* r) {
                              : 1.0;
     for (int i = 0; i < b.n_res; ++i) r[b.ix->res_begin + i] = scale * b.Fv[b.res_out + i];
   }
-  return true;
+  return I.finite_result(r, static_cast<std::size_t>(I.n_res), "least-squares residual",
+                         [](std::size_t i) { return "residual " + std::to_string(i); });
 }
 
 int LgrTranscription::residual_jacobian_nonzeros() const {
@@ -334,7 +382,11 @@ bool LgrTranscription::residual_jacobian(const double* x, double* values) {
         values[b.ix->res_jac_idx[b.n_res * nv + i]] += dscale * b.F1[b.res_out + i];
     }
   }
-  return true;
+  return I.finite_result(values, I.res_jac.size(), "residual Jacobian entry",
+                         [this, &I](std::size_t e) {
+                           return "residual " + std::to_string(I.res_jac.rows()[e]) + ", " +
+                                  variable_name(I.res_jac.cols()[e]);
+                         });
 }
 
 }  // namespace galileo

@@ -304,6 +304,12 @@ struct LgrTranscription::Impl {
   bool ensure_first(const double* x);
   void load_z(Block& b, const double* x) const;
   std::string describe_block(const Block& b, int output) const;
+  /// The place of constraint row j, for messages.
+  std::string describe_row(int j) const;
+  /// Whether v[0..n) is finite; if not, `failure` names the first bad entry, `where(e)` its
+  /// place (evaluation.cpp: products with the durations can overflow past finite models).
+  template <class Where>
+  bool finite_result(const double* v, std::size_t n, const char* what, const Where& where);
 
   // Block derivatives (derivatives.cpp), at b.z. block_first: F1, Jz and Jv; block_hessian:
   // hz_buf = d^2/dz^2 sum_r w_r F_r (nz x nz). False, with `failure` set, when a value or
