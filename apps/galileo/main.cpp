@@ -263,6 +263,7 @@ int main(int argc, char** argv) {
     if (b->parsed()) return galileo::app::run_bench(bench);
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) {
+      mpc.duration_given = mp->count("--duration") > 0;
       if (mp->count("--out") > 0 && mpc.out.empty())
         throw galileo::Error("--out needs a folder name");
       mpc.interrupt = &g_interrupt;

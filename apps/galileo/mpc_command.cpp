@@ -60,9 +60,13 @@ std::string terrain_json(const SimulationOptions::Steps& steps) {
          "}";
 }
 
-// How the run ended: "completed" (its whole duration), "fell" or "interrupted" (Ctrl-C).
+// How the run ended: "fell", "simulation_unstable" (MuJoCo's state went bad), "interrupted"
+// (a signal), or "completed" only when it simulated its whole duration.
 const char* run_status(const SimulationSummary& s) {
-  return s.fell ? "fell" : (s.interrupted ? "interrupted" : "completed");
+  if (s.fell) return "fell";
+  if (!s.unstable.empty()) return "simulation_unstable";
+  if (s.interrupted) return "interrupted";
+  return s.completed ? "completed" : "incomplete";
 }
 
 std::string summary_json(const std::string& scenario, const std::string& scenario_file,
@@ -74,7 +78,10 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
          ",\n  \"mpc_iterations\": " + std::to_string(s.mpc_iterations) +
          ",\n  \"mpc_inner_iterations\": " + std::to_string(s.mpc_inner_iterations) +
          ",\n  \"status\": " + quoted(run_status(s)) +
+         ",\n  \"unstable\": " + (s.unstable.empty() ? "null" : quoted(s.unstable)) +
          ",\n  \"fell\": " + (s.fell ? "true" : "false") +
+         ",\n  \"requested_duration_s\": " + number(s.requested_time) +
+         ",\n  \"simulated_s\": " + number(s.sim_time) +
          ",\n  \"sim_time_s\": " + number(s.sim_time) +
          ",\n  \"distance_m\": " + number(s.distance_m) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
@@ -97,7 +104,12 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
 int run_mpc(const MpcArgs& args) {
   const Config root = Config::from_yaml_file(args.scenario);
   SimulationOptions o = sim::read_scenario(args.scenario, root);
-  if (args.duration > 0) o.duration = args.duration;
+  if (args.duration_given) {
+    if (!(args.duration > 0 && args.duration <= SimulationOptions::kMaxDuration))
+      throw Error("--duration must be a positive number of seconds, at most " +
+                  number(SimulationOptions::kMaxDuration) + ", got " + number(args.duration));
+    o.duration = args.duration;
+  }
   if (!args.backend.empty()) o.backend = args.backend;
   const std::string name = fs::path(args.scenario).stem().string();
   const std::string out = args.out.empty() ? (fs::path("results") / name).string() : args.out;
@@ -137,19 +149,24 @@ int run_mpc(const MpcArgs& args) {
   if (s.mpc_prepared > 0)
     std::snprintf(prepared, sizeof prepared, " after %.1f ms of preparation (%d of %d updates)",
                   s.mpc_prepare_ms.median, s.mpc_prepared, s.mpc_updates);
+  const std::string status = run_status(s);
   std::printf(
-      "%s: %s after %.2f s, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 %.1f)%s, "
-      "%d failures; WBC median %.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
-      name.c_str(), s.fell ? "fell" : (s.interrupted ? "interrupted, standing," : "standing"),
-      s.sim_time, s.distance_m, s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95,
-      prepared, s.mpc_failures, s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
+      "%s: %s after %.2f s of %.2f, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 "
+      "%.1f)%s, %d failures; WBC median %.3f ms; real-time factor %.3f\nwrote "
+      "%s/{log.csv,summary.json}\n",
+      name.c_str(), status.c_str(), s.sim_time, s.requested_time, s.distance_m,
+      s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, prepared, s.mpc_failures,
+      s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
+  if (!s.unstable.empty())
+    std::fprintf(stderr, "galileo: the run stopped: %s\n", s.unstable.c_str());
   if (args.plot) {
     PlotArgs figures;
     figures.dir = out;
     if (run_plot(figures) != 0) return 2;
   }
-  if (s.fell) return 1;
-  return s.interrupted ? 130 : 0;
+  if (s.fell || !s.unstable.empty()) return 1;
+  if (s.interrupted) return 130;
+  return status == "completed" ? 0 : 1;
 }
 
 }  // namespace galileo::app

@@ -19,6 +19,22 @@ using mpc::merge_defaults;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// The MuJoCo warning raised by the last step that makes the rest of a run meaningless, or
+// null: a non-finite state, acceleration or control (MuJoCo then resets the state), or a
+// full contact or constraint buffer (contacts dropped).
+const char* unstable_warning(mjData* d) {
+  static constexpr std::pair<int, const char*> kFatal[] = {
+      {mjWARN_BADQPOS, "a non-finite position (simulation unstable)"},
+      {mjWARN_BADQVEL, "a non-finite velocity (simulation unstable)"},
+      {mjWARN_BADQACC, "a non-finite acceleration (simulation unstable)"},
+      {mjWARN_BADCTRL, "a non-finite control"},
+      {mjWARN_CONTACTFULL, "too many contacts for the contact buffer (contacts dropped)"},
+      {mjWARN_CNSTRFULL, "too many constraints for the constraint buffer"}};
+  for (const auto& [warning, what] : kFatal)
+    if (d->warning[warning].number > 0) return what;
+  return nullptr;
+}
 // m: a late foot is driven this far below its planned foothold, so that it lands rather than
 // hovers over it.
 constexpr double kLandingDepth = 0.02;
@@ -68,6 +84,30 @@ mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps
   mjModel* m = mj_loadXML(path.c_str(), vfs.get(), err, err_size);
   mj_deleteVFS(vfs.get());
   return m;
+}
+
+// What the constructor checks before it loads anything; throws Error.
+void check_options(const SimulationOptions& o) {
+  if (o.planner != "single_rigid_body" && o.planner != "centroidal")
+    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" + o.planner +
+                "'");
+  for (std::size_t i = 0; i < o.steps.at.size(); ++i) {
+    const auto& st = o.steps.at[i];
+    if (!std::isfinite(st.x) || !(st.height > 0))
+      throw Error("steps[" + std::to_string(i) +
+                  "]: a step needs a finite x and a positive height");
+    if (i > 0 && !(st.x - o.steps.at[i - 1].x > 2 * o.steps.clearance))
+      throw Error("steps[" + std::to_string(i) +
+                  "]: risers must follow by increasing x, more than twice the clearance apart");
+  }
+  if (!(o.duration > 0 && o.duration <= SimulationOptions::kMaxDuration)) {
+    char why[120];
+    std::snprintf(why, sizeof why, "the simulated duration must be in (0, %g] s, got %g",
+                  SimulationOptions::kMaxDuration, o.duration);
+    throw Error(why);
+  }
+  if (!(o.mpc_rate > 0 && std::isfinite(o.mpc_rate)))
+    throw Error("the MPC's rate must be a positive number of Hz");
 }
 
 }  // namespace
@@ -171,18 +211,7 @@ Distribution Distribution::of(std::vector<double> v) {
 
 LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     : host_(host), options_(std::move(options)) {
-  if (options_.planner != "single_rigid_body" && options_.planner != "centroidal")
-    throw Error("the closed loop plans on 'single_rigid_body' or 'centroidal', not '" +
-                options_.planner + "'");
-  for (std::size_t i = 0; i < options_.steps.at.size(); ++i) {
-    const auto& st = options_.steps.at[i];
-    if (!std::isfinite(st.x) || !(st.height > 0))
-      throw Error("steps[" + std::to_string(i) +
-                  "]: a step needs a finite x and a positive height");
-    if (i > 0 && !(st.x - options_.steps.at[i - 1].x > 2 * options_.steps.clearance))
-      throw Error("steps[" + std::to_string(i) +
-                  "]: risers must follow by increasing x, more than twice the clearance apart");
-  }
+  check_options(options_);
   m_ = load_model(options_.model, options_.steps);
   // A constructor that throws runs no destructor: until the end, this frees MuJoCo's objects.
   struct Release {
@@ -191,6 +220,16 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
       if (sim != nullptr) sim->release();
     }
   } release_on_error{this};
+  // The control loop runs at the model's timestep: one MPC period must hold at least one.
+  const double dt = m_->opt.timestep;
+  if (!(dt > 0 && dt <= 1.0 / options_.mpc_rate)) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "its timestep (<option timestep>) is %g s; it must be positive and at most the "
+                  "MPC's period, %g s",
+                  dt, 1.0 / options_.mpc_rate);
+    throw Error("robot model '" + options_.model + "': " + why);
+  }
   d_ = mj_makeData(m_);
   const int key = mj_name2id(m_, mjOBJ_KEY, "home");
   if (key < 0) throw Error("robot model '" + options_.model + "' has no 'home' keyframe");
@@ -472,6 +511,7 @@ struct LeggedSimulation::Loop {
   Mpc::Command command, scheduled;  // what the MPC gets, ramped towards the scenario's
   std::size_t gaits_applied = 0;    // commands whose gait change has been handed to the MPC
   double commanded_heading = 0.0;   // the yaw rate's integral
+  Eigen::Vector3d end;              // the base at the last good step
 };
 
 SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
@@ -480,16 +520,19 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   SimulationSummary& sum = l.sum;
   const auto wall0 = Clock::now();
   const double dt = m_->opt.timestep;
-  const int steps = static_cast<int>(std::lround(options_.duration / dt));
+  const long long steps = std::llround(options_.duration / dt);
+  sum.requested_time = options_.duration;
   l.mpc_every = std::max(1, static_cast<int>(std::lround(1.0 / (options_.mpc_rate * dt))));
   l.start = Eigen::Vector3d(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+  l.end = l.start;
   const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
   l.heading = q0.normalized() * Eigen::Vector3d::UnitX();
   l.commanded_heading = std::atan2(l.heading.y(), l.heading.x());
   if (log != nullptr) write_log_header(log);
   sum.min_base_height = d_->qpos[2];
   sum.max_foot_lift.assign(contacts_.size(), 0.0);
-  for (int i = 0; i < steps; ++i) {
+  long long steps_done = 0;
+  for (long long i = 0; i < steps; ++i) {
     if (options_.interrupt != nullptr && options_.interrupt->load()) {
       sum.interrupted = true;
       break;
@@ -500,7 +543,18 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     mpc_tick(l, i, t, dt);
     track(l, t, dt);
     mj_step2(m_, d_);
+    // MuJoCo resets the state after a bad number (time back to 0) and goes on: the run ends
+    // at the step before, saying why.
+    if (const char* warning = unstable_warning(d_)) {
+      char why[160];
+      std::snprintf(why, sizeof why, "MuJoCo: %s at t = %.4f s", warning, t);
+      sum.unstable = why;
+      d_->time = t;
+      break;
+    }
     record(l);
+    l.end = Eigen::Vector3d(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+    ++steps_done;
     if (log != nullptr && i % options_.log_every == 0) write_log_row(l, log);
     if (status && i % 100 == 0) {
       char line[160];
@@ -512,8 +566,9 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     }
     if (sum.fell) break;
   }
+  sum.completed = steps_done == steps && !sum.fell;
   sum.sim_time = d_->time;
-  const Eigen::Vector3d end(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+  const Eigen::Vector3d& end = l.end;
   sum.distance_m = (end - l.start).head<2>().norm();
   sum.mean_forward_velocity =
       sum.sim_time > 0 ? (end - l.start).dot(l.heading) / sum.sim_time : 0.0;
@@ -570,7 +625,7 @@ void LeggedSimulation::apply_commands(Loop& l, double t, double dt) {
 
 // An MPC update when one is due at control step i, and a preparation for the next; the plan
 // it gives is used at once or, with the compute delay, once its solve would have finished.
-void LeggedSimulation::mpc_tick(Loop& l, int i, double t, double dt) {
+void LeggedSimulation::mpc_tick(Loop& l, long long i, double t, double dt) {
   // With compute delay the MPC is busy until its plan is out, as on a robot: it starts its
   // next update at the first scheduled tick after that. A prepared update is measured at
   // the tick it was prepared for, and its feedback starts once the preparation is done.

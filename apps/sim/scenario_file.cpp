@@ -2,6 +2,7 @@
 #include "galileo/sim/scenario_file.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <utility>
 #include <vector>
@@ -85,13 +86,28 @@ void read_mpc(const Config& mpc, SimulationOptions* out) {
   if (!(o.mpc_rate > 0)) mpc.at("rate").fail("rate must be positive (Hz)");
 }
 
+std::string seconds(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 // commands: each from its time on, optionally with a gait change.
 void read_commands(const Config& commands, SimulationOptions* out) {
   SimulationOptions& o = *out;
+  if (!commands.is_sequence())
+    commands.fail("commands: a list of {time, forward, lateral, yaw_rate, height, gait}");
   for (std::size_t i = 0; i < commands.size(); ++i) {
     const Config& c = commands[i];
+    if (!c.is_map()) c.fail("a command is a map {time, forward, lateral, yaw_rate, height, gait}");
     SimulationOptions::CommandAt at;
     at.time = c.get("time", 0.0);
+    // Each command holds from its time on: listed out of order, one would silently hide another.
+    if (!(at.time >= 0)) c.at("time").fail("a command's time must not be negative");
+    if (i > 0 && !(at.time > o.commands.back().time))
+      (c.find("time") != nullptr ? c.at("time") : c)
+          .fail("commands go by increasing time: " + seconds(at.time) + " after " +
+                seconds(o.commands.back().time));
     at.command.forward = c.get("forward", 0.0);
     at.command.lateral = c.get("lateral", 0.0);
     at.command.yaw_rate = c.get("yaw_rate", 0.0);
@@ -173,8 +189,28 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   if (!(o.phase_duration > 0)) gait.at("phase_duration").fail("phase_duration must be positive");
   if (const Config* m = root.find("mpc")) read_mpc(*m, &o);
   o.duration = root.get("duration", o.duration);
-  if (!(o.duration > 0)) root.at("duration").fail("duration must be positive");
-  if (const Config* cs = root.find("commands")) read_commands(*cs, &o);
+  if (!(o.duration > 0 && o.duration <= SimulationOptions::kMaxDuration))
+    root.at("duration")
+        .fail("duration must be positive and at most " + seconds(SimulationOptions::kMaxDuration) +
+              " s (the run's log is kept in memory)");
+  // A phase shorter than the MPC's period could never be planned (its count overflows).
+  const double period = 1.0 / o.mpc_rate;
+  if (o.phase_duration < period)
+    (gait.find("phase_duration") != nullptr ? gait.at("phase_duration") : gait)
+        .fail("phase_duration " + seconds(o.phase_duration) +
+              " s is shorter than the MPC's period (1 / rate = " + seconds(period) + " s)");
+  if (const Config* cs = root.find("commands")) {
+    read_commands(*cs, &o);
+    for (std::size_t i = 0; i < o.commands.size(); ++i)
+      if (o.commands[i].phase_duration < period)
+        (*cs)[i]
+            .at("gait")
+            .at("phase_duration")
+            .fail(
+                "phase_duration is shorter than the MPC's "
+                "period (1 / rate = " +
+                seconds(period) + " s)");
+  }
   if (const Config* r = root.find("command_ramp")) {
     if (!r->is_map())
       r->fail("command_ramp: a map {forward, lateral, yaw_rate, height} of rates per second");
@@ -189,14 +225,17 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
       }
   }
   if (const Config* ps = root.find("pushes")) {
+    if (!ps->is_sequence()) ps->fail("pushes: a list of {time, duration, force}");
     for (std::size_t i = 0; i < ps->size(); ++i) {
       const Config& p = (*ps)[i];
+      if (!p.is_map()) p.fail("a push is a map {time, duration, force}");
       SimulationOptions::Push push;
       push.time = p.at("time").as_double();
       push.duration = p.at("duration").as_double();
       const auto f = p.at("force").as_vector(3);
       push.force = Eigen::Vector3d(f[0], f[1], f[2]);
       if (!(push.duration > 0)) p.at("duration").fail("a push's duration must be positive");
+      if (!(push.time >= 0)) p.at("time").fail("a push's time must not be negative");
       o.pushes.push_back(push);
     }
   }

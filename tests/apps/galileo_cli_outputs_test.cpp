@@ -133,5 +133,105 @@ TEST_F(CliOutputs, AJsonTableNamingAFolderIsRefusedWithThatReason) {
   EXPECT_TRUE(contains(zero.output, "--repeat must be at least 1")) << zero.output;
 }
 
+#ifdef GALILEO_HAVE_MPC
+// A Go1 standing scenario, written with `extra` appended and `duration` replaced, its model
+// (optionally a copy with another timestep) by absolute path.
+class CliMpcRuns : public CliOutputs {
+ protected:
+  std::string scenario(const std::string& extra, const std::string& duration = "duration: 0.2",
+                       const std::string& timestep = "") {
+    std::string model = testing::SourcePath("models/go1/go1.xml");
+    if (!timestep.empty()) {
+      std::string xml = testing::ReadFile(model);
+      xml.replace(xml.find("timestep=\"0.001\""), 17, "timestep=\"" + timestep + "\"");
+      model = write("go1_" + timestep + ".xml", xml);
+    }
+    std::string text = testing::ReadFile(testing::SourcePath("examples/scenarios/go1_stand.yaml"));
+    text.replace(text.find("../../models/go1/go1.xml"), 24, model);
+    text.replace(text.find("duration: 10.0"), 14, duration);
+    return write("scenario.yaml", text + extra);
+  }
+  testing::CliRun mpc(const std::string& file, const std::string& args = "") {
+    return testing::RunGalileo("mpc " + file + " -q --out " + (dir_ / "run").string() + " " + args);
+  }
+};
+
+TEST_F(CliMpcRuns, ACompletedRunSaysWhatItWasAskedAndWhatItSimulated) {
+  const testing::CliRun r = mpc(scenario(""), "--duration 0.1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const nlohmann::json j = summary(dir_ / "run");
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_DOUBLE_EQ(j["requested_duration_s"].get<double>(), 0.1);
+  EXPECT_NEAR(j["simulated_s"].get<double>(), 0.1, 1e-9);
+  EXPECT_TRUE(j["unstable"].is_null());
+}
+
+TEST_F(CliMpcRuns, DurationsOutOfRangeAreRefusedNotReplaced) {
+  const std::string file = scenario("");
+  for (const char* d : {"4294967.996", "inf", "-5", "0", "nan", "1e308"}) {
+    const testing::CliRun r = mpc(file, std::string("--duration ") + d);
+    EXPECT_EQ(r.code, 2) << d << ": " << r.output;
+    EXPECT_TRUE(contains(r.output, "--duration must be a positive number of seconds")) << r.output;
+  }
+  const testing::CliRun r = mpc(scenario("", "duration: 1e308"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "scenario.yaml:17:11: duration: duration must be positive and "
+                       "at most 3600 s"))
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
+}
+
+TEST_F(CliMpcRuns, AModelTimestepOfZeroOrLongerThanTheMpcPeriodIsRefused) {
+  for (const char* dt : {"0", "10"}) {
+    const testing::CliRun r = mpc(scenario("", "duration: 0.2", dt));
+    EXPECT_EQ(r.code, 2) << dt << ": " << r.output;
+    EXPECT_TRUE(contains(r.output, "its timestep (<option timestep>) is")) << r.output;
+  }
+}
+
+TEST_F(CliMpcRuns, AnUnstableSimulationEndsTheRunWithThatStatus) {
+  // MuJoCo resets its state on a non-finite acceleration and goes on: the run must stop there
+  // and say so, not report a completed stand.
+  const testing::CliRun r = mpc(scenario(
+      "pushes:\n  - {time: 0.05, duration: 0.1, force: [0, 1e308, 0]}\n", "duration: 0.3"));
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_TRUE(contains(r.output, "the run stopped: MuJoCo:")) << r.output;
+  const nlohmann::json j = summary(dir_ / "run");
+  EXPECT_EQ(j["status"], "simulation_unstable");
+  EXPECT_TRUE(contains(j["unstable"].get<std::string>(), "simulation unstable")) << j["unstable"];
+  EXPECT_DOUBLE_EQ(j["requested_duration_s"].get<double>(), 0.3);
+  EXPECT_GE(j["simulated_s"].get<double>(), 0.05);
+  EXPECT_LT(j["simulated_s"].get<double>(), 0.1);
+}
+
+TEST_F(CliMpcRuns, CommandsOutOfTimeOrderOrNotAListAreRefusedAtTheirPlace) {
+  testing::CliRun r =
+      mpc(scenario("commands:\n  - {time: 0.6, forward: 0.3}\n  - {time: 0.0, forward: 0.0}\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "scenario.yaml:20:")) << r.output;
+  EXPECT_TRUE(contains(r.output, "commands go by increasing time: 0 after 0.6")) << r.output;
+  r = mpc(scenario("commands: hello\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "commands: a list of")) << r.output;
+  r = mpc(scenario("pushes: 3\n"));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "pushes: a list of")) << r.output;
+}
+
+TEST_F(CliMpcRuns, APhaseShorterThanTheMpcPeriodIsRefused) {
+  std::string file = scenario("");
+  std::string text = testing::ReadFile(file);
+  text.replace(text.find("phase_duration: 0.3"), 19, "phase_duration: 1e-6");
+  file = write("scenario.yaml", text);
+  const testing::CliRun r = mpc(file);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "scenario.yaml:9:19: gait.phase_duration: phase_duration 1e-06 "
+                       "s is shorter than the MPC's period (1 / rate = 0.02 s)"))
+      << r.output;
+}
+#endif
+
 }  // namespace
 }  // namespace galileo

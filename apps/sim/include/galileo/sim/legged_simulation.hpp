@@ -53,7 +53,9 @@ struct SimulationOptions {
   /// footholds; for the full kinematics: the joints weighted towards their home posture.
   static Config default_schedule(const std::string& planner = "single_rigid_body");
   WholeBodyController::Options wbc;
-  double duration = 2.0;
+  double duration = 2.0;  ///< s of simulated time, in (0, kMaxDuration]
+  /// The longest run: its log is kept in memory (about 60 kB per simulated second).
+  static constexpr double kMaxDuration = 3600.0;
   struct CommandAt {
     double time = 0.0;
     Mpc::Command command;
@@ -125,7 +127,13 @@ struct Distribution {
 struct SimulationSummary {
   bool fell = false;
   bool interrupted = false;  ///< stopped by SimulationOptions::interrupt before its duration
-  double sim_time = 0.0;
+  /// MuJoCo raised a warning that makes the rest meaningless (a non-finite state,
+  /// acceleration or control, a full contact or constraint buffer): the run stopped there;
+  /// `unstable` says which and when.
+  std::string unstable;
+  double requested_time = 0.0;         ///< SimulationOptions::duration
+  bool completed = false;              ///< every step of requested_time was simulated
+  double sim_time = 0.0;               ///< what was simulated
   double distance_m = 0.0;             ///< horizontal, start to end
   double mean_forward_velocity = 0.0;  ///< along the start's heading
   /// mpc_solve_ms: from measurement to plan (a prepared update's feedback alone);
@@ -166,7 +174,7 @@ class LeggedSimulation {
   // run()'s steps: the log's header, the commands, the MPC, the WBC, the statistics, a log row.
   void write_log_header(std::string* log) const;
   void apply_commands(Loop& l, double t, double dt);
-  void mpc_tick(Loop& l, int i, double t, double dt);
+  void mpc_tick(Loop& l, long long i, double t, double dt);
   void track(Loop& l, double t, double dt);
   void record(Loop& l);
   void write_log_row(const Loop& l, std::string* log) const;
