@@ -12,6 +12,7 @@ add_library(galileo_core SHARED
   src/lgr.cpp
   src/nlp.cpp
   src/output.cpp
+  src/memory.cpp
   src/plugin_file.cpp
   src/plugin_host.cpp
   src/plugin_registry.cpp

@@ -2,6 +2,8 @@
 // which makes the plugins and validates the problem but solves nothing. galileo::Error is
 // the expected answer to bad input; anything else (a crash, a sanitizer report, another
 // exception type escaping, an abort) is a bug.
+#include <stdlib.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -23,6 +25,10 @@ const char* const kName = GALILEO_SOURCE_DIR "/examples/fuzz.yaml";
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // Problem files are short; long inputs only slow the search down (-1: not kept).
   if (size > 4096) return -1;
+  // Problems estimated above half a gigabyte are refused before they are built, well inside
+  // libFuzzer's -rss_limit_mb (scripts/fuzz: 2048).
+  static const bool budget = ::setenv("GALILEO_MEMORY_LIMIT_GB", "0.5", 0) == 0;
+  (void)budget;
   // One host for all inputs, as loading and scanning the plugins takes far longer than a file.
   static galileo::PluginHost host;
   const std::string text(reinterpret_cast<const char*>(data), size);

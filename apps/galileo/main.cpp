@@ -1,8 +1,8 @@
 // The `galileo` command line. The only translation unit that sees CLI11.
 //
 // Exit codes: 0 converged; 1 the solver did not converge (outputs are still written);
-// 2 bad input or usage (nothing is solved); 128 + the signal's number when stopped by
-// SIGINT (130), SIGTERM, SIGHUP or SIGPIPE (outputs written, status interrupted).
+// 2 bad input or usage (nothing is solved); 3 out of memory; 128 + the signal's number when
+// stopped by SIGINT (130), SIGTERM, SIGHUP or SIGPIPE (outputs written, status interrupted).
 #include <signal.h>
 
 #include <array>
@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <new>
 #include <optional>
 
 #include <CLI/CLI.hpp>
@@ -276,6 +277,12 @@ int main(int argc, char** argv) {
   } catch (const galileo::Error& e) {
     std::fprintf(stderr, "galileo: error: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    // Not bad input: the estimates that refuse oversized problems up front missed this one.
+    std::fprintf(stderr,
+                 "galileo: out of memory (set GALILEO_MEMORY_LIMIT_GB to what this process may "
+                 "use, and problems estimated larger are refused before they are built)\n");
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "galileo: internal error: %s\n", e.what());
     return 2;

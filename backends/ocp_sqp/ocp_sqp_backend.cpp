@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <galileo/core/memory.hpp>
 #include <galileo/plugin/plugin.hpp>
 #include <memory>
 #include <numeric>
@@ -610,6 +611,19 @@ class OcpSqpBackend final : public galileo::NlpBackendBase {
     // Without a stage structure the whole NLP is one stage: a dense QP, still correct.
     galileo::StageStructure structure;
     if (!nlp.stage_structure(&structure, &set->no_stages)) {
+      // Its matrices are dense: the Hessian, its factor and the condensed copies (n x n), the
+      // constraints' Jacobian and its products (m x n). 32,000 variables took 24 GB.
+      const double n = nlp.num_variables(), m = nlp.num_constraints();
+      const double bytes = 8 * (4 * n * n + 3 * m * n), limit = galileo::memory_limit_bytes();
+      if (bytes > limit) {
+        *error = "ocp_sqp: this NLP is one dense stage (" + set->no_stages + ") of " +
+                 std::to_string(nlp.num_variables()) + " variables and " +
+                 std::to_string(nlp.num_constraints()) + " constraints, an estimated " +
+                 galileo::format_bytes(bytes) + " of dense QP matrices, more than the " +
+                 galileo::format_bytes(limit) +
+                 " this process may use; use ipopt, or a problem with stages";
+        return false;
+      }
       structure.stages.assign(1, {});
       structure.stages[0].controls.resize(nlp.num_variables());
       std::iota(structure.stages[0].controls.begin(), structure.stages[0].controls.end(), 0);

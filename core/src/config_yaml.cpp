@@ -1,5 +1,6 @@
 // The only translation unit that sees yaml-cpp: YAML documents become galileo::Config trees
 // that remember file, line and column of every node.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -29,25 +30,39 @@ struct YamlReader {
 
 Config Config::from_yaml_string(const std::string& text, const std::string& name) {
   YamlReader reader{name};
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error(reader.where(e.mark, ""),
+                "nested more than " + std::to_string(e.depth() - 1) + " levels deep");
   } catch (const YAML::ParserException& e) {
     SourceLocation loc = reader.where(e.mark, "");
     throw Error(loc, "YAML syntax error: " + e.msg);
   }
+  // One file is one document: a second one (after `---`) would be silently unread.
+  if (documents.size() > 1)
+    throw Error(reader.where(documents[1].Mark(), ""),
+                "a second YAML document (after '---'): a file holds one document");
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
 
   // Recursive conversion; duplicate keys are refused (yaml-cpp would keep both silently).
   // Aliases copy the node they name: one inside that node (&a [*a]) would recurse until the
-  // stack overflows, and aliases of aliases expand exponentially, hence both limits.
+  // stack overflows, and aliases of aliases expand exponentially, hence the limits on depth,
+  // nodes and bytes (a 1 MB file of long strings behind 30 x 30 aliases made 922 MB).
+  constexpr std::size_t kMaxNodes = 100000, kMaxBytes = std::size_t{64} << 20;
   struct Convert {
     const YamlReader& reader;
     std::size_t& nodes;
+    std::size_t& bytes;
     Config operator()(const YAML::Node& n, const std::string& path, int depth = 0) const {
       const SourceLocation loc = reader.where(n.Mark(), path);
       if (depth > 200)
         throw Error(loc, "nested more than 200 levels deep (an alias inside the node it names?)");
-      if (++nodes > 100000) throw Error(loc, "more than 100000 nodes (aliases expanding?)");
+      if (++nodes > kMaxNodes) throw Error(loc, "more than 100000 nodes (aliases expanding?)");
+      bytes += path.size() + (n.IsScalar() ? n.Scalar().size() : 0);
+      if (bytes > kMaxBytes)
+        throw Error(loc, "more than 64 MB of text once its aliases are expanded");
       switch (n.Type()) {
         case YAML::NodeType::Undefined:
         case YAML::NodeType::Null: {
@@ -88,8 +103,8 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
       return Config();
     }
   };
-  std::size_t nodes = 0;
-  Config out = Convert{reader, nodes}(root, "");
+  std::size_t nodes = 0, bytes = 0;
+  Config out = Convert{reader, nodes, bytes}(root, "");
   out.node_->where.file = name;
   return out;
 }

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <mutex>
 
 #include "galileo/core/error.hpp"
+#include "galileo/core/memory.hpp"
 
 namespace galileo {
 namespace {
@@ -390,6 +392,49 @@ void read_boundary(const Config& root, const Config& generated, PluginHost& host
   }
 }
 
+// The transcription's estimated memory, per collocation point its blocks' variable map and
+// first and second derivatives (estimated 28 kB a point for the brachistochrone at degree 8,
+// 70 kB measured with Ipopt's; 0.8 MB and 0.4 MB for a Go1 trot), and the dense trajectory's
+// (a double and its CSV text per entry), against what the process may use: refused before
+// anything is allocated, at the key that makes it large.
+void check_size(const Config& phases, const Config& root, const ProblemFile& pf) {
+  const double limit = memory_limit_bytes();
+  double total = 0, largest = -1, points = 0, dense = 0;
+  std::size_t worst = 0;
+  for (std::size_t p = 0; p < pf.problem.phases.size(); ++p) {
+    const Phase& ph = pf.problem.phases[p];
+    const double nv = ph.manifold->ndx(), nu = ph.dynamics->nu(), d = ph.state_degree;
+    const double du = ph.effective_control_degree(), n = static_cast<double>(ph.segments) * d;
+    const double nz = (d + 1) * nv + (du + 1) * nu + 1, nout = nv + 1 + nu;
+    const double bytes = n * (8 * nz * (2 * nz + 3 * nout) + 2048);
+    total += bytes;
+    points += n;
+    if (bytes > largest) largest = bytes, worst = p;
+    dense += (static_cast<double>(ph.segments) * pf.dense_samples + 1) *
+             (ph.dynamics->nx() + nu + 2) * (8 + 25);
+  }
+  const std::string room = "more than the " + format_bytes(limit) +
+                           " this process may use (the machine's memory or its cgroup's limit; "
+                           "GALILEO_MEMORY_LIMIT_GB sets it)";
+  if (total > limit) {
+    const Config& at = phases[worst].has("segments") ? phases[worst].at("segments") : phases[worst];
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "the problem would have %.0f collocation points (segments x degree over its "
+                  "phases), an estimated %s of memory (%s a point), ",
+                  points, format_bytes(total).c_str(), format_bytes(total / points).c_str());
+    at.fail(what + room + "; use fewer segments or a lower degree");
+  }
+  if (dense > limit) {
+    const Config* output = root.find("output");
+    const Config& at = output != nullptr && output->has("dense_samples")
+                           ? output->at("dense_samples")
+                           : (output != nullptr ? *output : root);
+    at.fail("the dense trajectory (dense_samples per segment) would take an estimated " +
+            format_bytes(dense) + ", " + room);
+  }
+}
+
 }  // namespace
 
 ProblemFile load_problem(const Config& root, PluginHost& host, const std::string& base_dir,
@@ -425,6 +470,7 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     make_phase_terms(phases[p], p, host, prob);
     read_guess(phases[p].find("guess"), prob.phases[p]);
   }
+  check_size(phases, root, pf);
   read_boundary(root, generated, host, prob);
 
   root.check_all_used();

@@ -51,6 +51,8 @@ void check(const GaitRequest& r, const CentroidalModel& model) {
     for (int i : set)
       need(i >= 0 && i < nc, "stance sets hold contact indices in [0, " + std::to_string(nc) + ")");
   need(r.cycles >= 1, "cycles must be at least 1");
+  need(static_cast<double>(r.cycles) * r.gait.size() <= GaitRequest::kMaxPhases,
+       "cycles x the gait's phases must be at most " + std::to_string(GaitRequest::kMaxPhases));
   need(!r.phase_duration.empty(), "phase_duration: a duration or a non-empty list of them");
   for (double d : r.phase_duration) need(d > 0, "phase durations must be positive");
   need(r.settle >= 0 && r.finish >= 0, "settle and finish must not be negative");

@@ -36,6 +36,10 @@ void read_gait(const Config& params, const CentroidalModel& model, GaitRequest* 
               "of stance sets)");
   r->cycles = params.get("cycles", r->cycles);
   if (r->cycles < 1) params.at("cycles").fail("cycles must be at least 1");
+  if (static_cast<double>(r->cycles) * r->gait.size() > GaitRequest::kMaxPhases)
+    params.at("cycles").fail(std::to_string(r->cycles) + " cycles of " +
+                             std::to_string(r->gait.size()) + " phases are more than " +
+                             std::to_string(GaitRequest::kMaxPhases) + " phases");
 }
 
 void read_durations(const Config& params, GaitRequest* r) {

@@ -167,6 +167,17 @@ TEST_F(Cli, DamagedPluginsOnTheSearchPathAreListedAsRefusedAndEveryCommandGoesOn
   EXPECT_TRUE(contains(r.output, "success")) << r.output;
 }
 
+TEST_F(Cli, RunningOutOfMemoryIsItsOwnExitCodeNotBadInput) {
+  // The budget lifted and the address space capped: 480,000 collocation points cannot be
+  // built in 0.8 GB, and std::bad_alloc must not read as bad input (exit 2).
+  std::string text = read(testing::SourcePath("examples/brachistochrone.yaml"));
+  text.replace(text.find("segments: 4"), 11, "segments: 60000");
+  const CliRun r = testing::RunGalileo("solve " + write("big.yaml", text) + " -q",
+                                       "ulimit -v 800000; GALILEO_MEMORY_LIMIT_GB=1000");
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_TRUE(contains(r.output, "galileo: out of memory")) << r.output;
+}
+
 TEST_F(Cli, MissingFile) {
   const CliRun r = run("solve " + (dir_ / "nope.yaml").string());
   EXPECT_EQ(r.code, 2);

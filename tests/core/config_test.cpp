@@ -30,6 +30,32 @@ TEST(Config, SyntaxErrorsNameLineAndColumn) {
   EXPECT_TRUE(contains(e, ":3:") || contains(e, ":2:")) << e;
 }
 
+TEST(Config, ASecondDocumentIsRefusedNotIgnored) {
+  const std::string e =
+      error_of([] { Config::from_yaml_string("name: x\n---\nname: y\n", "f.yaml"); });
+  EXPECT_TRUE(contains(e, "f.yaml:3:1: a second YAML document (after '---')")) << e;
+}
+
+TEST(Config, DeepNestingIsNamedAsSuchNotAsABadFile) {
+  const std::string deep = "a: " + std::string(3000, '[') + std::string(3000, ']') + "\n";
+  const std::string e = error_of([&] { Config::from_yaml_string(deep, "f.yaml"); });
+  EXPECT_TRUE(contains(e, "f.yaml:1:")) << e;
+  EXPECT_TRUE(contains(e, "levels deep")) << e;
+  EXPECT_FALSE(contains(e, "bad file")) << e;
+}
+
+TEST(Config, AliasExpansionIsBoundedInBytesNotOnlyInNodes) {
+  // 3 kB of text behind 30 x 30 x 30 aliases: 27,000 nodes (under the node limit) of 30 kB.
+  std::string text = "a0: &a0 \"" + std::string(30000, 'x') + "\"\n";
+  for (int i = 1; i <= 3; ++i) {
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 30; ++k) text += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    text += "]\n";
+  }
+  const std::string e = error_of([&] { Config::from_yaml_string(text, "f.yaml"); });
+  EXPECT_TRUE(contains(e, "more than 64 MB of text once its aliases are expanded")) << e;
+}
+
 TEST(Config, UnknownKeysAreRefusedWithASuggestion) {
   const Config c = Config::from_yaml_string("segments: 4\nsegmnts: 5\n", "f.yaml");
   EXPECT_EQ(c.get("segments", 1), 4);

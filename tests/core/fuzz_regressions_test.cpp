@@ -3,6 +3,7 @@
 // (tests/core/data/fuzz_regressions/) loads or throws galileo::Error, never anything else.
 // A regression file's first line is "# expect: <part of the message>".
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -25,6 +26,10 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kSource = GALILEO_SOURCE_DIR;
+
+// As in the fuzz targets: problems estimated above half a gigabyte are refused, whatever the
+// machine (an 8e6-point problem must be refused here too).
+const bool kBudget = ::setenv("GALILEO_MEMORY_LIMIT_GB", "0.5", 0) == 0;
 
 std::vector<fs::path> files_in(const fs::path& dir) {
   std::vector<fs::path> out;

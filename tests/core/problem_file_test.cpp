@@ -3,9 +3,11 @@
 #include "galileo/core/problem_file.hpp"
 
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include "galileo/core/error.hpp"
 #include "galileo/core/transcription.hpp"
+#include "testing/cli.hpp"
 #include "testing/testing.hpp"
 
 namespace galileo {
@@ -125,6 +127,48 @@ phases:
   const SolveResult r = solve_problem(pf.problem, *backend, pf.solver, 2);
   EXPECT_TRUE(r.summary.converged());
   EXPECT_EQ(r.derivatives, DerivativeStrategy::kDenseForward);
+}
+
+// Sets GALILEO_MEMORY_LIMIT_GB for one test: the budget then does not depend on the machine.
+class MemoryLimit {
+ public:
+  explicit MemoryLimit(const char* gb) { ::setenv("GALILEO_MEMORY_LIMIT_GB", gb, 1); }
+  ~MemoryLimit() { ::unsetenv("GALILEO_MEMORY_LIMIT_GB"); }
+};
+
+std::string load_error(const std::string& text, PluginHost& host) {
+  try {
+    testing::LoadProblem(text, host);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ProblemFile, AProblemLargerThanTheMemoryBudgetIsRefusedAtItsKeyBeforeItIsBuilt) {
+  const MemoryLimit limit("16");
+  PluginHost host;
+  const std::string base = testing::ReadFile(testing::SourcePath("examples/brachistochrone.yaml"));
+  // 8e6 collocation points: 24 GB and 100 s before the process was killed.
+  std::string e = load_error(testing::Replaced(base, "segments: 4", "segments: 1000000"), host);
+  EXPECT_NE(e.find("test.yaml:11:15: phases[0].segments: the problem would have 8000000 "
+                   "collocation points"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("more than the 16 GB this process may use"), std::string::npos) << e;
+  e = load_error(base + "output: {dense_samples: 100000000}\n", host);
+  EXPECT_NE(e.find("output.dense_samples: the dense trajectory"), std::string::npos) << e;
+  EXPECT_EQ(load_error(base, host), "");  // the example itself fits
+}
+
+TEST(ProblemFile, AMalformedMemoryLimitIsAnError) {
+  const MemoryLimit limit("lots");
+  PluginHost host;
+  const std::string e =
+      load_error(testing::ReadFile(testing::SourcePath("examples/brachistochrone.yaml")), host);
+  EXPECT_NE(e.find("GALILEO_MEMORY_LIMIT_GB must be a positive number of GB, got 'lots'"),
+            std::string::npos)
+      << e;
 }
 
 }  // namespace

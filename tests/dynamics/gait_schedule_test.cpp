@@ -104,6 +104,8 @@ TEST(GaitSchedule, BadGaitsAreLocatedErrors) {
   expect("  gait: walk\n", "not known for 4 feet");
   expect("  gait: [[FR_foot, FL_fot]]\n", "'FL_fot' is not one of the feet");
   expect("  gait: trot\n  cycles: 0\n", "cycles must be at least 1");
+  // A 756-byte file of 1e5 cycles ran out of memory writing the schedule's phases.
+  expect("  gait: trot\n  cycles: 100000\n", "100000 cycles of 2 phases are more than 1000 phases");
   expect("  gait: trot\n  phase_duration: [0.3, -0.1]\n", "phase durations must be positive");
   expect("  gait: trot\n  terrain: {regions: [{vertices: [[0, 0], [1, 0]]}]}\n",
          "at least 3 vertices");

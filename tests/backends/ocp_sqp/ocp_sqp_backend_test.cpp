@@ -59,6 +59,20 @@ class OcpSqpBackendTest : public ::testing::Test {
   std::shared_ptr<NlpBackend> backend_, ipopt_;
 };
 
+TEST_F(OcpSqpBackendTest, ADenseStageLargerThanTheMemoryBudgetIsRefusedNotAllocated) {
+  // The brachistochrone's free duration leaves it one dense stage: at 1000 segments 32,004
+  // variables, 24 GB before the process was killed; refused under a 1 GB budget at 200.
+  ::setenv("GALILEO_MEMORY_LIMIT_GB", "1", 1);
+  ProblemFile pf = example("brachistochrone");
+  pf.problem.phases[0].segments = 200;
+  const SolveResult r = solve_problem(pf.problem, *backend_, pf.solver);
+  ::unsetenv("GALILEO_MEMORY_LIMIT_GB");
+  EXPECT_EQ(r.summary.status, SolverStatus::kInvalidProblem) << r.summary.message;
+  EXPECT_TRUE(contains(r.summary.message, "one dense stage")) << r.summary.message;
+  EXPECT_TRUE(contains(r.summary.message, "more than the 1 GB this process may use"))
+      << r.summary.message;
+}
+
 TEST_F(OcpSqpBackendTest, ChecksItsOptions) {
   EXPECT_EQ(validate("{qp_max_iterations: 20, qp_tolerance: 1e-9, armijo: 1e-3, min_step: 0.01}"),
             "");

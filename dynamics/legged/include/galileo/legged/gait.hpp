@@ -97,6 +97,9 @@ struct GaitRequest {
   /// gives the named ones.
   std::vector<std::vector<int>> gait;
   int cycles = 1;  ///< how often the cycle runs
+  /// The most phases cycles x gait may make: a problem's size, and the schedule's text, grow
+  /// with them (cycles: 1e5 of a 756-byte file ran out of memory).
+  static constexpr int kMaxPhases = 1000;
   /// s: one duration for every phase, or a list repeated along the stance sets (e.g. the
   /// stance and flight times of a pronk).
   std::vector<double> phase_duration{0.3};

@@ -1,0 +1,4 @@
+phases:
+  - dynamics: brachistochrone
+---
+phases: []

@@ -1,0 +1,5 @@
+# expect: a second YAML document (after '---')
+phases:
+  - dynamics: brachistochrone
+---
+phases: []
