@@ -132,14 +132,19 @@ int run_mpc(const MpcArgs& args) {
   root.check_all_used();
   OutputFolder folder(out);  // before the run: a folder it may not replace fails now
   std::string log;
-  const SimulationSummary s = sim.run(
-      [&](const std::string& line) {
-        if (!args.quiet) {
-          std::printf("\r%s", line.c_str());
-          std::fflush(stdout);
-        }
-      },
-      &log);
+  SimulationSummary s;
+  try {
+    s = sim.run(
+        [&](const std::string& line) {
+          if (!args.quiet) {
+            std::printf("\r%s", line.c_str());
+            std::fflush(stdout);
+          }
+        },
+        &log);
+  } catch (const Error& e) {
+    throw Error(args.scenario + ": " + e.what());  // the run's file: its errors have no key
+  }
   if (!args.quiet) std::printf("\n");
   folder.write("log.csv", log);
   const std::string scenario_file = fs::absolute(args.scenario).lexically_normal().string();

@@ -503,6 +503,7 @@ struct LeggedSimulation::Loop {
   Mpc::Plan pending;  // a newer one, waiting out its compute delay
   double pending_from = 0.0, busy_until = 0.0;
   double last_prepare_s = 0.0;  // wall time of the last preparation
+  std::string last_failure;     // the status and message of the last failed update
   double prepared_for = -1.0;   // the tick a preparation waits for (with the compute delay)
   double last_mpc_ms = 0.0, last_wbc_us = 0.0;
   std::vector<double> x, u, x_ahead, u_ahead;
@@ -654,6 +655,8 @@ void LeggedSimulation::mpc_tick(Loop& l, long long i, double t, double dt) {
       l.busy_until += l.last_prepare_s;
       if (prepared && options_.compute_delay) l.prepared_for = t_next;
     }
+    if (!s.skipped && !s.used)
+      l.last_failure = to_string(s.solver.status) + " (" + s.solver.message + ")";
     if (!s.skipped) {
       ++l.sum.mpc_updates;
       l.last_mpc_ms = 1e3 * s.total_s;
@@ -686,7 +689,10 @@ void LeggedSimulation::track(Loop& l, double t, double dt) {
     l.pending.valid = false;
   }
   if (!Mpc::sample(l.active, t, &l.x, &l.u, &l.stance))
-    throw Error("the MPC's first solve failed: nothing to track");
+    throw Error(
+        "the MPC's first update failed, so the whole-body controller has no plan to "
+        "track: " +
+        (l.last_failure.empty() ? std::string("no update was made") : l.last_failure));
   if (centroidal_) Mpc::sample(l.active, t + dt, &l.x_ahead, &l.u_ahead, &l.stance_ahead);
   reference(l.x, l.u, l.x_ahead, l.stance, &l.ref);
   const WholeBodyController::Summary w = wbc_->compute(d_, l.ref, d_->ctrl);

@@ -51,7 +51,9 @@ bool parse_number(const std::string& s, double* out) {
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || errno == ERANGE) return false;
+  if (end != s.c_str() + s.size()) return false;
+  // Past the largest double (1e309) strtod gives +-HUGE_VAL, which the readers then call out
+  // of range; below the smallest, the nearest (0 or a denormal), which is what was meant.
   *out = v;
   return true;
 }
@@ -305,7 +307,12 @@ double Config::as_double() const {
   double v = node_->value;
   if (!node_->numeric && !parse_number(node_->text, &v))
     fail("expected a number, got '" + node_->text + "'");
-  if (!std::isfinite(v)) fail("expected a finite number, got '" + node_->scalar_text() + "'");
+  if (!std::isfinite(v)) {
+    const std::string& s = node_->scalar_text();
+    if (std::isinf(v) && s.find_first_of("0123456789") != std::string::npos)
+      fail("'" + s + "' is out of range: a number is at most 1.8e308 in magnitude");
+    fail("expected a finite number, got '" + s + "'");
+  }
   return v;
 }
 
@@ -314,10 +321,19 @@ int Config::as_int() const {
   const std::string& s = node_->scalar_text();
   errno = 0;
   char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE ||
-      v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
-    fail("expected an integer, got '" + s + "'");
+  long v = std::strtol(s.c_str(), &end, 10);
+  const bool whole = !s.empty() && end == s.c_str() + s.size();
+  double d = 0.0;
+  // An integral number in another notation (1e6, 100000.0) is that integer.
+  if (!whole) {
+    if (!parse_number(s, &d) || !std::isfinite(d) || d != std::floor(d))
+      fail("expected an integer, got '" + s + "'");
+    if (std::fabs(d) > std::numeric_limits<int>::max()) errno = ERANGE;
+    v = static_cast<long>(std::fmax(std::fmin(d, 9e18), -9e18));
+  }
+  if (errno == ERANGE || v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+    fail("'" + s + "' is out of range: an integer here is at most " +
+         std::to_string(std::numeric_limits<int>::max()) + " in magnitude");
   return static_cast<int>(v);
 }
 

@@ -112,6 +112,9 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
 Config Config::from_yaml_file(const std::string& path) {
   std::error_code ec;
   const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  // A loop of symbolic links, a folder without permission: the reason, not "no such file".
+  if (ec && ec != std::errc::no_such_file_or_directory)
+    throw Error("cannot open '" + path + "': " + ec.message());
   if (!std::filesystem::exists(st)) throw Error("cannot open '" + path + "': no such file");
   // An ifstream opens a folder without complaint and reads nothing from it.
   if (!std::filesystem::is_regular_file(st))

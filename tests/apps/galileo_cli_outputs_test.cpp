@@ -219,6 +219,18 @@ TEST_F(CliMpcRuns, CommandsOutOfTimeOrderOrNotAListAreRefusedAtTheirPlace) {
   EXPECT_TRUE(contains(r.output, "pushes: a list of")) << r.output;
 }
 
+TEST_F(CliMpcRuns, AFirstUpdateThatFailsSaysWhyAndInWhichScenario) {
+  std::string text = testing::ReadFile(scenario(""));
+  const std::string rti = "  real_time_iteration: true  # one full-step QP per cycle (docs/mpc.md)";
+  text.replace(text.find(rti), rti.size(), "  backend: ipopt\n  time_limit: 0.000001");
+  const testing::CliRun r = mpc(write("scenario.yaml", text));
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output,
+                       "scenario.yaml: the MPC's first update failed, so the "
+                       "whole-body controller has no plan to track: time_limit"))
+      << r.output;
+}
+
 TEST_F(CliMpcRuns, APhaseShorterThanTheMpcPeriodIsRefused) {
   std::string file = scenario("");
   std::string text = testing::ReadFile(file);

@@ -117,6 +117,17 @@ TEST_F(Plot, MalformedLogNamesItsLine) {
 }
 #endif
 
+TEST_F(Plot, ASummaryThatIsNotAnObjectIsAMessageNotATraceback) {
+  write("run/trajectory.csv", "phase,t,x\n0,0,1\n0,1,2\n");
+  for (const char* summary : {"[1, 2]\n", "\"text\"\n"}) {
+    write("run/summary.json", summary);
+    const CliRun r = run("plot " + (dir_ / "run").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_TRUE(contains(r.output, "summary.json: not a galileo summary")) << r.output;
+    EXPECT_FALSE(contains(r.output, "most recent call last")) << r.output;
+  }
+}
+
 TEST_F(Plot, MissingFolder) {
   const CliRun r = run("plot " + (dir_ / "nope").string());
   EXPECT_EQ(r.code, 2) << r.output;

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <functional>
 
 namespace galileo {
@@ -54,6 +57,32 @@ TEST(Config, AliasExpansionIsBoundedInBytesNotOnlyInNodes) {
   }
   const std::string e = error_of([&] { Config::from_yaml_string(text, "f.yaml"); });
   EXPECT_TRUE(contains(e, "more than 64 MB of text once its aliases are expanded")) << e;
+}
+
+TEST(Config, NumbersOutOfRangeAreCalledSoAndIntegralNumbersAreIntegers) {
+  const Config c = Config::from_yaml_string(
+      "big: 1e309\nwide: 4294967297\nsci: 1e6\nhalf: 2.5\ntiny: 1e-400\n", "f.yaml");
+  std::string e = error_of([&] { c.at("big").as_double(); });
+  EXPECT_TRUE(contains(e, "f.yaml:1:6: big: '1e309' is out of range")) << e;
+  e = error_of([&] { c.at("wide").as_int(); });
+  EXPECT_TRUE(contains(e, "'4294967297' is out of range: an integer here is at most 2147483647"))
+      << e;
+  EXPECT_EQ(c.at("sci").as_int(), 1000000);
+  e = error_of([&] { c.at("half").as_int(); });
+  EXPECT_TRUE(contains(e, "expected an integer, got '2.5'")) << e;
+  EXPECT_EQ(c.at("tiny").as_double(), 0.0);
+  EXPECT_TRUE(std::isinf(c.at("big").as_bound(0.0)));  // a bound past the largest double
+}
+
+TEST(Config, ASymbolicLinkLoopIsCalledSo) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("galileo_config_loop_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_symlink(dir / "b.yaml", dir / "a.yaml");
+  std::filesystem::create_symlink(dir / "a.yaml", dir / "b.yaml");
+  const std::string e = error_of([&] { Config::from_yaml_file((dir / "a.yaml").string()); });
+  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(contains(e, "a.yaml': Too many levels of symbolic links")) << e;
 }
 
 TEST(Config, UnknownKeysAreRefusedWithASuggestion) {

@@ -209,7 +209,7 @@ def solve_figures(run_dir):
     problem = "solve"
     summary = os.path.join(run_dir, "summary.json")
     if os.path.exists(summary):
-        problem = load_json(summary).get("problem") or problem
+        problem = load_summary(summary).get("problem") or problem
     if bounds is None:
         groups = [("trajectory", names)]
     else:
@@ -327,7 +327,8 @@ def plot_timing(plt, log, summary, name):
     for ax, key, scale, title, stats in ((axes[0], "mpc_ms", 1.0, "MPC solve [ms] (the last one)", "mpc_solve_ms"),
                                          (axes[1], "wbc_us", 1e-3, "WBC tick [ms]", "wbc_solve_ms")):
         ax.step(t, [v * scale for v in log[key]], where="post", lw=1, label="log")
-        s = summary.get(stats) or {}
+        s = summary.get(stats)
+        s = s if isinstance(s, dict) else {}
         for stat, style in (("median", "--"), ("p95", ":")):
             if isinstance(s.get(stat), (int, float)):
                 ax.axhline(s[stat], color="C3", ls=style, lw=1, label=f"{stat} {s[stat]:.3g} ms")
@@ -347,6 +348,14 @@ def load_json(path):
         raise BadInput(f"{path}:{e.lineno}:{e.colno}: not JSON: {e.msg}") from None
 
 
+def load_summary(path):
+    """A run's summary.json: a JSON object, or BadInput."""
+    summary = load_json(path)
+    if not isinstance(summary, dict):
+        raise BadInput(f"{path}: not a galileo summary (a JSON object expected, got {type(summary).__name__})")
+    return summary
+
+
 def mpc_figures(run_dir):
     """The figures of an mpc folder, as (name, draw(plt) -> figure), its files read and checked."""
     path = os.path.join(run_dir, "log.csv")
@@ -356,7 +365,7 @@ def mpc_figures(run_dir):
     if not log["t"]:
         raise BadInput(f"{path}: no rows after the header")
     summary_path = os.path.join(run_dir, "summary.json")
-    summary = load_json(summary_path) if os.path.exists(summary_path) else {}
+    summary = load_summary(summary_path) if os.path.exists(summary_path) else {}
     name = summary.get("scenario") or os.path.basename(os.path.abspath(run_dir))
     feet = feet_of(list(log))
     for foot in feet:
@@ -418,4 +427,9 @@ def main(argv):
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except Exception as e:  # a file we failed to check: a message, not a traceback
+        print(f"galileo plot: error: {type(e).__name__}: {e} (while reading or drawing the run's files)",
+              file=sys.stderr)
+        sys.exit(EXIT_BAD_INPUT)
