@@ -109,6 +109,7 @@ int run_solve(const SolveArgs& a) {
                 pf.problem.name.c_str(), pf.problem.phases.size(), backend_name.c_str());
     std::printf("%5s  %-15s %-9s %-9s %-7s %-9s %s\n", "iter", "objective", "inf_pr", "inf_du",
                 "lg(mu)", "alpha", "time");
+    std::fflush(stdout);  // before the transcription, which takes seconds on a large problem
     opts.on_iteration = [](const galileo::IterationInfo& it) {
       std::printf("%5d  %-15.8e %-9.2e %-9.2e %-7.1f %-9.2e %.3fs\n", it.iteration, it.objective,
                   it.primal_infeasibility, it.dual_infeasibility,

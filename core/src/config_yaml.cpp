@@ -12,6 +12,38 @@
 #include "config_node.hpp"
 
 namespace galileo {
+namespace {
+
+// The 1-based line of a document marker (`---` or `...` at column 0) that has content after
+// it and after content before it, or 0: the start of a second document.
+int second_document_line(const std::string& text) {
+  const auto marker = [](const std::string& l, const char* m) {
+    return l.compare(0, 3, m) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t');
+  };
+  const auto content = [](const std::string& l) {
+    const std::size_t i = l.find_first_not_of(" \t\r");
+    return i != std::string::npos && l[i] != '#' && l[i] != '%';
+  };
+  std::istringstream in(text);
+  std::string line;
+  bool before = false;  // content of the first document seen
+  int marker_line = 0, number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    const bool start = marker(line, "---"), end = marker(line, "...");
+    if (start || end) {
+      if (before && marker_line == 0) marker_line = number;
+      if (marker_line != 0 && start && content(line.substr(3))) return marker_line;
+      continue;
+    }
+    if (!content(line)) continue;
+    if (marker_line != 0) return marker_line;
+    before = true;
+  }
+  return 0;
+}
+
+}  // namespace
 
 struct YamlReader {
   std::string file;
@@ -30,9 +62,19 @@ struct YamlReader {
 
 Config Config::from_yaml_string(const std::string& text, const std::string& name) {
   YamlReader reader{name};
-  std::vector<YAML::Node> documents;
+  // One file is one document: a second one (after `---`) would be silently unread. Found
+  // from the lines (document markers cannot appear inside scalars at column 0), because
+  // yaml-cpp 0.7's LoadAll loops forever on some malformed inputs (",a").
+  if (const int line = second_document_line(text)) {
+    SourceLocation loc;
+    loc.file = name;
+    loc.line = line;
+    loc.column = 1;
+    throw Error(loc, "a second YAML document (after '---'): a file holds one document");
+  }
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::DeepRecursion& e) {
     throw Error(reader.where(e.mark, ""),
                 "nested more than " + std::to_string(e.depth() - 1) + " levels deep");
@@ -40,11 +82,6 @@ Config Config::from_yaml_string(const std::string& text, const std::string& name
     SourceLocation loc = reader.where(e.mark, "");
     throw Error(loc, "YAML syntax error: " + e.msg);
   }
-  // One file is one document: a second one (after `---`) would be silently unread.
-  if (documents.size() > 1)
-    throw Error(reader.where(documents[1].Mark(), ""),
-                "a second YAML document (after '---'): a file holds one document");
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
 
   // Recursive conversion; duplicate keys are refused (yaml-cpp would keep both silently).
   // Aliases copy the node they name: one inside that node (&a [*a]) would recurse until the

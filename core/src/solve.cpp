@@ -55,6 +55,7 @@ Transcribed transcribe(const Problem& problem, const SolverOptions& options, Sol
   if (gauss_newton) refuse_costs_without_residuals(problem);
   LgrTranscription::Options to;
   to.derivatives = options.derivatives;
+  to.interrupt = options.interrupt;
   if (!t.lgr) t.lgr = std::make_unique<LgrTranscription>(problem, ws.transcription.get(), to);
   if (gauss_newton && !t.gn) t.gn = std::make_unique<GaussNewtonNlp>(*t.lgr, ws.gauss_newton.get());
   return t;
@@ -156,8 +157,18 @@ SolveResult solve_problem(const Problem& problem, NlpBackend& backend, const Sol
                           int dense_samples, SolveWorkspace* workspace) {
   SolveWorkspace local;
   SolveWorkspace& ws = workspace != nullptr ? *workspace : local;
-  Transcribed t = transcribe(problem, options, ws);
   SolveResult r;
+  Transcribed t;
+  try {
+    t = transcribe(problem, options, ws);
+  } catch (const TranscriptionInterrupted& e) {
+    // Stopped before there was an NLP: a result without a trajectory, saying so.
+    r.summary.status = SolverStatus::kInterrupted;
+    r.summary.message = e.what();
+    r.summary.backend = backend.name();
+    for (const Phase& ph : problem.phases) r.durations.push_back(ph.duration.value);
+    return r;
+  }
   NlpSolution carried;
   if (ws.warm_multipliers && carried_multipliers(ws, *t.lgr, &carried)) {
     MultiplierStart start(t.nlp(), std::move(carried));

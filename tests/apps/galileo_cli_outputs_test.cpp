@@ -66,6 +66,20 @@ TEST_F(CliOutputs, TermHupAndPipeEndWithAnInterruptedSummaryInPlaceOfTheEarlierR
   }
 }
 
+TEST_F(CliOutputs, CtrlCWhileALargeProblemIsTranscribedStopsTheTranscription) {
+  // 160,000 collocation points take seconds to lay out; SIGINT once the header is out.
+  std::string text = testing::ReadFile(testing::SourcePath("examples/brachistochrone.yaml"));
+  text.replace(text.find("segments: 4"), 11, "segments: 20000");
+  const std::string out = (dir_ / "out").string();
+  EXPECT_EQ(testing::StoppedExitCode({"solve", write("big.yaml", text), "--out", out},
+                                     "backend ipopt", 1),
+            130);
+  const nlohmann::json j = summary(out);
+  EXPECT_EQ(j["status"], "interrupted");
+  EXPECT_EQ(j["message"], "interrupted while the problem was transcribed");
+  EXPECT_EQ(j["iterations"], 0);
+}
+
 TEST_F(CliOutputs, TwoRunsIntoOneFolderLeaveOneRunsFilesNeverAMix) {
   // Two problems whose files tell them apart: a summary's problem name and the trajectory's
   // columns must come from the same run.

@@ -36,7 +36,7 @@ TEST(Config, SyntaxErrorsNameLineAndColumn) {
 TEST(Config, ASecondDocumentIsRefusedNotIgnored) {
   const std::string e =
       error_of([] { Config::from_yaml_string("name: x\n---\nname: y\n", "f.yaml"); });
-  EXPECT_TRUE(contains(e, "f.yaml:3:1: a second YAML document (after '---')")) << e;
+  EXPECT_TRUE(contains(e, "f.yaml:2:1: a second YAML document (after '---')")) << e;
 }
 
 TEST(Config, DeepNestingIsNamedAsSuchNotAsABadFile) {

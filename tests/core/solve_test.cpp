@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <regex>
 
 #include "galileo/core/error.hpp"
@@ -171,6 +172,24 @@ TEST(SolveWorkspace, StartsColdWithoutWarmMultipliersAndAfterAPreparation) {
   EXPECT_FALSE(backend.had_start);
   solve_problem(pf.problem, backend, pf.solver, 2, &ws);
   EXPECT_TRUE(backend.had_start);
+}
+
+TEST(SolveProblem, AnInterruptDuringTheTranscriptionStopsItBeforeTheBackendRuns) {
+  PluginHost host;
+  const ProblemFile pf =
+      load_problem_file(testing::SourcePath("examples/brachistochrone.yaml"), host);
+  auto backend = host.make_backend("ipopt", Config::map());
+  std::atomic<bool> stop{true};
+  SolverOptions o = pf.solver;
+  o.interrupt = &stop;
+  const SolveResult r = solve_problem(pf.problem, *backend, o);
+  EXPECT_EQ(r.summary.status, SolverStatus::kInterrupted);
+  EXPECT_EQ(r.summary.message, "interrupted while the problem was transcribed");
+  EXPECT_EQ(r.summary.iterations, 0);
+  EXPECT_TRUE(r.trajectory.phases.empty());
+  ASSERT_EQ(r.durations.size(), 1u);  // what summary.json lists per phase
+  stop = false;
+  EXPECT_TRUE(solve_problem(pf.problem, *backend, o).summary.converged());
 }
 
 }  // namespace

@@ -123,6 +123,7 @@ void LgrTranscription::Impl::detect_patterns(const Impl* like) {
   std::size_t initial_bytes = 0;
   bool all_recorded = true;  // at x_init: else the kept tapes are not the first derivatives'
   for (Block& b : blocks) {
+    check_interrupt();
     Tape& t0 = b.kept ? *b.kept : tape;
     Taped* out0 = b.kept ? b.kept_out.data() : tape_out.data();
     std::vector<std::uint64_t> hashes;

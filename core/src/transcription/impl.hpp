@@ -265,7 +265,14 @@ struct LgrTranscription::Impl {
   std::vector<Taped> tape_in, tape_out, pool_3;
   std::vector<const Taped*> ptr_3;
 
-  Impl(const Problem& prob, const Impl* like, DerivativeStrategy derivatives);
+  Impl(const Problem& prob, const Impl* like, DerivativeStrategy derivatives,
+       const std::atomic<bool>* interrupt = nullptr);
+  // Set during construction only (TranscriptionOptions::interrupt).
+  const std::atomic<bool>* interrupt = nullptr;
+  void check_interrupt() const {
+    if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed))
+      throw TranscriptionInterrupted();
+  }
   bool reused = false;
   std::uint64_t structure_id = 0;
 

@@ -5,10 +5,12 @@ namespace galileo {
 // ---------------------------------------------------------------------------------------
 // Layout.
 
-LgrTranscription::Impl::Impl(const Problem& prob, const Impl* like, DerivativeStrategy derivatives)
-    : problem(prob), strategy(resolved(derivatives)) {
+LgrTranscription::Impl::Impl(const Problem& prob, const Impl* like, DerivativeStrategy derivatives,
+                             const std::atomic<bool>* stop)
+    : problem(prob), strategy(resolved(derivatives)), interrupt(stop) {
   problem.validate();
   layout(like);
+  interrupt = nullptr;
 }
 
 // Everything the sparsity indices below are computed from (index_block and the linear
@@ -35,6 +37,7 @@ bool LgrTranscription::Impl::same_shape(const Impl& o) const {
 
 void LgrTranscription::Impl::make_block(
     Block& b, const std::vector<std::vector<std::pair<int, double>>>& comps) {
+  check_interrupt();
   b.nz = static_cast<int>(comps.size());
   // Each variable's column in the block, through a table over all variables (-1 between
   // blocks): a hash map allocated a node per variable of every block, every MPC cycle.
@@ -347,6 +350,7 @@ void LgrTranscription::Impl::index_blocks(const Impl* like) {
     detect_patterns(like != nullptr && like->strategy == strategy ? like : nullptr);
   std::vector<char> jac_mask, hess_mask;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
+    check_interrupt();
     Block& b = blocks[bi];
     variable_masks(b, &jac_mask, &hess_mask);
     index_block(b, jac_mask, hess_mask);

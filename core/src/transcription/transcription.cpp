@@ -5,12 +5,15 @@ namespace galileo {
 
 // ---------------------------------------------------------------------------------------
 
+TranscriptionInterrupted::TranscriptionInterrupted()
+    : std::runtime_error("interrupted while the problem was transcribed") {}
+
 LgrTranscription::LgrTranscription(const Problem& problem, const Options& options)
-    : impl_(std::make_unique<Impl>(problem, nullptr, options.derivatives)) {}
+    : impl_(std::make_unique<Impl>(problem, nullptr, options.derivatives, options.interrupt)) {}
 LgrTranscription::LgrTranscription(const Problem& problem, const LgrTranscription* like,
                                    const Options& options)
     : impl_(std::make_unique<Impl>(problem, like != nullptr ? like->impl_.get() : nullptr,
-                                   options.derivatives)) {}
+                                   options.derivatives, options.interrupt)) {}
 bool LgrTranscription::reused_structure() const { return impl_->reused; }
 DerivativeStrategy LgrTranscription::derivatives() const { return impl_->strategy; }
 

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <atomic>
+#include <stdexcept>
+
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +28,15 @@ struct Trajectory {
 
 struct TranscriptionOptions {
   DerivativeStrategy derivatives = DerivativeStrategy::kAuto;
+  /// When set and true (Ctrl-C), the construction stops at its next block, throwing
+  /// TranscriptionInterrupted: a large problem takes seconds to lay out.
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+/// Thrown by a transcription's construction stopped by TranscriptionOptions::interrupt.
+class GALILEO_API TranscriptionInterrupted : public std::runtime_error {
+ public:
+  TranscriptionInterrupted();
 };
 
 /// Legendre-Gauss-Radau transcription of a multi-phase problem into a sparse NLP, with exact

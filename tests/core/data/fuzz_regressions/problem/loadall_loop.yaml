@@ -1,0 +1,3 @@
+# expect: a problem file must be a map of keys
+- 42
+,
