@@ -37,6 +37,12 @@ void read_robot(const Config& robot, const fs::path& dir, SimulationOptions* out
   if (o.feet.empty() && o.soles.empty()) robot.fail("robot: give feet, soles or both");
 }
 
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 // mpc: the horizon, the rate, the planner and the solver.
 void read_mpc(const Config& mpc, SimulationOptions* out) {
   SimulationOptions& o = *out;
@@ -49,12 +55,27 @@ void read_mpc(const Config& mpc, SimulationOptions* out) {
   o.solver.max_iterations = mpc.get("max_iterations", o.solver.max_iterations);
   o.solver.tolerance = mpc.get("tolerance", o.solver.tolerance);
   o.backend = mpc.get("backend", o.backend);
+  // Each at its key here: the MPC's problems would otherwise refuse them at generated places.
+  const auto within = [&mpc](const char* key, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi))
+      mpc.at(key).fail(std::string(key) + " must be in [" + number_text(lo) + ", " +
+                       number_text(hi) + "]");
+  };
+  within("horizon_phases", o.horizon_phases, 1, 100);
+  within("segments", o.segments, 1, 100);
+  within("degree", o.degree, 1, 40);
+  within("max_iterations", o.solver.max_iterations, 1, 1e9);
+  if (!(o.solver.tolerance > 0)) mpc.at("tolerance").fail("tolerance must be positive");
+  if (!(o.mpc_rate > 0)) mpc.at("rate").fail("rate must be positive (Hz)");
   if (const Config* d = mpc.find("dynamics")) {
     o.planner = d->as_string();
     if (o.planner != "single_rigid_body" && o.planner != "centroidal")
       d->fail("dynamics: single_rigid_body or centroidal, got '" + o.planner + "'");
   }
-  if (const Config* t = mpc.find("time_limit")) o.solver.time_limit_s = t->as_double();
+  if (const Config* t = mpc.find("time_limit")) {
+    o.solver.time_limit_s = t->as_double();
+    if (!(o.solver.time_limit_s > 0)) t->fail("time_limit must be positive (s)");
+  }
   if (const Config* h = mpc.find("hessian")) {
     try {
       o.solver.hessian = hessian_strategy_from_string(h->as_string());
@@ -83,13 +104,6 @@ void read_mpc(const Config& mpc, SimulationOptions* out) {
     o.usable_violation = v->as_double();
     if (!(o.usable_violation > 0)) v->fail("usable_violation must be positive");
   }
-  if (!(o.mpc_rate > 0)) mpc.at("rate").fail("rate must be positive (Hz)");
-}
-
-std::string seconds(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 // commands: each from its time on, optionally with a gait change.
@@ -106,8 +120,8 @@ void read_commands(const Config& commands, SimulationOptions* out) {
     if (!(at.time >= 0)) c.at("time").fail("a command's time must not be negative");
     if (i > 0 && !(at.time > o.commands.back().time))
       (c.find("time") != nullptr ? c.at("time") : c)
-          .fail("commands go by increasing time: " + seconds(at.time) + " after " +
-                seconds(o.commands.back().time));
+          .fail("commands go by increasing time: " + number_text(at.time) + " after " +
+                number_text(o.commands.back().time));
     at.command.forward = c.get("forward", 0.0);
     at.command.lateral = c.get("lateral", 0.0);
     at.command.yaw_rate = c.get("yaw_rate", 0.0);
@@ -191,14 +205,15 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   o.duration = root.get("duration", o.duration);
   if (!(o.duration > 0 && o.duration <= SimulationOptions::kMaxDuration))
     root.at("duration")
-        .fail("duration must be positive and at most " + seconds(SimulationOptions::kMaxDuration) +
+        .fail("duration must be positive and at most " +
+              number_text(SimulationOptions::kMaxDuration) +
               " s (the run's log is kept in memory)");
   // A phase shorter than the MPC's period could never be planned (its count overflows).
   const double period = 1.0 / o.mpc_rate;
   if (o.phase_duration < period)
     (gait.find("phase_duration") != nullptr ? gait.at("phase_duration") : gait)
-        .fail("phase_duration " + seconds(o.phase_duration) +
-              " s is shorter than the MPC's period (1 / rate = " + seconds(period) + " s)");
+        .fail("phase_duration " + number_text(o.phase_duration) +
+              " s is shorter than the MPC's period (1 / rate = " + number_text(period) + " s)");
   if (const Config* cs = root.find("commands")) {
     read_commands(*cs, &o);
     for (std::size_t i = 0; i < o.commands.size(); ++i)
@@ -209,7 +224,7 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
             .fail(
                 "phase_duration is shorter than the MPC's "
                 "period (1 / rate = " +
-                seconds(period) + " s)");
+                number_text(period) + " s)");
   }
   if (const Config* r = root.find("command_ramp")) {
     if (!r->is_map())
