@@ -74,7 +74,6 @@ struct SolveArgs {
   std::string backend;
   std::string derivatives;
   std::string out;
-  bool out_given = false;
   bool quiet = false;
   bool verbose = false;
   bool plot = false;
@@ -83,7 +82,6 @@ struct SolveArgs {
 int run_solve(const SolveArgs& a) {
   galileo::PluginHost host;
   galileo::ProblemFile pf = galileo::load_problem_file(a.file, host);
-  if (a.out_given && a.out.empty()) throw galileo::Error("--out needs a folder name");
   if (a.plot && a.out.empty())
     throw galileo::Error("--plot needs --out: the figures are made from its files");
   std::optional<galileo::OutputFolder> out;  // made before solving, to fail before, not after
@@ -255,8 +253,16 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    // Given empty, --out would silently write nothing (solve) or the default folder (mpc).
+    for (auto [sub, out] : {
+             std::pair<CLI::App*, const std::string*>{s, &solve.out},
+#ifdef GALILEO_HAVE_MPC
+             {mp, &mpc.out},
+#endif
+         })
+      if (sub->parsed() && sub->count("--out") > 0 && out->empty())
+        throw galileo::Error("--out needs a folder name");
     if (s->parsed()) {
-      solve.out_given = s->count("--out") > 0;
       const StopOnSignals stop;
       return run_solve(solve);
     }
@@ -266,8 +272,6 @@ int main(int argc, char** argv) {
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) {
       mpc.duration_given = mp->count("--duration") > 0;
-      if (mp->count("--out") > 0 && mpc.out.empty())
-        throw galileo::Error("--out needs a folder name");
       mpc.interrupt = &g_interrupt;
       const StopOnSignals stop;
       const int rc = galileo::app::run_mpc(mpc);

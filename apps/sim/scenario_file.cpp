@@ -43,6 +43,14 @@ std::string number_text(double v) {
   return buf;
 }
 
+// A phase shorter than the MPC's period could never be planned (its count overflows).
+void check_phase_duration(const Config& at, double duration, double rate) {
+  if (!(duration > 0)) at.fail("phase_duration must be positive");
+  if (duration < 1.0 / rate)
+    at.fail("phase_duration " + number_text(duration) +
+            " s is shorter than the MPC's period (1 / rate = " + number_text(1.0 / rate) + " s)");
+}
+
 // mpc: the horizon, the rate, the planner and the solver.
 void read_mpc(const Config& mpc, SimulationOptions* out) {
   SimulationOptions& o = *out;
@@ -135,7 +143,7 @@ void read_commands(const Config& commands, SimulationOptions* out) {
             g->at("cycle")[k].fail("'" + name + "' is not one of the robot's feet or soles");
       if (const Config* d = g->find("phase_duration")) {
         at.phase_duration = d->as_double();
-        if (!(at.phase_duration > 0)) d->fail("phase_duration must be positive");
+        check_phase_duration(*d, at.phase_duration, o.mpc_rate);
       }
     }
     o.commands.push_back(at);
@@ -200,32 +208,16 @@ SimulationOptions read_scenario(const std::string& path, const Config& root) {
   const Config& gait = root.at("gait");
   o.gait = stance_sets(gait.at("cycle"));
   o.phase_duration = gait.get("phase_duration", o.phase_duration);
-  if (!(o.phase_duration > 0)) gait.at("phase_duration").fail("phase_duration must be positive");
   if (const Config* m = root.find("mpc")) read_mpc(*m, &o);
+  check_phase_duration(gait.has("phase_duration") ? gait.at("phase_duration") : gait,
+                       o.phase_duration, o.mpc_rate);
   o.duration = root.get("duration", o.duration);
   if (!(o.duration > 0 && o.duration <= SimulationOptions::kMaxDuration))
     root.at("duration")
         .fail("duration must be positive and at most " +
               number_text(SimulationOptions::kMaxDuration) +
               " s (the run's log is kept in memory)");
-  // A phase shorter than the MPC's period could never be planned (its count overflows).
-  const double period = 1.0 / o.mpc_rate;
-  if (o.phase_duration < period)
-    (gait.find("phase_duration") != nullptr ? gait.at("phase_duration") : gait)
-        .fail("phase_duration " + number_text(o.phase_duration) +
-              " s is shorter than the MPC's period (1 / rate = " + number_text(period) + " s)");
-  if (const Config* cs = root.find("commands")) {
-    read_commands(*cs, &o);
-    for (std::size_t i = 0; i < o.commands.size(); ++i)
-      if (o.commands[i].phase_duration < period)
-        (*cs)[i]
-            .at("gait")
-            .at("phase_duration")
-            .fail(
-                "phase_duration is shorter than the MPC's "
-                "period (1 / rate = " +
-                number_text(period) + " s)");
-  }
+  if (const Config* cs = root.find("commands")) read_commands(*cs, &o);
   if (const Config* r = root.find("command_ramp")) {
     if (!r->is_map())
       r->fail("command_ramp: a map {forward, lateral, yaw_rate, height} of rates per second");

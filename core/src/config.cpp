@@ -321,20 +321,16 @@ int Config::as_int() const {
   const std::string& s = node_->scalar_text();
   errno = 0;
   char* end = nullptr;
-  long v = std::strtol(s.c_str(), &end, 10);
-  const bool whole = !s.empty() && end == s.c_str() + s.size();
-  double d = 0.0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  double d = errno == ERANGE ? kInfinity : static_cast<double>(v);
   // An integral number in another notation (1e6, 100000.0) is that integer.
-  if (!whole) {
+  if (s.empty() || end != s.c_str() + s.size())
     if (!parse_number(s, &d) || !std::isfinite(d) || d != std::floor(d))
       fail("expected an integer, got '" + s + "'");
-    if (std::fabs(d) > std::numeric_limits<int>::max()) errno = ERANGE;
-    v = static_cast<long>(std::fmax(std::fmin(d, 9e18), -9e18));
-  }
-  if (errno == ERANGE || v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+  if (d > std::numeric_limits<int>::max() || d < std::numeric_limits<int>::min())
     fail("'" + s + "' is out of range: an integer here is at most " +
          std::to_string(std::numeric_limits<int>::max()) + " in magnitude");
-  return static_cast<int>(v);
+  return static_cast<int>(d);
 }
 
 bool Config::as_bool() const {

@@ -36,11 +36,14 @@ double memory_limit_bytes() {
                   env + "'");
     return gb * 1e9;
   }
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
-  double limit = pages > 0 && page > 0 ? static_cast<double>(pages) * page : INFINITY;
-  limit = std::fmin(limit, cgroup_limit("/sys/fs/cgroup/memory.max"));
-  limit = std::fmin(limit, cgroup_limit("/sys/fs/cgroup/memory/memory.limit_in_bytes"));
-  return limit;
+  // Read once: every problem load asks, and an MPC loads one each cycle.
+  static const double machine = [] {
+    const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+    double limit = pages > 0 && page > 0 ? static_cast<double>(pages) * page : INFINITY;
+    limit = std::fmin(limit, cgroup_limit("/sys/fs/cgroup/memory.max"));
+    return std::fmin(limit, cgroup_limit("/sys/fs/cgroup/memory/memory.limit_in_bytes"));
+  }();
+  return machine;
 }
 
 std::string format_bytes(double bytes) {

@@ -33,6 +33,15 @@ std::string format(double v) {
   return buf;
 }
 
+// Writes `content` to `path` whole or throws Error with the reason (a full disk).
+void write_bytes(const fs::path& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error("cannot write '" + path.string() + "': " + std::strerror(errno));
+  out << content;
+  out.flush();
+  if (!out) throw Error("writing '" + path.string() + "' failed: " + std::strerror(errno));
+}
+
 std::string host_name() {
   char buf[256] = "";
   if (::gethostname(buf, sizeof buf - 1) != 0 || buf[0] == '\0') return "host";
@@ -47,11 +56,11 @@ std::string staging_prefix(const fs::path& dir, const char* what) {
 // Removes staging folders that runs killed on this host left beside `dir` (their process
 // is gone); a folder of a live process or of another host is left alone.
 void remove_stale_staging(const fs::path& dir) {
+  const std::string prefixes[] = {staging_prefix(dir, "partial"), staging_prefix(dir, "old")};
   std::error_code ec;
-  for (const char* what : {"partial", "old"}) {
-    const std::string prefix = staging_prefix(dir, what);
-    for (const auto& entry : fs::directory_iterator(dir.parent_path(), ec)) {
-      const std::string name = entry.path().filename().string();
+  for (const auto& entry : fs::directory_iterator(dir.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    for (const std::string& prefix : prefixes) {
       if (name.rfind(prefix, 0) != 0) continue;
       char* end = nullptr;
       const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
@@ -79,16 +88,12 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     throw Error("cannot write '" + path + "': it is a folder (a file name is needed)");
   const fs::path tmp =
       target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot write '" + tmp.string() + "': " + std::strerror(errno));
-    out << content;
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw Error("writing '" + tmp.string() + "' failed: " + std::strerror(errno));
-    }
+  try {
+    write_bytes(tmp, content);
+  } catch (const Error&) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
   }
   std::error_code ec;
   fs::rename(tmp, target, ec);
@@ -144,12 +149,7 @@ std::string OutputFolder::staged(const std::string& name) const {
 }
 
 void OutputFolder::write(const std::string& name, const std::string& content) const {
-  const std::string path = staged(name);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error("cannot write '" + path + "': " + std::strerror(errno));
-  out << content;
-  out.flush();
-  if (!out) throw Error("writing '" + path + "' failed: " + std::strerror(errno));
+  write_bytes(staged(name), content);
 }
 
 void OutputFolder::commit() {

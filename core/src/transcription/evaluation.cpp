@@ -24,15 +24,6 @@ std::size_t first_non_finite(const double* v, std::size_t n) {
 
 }  // namespace
 
-std::string LgrTranscription::Impl::describe_row(int j) const {
-  if (j < 0 || j >= m || row_block[j] < 0) return "constraint row " + std::to_string(j);
-  const Block& b = blocks[row_block[j]];
-  int output = 0;
-  for (int r = 0; r < b.nout; ++r)
-    if (b.row[r] == j) output = r;
-  return describe_block(b, output);
-}
-
 // Every model output is checked where it is computed, but the NLP's values are products and
 // sums with the phase durations and quadrature weights, which overflow on their own (a
 // duration of 1e308): an evaluation whose result is not finite fails, naming the entry, and
@@ -235,7 +226,7 @@ bool LgrTranscription::constraints(const double* x, double* g) {
     }
   }
   return I.finite_result(g, I.m, "constraint value",
-                         [&I](std::size_t j) { return I.describe_row(static_cast<int>(j)); });
+                         [this](std::size_t j) { return constraint_name(static_cast<int>(j)); });
 }
 
 int LgrTranscription::jacobian_nonzeros() const { return static_cast<int>(impl_->jac.size()); }
@@ -269,7 +260,7 @@ bool LgrTranscription::jacobian(const double* x, double* values) {
     for (int e = ix.jac_scaled; e < entries; ++e) values[ix.jac_dst[e]] += b.Jv[ix.jac_src[e]];
   }
   return I.finite_result(values, I.jac.size(), "Jacobian entry", [this, &I](std::size_t e) {
-    return I.describe_row(I.jac.rows()[e]) + ", " + variable_name(I.jac.cols()[e]);
+    return constraint_name(I.jac.rows()[e]) + ", " + variable_name(I.jac.cols()[e]);
   });
 }
 

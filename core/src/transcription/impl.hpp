@@ -311,8 +311,6 @@ struct LgrTranscription::Impl {
   bool ensure_first(const double* x);
   void load_z(Block& b, const double* x) const;
   std::string describe_block(const Block& b, int output) const;
-  /// The place of constraint row j, for messages.
-  std::string describe_row(int j) const;
   /// Whether v[0..n) is finite; if not, `failure` names the first bad entry, `where(e)` its
   /// place (evaluation.cpp: products with the durations can overflow past finite models).
   template <class Where>
