@@ -88,6 +88,10 @@ void ProductManifold::log(const double* x, double* out, double* J_out_x) const {
                  [&](const Manifold& m, int a, int, double* B) { m.log(x + a, tmp.data(), B); });
 }
 
+bool ProductManifold::is_group() const {
+  return std::all_of(factors_.begin(), factors_.end(), [](const auto& m) { return m->is_group(); });
+}
+
 void ProductManifold::compose(const double* a, const double* b, double* out, double* J_out_a,
                               double* J_out_b) const {
   each([&](const Manifold& m, int o, int, int) { m.compose(a + o, b + o, out + o); });
@@ -125,9 +129,9 @@ void ProductManifold::minus_t(const T* y, const double* x0, T* out) const {
   each([&](const Manifold& m, int a, int t, int) { m.minus(y + a, x0 + a, out + t); });
 }
 template <class T>
-void ProductManifold::jr_inv_times_t(const T* dx, const T* v, T* out) const {
-  each([&](const Manifold& m, int, int t, int) {
-    m.right_jacobian_inverse_times(dx + t, v + t, out + t);
+void ProductManifold::rate_t(const double* x0, const T* dx, const T* xi, T* out) const {
+  each([&](const Manifold& m, int a, int t, int) {
+    m.tangent_rate(x0 + a, dx + t, xi + t, out + t);
   });
 }
 template <class T>
@@ -164,19 +168,21 @@ void ProductManifold::plus(const double* x0, const Taped* dx, Taped* out) const 
 void ProductManifold::minus(const Taped* y, const double* x0, Taped* out) const {
   minus_t(y, x0, out);
 }
-void ProductManifold::right_jacobian_inverse_times(const double* dx, const double* v,
-                                                   double* out) const {
-  jr_inv_times_t(dx, v, out);
+void ProductManifold::tangent_rate(const double* x0, const double* dx, const double* xi,
+                                   double* out) const {
+  rate_t(x0, dx, xi, out);
 }
-void ProductManifold::right_jacobian_inverse_times(const Jet1* dx, const Jet1* v, Jet1* out) const {
-  jr_inv_times_t(dx, v, out);
+void ProductManifold::tangent_rate(const double* x0, const Jet1* dx, const Jet1* xi,
+                                   Jet1* out) const {
+  rate_t(x0, dx, xi, out);
 }
-void ProductManifold::right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const {
-  jr_inv_times_t(dx, v, out);
+void ProductManifold::tangent_rate(const double* x0, const Jet2* dx, const Jet2* xi,
+                                   Jet2* out) const {
+  rate_t(x0, dx, xi, out);
 }
-void ProductManifold::right_jacobian_inverse_times(const Taped* dx, const Taped* v,
-                                                   Taped* out) const {
-  jr_inv_times_t(dx, v, out);
+void ProductManifold::tangent_rate(const double* x0, const Taped* dx, const Taped* xi,
+                                   Taped* out) const {
+  rate_t(x0, dx, xi, out);
 }
 void ProductManifold::ambient_velocity(const double* x, const double* xi, double* xdot) const {
   ambient_velocity_t(x, xi, xdot);

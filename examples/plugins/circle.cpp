@@ -47,7 +47,8 @@ class Circle final : public galileo::ManifoldT<Circle> {
     out[0] = z[0];
     out[1] = -z[1];
   }
-  // The closed form of J_r(da)^-1 v; ManifoldT would otherwise differentiate Log(Exp(da) Exp(e v)).
+  // The closed form of J_r(da)^-1 v, the tangent rate of a group at every reference;
+  // ManifoldT would otherwise differentiate ((z0 (+) da) (+) e v) (-) z0.
   template <class T>
   void jr_inv_times_t(const T*, const T* v, T* out) const {
     out[0] = v[0];

@@ -38,7 +38,7 @@ std::size_t first_determined(const Phase& ph) {
 }
 
 // Largest state error (tangent) between the collocation solution and RK4 over each segment:
-// d(dx)/dt = J_r(dx)^-1 f(x_s (+) dx, u(t)) in the chart of the segment's start state x_s,
+// d(dx)/dt = the tangent rate of f(x_s (+) dx, u(t)) in the chart of the segment's start state x_s,
 // started from the solution and integrated to the segment's end, with u(t) from the dense
 // samples of the solution's control polynomials (two samples per RK4 step). Per segment,
 // because the gaits are open-loop unstable (two diagonal feet in a trot): across a whole
@@ -56,7 +56,7 @@ double reintegration_error(const Problem& problem, const Trajectory& dense) {
     auto deriv = [&](const std::vector<double>& d, const std::vector<double>& u, double* out) {
       M.plus(xs.data(), d.data(), x.data());
       f.evaluate(0.0, x.data(), u.data(), xi.data(), nullptr);
-      M.right_jacobian_inverse_times(d.data(), xi.data(), out);
+      M.tangent_rate(xs.data(), d.data(), xi.data(), out);
     };
     for (int seg = 0; seg < ph.segments; ++seg) {
       const std::size_t begin = seg * kSamples + (seg == 0 ? first_determined(ph) : 0);

@@ -39,7 +39,7 @@ phases:
 
 namespace {
 
-// f(z) = J_r(dx)^-1 xi(x0 (+) dx, u) for z = [dx, u]: exactly what the transcription
+// f(z) = the tangent rate of xi(x0 (+) dx, u) for z = [dx, u]: exactly what the transcription
 // differentiates at each collocation point.
 struct TangentDynamics {
   const Dynamics& dyn;
@@ -53,7 +53,7 @@ struct TangentDynamics {
     else
       man.plus(x0.data(), z, x.data());
     dyn.evaluate(0.0, x.data(), z + dyn.ndx(), xi.data(), nullptr);
-    man.right_jacobian_inverse_times(z, xi.data(), out);
+    man.tangent_rate(x0.data(), z, xi.data(), out);
   }
 };
 
@@ -188,6 +188,44 @@ void expect_matrix_near(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, doub
   EXPECT_LT((a - b).lpNorm<Eigen::Infinity>(), tol) << what << "\n" << a << "\nvs\n" << b;
 }
 
+// The tangent rate at the reference x against its definition
+// d/de [((x (+) dx) (+) e v) (-) x] (the reference matters off Lie groups), J_r^-1 v at the
+// identity, and the ambient velocity d/de (x (+) e v).
+void check_rates(const Manifold& m, const std::vector<double>& x, const std::vector<double>& dx,
+                 const Eigen::MatrixXd& Jri, double tol) {
+  const int nx = m.nx(), n = m.ndx();
+  std::vector<double> e(nx), out(nx);
+  m.identity(e.data());
+  m.plus(x.data(), dx.data(), out.data());
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> unif(-1.0, 1.0);
+  Eigen::VectorXd v(n), w(n), fd(n);
+  for (int i = 0; i < n; ++i) v[i] = unif(rng);
+  m.tangent_rate(x.data(), dx.data(), v.data(), w.data());
+  {
+    const double h = 1e-6;
+    std::vector<double> moved(nx), rp(n), rm(n);
+    Eigen::VectorXd sv = v * h;
+    m.plus(out.data(), sv.data(), moved.data());
+    m.minus(moved.data(), x.data(), rp.data());
+    sv = -sv;
+    m.plus(out.data(), sv.data(), moved.data());
+    m.minus(moved.data(), x.data(), rm.data());
+    for (int i = 0; i < n; ++i) fd[i] = (rp[i] - rm[i]) / (2 * h);
+  }
+  EXPECT_LT((w - fd).norm(), tol) << "tangent rate at the reference x";
+  m.tangent_rate(e.data(), dx.data(), v.data(), w.data());
+  EXPECT_LT((w - Jri * v).norm(), tol) << "J_r^-1 v";
+  std::vector<double> xdot(nx), xp(nx), xm(nx);
+  m.ambient_velocity(x.data(), v.data(), xdot.data());
+  const double h = 1e-6;
+  Eigen::VectorXd sp = v * h, sm = -v * h;
+  m.plus(x.data(), sp.data(), xp.data());
+  m.plus(x.data(), sm.data(), xm.data());
+  for (int k = 0; k < nx; ++k)
+    EXPECT_NEAR(xdot[k], (xp[k] - xm[k]) / (2 * h), tol) << "ambient velocity";
+}
+
 void check_point(const Manifold& m, const std::vector<double>& x, const std::vector<double>& y,
                  const std::vector<double>& dx, double tol) {
   const int nx = m.nx(), n = m.ndx();
@@ -206,15 +244,19 @@ void check_point(const Manifold& m, const std::vector<double>& x, const std::vec
   m.exp(d.data(), tmp.data());
   m.minus(tmp.data(), x.data(), back.data());
   for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i], 0.0, tol) << "Exp(Log(x)) = x";
-  m.inverse(x.data(), tmp.data());
-  m.compose(x.data(), tmp.data(), tmp2.data());
-  m.minus(tmp2.data(), e.data(), back.data());
-  for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i], 0.0, tol) << "x x^-1 = e";
-  // plus agrees with compose and exp: x (+) dx = x Exp(dx).
-  m.exp(dx.data(), tmp.data());
-  m.compose(x.data(), tmp.data(), tmp2.data());
-  m.minus(tmp2.data(), out.data(), back.data());
-  for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i], 0.0, tol) << "x (+) dx = x Exp(dx)";
+  if (m.is_group()) {
+    m.inverse(x.data(), tmp.data());
+    m.compose(x.data(), tmp.data(), tmp2.data());
+    m.minus(tmp2.data(), e.data(), back.data());
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i], 0.0, tol) << "x x^-1 = e";
+    // plus agrees with compose and exp: x (+) dx = x Exp(dx).
+    m.exp(dx.data(), tmp.data());
+    m.compose(x.data(), tmp.data(), tmp2.data());
+    m.minus(tmp2.data(), out.data(), back.data());
+    for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i], 0.0, tol) << "x (+) dx = x Exp(dx)";
+  } else {
+    EXPECT_THROW(m.compose(x.data(), y.data(), tmp.data()), Error) << "compose of a non-group";
+  }
   // Points stay on the manifold.
   std::vector<double> c(m.num_ambient_constraints());
   m.ambient_constraints(out.data(), c.data());
@@ -228,8 +270,6 @@ void check_point(const Manifold& m, const std::vector<double>& x, const std::vec
   std::vector<double> ex(nx), lx(n), cxy(nx), ix(nx);
   m.exp(dx.data(), ex.data(), Je.data());
   m.log(x.data(), lx.data(), Jl.data());
-  m.compose(x.data(), y.data(), cxy.data(), Ja.data(), Jb.data());
-  m.inverse(x.data(), ix.data(), Ji.data());
   m.right_jacobian(dx.data(), Jr.data());
   m.right_jacobian_inverse(dx.data(), Jri.data());
   auto around = [&](const std::vector<double>& p, const double* ev, std::vector<double>& to) {
@@ -284,47 +324,37 @@ void check_point(const Manifold& m, const std::vector<double>& x, const std::vec
                                         for (int i = 0; i < n; ++i) r[i] -= lx[i];
                                       }),
                      tol, "J_log");
-  expect_matrix_near(Ja,
-                     numeric_jacobian(n,
-                                      [&](const double* ev, double* r) {
-                                        around(x, ev, tmp);
-                                        m.compose(tmp.data(), y.data(), tmp2.data());
-                                        m.minus(tmp2.data(), cxy.data(), r);
-                                      }),
-                     tol, "J_compose_a");
-  expect_matrix_near(Jb,
-                     numeric_jacobian(n,
-                                      [&](const double* ev, double* r) {
-                                        around(y, ev, tmp);
-                                        m.compose(x.data(), tmp.data(), tmp2.data());
-                                        m.minus(tmp2.data(), cxy.data(), r);
-                                      }),
-                     tol, "J_compose_b");
-  expect_matrix_near(Ji,
-                     numeric_jacobian(n,
-                                      [&](const double* ev, double* r) {
-                                        around(x, ev, tmp);
-                                        m.inverse(tmp.data(), tmp2.data());
-                                        m.minus(tmp2.data(), ix.data(), r);
-                                      }),
-                     tol, "J_inverse");
+  if (m.is_group()) {
+    m.compose(x.data(), y.data(), cxy.data(), Ja.data(), Jb.data());
+    m.inverse(x.data(), ix.data(), Ji.data());
+    expect_matrix_near(Ja,
+                       numeric_jacobian(n,
+                                        [&](const double* ev, double* r) {
+                                          around(x, ev, tmp);
+                                          m.compose(tmp.data(), y.data(), tmp2.data());
+                                          m.minus(tmp2.data(), cxy.data(), r);
+                                        }),
+                       tol, "J_compose_a");
+    expect_matrix_near(Jb,
+                       numeric_jacobian(n,
+                                        [&](const double* ev, double* r) {
+                                          around(y, ev, tmp);
+                                          m.compose(x.data(), tmp.data(), tmp2.data());
+                                          m.minus(tmp2.data(), cxy.data(), r);
+                                        }),
+                       tol, "J_compose_b");
+    expect_matrix_near(Ji,
+                       numeric_jacobian(n,
+                                        [&](const double* ev, double* r) {
+                                          around(x, ev, tmp);
+                                          m.inverse(tmp.data(), tmp2.data());
+                                          m.minus(tmp2.data(), ix.data(), r);
+                                        }),
+                       tol, "J_inverse");
+  }
   expect_matrix_near(Jr * Jri, Eigen::MatrixXd::Identity(n, n), tol, "J_r J_r^-1 = I");
 
-  // J_r^-1 v and the ambient velocity against their definitions.
-  std::mt19937 rng(29);
-  std::uniform_real_distribution<double> unif(-1.0, 1.0);
-  Eigen::VectorXd v(n), w(n);
-  for (int i = 0; i < n; ++i) v[i] = unif(rng);
-  m.right_jacobian_inverse_times(dx.data(), v.data(), w.data());
-  EXPECT_LT((w - Jri * v).norm(), tol) << "J_r^-1 v";
-  std::vector<double> xdot(nx), xp(nx), xm(nx);
-  m.ambient_velocity(x.data(), v.data(), xdot.data());
-  const double h = 1e-6;
-  Eigen::VectorXd sp = v * h, sm = -v * h;
-  m.plus(x.data(), sp.data(), xp.data());
-  m.plus(x.data(), sm.data(), xm.data());
-  for (int k = 0; k < nx; ++k)
-    EXPECT_NEAR(xdot[k], (xp[k] - xm[k]) / (2 * h), tol) << "ambient velocity";
+  check_rates(m, x, dx, Jri, tol);
 }
 
 }  // namespace

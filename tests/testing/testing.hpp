@@ -48,10 +48,10 @@ void ExpectTapedDerivatives(const F& f, int nz, int nout, const std::vector<doub
 
 /// Checks a manifold's invariants on random samples x = e (+) r, |r| <= radius, with random
 /// tangent steps and with each of `special` steps (always including zero): plus/minus round
-/// trips, Exp(Log(x)) = x, compose with the inverse, Jacobians of plus, minus, exp, log,
-/// compose and inverse and the right Jacobian against central differences, J_r J_r^-1 = I,
-/// J_r(0) = I, right_jacobian_inverse_times and the ambient velocity against their
-/// definitions, and the ambient equalities on the manifold.
+/// trips, Exp(Log(x)) = x, for a group compose with the inverse and the Jacobians of compose
+/// and inverse, Jacobians of plus, minus, exp, log and the right Jacobian against central
+/// differences, J_r J_r^-1 = I, J_r(0) = I, the tangent rate at the sample x as reference and
+/// the ambient velocity against their definitions, and the ambient equalities.
 void ExpectManifoldInvariants(const Manifold& manifold, int samples, double radius,
                               double tolerance,
                               const std::vector<std::vector<double>>& special = {});

@@ -21,8 +21,8 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
       to_state(pd, z, x);
       ph.dynamics->evaluate(t, x, u, xi, pd.data.get());
       switch (pd.form) {
-        case TangentOde::kExact:  // d(dx)/dt = J_r(dx)^-1 xi
-          ph.manifold->right_jacobian_inverse_times(z, xi, out);
+        case TangentOde::kExact:  // d(dx)/dt, J_r(dx)^-1 xi on a Lie group
+          ph.manifold->tangent_rate(pd.x0.data(), z, xi, out);
           break;
         case TangentOde::kFirstOrder:  // d(dx)/dt ~= xi
           std::copy(xi, xi + pd.ndx, out);

@@ -27,6 +27,7 @@ class GALILEO_API ProductManifold final : public Manifold {
              double* J_out_x) const override;
   void exp(const double* dx, double* out, double* J_out_dx) const override;
   void log(const double* x, double* out, double* J_out_x) const override;
+  bool is_group() const override;
   void compose(const double* a, const double* b, double* out, double* J_out_a,
                double* J_out_b) const override;
   void inverse(const double* x, double* out, double* J_out_x) const override;
@@ -38,10 +39,11 @@ class GALILEO_API ProductManifold final : public Manifold {
   void minus(const Jet2* y, const double* x0, Jet2* out) const override;
   void plus(const double* x0, const Taped* dx, Taped* out) const override;
   void minus(const Taped* y, const double* x0, Taped* out) const override;
-  void right_jacobian_inverse_times(const double* dx, const double* v, double* out) const override;
-  void right_jacobian_inverse_times(const Jet1* dx, const Jet1* v, Jet1* out) const override;
-  void right_jacobian_inverse_times(const Jet2* dx, const Jet2* v, Jet2* out) const override;
-  void right_jacobian_inverse_times(const Taped* dx, const Taped* v, Taped* out) const override;
+  void tangent_rate(const double* x0, const double* dx, const double* xi,
+                    double* out) const override;
+  void tangent_rate(const double* x0, const Jet1* dx, const Jet1* xi, Jet1* out) const override;
+  void tangent_rate(const double* x0, const Jet2* dx, const Jet2* xi, Jet2* out) const override;
+  void tangent_rate(const double* x0, const Taped* dx, const Taped* xi, Taped* out) const override;
   void ambient_velocity(const double* x, const double* xi, double* xdot) const override;
   void ambient_velocity(const Jet1* x, const Jet1* xi, Jet1* xdot) const override;
   void ambient_velocity(const Jet2* x, const Jet2* xi, Jet2* xdot) const override;
@@ -72,7 +74,7 @@ class GALILEO_API ProductManifold final : public Manifold {
   template <class T>
   void minus_t(const T* y, const double* x0, T* out) const;
   template <class T>
-  void jr_inv_times_t(const T* dx, const T* v, T* out) const;
+  void rate_t(const double* x0, const T* dx, const T* xi, T* out) const;
   template <class T>
   void ambient_velocity_t(const T* x, const T* xi, T* xdot) const;
   template <class T>
