@@ -1,4 +1,5 @@
-foreach(model brachistochrone integrators bryson_denham van_der_pol hypersensitive)
+foreach(model brachistochrone integrators bryson_denham van_der_pol hypersensitive
+              spherical_pendulum)
   galileo_add_plugin(galileo_dynamics_${model} SOURCES classic/${model}.cpp)
   galileo_warnings(galileo_dynamics_${model})
 endforeach()

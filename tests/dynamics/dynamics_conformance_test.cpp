@@ -63,6 +63,7 @@ INSTANTIATE_TEST_SUITE_P(
         DynamicsCase{"bryson_denham", "{}", 2.0, ""},
         DynamicsCase{"van_der_pol", "{mu: 1.5}", 2.0, ""},
         DynamicsCase{"hypersensitive", "{}", 2.0, ""},
+        DynamicsCase{"spherical_pendulum", "{length: 0.5}", 1.5, ""},
         DynamicsCase{"rigid_body_attitude", "{inertia: [1, 2, 3]}", 1.5, ""},
         DynamicsCase{"free_flyer", "{mass: 2, inertia: [1, 2, 3]}", 1.5, ""},
         DynamicsCase{"free_flyer", "{mass: 2, inertia: [1, 2, 3]}", 1.5,

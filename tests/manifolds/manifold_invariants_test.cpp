@@ -53,6 +53,10 @@ INSTANTIATE_TEST_SUITE_P(
             "r3xso3", "r3xso3", 3.0, {cat({kTranslation, kNearPi}), cat({kTranslation, kTiny})}},
         ManifoldCase{
             "so3_x_r3", "[so3, {type: euclidean, dim: 3}]", 3.0, {cat({kNearPi, kTranslation})}},
+        // Not a group: steps near a half turn, tiny, at the series switches of plus
+        // (|v| = 0.1) and minus (sin theta = 0.01).
+        ManifoldCase{"s2", "s2", 2.5, {{1.8, -2.2}, {1e-9, -2e-9}, {0.0999999, 0}, {0, 0.01}}},
+        ManifoldCase{"s2_x_r3", "[s2, {type: euclidean, dim: 3}]", 2.5, {{2.0, 1.0, 1, 2, 3}}},
         ManifoldCase{"r6_x_se3_x_r12",
                      "[{type: euclidean, dim: 6}, se3, {type: euclidean, dim: 12}]",
                      2.5,

@@ -1,7 +1,20 @@
+#include <algorithm>
+
 #include "impl.hpp"
 #include "galileo/core/constants.hpp"
 
 namespace galileo {
+
+namespace {
+
+// The end of a message for a point whose deviation from the phase's reference is not finite.
+std::string unreachable(const Manifold& man) {
+  return " is out of the reach of the phase's reference on " + man.name() +
+         ": its deviation (-) reference is not finite (on s2: the reference's antipode); "
+         "set the phase's 'reference' nearer the motion";
+}
+
+}  // namespace
 
 void LgrTranscription::Impl::phase_values(PhaseData& pd) {
   const Phase& ph = *pd.ph;
@@ -123,8 +136,10 @@ void LgrTranscription::Impl::build_guess(PhaseData& pd) {
   pd.guess_u.clear();
   if (!g.x.empty()) {
     pd.guess_s = g.s;
-    for (const auto& x : g.x) {
-      man.minus(x.data(), pd.x0.data(), dx.data(), nullptr, nullptr);
+    for (std::size_t k = 0; k < g.x.size(); ++k) {
+      man.minus(g.x[k].data(), pd.x0.data(), dx.data(), nullptr, nullptr);
+      if (!std::all_of(dx.begin(), dx.end(), [](double v) { return std::isfinite(v); }))
+        throw Error("guess state " + std::to_string(k + 1) + " of " + pd.label + unreachable(man));
       pd.guess_dx.push_back(dx);
     }
   } else {
@@ -211,6 +226,8 @@ void LgrTranscription::Impl::fixed_node_values(const PhaseData& pd, const FixedS
     // y (-) x0 in the reference chart; on a product, each block depends on its own coordinates.
     std::vector<double> d(pd.ndx);
     man.minus(filled.data(), pd.x0.data(), d.data(), nullptr, nullptr);
+    if (!std::all_of(d.begin(), d.end(), [](double v) { return std::isfinite(v); }))
+      throw Error("fixed state '" + f.name + "'" + unreachable(man));
     for (int i = 0; i < pd.ndx; ++i) {
       const int a = man.euclidean_coordinate(i);
       const bool known = a >= 0 ? !std::isnan(f.value[a]) : given > 0;
