@@ -16,7 +16,8 @@ endif()
 
 add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/bench_ocp_qp.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
 if(GALILEO_HAVE_MUJOCO)
-  target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp galileo/bench_mpc.cpp)
+  target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp galileo/bench_mpc.cpp
+                                 galileo/check_robot_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
   target_link_libraries(galileo PRIVATE galileo_sim galileo_mpc mujoco::mujoco)
 endif()

@@ -11,7 +11,8 @@ galileo_warnings(galileo_dynamics_rigid_body)
 # (headers galileo/legged/), shared by the legged plugin, programs of one's own and the tests.
 if(GALILEO_HAVE_MUJOCO)
   galileo_library(legged INCLUDE legged/include
-                  SOURCES legged/robot_model.cpp legged/centroidal_model.cpp legged/terrain.cpp
+                  SOURCES legged/robot_model.cpp legged/robot_check.cpp legged/centroidal_model.cpp
+                          legged/terrain.cpp
                           legged/gait.cpp legged/gait_reader.cpp
                   PUBLIC galileo_core Eigen3::Eigen PRIVATE mujoco::mujoco)
   galileo_add_plugin(galileo_dynamics_centroidal

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "check_robot_command.hpp"
 #include "constraint_outputs.hpp"
 #include "mpc_command.hpp"
 #include "plot_command.hpp"
@@ -244,6 +245,18 @@ int main(int argc, char** argv) {
   vw->add_option("--out", view.out, "the HTML file (default: DIR/replay.html)");
   vw->add_option("--rate", view.rate,
                  "frames per second of simulated time kept from the log (default 50)");
+
+  galileo::app::CheckRobotArgs robot;
+  CLI::App* cr = app.add_subcommand(
+      "check-robot",
+      "check a robot model: masses, home keyframe, limits, feet on the ground, motors");
+  cr->add_option("model", robot.model, "robot model (MJCF or URDF)")->required();
+  cr->add_option("--feet", robot.feet, "comma-separated point-foot sites")->delimiter(',');
+  cr->add_option("--radius", robot.radius, "the point feet's sphere radius (m, default 0)");
+  cr->add_option("--soles", robot.soles, "comma-separated flat-sole sites")->delimiter(',');
+  cr->add_option("--half-length", robot.half_length, "the soles' half length (m)");
+  cr->add_option("--half-width", robot.half_width, "the soles' half width (m)");
+  cr->add_flag("--json", robot.json, "print {model, robot, checks: [{name, result, detail}], ...}");
 #endif
 
   try {
@@ -278,6 +291,7 @@ int main(int argc, char** argv) {
       return rc == 130 ? StopOnSignals::exit_code() : rc;
     }
     if (vw->parsed()) return galileo::app::run_view(view);
+    if (cr->parsed()) return galileo::app::run_check_robot(robot);
 #endif
   } catch (const galileo::Error& e) {
     std::fprintf(stderr, "galileo: error: %s\n", e.what());

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "galileo/core/error.hpp"
+#include "galileo/legged/robot_check.hpp"
 
 namespace galileo::sim {
 
@@ -108,6 +109,19 @@ void check_options(const SimulationOptions& o) {
   }
   if (!(o.mpc_rate > 0 && std::isfinite(o.mpc_rate)))
     throw Error("the MPC's rate must be a positive number of Hz");
+}
+
+// The closed loop starts from the home keyframe with the feet on the ground and drives every
+// joint by torque: what the planner's own checks let pass with a warning fails here.
+void check_closed_loop_robot(const std::string& path,
+                             const std::vector<legged::ContactSpec>& contacts) {
+  legged::RobotCheckOptions o;
+  o.closed_loop = true;
+  const std::string failed =
+      legged::failures(legged::check_robot(legged::RobotModel::load(path, contacts), o));
+  if (!failed.empty())
+    throw Error("robot model '" + path + "' fails galileo check-robot for the closed loop:\n  " +
+                failed);
 }
 
 }  // namespace
@@ -264,6 +278,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
   };
   std::vector<std::string> points;  // the WBC's
   Config feet = Config::sequence();
+  std::vector<legged::ContactSpec> specs;
   for (const std::string& f : options_.feet) {
     Contact c;
     c.site = site(f);
@@ -276,6 +291,10 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     spec.set("site", f);
     spec.set("radius", options_.foot_radius);
     feet.push_back(spec);
+    legged::ContactSpec point;
+    point.site = f;
+    point.radius = options_.foot_radius;
+    specs.push_back(point);
   }
   for (const std::string& name : options_.soles) {
     Contact c;
@@ -307,8 +326,15 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     spec.set("half_length", c.half_length);
     spec.set("half_width", c.half_width);
     feet.push_back(spec);
+    legged::ContactSpec sole;
+    sole.site = name;
+    sole.type = legged::ContactType::kFlat;
+    sole.half_length = c.half_length;
+    sole.half_width = c.half_width;
+    specs.push_back(sole);
   }
   if (contacts_.empty()) throw Error("the simulation needs feet or soles");
+  check_closed_loop_robot(options_.model, specs);
   wbc_ = std::make_unique<WholeBodyController>(m_, points, options_.wbc);
   Mpc::Options o;
   o.dynamics = Config::map();

@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "galileo/core/error.hpp"
+#include "galileo/legged/robot_check.hpp"
 
 namespace galileo::legged {
 namespace {
@@ -19,6 +20,12 @@ std::string resolve_model(const Config& c) {
   std::error_code ec;
   if (!fs::exists(full, ec)) c.fail("robot model '" + full.string() + "' does not exist");
   return full.string();
+}
+
+std::string replace_newlines(std::string s) {
+  for (std::size_t at = s.find('\n'); at != std::string::npos; at = s.find('\n', at + 3))
+    s.replace(at, 1, "\n  ");
+  return s;
 }
 
 ContactSpec read_contact(const Config& c) {
@@ -66,6 +73,11 @@ CentroidalModel CentroidalModel::from_config(const Config& p) {
   } catch (const Error& e) {
     p.at("model").fail(e.what());
   }
+  // What MuJoCo compiles the planner may still not stand on (feet under the floor at home).
+  const std::string failed = failures(check_robot(robot));
+  if (!failed.empty())
+    p.at("model").fail("robot model '" + path + "' fails galileo check-robot:\n  " +
+                       replace_newlines(failed));
   const std::string base = p.get("base", "r3xso3");
   if (base != "r3xso3" && base != "se3")
     p.at("base").fail("base: r3xso3 or se3, got '" + base + "'");

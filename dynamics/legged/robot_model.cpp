@@ -139,12 +139,17 @@ RobotModel build(const mjModel* m, const std::string& path,
           joint.lower = m->jnt_range[2 * j];
           joint.upper = m->jnt_range[2 * j + 1];
         }
-        for (int a = 0; a < m->nu; ++a)
-          if (m->actuator_trntype[a] == mjTRN_JOINT && m->actuator_trnid[2 * a] == j &&
-              m->actuator_ctrllimited[a])
+        for (int a = 0; a < m->nu; ++a) {
+          if (m->actuator_trntype[a] != mjTRN_JOINT || m->actuator_trnid[2 * a] != j) continue;
+          const bool torque =
+              m->actuator_gaintype[a] == mjGAIN_FIXED && m->actuator_biastype[a] == mjBIAS_NONE;
+          if (joint.drive != Joint::Drive::kTorque)
+            joint.drive = torque ? Joint::Drive::kTorque : Joint::Drive::kServo;
+          if (m->actuator_ctrllimited[a])
             joint.effort = std::abs(m->actuator_gear[6 * a]) *
                            std::max(std::abs(m->actuator_ctrlrange[2 * a]),
                                     std::abs(m->actuator_ctrlrange[2 * a + 1]));
+        }
         body.joint = static_cast<int>(r.joints.size());
         r.joints.push_back(joint);
       }

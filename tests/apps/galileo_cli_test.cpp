@@ -60,7 +60,7 @@ bool contains(const std::string& s, const std::string& part) {
 // A scenario's first two lines: the Go1 on its four feet, standing.
 std::string go1_standing_scenario() {
   return "robot: {model: " + testing::SourcePath("models/go1/go1.xml") +
-         ", feet: [FR_foot, FL_foot, RR_foot, RL_foot]}\n"
+         ", feet: [FR_foot, FL_foot, RR_foot, RL_foot], foot_radius: 0.023}\n"
          "gait: {cycle: [[FR_foot, FL_foot, RR_foot, RL_foot]]}\n";
 }
 

@@ -49,6 +49,9 @@ struct RobotModel {
     double lower = -kInfinity;
     double upper = kInfinity;
     double effort = kInfinity;  ///< from the joint's motor
+    /// What drives the joint: nothing, a torque motor (MuJoCo <motor>: fixed gain, no
+    /// bias) or another actuator (a position or velocity servo).
+    enum class Drive { kNone, kTorque, kServo } drive = Drive::kNone;
   };
   struct Contact {
     ContactSpec spec;
