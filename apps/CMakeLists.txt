@@ -14,14 +14,15 @@ if(GALILEO_HAVE_MUJOCO)
                   PUBLIC galileo_mpc galileo_qp PRIVATE mujoco::mujoco)
 endif()
 
-add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/bench_ocp_qp.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp)
+add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/bench_ocp_qp.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp
+                       galileo/check_plugin_command.cpp)
 if(GALILEO_HAVE_MUJOCO)
   target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp galileo/bench_mpc.cpp
                                  galileo/check_robot_command.cpp)
   target_compile_definitions(galileo PRIVATE GALILEO_HAVE_MPC=1)
   target_link_libraries(galileo PRIVATE galileo_sim galileo_mpc mujoco::mujoco)
 endif()
-target_link_libraries(galileo PRIVATE galileo_core galileo_qp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(galileo PRIVATE galileo_core galileo_qp galileo_testing CLI11::CLI11 nlohmann_json::nlohmann_json)
 galileo_warnings(galileo)
 install(TARGETS galileo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -17,6 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench.hpp"
+#include "check_plugin_command.hpp"
 #include "check_robot_command.hpp"
 #include "constraint_outputs.hpp"
 #include "mpc_command.hpp"
@@ -226,6 +227,23 @@ int main(int argc, char** argv) {
   b->add_option("--qps", bench.qps,
                 "ocp_qp: a QP file (ocp_sqp's qp_dump) to time instead of the MPC's");
 
+  galileo::app::CheckPluginArgs plugin;
+  CLI::App* cp = app.add_subcommand(
+      "check-plugin", "check a plugin (or every one in a library) against finite differences");
+  cp->add_option("target", plugin.target, "a plugin name, or a library file")->required();
+  cp->add_option("--kind", plugin.kind,
+                 "only plugins of this kind: manifold, dynamics, running_cost, terminal_cost, "
+                 "path_constraint");
+  cp->add_option("--params", plugin.params, "the plugin's parameters (YAML map)");
+  cp->add_option("--manifold", plugin.manifold,
+                 "manifold spec for dynamics and terms (default: the dynamics' own)");
+  cp->add_option("--dynamics", plugin.dynamics, "dynamics spec giving a term its phase (YAML)");
+  cp->add_option("--samples", plugin.samples, "random points (default 10)");
+  cp->add_option("--radius", plugin.radius, "tangent radius of points and steps (default 1)");
+  cp->add_option("--tolerance", plugin.tolerance,
+                 "relative, against central differences (default 1e-6)");
+  cp->add_flag("--json", plugin.json, "print {failed, plugins: [{kind, name, checks}]}");
+
 #ifdef GALILEO_HAVE_MPC
   galileo::app::MpcArgs mpc;
   CLI::App* mp = app.add_subcommand(
@@ -282,6 +300,7 @@ int main(int argc, char** argv) {
     if (pl->parsed()) return run_plugins(json);
     if (pt->parsed()) return galileo::app::run_plot(plot);
     if (b->parsed()) return galileo::app::run_bench(bench);
+    if (cp->parsed()) return galileo::app::run_check_plugin(plugin);
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) {
       mpc.duration_given = mp->count("--duration") > 0;

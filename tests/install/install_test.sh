@@ -24,6 +24,16 @@ for name in pendulum circle_pendulum circle ipopt; do
   grep -q "\"name\": \"$name\"" "$work/plugins.json" || fail "plugin '$name' not found"
 done
 
+# The example's own GoogleTest suite on the installed galileo::testing, and check-plugin.
+[ -x "$work/plugin/plugins_test" ] || fail "plugins_test was not built (GoogleTest, galileo::testing)"
+"$work/plugin/plugins_test" > "$work/plugins_test.log" 2>&1 ||
+  fail "the example's own tests failed: $(cat "$work/plugins_test.log")"
+"$galileo" check-plugin "$work/plugin/pendulum.so" --params '{length: 0.5}' > "$work/check.log" 2>&1 ||
+  fail "check-plugin pendulum.so: $(cat "$work/check.log")"
+grep -q "2 plugin(s), 0 failed" "$work/check.log" || fail "check-plugin pendulum.so: $(cat "$work/check.log")"
+"$galileo" check-plugin circle --radius 3 > "$work/check.log" 2>&1 ||
+  fail "check-plugin circle: $(cat "$work/check.log")"
+
 # Solves examples/plugins/NAME.yaml; prints its objective after checking that it converged.
 solve() {
   "$galileo" solve "$project/$1.yaml" --out "$work/$1" --quiet > "$work/$1.log" 2>&1 ||
