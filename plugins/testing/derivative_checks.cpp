@@ -105,17 +105,8 @@ void check_taped_derivatives(const ScalarFunction& f, const Vec& z, const Vec& w
   for (int r = 0; r < nout; ++r) values.add(out[r].v, val[r], "value " + std::to_string(r));
   record(report, "taped values = double values", values.err, 1e-12, where + ": " + values.at);
   AdScratch s;
-  auto dual = [&](const auto* a, auto* b) {
-    using T = std::remove_cv_t<std::remove_reference_t<decltype(*a)>>;
-    if constexpr (std::is_same_v<T, double>)
-      f.f_double(a, b);
-    else if constexpr (std::is_same_v<T, Jet1>)
-      f.f_jet1(a, b);
-    else
-      f.f_jet2(a, b);
-  };
-  if (!ad_jacobian(dual, nz, nout, z.data(), val.data(), J.data(), s, true) ||
-      !ad_hessian(dual, nz, nout, z.data(), w.data(), H.data(), s)) {
+  if (!ad_jacobian(f, nz, nout, z.data(), val.data(), J.data(), s, true) ||
+      !ad_hessian(f, nz, nout, z.data(), w.data(), H.data(), s)) {
     record(report, "finite derivatives", kNaN, 0.0, where);
     return;
   }
@@ -160,23 +151,14 @@ void check_taped_derivatives(const ScalarFunction& f, const Vec& z, const Vec& w
 void check_derivatives(const ScalarFunction& f, const Vec& z, const Vec& w, double tolerance,
                        const std::string& where, CheckReport* report) {
   const int nz = f.nz, nout = f.nout;
-  auto dual = [&](const auto* a, auto* b) {
-    using T = std::remove_cv_t<std::remove_reference_t<decltype(*a)>>;
-    if constexpr (std::is_same_v<T, double>)
-      f.f_double(a, b);
-    else if constexpr (std::is_same_v<T, Jet1>)
-      f.f_jet1(a, b);
-    else
-      f.f_jet2(a, b);
-  };
   Vec val(nout), J(nout * nz), H(nz * nz);
   AdScratch s;
   f.f_double(z.data(), val.data());
   const bool finite =
       std::all_of(val.begin(), val.end(), [](double v) { return std::isfinite(v); });
   record(report, "finite values", finite ? 0.0 : kNaN, 0.0, where);
-  if (!finite || !ad_jacobian(dual, nz, nout, z.data(), val.data(), J.data(), s) ||
-      !ad_hessian(dual, nz, nout, z.data(), w.data(), H.data(), s)) {
+  if (!finite || !ad_jacobian(f, nz, nout, z.data(), val.data(), J.data(), s) ||
+      !ad_hessian(f, nz, nout, z.data(), w.data(), H.data(), s)) {
     record(report, "Jacobian against differences", kNaN, tolerance, where + ": not finite");
     return;
   }
@@ -197,9 +179,9 @@ void check_derivatives(const ScalarFunction& f, const Vec& z, const Vec& w, doub
   for (int c = 0; c < nz; ++c) {
     zp = z;
     zp[c] = z[c] + h;
-    ad_jacobian(dual, nz, nout, zp.data(), fp.data(), Jp.data(), s);
+    ad_jacobian(f, nz, nout, zp.data(), fp.data(), Jp.data(), s);
     zp[c] = z[c] - h;
-    ad_jacobian(dual, nz, nout, zp.data(), fm.data(), Jm.data(), s);
+    ad_jacobian(f, nz, nout, zp.data(), fm.data(), Jm.data(), s);
     for (int r = 0; r < nz; ++r) {
       double fd = 0;
       for (int k = 0; k < nout; ++k) fd += w[k] * (Jp[k + r * nout] - Jm[k + r * nout]) / (2 * h);

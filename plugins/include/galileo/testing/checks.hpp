@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "galileo/core/autodiff.hpp"
@@ -83,6 +84,16 @@ struct ScalarFunction {
   std::function<void(const Jet2*, Jet2*)> f_jet2;
   std::function<void(const Taped*, Taped*)> f_taped;
   int nz = 0, nout = 0;
+  /// f on double, Jet1 or Jet2: what ad_jacobian and ad_hessian call.
+  template <class T>
+  void operator()(const T* z, T* out) const {
+    if constexpr (std::is_same_v<T, double>)
+      f_double(z, out);
+    else if constexpr (std::is_same_v<T, Jet1>)
+      f_jet1(z, out);
+    else
+      f_jet2(z, out);
+  }
   template <class F>
   static ScalarFunction of(const F& f, int nz, int nout) {
     return {[f](const double* a, double* b) { f(a, b); },
