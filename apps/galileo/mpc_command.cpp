@@ -84,6 +84,9 @@ std::string summary_json(const std::string& scenario, const std::string& scenari
          ",\n  \"simulated_s\": " + number(s.sim_time) +
          ",\n  \"sim_time_s\": " + number(s.sim_time) +
          ",\n  \"distance_m\": " + number(s.distance_m) +
+         ",\n  \"path_length_m\": " + number(s.path_length_m) +
+         ",\n  \"final_yaw_rad\": " + number(s.final_yaw_rad) +
+         ",\n  \"turned_rad\": " + number(s.turned_rad) +
          ",\n  \"mean_forward_velocity\": " + number(s.mean_forward_velocity) +
          ",\n  \"mpc_solve_ms\": " + distribution(s.mpc_solve_ms) +
          ",\n  \"mpc_prepare_ms\": " + distribution(s.mpc_prepare_ms) +
@@ -156,12 +159,13 @@ int run_mpc(const MpcArgs& args) {
                   s.mpc_prepare_ms.median, s.mpc_prepared, s.mpc_updates);
   const std::string status = run_status(s);
   std::printf(
-      "%s: %s after %.2f s of %.2f, %.3f m at %.3f m/s forward; MPC median %.1f ms (p95 "
-      "%.1f)%s, %d failures; WBC median %.3f ms; real-time factor %.3f\nwrote "
-      "%s/{log.csv,summary.json}\n",
-      name.c_str(), status.c_str(), s.sim_time, s.requested_time, s.distance_m,
-      s.mean_forward_velocity, s.mpc_solve_ms.median, s.mpc_solve_ms.p95, prepared, s.mpc_failures,
-      s.wbc_solve_ms.median, s.real_time_factor, out.c_str());
+      "%s: %s after %.2f s of %.2f, %.3f m (%.3f m along its path) at %.3f m/s forward, turned "
+      "%.2f rad to a yaw of %.2f; MPC median %.1f ms (p95 %.1f)%s, %d failures; WBC median "
+      "%.3f ms; real-time factor %.3f\nwrote %s/{log.csv,summary.json}\n",
+      name.c_str(), status.c_str(), s.sim_time, s.requested_time, s.distance_m, s.path_length_m,
+      s.mean_forward_velocity, s.turned_rad, s.final_yaw_rad, s.mpc_solve_ms.median,
+      s.mpc_solve_ms.p95, prepared, s.mpc_failures, s.wbc_solve_ms.median, s.real_time_factor,
+      out.c_str());
   if (!s.unstable.empty())
     std::fprintf(stderr, "galileo: the run stopped: %s\n", s.unstable.c_str());
   if (args.plot) {

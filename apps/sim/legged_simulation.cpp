@@ -6,9 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "galileo/core/error.hpp"
 #include "galileo/legged/robot_check.hpp"
@@ -49,44 +46,6 @@ std::string name_of(const mjModel* m, int type, int id) {
   return n ? n : std::to_string(id);
 }
 
-constexpr double kStepLength = 20.0;  // m: the last step, and the ground before the first, run on
-
-// The model with the steps as boxes in its world. MuJoCo 2.2.2 cannot edit a model, so the
-// MJCF text gets the geoms and is loaded from memory under its own path, so that its relative
-// assets still resolve.
-mjModel* load_with_steps(const std::string& path, const SimulationOptions::Steps& steps, char* err,
-                         int err_size) {
-  if (steps.at.empty()) return mj_loadXML(path.c_str(), nullptr, err, err_size);
-  std::ifstream in(path);
-  if (!in) throw Error("robot model '" + path + "' cannot be read");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string xml = ss.str();
-  const std::size_t end = xml.find("</worldbody>");
-  if (end == std::string::npos)
-    throw Error("robot model '" + path + "' has no <worldbody> to put the steps in");
-  std::string geoms;
-  for (const auto& st : steps.at) {
-    char g[256];
-    std::snprintf(g, sizeof g,
-                  "<geom type=\"box\" pos=\"%.9g 0 %.9g\" size=\"%.9g %.9g %.9g\" rgba=\"0.6 0.6 "
-                  "0.65 1\"/>\n",
-                  st.x + 0.5 * kStepLength, 0.5 * st.height, 0.5 * kStepLength, 0.5 * steps.width,
-                  0.5 * st.height);
-    geoms += g;
-  }
-  xml.insert(end, geoms);
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  if (mj_makeEmptyFileVFS(vfs.get(), path.c_str(), static_cast<int>(xml.size())) != 0)
-    throw Error("robot model '" + path + "': MuJoCo's in-memory file system refused it");
-  const int f = mj_findFileVFS(vfs.get(), path.c_str());
-  std::memcpy(vfs->filedata[f], xml.data(), xml.size());
-  mjModel* m = mj_loadXML(path.c_str(), vfs.get(), err, err_size);
-  mj_deleteVFS(vfs.get());
-  return m;
-}
-
 // What the constructor checks before it loads anything; throws Error.
 void check_options(const SimulationOptions& o) {
   if (o.planner != "single_rigid_body" && o.planner != "centroidal")
@@ -125,43 +84,6 @@ void check_closed_loop_robot(const std::string& path,
 }
 
 }  // namespace
-
-mjModel* load_model(const std::string& path, const SimulationOptions::Steps& steps) {
-  char err[1000] = "";
-  mjModel* m = load_with_steps(path, steps, err, sizeof err);
-  if (m == nullptr) throw Error("robot model '" + path + "' does not load: " + err);
-  return m;
-}
-
-Config steps_terrain(const SimulationOptions::Steps& steps) {
-  Config regions = Config::sequence();
-  auto add = [&](double x0, double x1, double height) {
-    const double y = 0.5 * steps.width;
-    const double corners[4][2] = {{x0, -y}, {x1, -y}, {x1, y}, {x0, y}};
-    Config r = Config::map();
-    Config vs = Config::sequence();
-    for (const auto& c : corners) {
-      Config v = Config::sequence();
-      v.push_back(Config::number(c[0]));
-      v.push_back(Config::number(c[1]));
-      vs.push_back(v);
-    }
-    r.set("vertices", vs);
-    r.set("height", height);
-    regions.push_back(r);
-  };
-  double x = steps.at.front().x - kStepLength, height = 0.0;
-  for (const auto& st : steps.at) {
-    add(x, st.x - steps.clearance, height);
-    x = st.x + steps.clearance;
-    height = st.height;
-  }
-  add(x, x + kStepLength, height);
-  Config terrain = Config::map();
-  terrain.set("regions", regions);
-  terrain.set("margin", steps.margin);
-  return terrain;
-}
 
 SimulationOptions::SimulationOptions() {
   solver.tolerance = 1e-4;
@@ -539,6 +461,9 @@ struct LeggedSimulation::Loop {
   std::size_t gaits_applied = 0;    // commands whose gait change has been handed to the MPC
   double commanded_heading = 0.0;   // the yaw rate's integral
   Eigen::Vector3d end;              // the base at the last good step
+  Eigen::Vector3d path_point;       // the last point of the path's length
+  double path_time = 0.0;           // and its time
+  double yaw = 0.0;                 // the base's heading at the last good step
 };
 
 SimulationSummary LeggedSimulation::run(const std::function<void(const std::string&)>& status,
@@ -555,6 +480,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   const Eigen::Quaterniond q0(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]);
   l.heading = q0.normalized() * Eigen::Vector3d::UnitX();
   l.commanded_heading = std::atan2(l.heading.y(), l.heading.x());
+  l.path_point = l.start;
+  l.yaw = heading_of(d_->qpos + 3);
   if (log != nullptr) write_log_header(log);
   sum.min_base_height = d_->qpos[2];
   sum.max_foot_lift.assign(contacts_.size(), 0.0);
@@ -581,6 +508,15 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
     }
     record(l);
     l.end = Eigen::Vector3d(d_->qpos[0], d_->qpos[1], d_->qpos[2]);
+    const double yaw = heading_of(d_->qpos + 3);
+    sum.turned_rad += std::remainder(yaw - l.yaw, 2 * M_PI);
+    l.yaw = yaw;
+    // The path sampled every 0.05 s: finer would add the gait's sway to its length.
+    if (d_->time - l.path_time >= 0.05) {
+      sum.path_length_m += (l.end - l.path_point).head<2>().norm();
+      l.path_point = l.end;
+      l.path_time = d_->time;
+    }
     ++steps_done;
     if (log != nullptr && i % options_.log_every == 0) write_log_row(l, log);
     if (status && i % 100 == 0) {
@@ -597,6 +533,8 @@ SimulationSummary LeggedSimulation::run(const std::function<void(const std::stri
   sum.sim_time = d_->time;
   const Eigen::Vector3d& end = l.end;
   sum.distance_m = (end - l.start).head<2>().norm();
+  sum.path_length_m += (end - l.path_point).head<2>().norm();
+  sum.final_yaw_rad = l.yaw;
   sum.mean_forward_velocity =
       sum.sim_time > 0 ? (end - l.start).dot(l.heading) / sum.sim_time : 0.0;
   sum.mpc_solve_ms = Distribution::of(l.mpc_ms);

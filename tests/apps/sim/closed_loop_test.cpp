@@ -118,6 +118,9 @@ TEST(Go1ClosedLoop, TrotsForwardAtTheCommandedVelocity) {
   EXPECT_LT(r.summary.mean_forward_velocity, 1.2 * forward.forward);
   EXPECT_LT(std::fabs(r.lateral), 0.15) << "drifted sideways";
   EXPECT_LT(std::fabs(r.yaw), 0.1) << "the heading was not held";
+  // A straight path: its length is the distance, but for the gait's sway.
+  EXPECT_GE(r.summary.path_length_m, r.summary.distance_m);
+  EXPECT_LT(r.summary.path_length_m, 1.1 * r.summary.distance_m);
   EXPECT_GT(r.summary.min_base_height, 0.25);
 }
 
@@ -235,6 +238,10 @@ TEST(Go1ClosedLoop, TurnsInPlaceAtTheCommandedYawRate) {
   // The commanded heading after 3 s, 1.5 rad (the 6 s scenario ends 0.02 rad short of it).
   EXPECT_NEAR(r.yaw, turn.yaw_rate * r.summary.sim_time, 0.1);
   EXPECT_LT(r.summary.distance_m, 0.1);
+  // The summary's yaw, and its turn summed step by step, against MuJoCo's final base.
+  EXPECT_DOUBLE_EQ(r.summary.final_yaw_rad, r.yaw);
+  EXPECT_NEAR(r.summary.turned_rad, r.yaw, 1e-9);
+  EXPECT_LT(r.summary.path_length_m, 0.3) << "in place";
 }
 
 // The plan's stance mask (the log's `stance` column) at each logged time.

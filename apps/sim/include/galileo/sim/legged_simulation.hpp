@@ -135,7 +135,10 @@ struct SimulationSummary {
   bool completed = false;              ///< every step of requested_time was simulated
   double sim_time = 0.0;               ///< what was simulated
   double distance_m = 0.0;             ///< horizontal, start to end
+  double path_length_m = 0.0;          ///< horizontal, along the base's path (every 0.05 s)
   double mean_forward_velocity = 0.0;  ///< along the start's heading
+  double final_yaw_rad = 0.0;          ///< the base's heading at the end, in (-pi, pi]
+  double turned_rad = 0.0;             ///< its change over the run, unwrapped (+: left)
   /// mpc_solve_ms: from measurement to plan (a prepared update's feedback alone);
   /// mpc_prepare_ms: the preparations those feedbacks used.
   Distribution mpc_solve_ms, mpc_prepare_ms, wbc_solve_ms;
