@@ -169,9 +169,14 @@ if(GALILEO_HAVE_MUJOCO)
   endif()
   add_test(NAME Browser.ViewerReplay
     COMMAND ${GALILEO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_browser_test.mjs $<TARGET_FILE:galileo>
-            ${PROJECT_SOURCE_DIR}/examples/scenarios/go1_trot_turn.yaml ${GALILEO_NPM_DIR}
+            mpc ${PROJECT_SOURCE_DIR}/examples/scenarios/go1_trot_turn.yaml ${GALILEO_NPM_DIR}
             ${PROJECT_BINARY_DIR}/tests/viewer_browser_scratch)
-  set_tests_properties(Browser.ViewerReplay PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 120)
+  add_test(NAME Browser.ViewerOfflineReplay
+    COMMAND ${GALILEO_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/apps/viewer_browser_test.mjs $<TARGET_FILE:galileo>
+            solve ${PROJECT_SOURCE_DIR}/examples/go1_trot_in_place.yaml ${GALILEO_NPM_DIR}
+            ${PROJECT_BINARY_DIR}/tests/viewer_browser_offline_scratch)
+  set_tests_properties(Browser.ViewerReplay Browser.ViewerOfflineReplay PROPERTIES
+                       LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 120)
 else()
   galileo_test_skipped("MuJoCo not found: no viewer" apps/galileo_view_test.cpp)
 endif()

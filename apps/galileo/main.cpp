@@ -10,6 +10,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <new>
 #include <optional>
@@ -135,7 +136,8 @@ int run_solve(const SolveArgs& a) {
   if (out) {
     out->write("constraints.csv", galileo::app::constraints_csv(pf.problem, r.trajectory));
     out->write("bounds.csv", galileo::app::bounds_csv(pf.problem, r.trajectory));
-    galileo::write_solve_outputs(*out, r, pf.problem);
+    galileo::write_solve_outputs(*out, r, pf.problem,
+                                 std::filesystem::absolute(a.file).lexically_normal().string());
     out->commit();
     if (!a.quiet)
       std::printf(

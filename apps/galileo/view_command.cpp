@@ -4,6 +4,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "galileo/core/config.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/output.hpp"
 #include "galileo/sim/legged_simulation.hpp"
@@ -54,7 +56,8 @@ Assets load_assets() {
 // What summary.json records of the run's world.
 struct RunRecord {
   std::string scenario, model;
-  sim::SimulationOptions::Steps steps;
+  sim::SimulationOptions::Steps steps;  ///< an mpc run's steps (MuJoCo geoms and regions)
+  json regions = json::array();         ///< a solve's steppable regions
   json summary;
 };
 
@@ -91,6 +94,7 @@ RunRecord read_summary(const fs::path& path) {
 // log.csv as text fields, checked against its header.
 struct Log {
   std::string path;
+  std::string hint = "not a log of this model (rerun galileo mpc)";  ///< for a missing column
   std::map<std::string, int> column;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -101,8 +105,7 @@ struct Log {
   }
   int at(const std::string& name) const {
     const int c = find(name);
-    if (c < 0)
-      throw Error(path + ": no column '" + name + "': not a log of this model (rerun galileo mpc)");
+    if (c < 0) throw Error(path + ": no column '" + name + "': " + hint);
     return c;
   }
   double number(std::size_t row, int col) const {
@@ -326,12 +329,21 @@ json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped
   j["mass"] = mass;
   j["gravity"] = std::fabs(m->opt.gravity[2]);
   j["feet"] = feet;
-  j["regions"] = regions_json(run.steps);
+  j["regions"] = run.steps.at.empty() ? run.regions : regions_json(run.steps);
   json times = json::array(), poses = json::array(), feet_at = json::array(),
        forces = json::array();
   json stance = json::array(), contact = json::array(), plan_feet = json::array(),
        plan_base = json::array();
-  const std::vector<int> foot_cols = xyz_columns(log, feet, "", "_x", "_y", "_z");
+  // A solve's log has no measured feet: they are where its joint angles put their sites.
+  const bool measured = feet.empty() || log.find(feet.front() + "_x") >= 0;
+  const std::vector<int> foot_cols =
+      measured ? xyz_columns(log, feet, "", "_x", "_y", "_z") : std::vector<int>{};
+  std::vector<int> foot_sites;
+  for (const std::string& f : measured ? std::vector<std::string>{} : feet) {
+    foot_sites.push_back(mj_name2id(m, mjOBJ_SITE, f.c_str()));
+    if (foot_sites.back() < 0)
+      throw Error("robot model '" + run.model + "' has no site '" + f + "'");
+  }
   const std::vector<int> force_cols = xyz_columns(log, feet, "plan_", "_fx", "_fy", "_fz");
   const bool plan = has_columns(log, {"plan_base_x", "plan_base_y", "plan_base_z"});
   const std::vector<int> plan_cols =
@@ -353,6 +365,8 @@ json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped
     poses.push_back(pose);
     json p = json::array(), fz = json::array();
     append(log, r, foot_cols, kLength, &p);
+    for (int site : foot_sites)
+      for (int k = 0; k < 3; ++k) p.push_back(rounded(d->site_xpos[3 * site + k], kLength));
     append(log, r, force_cols, kForce, &fz);
     feet_at.push_back(p);
     forces.push_back(fz);
@@ -364,6 +378,9 @@ json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped
       append(log, r, base_cols, kLength, &pb);
       plan_feet.push_back(pf);
       plan_base.push_back(pb);
+    } else if (!measured) {  // a solve: its feet are the plan's, coloured by the schedule
+      plan_feet.push_back(p);
+      plan_base.push_back(vec(d->qpos, 3, kLength));
     }
   }
   j["t"] = times;
@@ -372,8 +389,116 @@ json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped
   j["forces"] = forces;
   j["stance"] = stance;
   j["contact"] = contact;
-  j["plan"] = plan ? json{{"feet", plan_feet}, {"base", plan_base}} : json();
+  j["plan"] = plan || !measured ? json{{"feet", plan_feet}, {"base", plan_base}} : json();
+  j["kind"] = measured ? "mpc" : "solve";
   return j;
+}
+
+// ---- a galileo solve --out folder, replayed like a run ----
+
+// The robot model a problem file's legged dynamics names (the gait schedule's or the first
+// phase's `dynamics: {model: ...}`, relative to the file) and its terrain's regions.
+RunRecord solve_record(const fs::path& summary_path) {
+  RunRecord run;
+  try {
+    run.summary = json::parse(read_text(summary_path));
+  } catch (const json::parse_error& e) {
+    throw Error("'" + summary_path.string() + "' is not JSON: " + e.what());
+  }
+  if (!run.summary.is_object() || !run.summary.contains("problem_file") ||
+      !run.summary["problem_file"].is_string())
+    throw Error("'" + summary_path.string() +
+                "' names no problem file (\"problem_file\"): written by an older galileo? Rerun "
+                "galileo solve");
+  const std::string file = run.summary["problem_file"].get<std::string>();
+  run.scenario = run.summary.value("problem", std::string("solve"));
+  if (!fs::exists(file))
+    throw Error("'" + file +
+                "', the problem file this solve read, is gone: galileo view finds "
+                "the robot there");
+  const Config root = Config::from_yaml_file(file);
+  const Config* schedule = root.find("schedule");
+  const Config* dynamics =
+      schedule != nullptr && schedule->is_map() ? schedule->find("dynamics") : nullptr;
+  const Config* phases = root.find("phases");
+  if (dynamics == nullptr && phases != nullptr && phases->is_sequence() && phases->size() > 0 &&
+      (*phases)[0].is_map())
+    dynamics = (*phases)[0].find("dynamics");
+  const Config* model =
+      dynamics != nullptr && dynamics->is_map() ? dynamics->find("model") : nullptr;
+  if (model == nullptr)
+    throw Error("'" + file +
+                "' has no robot model (a dynamics with 'model'): galileo view "
+                "shows legged robots");
+  fs::path path(model->as_string());
+  if (path.is_relative()) path = fs::path(file).parent_path() / path;
+  run.model = path.lexically_normal().string();
+  const Config* terrain =
+      schedule != nullptr && schedule->is_map() ? schedule->find("terrain") : nullptr;
+  const Config* regions =
+      terrain != nullptr && terrain->is_map() ? terrain->find("regions") : nullptr;
+  for (std::size_t i = 0; regions != nullptr && i < regions->size(); ++i) {
+    json vertices = json::array();
+    const Config& vs = (*regions)[i].at("vertices");
+    for (std::size_t k = 0; k < vs.size(); ++k) {
+      const std::vector<double> v = vs[k].as_vector(2);
+      vertices.push_back({v[0], v[1]});
+    }
+    run.regions.push_back({{"vertices", vertices}, {"height", (*regions)[i].get("height", 0.0)}});
+  }
+  return run;
+}
+
+// trajectory_dense.csv as the log of the same motion: the base (px -> base_x, ...), the
+// joints (q_<joint>), the planned forces (<foot>_fx -> plan_<foot>_fx) and the stance from
+// bounds.csv (a foot whose fz is held at 0 in a phase swings there).
+Log solve_log(const fs::path& dir) {
+  Log log = read_log(dir / "trajectory_dense.csv");
+  log.hint = "the plan has no joint angles: galileo view replays solves of the centroidal model";
+  std::vector<std::string> feet;
+  for (std::string& h : log.header) {
+    const auto ends = [&](const char* tail) {
+      return h.size() > 3 && h.compare(h.size() - 3, 3, tail) == 0;
+    };
+    if (h == "px" || h == "py" || h == "pz") {
+      h = std::string("base_") + h[1];
+    } else if (ends("_fx") || ends("_fy") || ends("_fz") || ends("_tx") || ends("_ty") ||
+               ends("_tz")) {
+      if (ends("_fx")) feet.push_back(h.substr(0, h.size() - 3));
+      h = "plan_" + h;
+    } else if (h != "phase" && h != "t" && h != "qw" && h != "qx" && h != "qy" && h != "qz") {
+      h = "q_" + h;
+    }
+  }
+  log.column.clear();
+  for (std::size_t k = 0; k < log.header.size(); ++k)
+    log.column[log.header[k]] = static_cast<int>(k);
+  std::map<int, std::string> stance;  // per phase, one '1' or '0' per foot
+  if (fs::exists(dir / "bounds.csv")) {
+    const Log b = read_log(dir / "bounds.csv");
+    std::map<std::pair<int, std::string>, bool> swing;
+    for (std::size_t r = 0; r < b.rows.size(); ++r)
+      swing[{static_cast<int>(b.number(r, b.at("phase"))), b.rows[r][b.at("column")]}] =
+          b.number(r, b.at("lower")) == 0.0 && b.number(r, b.at("upper")) == 0.0;
+    for (const auto& [key, held] : swing) {
+      if (key.second.size() < 3 || key.second.compare(key.second.size() - 3, 3, "_fz") != 0)
+        continue;
+      const auto f =
+          std::find(feet.begin(), feet.end(), key.second.substr(0, key.second.size() - 3));
+      if (f == feet.end()) continue;
+      std::string& mask = stance[key.first];
+      mask.resize(feet.size(), '1');
+      mask[f - feet.begin()] = held ? '0' : '1';
+    }
+  }
+  log.header.push_back("stance");
+  log.column["stance"] = static_cast<int>(log.header.size()) - 1;
+  const int phase = log.at("phase");
+  for (std::size_t r = 0; r < log.rows.size(); ++r) {
+    const auto it = stance.find(static_cast<int>(log.number(r, phase)));
+    log.rows[r].push_back(it == stance.end() ? std::string() : it->second);
+  }
+  return log;
 }
 
 // JSON inside <script type="application/json">: with no '<' left, the text cannot close the
@@ -418,13 +543,19 @@ void fill(std::string* page, const std::string& token, const std::string& value)
 int run_view(const ViewArgs& a) {
   const fs::path dir(a.dir);
   if (!fs::is_directory(dir)) throw Error("run folder '" + a.dir + "' does not exist");
-  if (!fs::exists(dir / "log.csv"))
+  const bool solve = !fs::exists(dir / "log.csv") && fs::exists(dir / "trajectory_dense.csv");
+  if (!solve && !fs::exists(dir / "log.csv"))
     throw Error("'" + a.dir +
-                "' has no log.csv: galileo view replays what galileo mpc --out DIR writes");
+                "' has neither log.csv nor trajectory_dense.csv: galileo view replays what "
+                "galileo mpc --out DIR or galileo solve --out DIR writes");
   if (!(a.rate > 0)) throw Error("--rate must be positive (Hz)");
+  if (solve && !fs::exists(dir / "summary.json"))
+    throw Error("'" + (dir / "summary.json").string() +
+                "' is missing: galileo solve writes it with trajectory_dense.csv");
   const Assets assets = load_assets();
-  const RunRecord run = read_summary(dir / "summary.json");
-  const Log log = read_log(dir / "log.csv");
+  const RunRecord run =
+      solve ? solve_record(dir / "summary.json") : read_summary(dir / "summary.json");
+  const Log log = solve ? solve_log(dir) : read_log(dir / "log.csv");
   int skipped = 0;
   const json replay = replay_json(run, log, a.rate, &skipped);
   std::string page = assets.page;

@@ -222,7 +222,8 @@ std::string trajectory_csv(const Trajectory& trajectory) {
   return out.str();
 }
 
-std::string summary_json(const SolveResult& r, const Problem& problem) {
+std::string summary_json(const SolveResult& r, const Problem& problem,
+                         const std::string& problem_file) {
   const SolverSummary& s = r.summary;
   nlohmann::json j;
   j["status"] = to_string(s.status);
@@ -238,6 +239,7 @@ std::string summary_json(const SolveResult& r, const Problem& problem) {
   j["backend"] = s.backend;
   j["derivatives"] = to_string(r.derivatives);
   j["problem"] = problem.name;
+  if (!problem_file.empty()) j["problem_file"] = problem_file;
   j["galileo_version"] = GALILEO_VERSION;
   nlohmann::json durations = nlohmann::json::array();
   for (double d : r.durations) durations.push_back(number(d));
@@ -257,11 +259,11 @@ std::string summary_json(const SolveResult& r, const Problem& problem) {
   return j.dump(2) + "\n";
 }
 
-void write_solve_outputs(const OutputFolder& out, const SolveResult& result,
-                         const Problem& problem) {
+void write_solve_outputs(const OutputFolder& out, const SolveResult& result, const Problem& problem,
+                         const std::string& problem_file) {
   out.write("trajectory.csv", trajectory_csv(result.trajectory));
   out.write("trajectory_dense.csv", trajectory_csv(result.dense));
-  out.write("summary.json", summary_json(result, problem));
+  out.write("summary.json", summary_json(result, problem, problem_file));
 }
 
 std::string records_json(const std::vector<JsonRecord>& records) {

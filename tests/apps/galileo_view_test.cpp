@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "testing/cli.hpp"
@@ -139,9 +140,59 @@ TEST_F(View, FolderWithoutALog) {
   write("solve/summary.json", "{}");
   const CliRun r = run("view " + (dir_ / "solve").string());
   EXPECT_EQ(r.code, 2) << r.output;
-  EXPECT_TRUE(
-      contains(r.output, "has no log.csv: galileo view replays what galileo mpc --out DIR writes"))
+  EXPECT_TRUE(contains(r.output,
+                       "has neither log.csv nor trajectory_dense.csv: galileo view replays what "
+                       "galileo mpc --out DIR or galileo solve --out DIR writes"))
       << r.output;
+}
+
+// An offline plan of the Go1 trotting in place, replayed: its poses, its forces, and its
+// contact schedule (from bounds.csv) with the stance feet where the plan put them, on the
+// ground one radius up, as MuJoCo's kinematics of the plan's joint angles finds them.
+TEST_F(View, ReplaysAnOfflineLeggedSolve) {
+  const std::string out = (dir_ / "trot").string();
+  CliRun r =
+      run("solve " + testing::SourcePath("examples/go1_trot_in_place.yaml") + " -q --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("view " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json replay = replay_of(read(fs::path(out) / "replay.html"));
+  ASSERT_TRUE(replay.is_object());
+  EXPECT_EQ(replay["kind"], "solve");
+  EXPECT_EQ(replay["title"], "go1_trot_in_place");
+  EXPECT_EQ(replay["feet"], json({"FR_foot", "FL_foot", "RR_foot", "RL_foot"}));
+  ASSERT_GT(replay["t"].size(), 40u);
+  std::set<std::string> masks;
+  double worst = 0;
+  for (std::size_t i = 0; i < replay["t"].size(); ++i) {
+    const std::string mask = replay["stance"][i];
+    ASSERT_EQ(mask.size(), 4u) << i;
+    masks.insert(mask);
+    for (int f = 0; f < 4; ++f) {
+      const double z = replay["plan"]["feet"][i][3 * f + 2], fz = replay["forces"][i][3 * f + 2];
+      if (mask[f] == '1') worst = std::max(worst, std::fabs(z - 0.023));
+      if (mask[f] == '0') EXPECT_EQ(fz, 0.0) << "a swing foot carries force at frame " << i;
+    }
+  }
+  EXPECT_LT(worst, 2e-3) << "stance feet off the ground";
+  EXPECT_TRUE(masks.count("1111") && masks.count("0110") && masks.count("1001"))
+      << "the trot's stances: " << json(masks).dump();
+  EXPECT_EQ(masks.size(), 3u) << json(masks).dump();
+}
+
+TEST_F(View, AnOfflineSolveWithoutARobotIsRefused) {
+  const std::string out = (dir_ / "bd").string();
+  CliRun r =
+      run("solve " + testing::SourcePath("examples/bryson_denham.yaml") + " -q --out " + out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = run("view " + out);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "has no robot model (a dynamics with 'model')")) << r.output;
+  write("old/trajectory_dense.csv", "phase,t\n0,0\n");
+  write("old/summary.json", "{\"problem\": \"x\"}\n");
+  r = run("view " + (dir_ / "old").string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "names no problem file")) << r.output;
 }
 
 TEST_F(View, SummaryThatNamesNoModel) {

@@ -1,8 +1,9 @@
-// Browser test of `galileo view` (CTest label browser): a short mpc run becomes a replay,
-// headless Chromium opens it with no network, and the screenshots must show a scene, the
-// robot in it, and the robot moved by the time slider.
+// Browser test of `galileo view` (CTest label browser): a short mpc run (mode mpc) or an
+// offline solve (mode solve) becomes a replay, headless Chromium opens it with no network,
+// and the screenshots must show a scene, the robot in it, and the robot moved by the time
+// slider.
 //
-// node viewer_browser_test.mjs GALILEO SCENARIO NPM_DIR SCRATCH
+// node viewer_browser_test.mjs GALILEO mpc|solve FILE NPM_DIR SCRATCH
 // Exit codes: 0 passed, 1 failed, 77 skipped: only when Chromium is missing or cannot start.
 import { execFileSync } from 'node:child_process';
 import { accessSync, constants, mkdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
@@ -11,9 +12,9 @@ import path from 'node:path';
 import { pathToFileURL } from 'node:url';
 
 const SKIP = 77;
-const [galileo, scenario, npmDir, scratch] = process.argv.slice(2);
-if (!scratch) {
-  console.error('usage: viewer_browser_test.mjs GALILEO SCENARIO NPM_DIR SCRATCH');
+const [galileo, mode, file, npmDir, scratch] = process.argv.slice(2);
+if (!scratch || !['mpc', 'solve'].includes(mode)) {
+  console.error('usage: viewer_browser_test.mjs GALILEO mpc|solve FILE NPM_DIR SCRATCH');
   process.exit(1);
 }
 const failures = [];
@@ -77,7 +78,9 @@ async function main() {
   rmSync(scratch, { recursive: true, force: true });
   mkdirSync(scratch, { recursive: true });
   const run = path.join(scratch, 'run'), html = path.join(scratch, 'replay.html');
-  execFileSync(galileo, ['mpc', scenario, '--duration', '0.6', '--quiet', '--out', run], { stdio: 'inherit' });
+  const args = mode === 'mpc' ? ['mpc', file, '--duration', '0.6', '--quiet', '--out', run]
+                              : ['solve', file, '--quiet', '--out', run];
+  execFileSync(galileo, args, { stdio: 'inherit' });
   execFileSync(galileo, ['view', run, '--out', html], { stdio: 'inherit' });
   console.log(`replay: ${(statSync(html).size / 1e6).toFixed(2)} MB`);
 

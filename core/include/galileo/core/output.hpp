@@ -53,12 +53,14 @@ GALILEO_API std::string trajectory_csv(const Trajectory& trajectory);
 
 /// summary.json: status, message, objective, iterations, max_constraint_violation,
 /// wall_time_s, evaluation_time_s, solver_time_s, n_variables, n_constraints, backend,
-/// problem, durations, phases.
-GALILEO_API std::string summary_json(const SolveResult& result, const Problem& problem);
+/// problem, durations, phases, and problem_file (the file solved, when given: galileo view
+/// finds the robot there).
+GALILEO_API std::string summary_json(const SolveResult& result, const Problem& problem,
+                                     const std::string& problem_file = "");
 
 /// Writes summary.json, trajectory.csv and trajectory_dense.csv into `out` (not committed).
 GALILEO_API void write_solve_outputs(const OutputFolder& out, const SolveResult& result,
-                                     const Problem& problem);
+                                     const Problem& problem, const std::string& problem_file = "");
 
 /// One row of a results table: ordered (key, value) pairs; NaN and infinities become null.
 using JsonValue = std::variant<std::string, double, long long>;
