@@ -39,7 +39,26 @@ double median(std::vector<double> v) {
   return n == 0 ? std::nan("") : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+Progress::Progress(int total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+
+void Progress::step() {
+  ++done_;
+  std::fflush(stdout);  // after the row it follows
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  if (done_ < total_)
+    std::fprintf(stderr, "bench: %d of %d done in %.0f s, about %.0f s left\n", done_, total_, s,
+                 s / done_ * (total_ - done_));
+  else
+    std::fprintf(stderr, "bench: %d of %d done in %.0f s\n", done_, total_, s);
+}
+
 namespace {
+
+// Counts a configuration done when it leaves scope, also one skipped with `continue`.
+struct CountsAsDone {
+  Progress& progress;
+  ~CountsAsDone() { progress.step(); }
+};
 
 // A record's own fields, then what every solve reports.
 JsonRecord with_summary(JsonRecord record, const SolverSummary& s) {
@@ -96,8 +115,10 @@ int run_classic(const BenchArgs& args, const std::string& examples) {
   std::printf("%-16s %-7s %-15s %-16s %-9s %-9s %5s %10s %10s %10s\n", "problem", "backend",
               "status", "objective", "rel_error", "max_viol", "iter", "wall_ms", "eval_ms",
               "solver_ms");
+  Progress progress(static_cast<int>(kClassic.size() * args.backends.size()));
   for (const Reference& ref : kClassic) {
     for (const std::string& name : args.backends) {
+      CountsAsDone guard{progress};
       ProblemFile pf = load_problem_file(examples + "/" + ref.example + ".yaml", host);
       auto backend = host.make_backend(name, Config::map());
       SolverOptions opts = pf.solver;
@@ -263,10 +284,12 @@ int run_legged(const BenchArgs& args, const std::string& examples) {
   std::printf("%-18s %-7s %-14s %-15s %6s %6s %5s %9s %9s %6s %9s %8s %14s\n", "problem", "backend",
               "hessian", "status", "vars", "cons", "iter", "wall_s", "eval_s", "eval%", "solver_s",
               "ms/iter", "objective");
+  Progress progress(static_cast<int>(kLegged.size() * args.backends.size() * 3));
   for (const std::string& example : kLegged) {
     for (const std::string& name : args.backends) {
       for (HessianStrategy h : {HessianStrategy::kExact, HessianStrategy::kGaussNewton,
                                 HessianStrategy::kLimitedMemory}) {
+        CountsAsDone guard{progress};
         ProblemFile pf = load_problem_file(examples + "/" + example + ".yaml", host);
         auto backend = host.make_backend(name, Config::map());
         SolverOptions opts = pf.solver;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,19 @@ struct BenchArgs {
 
 /// The median of v (NaN when empty): the suites' times.
 double median(std::vector<double> v);
+
+/// A suite's progress on stderr (the table stays alone on stdout) after each configuration,
+/// with the time left estimated from the mean time per configuration so far:
+/// "bench: 4 of 18 done in 21 s, about 73 s left".
+class Progress {
+ public:
+  explicit Progress(int total);
+  void step();
+
+ private:
+  int total_, done_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
 
 /// Runs a named benchmark suite across backends, prints its table and optionally writes it
 /// as JSON (one record per row, keys as the column names).

@@ -111,12 +111,13 @@ TEST_F(Cli, SolveWritesPathConstraintValuesAndBounds) {
   std::ifstream in(out + "/constraints.csv");
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "phase,t,constraint,row,value,lower,upper");
+  EXPECT_EQ(line, "phase,t,constraint,row,name,value,lower,upper");
   int rows = 0;
   double highest = -1;
   while (std::getline(in, line)) {
     ++rows;
     EXPECT_TRUE(contains(line, ",linear at ")) << line;
+    EXPECT_TRUE(contains(line, ",0,row 0,")) << line;  // the built-in term's unnamed row
     EXPECT_TRUE(contains(line, ",-inf,0.111111111111")) << line;
     const std::string head = line.substr(0, line.rfind(",-inf"));  // ...,row,value
     highest = std::max(highest, std::stod(head.substr(head.rfind(',') + 1)));
@@ -325,6 +326,10 @@ TEST_F(Cli, BenchClassicAcrossBackendsReportsMedians) {
   const std::string json = (dir_ / "classic.json").string();
   const CliRun r = run("bench --suite classic --backends ipopt --repeat 3 --json " + json);
   ASSERT_EQ(r.code, 0) << r.output;
+  // Progress after each of the 6 configurations, with the time left until the last.
+  EXPECT_TRUE(contains(r.output, "bench: 1 of 6 done in ")) << r.output;
+  EXPECT_TRUE(contains(r.output, " s left\n")) << r.output;
+  EXPECT_TRUE(contains(r.output, "bench: 6 of 6 done in ")) << r.output;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j.size(), 6u);
