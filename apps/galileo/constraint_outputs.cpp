@@ -27,19 +27,22 @@ std::string field(const std::string& text) {
 
 std::string constraints_csv(const Problem& problem, const Trajectory& collocation) {
   std::ostringstream out;
-  out << "phase,t,constraint,row,value,lower,upper\n";
+  out << "phase,t,constraint,row,name,value,lower,upper\n";
   for (std::size_t p = 0; p < problem.phases.size() && p < collocation.phases.size(); ++p) {
     const PhaseTrajectory& tr = collocation.phases[p];
     for (const PathConstraintEntry& c : problem.phases[p].path_constraints) {
       const std::vector<double> lower = c.term->lower(), upper = c.term->upper();
       std::vector<double> value(c.term->size());
       const std::string name = field(c.name);
+      std::vector<std::string> rows = c.term->row_names();
+      rows.resize(c.term->size());  // a plugin's short list: the rest stay unnamed
+      for (std::string& r : rows) r = field(r);
       // Point 0 is the phase start, enforced only for at_start terms.
       for (std::size_t i = c.include_start ? 0 : 1; i < tr.t.size(); ++i) {
         c.term->evaluate(tr.t[i], tr.x[i].data(), tr.u[i].data(), value.data());
         for (int r = 0; r < c.term->size(); ++r)
-          out << p << ',' << format(tr.t[i]) << ',' << name << ',' << r << ',' << format(value[r])
-              << ',' << format(lower[r]) << ',' << format(upper[r]) << '\n';
+          out << p << ',' << format(tr.t[i]) << ',' << name << ',' << r << ',' << rows[r] << ','
+              << format(value[r]) << ',' << format(lower[r]) << ',' << format(upper[r]) << '\n';
       }
     }
   }

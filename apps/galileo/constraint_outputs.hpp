@@ -10,7 +10,7 @@
 
 namespace galileo::app {
 
-/// constraints.csv: `phase,t,constraint,row,value,lower,upper`, one line per row of each path
+/// constraints.csv: `phase,t,constraint,row,name,value,lower,upper`, one line per row of each path
 /// constraint at each point of `collocation` where the NLP enforces it (the collocation
 /// points, and the phase start for `at_start` terms). Infinite bounds are `inf`/`-inf`.
 std::string constraints_csv(const Problem& problem, const Trajectory& collocation);

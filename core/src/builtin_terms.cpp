@@ -13,6 +13,12 @@
 #include "galileo/core/constants.hpp"
 
 namespace galileo {
+
+std::vector<std::string> PathConstraint::row_names() const {
+  std::vector<std::string> out;
+  for (int r = 0; r < size(); ++r) out.push_back("row " + std::to_string(r));
+  return out;
+}
 namespace {
 
 // Rows x cols numbers from a sequence of sequences; rows < 0 accepts any count.

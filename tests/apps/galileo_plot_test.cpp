@@ -73,7 +73,7 @@ TEST_F(Plot, SolveGivesStatesControlsAndConstraintsAgainstTheirBounds) {
   expect_figure(plots, "states",
                 {"x1", "x2", "cost", "bryson_denham: states", "collocation points"});
   expect_figure(plots, "controls", {"u", "bound"});
-  expect_figure(plots, "constraints", {"linear (path.yaml:" + line + ") row 0", "value", "bound"});
+  expect_figure(plots, "constraints", {"linear (path.yaml:" + line + "): row 0", "value", "bound"});
   expect_no_temporaries(plots);
 }
 

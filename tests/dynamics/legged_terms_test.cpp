@@ -4,6 +4,8 @@
 // agree with central differences; a mismatch of feet and targets and the rigid body are
 // refused at their place.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <mujoco/mujoco.h>
 
 #include <cmath>
@@ -119,6 +121,36 @@ TEST(LeggedFeet, IsRefusedWhereItCannotApply) {
   // Written by the gait schedule only when the feet weigh something.
   const ProblemFile plain = testing::LoadProblem(schedule("centroidal", "{joints: 1}"), host);
   EXPECT_EQ(plain.problem.phases.front().running_costs.size(), 1u);
+}
+
+// Each legged_contact row says what it constrains, on both models: a trot's phases lay out
+// a stance foot's velocity and friction rows and a swing foot's clearance row.
+TEST(LeggedContact, NamesEveryRowByItsFootAndQuantity) {
+  PluginHost host;
+  for (const char* model : {"centroidal", "single_rigid_body"}) {
+    SCOPED_TRACE(model);
+    const ProblemFile pf = testing::LoadProblem(schedule(model, "{}"), host);
+    ASSERT_GE(pf.problem.phases.size(), 2u);
+    for (const Phase& ph : pf.problem.phases) {
+      ASSERT_EQ(ph.path_constraints.size(), 1u);
+      const PathConstraint& c = *ph.path_constraints[0].term;
+      const std::vector<std::string> names = c.row_names();
+      ASSERT_EQ(static_cast<int>(names.size()), c.size());
+      for (const std::string& n : names)
+        EXPECT_TRUE(n.rfind("FR_foot ", 0) == 0 || n.rfind("FL_foot ", 0) == 0 ||
+                    n.rfind("RR_foot ", 0) == 0 || n.rfind("RL_foot ", 0) == 0)
+            << n;
+    }
+    // The first trot phase: FL and RR in stance, FR and RL in swing.
+    const std::vector<std::string> first =
+        pf.problem.phases[0].path_constraints[0].term->row_names();
+    auto has = [&](const std::string& n) {
+      return std::find(first.begin(), first.end(), n) != first.end();
+    };
+    EXPECT_TRUE(has("FR_foot height above the swing profile (m)"));
+    EXPECT_TRUE(has("FL_foot friction +x (N)") || has("FL_foot friction cone (N)"));
+    EXPECT_EQ(has("FL_foot velocity x (m/s)"), std::string(model) == "centroidal");
+  }
 }
 
 }  // namespace

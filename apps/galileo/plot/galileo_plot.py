@@ -13,6 +13,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 EXIT_BAD_INPUT = 2
@@ -140,6 +141,39 @@ def read_bounds(run_dir):
             for p, k, c, lo, hi in zip(b["phase"], b["kind"], b["column"], b["lower"], b["upper"])}
 
 
+# Units of the legged models' columns, by name (docs/legged.md); other problems' columns have
+# none the files say, and their panels are labelled by name alone.
+UNIT_PATTERNS = [
+    (re.compile(r"^L[xyz]$"), "kg m/s"),
+    (re.compile(r"^K[xyz]$"), "kg m²/s"),
+    (re.compile(r"^p[xyz]$"), "m"),
+    (re.compile(r"^q[wxyz]$"), "1"),
+    (re.compile(r"_f[xyz]$"), "N"),
+    (re.compile(r"_t[xyz]$"), "N m"),
+    (re.compile(r"_v[xyz]$"), "m/s"),
+    (re.compile(r"_[xyz]$"), "m"),
+    (re.compile(r"^v_.*_joint$"), "rad/s"),
+    (re.compile(r"_joint$"), "rad"),
+]
+
+
+def unit_of(name):
+    """The unit of a column or of a constraint row named 'what (unit)', or None."""
+    m = re.search(r"\(([^()]*)\)$", name)
+    if m:
+        return m.group(1)
+    for pattern, unit in UNIT_PATTERNS:
+        if pattern.search(name):
+            return unit
+    return None
+
+
+def value_axis(ax, name):
+    """The y label: the name, with its unit where known."""
+    unit = unit_of(name)
+    ax.set_ylabel(f"[{unit}]" if unit else "value", fontsize=8)
+
+
 def plot_variables(plt, names, coll, dense, bounds, title):
     fig, axes = grid(plt, len(names), title)
     starts = [coll["t"][s] for _, s, _ in phase_slices(coll["phase"])[1:]]
@@ -156,6 +190,7 @@ def plot_variables(plt, names, coll, dense, bounds, title):
         for t in starts:
             ax.axvline(t, color="0.6", ls=":", lw=1)
         ax.set_title(name, fontsize=10)
+        value_axis(ax, name)
         time_axes(ax)
     figure_legend(fig, axes)
     return fig
@@ -172,9 +207,13 @@ def short_name(term):
 def plot_constraints(plt, c):
     # A panel per term and row; a schedule's terms (one per phase) share theirs, each phase's
     # points against that phase's bounds.
+    # Rows are named by what they constrain where the file says (its `name` column): a gait's
+    # phases lay their rows out differently, and the same name is the same quantity.
     panels = {}
+    named = "name" in c
     for i, term in enumerate(c["constraint"]):
-        panels.setdefault((short_name(term), int(c["row"][i])), []).append(i)
+        row = c["name"][i] if named else f"row {int(c['row'][i])}"
+        panels.setdefault((short_name(term), row), []).append(i)
     keys = sorted(panels)
     title = "path constraints at the points where they are enforced"
     if len(keys) > MAX_PANELS:
@@ -192,7 +231,8 @@ def plot_constraints(plt, c):
                 v = [c[bound][i] if math.isfinite(c[bound][i]) else math.nan for i in idx]
                 if any(math.isfinite(x) for x in v):
                     ax.plot(t, v, "--", color="C3", lw=1, label="bound")
-        ax.set_title(f"{key[0]} row {key[1]}", fontsize=9)
+        ax.set_title(f"{key[0]}: {re.sub(r' [(][^()]*[)]$', '', key[1])}", fontsize=9)
+        value_axis(ax, key[1])
         time_axes(ax)
     figure_legend(fig, axes)
     return fig
@@ -221,7 +261,7 @@ def solve_figures(run_dir):
                for stem, group in groups if group]
     cpath = os.path.join(run_dir, "constraints.csv")
     if os.path.exists(cpath):
-        c = columns(cpath, text_columns=("constraint",))
+        c = columns(cpath, text_columns=("constraint", "name"))
         require(c, cpath, ("phase", "t", "constraint", "row", "value", "lower", "upper"),
                 "not a galileo solve constraints.csv")
         if c["t"]:

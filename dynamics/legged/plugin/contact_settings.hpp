@@ -4,6 +4,7 @@
 // its parameters, shared by the centroidal and the single-rigid-body implementations.
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "galileo/core/config.hpp"
@@ -87,18 +88,42 @@ class LeggedContactT : public PathConstraintT<Derived> {
   int size() const override { return static_cast<int>(lower_.size()); }
   std::vector<double> lower() const override { return lower_; }
   std::vector<double> upper() const override { return upper_; }
+  std::vector<std::string> row_names() const override { return names_; }
   bool time_varying() const override { return c_.clearance > 0; }
 
  protected:
   explicit LeggedContactT(ContactSettings c) : c_(std::move(c)) {}
-  void rows(int n, double lo, double hi) {
-    lower_.insert(lower_.end(), n, lo);
-    upper_.insert(upper_.end(), n, hi);
+  /// One row per name, each "<foot> <name>", all with these bounds.
+  void rows(const std::string& foot, const std::vector<std::string>& names, double lo, double hi) {
+    lower_.insert(lower_.end(), names.size(), lo);
+    upper_.insert(upper_.end(), names.size(), hi);
+    for (const std::string& n : names) names_.push_back(foot + " " + n);
+  }
+  /// The rows foothold_rows, sole_rows and friction_rows lay out for foot i.
+  void foothold_rows(const std::string& foot, int i) {
+    std::vector<std::string> edges;
+    for (std::size_t e = 0; e < c_.region[i].normals.size(); ++e)
+      edges.push_back("past foothold edge " + std::to_string(e) + " (m)");
+    rows(foot, edges, -kInfinity, 0.0);
+  }
+  void sole_rows(const std::string& foot) {
+    rows(foot,
+         {"CoP past +x edge (N m)", "CoP past -x edge (N m)", "CoP past +y edge (N m)",
+          "CoP past -y edge (N m)", "yaw torque past +bound (N m)", "yaw torque past -bound (N m)"},
+         -kInfinity, 0.0);
+  }
+  void friction_rows(const std::string& foot) {
+    if (c_.smooth)
+      rows(foot, {"friction cone (N)"}, -kInfinity, 0.0);
+    else
+      rows(foot, {"friction +x (N)", "friction -x (N)", "friction +y (N)", "friction -y (N)"},
+           -kInfinity, 0.0);
   }
   ContactSettings c_;
 
  private:
   std::vector<double> lower_, upper_;
+  std::vector<std::string> names_;
 };
 
 }  // namespace galileo::legged

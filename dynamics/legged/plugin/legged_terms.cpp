@@ -74,16 +74,21 @@ class LeggedContact final : public LeggedContactT<LeggedContact> {
 
  private:
   void add_rows(int i) {
+    const ContactSpec& spec = model_->robot().contacts[i].spec;
     if (!c_.stance[i]) {
-      rows(1, 0.0, kInfinity);  // clearance
+      rows(spec.site, {"height above the swing profile (m)"}, 0.0, kInfinity);
       return;
     }
-    const bool flat = model_->robot().contacts[i].spec.type == ContactType::kFlat;
-    rows(3, 0.0, 0.0);                                                     // no slip
-    rows(static_cast<int>(c_.region[i].normals.size()), -kInfinity, 0.0);  // inside the foothold
-    if (flat) rows(3, 0.0, 0.0);                                           // no turning
-    if (flat) rows(6, -kInfinity, 0.0);        // centre of pressure, yaw torque
-    rows(c_.smooth ? 1 : 4, -kInfinity, 0.0);  // friction
+    rows(spec.site, {"velocity x (m/s)", "velocity y (m/s)", "velocity z (m/s)"}, 0.0, 0.0);
+    foothold_rows(spec.site, i);
+    if (spec.type == ContactType::kFlat) {
+      rows(spec.site,
+           {"angular velocity x (rad/s)", "angular velocity y (rad/s)",
+            "angular velocity z (rad/s)"},
+           0.0, 0.0);
+      sole_rows(spec.site);
+    }
+    friction_rows(spec.site);
   }
 
   const CentroidalModel* model_ = nullptr;

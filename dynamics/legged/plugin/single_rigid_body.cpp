@@ -109,14 +109,17 @@ class SrbContact final : public LeggedContactT<SrbContact> {
     for (double v : reach)
       if (!(v > 0)) p.at("reach").fail("reach: three positive half sizes (m)");
     for (int i = 0; i < m.nf(); ++i) {
-      for (int a = 0; a < 3; ++a) rows(1, -reach[a], reach[a]);
+      const std::string& foot = m.legs.robot().contacts[i].spec.site;
+      const char* axes[] = {"x", "y", "z"};
+      for (int a = 0; a < 3; ++a)
+        rows(foot, {std::string("from its hip ") + axes[a] + " (m)"}, -reach[a], reach[a]);
       if (!c_.stance[i]) {
-        rows(1, 0.0, kInfinity);
+        rows(foot, {"height above the swing profile (m)"}, 0.0, kInfinity);
         continue;
       }
-      rows(static_cast<int>(c_.region[i].normals.size()), -kInfinity, 0.0);
-      if (m.legs.contact_inputs(i) == 6) rows(6, -kInfinity, 0.0);
-      rows(c_.smooth ? 1 : 4, -kInfinity, 0.0);
+      foothold_rows(foot, i);
+      if (m.legs.contact_inputs(i) == 6) sole_rows(foot);
+      friction_rows(foot);
     }
   }
 

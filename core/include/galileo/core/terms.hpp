@@ -72,6 +72,9 @@ class GALILEO_API PathConstraint {
   virtual std::vector<double> lower() const = 0;
   virtual std::vector<double> upper() const = 0;
   virtual bool time_varying() const { return false; }
+  /// What each row constrains, with its unit ("FR_foot velocity x (m/s)"), for outputs and
+  /// plots; size() entries. Default: "row 0", "row 1", ...
+  virtual std::vector<std::string> row_names() const;
   virtual void evaluate(double t, const double* x, const double* u, double* c) const = 0;
   virtual void evaluate(double t, const Jet1* x, const Jet1* u, Jet1* c) const = 0;
   virtual void evaluate(double t, const Jet2* x, const Jet2* u, Jet2* c) const = 0;
