@@ -14,9 +14,7 @@ namespace {
 using testing::CliRun;
 using testing::RunGalileo;
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 const std::string kBroken = std::string(GALILEO_TEST_PLUGIN_DIR) + "/test_broken.so";
 

@@ -15,9 +15,7 @@ namespace {
 using testing::CliRun;
 using testing::RunGalileo;
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 class CheckRobot : public testing::ScratchTest {
  protected:

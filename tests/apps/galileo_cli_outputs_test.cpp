@@ -18,9 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 class CliOutputs : public testing::ScratchTest {
  protected:

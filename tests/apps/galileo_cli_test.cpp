@@ -53,9 +53,7 @@ class Cli : public testing::ScratchTest {
   int variant_line_ = 0;
 };
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 // A scenario's first two lines: the Go1 on its four feet, standing.
 std::string go1_standing_scenario() {

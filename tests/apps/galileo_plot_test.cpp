@@ -26,9 +26,7 @@ CliRun run(const std::string& args, const std::string& env = "") {
 
 std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 class Plot : public testing::ScratchTest {
  protected:

@@ -28,9 +28,7 @@ CliRun run(const std::string& args, const std::string& executable = "") {
 
 std::string read(const fs::path& path) { return testing::ReadFile(path); }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 int count(const std::string& s, const std::string& part) {
   int n = 0;

@@ -18,9 +18,7 @@
 namespace galileo {
 namespace {
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 // Delegates to another NLP; can hide its residuals and make evaluations fail (or throw) in
 // a region, and counts residual evaluations and failures.

@@ -13,9 +13,7 @@
 namespace galileo {
 namespace {
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 class IpoptBackendTest : public ::testing::Test {
  protected:

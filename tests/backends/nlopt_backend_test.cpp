@@ -16,9 +16,7 @@
 namespace galileo {
 namespace {
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 SolverOptions with_backend_options(const std::string& yaml) {
   SolverOptions o;

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <functional>
 
+#include "testing/testing.hpp"
+
 namespace galileo {
 namespace {
 
@@ -21,9 +23,7 @@ std::string error_of(const std::function<void()>& f) {
   return "";
 }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 TEST(Config, SyntaxErrorsNameLineAndColumn) {
   const std::string e =

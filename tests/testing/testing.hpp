@@ -77,6 +77,11 @@ std::string Replaced(std::string text, const std::string& from, const std::strin
 /// The index in p.fixed_states of the first phase's start state; fails the test if none.
 std::size_t StartStateIndex(const Problem& p);
 
+/// Whether s contains part (test output, messages).
+inline bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
 /// Path of a file in the source tree (e.g. "examples/brachistochrone.yaml").
 std::string SourcePath(const std::string& relative);
 /// Path of the built galileo executable.

@@ -21,9 +21,7 @@
 namespace galileo {
 namespace {
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 class OcpSqpBackendTest : public ::testing::Test {
  protected:

@@ -53,9 +53,7 @@ RobotCheck find(const std::vector<RobotCheck>& checks, const std::string& name) 
   return {};
 }
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using galileo::testing::contains;
 
 const char* const kHome = "<key name=\"home\" qpos=\"0 0 0.2878 ";
 
