@@ -119,6 +119,9 @@ int run_check_plugin(const CheckPluginArgs& a) {
   if (a.samples < 1) throw Error("--samples must be at least 1");
   if (!(a.radius > 0) || !(a.tolerance > 0))
     throw Error("--radius and --tolerance must be positive");
+  // Specs that are not YAML are bad input, before any plugin is made from them.
+  for (const std::string* yaml : {&a.params, &a.manifold, &a.dynamics})
+    if (!yaml->empty()) Config::from_yaml_string(*yaml);
   PluginHost host;
   testing::CheckOptions o;
   o.samples = a.samples;
@@ -130,7 +133,7 @@ int run_check_plugin(const CheckPluginArgs& a) {
     try {
       s.report = check_one(host, info, a, o, &s.skipped);
     } catch (const Error& e) {
-      // A factory that refuses its parameters is bad input only when the user gave them.
+      // A factory that refuses its parameters (given or not) fails its check, saying why.
       s.report.subject = info.kind + " " + info.name;
       testing::record(
           &s.report, "made from its parameters", kNaN, 0.0,

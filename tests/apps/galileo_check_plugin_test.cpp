@@ -101,6 +101,9 @@ TEST(CheckPlugin, BadInputIsAnError) {
   EXPECT_EQ(r.code, 2) << r.output;
   r = RunGalileo("check-plugin s2 --samples 0");
   EXPECT_EQ(r.code, 2) << r.output;
+  r = RunGalileo("check-plugin spherical_pendulum --params '{length: [0.5'");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_TRUE(contains(r.output, "YAML")) << r.output;
   // A term needs a phase; a factory refusing its parameters is a failed check that says why.
   r = RunGalileo("check-plugin duration");
   EXPECT_EQ(r.code, 1) << r.output;
