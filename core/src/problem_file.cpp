@@ -164,6 +164,26 @@ void read_fixed(const Config* c, int phase, EventSide side, bool tangent, const 
   prob.fixed_states.push_back(f);
 }
 
+// A fixed state that no deviation from the phase's reference reaches (on s2 its antipode)
+// fails at its key; the transcription checks again for problems built in code.
+void check_reach(const Config& pc, const Phase& ph) {
+  const int nx = ph.manifold->nx();
+  for (const char* key : {"initial_state", "final_state"}) {
+    const Config* c = pc.find(key);
+    if (c == nullptr || c->is_null()) continue;
+    std::vector<double> x = c->as_optional_vector(nx), d(ph.manifold->ndx());
+    for (int a = 0; a < nx; ++a)
+      if (std::isnan(x[a])) x[a] = ph.reference[a];
+    ph.manifold->minus(x.data(), ph.reference.data(), d.data());
+    for (double v : d)
+      if (!std::isfinite(v))
+        c->fail(std::string(key) + " is out of the reach of the phase's reference on " +
+                ph.manifold->name() +
+                ": its deviation (-) reference is not finite (on s2: the reference's "
+                "antipode); set the phase's 'reference' nearer the motion");
+  }
+}
+
 TangentOde read_tangent_ode(const Config& c) {
   const std::string v = c.as_string();
   if (v == "exact") return TangentOde::kExact;
@@ -368,7 +388,10 @@ void read_phase(const Config& pc, std::size_t p, TangentOde default_ode, Problem
   read_fixed(pc.find("final_tangent"), pi, EventSide::kEnd, true, ph, prob);
   ph.tangent_ode = default_ode;
   if (const Config* t = pc.find("tangent_ode")) ph.tangent_ode = read_tangent_ode(*t);
-  if (const Config* r = pc.find("reference")) ph.reference = r->as_vector(nx);
+  if (const Config* r = pc.find("reference")) {
+    ph.reference = r->as_vector(nx);
+    check_reach(pc, ph);
+  }
 }
 
 // The boundary constraints, the file's and a schedule's.

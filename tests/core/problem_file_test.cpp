@@ -145,6 +145,30 @@ std::string load_error(const std::string& text, PluginHost& host) {
   return "";
 }
 
+// The start is the antipode of the reference on s2: refused at the start's key.
+TEST(ProblemFile, AStateTheReferenceCannotReachIsLocated) {
+  PluginHost host;
+  const std::string text = R"(
+phases:
+  - dynamics: {type: spherical_pendulum}
+    duration: 1.0
+    reference: [0, 0, 1, 0, 0, 0]
+    initial_state: [0, 0, -1, 0, 0, 0]
+    running_cost: {type: quadratic, control_weights: [1, 1, 1]}
+)";
+  try {
+    testing::LoadProblem(text, host);
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("test.yaml:6:"), std::string::npos) << what;
+    EXPECT_NE(what.find("initial_state is out of the reach of the phase's reference on s2"),
+              std::string::npos)
+        << what;
+  }
+  testing::LoadProblem(testing::Replaced(text, "[0, 0, 1, 0, 0, 0]", "[1, 0, 0, 0, 0, 0]"), host);
+}
+
 TEST(ProblemFile, AProblemLargerThanTheMemoryBudgetIsRefusedAtItsKeyBeforeItIsBuilt) {
   const MemoryLimit limit("16");
   PluginHost host;
