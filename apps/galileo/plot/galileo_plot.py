@@ -452,6 +452,7 @@ def main(argv):
                   " (Debian: apt-get install python3-matplotlib)", file=sys.stderr)
         return EXIT_NO_MATPLOTLIB
     matplotlib.rcParams["svg.hashsalt"] = "galileo"  # the same figure gives the same file
+    matplotlib.rcParams["axes.titlepad"] = 14  # above a y axis's offset ("1e-9"), not over it
     out_dir = args.out or os.path.join(run_dir, "plots")
     try:
         os.makedirs(out_dir, exist_ok=True)
