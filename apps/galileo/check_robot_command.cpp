@@ -10,25 +10,13 @@ namespace galileo::app {
 
 int run_check_robot(const CheckRobotArgs& args) {
   using legged::ContactSpec;
-  using legged::ContactType;
   std::vector<ContactSpec> specs;
   if (!args.feet.empty() && !(args.radius >= 0)) throw Error("--radius must be at least 0 (m)");
-  for (const std::string& f : args.feet) {
-    ContactSpec s;
-    s.site = f;
-    s.radius = args.radius;
-    specs.push_back(s);
-  }
+  for (const std::string& f : args.feet) specs.push_back(ContactSpec::point(f, args.radius));
   if (!args.soles.empty() && !(args.half_length > 0 && args.half_width > 0))
     throw Error("--soles need a positive --half-length and --half-width (m)");
-  for (const std::string& f : args.soles) {
-    ContactSpec s;
-    s.site = f;
-    s.type = ContactType::kFlat;
-    s.half_length = args.half_length;
-    s.half_width = args.half_width;
-    specs.push_back(s);
-  }
+  for (const std::string& f : args.soles)
+    specs.push_back(ContactSpec::flat(f, args.half_length, args.half_width));
   const legged::RobotModel robot = legged::RobotModel::load(args.model, specs);
   legged::RobotCheckOptions options;
   options.closed_loop = true;

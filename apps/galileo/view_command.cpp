@@ -53,11 +53,26 @@ Assets load_assets() {
   return {read_text(dir / "viewer.html"), read_text(three), read_text(controls)};
 }
 
+// Steppable regions (a terrain's `regions`: vertices and height) as the viewer draws them.
+json regions_json(const Config& regions) {
+  json out = json::array();
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    json vertices = json::array();
+    const Config& vs = regions[i].at("vertices");
+    for (std::size_t k = 0; k < vs.size(); ++k) {
+      const std::vector<double> v = vs[k].as_vector(2);
+      vertices.push_back({v[0], v[1]});
+    }
+    out.push_back({{"vertices", vertices}, {"height", regions[i].get("height", 0.0)}});
+  }
+  return out;
+}
+
 // What summary.json records of the run's world.
 struct RunRecord {
   std::string scenario, model;
   sim::SimulationOptions::Steps steps;  ///< an mpc run's steps (MuJoCo geoms and regions)
-  json regions = json::array();         ///< a solve's steppable regions
+  json regions = json::array();         ///< the steppable regions between steps, or a solve's
   json summary;
 };
 
@@ -87,6 +102,10 @@ RunRecord read_summary(const fs::path& path) {
     } catch (const json::exception& e) {
       throw Error("'" + path.string() + "': terrain: " + e.what());
     }
+  }
+  if (!r.steps.at.empty()) {  // the regions the MPC got, from the same function
+    const Config world = sim::steps_terrain(r.steps);
+    r.regions = regions_json(world.at("regions"));
   }
   return r;
 }
@@ -226,23 +245,6 @@ json geoms_json(const mjModel* m, const mjData* d, const std::vector<int>& bodie
   return out;
 }
 
-json regions_json(const sim::SimulationOptions::Steps& steps) {
-  json out = json::array();
-  if (steps.at.empty()) return out;
-  const Config terrain = sim::steps_terrain(steps);
-  const Config& regions = terrain.at("regions");
-  for (std::size_t i = 0; i < regions.size(); ++i) {
-    json vertices = json::array();
-    const Config& vs = regions[i].at("vertices");
-    for (std::size_t k = 0; k < vs.size(); ++k) {
-      const std::vector<double> v = vs[k].as_vector(2);
-      vertices.push_back({v[0], v[1]});
-    }
-    out.push_back({{"vertices", vertices}, {"height", regions[i].at("height").as_double()}});
-  }
-  return out;
-}
-
 // The contacts named by the log's plan_<foot>_fx columns, in order.
 std::vector<std::string> feet_of(const Log& log) {
   std::vector<std::string> feet;
@@ -329,7 +331,7 @@ json replay_json(const RunRecord& run, const Log& log, double rate, int* skipped
   j["mass"] = mass;
   j["gravity"] = std::fabs(m->opt.gravity[2]);
   j["feet"] = feet;
-  j["regions"] = run.steps.at.empty() ? run.regions : regions_json(run.steps);
+  j["regions"] = run.regions;
   json times = json::array(), poses = json::array(), feet_at = json::array(),
        forces = json::array();
   json stance = json::array(), contact = json::array(), plan_feet = json::array(),
@@ -437,15 +439,7 @@ RunRecord solve_record(const fs::path& summary_path) {
       schedule != nullptr && schedule->is_map() ? schedule->find("terrain") : nullptr;
   const Config* regions =
       terrain != nullptr && terrain->is_map() ? terrain->find("regions") : nullptr;
-  for (std::size_t i = 0; regions != nullptr && i < regions->size(); ++i) {
-    json vertices = json::array();
-    const Config& vs = (*regions)[i].at("vertices");
-    for (std::size_t k = 0; k < vs.size(); ++k) {
-      const std::vector<double> v = vs[k].as_vector(2);
-      vertices.push_back({v[0], v[1]});
-    }
-    run.regions.push_back({{"vertices", vertices}, {"height", (*regions)[i].get("height", 0.0)}});
-  }
+  if (regions != nullptr) run.regions = regions_json(*regions);
   return run;
 }
 

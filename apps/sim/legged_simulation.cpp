@@ -213,10 +213,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     spec.set("site", f);
     spec.set("radius", options_.foot_radius);
     feet.push_back(spec);
-    legged::ContactSpec point;
-    point.site = f;
-    point.radius = options_.foot_radius;
-    specs.push_back(point);
+    specs.push_back(legged::ContactSpec::point(f, options_.foot_radius));
   }
   for (const std::string& name : options_.soles) {
     Contact c;
@@ -248,12 +245,7 @@ LeggedSimulation::LeggedSimulation(PluginHost& host, SimulationOptions options)
     spec.set("half_length", c.half_length);
     spec.set("half_width", c.half_width);
     feet.push_back(spec);
-    legged::ContactSpec sole;
-    sole.site = name;
-    sole.type = legged::ContactType::kFlat;
-    sole.half_length = c.half_length;
-    sole.half_width = c.half_width;
-    specs.push_back(sole);
+    specs.push_back(legged::ContactSpec::flat(name, c.half_length, c.half_width));
   }
   if (contacts_.empty()) throw Error("the simulation needs feet or soles");
   check_closed_loop_robot(options_.model, specs);

@@ -45,6 +45,16 @@ void record(CheckReport* report, const std::string& name, double error, double t
   if (!(error <= tolerance)) c.passed = false;
 }
 
+std::string describe(const std::vector<double>& v) {
+  std::string s = "(";
+  char buf[32];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.4g", i ? ", " : "", v[i]);
+    s += buf;
+  }
+  return s + ")";
+}
+
 std::string format_report(const CheckReport& report) {
   std::string out = report.subject + "\n";
   char line[512];
@@ -223,18 +233,7 @@ void state_of(const Manifold& man, const Vec& x0, const T* z, T* x) {
 }
 
 std::string point_name(const Vec& x, const Vec& u) {
-  std::string s = "x = (";
-  char buf[32];
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s%.4g", i ? ", " : "", x[i]);
-    s += buf;
-  }
-  s += "), u = (";
-  for (std::size_t i = 0; i < u.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s%.4g", i ? ", " : "", u[i]);
-    s += buf;
-  }
-  return s + ")";
+  return "x = " + describe(x) + ", u = " + describe(u);
 }
 
 // Random points x = e (+) r and controls; calls f(x, u, where) for each, catching

@@ -1,6 +1,5 @@
 #include <Eigen/Dense>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -224,16 +223,6 @@ class PointCheck {
   Vec e_, out_;
   MatrixXd Jri_;
 };
-
-std::string describe(const Vec& v) {
-  std::string s = "(";
-  char buf[32];
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s%.4g", i ? ", " : "", v[i]);
-    s += buf;
-  }
-  return s + ")";
-}
 
 }  // namespace
 

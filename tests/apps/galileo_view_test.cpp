@@ -56,6 +56,14 @@ class View : public testing::ScratchTest {
     EXPECT_EQ(r.code, 0) << r.output;
     return out;
   }
+  // A `galileo solve` of a bundled problem file.
+  std::string solve(const std::string& example) {
+    const std::string out = (dir_ / fs::path(example).stem()).string();
+    const CliRun r =
+        run("solve " + testing::SourcePath("examples/" + example) + " -q --out " + out);
+    EXPECT_EQ(r.code, 0) << r.output;
+    return out;
+  }
 };
 
 TEST_F(View, WritesOneSelfContainedPageThatPosesTheRun) {
@@ -148,11 +156,8 @@ TEST_F(View, FolderWithoutALog) {
 // contact schedule (from bounds.csv) with the stance feet where the plan put them, on the
 // ground one radius up, as MuJoCo's kinematics of the plan's joint angles finds them.
 TEST_F(View, ReplaysAnOfflineLeggedSolve) {
-  const std::string out = (dir_ / "trot").string();
-  CliRun r =
-      run("solve " + testing::SourcePath("examples/go1_trot_in_place.yaml") + " -q --out " + out);
-  ASSERT_EQ(r.code, 0) << r.output;
-  r = run("view " + out);
+  const std::string out = solve("go1_trot_in_place.yaml");
+  const CliRun r = run("view " + out);
   ASSERT_EQ(r.code, 0) << r.output;
   const json replay = replay_of(read(fs::path(out) / "replay.html"));
   ASSERT_TRUE(replay.is_object());
@@ -179,11 +184,7 @@ TEST_F(View, ReplaysAnOfflineLeggedSolve) {
 }
 
 TEST_F(View, AnOfflineSolveWithoutARobotIsRefused) {
-  const std::string out = (dir_ / "bd").string();
-  CliRun r =
-      run("solve " + testing::SourcePath("examples/bryson_denham.yaml") + " -q --out " + out);
-  ASSERT_EQ(r.code, 0) << r.output;
-  r = run("view " + out);
+  CliRun r = run("view " + solve("bryson_denham.yaml"));
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "has no robot model (a dynamics with 'model')")) << r.output;
   write("old/trajectory_dense.csv", "phase,t\n0,0\n");

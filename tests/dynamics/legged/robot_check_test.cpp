@@ -23,12 +23,7 @@ constexpr double kRadius = 0.023;
 
 std::vector<ContactSpec> go1_feet(double radius) {
   std::vector<ContactSpec> out;
-  for (const std::string& f : kFeet) {
-    ContactSpec s;
-    s.site = f;
-    s.radius = radius;
-    out.push_back(s);
-  }
+  for (const std::string& f : kFeet) out.push_back(ContactSpec::point(f, radius));
   return out;
 }
 
@@ -64,14 +59,8 @@ TEST(RobotCheck, BundledRobotsPassAsStrictlyAsTheClosedLoop) {
       RobotModel::load(testing::SourcePath("models/go1/go1.xml"), go1_feet(kRadius));
   for (const RobotCheck& c : check_robot(go1, closed))
     EXPECT_EQ(c.result, Result::kPass) << c.name << ": " << c.detail;
-  std::vector<ContactSpec> soles(2);
-  soles[0].site = "l_sole";
-  soles[1].site = "r_sole";
-  for (ContactSpec& s : soles) {
-    s.type = ContactType::kFlat;
-    s.half_length = 0.13;
-    s.half_width = 0.064;
-  }
+  const std::vector<ContactSpec> soles = {ContactSpec::flat("l_sole", 0.13, 0.064),
+                                          ContactSpec::flat("r_sole", 0.13, 0.064)};
   const RobotModel humanoid =
       RobotModel::load(testing::SourcePath("models/humanoid/humanoid.xml"), soles);
   for (const RobotCheck& c : check_robot(humanoid, closed))

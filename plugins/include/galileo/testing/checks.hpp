@@ -122,6 +122,9 @@ void check_taped_derivatives(const ScalarFunction& f, const std::vector<double>&
 /// The report as a table: one line per check, pass/FAIL, samples, worst error, detail.
 std::string format_report(const CheckReport& report);
 
+/// "(a, b, c)" with 4 significant digits: how the checks name a point in their details.
+std::string describe(const std::vector<double>& v);
+
 /// Records an error of `name` at `where` (NaN fails); used by the checks above.
 void record(CheckReport* report, const std::string& name, double error, double tolerance,
             const std::string& where);

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 #include "galileo/core/constants.hpp"
 
@@ -27,6 +28,21 @@ struct ContactSpec {
   double half_width = 0.0;   ///< flat: along the site's y
   std::string body;          ///< instead of a site: a body (URDF has no sites) ...
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< ... and a point in its frame
+
+  static ContactSpec point(std::string site, double radius) {
+    ContactSpec s;
+    s.site = std::move(site);
+    s.radius = radius;
+    return s;
+  }
+  static ContactSpec flat(std::string site, double half_length, double half_width) {
+    ContactSpec s;
+    s.site = std::move(site);
+    s.type = ContactType::kFlat;
+    s.half_length = half_length;
+    s.half_width = half_width;
+    return s;
+  }
 };
 
 struct RobotModel {
