@@ -39,7 +39,8 @@ std::string constraints_csv(const Problem& problem, const Trajectory& collocatio
       for (std::string& r : rows) r = field(r);
       // Point 0 is the phase start, enforced only for at_start terms.
       for (std::size_t i = c.include_start ? 0 : 1; i < tr.t.size(); ++i) {
-        c.term->evaluate(tr.t[i], tr.x[i].data(), tr.u[i].data(), value.data());
+        c.term->evaluate(tr.t[i], collocation.term_state(p, i).data(), tr.u[i].data(),
+                         value.data());
         for (int r = 0; r < c.term->size(); ++r)
           out << p << ',' << format(tr.t[i]) << ',' << name << ',' << r << ',' << rows[r] << ','
               << format(value[r]) << ',' << format(lower[r]) << ',' << format(upper[r]) << '\n';

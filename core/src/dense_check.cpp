@@ -66,7 +66,7 @@ DenseCheck check_between_nodes(const Problem& problem, const Trajectory& dense) 
         const PathConstraintEntry& e = ph.path_constraints[j];
         if (i == 0 && !e.include_start) continue;
         c.resize(e.term->size());
-        e.term->evaluate(tr.t[i], tr.x[i].data(), tr.u[i].data(), c.data());
+        e.term->evaluate(tr.t[i], dense.term_state(p, i).data(), tr.u[i].data(), c.data());
         for (int r = 0; r < e.term->size(); ++r)
           w.consider(c[r], lower[j][r], upper[j][r], [&] {
             return at() + "path constraint " + e.name + " row " + std::to_string(r) + " (" +

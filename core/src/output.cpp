@@ -225,6 +225,14 @@ std::string trajectory_csv(const Trajectory& trajectory) {
   return out.str();
 }
 
+std::string parameters_csv(const Problem& problem, const Trajectory& trajectory) {
+  std::ostringstream out;
+  out << "name,value\n";
+  for (std::size_t i = 0; i < problem.parameters.size() && i < trajectory.parameters.size(); ++i)
+    out << problem.parameters[i].name << ',' << format(trajectory.parameters[i]) << '\n';
+  return out.str();
+}
+
 std::string costates_csv(const std::vector<PhaseCostates>& costates) {
   std::vector<std::string> names;
   for (const auto& pc : costates)
@@ -279,6 +287,13 @@ std::string summary_json(const SolveResult& r, const Problem& problem, const Sol
   nlohmann::json durations = nlohmann::json::array();
   for (double d : r.durations) durations.push_back(number(d));
   j["durations"] = durations;
+  if (!problem.parameters.empty()) {
+    nlohmann::json params = nlohmann::json::object();
+    for (std::size_t i = 0; i < problem.parameters.size() && i < r.trajectory.parameters.size();
+         ++i)
+      params[problem.parameters[i].name] = number(r.trajectory.parameters[i]);
+    j["parameters"] = params;
+  }
   nlohmann::json phases = nlohmann::json::array();
   for (std::size_t p = 0; p < problem.phases.size(); ++p) {
     const Phase& ph = problem.phases[p];
@@ -299,6 +314,8 @@ void write_solve_outputs(const OutputFolder& out, const SolveResult& result, con
   out.write("trajectory.csv", trajectory_csv(result.trajectory));
   out.write("trajectory_dense.csv", trajectory_csv(result.dense));
   if (!result.costates.empty()) out.write("costates.csv", costates_csv(result.costates));
+  if (!problem.parameters.empty())
+    out.write("parameters.csv", parameters_csv(problem, result.trajectory));
   out.write("summary.json", summary_json(result, problem, origin));
 }
 

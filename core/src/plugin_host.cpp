@@ -273,9 +273,10 @@ std::shared_ptr<Manifold> PluginHost::make_manifold(const Config& spec,
   return make_manifold(spec.at("type").as_string(), spec, ctx);
 }
 
-std::shared_ptr<Dynamics> PluginHost::make_dynamics(const std::string& name, const Config& params) {
+std::shared_ptr<Dynamics> PluginHost::make_dynamics(const std::string& name, const Config& params,
+                                                    const DynamicsContext& ctx) {
   return impl_->make<Dynamics>(PluginKind::kDynamics, name, params,
-                               [&](const PluginEntry& e) { return e.dynamics(params); });
+                               [&](const PluginEntry& e) { return e.dynamics(params, ctx); });
 }
 
 std::shared_ptr<NlpBackend> PluginHost::make_backend(const std::string& name,

@@ -50,6 +50,13 @@ void PluginRegistrar::add_dynamics(const std::string& n, const std::string& v, c
                                    DynamicsFactory f) {
   add(make_entry(PluginKind::kDynamics, n, v, d, &PluginEntry::dynamics, std::move(f)));
 }
+void PluginRegistrar::add_dynamics(const std::string& n, const std::string& v, const std::string& d,
+                                   SimpleDynamicsFactory f) {
+  add_dynamics(n, v, d,
+               DynamicsFactory([f = std::move(f)](const Config& params, const DynamicsContext&) {
+                 return f(params);
+               }));
+}
 void PluginRegistrar::add_backend(const std::string& n, const std::string& v, const std::string& d,
                                   BackendFactory f) {
   add(make_entry(PluginKind::kBackend, n, v, d, &PluginEntry::backend, std::move(f)));

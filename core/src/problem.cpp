@@ -54,6 +54,18 @@ bool phase_time_varying(const Phase& ph) {
 void Problem::validate() const {
   if (phases.empty()) throw Error("the problem has no phases");
   if (!std::isfinite(start_time)) throw Error("start_time must be finite");
+  std::set<std::string> names;
+  for (const StaticParameter& sp : parameters) {
+    const std::string label = "parameter '" + sp.name + "'";
+    if (sp.name.empty()) throw Error("a parameter has no name");
+    if (!names.insert(sp.name).second) throw Error(label + " is declared twice");
+    if (std::isnan(sp.lower) || std::isnan(sp.upper) || sp.lower > sp.upper)
+      throw Error(label + ": bounds must satisfy lower <= upper");
+    if (!std::isfinite(sp.guess) || sp.guess < sp.lower || sp.guess > sp.upper)
+      throw Error(label + ": guess " + std::to_string(sp.guess) +
+                  " must be finite and within its bounds [" + std::to_string(sp.lower) + ", " +
+                  std::to_string(sp.upper) + "]");
+  }
   bool free_so_far = false;
   for (std::size_t p = 0; p < phases.size(); ++p) {
     const Phase& ph = phases[p];
@@ -171,6 +183,10 @@ void Problem::validate() const {
       throw Error("boundary constraint '" + b.name + "' needs " +
                   std::to_string(b.term->num_points()) + " event points, got " +
                   std::to_string(b.points.size()));
+    if (b.points.empty())
+      throw Error("boundary constraint '" + b.name +
+                  "' has no event points: give at least one (a constraint on parameters alone "
+                  "may name any phase's start)");
     for (const auto& pt : b.points)
       if (pt.phase < 0 || pt.phase >= static_cast<int>(phases.size()))
         throw Error("boundary constraint '" + b.name + "': no phase " + std::to_string(pt.phase));

@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "galileo/core/error.hpp"
+#include "galileo/core/expression.hpp"
 #include "galileo/core/memory.hpp"
 
 namespace galileo {
@@ -80,6 +81,52 @@ PhaseDuration read_duration(const Config* c) {
   return d;
 }
 
+// `parameters: {name: {lower, upper, guess}}`, in the file's order; guess defaults to the
+// midpoint of finite bounds, else the finite bound, else 0.
+void read_parameters(const Config* c, Problem& prob) {
+  if (c == nullptr || c->is_null()) return;
+  if (!c->is_map()) c->fail("parameters must be a map from names to {lower, upper, guess}");
+  for (const std::string& name : c->keys()) {
+    const Config& pc = c->at(name);
+    if (!ExpressionCompiler::usable_name(name) || name == "t" || name == "duration")
+      pc.fail("'" + name +
+              "' cannot name a parameter (names are letters, digits, '_' and inner dots, and "
+              "not t, duration, pi, e or a function)");
+    StaticParameter sp;
+    sp.name = name;
+    if (pc.is_scalar()) {
+      sp.lower = sp.upper = sp.guess = pc.as_double();
+    } else {
+      if (!pc.is_map()) pc.fail("a parameter is a map {lower, upper, guess} (or a number: fixed)");
+      sp.lower = pc.find("lower") ? pc.at("lower").as_bound(-kInfinity) : -kInfinity;
+      sp.upper = pc.find("upper") ? pc.at("upper").as_bound(kInfinity) : kInfinity;
+      if (sp.lower > sp.upper) pc.fail("parameter bounds must satisfy lower <= upper");
+      const bool lo = std::isfinite(sp.lower), hi = std::isfinite(sp.upper);
+      const double dflt = lo && hi ? 0.5 * (sp.lower + sp.upper)
+                          : lo     ? sp.lower
+                          : hi     ? sp.upper
+                                   : 0;
+      sp.guess = pc.get("guess", dflt);
+      if (!std::isfinite(sp.guess) || sp.guess < sp.lower || sp.guess > sp.upper)
+        pc.fail("the parameter's guess must be finite and within [lower, upper]");
+    }
+    prob.parameters.push_back(sp);
+  }
+}
+
+// Expressions name parameters, states and controls alike: a parameter may not take the name
+// of a phase's state or control.
+void check_parameter_names(const Config& root, const Problem& prob) {
+  for (const StaticParameter& sp : prob.parameters)
+    for (const Phase& ph : prob.phases)
+      for (const auto& names : {ph.dynamics->state_names(), ph.dynamics->control_names()})
+        if (std::find(names.begin(), names.end(), sp.name) != names.end())
+          root.at("parameters")
+              .at(sp.name)
+              .fail("parameter '" + sp.name + "' has the name of a state or control of phase '" +
+                    ph.name + "': expressions could not tell them apart");
+}
+
 // Rows of a guess: one vector (constant) or one per guess time.
 std::vector<std::vector<double>> read_rows(const Config& c, int width, std::size_t count) {
   std::vector<std::vector<double>> rows;
@@ -141,8 +188,15 @@ EventPoint read_point(const Config& c, const std::vector<Phase>& phases) {
   return pt;
 }
 
-TermContext context_of(const Phase& ph) {
+std::vector<std::string> parameter_names(const Problem& prob) {
+  std::vector<std::string> names;
+  for (const StaticParameter& sp : prob.parameters) names.push_back(sp.name);
+  return names;
+}
+
+TermContext context_of(const Phase& ph, const Problem& prob) {
   TermContext ctx;
+  ctx.parameters = parameter_names(prob);
   ctx.phase_name = ph.name;
   ctx.nx = ph.dynamics->nx();
   ctx.ndx = ph.dynamics->ndx();
@@ -369,7 +423,7 @@ void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile
       if (same != earlier) {
         share = &prob.phases[same - made_from.begin()];
         pf.dynamics_specs.push_back(pf.dynamics_specs[same - made_from.begin()]);
-      } else if (reuse != nullptr) {
+      } else if (reuse != nullptr && parameter_names(reuse->problem) == parameter_names(prob)) {
         const auto& specs = reuse->dynamics_specs;
         for (std::size_t q = 0;
              q < specs.size() && q < reuse->problem.phases.size() && share == nullptr; ++q)
@@ -390,7 +444,7 @@ void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile
     pf.dynamics_specs.push_back(own_manifold ? Config() : dyn_node.clone());
     const Spec dyn = read_spec(dyn_node);
     ph.dynamics_name = dyn.type;
-    ph.dynamics = host.make_dynamics(dyn.type, dyn.params);
+    ph.dynamics = host.make_dynamics(dyn.type, dyn.params, {parameter_names(prob)});
     const ManifoldContext mctx{ph.dynamics->nx(), ph.dynamics->ndx()};
     if (const Config* m = pc.find("manifold")) {
       ph.manifold = host.make_manifold(*m, mctx);
@@ -410,7 +464,7 @@ void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile
 // The terms of phase p, made through the host.
 void make_phase_terms(const Config& pc, std::size_t p, PluginHost& host, Problem& prob) {
   Phase& ph = prob.phases[p];
-  const TermContext ctx = context_of(ph);
+  const TermContext ctx = context_of(ph, prob);
   for (const Config& c : spec_list(pc.find("running_cost"))) {
     const Spec s = read_spec(c);
     ph.running_costs.push_back({term_name(s), host.make_running_cost(s.type, s.params, ctx)});
@@ -436,7 +490,7 @@ void make_phase_terms(const Config& pc, std::size_t p, PluginHost& host, Problem
   if (const Config* j = pc.find("jump")) {
     if (p + 1 == prob.phases.size()) j->fail("the last phase has no next phase to jump to");
     const Spec s = read_spec(*j);
-    ph.jump = host.make_jump_map(s.type, s.params, ctx, context_of(prob.phases[p + 1]));
+    ph.jump = host.make_jump_map(s.type, s.params, ctx, context_of(prob.phases[p + 1], prob));
   }
 }
 
@@ -484,10 +538,14 @@ void read_boundary(const Config& root, const Config& generated, PluginHost& host
     e.name = term_name(s);
     const Config& pts = s.params.at("points");
     if (!pts.is_sequence()) pts.fail("points must be a list of {phase, at}");
+    if (pts.size() == 0)
+      pts.fail(
+          "a boundary constraint has no event points: give at least one (one on "
+          "parameters alone may name any phase's start)");
     std::vector<TermContext> ctxs;
     for (std::size_t i = 0; i < pts.size(); ++i) {
       e.points.push_back(read_point(pts[i], prob.phases));
-      ctxs.push_back(context_of(prob.phases[e.points.back().phase]));
+      ctxs.push_back(context_of(prob.phases[e.points.back().phase], prob));
     }
     e.term = host.make_boundary_constraint(s.type, s.params, ctxs);
     prob.boundary.push_back(std::move(e));
@@ -560,11 +618,13 @@ ProblemFile load_problem(const Config& root, PluginHost& host, const std::string
     generated = host.run_schedule(s.type, s.params, &pf.schedule);
     pf.schedule_type = s.type;
   }
+  read_parameters(root.find("parameters"), prob);
   const Config& source = generated.is_map() ? generated : root;
   const Config& phases = source.at("phases");
   if (!phases.is_sequence() || phases.size() == 0)
     phases.fail("'phases' must be a non-empty list of phases");
   make_phase_models(phases, host, reuse, pf);
+  check_parameter_names(root, prob);
 
   TangentOde default_ode = TangentOde::kExact;
   if (const Config* t = root.find("tangent_ode")) default_ode = read_tangent_ode(*t);

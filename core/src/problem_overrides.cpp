@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "galileo/core/constants.hpp"
 #include "galileo/core/error.hpp"
 #include "galileo/core/problem_file.hpp"
 
@@ -86,6 +87,30 @@ double cell_number(const RunTable& t, std::size_t row, std::size_t col) {
   return v;
 }
 
+// The parameters of an earlier run, by name, from its parameters.csv (name,value rows); NaN
+// for a parameter it did not have.
+std::vector<double> run_parameters(const std::string& dir, const Problem& problem) {
+  const std::string file = (fs::path(dir) / "parameters.csv").string();
+  std::vector<double> out(problem.parameters.size(), kNaN);
+  std::ifstream in(file);
+  if (!in) return out;
+  std::string line;
+  if (!std::getline(in, line) || line != "name,value")
+    throw Error("'" + file + "' is not a galileo parameter table (its header is not name,value)");
+  for (int row = 2; std::getline(in, line); ++row) {
+    const std::vector<std::string> cells = split(line);
+    if (cells.empty()) continue;
+    char* end = nullptr;
+    const double v = cells.size() == 2 ? std::strtod(cells[1].c_str(), &end) : kNaN;
+    if (cells.size() != 2 || end != cells[1].c_str() + cells[1].size() || !std::isfinite(v))
+      throw Error("'" + file + "' line " + std::to_string(row) +
+                  ": expected name,value with a finite value, got '" + line + "'");
+    for (std::size_t i = 0; i < problem.parameters.size(); ++i)
+      if (problem.parameters[i].name == cells[0]) out[i] = v;
+  }
+  return out;
+}
+
 }  // namespace
 
 void guess_from_trajectory(Problem& problem, const Trajectory& run) {
@@ -111,6 +136,11 @@ void guess_from_trajectory(Problem& problem, const Trajectory& run) {
     if (ph.duration.free)
       ph.duration.value =
           std::clamp(tf - t0, std::max(ph.duration.lower, 1e-12), ph.duration.upper);
+  }
+  for (std::size_t i = 0; i < problem.parameters.size() && i < run.parameters.size(); ++i) {
+    StaticParameter& sp = problem.parameters[i];
+    if (std::isfinite(run.parameters[i]))
+      sp.guess = std::clamp(run.parameters[i], sp.lower, sp.upper);
   }
 }
 
@@ -156,6 +186,7 @@ void guess_from_run(Problem& problem, const std::string& dir) {
                   ": the earlier run solved another problem?");
     run.phases.push_back(std::move(tr));
   }
+  if (!problem.parameters.empty()) run.parameters = run_parameters(dir, problem);
   try {
     guess_from_trajectory(problem, run);
   } catch (const Error& e) {

@@ -30,6 +30,9 @@ const Published kPublished[] = {
     {"energy_budget", 2.0, 1e-10},                   // analytic: (12 / E)^(1/3)
     {"orbit_raising", -1.525, 1e-3},                 // Bryson and Ho 1975: max r(tf) = 1.525
     {"orbit_raising_si", -1.525 * 6678137.0, 1e-3},  // the same in m, scaled
+    {"spring_stiffness", M_PI* M_PI / 4, 1e-10},     // analytic: cos(sqrt(k)) = 0
+    {"waypoint_parameter", 1.0 / 3.0, 1e-10},        // analytic: w* = 1/3
+    {"priced_ceiling", 32.0 / 3.0, 1e-6},            // Bryson and Ho 1975: 4 / (9 l) + 64 l
 };
 
 class ExpressionExamples : public ::testing::TestWithParam<Published> {};

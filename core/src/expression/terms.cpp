@@ -15,12 +15,22 @@
 namespace galileo {
 namespace {
 
-// A term's names: states (and their positions x[i]), controls (u[i]) and the time t.
+// A term's names: states (and their positions x[i]), controls (u[i]), the time t and the
+// problem's static parameters.
 std::vector<std::string> phase_inputs(const std::vector<std::string>& states,
-                                      const std::vector<std::string>& controls, bool time) {
+                                      const std::vector<std::string>& controls,
+                                      const std::vector<std::string>& parameters) {
   std::vector<std::string> in = states;
   in.insert(in.end(), controls.begin(), controls.end());
-  if (time) in.push_back("t");
+  in.push_back("t");
+  in.insert(in.end(), parameters.begin(), parameters.end());
+  return in;
+}
+
+// Names followed by the parameters'.
+std::vector<std::string> with_parameters(std::vector<std::string> in,
+                                         const std::vector<std::string>& parameters) {
+  in.insert(in.end(), parameters.begin(), parameters.end());
   return in;
 }
 
@@ -38,7 +48,7 @@ std::vector<std::string> names_of(const TermContext& ctx, bool controls) {
 
 // The program with the phase's inputs: states, controls and t.
 ExpressionCompiler phase_compiler(const TermContext& ctx, const Config& params) {
-  ExpressionCompiler c(phase_inputs(names_of(ctx, false), names_of(ctx, true), true));
+  ExpressionCompiler c(phase_inputs(names_of(ctx, false), names_of(ctx, true), ctx.parameters));
   add_positions(c, "x", 0, ctx.nx);
   add_positions(c, "u", ctx.nx, ctx.nu);
   c.read_definitions(params);
@@ -65,15 +75,16 @@ void load(T* w, int first, const T* v, int n) {
   for (int i = 0; i < n; ++i) w[first + i] = v[i];
 }
 
-// Runs a phase term's program (inputs x, u, then t, as phase_compiler lays them out) and
-// returns its workspace, which holds the outputs.
+// Runs a phase term's program (inputs x, u, t, then the np parameters behind x, as
+// phase_compiler lays them out) and returns its workspace, which holds the outputs.
 template <class T>
-const T* run_phase(const ExpressionProgram& program, int nx, int nu, double t, const T* x,
+const T* run_phase(const ExpressionProgram& program, int nx, int nu, int np, double t, const T* x,
                    const T* u) {
   T* w = program.workspace<T>();
   load(w, 0, x, nx);
   load(w, nx, u, nu);
   w[nx + nu] = T(t);
+  load(w, nx + nu + 1, x + nx, np);
   program.run(w);
   return w;
 }
@@ -88,13 +99,14 @@ void copy_outputs(const ExpressionProgram& program, const T* w, int n, T* out) {
 
 class ExpressionModel {
  public:
-  explicit ExpressionModel(const Config& p) {
+  ExpressionModel(const Config& p, const DynamicsContext& ctx)
+      : np_(static_cast<int>(ctx.parameters.size())) {
     states_ = p.at("states").as_strings();
     if (const Config* c = p.find("controls")) controls_ = c->as_strings();
-    check_names(p);
+    check_names(p, ctx.parameters);
     nx_ = static_cast<int>(states_.size());
     nu_ = static_cast<int>(controls_.size());
-    ExpressionCompiler c(phase_inputs(states_, controls_, true));
+    ExpressionCompiler c(phase_inputs(states_, controls_, ctx.parameters));
     add_positions(c, "x", 0, nx_);
     add_positions(c, "u", nx_, nu_);
     c.read_definitions(p);
@@ -128,12 +140,12 @@ class ExpressionModel {
 
   template <class T>
   void operator()(double t, const T* x, const T* u, T* xi) const {
-    copy_outputs(program_, run_phase(program_, nx_, nu_, t, x, u), ndx_, xi);
+    copy_outputs(program_, run_phase(program_, nx_, nu_, np_, t, x, u), ndx_, xi);
   }
 
  private:
-  void check_names(const Config& p) const {
-    std::set<std::string> seen;
+  void check_names(const Config& p, const std::vector<std::string>& parameters) const {
+    std::set<std::string> seen(parameters.begin(), parameters.end());
     for (const auto* list : {&states_, &controls_}) {
       for (const std::string& n : *list) {
         const Config& where = p.at(list == &states_ ? "states" : "controls");
@@ -141,6 +153,10 @@ class ExpressionModel {
           where.fail("'" + n +
                      "' cannot name a state or control (names are letters, digits, "
                      "'_' and inner dots, and not t, pi, e or a function)");
+        if (std::find(parameters.begin(), parameters.end(), n) != parameters.end())
+          where.fail("'" + n +
+                     "' names a static parameter too: expressions could not tell them "
+                     "apart");
         if (!seen.insert(n).second) where.fail("'" + n + "' is named twice");
       }
     }
@@ -148,7 +164,7 @@ class ExpressionModel {
   }
 
   std::vector<std::string> states_, controls_;
-  int nx_ = 0, nu_ = 0, ndx_ = 0;
+  int np_ = 0, nx_ = 0, nu_ = 0, ndx_ = 0;
   ExpressionProgram program_;
 };
 
@@ -156,7 +172,8 @@ class ExpressionModel {
 
 class ExpressionRunningCost final : public RunningCostT<ExpressionRunningCost> {
  public:
-  ExpressionRunningCost(const Config& p, const TermContext& ctx) : nx_(ctx.nx), nu_(ctx.nu) {
+  ExpressionRunningCost(const Config& p, const TermContext& ctx)
+      : nx_(ctx.nx), nu_(ctx.nu), np_(static_cast<int>(ctx.parameters.size())) {
     ExpressionCompiler c = phase_compiler(ctx, p);
     if (const Config* r = p.find("residuals")) {
       if (p.has("expression")) p.fail("give either 'expression' or 'residuals'");
@@ -173,7 +190,7 @@ class ExpressionRunningCost final : public RunningCostT<ExpressionRunningCost> {
 
   template <class T>
   T eval(double t, const T* x, const T* u) const {
-    const T* w = run_phase(program_, nx_, nu_, t, x, u);
+    const T* w = run_phase(program_, nx_, nu_, np_, t, x, u);
     if (residuals_ == 0) return w[program_.output_slot(0)];
     T s(0.0);
     for (int i = 0; i < residuals_; ++i)
@@ -196,18 +213,19 @@ class ExpressionRunningCost final : public RunningCostT<ExpressionRunningCost> {
  private:
   template <class T>
   void res(double t, const T* x, const T* u, T* r) const {
-    copy_outputs(program_, run_phase(program_, nx_, nu_, t, x, u), residuals_, r);
+    copy_outputs(program_, run_phase(program_, nx_, nu_, np_, t, x, u), residuals_, r);
   }
-  int nx_, nu_, residuals_ = 0;
+  int nx_, nu_, np_, residuals_ = 0;
   ExpressionProgram program_;
 };
 
 class ExpressionTerminalCost final : public TerminalCostT<ExpressionTerminalCost> {
  public:
-  ExpressionTerminalCost(const Config& p, const TermContext& ctx) : nx_(ctx.nx) {
+  ExpressionTerminalCost(const Config& p, const TermContext& ctx)
+      : nx_(ctx.nx), np_(static_cast<int>(ctx.parameters.size())) {
     std::vector<std::string> in = names_of(ctx, false);
     in.push_back("duration");
-    ExpressionCompiler c(in);
+    ExpressionCompiler c(with_parameters(in, ctx.parameters));
     add_positions(c, "x", 0, nx_);
     c.read_definitions(p);
     c.output(p.at("expression"));
@@ -218,12 +236,13 @@ class ExpressionTerminalCost final : public TerminalCostT<ExpressionTerminalCost
     T* w = program_.workspace<T>();
     load(w, 0, x, nx_);
     w[nx_] = duration;
+    load(w, nx_ + 1, x + nx_, np_);
     program_.run(w);
     return w[program_.output_slot(0)];
   }
 
  private:
-  int nx_;
+  int nx_, np_;
   ExpressionProgram program_;
 };
 
@@ -246,7 +265,8 @@ void read_bounds(const Config& p, int rows, double fallback, std::vector<double>
 
 class ExpressionPathConstraint final : public PathConstraintT<ExpressionPathConstraint> {
  public:
-  ExpressionPathConstraint(const Config& p, const TermContext& ctx) : nx_(ctx.nx), nu_(ctx.nu) {
+  ExpressionPathConstraint(const Config& p, const TermContext& ctx)
+      : nx_(ctx.nx), nu_(ctx.nu), np_(static_cast<int>(ctx.parameters.size())) {
     ExpressionCompiler c = phase_compiler(ctx, p);
     read_outputs(c, p, "expression", "expressions");
     program_ = c.finish();
@@ -263,11 +283,11 @@ class ExpressionPathConstraint final : public PathConstraintT<ExpressionPathCons
   }
   template <class T>
   void eval(double t, const T* x, const T* u, T* out) const {
-    copy_outputs(program_, run_phase(program_, nx_, nu_, t, x, u), size(), out);
+    copy_outputs(program_, run_phase(program_, nx_, nu_, np_, t, x, u), size(), out);
   }
 
  private:
-  int nx_, nu_;
+  int nx_, nu_, np_;
   ExpressionProgram program_;
   std::vector<double> lower_, upper_;
 };
@@ -284,7 +304,11 @@ class ExpressionBoundaryConstraint final
       for (const std::string& s : names_of(points[k], false))
         in.push_back("p" + std::to_string(k + 1) + "." + s);
     }
-    ExpressionCompiler c(in);
+    const std::vector<std::string> none;
+    const std::vector<std::string>& parameters = points.empty() ? none : points[0].parameters;
+    np_ = static_cast<int>(parameters.size());
+    par_offset_ = static_cast<int>(in.size());
+    ExpressionCompiler c(with_parameters(in, parameters));
     for (std::size_t k = 0; k < points.size(); ++k)
       add_positions(c, "p" + std::to_string(k + 1), offsets_[k], sizes_[k]);
     c.read_definitions(p);
@@ -300,12 +324,14 @@ class ExpressionBoundaryConstraint final
   void eval(const T* const* pts, T* out) const {
     T* w = program_.workspace<T>();
     for (std::size_t k = 0; k < sizes_.size(); ++k) load(w, offsets_[k], pts[k], sizes_[k]);
+    load(w, par_offset_, pts[sizes_.size()], np_);
     program_.run(w);
     copy_outputs(program_, w, size(), out);
   }
 
  private:
   std::vector<int> offsets_, sizes_;
+  int np_ = 0, par_offset_ = 0;
   ExpressionProgram program_;
   std::vector<double> lower_, upper_;
 };
@@ -314,8 +340,8 @@ class ExpressionBoundaryConstraint final
 class ExpressionJump final : public JumpMapT<ExpressionJump> {
  public:
   ExpressionJump(const Config& p, const TermContext& from, const TermContext& to)
-      : nx_in_(from.nx), nx_out_(to.nx) {
-    ExpressionCompiler c(names_of(from, false));
+      : nx_in_(from.nx), nx_out_(to.nx), np_(static_cast<int>(from.parameters.size())) {
+    ExpressionCompiler c(with_parameters(names_of(from, false), from.parameters));
     add_positions(c, "x", 0, nx_in_);
     c.read_definitions(p);
     const Config& m = p.at("map");
@@ -343,12 +369,13 @@ class ExpressionJump final : public JumpMapT<ExpressionJump> {
   void eval(const T* x, T* y) const {
     T* w = program_.workspace<T>();
     load(w, 0, x, nx_in_);
+    load(w, nx_in_, x + nx_in_, np_);
     program_.run(w);
     copy_outputs(program_, w, nx_out_, y);
   }
 
  private:
-  int nx_in_, nx_out_;
+  int nx_in_, nx_out_, np_;
   ExpressionProgram program_;
 };
 

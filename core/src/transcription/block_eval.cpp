@@ -15,10 +15,11 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
       // Outputs: the state rate the defect needs (nv), L, path constraints, for the
       // normalized baseline the manifold's equalities, residuals and integrands.
       T* x = buf.data();
-      T* xi = x + pd.nx;
+      T* xi = x + pd.nx + npar;
       const T* u = z + pd.nv;
       const double t = point_time(pd, b.segment, pd.seg.nodes[b.point]);
       to_state(pd, z, x);
+      put_parameters(b, npar, z, x + pd.nx);
       ph.dynamics->evaluate(t, x, u, xi, pd.data.get());
       switch (pd.form) {
         case TangentOde::kExact:  // d(dx)/dt, J_r(dx)^-1 xi on a Lie group
@@ -60,6 +61,7 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
     case BlockKind::kStartPath: {
       T* x = buf.data();
       to_state(pd, z, x);
+      put_parameters(b, npar, z, x + pd.nx);
       const T* u = z + pd.nv;
       int o = 0;
       for (const auto& c : ph.path_constraints) {
@@ -72,6 +74,7 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
     case BlockKind::kTerminal: {
       T* x = buf.data();
       to_state(pd, z, x);
+      put_parameters(b, npar, z, x + pd.nx);
       T phi(0.0);
       for (const auto& c : ph.terminal_costs) phi += c.term->evaluate(x, z[pd.nv]);
       out[0] = phi;
@@ -87,8 +90,9 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
     case BlockKind::kLinkage: {
       const PhaseData& next = P[b.other];
       T* x = buf.data();
-      T* y = x + pd.nx;
+      T* y = x + pd.nx + npar;
       to_state(pd, z, x);
+      put_parameters(b, npar, z, x + pd.nx);
       if (ph.jump)
         ph.jump->evaluate(x, y);
       else
@@ -99,7 +103,8 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
     case BlockKind::kBoundary: {
       const BoundaryEntry& be = problem.boundary[b.other];
       std::vector<const T*>& pts = ptrs<T>();
-      pts.resize(be.points.size());
+      pts.resize(be.points.size() + 1);
+      pts.back() = b.par_z >= 0 ? z + b.par_z : z;  // the parameters, past the last point
       T* x = buf.data();
       const T* zk = z;
       for (std::size_t k = 0; k < be.points.size(); ++k) {

@@ -128,6 +128,7 @@ struct Block {
   bool identity_z = false;
   std::vector<int> row;  // per output: constraint row, or -1 (objective terms)
   int other = -1;        // linkage: next phase; boundary: index
+  int par_z = -1;        // where the static parameters begin in z (none: -1)
   int res_out = 0;       // the first objective residual's output
   int n_res = 0;
   // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
@@ -205,6 +206,12 @@ struct PhaseData {
   double t0 = 0.0, T = 1.0;
 };
 
+// The static parameters of z (from b.par_z) behind a state buffer of the block.
+template <class T>
+void put_parameters(const Block& b, int npar, const T* z, T* after) {
+  if (npar > 0) std::copy(z + b.par_z, z + b.par_z + npar, after);
+}
+
 template <class T>
 void plus_m(const Manifold& m, const double* x0, const T* dx, T* out) {
   if constexpr (std::is_same_v<T, double>)
@@ -248,6 +255,9 @@ struct LgrTranscription::Impl {
   std::vector<PhaseData> P;
   std::vector<Block> blocks;
   int n = 0, m = 0;
+  // The static parameters: npar variables from par_var on, the NLP's last; every block's z
+  // ends with them, and the terms see them behind each state buffer (terms.hpp).
+  int npar = 0, par_var = 0;
   std::vector<double> xl, xu, gl, gu, x_init;
   TripletIndex jac, hess, res_jac;
   int n_res = 0;               // objective residuals of least-squares costs

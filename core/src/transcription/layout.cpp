@@ -16,7 +16,7 @@ LgrTranscription::Impl::Impl(const Problem& prob, const Impl* like, DerivativeSt
 // Everything the sparsity indices below are computed from (index_block and the linear
 // parts): equal here means equal indices (with patterns_fit for the taped strategy).
 bool LgrTranscription::Impl::same_shape(const Impl& o) const {
-  if (strategy != o.strategy || n != o.n || m != o.m || P.size() != o.P.size() ||
+  if (strategy != o.strategy || n != o.n || m != o.m || npar != o.npar || P.size() != o.P.size() ||
       blocks.size() != o.blocks.size())
     return false;
   for (std::size_t p = 0; p < P.size(); ++p) {
@@ -92,6 +92,15 @@ void LgrTranscription::Impl::index_block(Block& b, const std::vector<char>& jac_
 
 namespace {
 
+using Comps = std::vector<std::vector<std::pair<int, double>>>;
+
+// Appends the static parameters to a block's inputs: the last of every block's z.
+void parameter_comps(int npar, int par_var, Block& b, Comps& comps) {
+  if (npar == 0) return;
+  b.par_z = static_cast<int>(comps.size());
+  for (int i = 0; i < npar; ++i) comps.push_back({{par_var + i, 1.0}});
+}
+
 // Appends the next `count` constraint rows to b.
 void add_rows(Block& b, int count, int* row) {
   for (int r = 0; r < count; ++r) b.row.push_back((*row)++);
@@ -123,14 +132,17 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   P.resize(np);
   int v = 0;
   for (int p = 0; p < np; ++p) layout_phase(p, &v);
-  n = v;
-  // Scratch for intermediate AD values (states, velocities, jump images) of any block.
+  npar = static_cast<int>(problem.parameters.size());
+  par_var = v;
+  n = v + npar;
+  // Scratch for intermediate AD values (states and parameters, velocities, jump images) of
+  // any block.
   int max_nx = 0, max_ndx = 0;
   for (const auto& pd : P) {
     max_nx = std::max(max_nx, pd.nx);
     max_ndx = std::max(max_ndx, pd.ndx);
   }
-  std::size_t pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx) + 8;
+  std::size_t pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx + npar) + 8;
 
   variable_values();
   pool_size = std::max(pool_size, layout_blocks());
@@ -252,6 +264,7 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
       std::vector<std::vector<std::pair<int, double>>> comps;
       state_comps(pd, 0, comps);
       control_comps(pd, pd.start_ctrl, comps);
+      parameter_comps(npar, par_var, b, comps);
       make_block(b, comps);
       blocks.push_back(std::move(b));
     }
@@ -273,6 +286,7 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
         comps.push_back({{pd.T_index, 1.0}});
       else
         comps.push_back({});
+      parameter_comps(npar, par_var, b, comps);
       make_block(b, comps);
       blocks.push_back(std::move(b));
     }
@@ -285,6 +299,7 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
       add_rows(b, b.nout, &row);
       std::vector<std::vector<std::pair<int, double>>> comps;
       state_comps(pd, pd.N * pd.d, comps);
+      parameter_comps(npar, par_var, b, comps);
       make_block(b, comps);
       blocks.push_back(std::move(b));
     }
@@ -305,6 +320,7 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
       total_nx += pk.nx;
     }
     pool_size = std::max(pool_size, total_nx + 8);
+    parameter_comps(npar, par_var, b, comps);
     make_block(b, comps);
     blocks.push_back(std::move(b));
   }
@@ -345,6 +361,7 @@ Block LgrTranscription::Impl::collocation_block(int p, int k, int j, int* row) {
     if (pd.Iu(j - 1, i) != 0.0) nodes.emplace_back(k * pd.du + i, pd.Iu(j - 1, i));
   control_comps(pd, nodes, comps);
   for (int i = 0; i < pd.n_amb; ++i) comps.push_back({{pd.mu_var[k * pd.d + j - 1] + i, 1.0}});
+  parameter_comps(npar, par_var, b, comps);
   make_block(b, comps);
   return b;
 }
@@ -398,7 +415,9 @@ void LgrTranscription::Impl::index_blocks(const Impl* like) {
 }
 
 bool LgrTranscription::Impl::fits(const Problem& q) const {
-  if (q.phases.size() != P.size() || q.boundary.size() != problem.boundary.size()) return false;
+  if (q.phases.size() != P.size() || q.boundary.size() != problem.boundary.size() ||
+      static_cast<int>(q.parameters.size()) != npar)
+    return false;
   for (std::size_t p = 0; p < P.size(); ++p) {
     const PhaseData& pd = P[p];
     const Phase &a = q.phases[p], &b = problem.phases[p];

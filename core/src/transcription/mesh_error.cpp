@@ -22,7 +22,8 @@ std::vector<std::vector<double>> LgrTranscription::mesh_errors(const double* x) 
     const MatrixXd Es = interpolation_matrix(pd.seg.nodes, taus);
     const MatrixXd Eu = interpolation_matrix(pd.unodes, taus);
     std::vector<double> errors;
-    std::vector<double> xs(pd.nx), xi(pd.ndx), us(pd.nu);
+    std::vector<double> xs(pd.nx + I.npar), xi(pd.ndx), us(pd.nu);
+    std::copy(x + I.par_var, x + I.par_var + I.npar, xs.begin() + pd.nx);
     MatrixXd U;
     for (int k = 0; k < pd.N; ++k) {
       I.segment_controls(pd, x, k, &U);

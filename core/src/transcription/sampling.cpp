@@ -14,6 +14,7 @@ LgrTranscription::Counts LgrTranscription::counts() const {
     c.path_constraints += pd.N * pd.d * pd.n_path + pd.n_path_start;
     c.integral_constraints += pd.n_int;
   }
+  c.parameter_variables = impl_->npar;
   for (const Block& b : impl_->blocks) {
     if (b.kind == BlockKind::kLinkage) c.linkage_constraints += b.nout;
     if (b.kind == BlockKind::kBoundary) c.boundary_constraints += b.nout;
@@ -45,6 +46,7 @@ LgrTranscription::ScalingGroups LgrTranscription::scaling_groups() const {
     assign(pd.T_index, 1, next + pd.nv + pd.nu + pd.n_amb);
     next += pd.nv + pd.nu + pd.n_amb + 1;
   }
+  for (int i = 0; i < I.npar; ++i) g.variables[I.par_var + i] = next++;
   for (const Block& b : I.blocks) {
     if (b.kind == BlockKind::kCollocation)
       for (int r = 0; r < I.P[b.phase].nv; ++r) g.rows[b.row[r]] = first[b.phase] + r;
@@ -58,6 +60,10 @@ std::vector<double> LgrTranscription::durations(const double* x) const {
   std::vector<double> out;
   for (const PhaseData& pd : impl_->P) out.push_back(pd.T_index >= 0 ? x[pd.T_index] : pd.T_fixed);
   return out;
+}
+
+std::vector<double> LgrTranscription::parameters(const double* x) const {
+  return std::vector<double>(x + impl_->par_var, x + impl_->par_var + impl_->npar);
 }
 
 void LgrTranscription::Impl::segment_controls(const PhaseData& pd, const double* x, int k,
@@ -125,6 +131,7 @@ Trajectory LgrTranscription::collocation_trajectory(const double* x) const {
   Trajectory t;
   for (int p = 0; p < static_cast<int>(impl_->P.size()); ++p)
     t.phases.push_back(impl_->sample(p, x, false, 0));
+  t.parameters = parameters(x);
   return t;
 }
 
@@ -133,6 +140,7 @@ Trajectory LgrTranscription::dense_trajectory(const double* x, int samples_per_s
   Trajectory t;
   for (int p = 0; p < static_cast<int>(impl_->P.size()); ++p)
     t.phases.push_back(impl_->sample(p, x, true, samples_per_segment));
+  t.parameters = parameters(x);
   return t;
 }
 

@@ -4,6 +4,10 @@ namespace galileo {
 
 bool LgrTranscription::stage_structure(StageStructure* out, std::string* why_not) const {
   out->stages.clear();
+  if (impl_->npar > 0) {
+    *why_not = "the problem has no stage structure: its static parameters couple every stage";
+    return false;
+  }
   for (const PhaseData& pd : impl_->P) {
     std::string reason;
     if (pd.T_index >= 0)
@@ -107,6 +111,10 @@ LgrTranscription::Correspondence LgrTranscription::correspondence(
     const PhaseData &a = now.P[p], &b = old.P[it->second];
     for (int i = a.var_begin; i < a.var_end; ++i) c.variables[i] = b.var_begin + (i - a.var_begin);
   }
+  for (int i = 0; i < now.npar; ++i)  // parameters by name
+    for (int j = 0; j < old.npar; ++j)
+      if (now.problem.parameters[i].name == old.problem.parameters[j].name)
+        c.variables[now.par_var + i] = old.par_var + j;
   // Blocks of corresponding phases (a linkage: both of its phases; a boundary constraint:
   // its type, size and every point), row by row.
   auto same_points = [&](const BoundaryEntry& x, const BoundaryEntry& y) {

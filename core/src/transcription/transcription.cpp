@@ -81,6 +81,8 @@ std::string LgrTranscription::variable_name(int i) const {
         return pd.label + " control node " + std::to_string(c) + " " +
                pd.ph->dynamics->control_names()[i - pd.control_var[c]];
   }
+  if (i >= I.par_var && i < I.par_var + I.npar)
+    return "parameter '" + I.problem.parameters[i - I.par_var].name + "'";
   return Nlp::variable_name(i);
 }
 

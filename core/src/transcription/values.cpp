@@ -67,6 +67,12 @@ void LgrTranscription::Impl::variable_values() {
       x_init[pd.T_index] = ph.duration.value;
     }
   }
+  for (int i = 0; i < npar; ++i) {
+    const StaticParameter& sp = problem.parameters[i];
+    xl[par_var + i] = sp.lower;
+    xu[par_var + i] = sp.upper;
+    x_init[par_var + i] = sp.guess;
+  }
   // Fixed states become bounds on the variables of their node.
   for (const FixedState& f : problem.fixed_states) {
     const int v0 = node_variable(f);

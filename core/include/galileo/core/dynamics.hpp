@@ -18,11 +18,18 @@ class GALILEO_API DynamicsData {
   virtual ~DynamicsData() = default;
 };
 
+/// What a dynamics factory knows about the problem: its static parameters by name, whose
+/// values the transcription passes behind the state, x[nx() + i] (as for terms, TermContext).
+struct DynamicsContext {
+  std::vector<std::string> parameters;
+};
+
 /// Continuous dynamics xi = f(t, x, u), where xi is the body (right-trivialized) velocity in
 /// the tangent space at x: for a vector space simply dx/dt.
 ///
-/// Buffers: x has nx() entries (ambient coordinates of the phase manifold), u has nu(),
-/// xi has ndx(). `data` is what create_data() returned (may be nullptr).
+/// Buffers: x has nx() entries (ambient coordinates of the phase manifold), followed by the
+/// problem's static parameters (DynamicsContext), u has nu(), xi has ndx(). `data` is what
+/// create_data() returned (may be nullptr).
 class GALILEO_API Dynamics {
  public:
   virtual ~Dynamics() = default;

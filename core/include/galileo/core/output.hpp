@@ -56,6 +56,9 @@ GALILEO_API std::string trajectory_csv(const Trajectory& trajectory);
 /// (the union over phases, empty cells where a phase lacks one).
 GALILEO_API std::string costates_csv(const std::vector<PhaseCostates>& costates);
 
+/// parameters.csv: `name,value`, one line per static parameter (Problem::parameters).
+GALILEO_API std::string parameters_csv(const Problem& problem, const Trajectory& trajectory);
+
 /// mesh_history.json: how a refinement ended (reached, message) and one record per pass
 /// (pass, segments, degrees, max_error, errors, status, objective, iterations, n_variables).
 GALILEO_API std::string mesh_history_json(const RefinedSolve& solve);
@@ -70,12 +73,13 @@ struct SolveOrigin {
 
 /// summary.json: status, message, objective, iterations, max_constraint_violation,
 /// wall_time_s, evaluation_time_s, solver_time_s, n_variables, n_constraints, backend,
-/// problem, durations, phases, and what `origin` knows (problem_file, overrides, guess_from).
+/// problem, durations, parameters (a map, when the problem has any), phases, and what `origin`
+/// knows (problem_file, overrides, guess_from).
 GALILEO_API std::string summary_json(const SolveResult& result, const Problem& problem,
                                      const SolveOrigin& origin = {});
 
 /// Writes summary.json, trajectory.csv, trajectory_dense.csv and (when the result has them)
-/// costates.csv into `out` (not committed).
+/// costates.csv and parameters.csv into `out` (not committed).
 GALILEO_API void write_solve_outputs(const OutputFolder& out, const SolveResult& result,
                                      const Problem& problem, const SolveOrigin& origin = {});
 

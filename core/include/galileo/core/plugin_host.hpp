@@ -63,7 +63,8 @@ class GALILEO_API PluginHost {
   /// specs for a product (e.g. [so3, {type: euclidean, dim: 3}]). Factors of a product take
   /// no size from the context, so a Euclidean factor must give its dim.
   std::shared_ptr<Manifold> make_manifold(const Config& spec, const ManifoldContext& ctx);
-  std::shared_ptr<Dynamics> make_dynamics(const std::string& name, const Config& params);
+  std::shared_ptr<Dynamics> make_dynamics(const std::string& name, const Config& params,
+                                          const DynamicsContext& ctx = {});
   std::shared_ptr<NlpBackend> make_backend(const std::string& name, const Config& params);
   std::shared_ptr<RunningCost> make_running_cost(const std::string& name, const Config& params,
                                                  const TermContext& phase);

@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "galileo/core/backend.hpp"
@@ -39,7 +40,10 @@ struct ManifoldContext {
 
 using ManifoldFactory =
     std::function<std::shared_ptr<Manifold>(const Config& params, const ManifoldContext& ctx)>;
-using DynamicsFactory = std::function<std::shared_ptr<Dynamics>(const Config& params)>;
+using DynamicsFactory =
+    std::function<std::shared_ptr<Dynamics>(const Config& params, const DynamicsContext& ctx)>;
+/// A dynamics factory that does not need the problem's context.
+using SimpleDynamicsFactory = std::function<std::shared_ptr<Dynamics>(const Config& params)>;
 using BackendFactory = std::function<std::shared_ptr<NlpBackend>(const Config& params)>;
 using RunningCostFactory =
     std::function<std::shared_ptr<RunningCost>(const Config& params, const TermContext& phase)>;
@@ -94,6 +98,8 @@ class GALILEO_API PluginRegistrar {
                     const std::string& description, ManifoldFactory f);
   void add_dynamics(const std::string& name, const std::string& version,
                     const std::string& description, DynamicsFactory f);
+  void add_dynamics(const std::string& name, const std::string& version,
+                    const std::string& description, SimpleDynamicsFactory f);
   void add_backend(const std::string& name, const std::string& version,
                    const std::string& description, BackendFactory f);
   void add_running_cost(const std::string& name, const std::string& version,
@@ -111,13 +117,20 @@ class GALILEO_API PluginRegistrar {
   void add_schedule(const std::string& name, const std::string& version,
                     const std::string& description, ScheduleFunction f);
 
-  /// A dynamics model written for DynamicsT: Model must be constructible from const Config&.
+  /// A dynamics model written for DynamicsT: Model must be constructible from const Config&,
+  /// or from (const Config&, const DynamicsContext&) when it uses the problem's parameters.
   template <class Model>
   void add_dynamics(const std::string& name, const std::string& version,
                     const std::string& description) {
-    add_dynamics(name, version, description, [](const Config& params) -> std::shared_ptr<Dynamics> {
-      return std::make_shared<DynamicsT<Model>>(params);
-    });
+    add_dynamics(
+        name, version, description,
+        DynamicsFactory(
+            [](const Config& params, const DynamicsContext& ctx) -> std::shared_ptr<Dynamics> {
+              if constexpr (std::is_constructible_v<Model, const Config&, const DynamicsContext&>)
+                return std::make_shared<DynamicsT<Model>>(params, ctx);
+              else
+                return std::make_shared<DynamicsT<Model>>(params);
+            }));
   }
 
  private:

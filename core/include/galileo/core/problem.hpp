@@ -119,10 +119,20 @@ struct BoundaryEntry {
   std::vector<EventPoint> points;
 };
 
+/// A static parameter: one decision variable shared by every phase, within [lower, upper]
+/// starting at guess. Terms see the problem's parameters behind their states (terms.hpp).
+struct StaticParameter {
+  std::string name;
+  double lower = -kInfinity;
+  double upper = kInfinity;
+  double guess = 0.0;
+};
+
 /// A multi-phase Bolza problem (docs/architecture.md, "The transcribed NLP").
 struct GALILEO_API Problem {
   std::string name;
   double start_time = 0.0;
+  std::vector<StaticParameter> parameters;
   std::vector<Phase> phases;
   std::vector<FixedState> fixed_states;
   std::vector<BoundaryEntry> boundary;

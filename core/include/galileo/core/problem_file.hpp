@@ -69,11 +69,13 @@ GALILEO_API ProblemFile load_problem_file(const std::string& path, PluginHost& h
 /// folder (trajectory_dense.csv, else trajectory.csv), phase by phase and column by name: the
 /// states and controls at the run's samples as fractions of the phase, and a free duration's
 /// guess the run's duration (within the bounds). The guess is then interpolated onto this
-/// mesh and chart like any guess. Throws Error when a phase or a column is missing.
+/// mesh and chart like any guess. The static parameters' guesses become the run's values
+/// (parameters.csv, by name, within the bounds). Throws Error when a phase or a column is
+/// missing.
 GALILEO_API void guess_from_run(Problem& problem, const std::string& dir);
 
 /// The same from a trajectory in memory (a solve's dense one): phase by phase, its states and
-/// controls in the order of the problem's dynamics.
+/// controls in the order of the problem's dynamics, and its parameters' values.
 GALILEO_API void guess_from_trajectory(Problem& problem, const Trajectory& run);
 
 }  // namespace galileo

@@ -24,6 +24,11 @@ struct TermContext {
   int nu = 0;
   const Manifold* manifold = nullptr;
   const Dynamics* dynamics = nullptr;
+  /// The problem's static parameters, by name (Problem::parameters). The transcription
+  /// passes their values behind every state buffer a term sees: x[nx + i] is parameter i
+  /// (for a boundary constraint, points[num_points()] holds them). A term that does not use
+  /// parameters reads only x[0..nx) and need not know.
+  std::vector<std::string> parameters;
 };
 
 /// L(t, x, u), integrated over the phase by the Radau quadrature.

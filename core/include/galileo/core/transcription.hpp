@@ -24,6 +24,14 @@ struct PhaseTrajectory {
 
 struct Trajectory {
   std::vector<PhaseTrajectory> phases;
+  /// The values of Problem::parameters, in order.
+  std::vector<double> parameters;
+  /// What a term reads at sample i of phase p: the state followed by the parameters.
+  std::vector<double> term_state(std::size_t p, std::size_t i) const {
+    std::vector<double> x = phases[p].x[i];
+    x.insert(x.end(), parameters.begin(), parameters.end());
+    return x;
+  }
 };
 
 /// Costate and Hamiltonian estimates of a phase at its collocation points.
@@ -137,7 +145,7 @@ class GALILEO_API LgrTranscription final : public Nlp {
   /// "<phase name>/end". With control_degree d_u < d a segment's d_u + 1 control nodes
   /// include both knots': the first segment of a phase has them all as controls, and every
   /// later one carries its first (the last segment's last) in its state. Refused for free
-  /// durations (they couple all segments) and normalized phases.
+  /// durations (they couple all segments), normalized phases and static parameters.
   bool stage_structure(StageStructure* out, std::string* why_not) const override;
   std::string failure_message() const override;
   std::string variable_name(int i) const override;
@@ -162,6 +170,7 @@ class GALILEO_API LgrTranscription final : public Nlp {
     int control_variables = 0;
     int duration_variables = 0;
     int normal_velocity_variables = 0;  ///< normalized phases: mu per collocation point
+    int parameter_variables = 0;        ///< the static parameters
     int defect_constraints = 0;
     int manifold_constraints = 0;  ///< normalized phases: unit-norm equalities
 
@@ -174,8 +183,8 @@ class GALILEO_API LgrTranscription final : public Nlp {
 
   /// Which variables measure one quantity, for scaling (galileo/core/scaling.hpp): a phase's
   /// state coordinate at every node, each control, each normal velocity and each duration
-  /// form a group. `rows` gives each defect row and each linkage row the group of the state
-  /// it determines, -1 to the other rows.
+  /// form a group, and so does each static parameter. `rows` gives each defect row and each linkage
+  /// row the group of the state it determines, -1 to the other rows.
   struct ScalingGroups {
     std::vector<int> variables;  ///< n entries, ids from 0
     std::vector<int> rows;       ///< m entries
@@ -184,6 +193,9 @@ class GALILEO_API LgrTranscription final : public Nlp {
 
   /// Phase durations at x.
   std::vector<double> durations(const double* x) const;
+  /// The static parameters' values at x (Problem::parameters' order), and their variables:
+  /// the last parameters().size() of the NLP.
+  std::vector<double> parameters(const double* x) const;
   /// States and controls at the phase start and every collocation point.
   Trajectory collocation_trajectory(const double* x) const;
   /// States and controls sampled uniformly in each segment from the interpolating polynomials.
