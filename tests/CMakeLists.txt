@@ -15,7 +15,7 @@ target_compile_definitions(galileo_test_helpers PUBLIC
 # within CI's time.
 set(GALILEO_SANITIZE_SUBSET core_config_test core_expression_compiler_test core_problem_overrides_test
     core_dense_check_test core_transcription_costates_test core_transcription_integral_constraints_test
-    core_transcription_static_parameters_test
+    core_transcription_static_parameters_test core_transcription_free_time_test
     core_expression_program_test core_expression_terms_test core_lgr_test core_plugin_host_test core_problem_file_test
     core_transcription_test core_solve_test core_gauss_newton_test manifolds_manifold_invariants_test
     manifolds_lie_groups_test backends_backend_conformance_test backends_qp_riccati_test
@@ -72,6 +72,7 @@ galileo_test(accuracy/derivative_strategies_test.cpp LABELS accuracy)
 galileo_test(core/transcription_test.cpp)
 galileo_test(core/transcription/costates_test.cpp)
 galileo_test(core/transcription/integral_constraints_test.cpp)
+galileo_test(core/transcription/free_time_test.cpp)
 galileo_test(core/transcription/static_parameters_test.cpp)
 galileo_test(core/transcription_derivatives_test.cpp LABELS accuracy)
 galileo_test(core/solve_test.cpp)

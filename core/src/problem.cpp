@@ -38,15 +38,18 @@ void check_term_bounds(const std::string& what, const Term& term) {
   check_bounds(what, term.lower(), term.upper(), n);
 }
 
-bool phase_time_varying(const Phase& ph) {
-  if (ph.dynamics && ph.dynamics->time_varying()) return true;
+// The name of a time-varying model or term of the phase that does not differentiate through
+// t (time_differentiable()); empty if none.
+std::string time_bound_term(const Phase& ph) {
+  auto bound = [](const auto& t) { return t.time_varying() && !t.time_differentiable(); };
+  if (ph.dynamics && bound(*ph.dynamics)) return "dynamics '" + ph.dynamics_name + "'";
   for (const auto& c : ph.running_costs)
-    if (c.term->time_varying()) return true;
+    if (bound(*c.term)) return "running cost '" + c.name + "'";
   for (const auto& c : ph.path_constraints)
-    if (c.term->time_varying()) return true;
+    if (bound(*c.term)) return "path constraint '" + c.name + "'";
   for (const auto& c : ph.integral_constraints)
-    if (c.term->time_varying()) return true;
-  return false;
+    if (bound(*c.term)) return "integral constraint '" + c.name + "'";
+  return "";
 }
 
 }  // namespace
@@ -110,11 +113,14 @@ void Problem::validate() const {
                     std::to_string(T.upper) + "]");
       free_so_far = true;
     }
-    if (free_so_far && phase_time_varying(ph))
-      throw Error(label +
-                  ": time-varying dynamics, costs or constraints need fixed durations in "
-                  "this and all earlier phases (derivatives with respect to time are not "
-                  "propagated)");
+    if (free_so_far) {
+      const std::string term = time_bound_term(ph);
+      if (!term.empty())
+        throw Error(label + ": " + term +
+                    " is time-varying but not differentiable in t (it does not read t from "
+                    "its state buffer: time_differentiable()), so this and all earlier phases "
+                    "need fixed durations");
+    }
     check_bounds(label + " state bounds", ph.state_lower, ph.state_upper, nx);
     check_bounds(label + " control bounds", ph.control_lower, ph.control_upper, nu);
     // Bounds on coordinates that are not Euclidean have no meaning on the manifold.

@@ -197,6 +197,7 @@ std::vector<std::string> parameter_names(const Problem& prob) {
 TermContext context_of(const Phase& ph, const Problem& prob) {
   TermContext ctx;
   ctx.parameters = parameter_names(prob);
+  ctx.active_time = true;
   ctx.phase_name = ph.name;
   ctx.nx = ph.dynamics->nx();
   ctx.ndx = ph.dynamics->ndx();
@@ -444,7 +445,7 @@ void make_phase_models(const Config& phases, PluginHost& host, const ProblemFile
     pf.dynamics_specs.push_back(own_manifold ? Config() : dyn_node.clone());
     const Spec dyn = read_spec(dyn_node);
     ph.dynamics_name = dyn.type;
-    ph.dynamics = host.make_dynamics(dyn.type, dyn.params, {parameter_names(prob)});
+    ph.dynamics = host.make_dynamics(dyn.type, dyn.params, {parameter_names(prob), true});
     const ManifoldContext mctx{ph.dynamics->nx(), ph.dynamics->ndx()};
     if (const Config* m = pc.find("manifold")) {
       ph.manifold = host.make_manifold(*m, mctx);

@@ -32,7 +32,9 @@ const Published kPublished[] = {
     {"orbit_raising_si", -1.525 * 6678137.0, 1e-3},  // the same in m, scaled
     {"spring_stiffness", M_PI* M_PI / 4, 1e-10},     // analytic: cos(sqrt(k)) = 0
     {"waypoint_parameter", 1.0 / 3.0, 1e-10},        // analytic: w* = 1/3
-    {"priced_ceiling", 32.0 / 3.0, 1e-6},            // Bryson and Ho 1975: 4 / (9 l) + 64 l
+    {"priced_ceiling", 32.0 / 3.0, 1e-6},
+    {"late_fee", 1.5 * std::cbrt(0.25), 1e-10},  // analytic: 3/2 T*^2, T* = 2^(-1/3)            //
+                                                 // Bryson and Ho 1975: 4 / (9 l) + 64 l
 };
 
 class ExpressionExamples : public ::testing::TestWithParam<Published> {};

@@ -75,16 +75,23 @@ void load(T* w, int first, const T* v, int n) {
   for (int i = 0; i < n; ++i) w[first + i] = v[i];
 }
 
-// Runs a phase term's program (inputs x, u, t, then the np parameters behind x, as
-// phase_compiler lays them out) and returns its workspace, which holds the outputs.
+// What a phase term reads behind its states: np parameters, then (when the caller passes it,
+// TermContext::active_time) the time as the call's scalar.
+struct Behind {
+  int np = 0;
+  bool active_time = false;
+};
+
+// Runs a phase term's program (inputs x, u, t, then the parameters, as phase_compiler lays
+// them out) and returns its workspace, which holds the outputs.
 template <class T>
-const T* run_phase(const ExpressionProgram& program, int nx, int nu, int np, double t, const T* x,
-                   const T* u) {
+const T* run_phase(const ExpressionProgram& program, int nx, int nu, Behind behind, double t,
+                   const T* x, const T* u) {
   T* w = program.workspace<T>();
   load(w, 0, x, nx);
   load(w, nx, u, nu);
-  w[nx + nu] = T(t);
-  load(w, nx + nu + 1, x + nx, np);
+  w[nx + nu] = behind.active_time ? x[nx + behind.np] : T(t);
+  load(w, nx + nu + 1, x + nx, behind.np);
   program.run(w);
   return w;
 }
@@ -100,7 +107,7 @@ void copy_outputs(const ExpressionProgram& program, const T* w, int n, T* out) {
 class ExpressionModel {
  public:
   ExpressionModel(const Config& p, const DynamicsContext& ctx)
-      : np_(static_cast<int>(ctx.parameters.size())) {
+      : behind_{static_cast<int>(ctx.parameters.size()), ctx.active_time} {
     states_ = p.at("states").as_strings();
     if (const Config* c = p.find("controls")) controls_ = c->as_strings();
     check_names(p, ctx.parameters);
@@ -137,10 +144,11 @@ class ExpressionModel {
   std::vector<std::string> state_names() const { return states_; }
   std::vector<std::string> control_names() const { return controls_; }
   bool time_varying() const { return program_.uses(nx_ + nu_); }
+  bool time_differentiable() const { return behind_.active_time; }
 
   template <class T>
   void operator()(double t, const T* x, const T* u, T* xi) const {
-    copy_outputs(program_, run_phase(program_, nx_, nu_, np_, t, x, u), ndx_, xi);
+    copy_outputs(program_, run_phase(program_, nx_, nu_, behind_, t, x, u), ndx_, xi);
   }
 
  private:
@@ -164,7 +172,8 @@ class ExpressionModel {
   }
 
   std::vector<std::string> states_, controls_;
-  int np_ = 0, nx_ = 0, nu_ = 0, ndx_ = 0;
+  Behind behind_;
+  int nx_ = 0, nu_ = 0, ndx_ = 0;
   ExpressionProgram program_;
 };
 
@@ -173,7 +182,9 @@ class ExpressionModel {
 class ExpressionRunningCost final : public RunningCostT<ExpressionRunningCost> {
  public:
   ExpressionRunningCost(const Config& p, const TermContext& ctx)
-      : nx_(ctx.nx), nu_(ctx.nu), np_(static_cast<int>(ctx.parameters.size())) {
+      : nx_(ctx.nx),
+        nu_(ctx.nu),
+        behind_{static_cast<int>(ctx.parameters.size()), ctx.active_time} {
     ExpressionCompiler c = phase_compiler(ctx, p);
     if (const Config* r = p.find("residuals")) {
       if (p.has("expression")) p.fail("give either 'expression' or 'residuals'");
@@ -186,11 +197,12 @@ class ExpressionRunningCost final : public RunningCostT<ExpressionRunningCost> {
     program_ = c.finish();
   }
   bool time_varying() const override { return program_.uses(nx_ + nu_); }
+  bool time_differentiable() const override { return behind_.active_time; }
   int num_residuals() const override { return residuals_; }
 
   template <class T>
   T eval(double t, const T* x, const T* u) const {
-    const T* w = run_phase(program_, nx_, nu_, np_, t, x, u);
+    const T* w = run_phase(program_, nx_, nu_, behind_, t, x, u);
     if (residuals_ == 0) return w[program_.output_slot(0)];
     T s(0.0);
     for (int i = 0; i < residuals_; ++i)
@@ -213,9 +225,11 @@ class ExpressionRunningCost final : public RunningCostT<ExpressionRunningCost> {
  private:
   template <class T>
   void res(double t, const T* x, const T* u, T* r) const {
-    copy_outputs(program_, run_phase(program_, nx_, nu_, np_, t, x, u), residuals_, r);
+    copy_outputs(program_, run_phase(program_, nx_, nu_, behind_, t, x, u), residuals_, r);
   }
-  int nx_, nu_, np_, residuals_ = 0;
+  int nx_, nu_;
+  Behind behind_;
+  int residuals_ = 0;
   ExpressionProgram program_;
 };
 
@@ -266,7 +280,9 @@ void read_bounds(const Config& p, int rows, double fallback, std::vector<double>
 class ExpressionPathConstraint final : public PathConstraintT<ExpressionPathConstraint> {
  public:
   ExpressionPathConstraint(const Config& p, const TermContext& ctx)
-      : nx_(ctx.nx), nu_(ctx.nu), np_(static_cast<int>(ctx.parameters.size())) {
+      : nx_(ctx.nx),
+        nu_(ctx.nu),
+        behind_{static_cast<int>(ctx.parameters.size()), ctx.active_time} {
     ExpressionCompiler c = phase_compiler(ctx, p);
     read_outputs(c, p, "expression", "expressions");
     program_ = c.finish();
@@ -276,6 +292,7 @@ class ExpressionPathConstraint final : public PathConstraintT<ExpressionPathCons
   std::vector<double> lower() const override { return lower_; }
   std::vector<double> upper() const override { return upper_; }
   bool time_varying() const override { return program_.uses(nx_ + nu_); }
+  bool time_differentiable() const override { return behind_.active_time; }
   std::vector<std::string> row_names() const override {
     std::vector<std::string> out;
     for (int r = 0; r < size(); ++r) out.push_back(program_.text(r));
@@ -283,11 +300,12 @@ class ExpressionPathConstraint final : public PathConstraintT<ExpressionPathCons
   }
   template <class T>
   void eval(double t, const T* x, const T* u, T* out) const {
-    copy_outputs(program_, run_phase(program_, nx_, nu_, np_, t, x, u), size(), out);
+    copy_outputs(program_, run_phase(program_, nx_, nu_, behind_, t, x, u), size(), out);
   }
 
  private:
-  int nx_, nu_, np_;
+  int nx_, nu_;
+  Behind behind_;
   ExpressionProgram program_;
   std::vector<double> lower_, upper_;
 };

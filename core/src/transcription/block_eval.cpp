@@ -15,11 +15,13 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
       // Outputs: the state rate the defect needs (nv), L, path constraints, for the
       // normalized baseline the manifold's equalities, residuals and integrands.
       T* x = buf.data();
-      T* xi = x + pd.nx + npar;
+      T* xi = x + pd.nx + npar + 1;
       const T* u = z + pd.nv;
-      const double t = point_time(pd, b.segment, pd.seg.nodes[b.point]);
+      const double s = pd.cum[b.segment] + pd.frac[b.segment] * pd.seg.nodes[b.point];
+      const double t = pd.t0 + pd.T * s;
       to_state(pd, z, x);
       put_parameters(b, npar, z, x + pd.nx);
+      x[pd.nx + npar] = active_time(pd, b, z, s, t);
       ph.dynamics->evaluate(t, x, u, xi, pd.data.get());
       switch (pd.form) {
         case TangentOde::kExact:  // d(dx)/dt, J_r(dx)^-1 xi on a Lie group
@@ -62,6 +64,7 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
       T* x = buf.data();
       to_state(pd, z, x);
       put_parameters(b, npar, z, x + pd.nx);
+      x[pd.nx + npar] = active_time(pd, b, z, 0.0, pd.t0);
       const T* u = z + pd.nv;
       int o = 0;
       for (const auto& c : ph.path_constraints) {

@@ -327,12 +327,14 @@ bool LgrTranscription::hessian(const double* x, double sigma, const double* lamb
       w[pd.nv] = sigma * h * wq;
       for (int q = pd.nv + 1; q < pd.off_int; ++q) w[q] = b.row[q] >= 0 ? lambda[b.row[q]] : 0.0;
       for (int q = pd.off_int; q < b.nout; ++q) w[q] = h * wq * lambda[b.row[q]];
-      // d^2/dT d(var): the defects, the cost and the integrals are linear in T = h / frac.
+      // d^2/dT d(var) of T F(z): F_var, for the defects, the cost and the integrals (linear
+      // in T = h / frac apart from F); on the diagonal, when t and so F depend on T too,
+      // d^2 (T F) / dT^2 = 2 F_T + T F_TT, the block's Hessian giving T F_TT.
       for (int c = 0; c < static_cast<int>(b.ix->hess_T.size()); ++c) {
         double s = sigma * wq * b.Jv[pd.nv * nv + c];
         for (int r = 0; r < pd.nv; ++r) s -= lambda[b.row[r]] * b.Jv[r * nv + c];
         for (int q = pd.off_int; q < b.nout; ++q) s += wq * lambda[b.row[q]] * b.Jv[q * nv + c];
-        values[b.ix->hess_T[c]] += pd.frac[b.segment] * s;
+        values[b.ix->hess_T[c]] += (c == b.ix->T_column ? 2.0 : 1.0) * pd.frac[b.segment] * s;
       }
     } else if (b.kind == BlockKind::kTerminal) {
       w[0] = sigma;

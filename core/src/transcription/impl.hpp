@@ -129,6 +129,7 @@ struct Block {
   std::vector<int> row;  // per output: constraint row, or -1 (objective terms)
   int other = -1;        // linkage: next phase; boundary: index
   int par_z = -1;        // where the static parameters begin in z (none: -1)
+  int t_z = -1;          // where the free durations t depends on begin (PhaseData::time_vars)
   int res_out = 0;       // the first objective residual's output
   int n_res = 0;
   // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
@@ -148,6 +149,7 @@ struct Block {
     int jac_integral = 0;
     std::vector<int> jac_T_integral;
     std::vector<int> hess_T;       // collocation: nvars entries (T, var)
+    int T_column = -1;             // collocation: T's column when t depends on it (z has it)
     int res_begin = -1;            // first objective residual of this block, if any
     std::vector<int> res_jac_idx;  // n_res x nvars, then n_res for T (collocation, free T)
     std::shared_ptr<const BlockPattern> pattern;  // taped; nullptr: every entry (dense_forward)
@@ -185,6 +187,11 @@ struct PhaseData {
   std::vector<double> frac, cum;
   int T_index = -1;
   double T_fixed = 1.0;
+  // A phase with a time-varying term and free durations in it or before it: the durations
+  // t depends on, in time order, which its collocation and start blocks take as inputs, and
+  // start_time plus the fixed durations before it.
+  std::vector<int> time_vars;
+  double fixed_before = 0.0;
   std::vector<double> x0;
   std::vector<int> state_var, control_var;
   std::vector<int> mu_var;  // normalized: per collocation point, n_amb normal velocities
@@ -210,6 +217,22 @@ struct PhaseData {
 template <class T>
 void put_parameters(const Block& b, int npar, const T* z, T* after) {
   if (npar > 0) std::copy(z + b.par_z, z + b.par_z + npar, after);
+}
+
+// The time at fraction s of the phase (s = cum + frac tau; 0 at its start), as a function of
+// the free durations in z when the block has them (b.t_z), else the constant t.
+template <class T>
+T active_time(const PhaseData& pd, const Block& b, const T* z, double s, double t) {
+  if (b.t_z < 0) return T(t);
+  T out(pd.fixed_before + (pd.T_index >= 0 ? 0.0 : pd.T_fixed * s));
+  for (std::size_t k = 0; k < pd.time_vars.size(); ++k) {
+    const bool own = pd.time_vars[k] == pd.T_index;
+    if (!own)
+      out += z[b.t_z + k];
+    else if (s != 0.0)
+      out += s * z[b.t_z + k];
+  }
+  return out;
 }
 
 template <class T>

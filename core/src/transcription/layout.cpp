@@ -101,6 +101,13 @@ void parameter_comps(int npar, int par_var, Block& b, Comps& comps) {
   for (int i = 0; i < npar; ++i) comps.push_back({{par_var + i, 1.0}});
 }
 
+// Appends the free durations the time of a time-varying phase depends on.
+void time_comps(const PhaseData& pd, Block& b, Comps& comps) {
+  if (pd.time_vars.empty()) return;
+  b.t_z = static_cast<int>(comps.size());
+  for (int v : pd.time_vars) comps.push_back({{v, 1.0}});
+}
+
 // Appends the next `count` constraint rows to b.
 void add_rows(Block& b, int count, int* row) {
   for (int r = 0; r < count; ++r) b.row.push_back((*row)++);
@@ -135,6 +142,11 @@ void LgrTranscription::Impl::layout(const Impl* like) {
   npar = static_cast<int>(problem.parameters.size());
   par_var = v;
   n = v + npar;
+  std::vector<int> free_so_far;
+  for (PhaseData& pd : P) {
+    if (pd.T_index >= 0) free_so_far.push_back(pd.T_index);
+    if (pd.ph->time_varying()) pd.time_vars = free_so_far;
+  }
   // Scratch for intermediate AD values (states and parameters, velocities, jump images) of
   // any block.
   int max_nx = 0, max_ndx = 0;
@@ -142,7 +154,7 @@ void LgrTranscription::Impl::layout(const Impl* like) {
     max_nx = std::max(max_nx, pd.nx);
     max_ndx = std::max(max_ndx, pd.ndx);
   }
-  std::size_t pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx + npar) + 8;
+  std::size_t pool_size = 2 * static_cast<std::size_t>(max_nx + max_ndx + npar + 1) + 8;
 
   variable_values();
   pool_size = std::max(pool_size, layout_blocks());
@@ -265,6 +277,7 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
       state_comps(pd, 0, comps);
       control_comps(pd, pd.start_ctrl, comps);
       parameter_comps(npar, par_var, b, comps);
+      time_comps(pd, b, comps);
       make_block(b, comps);
       blocks.push_back(std::move(b));
     }
@@ -362,6 +375,7 @@ Block LgrTranscription::Impl::collocation_block(int p, int k, int j, int* row) {
   control_comps(pd, nodes, comps);
   for (int i = 0; i < pd.n_amb; ++i) comps.push_back({{pd.mu_var[k * pd.d + j - 1] + i, 1.0}});
   parameter_comps(npar, par_var, b, comps);
+  time_comps(pd, b, comps);
   make_block(b, comps);
   return b;
 }
@@ -393,7 +407,10 @@ void LgrTranscription::Impl::index_blocks(const Impl* like) {
         for (int r = 0; r < pd.nv; ++r) b.ix->jac_T.push_back(jac.get(b.row[r], pd.T_index));
         for (int i = 0; i < pd.n_int; ++i)
           b.ix->jac_T_integral.push_back(jac.get(pd.int_row + i, pd.T_index));
-        for (int c = 0; c < nv; ++c) b.ix->hess_T.push_back(hess.lower(pd.T_index, b.vars[c]));
+        for (int c = 0; c < nv; ++c) {
+          b.ix->hess_T.push_back(hess.lower(pd.T_index, b.vars[c]));
+          if (b.vars[c] == pd.T_index) b.ix->T_column = c;
+        }
       }
     } else if (b.kind == BlockKind::kLinkage) {
       const PhaseData& next = P[b.other];
@@ -425,7 +442,7 @@ bool LgrTranscription::Impl::fits(const Problem& q) const {
     if (pd.ambient || a.tangent_ode != pd.form || a.dynamics->nx() != pd.nx ||
         a.dynamics->ndx() != pd.ndx || a.dynamics->nu() != pd.nu || a.segments != pd.N ||
         a.state_degree != pd.d || a.effective_control_degree() != pd.du ||
-        a.duration.free != (pd.T_index >= 0) ||
+        a.duration.free != (pd.T_index >= 0) || a.time_varying() != b.time_varying() ||
         a.path_constraints.size() != b.path_constraints.size() ||
         a.integral_constraints.size() != b.integral_constraints.size() ||
         a.terminal_costs.empty() != b.terminal_costs.empty())

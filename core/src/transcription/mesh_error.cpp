@@ -22,7 +22,7 @@ std::vector<std::vector<double>> LgrTranscription::mesh_errors(const double* x) 
     const MatrixXd Es = interpolation_matrix(pd.seg.nodes, taus);
     const MatrixXd Eu = interpolation_matrix(pd.unodes, taus);
     std::vector<double> errors;
-    std::vector<double> xs(pd.nx + I.npar), xi(pd.ndx), us(pd.nu);
+    std::vector<double> xs(pd.nx + I.npar + 1), xi(pd.ndx), us(pd.nu);
     std::copy(x + I.par_var, x + I.par_var + I.npar, xs.begin() + pd.nx);
     MatrixXd U;
     for (int k = 0; k < pd.N; ++k) {
@@ -42,6 +42,7 @@ std::vector<std::vector<double>> LgrTranscription::mesh_errors(const double* x) 
         Eigen::VectorXd z = X.row(l).transpose();
         to_state(pd, z.data(), xs.data());
         const double t = t0 + T * (pd.cum[k] + pd.frac[k] * taus[l]);
+        xs[pd.nx + I.npar] = t;
         ph.dynamics->evaluate(t, xs.data(), us.data(), xi.data(), pd.data.get());
         Eigen::VectorXd rate(pd.nv);
         if (pd.form == TangentOde::kExact)

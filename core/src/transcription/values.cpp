@@ -41,6 +41,11 @@ void LgrTranscription::Impl::variable_values() {
   xl.assign(n, -kInfinity);
   xu.assign(n, kInfinity);
   x_init.assign(n, 0.0);
+  double fixed = problem.start_time;
+  for (PhaseData& pd : P) {
+    pd.fixed_before = fixed;
+    if (pd.T_index < 0) fixed += pd.T_fixed;
+  }
   for (PhaseData& pd : P) {
     const Phase& ph = *pd.ph;
     const int nstate = pd.N * pd.d + 1;

@@ -262,10 +262,12 @@ phases:
   const PhaseTrajectory& ph = r.trajectory.phases[0];
   for (std::size_t i = 0; i < ph.t.size(); ++i)
     if (ph.t[i] > 1.0 && ph.t[i] < 2.5) EXPECT_NEAR(ph.x[i][0], std::sin(ph.t[i]), 0.05) << ph.t[i];
-  // With a free duration it is refused, as any time-varying term.
-  EXPECT_THROW(testing::LoadProblem(
-                   Replaced(track, "duration: 3.0", "duration: {lower: 1, upper: 5}"), host),
-               Error);
+  // Expressions read t as the transcription's scalar, so a free duration is allowed
+  // (tests/core/transcription/free_time_test.cpp has the derivatives and optima).
+  EXPECT_TRUE(pf.problem.phases[0].running_costs[0].term->time_differentiable());
+  const ProblemFile free = testing::LoadProblem(
+      Replaced(track, "duration: 3.0", "duration: {lower: 1, upper: 5}"), host);
+  EXPECT_TRUE(free.problem.phases[0].duration.free);
 }
 
 TEST(ExpressionTerms, ANonFiniteRateDuringTheSolveNamesItsPlace) {

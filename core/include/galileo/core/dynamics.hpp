@@ -22,6 +22,9 @@ class GALILEO_API DynamicsData {
 /// values the transcription passes behind the state, x[nx() + i] (as for terms, TermContext).
 struct DynamicsContext {
   std::vector<std::string> parameters;
+  /// Whether the caller passes t behind the parameters, x[nx() + parameters.size()], as the
+  /// call's scalar (as TermContext::active_time).
+  bool active_time = false;
 };
 
 /// Continuous dynamics xi = f(t, x, u), where xi is the body (right-trivialized) velocity in
@@ -42,9 +45,11 @@ class GALILEO_API Dynamics {
   virtual std::vector<std::string> control_names() const;
   /// The manifold to use when the problem file names none, as YAML (e.g. "euclidean").
   virtual std::string default_manifold() const { return "euclidean"; }
-  /// Whether f depends on t. Derivatives with respect to t are not propagated, so a
-  /// time-varying model is refused in phases whose start time or duration is free.
+  /// Whether f depends on t. A time-varying model is refused in phases whose start time or
+  /// duration is free unless it reads t from its state buffer (DynamicsContext::active_time)
+  /// and says so: time_differentiable(), whose derivatives in the durations then follow.
   virtual bool time_varying() const { return false; }
+  virtual bool time_differentiable() const { return false; }
   virtual std::unique_ptr<DynamicsData> create_data() const { return nullptr; }
 
   virtual void evaluate(double t, const double* x, const double* u, double* xi,
@@ -79,6 +84,11 @@ template <class M>
 struct has_default_manifold<M, std::void_t<decltype(std::declval<const M&>().default_manifold())>>
     : std::true_type {};
 template <class M, class = void>
+struct has_time_differentiable : std::false_type {};
+template <class M>
+struct has_time_differentiable<
+    M, std::void_t<decltype(std::declval<const M&>().time_differentiable())>> : std::true_type {};
+template <class M, class = void>
 struct has_time_varying : std::false_type {};
 template <class M>
 struct has_time_varying<M, std::void_t<decltype(std::declval<const M&>().time_varying())>>
@@ -93,6 +103,7 @@ struct has_time_varying<M, std::void_t<decltype(std::declval<const M&>().time_va
 ///     std::vector<std::string> state_names() const;   // optional
 ///     std::vector<std::string> control_names() const; // optional
 ///     bool time_varying() const;                      // optional, default false
+///     bool time_differentiable() const;               // optional, default false
 ///     std::string default_manifold() const;           // optional, default "euclidean"
 ///   };
 template <class Model>
@@ -130,6 +141,12 @@ class DynamicsT final : public Dynamics {
   bool time_varying() const override {
     if constexpr (detail::has_time_varying<Model>::value)
       return model_.time_varying();
+    else
+      return false;
+  }
+  bool time_differentiable() const override {
+    if constexpr (detail::has_time_differentiable<Model>::value)
+      return model_.time_differentiable();
     else
       return false;
   }

@@ -92,6 +92,17 @@ struct Phase {
   int effective_control_degree() const {
     return control_degree > 0 ? control_degree : state_degree;
   }
+  /// Whether the dynamics or a running cost, path or integral constraint depends on t.
+  bool time_varying() const {
+    if (dynamics && dynamics->time_varying()) return true;
+    for (const auto& c : running_costs)
+      if (c.term->time_varying()) return true;
+    for (const auto& c : path_constraints)
+      if (c.term->time_varying()) return true;
+    for (const auto& c : integral_constraints)
+      if (c.term->time_varying()) return true;
+    return false;
+  }
 };
 
 enum class EventSide { kStart, kEnd };

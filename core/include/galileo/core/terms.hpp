@@ -29,6 +29,12 @@ struct TermContext {
   /// (for a boundary constraint, points[num_points()] holds them). A term that does not use
   /// parameters reads only x[0..nx) and need not know.
   std::vector<std::string> parameters;
+  /// Whether the caller also passes the time t behind the parameters, as the call's scalar:
+  /// x[nx + parameters.size()] (the transcription and the outputs do, for the terms of a
+  /// problem file). Its derivatives are those of t in free phase durations, so a
+  /// time-varying term that reads t there (and says so, time_differentiable()) may be used
+  /// where durations are free.
+  bool active_time = false;
 };
 
 /// L(t, x, u), integrated over the phase by the Radau quadrature.
@@ -40,6 +46,9 @@ class GALILEO_API RunningCost {
  public:
   virtual ~RunningCost() = default;
   virtual bool time_varying() const { return false; }
+  /// Whether the term reads t from its state buffer (TermContext::active_time), so that its
+  /// derivatives in free durations follow; else a time-varying term needs fixed durations.
+  virtual bool time_differentiable() const { return false; }
   virtual double evaluate(double t, const double* x, const double* u) const = 0;
   virtual Jet1 evaluate(double t, const Jet1* x, const Jet1* u) const = 0;
   virtual Jet2 evaluate(double t, const Jet2* x, const Jet2* u) const = 0;
@@ -77,6 +86,8 @@ class GALILEO_API PathConstraint {
   virtual std::vector<double> lower() const = 0;
   virtual std::vector<double> upper() const = 0;
   virtual bool time_varying() const { return false; }
+  /// As RunningCost::time_differentiable().
+  virtual bool time_differentiable() const { return false; }
   /// What each row constrains, with its unit ("FR_foot velocity x (m/s)"), for outputs and
   /// plots; size() entries. Default: "row 0", "row 1", ...
   virtual std::vector<std::string> row_names() const;

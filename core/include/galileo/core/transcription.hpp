@@ -26,10 +26,12 @@ struct Trajectory {
   std::vector<PhaseTrajectory> phases;
   /// The values of Problem::parameters, in order.
   std::vector<double> parameters;
-  /// What a term reads at sample i of phase p: the state followed by the parameters.
+  /// What a term reads at sample i of phase p: the state followed by the parameters and
+  /// the time (TermContext).
   std::vector<double> term_state(std::size_t p, std::size_t i) const {
     std::vector<double> x = phases[p].x[i];
     x.insert(x.end(), parameters.begin(), parameters.end());
+    x.push_back(phases[p].t[i]);
     return x;
   }
 };
