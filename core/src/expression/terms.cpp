@@ -324,9 +324,13 @@ class ExpressionBoundaryConstraint final
     }
     const std::vector<std::string> none;
     const std::vector<std::string>& parameters = points.empty() ? none : points[0].parameters;
-    np_ = static_cast<int>(parameters.size());
-    par_offset_ = static_cast<int>(in.size());
-    ExpressionCompiler c(with_parameters(in, parameters));
+    // Behind the points: the parameters, then each point's phase duration.
+    behind_ = static_cast<int>(parameters.size() + points.size());
+    behind_offset_ = static_cast<int>(in.size());
+    in = with_parameters(in, parameters);
+    for (std::size_t k = 0; k < points.size(); ++k)
+      in.push_back("p" + std::to_string(k + 1) + ".duration");
+    ExpressionCompiler c(in);
     for (std::size_t k = 0; k < points.size(); ++k)
       add_positions(c, "p" + std::to_string(k + 1), offsets_[k], sizes_[k]);
     c.read_definitions(p);
@@ -342,14 +346,14 @@ class ExpressionBoundaryConstraint final
   void eval(const T* const* pts, T* out) const {
     T* w = program_.workspace<T>();
     for (std::size_t k = 0; k < sizes_.size(); ++k) load(w, offsets_[k], pts[k], sizes_[k]);
-    load(w, par_offset_, pts[sizes_.size()], np_);
+    load(w, behind_offset_, pts[sizes_.size()], behind_);
     program_.run(w);
     copy_outputs(program_, w, size(), out);
   }
 
  private:
   std::vector<int> offsets_, sizes_;
-  int np_ = 0, par_offset_ = 0;
+  int behind_ = 0, behind_offset_ = 0;
   ExpressionProgram program_;
   std::vector<double> lower_, upper_;
 };

@@ -107,7 +107,8 @@ void LgrTranscription::Impl::eval(const Block& b, const T* z, T* out) {
       const BoundaryEntry& be = problem.boundary[b.other];
       std::vector<const T*>& pts = ptrs<T>();
       pts.resize(be.points.size() + 1);
-      pts.back() = b.par_z >= 0 ? z + b.par_z : z;  // the parameters, past the last point
+      // Past the last point: the parameters, then each point's phase duration.
+      pts.back() = z + (b.par_z >= 0 ? b.par_z : b.t_z);
       T* x = buf.data();
       const T* zk = z;
       for (std::size_t k = 0; k < be.points.size(); ++k) {

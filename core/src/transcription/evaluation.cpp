@@ -64,6 +64,11 @@ void LgrTranscription::Impl::load_z(Block& b, const double* x) const {
   // A fixed duration enters the terminal block as a constant.
   if (b.kind == BlockKind::kTerminal && P[b.phase].T_index < 0)
     b.z[P[b.phase].nv] = P[b.phase].T_fixed;
+  if (b.kind == BlockKind::kBoundary) {
+    const std::vector<EventPoint>& points = problem.boundary[b.other].points;
+    for (std::size_t k = 0; k < points.size(); ++k)
+      if (P[points[k].phase].T_index < 0) b.z[b.t_z + k] = P[points[k].phase].T_fixed;
+  }
 }
 
 std::string LgrTranscription::Impl::describe_block(const Block& b, int output, bool row) const {

@@ -129,8 +129,10 @@ struct Block {
   std::vector<int> row;  // per output: constraint row, or -1 (objective terms)
   int other = -1;        // linkage: next phase; boundary: index
   int par_z = -1;        // where the static parameters begin in z (none: -1)
-  int t_z = -1;          // where the free durations t depends on begin (PhaseData::time_vars)
-  int res_out = 0;       // the first objective residual's output
+  // Where the durations begin in z: collocation and start, the free ones t depends on
+  // (PhaseData::time_vars); boundary, each point's phase duration (a fixed one a constant).
+  int t_z = -1;
+  int res_out = 0;  // the first objective residual's output
   int n_res = 0;
   // Where the block's derivatives go in the sparse matrices: made by layout(), or shared
   // with the block of a transcription of the same shape (an MPC's last cycle), not copied.

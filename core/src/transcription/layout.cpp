@@ -334,6 +334,12 @@ std::size_t LgrTranscription::Impl::layout_blocks() {
     }
     pool_size = std::max(pool_size, total_nx + 8);
     parameter_comps(npar, par_var, b, comps);
+    b.t_z = static_cast<int>(comps.size());
+    for (const auto& pt : be.points) {
+      const int T = P[pt.phase].T_index;
+      comps.push_back(T >= 0 ? std::vector<std::pair<int, double>>{{T, 1.0}}
+                             : std::vector<std::pair<int, double>>{});
+    }
     make_block(b, comps);
     blocks.push_back(std::move(b));
   }

@@ -153,6 +153,68 @@ TEST(FreeTime, EveryBackendReachesTheClosedFormOptima) {
   }
 }
 
+// Three phases x' = u (0 -> 1 -> 2, then resting), the first two of free duration, tied by a
+// boundary constraint on the points' phase durations, T1 = 4 T3 T2 with T3 = 1/2 fixed: with
+// the fee T1 + T2, J = 1 / (2 T1) + 1 / (2 T2) + T1 + T2 = 3 / (4 T2) + 3 T2, least at
+// T2* = 1/2 (T1* = 1) with J* = 3.
+const char* const kTiedDurations = R"yaml(
+solver: {tolerance: 1.0e-12, constraint_tolerance: 1.0e-12}
+phases:
+  - name: one
+    dynamics: &line {type: expression, states: [x], controls: [u], rates: {x: u}}
+    segments: 1
+    degree: 2
+    duration: {lower: 0.1, upper: 5, guess: 2}
+    initial_state: [0.0]
+    final_state: [1.0]
+    running_cost: &effort {type: expression, expression: "u^2 / 2"}
+    terminal_cost: &fee {type: expression, expression: duration}
+  - name: two
+    dynamics: *line
+    segments: 1
+    degree: 2
+    duration: {lower: 0.1, upper: 5, guess: 1.5}
+    final_state: [2.0]
+    running_cost: *effort
+    terminal_cost: *fee
+  - name: three
+    dynamics: *line
+    segments: 1
+    degree: 2
+    duration: 0.5
+    running_cost: *effort
+boundary:
+  - type: expression
+    points: [{phase: one, at: end}, {phase: two, at: start}, {phase: three, at: end}]
+    expression: "p1.duration - 4 * p3.duration * p2.duration"
+)yaml";
+
+TEST(FreeTime, BoundaryConstraintsSeeTheirPointsDurations) {
+  PluginHost host;
+  const ProblemFile pf = testing::LoadProblem(kTiedDurations, host);
+  for (const DerivativeStrategy s :
+       {DerivativeStrategy::kTaped, DerivativeStrategy::kDenseForward}) {
+    LgrTranscription::Options options;
+    options.derivatives = s;
+    LgrTranscription nlp(pf.problem, options);
+    std::vector<double> x(nlp.num_variables()), g(nlp.num_constraints());
+    nlp.initial_point(x.data());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.1 * std::sin(3.0 * i + 1.0);
+    testing::ExpectNlpDerivatives(nlp, x, 1e-6);
+    ASSERT_TRUE(nlp.constraints(x.data(), g.data()));
+    const std::vector<double> T = nlp.durations(x.data());
+    EXPECT_NEAR(g.back(), T[0] - 2 * T[1], 1e-14);
+  }
+  for (const std::string& name : host.available(PluginKind::kBackend)) {
+    auto backend = host.make_backend(name, Config::map());
+    const SolveResult r = solve_problem(pf.problem, *backend, pf.solver, pf.dense_samples);
+    ASSERT_TRUE(r.summary.converged()) << name << ": " << r.summary.message;
+    EXPECT_NEAR(r.summary.objective, 3.0, 1e-9) << name;
+    EXPECT_NEAR(r.durations[0], 1.0, 1e-6) << name;
+    EXPECT_NEAR(r.durations[1], 0.5, 1e-6) << name;
+  }
+}
+
 // A plugin term that reads t only from its double argument cannot be differentiated in the
 // durations: refused, naming it.
 struct ClockCost : RunningCostT<ClockCost> {

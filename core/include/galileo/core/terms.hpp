@@ -26,8 +26,9 @@ struct TermContext {
   const Dynamics* dynamics = nullptr;
   /// The problem's static parameters, by name (Problem::parameters). The transcription
   /// passes their values behind every state buffer a term sees: x[nx + i] is parameter i
-  /// (for a boundary constraint, points[num_points()] holds them). A term that does not use
-  /// parameters reads only x[0..nx) and need not know.
+  /// (for a boundary constraint, points[num_points()] holds them, followed by each point's
+  /// phase duration). A term that does not use parameters reads only x[0..nx) and need not
+  /// know.
   std::vector<std::string> parameters;
   /// Whether the caller also passes the time t behind the parameters, as the call's scalar:
   /// x[nx + parameters.size()] (the transcription and the outputs do, for the terms of a
@@ -98,7 +99,8 @@ class GALILEO_API PathConstraint {
 };
 
 /// lower <= b(x_1, ..., x_K) <= upper on the states at K event points (phase starts or
-/// ends). points[k] has the nx of the phase that point belongs to.
+/// ends). points[k] has the nx of the phase that point belongs to; points[K] holds the
+/// problem's parameters (TermContext::parameters) and then the K points' phase durations.
 class GALILEO_API BoundaryConstraint {
  public:
   virtual ~BoundaryConstraint() = default;
