@@ -15,7 +15,18 @@ if(GALILEO_HAVE_MUJOCO)
 endif()
 
 add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/bench_ocp_qp.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp
-                       galileo/check_plugin_command.cpp)
+                       galileo/check_plugin_command.cpp galileo/batch_command.cpp)
+# `galileo batch` hands its cases out over MPI when OpenMPI is there (scripts/setup installs
+# it), else it runs them in one process.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  target_sources(galileo PRIVATE galileo/batch_mpi.cpp)
+  target_link_libraries(galileo PRIVATE MPI::MPI_CXX)
+  set(GALILEO_HAVE_MPI ON PARENT_SCOPE)
+else()
+  target_sources(galileo PRIVATE galileo/batch_local.cpp)
+  set(GALILEO_HAVE_MPI OFF PARENT_SCOPE)
+endif()
 if(GALILEO_HAVE_MUJOCO)
   target_sources(galileo PRIVATE galileo/mpc_command.cpp galileo/view_command.cpp galileo/bench_mpc.cpp
                                  galileo/check_robot_command.cpp)

@@ -45,8 +45,12 @@ Phase phase_of(PluginHost& host, const CheckPluginArgs& a) {
   p.dynamics = host.make_dynamics(type, spec.is_scalar() ? Config::map() : spec);
   p.manifold = host.make_manifold(spec_or(a.manifold, p.dynamics->default_manifold()),
                                   ManifoldContext{p.dynamics->nx(), p.dynamics->ndx()});
-  p.context = {"check",          p.dynamics->nx(), p.dynamics->ndx(),
-               p.dynamics->nu(), p.manifold.get(), p.dynamics.get()};
+  p.context.phase_name = "check";
+  p.context.nx = p.dynamics->nx();
+  p.context.ndx = p.dynamics->ndx();
+  p.context.nu = p.dynamics->nu();
+  p.context.manifold = p.manifold.get();
+  p.context.dynamics = p.dynamics.get();
   return p;
 }
 

@@ -17,6 +17,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "batch_command.hpp"
 #include "bench.hpp"
 #include "check_plugin_command.hpp"
 #include "check_robot_command.hpp"
@@ -259,6 +260,26 @@ CLI::App* add_solve_command(CLI::App& app, SolveArgs& solve) {
   return s;
 }
 
+// `galileo batch` and its options.
+CLI::App* add_batch_command(CLI::App& app, galileo::app::BatchArgs& batch) {
+  CLI::App* bt = app.add_subcommand(
+      "batch", "solve every case of a sweep, over MPI under mpirun or srun (docs/batch.md)");
+  bt->add_option("sweep", batch.sweep, "sweep file (YAML): problem(s), grid, cases, set");
+  bt->add_option("--out", batch.out, "the batch folder (a rerun resumes it)")->required();
+  bt->add_flag("--status", batch.status, "print how far the batch in --out is, and its results");
+  bt->add_flag("--quiet,-q", batch.quiet, "print nothing but errors");
+  return bt;
+}
+
+int run_batch_command(galileo::app::BatchArgs& batch) {
+  if (!batch.status && batch.sweep.empty())
+    throw galileo::Error("galileo batch needs a sweep file (or --status)");
+  batch.interrupt = &g_interrupt;
+  const StopOnSignals stop;
+  const int rc = galileo::app::run_batch(batch);
+  return rc == 130 ? StopOnSignals::exit_code() : rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -299,6 +320,9 @@ int main(int argc, char** argv) {
   b->add_option("--examples", bench.examples, "folder of the problem files (default: installed)");
   b->add_option("--qps", bench.qps,
                 "ocp_qp: a QP file (ocp_sqp's qp_dump) to time instead of the MPC's");
+
+  galileo::app::BatchArgs batch;
+  CLI::App* bt = add_batch_command(app, batch);
 
   galileo::app::CheckPluginArgs plugin;
   CLI::App* cp = app.add_subcommand(
@@ -360,6 +384,7 @@ int main(int argc, char** argv) {
     // Given empty, --out would silently write nothing (solve) or the default folder (mpc).
     for (auto [sub, out] : {
              std::pair<CLI::App*, const std::string*>{s, &solve.out},
+             {bt, &batch.out},
 #ifdef GALILEO_HAVE_MPC
              {mp, &mpc.out},
 #endif
@@ -374,6 +399,7 @@ int main(int argc, char** argv) {
     if (pt->parsed()) return galileo::app::run_plot(plot);
     if (b->parsed()) return galileo::app::run_bench(bench);
     if (cp->parsed()) return galileo::app::run_check_plugin(plugin);
+    if (bt->parsed()) return run_batch_command(batch);
 #ifdef GALILEO_HAVE_MPC
     if (mp->parsed()) {
       mpc.duration_given = mp->count("--duration") > 0;

@@ -55,10 +55,11 @@ std::vector<std::string> interpreters() {
 
 int run_plot(const PlotArgs& a) {
   if (!fs::is_directory(a.dir)) throw Error("run folder '" + a.dir + "' does not exist");
-  if (!fs::exists(fs::path(a.dir) / "trajectory.csv") && !fs::exists(fs::path(a.dir) / "log.csv"))
+  if (!fs::exists(fs::path(a.dir) / "trajectory.csv") && !fs::exists(fs::path(a.dir) / "log.csv") &&
+      !fs::exists(fs::path(a.dir) / "results.json"))
     throw Error("'" + a.dir +
-                "' holds no known outputs: expected trajectory.csv (galileo solve --out) or "
-                "log.csv (galileo mpc --out)");
+                "' holds no known outputs: expected trajectory.csv (galileo solve --out), "
+                "log.csv (galileo mpc --out) or results.json (galileo batch --out)");
   const fs::path script = share_dir() / "plot" / "galileo_plot.py";
   if (!fs::exists(script))
     throw Error("the plot script '" + script.string() + "' is missing: reinstall galileo");

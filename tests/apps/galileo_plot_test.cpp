@@ -139,8 +139,8 @@ TEST_F(Plot, FolderWithoutKnownOutputs) {
   const CliRun r = run("plot " + dir_.string());
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_TRUE(contains(r.output,
-                       "holds no known outputs: expected trajectory.csv (galileo solve --out) or "
-                       "log.csv (galileo mpc --out)"))
+                       "holds no known outputs: expected trajectory.csv (galileo solve --out), "
+                       "log.csv (galileo mpc --out) or results.json (galileo batch --out)"))
       << r.output;
 }
 

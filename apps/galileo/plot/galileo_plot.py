@@ -436,9 +436,65 @@ def mpc_figures(run_dir):
     return figures
 
 
+def swept_axis(results):
+    """The swept value of each case as a number, and its label: the first override that differs
+    between cases (a list's first differing entry), else the case's index."""
+    rows = [r.get("overrides") or [] for r in results]
+    for k in range(min(len(o) for o in rows) if rows else 0):
+        texts = [o[k] for o in rows]
+        if len(set(texts)) < 2:
+            continue
+        key = texts[0].split("=", 1)[0]
+        values = [t.split("=", 1)[1] for t in texts]
+        try:
+            return [float(v) for v in values], key
+        except ValueError:
+            pass
+        lists = [v.strip("[]").split(",") for v in values]
+        for i in range(min(len(parts) for parts in lists)):
+            try:
+                column = [float(parts[i]) for parts in lists]
+            except ValueError:
+                continue
+            if len(set(column)) > 1:
+                return column, f"{key}[{i}]"
+    return list(range(len(results))), "case"
+
+
+def plot_batch(plt, results, name):
+    x, label = swept_axis(results)
+    fig, axes = grid(plt, 3, f"{name}: {len(results)} cases")
+    series = [("objective", "objective"), ("iterations", "iterations"), ("solve_time_s", "solve time (s)")]
+    for ax, (key, title) in zip(axes, series):
+        done = [(xi, r[key]) for xi, r in zip(x, results)
+                if r.get(key) is not None and r.get("status") in ("success", "acceptable")]
+        other = [(xi, r[key]) for xi, r in zip(x, results)
+                 if r.get(key) is not None and r.get("status") not in ("success", "acceptable")]
+        if done:
+            ax.plot(*zip(*sorted(done)), "o-", color="C0", label="converged")
+        if other:
+            ax.plot(*zip(*sorted(other)), "x", color="C3", label="not converged")
+        ax.set_xlabel(label)
+        ax.set_title(title)
+    figure_legend(fig, axes)
+    return fig
+
+
+def batch_figures(run_dir):
+    """The figures of a galileo batch folder, from its results.json."""
+    path = os.path.join(run_dir, "results.json")
+    results = load_json(path)
+    if not isinstance(results, list) or not all(isinstance(r, dict) for r in results):
+        raise BadInput(f"{path}: not a galileo batch table (a JSON list of cases expected)")
+    if not results:
+        raise BadInput(f"{path}: no cases")
+    name = os.path.basename(os.path.abspath(run_dir))
+    return [("batch", lambda plt: plot_batch(plt, results, name))]
+
+
 def main(argv):
     parser = argparse.ArgumentParser(prog="galileo plot", description=__doc__.splitlines()[0])
-    parser.add_argument("dir", help="a galileo solve --out or galileo mpc --out folder")
+    parser.add_argument("dir", help="a galileo solve, mpc or batch --out folder")
     parser.add_argument("--out", help="where the figures go (default: DIR/plots)")
     parser.add_argument("--format", default="svg,png", help="comma-separated: svg, png, pdf (default svg,png)")
     args = parser.parse_args(argv)
@@ -453,10 +509,12 @@ def main(argv):
             raise BadInput(f"run folder '{run_dir}' does not exist")
         is_solve = os.path.exists(os.path.join(run_dir, "trajectory.csv"))
         is_mpc = os.path.exists(os.path.join(run_dir, "log.csv"))
-        if not (is_solve or is_mpc):
-            raise BadInput(f"'{run_dir}' holds no known outputs: expected trajectory.csv (galileo solve --out)"
-                           " or log.csv (galileo mpc --out)")
-        figures = (solve_figures(run_dir) if is_solve else []) + (mpc_figures(run_dir) if is_mpc else [])
+        is_batch = os.path.exists(os.path.join(run_dir, "results.json"))
+        if not (is_solve or is_mpc or is_batch):
+            raise BadInput(f"'{run_dir}' holds no known outputs: expected trajectory.csv (galileo solve --out),"
+                           " log.csv (galileo mpc --out) or results.json (galileo batch --out)")
+        figures = ((solve_figures(run_dir) if is_solve else []) + (mpc_figures(run_dir) if is_mpc else [])
+                   + (batch_figures(run_dir) if is_batch else []))
     except BadInput as e:
         print(f"galileo plot: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
