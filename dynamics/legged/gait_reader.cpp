@@ -97,6 +97,13 @@ void read_goal(const Config& params, GaitGoal* goal) {
   goal->at_rest = g->get("at_rest", goal->at_rest);
 }
 
+// A key's value read into a request must satisfy `ok`, said by `what` at the key (a default
+// is valid): the problem the schedule writes would otherwise refuse it at a key the user
+// never wrote, or solve nonsense.
+void require(const Config& map, const char* key, bool ok, const char* what) {
+  if (!ok && map.has(key)) map.at(key).fail(std::string(key) + " " + what);
+}
+
 // Friction, terrain, limits and the mesh.
 void read_limits(const Config& params, GaitRequest* r) {
   r->friction = params.get("friction", r->friction);
@@ -117,6 +124,16 @@ void read_limits(const Config& params, GaitRequest* r) {
   r->segments = params.get("segments", r->segments);
   r->degree = params.get("degree", r->degree);
   r->control_degree = params.get("control_degree", r->degree);
+  require(params, "friction", r->friction > 0, "must be positive");
+  require(params, "cone", r->cone == "pyramid" || r->cone == "smooth", "must be pyramid or smooth");
+  require(params, "clearance", r->clearance >= 0, "must not be negative (m)");
+  require(params, "max_force", r->max_force > 0, "must be positive (N)");
+  require(params, "foot_velocity_limit", r->foot_velocity_limit > 0, "must be positive (m/s)");
+  require(params, "joint_velocity_limit", r->joint_velocity_limit > 0, "must be positive (rad/s)");
+  require(params, "segments", r->segments >= 1, "must be at least 1");
+  require(params, "degree", r->degree >= 1 && r->degree <= 40, "must be in [1, 40]");
+  require(params, "control_degree", *r->control_degree >= 1 && *r->control_degree <= r->degree,
+          "must be in [1, degree]");
 }
 
 // The rigid body's weights and the full kinematics' have keys of their own.
@@ -135,6 +152,15 @@ void read_weights(const Config& params, bool rigid_body, GaitWeights* w) {
     w->joint_rate = c->get("joint_rate", w->joint_rate);
     w->feet = c->get("feet", w->feet);
   }
+  for (const auto& [key, value] : {std::pair<const char*, double>{"momentum", w->momentum},
+                                   {"position", w->position},
+                                   {"orientation", w->orientation},
+                                   {"force", w->force},
+                                   {"joints", w->joints},
+                                   {"joint_rate", w->joint_rate},
+                                   {"foot_velocity", w->foot_velocity},
+                                   {"feet", w->feet}})
+    require(*c, key, value >= 0, "must not be negative (a weight)");
 }
 
 void read_swing_targets(const Config& params, const CentroidalModel& model, GaitRequest* r) {

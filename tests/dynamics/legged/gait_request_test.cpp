@@ -249,6 +249,31 @@ TEST(GaitRequest, BadParametersAreLocatedErrors) {
             "test.yaml:8:10: schedule.reach: expected 3 numbers, got 2");
   EXPECT_EQ(error_of("  gait: trot\n  reach: [0.1, 0, 0.1]\n", "single_rigid_body"),
             "test.yaml:8:10: schedule.reach: reach: three positive half sizes (m)");
+  // The limits, the mesh and the weights at the user's own keys, not at the problem's that
+  // the schedule writes.
+  EXPECT_EQ(error_of("  gait: trot\n  friction: -1\n"),
+            "test.yaml:8:13: schedule.friction: friction must be positive");
+  EXPECT_EQ(error_of("  gait: trot\n  clearance: -0.1\n"),
+            "test.yaml:8:14: schedule.clearance: clearance must not be negative (m)");
+  EXPECT_EQ(error_of("  gait: trot\n  max_force: 0\n"),
+            "test.yaml:8:14: schedule.max_force: max_force must be positive (N)");
+  EXPECT_EQ(error_of("  gait: trot\n  cone: octagon\n"),
+            "test.yaml:8:9: schedule.cone: cone must be pyramid or smooth");
+  EXPECT_EQ(error_of("  gait: trot\n  foot_velocity_limit: -1\n", "single_rigid_body"),
+            "test.yaml:8:24: schedule.foot_velocity_limit: foot_velocity_limit must be positive "
+            "(m/s)");
+  EXPECT_EQ(error_of("  gait: trot\n  joint_velocity_limit: 0\n"),
+            "test.yaml:8:25: schedule.joint_velocity_limit: joint_velocity_limit must be "
+            "positive (rad/s)");
+  EXPECT_EQ(error_of("  gait: trot\n  segments: 0\n"),
+            "test.yaml:8:13: schedule.segments: segments must be at least 1");
+  EXPECT_EQ(error_of("  gait: trot\n  degree: 99\n"),
+            "test.yaml:8:11: schedule.degree: degree must be in [1, 40]");
+  EXPECT_EQ(error_of("  gait: trot\n  degree: 3\n  control_degree: 7\n"),
+            "test.yaml:9:19: schedule.control_degree: control_degree must be in [1, degree]");
+  EXPECT_EQ(error_of("  gait: trot\n  weights: {momentum: -5}\n"),
+            "test.yaml:8:23: schedule.weights.momentum: momentum must not be negative (a "
+            "weight)");
   EXPECT_EQ(error_of("  gait: []\n  settle: 0\n"),
             "test.yaml:7:9: schedule.gait: no phases: the gait is empty and there is no settle or "
             "finish phase");
