@@ -61,6 +61,9 @@ std::string flow_yaml(const Config& c) {
   return out + (c.is_map() ? "}" : "]");
 }
 
+// A batch's folder holds a few files per case; beyond this many, split the sweep.
+constexpr std::size_t kMaxCases = 1000000;
+
 std::string case_id(std::size_t i, std::size_t count) {
   std::string s = std::to_string(i);
   const std::size_t width = std::max<std::size_t>(4, std::to_string(count - 1).size());
@@ -118,9 +121,9 @@ std::string last_line(const fs::path& log) {
 }
 
 // Runs `galileo solve` on case c (from the solution of `from`, if given) into its folder, its
-// output into its log; SIGINT to it once
-// `interrupt` is set. The solve dies with this process (PR_SET_PDEATHSIG: a killed rank
-// leaves no solve writing behind it). Returns the wait status.
+// output into its log; SIGINT to it once `interrupt` is set. The solve dies with this
+// process (PR_SET_PDEATHSIG: a killed rank leaves no solve writing behind it). Returns the
+// wait status.
 int solve_case(const Layout& at, const BatchCase& c, const BatchCase* from,
                const std::atomic<bool>* interrupt) {
   std::vector<std::string> args{self_executable(),       "solve",  c.problem, "--out",
@@ -380,6 +383,9 @@ Sweep read_sweep(const std::string& sweep_file) {
       const Config& values = g->at(k);
       if (!values.is_sequence() || values.size() == 0)
         values.fail("a grid key takes a non-empty list of values");
+      if (points.size() * values.size() > kMaxCases)  // before the product is made
+        values.fail("the grid has more than " + std::to_string(kMaxCases) +
+                    " points: split the sweep into several batches");
       std::vector<std::vector<std::string>> next;
       std::vector<std::vector<int>> next_indices;
       for (std::size_t p = 0; p < points.size(); ++p)
@@ -408,6 +414,9 @@ Sweep read_sweep(const std::string& sweep_file) {
   root.check_all_used();
   std::vector<BatchCase>& out = sweep.cases;
   const std::size_t count = problems.size() * points.size() * listed.size();
+  if (count > kMaxCases)
+    root.fail("the sweep has " + std::to_string(count) + " cases, more than " +
+              std::to_string(kMaxCases) + ": split it into several batches");
   for (std::size_t p = 0; p < problems.size(); ++p)
     for (std::size_t g = 0; g < points.size(); ++g)
       for (std::size_t l = 0; l < listed.size(); ++l) {
@@ -430,10 +439,15 @@ namespace {
 // resumed batch is the same sweep.
 void lay_out(const Layout& at, const std::vector<BatchCase>& cases) {
   {
+    const fs::path known = at.dir / "cases.json";
+    std::error_code ec;
+    if (fs::is_directory(at.dir) && !fs::is_empty(at.dir, ec) && !fs::exists(known))
+      throw Error("'" + at.dir.string() +
+                  "' is neither empty nor a galileo batch folder (no cases.json): give a new "
+                  "or empty --out");
     make_output_dir(at.dir.string());
     for (const char* sub : {"cases", "logs", "records"}) make_output_dir((at.dir / sub).string());
     const std::string listing = cases_json(cases);
-    const fs::path known = at.dir / "cases.json";
     if (fs::exists(known)) {
       std::ifstream in(known);
       const std::string before((std::istreambuf_iterator<char>(in)), {});

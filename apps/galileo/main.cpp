@@ -172,6 +172,10 @@ int run_solve(const SolveArgs& a) {
     for (std::size_t p = 0; p < r.durations.size(); ++p)
       std::printf("Phase %-20s duration %.12g\n", pf.problem.phases[p].name.c_str(),
                   r.durations[p]);
+    for (std::size_t i = 0; i < pf.problem.parameters.size() && i < r.trajectory.parameters.size();
+         ++i)
+      std::printf("Parameter %-16s %.12g\n", pf.problem.parameters[i].name.c_str(),
+                  r.trajectory.parameters[i]);
     std::printf("Between the nodes          max violation %.3g%s%s\n",
                 r.between_nodes.max_violation, r.between_nodes.where.empty() ? "" : ", ",
                 r.between_nodes.where.c_str());
@@ -195,9 +199,12 @@ int run_solve(const SolveArgs& a) {
       std::printf(
           "Wrote "
           "%s/"
-          "{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv%s%s%s}\n",
+          "{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv%s%s%s%s}"
+          "\n",
           a.out.c_str(), r.costates.empty() ? "" : ",costates.csv",
-          integrals.empty() ? "" : ",integrals.csv", refined ? ",mesh_history.json" : "");
+          integrals.empty() ? "" : ",integrals.csv",
+          pf.problem.parameters.empty() ? "" : ",parameters.csv",
+          refined ? ",mesh_history.json" : "");
   }
   if (a.plot) {
     galileo::app::PlotArgs figures;

@@ -298,17 +298,33 @@ TEST_F(Batch, BadSweepFilesAreFileErrors) {
        "grid.phases[0].segments: a grid key takes a non-empty list of values"},
       {"problem: P\ncases: []\n", "'cases' is a non-empty list of maps"},
       {"problem: P\ngird: {}\n", "unknown key 'gird'"},
+      {"problem: P\nwarm_start: always\n", "warm_start is none or nearest, got 'always'"},
+      // 1001^3 points: refused before the product is made.
+      {"problem: P\ngrid:\n  a: [V]\n  b: [V]\n  c: [V]\n",
+       "grid.b: the grid has more than 1000000 points"},
   };
   for (const auto& c : cases) {
     std::string text = c.text;
     if (const std::size_t at = text.find("problem: P"); at != std::string::npos)
       text.replace(at + 9, 1, problem);
+    std::string values = "[0";
+    for (int i = 1; i <= 1000; ++i) values += ", " + std::to_string(i);
+    for (std::size_t at; (at = text.find("[V]")) != std::string::npos;)
+      text.replace(at, 3, values + "]");
     const testing::CliRun run =
         testing::RunGalileo("batch " + write("bad.yaml", text) + " --out " + (dir_ / "o").string());
     EXPECT_EQ(run.code, 2) << c.text;
     EXPECT_TRUE(testing::contains(run.output, c.message)) << c.text << ": " << run.output;
     EXPECT_TRUE(testing::contains(run.output, "bad.yaml:")) << run.output;
   }
+  // A folder that holds something else is not written into.
+  write("busy/notes.txt", "mine");
+  const testing::CliRun busy =
+      testing::RunGalileo("batch " + sweep() + " --out " + (dir_ / "busy").string());
+  EXPECT_EQ(busy.code, 2);
+  EXPECT_TRUE(testing::contains(busy.output, "is neither empty nor a galileo batch folder"))
+      << busy.output;
+  EXPECT_FALSE(fs::exists(dir_ / "busy" / "cases"));
 }
 
 }  // namespace

@@ -155,6 +155,24 @@ TEST_F(CliOutputs, IntegralConstraintsAreWrittenWithTheirValues) {
   EXPECT_FALSE(fs::exists(fs::path(other) / "integrals.csv"));
 }
 
+TEST_F(CliOutputs, StaticParametersArePrintedAndWritten) {
+  const std::string out = (dir_ / "out").string();
+  const testing::CliRun r = testing::RunGalileo(
+      "solve " + testing::SourcePath("examples/expressions/spring_stiffness.yaml") + " --out " +
+      out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(contains(r.output, "Parameter k                2.46740110027")) << r.output;
+  EXPECT_TRUE(contains(r.output, ",parameters.csv}")) << r.output;
+  const std::string text = testing::ReadFile(fs::path(out) / "parameters.csv");
+  ASSERT_EQ(text.rfind("name,value\nk,2.46740110027", 0), 0u) << text;
+  // --guess starts from it (the parameter's guess: its value there).
+  const testing::CliRun again = testing::RunGalileo(
+      "solve -q " + testing::SourcePath("examples/expressions/spring_stiffness.yaml") +
+      " --guess " + out);
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_TRUE(contains(again.output, "objective 2.46740110027")) << again.output;
+}
+
 TEST_F(CliOutputs, AnEmptyOutNameIsRefused) {
   const std::string file = testing::SourcePath("examples/brachistochrone.yaml");
   const testing::CliRun r = testing::RunGalileo("solve " + file + " -q --out ''");

@@ -31,8 +31,8 @@ struct DynamicsContext {
 /// the tangent space at x: for a vector space simply dx/dt.
 ///
 /// Buffers: x has nx() entries (ambient coordinates of the phase manifold), followed by the
-/// problem's static parameters (DynamicsContext), u has nu(), xi has ndx(). `data` is what
-/// create_data() returned (may be nullptr).
+/// problem's static parameters and the time (DynamicsContext), u has nu(), xi has ndx().
+/// `data` is what create_data() returned (may be nullptr).
 class GALILEO_API Dynamics {
  public:
   virtual ~Dynamics() = default;

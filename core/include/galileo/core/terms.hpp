@@ -31,10 +31,11 @@ struct TermContext {
   /// know.
   std::vector<std::string> parameters;
   /// Whether the caller also passes the time t behind the parameters, as the call's scalar:
-  /// x[nx + parameters.size()] (the transcription and the outputs do, for the terms of a
-  /// problem file). Its derivatives are those of t in free phase durations, so a
-  /// time-varying term that reads t there (and says so, time_differentiable()) may be used
-  /// where durations are free.
+  /// x[nx + parameters.size()] (the transcription and the outputs do, for the running costs
+  /// and path and integral constraints of a problem file; terminal costs get the duration,
+  /// jump maps and boundary constraints no time). Its derivatives are those of t in free
+  /// phase durations, so a time-varying term that reads t there (and says so,
+  /// time_differentiable()) may be used where durations are free.
   bool active_time = false;
 };
 
