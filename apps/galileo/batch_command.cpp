@@ -283,6 +283,20 @@ std::map<std::string, int> write_results(const Layout& at, const std::vector<Bat
   return counts;
 }
 
+// The cases done (run, whatever their status) and those of them not converged.
+struct Tally {
+  int done = 0, not_converged = 0;
+};
+Tally tally(const std::map<std::string, int>& counts) {
+  Tally t;
+  for (const auto& [status, n] : counts) {
+    if (status == "not_run") continue;
+    t.done += n;
+    if (!converged(status)) t.not_converged += n;
+  }
+  return t;
+}
+
 std::string format_seconds(double s) {
   char buf[32];
   if (s < 120)
@@ -305,14 +319,9 @@ int print_status(const Layout& at) {
     list.push_back(std::move(b));
   }
   const std::map<std::string, int> counts = write_results(at, list);
-  int done = 0, failed = 0;
-  for (const auto& [status, n] : counts) {
-    if (status == "not_run") continue;
-    done += n;
-    if (!converged(status)) failed += n;
-  }
-  std::printf("%s: %d of %zu cases done, %d not converged\n", at.dir.string().c_str(), done,
-              list.size(), failed);
+  const Tally t = tally(counts);
+  std::printf("%s: %d of %zu cases done, %d not converged\n", at.dir.string().c_str(), t.done,
+              list.size(), t.not_converged);
   for (const auto& [status, n] : counts) std::printf("  %-18s %d\n", status.c_str(), n);
   std::printf("results: %s\n", (at.dir / "results.csv").string().c_str());
   return 0;
@@ -438,26 +447,24 @@ namespace {
 // Rank 0 lays the folder out (the others see it once a case is handed to them) and checks a
 // resumed batch is the same sweep.
 void lay_out(const Layout& at, const std::vector<BatchCase>& cases) {
-  {
-    const fs::path known = at.dir / "cases.json";
-    std::error_code ec;
-    if (fs::is_directory(at.dir) && !fs::is_empty(at.dir, ec) && !fs::exists(known))
+  const fs::path known = at.dir / "cases.json";
+  std::error_code ec;
+  if (fs::is_directory(at.dir) && !fs::is_empty(at.dir, ec) && !fs::exists(known))
+    throw Error("'" + at.dir.string() +
+                "' is neither empty nor a galileo batch folder (no cases.json): give a new "
+                "or empty --out");
+  make_output_dir(at.dir.string());
+  for (const char* sub : {"cases", "logs", "records"}) make_output_dir((at.dir / sub).string());
+  const std::string listing = cases_json(cases);
+  if (fs::exists(known)) {
+    std::ifstream in(known);
+    const std::string before((std::istreambuf_iterator<char>(in)), {});
+    if (before != listing)
       throw Error("'" + at.dir.string() +
-                  "' is neither empty nor a galileo batch folder (no cases.json): give a new "
-                  "or empty --out");
-    make_output_dir(at.dir.string());
-    for (const char* sub : {"cases", "logs", "records"}) make_output_dir((at.dir / sub).string());
-    const std::string listing = cases_json(cases);
-    if (fs::exists(known)) {
-      std::ifstream in(known);
-      const std::string before((std::istreambuf_iterator<char>(in)), {});
-      if (before != listing)
-        throw Error("'" + at.dir.string() +
-                    "' holds another sweep's cases (cases.json differs): resume it with the "
-                    "same sweep file, or give another --out");
-    } else {
-      write_file_atomically(known.string(), listing);
-    }
+                  "' holds another sweep's cases (cases.json differs): resume it with the "
+                  "same sweep file, or give another --out");
+  } else {
+    write_file_atomically(known.string(), listing);
   }
 }
 
@@ -521,18 +528,12 @@ int run_batch(const BatchArgs& args) {
   };
   const bool ok = run_cases(todo, hooks, args.interrupt);
   if (!ok) return 0;  // a rank other than 0: rank 0 reports
-  const std::map<std::string, int> counts = write_results(at, cases);
-  int done = 0, not_converged = 0;
-  for (const auto& [status, n] : counts) {
-    if (status == "not_run") continue;
-    done += n;
-    if (!converged(status)) not_converged += n;
-  }
+  const Tally t = tally(write_results(at, cases));
   if (!args.quiet)
-    std::printf("galileo batch: %d of %zu cases done, %d not converged; %s\n", done, cases.size(),
-                not_converged, (at.dir / "results.csv").string().c_str());
+    std::printf("galileo batch: %d of %zu cases done, %d not converged; %s\n", t.done, cases.size(),
+                t.not_converged, (at.dir / "results.csv").string().c_str());
   if (args.interrupt != nullptr && args.interrupt->load()) return 130;
-  return not_converged == 0 && done == static_cast<int>(cases.size()) ? 0 : 1;
+  return t.not_converged == 0 && t.done == static_cast<int>(cases.size()) ? 0 : 1;
 }
 
 }  // namespace galileo::app

@@ -147,6 +147,23 @@ void ExpectNlpDerivatives(Nlp& nlp, const std::vector<double>& x, double toleran
   }
 }
 
+void ExpectTranscriptionDerivatives(
+    const Problem& problem, double tolerance,
+    const std::function<void(LgrTranscription&, const std::vector<double>&)>& also) {
+  for (const DerivativeStrategy s :
+       {DerivativeStrategy::kTaped, DerivativeStrategy::kDenseForward}) {
+    LgrTranscription::Options options;
+    options.derivatives = s;
+    LgrTranscription nlp(problem, options);
+    std::vector<double> x(nlp.num_variables());
+    nlp.initial_point(x.data());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.1 * std::sin(3.0 * i + 1.0);
+    SCOPED_TRACE(to_string(s));
+    ExpectNlpDerivatives(nlp, x, tolerance);
+    if (also) also(nlp, x);
+  }
+}
+
 ProblemFile LoadProblem(const std::string& yaml, PluginHost& host) {
   const Config root = Config::from_yaml_string(yaml, "test.yaml");
   return load_problem(root, host, SourcePath("tests"));

@@ -17,6 +17,7 @@
 #include "galileo/core/plugin_host.hpp"
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
+#include "galileo/core/transcription.hpp"
 
 namespace galileo::testing {
 
@@ -59,6 +60,13 @@ void ExpectManifoldInvariants(const Manifold& manifold, int samples, double radi
 /// Compares gradient, constraint Jacobian and Lagrangian Hessian of an NLP at x with
 /// central differences of its values and first derivatives.
 void ExpectNlpDerivatives(Nlp& nlp, const std::vector<double>& x, double tolerance);
+
+/// ExpectNlpDerivatives on the transcription of `problem` with each derivative strategy (taped,
+/// dense_forward), at its initial point moved by 0.1 sin(3 i + 1) in variable i; `also` then
+/// runs on each transcription at that point.
+void ExpectTranscriptionDerivatives(
+    const Problem& problem, double tolerance,
+    const std::function<void(LgrTranscription&, const std::vector<double>&)>& also = {});
 
 /// A problem file given as text, resolved with the build tree's plugins.
 ProblemFile LoadProblem(const std::string& yaml, PluginHost& host);

@@ -52,16 +52,7 @@ phases:
 TEST(FreeTime, DerivativesFollowTheDurationsForBothStrategies) {
   PluginHost host;
   const ProblemFile pf = testing::LoadProblem(kTimed, host);
-  for (const DerivativeStrategy s :
-       {DerivativeStrategy::kTaped, DerivativeStrategy::kDenseForward}) {
-    LgrTranscription::Options options;
-    options.derivatives = s;
-    LgrTranscription nlp(pf.problem, options);
-    std::vector<double> x(nlp.num_variables());
-    nlp.initial_point(x.data());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.1 * std::sin(3.0 * i + 1.0);
-    testing::ExpectNlpDerivatives(nlp, x, 1e-6);
-  }
+  testing::ExpectTranscriptionDerivatives(pf.problem, 1e-6);
 }
 
 TEST(FreeTime, ResidualJacobianFollowsTheDurations) {
@@ -192,19 +183,13 @@ boundary:
 TEST(FreeTime, BoundaryConstraintsSeeTheirPointsDurations) {
   PluginHost host;
   const ProblemFile pf = testing::LoadProblem(kTiedDurations, host);
-  for (const DerivativeStrategy s :
-       {DerivativeStrategy::kTaped, DerivativeStrategy::kDenseForward}) {
-    LgrTranscription::Options options;
-    options.derivatives = s;
-    LgrTranscription nlp(pf.problem, options);
-    std::vector<double> x(nlp.num_variables()), g(nlp.num_constraints());
-    nlp.initial_point(x.data());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.1 * std::sin(3.0 * i + 1.0);
-    testing::ExpectNlpDerivatives(nlp, x, 1e-6);
-    ASSERT_TRUE(nlp.constraints(x.data(), g.data()));
-    const std::vector<double> T = nlp.durations(x.data());
-    EXPECT_NEAR(g.back(), T[0] - 2 * T[1], 1e-14);
-  }
+  testing::ExpectTranscriptionDerivatives(pf.problem, 1e-6,
+                                          [](LgrTranscription& nlp, const std::vector<double>& x) {
+                                            std::vector<double> g(nlp.num_constraints());
+                                            ASSERT_TRUE(nlp.constraints(x.data(), g.data()));
+                                            const std::vector<double> T = nlp.durations(x.data());
+                                            EXPECT_NEAR(g.back(), T[0] - 2 * T[1], 1e-14);
+                                          });
   for (const std::string& name : host.available(PluginKind::kBackend)) {
     auto backend = host.make_backend(name, Config::map());
     const SolveResult r = solve_problem(pf.problem, *backend, pf.solver, pf.dense_samples);

@@ -70,16 +70,7 @@ TEST(IntegralConstraints, DerivativesMatchDifferencesWithAFreeDuration) {
   std::string text = testing::Replaced(kRamp, "duration: 2.0", "duration: {guess: 2.0, upper: 9}");
   text = testing::Replaced(text, R"("t", upper: 5)", R"("sqrt(1 + u^2) * x", upper: 5)");
   const ProblemFile pf = testing::LoadProblem(text, host);
-  for (const DerivativeStrategy s :
-       {DerivativeStrategy::kTaped, DerivativeStrategy::kDenseForward}) {
-    LgrTranscription::Options options;
-    options.derivatives = s;
-    LgrTranscription nlp(pf.problem, options);
-    std::vector<double> x(nlp.num_variables());
-    nlp.initial_point(x.data());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.1 * std::sin(3.0 * i + 1.0);
-    testing::ExpectNlpDerivatives(nlp, x, 1e-6);
-  }
+  testing::ExpectTranscriptionDerivatives(pf.problem, 1e-6);
 }
 
 TEST(IntegralConstraints, DidoMultiplierAndHamiltonianMatchTheCircularArc) {

@@ -118,16 +118,7 @@ TEST(StaticParameters, TermsSeeTheirValues) {
 TEST(StaticParameters, DerivativesMatchDifferencesForBothStrategies) {
   PluginHost host;
   const ProblemFile pf = testing::LoadProblem(kEverywhere, host);
-  for (const DerivativeStrategy s :
-       {DerivativeStrategy::kTaped, DerivativeStrategy::kDenseForward}) {
-    LgrTranscription::Options options;
-    options.derivatives = s;
-    LgrTranscription nlp(pf.problem, options);
-    std::vector<double> x(nlp.num_variables());
-    nlp.initial_point(x.data());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] += 0.1 * std::sin(3.0 * i + 1.0);
-    testing::ExpectNlpDerivatives(nlp, x, 1e-6);
-  }
+  testing::ExpectTranscriptionDerivatives(pf.problem, 1e-6);
 }
 
 struct Example {
