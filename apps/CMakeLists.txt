@@ -14,7 +14,7 @@ if(GALILEO_HAVE_MUJOCO)
                   PUBLIC galileo_mpc galileo_qp PRIVATE mujoco::mujoco)
 endif()
 
-add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/bench_ocp_qp.cpp galileo/constraint_outputs.cpp galileo/plot_command.cpp
+add_executable(galileo galileo/main.cpp galileo/bench.cpp galileo/bench_derivatives.cpp galileo/bench_ocp_qp.cpp galileo/plot_command.cpp
                        galileo/check_plugin_command.cpp galileo/batch_command.cpp)
 # `galileo batch` hands its cases out over MPI when OpenMPI is there (scripts/setup installs
 # it), else it runs them in one process.

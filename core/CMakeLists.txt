@@ -27,6 +27,8 @@ add_library(galileo_core SHARED
   src/product_manifold.cpp
   src/scaling.cpp
   src/solve.cpp
+  src/solve_file.cpp
+  src/solve_file_outputs.cpp
   src/tape_derivatives.cpp
   src/transcription/block_eval.cpp
   src/transcription/costates.cpp

@@ -21,7 +21,6 @@
 #include "bench.hpp"
 #include "check_plugin_command.hpp"
 #include "check_robot_command.hpp"
-#include "constraint_outputs.hpp"
 #include "mpc_command.hpp"
 #include "plot_command.hpp"
 #include "view_command.hpp"
@@ -30,6 +29,7 @@
 #include "galileo/core/plugin_host.hpp"
 #include "galileo/core/problem_file.hpp"
 #include "galileo/core/solve.hpp"
+#include "galileo/core/solve_file.hpp"
 #include "galileo/core/version.hpp"
 
 namespace {
@@ -85,31 +85,15 @@ struct SolveArgs {
   bool plot = false;
 };
 
-// Solves the file's problem, pass by pass when it asks for mesh refinement (then `pf.problem`
-// becomes the last pass's and `refined` tells the passes).
-galileo::SolveResult solve_file(galileo::ProblemFile& pf, galileo::NlpBackend& backend,
-                                const galileo::SolverOptions& opts, bool quiet,
-                                std::optional<galileo::RefinedSolve>* refined) {
-  if (!pf.mesh_refinement)
-    return galileo::solve_problem(pf.problem, backend, opts, pf.dense_samples);
-  auto print = [quiet](const galileo::MeshPass& m) {
-    if (quiet) return;
-    std::string mesh;
-    for (std::size_t p = 0; p < m.segments.size(); ++p)
-      mesh +=
-          (p ? ", " : "") + std::to_string(m.segments[p]) + " x " + std::to_string(m.degrees[p]);
-    std::printf("mesh pass %d: %s: %s, objective %.12g, %d iterations, error estimate %.3g\n\n",
-                m.pass, mesh.c_str(), galileo::to_string(m.summary.status).c_str(),
-                m.summary.objective, m.summary.iterations, m.max_error);
-    std::fflush(stdout);
-  };
-  *refined = galileo::solve_with_mesh_refinement(pf.problem, backend, opts, pf.dense_samples,
-                                                 *pf.mesh_refinement, print);
-  pf.problem = (*refined)->problem;
-  if (!quiet) std::printf("Mesh refinement: %s\n", (*refined)->message.c_str());
-  if (!(*refined)->reached)
-    std::fprintf(stderr, "galileo: warning: mesh refinement: %s\n", (*refined)->message.c_str());
-  return (*refined)->result;
+// Prints one mesh-refinement pass (the CLI's progress line).
+void print_mesh_pass(const galileo::MeshPass& m) {
+  std::string mesh;
+  for (std::size_t p = 0; p < m.segments.size(); ++p)
+    mesh += (p ? ", " : "") + std::to_string(m.segments[p]) + " x " + std::to_string(m.degrees[p]);
+  std::printf("mesh pass %d: %s: %s, objective %.12g, %d iterations, error estimate %.3g\n\n",
+              m.pass, mesh.c_str(), galileo::to_string(m.summary.status).c_str(),
+              m.summary.objective, m.summary.iterations, m.max_error);
+  std::fflush(stdout);
 }
 
 int run_solve(const SolveArgs& a) {
@@ -127,20 +111,12 @@ int run_solve(const SolveArgs& a) {
   std::optional<galileo::OutputFolder> out;  // made before solving, to fail before, not after
   if (!a.out.empty()) out.emplace(a.out);
 
-  galileo::Config backend_params = pf.backend_params;
-  std::string backend_name = pf.backend;
-  if (!a.backend.empty() && a.backend != pf.backend) {
-    backend_name = a.backend;
-    backend_params = galileo::Config::map();
-  }
-  auto backend = host.make_backend(backend_name, backend_params);
   galileo::SolverOptions& opts = pf.solver;
   if (!a.derivatives.empty())
     opts.derivatives = galileo::derivative_strategy_from_string(a.derivatives);
   opts.verbosity = a.verbose ? 2 : (a.quiet ? 0 : 1);
-  std::string why;
-  if (!backend->validate(opts, &why))
-    throw galileo::Error("backend '" + backend_name + "': " + why);
+  auto backend = galileo::make_file_backend(host, pf, a.backend, opts);
+  const std::string& backend_name = a.backend.empty() ? pf.backend : a.backend;
 
   if (!a.quiet) {
     std::printf("galileo %s: %s, %zu phase(s), backend %s\n", GALILEO_VERSION,
@@ -158,8 +134,16 @@ int run_solve(const SolveArgs& a) {
     };
   }
   opts.interrupt = &g_interrupt;
-  std::optional<galileo::RefinedSolve> refined;
-  const galileo::SolveResult r = solve_file(pf, *backend, opts, a.quiet, &refined);
+  const galileo::FileSolve solved = galileo::solve_problem_file(
+      pf, *backend, opts,
+      a.quiet ? std::function<void(const galileo::MeshPass&)>{} : print_mesh_pass);
+  const galileo::SolveResult& r = solved.result;
+  if (solved.refined) {
+    if (!a.quiet) std::printf("Mesh refinement: %s\n", solved.refined->message.c_str());
+    if (!solved.refined->reached)
+      std::fprintf(stderr, "galileo: warning: mesh refinement: %s\n",
+                   solved.refined->message.c_str());
+  }
 
   if (!a.quiet) {
     std::printf("\n%s", r.summary.full_report().c_str());
@@ -183,17 +167,12 @@ int run_solve(const SolveArgs& a) {
     std::printf("%s\n", r.summary.brief_report().c_str());
   }
   if (out) {
-    out->write("constraints.csv", galileo::app::constraints_csv(pf.problem, r.trajectory));
-    out->write("bounds.csv", galileo::app::bounds_csv(pf.problem, r.trajectory));
-    const std::string integrals = galileo::app::integrals_csv(pf.problem, r.integrals);
-    if (!integrals.empty()) out->write("integrals.csv", integrals);
     galileo::SolveOrigin origin;
     origin.problem_file = std::filesystem::absolute(a.file).lexically_normal().string();
     origin.overrides = pf.overrides;
     if (!a.guess.empty())
       origin.guess_from = std::filesystem::absolute(a.guess).lexically_normal().string();
-    galileo::write_solve_outputs(*out, r, pf.problem, origin);
-    if (refined) out->write("mesh_history.json", galileo::mesh_history_json(*refined));
+    galileo::write_file_solve(*out, solved, pf.problem, origin);
     out->commit();
     if (!a.quiet)
       std::printf(
@@ -202,9 +181,9 @@ int run_solve(const SolveArgs& a) {
           "{summary.json,trajectory.csv,trajectory_dense.csv,constraints.csv,bounds.csv%s%s%s%s}"
           "\n",
           a.out.c_str(), r.costates.empty() ? "" : ",costates.csv",
-          integrals.empty() ? "" : ",integrals.csv",
+          galileo::integrals_csv(pf.problem, r.integrals).empty() ? "" : ",integrals.csv",
           pf.problem.parameters.empty() ? "" : ",parameters.csv",
-          refined ? ",mesh_history.json" : "");
+          solved.refined ? ",mesh_history.json" : "");
   }
   if (a.plot) {
     galileo::app::PlotArgs figures;

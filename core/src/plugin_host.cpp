@@ -215,8 +215,10 @@ PluginHost::~PluginHost() = default;
 
 std::string PluginHost::default_plugin_dir() {
   // The directory of libgalileo_core itself: the same layout in the build and install trees.
+  // Normal form: loaded through a relative RPATH (the Python extension's $ORIGIN/../../lib)
+  // the location has '..' steps, which messages and listings should not show.
   const fs::path core = boost::dll::this_line_location().string();
-  return (core.parent_path() / "galileo" / "plugins").string();
+  return (core.parent_path() / "galileo" / "plugins").lexically_normal().string();
 }
 
 void PluginHost::prepend_search_path(const std::string& dir) {

@@ -1,11 +1,11 @@
-#include "constraint_outputs.hpp"
+#include "galileo/core/solve_file.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-namespace galileo::app {
+namespace galileo {
 namespace {
 
 std::string format(double v) {
@@ -98,4 +98,4 @@ std::string bounds_csv(const Problem& problem, const Trajectory& collocation) {
   return out.str();
 }
 
-}  // namespace galileo::app
+}  // namespace galileo
