@@ -51,6 +51,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DA
 # against the install it ships with.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/plugins/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/plugins)
+# The Python package's example scripts (docs/python.md).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/python/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/python
+        FILES_MATCHING PATTERN "*.py")
 # The out-of-tree program on galileo::sim, likewise.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/sim/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/examples/sim)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/galileo/models

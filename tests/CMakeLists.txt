@@ -209,7 +209,7 @@ galileo_test(backends/ipopt_backend_test.cpp)
 # find_package(galileo) from an install, used by the out-of-tree plugin example it ships.
 add_test(NAME Install.OutOfTreePlugin
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR}
-          ${PROJECT_BINARY_DIR}/tests/install_scratch)
+          ${PROJECT_BINARY_DIR}/tests/install_scratch $<$<BOOL:${GALILEO_HAVE_PYTHON}>:${Python3_EXECUTABLE}>)
 set_tests_properties(Install.OutOfTreePlugin PROPERTIES LABELS install TIMEOUT 300)
 # And from an install, a program of one's own on galileo::sim; without MuJoCo, skipped.
 if(TARGET galileo_sim)
@@ -316,6 +316,34 @@ else()
                        dynamics/single_rigid_body_test.cpp dynamics/gait_schedule_test.cpp
                        dynamics/legged_terms_test.cpp accuracy/legged_offline_test.cpp)
 endif()
+
+# galileo_pytest(<python/test_name.py>): one pytest file of the Python package's tests, one
+# CTest test (Python.test_name), run on the build tree's package (docs/python.md).
+set(GALILEO_HAVE_PYTEST OFF)
+if(GALILEO_HAVE_PYTHON)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE pytest_rc
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(pytest_rc EQUAL 0)
+    set(GALILEO_HAVE_PYTEST ON)
+  endif()
+endif()
+function(galileo_pytest source)
+  if(NOT GALILEO_HAVE_PYTEST)
+    galileo_test_skipped("needs the Python package and pytest (pybind11-dev, python3-numpy, python3-pytest)" ${source})
+    return()
+  endif()
+  get_filename_component(name ${source} NAME_WE)
+  add_test(NAME Python.${name}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+  set_tests_properties(Python.${name} PROPERTIES LABELS unit TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;GALILEO_BIN=$<TARGET_FILE:galileo>;GALILEO_SOURCE_DIR=${PROJECT_SOURCE_DIR};GALILEO_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+galileo_pytest(python/test_solve.py)
+galileo_pytest(python/test_problem.py)
+galileo_pytest(python/test_plugins.py)
+galileo_pytest(python/test_interrupt.py)
+galileo_pytest(python/test_examples.py)
 
 # What the sanitize subset needs: its tests, the plugins they load, the test plugins.
 get_property(galileo_plugins GLOBAL PROPERTY GALILEO_IN_TREE_PLUGINS)

@@ -2,7 +2,8 @@
 # Installs the build into a scratch prefix, builds the plugin example it ships
 # (examples/plugins) against it with find_package(galileo) only, and solves the example's
 # problems with the installed galileo: the swing-up on the circle must cost what it costs
-# with the angle on R, and the full turn on the circle the analytic 6 pi^2.
+# with the angle on R, and the full turn on the circle the analytic 6 pi^2. With a third
+# argument (a Python interpreter), the installed Python package solves the turn as well.
 set -euo pipefail
 build="$1"
 work="$2"
@@ -56,6 +57,21 @@ close "$swing_circle" "$swing" 1e-9 || fail "swing-up costs $swing_circle on the
 turn=$(solve turn_circle)
 six_pi2=$(awk 'BEGIN { printf "%.15g", 6 * atan2(0, -1)^2 }')
 close "$turn" "$six_pi2" 1e-9 || fail "full turn costs $turn, analytic 6 pi^2 = $six_pi2"
+
+# The installed Python package, when this build has one (the interpreter is the third
+# argument): from the prefix alone it finds its library and the plugins, and solves as the
+# installed command line does.
+python="${3:-}"
+if [ -n "$python" ]; then
+  init=$(find "$work/prefix" -path '*/galileo/__init__.py' | head -n 1)
+  [ -n "$init" ] || fail "the Python package was not installed under $work/prefix"
+  site=$(dirname "$(dirname "$init")")
+  py_turn=$(PYTHONPATH="$site" "$python" -c \
+    'import galileo, sys; r = galileo.solve(sys.argv[1]); assert r.converged, r.status; print(repr(r.objective))' \
+    "$project/turn_circle.yaml" 2> "$work/python.log") ||
+    fail "the installed Python package: $(cat "$work/python.log")"
+  close "$py_turn" "$turn" 1e-12 || fail "Python's full turn costs $py_turn, the command line's $turn"
+fi
 
 rm -rf "$work"
 echo "install + out-of-tree plugins: ok (swing-up $swing on R, $swing_circle on the circle;" \

@@ -1,0 +1,326 @@
+// galileo._core: the C++ side of the Python package (python/galileo/). The only translation
+// unit that sees pybind11. It loads and solves problem files exactly as `galileo solve` does
+// (galileo/core/solve_file.hpp); the Python modules give it its friendly shape.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "galileo/core/error.hpp"
+#include "galileo/core/output.hpp"
+#include "galileo/core/plugin_host.hpp"
+#include "galileo/core/problem_file.hpp"
+#include "galileo/core/solve.hpp"
+#include "galileo/core/solve_file.hpp"
+#include "galileo/core/version.hpp"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Where a problem comes from: a file (`path`), or YAML text written by Problem.to_yaml()
+// (`text`, named `name` in messages, its relative paths resolved against `base_dir`).
+struct Source {
+  std::string path, text, name, base_dir;
+  std::vector<std::string> overrides;  // `--set KEY=VALUE`, as the command line's
+};
+
+// A solve and what it needs to stay valid: the problem's plugin objects live in the host's
+// libraries, so the host is destroyed last.
+struct Solution {
+  std::shared_ptr<galileo::PluginHost> host;
+  galileo::ProblemFile file;
+  galileo::FileSolve solved;
+  galileo::SolveOrigin origin;
+  std::string backend;
+};
+
+std::shared_ptr<galileo::PluginHost> make_host(const std::vector<std::string>& plugin_paths) {
+  auto host = std::make_shared<galileo::PluginHost>();
+  // Prepended in reverse, so that the first given is searched first.
+  for (auto it = plugin_paths.rbegin(); it != plugin_paths.rend(); ++it) {
+    if (fs::is_directory(*it))
+      host->prepend_search_path(*it);
+    else
+      host->load_library(*it);
+  }
+  return host;
+}
+
+galileo::ProblemFile load(const Source& s, galileo::PluginHost& host) {
+  if (!s.path.empty()) return galileo::load_problem_file(s.path, host, s.overrides);
+  const galileo::Config root = galileo::Config::from_yaml_string(s.text, s.name);
+  galileo::apply_overrides(root, s.overrides);
+  galileo::ProblemFile pf = galileo::load_problem(root, host, s.base_dir);
+  pf.path = s.name;
+  pf.overrides = s.overrides;
+  return pf;
+}
+
+// YAML 1.2's core schema for a scalar's text: null, a boolean, an integer, a float, else text.
+py::object scalar_value(const std::string& t) {
+  static const std::regex kNull("~|null|Null|NULL|");
+  static const std::regex kTrue("true|True|TRUE"), kFalse("false|False|FALSE");
+  static const std::regex kInt("[-+]?[0-9]+");
+  static const std::regex kFloat(
+      "[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?|[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|"
+      "NAN)");
+  if (std::regex_match(t, kNull)) return py::none();
+  if (std::regex_match(t, kTrue)) return py::bool_(true);
+  if (std::regex_match(t, kFalse)) return py::bool_(false);
+  if (std::regex_match(t, kInt)) return py::int_(py::str(t));
+  if (std::regex_match(t, kFloat)) {
+    if (t.find("inf") != std::string::npos || t.find("Inf") != std::string::npos ||
+        t.find("INF") != std::string::npos)
+      return py::float_(t[0] == '-' ? -HUGE_VAL : HUGE_VAL);
+    if (t.find('.') == 0 && (t[1] == 'n' || t[1] == 'N')) return py::float_(std::nan(""));
+    return py::float_(std::strtod(t.c_str(), nullptr));
+  }
+  return py::str(t);
+}
+
+py::object to_python(const galileo::Config& c) {
+  if (c.is_null()) return py::none();
+  if (c.is_scalar()) return scalar_value(c.as_string());
+  if (c.is_sequence()) {
+    py::list items;
+    for (std::size_t i = 0; i < c.size(); ++i) items.append(to_python(c[i]));
+    return std::move(items);
+  }
+  py::dict entries;
+  for (const std::string& k : c.keys()) entries[py::str(k)] = to_python(c.at(k));
+  return std::move(entries);
+}
+
+py::array_t<double> matrix(const std::vector<std::vector<double>>& rows, std::size_t cols) {
+  py::array_t<double> a({rows.size(), cols});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < cols; ++j) m(i, j) = j < rows[i].size() ? rows[i][j] : std::nan("");
+  return a;
+}
+
+py::array_t<double> array1(const std::vector<double>& v) {
+  py::array_t<double> a(v.size());
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::list phases(const galileo::Trajectory& t) {
+  py::list out;
+  for (const galileo::PhaseTrajectory& p : t.phases) {
+    py::dict d;
+    d["name"] = p.name;
+    d["state_names"] = p.state_names;
+    d["control_names"] = p.control_names;
+    d["time"] = array1(p.t);
+    d["states"] = matrix(p.x, p.state_names.size());
+    d["controls"] = matrix(p.u, p.control_names.size());
+    out.append(d);
+  }
+  return out;
+}
+
+py::list costates(const std::vector<galileo::PhaseCostates>& cs) {
+  py::list out;
+  for (const galileo::PhaseCostates& c : cs) {
+    py::dict d;
+    d["name"] = c.name;
+    d["names"] = c.names;
+    d["time"] = array1(c.t);
+    d["costates"] = matrix(c.lambda, c.names.size());
+    d["hamiltonian"] = array1(c.hamiltonian);
+    out.append(d);
+  }
+  return out;
+}
+
+// Python's Ctrl-C reaches a solve that released the GIL through this: at each iteration the
+// callback takes the GIL and runs the interpreter's pending signal handlers (which only the
+// main thread does). A KeyboardInterrupt raised there stops the solve (status interrupted);
+// another exception of the user's callback is raised again after the solve.
+struct IterationBridge {
+  py::object callback;  // None or a callable(dict) -> bool | None
+  std::atomic<bool> stop{false};
+  std::optional<py::error_already_set> error;
+
+  bool operator()(const galileo::IterationInfo& it) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      const bool interrupted = PyErr_ExceptionMatches(PyExc_KeyboardInterrupt);
+      py::error_already_set e;
+      if (!interrupted) error = std::move(e);
+      stop = true;
+      return false;
+    }
+    if (callback.is_none()) return true;
+    try {
+      py::dict d;
+      d["iteration"] = it.iteration;
+      d["objective"] = it.objective;
+      d["primal_infeasibility"] = it.primal_infeasibility;
+      d["dual_infeasibility"] = it.dual_infeasibility;
+      d["barrier_parameter"] = it.barrier_parameter;
+      d["step_size"] = it.step_size;
+      d["elapsed_s"] = it.elapsed_s;
+      const py::object r = callback(d);
+      return r.is_none() || r.cast<bool>();
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
+      stop = true;
+      return false;
+    }
+  }
+};
+
+std::shared_ptr<Solution> solve(const Source& source, const std::string& backend,
+                                const std::string& derivatives, const std::string& guess_dir,
+                                const std::shared_ptr<Solution>& guess, bool verbose,
+                                const py::object& on_iteration,
+                                const std::vector<std::string>& plugin_paths) {
+  auto s = std::make_shared<Solution>();
+  s->host = make_host(plugin_paths);
+  s->file = load(source, *s->host);
+  galileo::ProblemFile& pf = s->file;
+  if (!guess_dir.empty()) {
+    try {
+      galileo::guess_from_run(pf.problem, guess_dir);
+    } catch (const galileo::Error& e) {
+      throw galileo::Error(std::string("guess: ") + e.what());
+    }
+  } else if (guess) {
+    const galileo::SolveResult& g = guess->solved.result;
+    galileo::guess_from_trajectory(pf.problem, g.dense.phases.empty() ? g.trajectory : g.dense);
+  }
+  galileo::SolverOptions& opts = pf.solver;
+  if (!derivatives.empty())
+    opts.derivatives = galileo::derivative_strategy_from_string(derivatives);
+  opts.verbosity = verbose ? 2 : 1;  // 1: on_iteration is called, the backend prints nothing
+  auto nlp_backend = galileo::make_file_backend(*s->host, pf, backend, opts);
+  s->backend = backend.empty() ? pf.backend : backend;
+
+  IterationBridge bridge;
+  bridge.callback = on_iteration;
+  opts.on_iteration = [&bridge](const galileo::IterationInfo& it) { return bridge(it); };
+  opts.interrupt = &bridge.stop;
+  {
+    py::gil_scoped_release nogil;
+    s->solved = galileo::solve_problem_file(pf, *nlp_backend, opts);
+  }
+  opts.on_iteration = nullptr;
+  opts.interrupt = nullptr;
+  if (bridge.error) throw std::move(*bridge.error);
+  if (!source.path.empty())
+    s->origin.problem_file = fs::absolute(source.path).lexically_normal().string();
+  s->origin.overrides = pf.overrides;
+  if (!guess_dir.empty())
+    s->origin.guess_from = fs::absolute(guess_dir).lexically_normal().string();
+  return s;
+}
+
+// What a loaded problem is made of (Problem.check()).
+py::dict describe(const galileo::ProblemFile& pf) {
+  py::dict d;
+  d["name"] = pf.problem.name;
+  d["backend"] = pf.backend;
+  py::list ps;
+  for (const galileo::Phase& p : pf.problem.phases) {
+    py::dict e;
+    e["name"] = p.name;
+    e["state_names"] = p.dynamics->state_names();
+    e["control_names"] = p.dynamics->control_names();
+    ps.append(e);
+  }
+  d["phases"] = ps;
+  std::vector<std::string> params;
+  for (const auto& q : pf.problem.parameters) params.push_back(q.name);
+  d["parameters"] = params;
+  return d;
+}
+
+void write_folder(const Solution& s, const std::string& dir) {
+  galileo::OutputFolder out(dir);
+  galileo::write_file_solve(out, s.solved, s.file.problem, s.origin);
+  out.commit();
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "Galileo's C++ core (use the galileo package)";
+  m.attr("__version__") = GALILEO_VERSION;
+  // Bad input: the command line's "galileo: error: ..." message, file positions and all.
+  py::register_exception<galileo::Error>(m, "Error", PyExc_ValueError);
+
+  py::class_<Source>(m, "Source")
+      .def(py::init<>())
+      .def_readwrite("path", &Source::path)
+      .def_readwrite("text", &Source::text)
+      .def_readwrite("name", &Source::name)
+      .def_readwrite("base_dir", &Source::base_dir)
+      .def_readwrite("overrides", &Source::overrides);
+
+  py::class_<Solution, std::shared_ptr<Solution>>(m, "Solution")
+      .def("summary_json",
+           [](const Solution& s) {
+             return galileo::summary_json(s.solved.result, s.file.problem, s.origin);
+           })
+      .def("report", [](const Solution& s) { return s.solved.result.summary.full_report(); })
+      .def("phases", [](const Solution& s) { return phases(s.solved.result.trajectory); })
+      .def("dense_phases", [](const Solution& s) { return phases(s.solved.result.dense); })
+      .def("costates", [](const Solution& s) { return costates(s.solved.result.costates); })
+      .def("parameter_values",
+           [](const Solution& s) { return s.solved.result.trajectory.parameters; })
+      .def("durations", [](const Solution& s) { return s.solved.result.durations; })
+      .def("mesh_history",
+           [](const Solution& s) {
+             return s.solved.refined ? galileo::mesh_history_json(*s.solved.refined)
+                                     : std::string();
+           })
+      .def_readonly("backend", &Solution::backend)
+      .def("write", &write_folder, py::arg("dir"), py::call_guard<py::gil_scoped_release>());
+
+  m.def("solve", &solve, py::arg("source"), py::arg("backend"), py::arg("derivatives"),
+        py::arg("guess_dir"), py::arg("guess"), py::arg("verbose"), py::arg("on_iteration"),
+        py::arg("plugin_paths"));
+  m.def(
+      "describe",
+      [](const Source& s, const std::vector<std::string>& plugin_paths) {
+        auto host = make_host(plugin_paths);
+        return describe(load(s, *host));
+      },
+      py::arg("source"), py::arg("plugin_paths"));
+  m.def(
+      "read_tree",
+      [](const Source& s) {
+        const galileo::Config root = s.path.empty()
+                                         ? galileo::Config::from_yaml_string(s.text, s.name)
+                                         : galileo::Config::from_yaml_file(s.path);
+        galileo::apply_overrides(root, s.overrides);
+        return to_python(root);
+      },
+      py::arg("source"));
+  m.def(
+      "plugins_json",
+      [](const std::vector<std::string>& plugin_paths) {
+        auto host = make_host(plugin_paths);
+        const auto plugins = host->list();
+        return galileo::plugins_json(plugins, host->problems(), host->search_path());
+      },
+      py::arg("plugin_paths"));
+  m.def(
+      "check_plugin_paths",
+      [](const std::vector<std::string>& plugin_paths) { make_host(plugin_paths); },
+      py::arg("plugin_paths"));
+}
