@@ -10,7 +10,7 @@ endif()
 # headers name its types only (galileo/sim/mujoco_fwd.hpp).
 if(GALILEO_HAVE_MUJOCO)
   galileo_library(sim INCLUDE sim/include
-                  SOURCES sim/wbc.cpp sim/legged_simulation.cpp sim/steps.cpp sim/scenario_file.cpp
+                  SOURCES sim/wbc.cpp sim/legged_simulation.cpp sim/steps.cpp sim/scenario_file.cpp sim/scenario_run.cpp
                   PUBLIC galileo_mpc galileo_qp PRIVATE mujoco::mujoco)
 endif()
 

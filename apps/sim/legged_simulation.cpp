@@ -316,6 +316,29 @@ std::vector<double> LeggedSimulation::measure() {
   return x;
 }
 
+std::vector<double> LeggedSimulation::planner_state(const std::vector<double>& qpos,
+                                                    const std::vector<double>& qvel) {
+  if (qpos.size() != static_cast<std::size_t>(m_->nq) ||
+      qvel.size() != static_cast<std::size_t>(m_->nv))
+    throw Error("the planner's state needs the model's " + std::to_string(m_->nq) +
+                " positions and " + std::to_string(m_->nv) + " velocities, got " +
+                std::to_string(qpos.size()) + " and " + std::to_string(qvel.size()));
+  for (const std::vector<double>* v : {&qpos, &qvel})
+    for (double e : *v)
+      if (!std::isfinite(e))
+        throw Error("the planner's state: a position or velocity is not finite");
+  std::copy(qpos.begin(), qpos.end(), d_->qpos);
+  std::copy(qvel.begin(), qvel.end(), d_->qvel);
+  mj_forward(m_, d_);
+  return measure();
+}
+
+std::vector<double> LeggedSimulation::initial_planner_state() {
+  mj_resetDataKeyframe(m_, d_, mj_name2id(m_, mjOBJ_KEY, "home"));
+  mj_forward(m_, d_);
+  return measure();
+}
+
 void LeggedSimulation::plan_kinematics(const std::vector<double>& x,
                                        std::vector<Eigen::Vector3d>* feet) {
   std::copy(x.begin() + 6, x.begin() + 6 + m_->nq, plan_data_->qpos);

@@ -171,6 +171,15 @@ class LeggedSimulation {
   const mjModel* model() const { return m_; }
   const mjData* data() const { return d_; }
   const Mpc& mpc() const { return *mpc_; }
+  /// The MPC, to step it from a loop of one's own (the Python package's galileo.mpc.Mpc).
+  Mpc& mpc() { return *mpc_; }
+  /// What the closed loop measures for the MPC (Mpc::update's x_measured) at MuJoCo's
+  /// generalized positions and velocities (nq and nv values): the simulation's state becomes
+  /// that one. Throws Error for a wrong size or a value that is not finite.
+  std::vector<double> planner_state(const std::vector<double>& qpos,
+                                    const std::vector<double>& qvel);
+  /// The same at the home keyframe, where run() starts.
+  std::vector<double> initial_planner_state();
 
  private:
   struct Loop;
