@@ -4,6 +4,11 @@
 set(GALILEO_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/galileo)
 pybind11_add_module(galileo_python MODULE NO_EXTRAS src/module.cpp)
 target_link_libraries(galileo_python PRIVATE galileo_core)
+# galileo.mpc: scenarios run as `galileo mpc` runs them, where the build has MuJoCo.
+if(TARGET galileo_sim)
+  target_link_libraries(galileo_python PRIVATE galileo_sim)
+  target_compile_definitions(galileo_python PRIVATE GALILEO_HAVE_MPC=1)
+endif()
 galileo_warnings(galileo_python)
 # The extension finds libgalileo_core (and through it the plugins) from either tree.
 file(RELATIVE_PATH to_lib_build ${GALILEO_PYTHON_DIR} ${PROJECT_BINARY_DIR}/lib)
@@ -15,7 +20,7 @@ set_target_properties(galileo_python PROPERTIES
   BUILD_RPATH "$ORIGIN/${to_lib_build}"
   INSTALL_RPATH "$ORIGIN/${to_lib_install}")
 
-set(GALILEO_PYTHON_SOURCES __init__.py _core.pyi problem.py result.py py.typed)
+set(GALILEO_PYTHON_SOURCES __init__.py _core.pyi mpc.py problem.py result.py py.typed)
 set(copied)
 foreach(f ${GALILEO_PYTHON_SOURCES})
   add_custom_command(OUTPUT ${GALILEO_PYTHON_DIR}/${f}

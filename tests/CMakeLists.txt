@@ -344,6 +344,11 @@ galileo_pytest(python/test_problem.py)
 galileo_pytest(python/test_plugins.py)
 galileo_pytest(python/test_interrupt.py)
 galileo_pytest(python/test_examples.py)
+if(TARGET galileo_sim)
+  galileo_pytest(python/test_mpc.py)
+else()
+  galileo_test_skipped("MuJoCo not found: no galileo.mpc" python/test_mpc.py)
+endif()
 
 # What the sanitize subset needs: its tests, the plugins they load, the test plugins.
 get_property(galileo_plugins GLOBAL PROPERTY GALILEO_IN_TREE_PLUGINS)

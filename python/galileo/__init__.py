@@ -16,11 +16,12 @@ import os
 from typing import Any, Callable, Dict, List, Optional, Union
 
 from . import _core
+from . import mpc
 from ._core import Error, __version__
 from .problem import Problem, flow
 from .result import PhaseResult, Result
 
-__all__ = ["Error", "PhaseResult", "Problem", "Result", "__version__", "load_plugins",
+__all__ = ["Error", "PhaseResult", "Problem", "Result", "__version__", "load_plugins", "mpc",
            "plugins", "refused_plugins", "solve"]
 
 PathLike = Union[str, "os.PathLike[str]"]

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <regex>
@@ -23,6 +24,9 @@
 #include "galileo/core/solve.hpp"
 #include "galileo/core/solve_file.hpp"
 #include "galileo/core/version.hpp"
+#ifdef GALILEO_HAVE_MPC
+#include "galileo/sim/scenario_run.hpp"
+#endif
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -255,6 +259,137 @@ void write_folder(const Solution& s, const std::string& dir) {
   out.commit();
 }
 
+#ifdef GALILEO_HAVE_MPC
+galileo::Config scenario_root(const Source& source) {
+  const galileo::Config root = source.path.empty()
+                                   ? galileo::Config::from_yaml_string(source.text, source.name)
+                                   : galileo::Config::from_yaml_file(source.path);
+  galileo::apply_overrides(root, source.overrides);
+  return root;
+}
+
+// The scenario's path: a file's, or for text a name in base_dir (its relative paths' folder).
+std::string scenario_path(const Source& source) {
+  return source.path.empty() ? (fs::path(source.base_dir) / (source.name + ".yaml")).string()
+                             : source.path;
+}
+
+// A scenario run as `galileo mpc` runs it. `on_status` gets the run's status line (the GIL
+// taken for it); the interpreter's Ctrl-C is checked there too, about every 0.1 s of
+// simulated time.
+py::dict run_scenario(const Source& source, std::optional<double> duration,
+                      const std::string& backend, const py::object& on_status,
+                      const std::vector<std::string>& plugin_paths) {
+  auto host = make_host(plugin_paths);
+  std::atomic<bool> stop{false};
+  std::optional<py::error_already_set> error;
+  galileo::sim::ScenarioOverrides overrides;
+  overrides.duration = duration;
+  overrides.backend = backend;
+  overrides.interrupt = &stop;
+  galileo::sim::ScenarioRun run(*host, scenario_path(source), scenario_root(source), overrides);
+  galileo::sim::ScenarioResult r;
+  {
+    py::gil_scoped_release nogil;
+    r = run.run([&](const std::string& line) {
+      py::gil_scoped_acquire gil;
+      if (stop) return;
+      if (PyErr_CheckSignals() != 0) {
+        py::error_already_set e;
+        if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
+        stop = true;
+        return;
+      }
+      if (on_status.is_none()) return;
+      try {
+        on_status(line);
+      } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
+        stop = true;
+      }
+    });
+  }
+  if (error) throw std::move(*error);
+  py::dict d;
+  d["status"] = r.status;
+  d["summary_json"] = r.summary_json;
+  d["log_csv"] = r.log_csv;
+  d["exit_code"] = galileo::sim::exit_code(r);
+  return d;
+}
+
+// galileo.mpc.Mpc: a scenario's MPC stepped from Python. The simulation that holds it (its
+// model, the planner's state from MuJoCo's) is never run.
+struct MpcHandle {
+  std::shared_ptr<galileo::PluginHost> host;
+  std::unique_ptr<galileo::sim::ScenarioRun> scenario;
+  std::size_t nx = 0;  // the planner's state size
+  galileo::sim::LeggedSimulation& sim() { return scenario->simulation(); }
+};
+
+std::shared_ptr<MpcHandle> make_mpc(const Source& source, const std::string& backend,
+                                    const std::vector<std::string>& plugin_paths) {
+  auto h = std::make_shared<MpcHandle>();
+  h->host = make_host(plugin_paths);
+  galileo::sim::ScenarioOverrides overrides;
+  overrides.backend = backend;
+  h->scenario = std::make_unique<galileo::sim::ScenarioRun>(*h->host, scenario_path(source),
+                                                            scenario_root(source), overrides);
+  h->nx = h->sim().initial_planner_state().size();
+  return h;
+}
+
+py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
+                    const galileo::mpc::Mpc::Command& command) {
+  if (x.size() != h.nx)
+    throw galileo::Error("Mpc.update: the planner's state has " + std::to_string(h.nx) +
+                         " entries (initial_state()), got " + std::to_string(x.size()));
+  for (double v : x)
+    if (!std::isfinite(v)) throw galileo::Error("Mpc.update: the measured state is not finite");
+  if (!std::isfinite(t)) throw galileo::Error("Mpc.update: t is not finite");
+  galileo::mpc::Mpc::Summary s;
+  {
+    py::gil_scoped_release nogil;
+    s = h.sim().mpc().update(t, x, command);
+  }
+  py::dict d;
+  d["status"] = galileo::to_string(s.solver.status);
+  d["message"] = s.solver.message;
+  d["iterations"] = s.solver.iterations;
+  d["objective"] = s.solver.objective;
+  d["used"] = s.used;
+  d["skipped"] = s.skipped;
+  d["build_s"] = s.build_s;
+  d["total_s"] = s.total_s;
+  return d;
+}
+
+py::dict mpc_plan(MpcHandle& h) {
+  const galileo::mpc::Mpc::Plan& p = h.sim().mpc().plan();
+  py::dict d;
+  d["valid"] = p.valid;
+  d["t0"] = p.t0;
+  d["first_number"] = p.first_number;
+  d["phase_start"] = array1(p.phase_start);
+  const std::size_t feet = p.stance.empty() ? 0 : p.stance[0].size();
+  py::array_t<bool> stance({p.stance.size(), feet});
+  auto m = stance.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < p.stance.size(); ++i)
+    for (std::size_t j = 0; j < feet; ++j) m(i, j) = p.stance[i][j];
+  d["stance"] = stance;
+  d["phases"] = phases(p.dense);
+  return d;
+}
+
+py::tuple sample_mpc(MpcHandle& h, double t) {
+  std::vector<double> x, u;
+  std::vector<bool> stance;
+  if (!h.sim().mpc().sample(t, &x, &u, &stance))
+    throw galileo::Error("the MPC has no plan yet: update() first");
+  return py::make_tuple(array1(x), array1(u), stance);
+}
+#endif
+
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -319,6 +454,41 @@ PYBIND11_MODULE(_core, m) {
         return galileo::plugins_json(plugins, host->problems(), host->search_path());
       },
       py::arg("plugin_paths"));
+#ifdef GALILEO_HAVE_MPC
+  m.def("run_scenario", &run_scenario, py::arg("source"), py::arg("duration"), py::arg("backend"),
+        py::arg("on_status"), py::arg("plugin_paths"));
+  py::class_<galileo::mpc::Mpc::Command>(m, "MpcCommand")
+      .def(py::init<>())
+      .def_readwrite("forward", &galileo::mpc::Mpc::Command::forward)
+      .def_readwrite("lateral", &galileo::mpc::Mpc::Command::lateral)
+      .def_readwrite("yaw_rate", &galileo::mpc::Mpc::Command::yaw_rate)
+      .def_readwrite("height", &galileo::mpc::Mpc::Command::height)
+      .def_readwrite("heading", &galileo::mpc::Mpc::Command::heading);
+  py::class_<MpcHandle, std::shared_ptr<MpcHandle>>(m, "Mpc")
+      .def(py::init(&make_mpc), py::arg("source"), py::arg("backend"), py::arg("plugin_paths"))
+      .def("update", &update_mpc, py::arg("t"), py::arg("x"), py::arg("command"))
+      .def("plan", &mpc_plan)
+      .def("sample", &sample_mpc, py::arg("t"))
+      .def("initial_state", [](MpcHandle& h) { return array1(h.sim().initial_planner_state()); })
+      .def(
+          "planner_state",
+          [](MpcHandle& h, const std::vector<double>& qpos, const std::vector<double>& qvel) {
+            return array1(h.sim().planner_state(qpos, qvel));
+          },
+          py::arg("qpos"), py::arg("qvel"))
+      .def("num_feet", [](MpcHandle& h) { return h.sim().mpc().num_feet(); });
+  m.attr("has_mpc") = true;
+#else
+  m.attr("has_mpc") = false;
+#endif
+  m.def(
+      "write_files",
+      [](const std::string& dir, const std::map<std::string, std::string>& files) {
+        galileo::OutputFolder out(dir);
+        for (const auto& [name, text] : files) out.write(name, text);
+        out.commit();
+      },
+      py::arg("dir"), py::arg("files"), py::call_guard<py::gil_scoped_release>());
   m.def(
       "check_plugin_paths",
       [](const std::vector<std::string>& plugin_paths) { make_host(plugin_paths); },
