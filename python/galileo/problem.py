@@ -206,9 +206,13 @@ class Problem:
         s = _core.Source()
         if self._edited():
             s.text = to_yaml_text(self.data)
-            name = self.data.get("name", "problem")
-            s.name = (f"{self._path} (edited in Python)" if self._path
-                      else f"<problem '{name}' (Problem.to_yaml())>")
+            # The name is where messages place the text, and its folder is where paths in it
+            # are relative to (a robot model's, resolved by its plugin from the name): base_dir.
+            name = str(self.data.get("name", "problem")).replace("/", "_")
+            label = (f"{os.path.basename(self._path)} (edited in Python)" if self._path
+                     else f"<problem '{name}' (Problem.to_yaml())>")
+            folder = os.path.relpath(self.base_dir)
+            s.name = label if folder == "." else os.path.join(folder, label)
             s.base_dir = self.base_dir
         else:
             s.path = self._path

@@ -4,7 +4,7 @@ import os
 import pytest
 
 import galileo
-from conftest import cli, cli_solve, example
+from conftest import cli, cli_solve, example, problem_files
 
 
 def brachistochrone_in_python():
@@ -125,3 +125,15 @@ def test_a_file_edited_in_python_keeps_its_folder_for_relative_paths(tmp_path):
     p["name"] = "edited"
     d = p.check()
     assert d["name"] == "edited" and len(d["phases"]) > 1
+
+
+@pytest.mark.parametrize("path", problem_files(), ids=os.path.basename)
+def test_every_example_as_a_dict_solves_as_its_file(path):
+    # The file read into a dict and written back as YAML by Problem (its expressions, paths,
+    # bounds and nulls): the same problem, so the same solve.
+    data = galileo.Problem.from_yaml(path).data
+    built = galileo.Problem.from_dict(data, base_dir=os.path.dirname(path))
+    assert built.source().text  # loaded from to_yaml()'s text, not the file
+    a, b = galileo.solve(built), galileo.solve(path)
+    assert a.status == b.status and a.iterations == b.iterations
+    assert a.objective == b.objective or abs(a.objective - b.objective) <= 1e-12 * abs(b.objective)
