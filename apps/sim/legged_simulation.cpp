@@ -614,11 +614,12 @@ void LeggedSimulation::mpc_tick(Loop& l, long long i, double t, double dt) {
   if (tick && (awaited ? std::fabs(t - l.prepared_for) < 0.5 * dt : t >= l.busy_until)) {
     const double begin = options_.compute_delay ? std::max(t, l.busy_until) : t;
     l.prepared_for = -1.0;
-    const Mpc::Summary s = options_.prepare_ahead ? mpc_->feedback(t, measure(), l.command)
-                                                  : mpc_->update(t, measure(), l.command);
+    const Mpc::Summary s = options_.mpc_step ? options_.mpc_step(*mpc_, t, measure(), l.command)
+                           : options_.prepare_ahead ? mpc_->feedback(t, measure(), l.command)
+                                                    : mpc_->update(t, measure(), l.command);
     const double plan_out = begin + (s.skipped ? 0.0 : s.total_s);
     l.busy_until = plan_out;
-    if (options_.prepare_ahead) {
+    if (options_.prepare_ahead && !options_.mpc_step) {
       // The update of the first tick after this plan and a preparation as long as the last,
       // prepared once this plan is out; the heading it starts from is the command's there.
       const double period = l.mpc_every * dt;

@@ -126,6 +126,7 @@ ScenarioRun::ScenarioRun(PluginHost& host, const std::string& path, const Config
     r->fail("the real-time iteration is ocp_sqp's (line_search: false), not " + options_.backend +
             "'s");
   options_.interrupt = overrides.interrupt;
+  options_.mpc_step = overrides.mpc_step;
   sim_ = std::make_unique<LeggedSimulation>(host, options_);
   root.check_all_used();
 }

@@ -38,6 +38,7 @@ def write_files(dir: str, files: Dict[str, str]) -> None: ...
 has_mpc: bool
 def run_scenario(source: Source, duration: Optional[float], backend: str,
                  on_status: Optional[Callable[[str], None]],
+                 controller: Optional[Callable[[Mpc, float, Any, Dict[str, float]], None]],
                  plugin_paths: List[str]) -> Dict[str, Any]: ...
 
 class MpcCommand:

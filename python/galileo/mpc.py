@@ -91,7 +91,9 @@ def _source(scenario: Union[PathLike, Dict[str, Any]], overrides: Optional[Dict[
 def run(scenario: Union[PathLike, Dict[str, Any]], duration: Optional[float] = None,
         backend: Optional[str] = None, *, overrides: Optional[Dict[str, Any]] = None,
         base_dir: Optional[PathLike] = None,
-        on_status: Optional[Callable[[str], None]] = None) -> Run:
+        on_status: Optional[Callable[[str], None]] = None,
+        controller: Optional[Callable[["Mpc", float, np.ndarray, Dict[str, float]], None]] = None
+        ) -> Run:
     """Runs a scenario (a file's path, or a dict of a scenario file's keys) as
     ``galileo mpc`` does.
 
@@ -101,13 +103,23 @@ def run(scenario: Union[PathLike, Dict[str, Any]], duration: Optional[float] = N
     base_dir: for a dict, the folder its relative paths (robot.model) start from (default:
         the current folder).
     on_status: called with the run's one-line state about every 0.1 s of simulated time.
+    controller: called at each MPC tick instead of the MPC's own update, as
+        ``controller(mpc, t, x, command)``: the running MPC (a galileo.mpc.Mpc, valid during
+        the run), the time, the measured state and the command in force ({forward, lateral,
+        yaw_rate, height, heading}); it calls ``mpc.update(t, x, **command)`` (or changes
+        them, or skips the update: the plan holds). The preparation ahead is then off.
 
     Bad input raises galileo.Error with the command line's message; the run releases the GIL,
     and Ctrl-C ends it with status "interrupted".
     """
     from . import _plugin_paths
     source = _source(scenario, overrides, base_dir)
-    return Run(_core.run_scenario(source, duration, backend or "", on_status, list(_plugin_paths)))
+    step = None
+    if controller is not None:
+        def step(core: "_core.Mpc", t: float, x: np.ndarray, command: Dict[str, float]) -> None:
+            controller(Mpc._borrowed(core), t, x, command)
+    return Run(_core.run_scenario(source, duration, backend or "", on_status, step,
+                                  list(_plugin_paths)))
 
 
 class Plan:
@@ -150,6 +162,14 @@ class Mpc:
         self._mpc = _core.Mpc(_source(scenario, overrides, base_dir), backend or "",
                               list(_plugin_paths))
         self.num_contacts: int = self._mpc.num_feet()
+
+    @classmethod
+    def _borrowed(cls, core: "_core.Mpc") -> "Mpc":
+        """A running scenario's MPC, for its controller (run(controller=...))."""
+        m = cls.__new__(cls)
+        m._mpc = core
+        m.num_contacts = core.num_feet()
+        return m
 
     def initial_state(self) -> np.ndarray:
         """The planner's state at the model's home keyframe (where ``galileo mpc`` starts)."""

@@ -274,12 +274,35 @@ std::string scenario_path(const Source& source) {
                              : source.path;
 }
 
+// galileo.mpc.Mpc: a scenario's MPC stepped from Python. It owns a simulation that is never
+// run (its model, the planner's state from MuJoCo's), or it borrows a running scenario's MPC
+// for a controller (run_scenario's), until that run ends.
+struct MpcHandle {
+  std::shared_ptr<galileo::PluginHost> host;
+  std::unique_ptr<galileo::sim::ScenarioRun> scenario;
+  galileo::mpc::Mpc* borrowed = nullptr;
+  bool expired = false;
+  std::size_t nx = 0;               // the planner's state size
+  galileo::mpc::Mpc::Summary last;  // the last update's, for the run that called a controller
+  bool updated = false;
+
+  galileo::mpc::Mpc& mpc() {
+    if (expired) throw galileo::Error("this MPC belonged to a scenario run that has ended");
+    return borrowed != nullptr ? *borrowed : scenario->simulation().mpc();
+  }
+  galileo::sim::LeggedSimulation& sim() {
+    if (!scenario)
+      throw galileo::Error("the MPC of a running scenario has no simulation of its own to measure");
+    return scenario->simulation();
+  }
+};
+
 // A scenario run as `galileo mpc` runs it. `on_status` gets the run's status line (the GIL
 // taken for it); the interpreter's Ctrl-C is checked there too, about every 0.1 s of
 // simulated time.
 py::dict run_scenario(const Source& source, std::optional<double> duration,
                       const std::string& backend, const py::object& on_status,
-                      const std::vector<std::string>& plugin_paths) {
+                      const py::object& controller, const std::vector<std::string>& plugin_paths) {
   auto host = make_host(plugin_paths);
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
@@ -287,9 +310,42 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
   overrides.duration = duration;
   overrides.backend = backend;
   overrides.interrupt = &stop;
+  // A controller gets the running MPC (borrowed until the run ends), the time, the measured
+  // state and the command, and updates the MPC itself; its update's summary goes back.
+  auto handle = std::make_shared<MpcHandle>();
+  const py::object py_handle = py::cast(handle);
+  if (!controller.is_none())
+    overrides.mpc_step = [&](galileo::mpc::Mpc& mpc, double t, const std::vector<double>& x,
+                             const galileo::mpc::Mpc::Command& c) {
+      galileo::mpc::Mpc::Summary skipped;
+      skipped.skipped = true;
+      py::gil_scoped_acquire gil;
+      if (stop) return skipped;
+      handle->borrowed = &mpc;
+      handle->nx = x.size();
+      handle->updated = false;
+      try {
+        py::dict command;
+        command["forward"] = c.forward;
+        command["lateral"] = c.lateral;
+        command["yaw_rate"] = c.yaw_rate;
+        command["height"] = c.height;
+        command["heading"] = c.heading;
+        controller(py_handle, t, array1(x), command);
+      } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
+        stop = true;
+        return skipped;
+      }
+      return handle->updated ? handle->last : skipped;
+    };
   galileo::sim::ScenarioRun run(*host, scenario_path(source), scenario_root(source), overrides);
+  struct Expire {
+    MpcHandle& h;
+    ~Expire() { h.expired = true; }
+  } expire{*handle};
   galileo::sim::ScenarioResult r;
-  {
+  try {
     py::gil_scoped_release nogil;
     r = run.run([&](const std::string& line) {
       py::gil_scoped_acquire gil;
@@ -308,6 +364,15 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
         stop = true;
       }
     });
+  } catch (const galileo::Error&) {
+    // A controller that raised stopped the run before its first plan: its exception, not
+    // the run's "no plan to track", is what to raise.
+    if (error) throw std::move(*error);
+    if (stop) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
+    }
+    throw;
   }
   if (error) throw std::move(*error);
   py::dict d;
@@ -317,15 +382,6 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
   d["exit_code"] = galileo::sim::exit_code(r);
   return d;
 }
-
-// galileo.mpc.Mpc: a scenario's MPC stepped from Python. The simulation that holds it (its
-// model, the planner's state from MuJoCo's) is never run.
-struct MpcHandle {
-  std::shared_ptr<galileo::PluginHost> host;
-  std::unique_ptr<galileo::sim::ScenarioRun> scenario;
-  std::size_t nx = 0;  // the planner's state size
-  galileo::sim::LeggedSimulation& sim() { return scenario->simulation(); }
-};
 
 std::shared_ptr<MpcHandle> make_mpc(const Source& source, const std::string& backend,
                                     const std::vector<std::string>& plugin_paths) {
@@ -350,8 +406,10 @@ py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
   galileo::mpc::Mpc::Summary s;
   {
     py::gil_scoped_release nogil;
-    s = h.sim().mpc().update(t, x, command);
+    s = h.mpc().update(t, x, command);
   }
+  h.last = s;
+  h.updated = true;
   py::dict d;
   d["status"] = galileo::to_string(s.solver.status);
   d["message"] = s.solver.message;
@@ -365,7 +423,7 @@ py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
 }
 
 py::dict mpc_plan(MpcHandle& h) {
-  const galileo::mpc::Mpc::Plan& p = h.sim().mpc().plan();
+  const galileo::mpc::Mpc::Plan& p = h.mpc().plan();
   py::dict d;
   d["valid"] = p.valid;
   d["t0"] = p.t0;
@@ -384,7 +442,7 @@ py::dict mpc_plan(MpcHandle& h) {
 py::tuple sample_mpc(MpcHandle& h, double t) {
   std::vector<double> x, u;
   std::vector<bool> stance;
-  if (!h.sim().mpc().sample(t, &x, &u, &stance))
+  if (!h.mpc().sample(t, &x, &u, &stance))
     throw galileo::Error("the MPC has no plan yet: update() first");
   return py::make_tuple(array1(x), array1(u), stance);
 }
@@ -456,7 +514,7 @@ PYBIND11_MODULE(_core, m) {
       py::arg("plugin_paths"));
 #ifdef GALILEO_HAVE_MPC
   m.def("run_scenario", &run_scenario, py::arg("source"), py::arg("duration"), py::arg("backend"),
-        py::arg("on_status"), py::arg("plugin_paths"));
+        py::arg("on_status"), py::arg("controller"), py::arg("plugin_paths"));
   py::class_<galileo::mpc::Mpc::Command>(m, "MpcCommand")
       .def(py::init<>())
       .def_readwrite("forward", &galileo::mpc::Mpc::Command::forward)
@@ -476,7 +534,7 @@ PYBIND11_MODULE(_core, m) {
             return array1(h.sim().planner_state(qpos, qvel));
           },
           py::arg("qpos"), py::arg("qvel"))
-      .def("num_feet", [](MpcHandle& h) { return h.sim().mpc().num_feet(); });
+      .def("num_feet", [](MpcHandle& h) { return h.mpc().num_feet(); });
   m.attr("has_mpc") = true;
 #else
   m.attr("has_mpc") = false;

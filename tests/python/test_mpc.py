@@ -177,3 +177,42 @@ def test_the_planner_state_from_mujocos_state(tmp_path):
                  ["detail"].split()[0])
     assert x[names.index("Lx")] == pytest.approx(mass, abs=1e-3)  # 1 m/s, kg to the report's 3 decimals
     assert x[names.index("Ly")] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_a_loop_stepped_from_python_is_galileo_mpcs(tmp_path):
+    # The MPC updated by a Python controller at each tick, with what galileo mpc would give
+    # it: the same run, row for row. Without the preparation ahead, which a controller
+    # turns off, in both.
+    path = scenario_file(tmp_path, "go1_trot_forward", duration=1.5,
+                         **{"mpc.prepare_ahead": False})
+    p = cli("mpc", path, "--quiet", "--out", str(tmp_path / "cli"))
+    assert p.returncode == 0, p.stderr
+    header, rows = read_log(tmp_path / "cli" / "log.csv")
+    ticks = []
+
+    def controller(mpc, t, x, command):
+        ticks.append(t)
+        mpc.update(t, x, **command)
+
+    run = galileo.mpc.run(path, controller=controller)
+    assert run.status == "completed" and len(ticks) > 100  # 200 Hz, but the phases' ends
+    for j, name in enumerate(header):
+        if name not in TIMINGS and name not in ("stance", "contact"):
+            np.testing.assert_array_equal(run.log[name], [float(r[j]) for r in rows],
+                                          err_msg=name)
+    # A controller that commands otherwise changes the run: standing, not trotting forward.
+    still = galileo.mpc.run(path, controller=lambda mpc, t, x, c: mpc.update(t, x, forward=0.0))
+    assert run.summary["distance_m"] > 0.1  # it trots from 0.6 s
+    assert abs(still.summary["distance_m"]) < 0.2 * run.summary["distance_m"]
+    # The borrowed MPC is gone with its run; a controller's exception ends the run.
+    kept = []
+    galileo.mpc.run(path, duration=0.05, controller=lambda mpc, t, x, c: (
+        kept.append(mpc), mpc.update(t, x, **c)))
+    with pytest.raises(galileo.Error, match="run that has ended"):
+        kept[0].sample(0.0)
+
+    def fails(mpc, t, x, c):
+        raise RuntimeError("from the controller")
+
+    with pytest.raises(RuntimeError, match="from the controller"):
+        galileo.mpc.run(path, controller=fails)

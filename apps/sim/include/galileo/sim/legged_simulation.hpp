@@ -100,6 +100,13 @@ struct SimulationOptions {
   int log_every = 10;  ///< control steps between log rows
   /// When set and true (Ctrl-C), the run stops before its next control step, as a result.
   const std::atomic<bool>* interrupt = nullptr;
+  /// When set, called at each MPC tick instead of the MPC's own update, with the MPC, the
+  /// time, the measured state and the command in force; it updates the MPC (or not: a
+  /// summary with `skipped`) and returns the update's summary. The Python package's
+  /// galileo.mpc.run(controller=...). The preparation ahead (prepare_ahead) is then off.
+  std::function<Mpc::Summary(Mpc&, double t, const std::vector<double>& x,
+                             const Mpc::Command& command)>
+      mpc_step;
   SimulationOptions();
 };
 

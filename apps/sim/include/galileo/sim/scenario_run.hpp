@@ -20,6 +20,8 @@ struct ScenarioOverrides {
   std::optional<double> duration;                ///< s, in (0, SimulationOptions::kMaxDuration]
   std::string backend;                           ///< the MPC's NLP backend instead of mpc.backend
   const std::atomic<bool>* interrupt = nullptr;  ///< when true, the run stops at its next step
+  /// Each MPC tick's update, instead of the MPC's own (SimulationOptions::mpc_step).
+  decltype(SimulationOptions::mpc_step) mpc_step;
 };
 
 /// A finished run: its summary and the two files `galileo mpc --out` writes.
