@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <regex>
 #include <string>
@@ -49,6 +50,16 @@ struct Solution {
   galileo::SolveOrigin origin;
   std::string backend;
 };
+
+// Solves and MPC runs from several Python threads take turns: Ipopt's linear solver (MUMPS,
+// sequential) keeps global state and crashes when two solves run at once. Taken without
+// the GIL, which a solve's callbacks need (a thread waiting here must not hold it); recursive,
+// for a controller's MPC update inside a run.
+std::unique_lock<std::recursive_mutex> exclusive() {
+  static std::recursive_mutex mutex;
+  py::gil_scoped_release nogil;
+  return std::unique_lock<std::recursive_mutex>(mutex);
+}
 
 std::shared_ptr<galileo::PluginHost> make_host(const std::vector<std::string>& plugin_paths) {
   auto host = std::make_shared<galileo::PluginHost>();
@@ -193,6 +204,7 @@ std::shared_ptr<Solution> solve(const Source& source, const std::string& backend
                                 const std::shared_ptr<Solution>& guess, bool verbose,
                                 const py::object& on_iteration,
                                 const std::vector<std::string>& plugin_paths) {
+  const auto turn = exclusive();
   auto s = std::make_shared<Solution>();
   s->host = make_host(plugin_paths);
   s->file = load(source, *s->host);
@@ -303,6 +315,7 @@ struct MpcHandle {
 py::dict run_scenario(const Source& source, std::optional<double> duration,
                       const std::string& backend, const py::object& on_status,
                       const py::object& controller, const std::vector<std::string>& plugin_paths) {
+  const auto turn = exclusive();
   auto host = make_host(plugin_paths);
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
@@ -385,6 +398,7 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
 
 std::shared_ptr<MpcHandle> make_mpc(const Source& source, const std::string& backend,
                                     const std::vector<std::string>& plugin_paths) {
+  const auto turn = exclusive();
   auto h = std::make_shared<MpcHandle>();
   h->host = make_host(plugin_paths);
   galileo::sim::ScenarioOverrides overrides;
@@ -403,6 +417,7 @@ py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
   for (double v : x)
     if (!std::isfinite(v)) throw galileo::Error("Mpc.update: the measured state is not finite");
   if (!std::isfinite(t)) throw galileo::Error("Mpc.update: t is not finite");
+  const auto turn = exclusive();
   galileo::mpc::Mpc::Summary s;
   {
     py::gil_scoped_release nogil;

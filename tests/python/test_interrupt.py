@@ -1,10 +1,14 @@
-"""Ctrl-C stops a solve with status interrupted; a solve lets other threads run."""
+"""Ctrl-C stops a solve with status interrupted; a solve lets other threads run, and solves
+from several threads give what they give alone."""
 import os
 import signal
 import subprocess
 import sys
 import threading
 import time
+
+import numpy as np
+import pytest
 
 import galileo
 from conftest import example
@@ -84,3 +88,55 @@ def test_a_solve_releases_the_interpreter():
     # the loop ticks throughout (its longest pause a small part of the solve).
     gaps = [b - a for a, b in zip([start] + ticks, ticks + [time.monotonic()])]
     assert len(ticks) > 20 and max(gaps) < 0.5 * wall, (len(ticks), max(gaps), wall)
+
+
+def test_solves_in_threads_give_the_serial_results():
+    # They take turns (MUMPS is not reentrant: run at once, four of these crashed the process).
+    files = [example(f) for f in ("go1_trot_in_place.yaml", "brachistochrone.yaml",
+                                  "van_der_pol.yaml", "go1_trot_forward_srb.yaml")]
+    serial = [galileo.solve(f) for f in files]
+    results = [None] * len(files)
+
+    def solve(k):
+        results[k] = galileo.solve(files[k])
+
+    threads = [threading.Thread(target=solve, args=(k,)) for k in range(len(files))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(results, serial):
+        assert (a.status, a.iterations, a.objective) == (b.status, b.iterations, b.objective)
+        np.testing.assert_array_equal(a.table()["t"], b.table()["t"])
+
+
+MPC_CHILD = r"""
+import sys, galileo
+said = []
+def status(line):
+    if not said:
+        print("started", flush=True)
+        said.append(True)
+r = galileo.mpc.run(sys.argv[1], duration=60.0, on_status=status)
+print("status", r.status, r.simulated_s, flush=True)
+"""
+
+
+def test_ctrl_c_during_an_mpc_run_is_status_interrupted():
+    if not galileo._core.has_mpc:
+        pytest.skip("this build has no MuJoCo, so no galileo.mpc")
+    scenario = os.path.join(os.path.dirname(example("x")), "scenarios", "go1_stand.yaml")
+    p = subprocess.Popen([sys.executable, "-c", MPC_CHILD, scenario], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "started"
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    try:
+        out, err = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        raise
+    assert p.returncode == 0, err
+    words = out.split()
+    assert words[:2] == ["status", "interrupted"], words
+    assert 0 < float(words[2]) < 60.0
