@@ -122,7 +122,8 @@ class Problem:
 
     def __init__(self, name: str = "problem", *, backend: Optional[str] = None,
                  base_dir: Optional[PathLike] = None) -> None:
-        self._data: Optional[Dict[str, Any]] = {"name": name, "phases": []}
+        # No `phases` key until add_phase: a problem may have a schedule write them instead.
+        self._data: Optional[Dict[str, Any]] = {"name": name}
         if backend is not None:
             self._data["backend"] = backend
         self._path: Optional[str] = None

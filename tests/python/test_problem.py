@@ -137,3 +137,12 @@ def test_every_example_as_a_dict_solves_as_its_file(path):
     a, b = galileo.solve(built), galileo.solve(path)
     assert a.status == b.status and a.iterations == b.iterations
     assert a.objective == b.objective or abs(a.objective - b.objective) <= 1e-12 * abs(b.objective)
+
+
+def test_a_problem_built_with_a_schedule_has_no_phases_key():
+    tree = galileo.Problem.from_yaml(example("go1_trot_in_place.yaml")).data
+    p = galileo.Problem("trot", base_dir=os.path.dirname(example("go1_trot_in_place.yaml")))
+    p["schedule"] = tree["schedule"]
+    assert "phases" not in p and p.phases == []
+    assert len(p.check()["phases"]) == len(galileo.Problem.from_yaml(
+        example("go1_trot_in_place.yaml")).check()["phases"]) > 1
