@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "galileo/core/constants.hpp"
 #include "galileo/core/error.hpp"
@@ -41,6 +42,13 @@ ProblemFile load_problem_file(const std::string& path, PluginHost& host,
 }
 
 namespace {
+
+// "(a, b, c)", for messages.
+std::string join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return "(" + out + ")";
+}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
@@ -120,6 +128,21 @@ void guess_from_trajectory(Problem& problem, const Trajectory& run) {
   for (std::size_t p = 0; p < problem.phases.size(); ++p) {
     Phase& ph = problem.phases[p];
     const PhaseTrajectory& tr = run.phases[p];
+    const std::string label = "phase " + std::to_string(p) + " ('" + ph.name + "')";
+    // Another problem's run (a Python Result handed as the guess): its columns by name, as a
+    // run's folder is read, and never rows of another length.
+    for (const auto& [kind, run_names, names] :
+         {std::tuple{"states", &tr.state_names, ph.dynamics->state_names()},
+          std::tuple{"controls", &tr.control_names, ph.dynamics->control_names()}})
+      if (!run_names->empty() && *run_names != names)
+        throw Error("the earlier run's " + label + " has the " + kind + " " + join(*run_names) +
+                    ", this problem's " + join(names));
+    const std::size_t nx = static_cast<std::size_t>(ph.dynamics->nx());
+    const std::size_t nu = static_cast<std::size_t>(ph.dynamics->nu());
+    for (std::size_t i = 0; i < tr.t.size(); ++i)
+      if (i >= tr.x.size() || i >= tr.u.size() || tr.x[i].size() != nx || tr.u[i].size() != nu)
+        throw Error("the earlier run's " + label + " has points of another size than its " +
+                    std::to_string(nx) + " states and " + std::to_string(nu) + " controls");
     if (tr.t.size() < 2 || !(tr.t.back() > tr.t.front()))
       throw Error("the earlier run has no trajectory of phase " + std::to_string(p) + " ('" +
                   ph.name + "')");

@@ -209,15 +209,15 @@ std::shared_ptr<Solution> solve(const Source& source, const std::string& backend
   s->host = make_host(plugin_paths);
   s->file = load(source, *s->host);
   galileo::ProblemFile& pf = s->file;
-  if (!guess_dir.empty()) {
-    try {
+  try {
+    if (!guess_dir.empty()) {
       galileo::guess_from_run(pf.problem, guess_dir);
-    } catch (const galileo::Error& e) {
-      throw galileo::Error(std::string("guess: ") + e.what());
+    } else if (guess) {
+      const galileo::SolveResult& g = guess->solved.result;
+      galileo::guess_from_trajectory(pf.problem, g.dense.phases.empty() ? g.trajectory : g.dense);
     }
-  } else if (guess) {
-    const galileo::SolveResult& g = guess->solved.result;
-    galileo::guess_from_trajectory(pf.problem, g.dense.phases.empty() ? g.trajectory : g.dense);
+  } catch (const galileo::Error& e) {
+    throw galileo::Error(std::string("guess: ") + e.what());
   }
   galileo::SolverOptions& opts = pf.solver;
   if (!derivatives.empty())

@@ -78,6 +78,14 @@ def test_a_warm_start_from_a_result_equals_one_from_its_folder(brachistochrone, 
     assert from_result.objective == pytest.approx(from_folder.objective, abs=1e-12)
 
 
+def test_a_guess_from_another_problem_is_refused(brachistochrone):
+    other = galileo.solve(example("bryson_denham.yaml"))
+    with pytest.raises(galileo.Error) as e:
+        galileo.solve(brachistochrone, guess=other)
+    assert str(e.value) == ("guess: the earlier run's phase 0 ('descent') has the states "
+                            "(x1, x2, cost), this problem's (x, y, v)")
+
+
 def test_write_makes_the_command_lines_folder(brachistochrone, tmp_path):
     cli_solve(brachistochrone, tmp_path / "cli")
     galileo.solve(brachistochrone).write(tmp_path / "py")
