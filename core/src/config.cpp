@@ -408,10 +408,16 @@ int Config::as_int() const {
   char* end = nullptr;
   const long v = std::strtol(s.c_str(), &end, 10);
   double d = errno == ERANGE ? kInfinity : static_cast<double>(v);
-  // An integral number in another notation (1e6, 100000.0) is that integer.
-  if (s.empty() || end != s.c_str() + s.size())
-    if (!parse_number(s, &d) || !std::isfinite(d) || d != std::floor(d))
+  // An integral number in another notation (1e6, 100000.0) is that integer; one past the
+  // largest double (1e309) is out of range as well, not "not an integer".
+  if (s.empty() || end != s.c_str() + s.size()) {
+    errno = 0;
+    const double wide = std::strtod(s.c_str(), &end);
+    if (!s.empty() && end == s.c_str() + s.size() && errno == ERANGE && std::isinf(wide))
+      d = wide;
+    else if (!parse_number(s, &d) || !std::isfinite(d) || d != std::floor(d))
       fail("expected an integer, got '" + s + "'");
+  }
   if (d > std::numeric_limits<int>::max() || d < std::numeric_limits<int>::min())
     fail("'" + s + "' is out of range: an integer here is at most " +
          std::to_string(std::numeric_limits<int>::max()) + " in magnitude");

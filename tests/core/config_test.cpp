@@ -64,6 +64,8 @@ TEST(Config, NumbersOutOfRangeAreCalledSoAndIntegralNumbersAreIntegers) {
       "big: 1e309\nwide: 4294967297\nsci: 1e6\nhalf: 2.5\ntiny: 1e-400\n", "f.yaml");
   std::string e = error_of([&] { c.at("big").as_double(); });
   EXPECT_TRUE(contains(e, "f.yaml:1:6: big: '1e309' is out of range")) << e;
+  e = error_of([&] { c.at("big").as_int(); });
+  EXPECT_TRUE(contains(e, "'1e309' is out of range: an integer here is at most 2147483647")) << e;
   e = error_of([&] { c.at("wide").as_int(); });
   EXPECT_TRUE(contains(e, "'4294967297' is out of range: an integer here is at most 2147483647"))
       << e;
