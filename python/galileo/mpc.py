@@ -141,6 +141,14 @@ class Plan:
                 f"to {self.phase_start[-1]:.4f} s>" if self.valid else "<galileo.mpc.Plan: none>")
 
 
+def _command(forward: float, lateral: float, yaw_rate: float, height: float,
+             heading: float) -> "_core.MpcCommand":
+    c = _core.MpcCommand()
+    c.forward, c.lateral, c.yaw_rate, c.height, c.heading = (
+        forward, lateral, yaw_rate, height, heading)
+    return c
+
+
 class Mpc:
     """A scenario's MPC (docs/mpc.md: the gait, the horizon, the planner, the backend), stepped
     from Python to close the loop in a simulator of one's own:
@@ -162,6 +170,7 @@ class Mpc:
         self._mpc = _core.Mpc(_source(scenario, overrides, base_dir), backend or "",
                               list(_plugin_paths))
         self.num_contacts: int = self._mpc.num_feet()
+        self.why_not: str = ""
 
     @classmethod
     def _borrowed(cls, core: "_core.Mpc") -> "Mpc":
@@ -169,6 +178,7 @@ class Mpc:
         m = cls.__new__(cls)
         m._mpc = core
         m.num_contacts = core.num_feet()
+        m.why_not = ""
         return m
 
     def initial_state(self) -> np.ndarray:
@@ -189,10 +199,28 @@ class Mpc:
         pose's; the heading the path starts from, NaN: the measured one). Returns {status,
         message, iterations, objective, used, skipped, build_s, total_s}: ``used`` when the plan
         was replaced, ``skipped`` when the current phase ends too soon to replan."""
-        c = _core.MpcCommand()
-        c.forward, c.lateral, c.yaw_rate, c.height, c.heading = (
-            forward, lateral, yaw_rate, height, heading)
-        return self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(), c)
+        return self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(),
+                                _command(forward, lateral, yaw_rate, height, heading), False)
+
+    def prepare(self, t: float, forward: float = 0.0, lateral: float = 0.0,
+                yaw_rate: float = 0.0, height: float = float("nan"),
+                heading: float = float("nan")) -> bool:
+        """The real-time iteration's first half (scenarios with ``mpc.real_time_iteration``,
+        on ocp_sqp, after a first plan): prepares the update at time t from the plan's
+        predicted state, before the measurement. Returns whether it did; ``why_not`` says why
+        not."""
+        prepared, self.why_not = self._mpc.prepare(
+            float(t), _command(forward, lateral, yaw_rate, height, heading))
+        return prepared
+
+    def feedback(self, t: float, x: Any, forward: float = 0.0, lateral: float = 0.0,
+                 yaw_rate: float = 0.0, height: float = float("nan"),
+                 heading: float = float("nan")) -> Dict[str, Any]:
+        """The second half: the prepared update's QP with the measured state (milliseconds
+        less than ``update``); without a preparation for this t and these phases, a whole
+        update. Returns update's dict; ``prepared`` tells which it was."""
+        return self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(),
+                                _command(forward, lateral, yaw_rate, height, heading), True)
 
     @property
     def plan(self) -> Plan:

@@ -409,8 +409,10 @@ std::shared_ptr<MpcHandle> make_mpc(const Source& source, const std::string& bac
   return h;
 }
 
+// Mpc.update, or with `feedback` Mpc.feedback (the prepared update's second half, else a
+// whole update).
 py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
-                    const galileo::mpc::Mpc::Command& command) {
+                    const galileo::mpc::Mpc::Command& command, bool feedback) {
   if (x.size() != h.nx)
     throw galileo::Error("Mpc.update: the planner's state has " + std::to_string(h.nx) +
                          " entries (initial_state()), got " + std::to_string(x.size()));
@@ -421,7 +423,7 @@ py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
   galileo::mpc::Mpc::Summary s;
   {
     py::gil_scoped_release nogil;
-    s = h.mpc().update(t, x, command);
+    s = feedback ? h.mpc().feedback(t, x, command) : h.mpc().update(t, x, command);
   }
   h.last = s;
   h.updated = true;
@@ -434,7 +436,22 @@ py::dict update_mpc(MpcHandle& h, double t, const std::vector<double>& x,
   d["skipped"] = s.skipped;
   d["build_s"] = s.build_s;
   d["total_s"] = s.total_s;
+  d["prepared"] = s.prepared;
+  d["prepare_s"] = s.prepare_s;
   return d;
+}
+
+// Mpc.prepare: (whether it prepared, why not).
+py::tuple prepare_mpc(MpcHandle& h, double t, const galileo::mpc::Mpc::Command& command) {
+  if (!std::isfinite(t)) throw galileo::Error("Mpc.prepare: t is not finite");
+  const auto turn = exclusive();
+  std::string why;
+  bool prepared = false;
+  {
+    py::gil_scoped_release nogil;
+    prepared = h.mpc().prepare(t, command, &why);
+  }
+  return py::make_tuple(prepared, why);
 }
 
 py::dict mpc_plan(MpcHandle& h) {
@@ -539,7 +556,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readwrite("heading", &galileo::mpc::Mpc::Command::heading);
   py::class_<MpcHandle, std::shared_ptr<MpcHandle>>(m, "Mpc")
       .def(py::init(&make_mpc), py::arg("source"), py::arg("backend"), py::arg("plugin_paths"))
-      .def("update", &update_mpc, py::arg("t"), py::arg("x"), py::arg("command"))
+      .def("update", &update_mpc, py::arg("t"), py::arg("x"), py::arg("command"),
+           py::arg("feedback") = false)
+      .def("prepare", &prepare_mpc, py::arg("t"), py::arg("command"))
       .def("plan", &mpc_plan)
       .def("sample", &sample_mpc, py::arg("t"))
       .def("initial_state", [](MpcHandle& h) { return array1(h.sim().initial_planner_state()); })

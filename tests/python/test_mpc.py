@@ -216,3 +216,28 @@ def test_a_loop_stepped_from_python_is_galileo_mpcs(tmp_path):
 
     with pytest.raises(RuntimeError, match="from the controller"):
         galileo.mpc.run(path, controller=fails)
+
+
+def test_the_real_time_iteration_stepped_from_python_is_galileo_mpcs(tmp_path):
+    # galileo mpc's own loop (real-time iteration, each update prepared one period ahead,
+    # no compute delay) written in Python with prepare and feedback: the same run.
+    path = scenario_file(tmp_path, "go1_trot_forward", duration=1.0)
+    p = cli("mpc", path, "--quiet", "--out", str(tmp_path / "cli"))
+    assert p.returncode == 0, p.stderr
+    header, rows = read_log(tmp_path / "cli" / "log.csv")
+    period = 5 * 0.001  # 200 Hz on the model's 1 ms step
+    prepared = []
+
+    def controller(mpc, t, x, c):
+        prepared.append(mpc.feedback(t, x, **c)["prepared"])
+        t_next = t + 1.0 * period
+        mpc.prepare(t_next, **dict(c, heading=c["heading"] + c["yaw_rate"] * (t_next - t)))
+
+    run = galileo.mpc.run(path, controller=controller)
+    assert run.status == "completed" and sum(prepared) > 0.8 * len(prepared)
+    for j, name in enumerate(header):
+        if name not in TIMINGS and name not in ("stance", "contact"):
+            np.testing.assert_array_equal(run.log[name], [float(r[j]) for r in rows],
+                                          err_msg=name)
+    mpc = galileo.mpc.Mpc(path)
+    assert not mpc.prepare(0.0) and mpc.why_not  # no plan yet to predict from
