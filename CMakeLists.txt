@@ -86,7 +86,11 @@ add_subdirectory(apps)
 # are found: scripts/setup installs Debian's and names their interpreter (Python3_EXECUTABLE).
 option(GALILEO_PYTHON "Build the Python package galileo" ON)
 set(GALILEO_HAVE_PYTHON OFF)
-if(GALILEO_PYTHON)
+# Not under the sanitizers: an instrumented extension does not load into an interpreter
+# that is not.
+if(GALILEO_PYTHON AND (GALILEO_SANITIZE OR GALILEO_FUZZ))
+  message(STATUS "Python package not built: a sanitizer or fuzz build")
+elseif(GALILEO_PYTHON)
   find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
   if(Python3_FOUND AND Python3_NumPy_FOUND)
     find_package(pybind11 2.6 CONFIG)
