@@ -190,7 +190,7 @@ struct IterationBridge {
       d["step_size"] = it.step_size;
       d["elapsed_s"] = it.elapsed_s;
       const py::object r = callback(d);
-      return r.is_none() || r.cast<bool>();
+      return r.is_none() || py::bool_(r);  // its truth, as Python's `if` takes it
     } catch (py::error_already_set& e) {
       if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
       stop = true;

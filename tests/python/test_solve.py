@@ -118,6 +118,17 @@ def test_on_iteration_sees_each_iteration_and_can_stop(brachistochrone):
 
     with pytest.raises(RuntimeError, match="from the callback"):
         galileo.solve(brachistochrone, on_iteration=fails)
+    # Its result is taken for its truth, as by `if`: 0 stops, a word goes on; one without a
+    # truth raises its error.
+    assert galileo.solve(brachistochrone, on_iteration=lambda it: 0).status == "interrupted"
+    assert galileo.solve(brachistochrone, on_iteration=lambda it: "go").converged
+
+    class NoTruth:
+        def __bool__(self):
+            raise ValueError("no truth")
+
+    with pytest.raises(ValueError, match="no truth"):
+        galileo.solve(brachistochrone, on_iteration=lambda it: NoTruth())
 
 
 def test_solver_failures_are_statuses(brachistochrone):
