@@ -126,9 +126,12 @@ class Plan:
     """An MPC plan: made at ``t0``; ``phase_start`` (phases + 1,) the phases' absolute start
     times and the horizon's end; ``stance`` (phases, contacts) bool, the contacts in stance per
     phase, in the scenario's order (robot.feet, then robot.soles); ``phases`` one PhaseResult
-    per phase at dense samples, absolute times."""
+    per phase at dense samples, absolute times; ``summary`` the update that returned it."""
 
-    def __init__(self, d: Dict[str, Any]) -> None:
+    def __init__(self, d: Dict[str, Any], summary: Optional[Dict[str, Any]] = None) -> None:
+        #: The update that returned this plan: {status, message, iterations, objective, used,
+        #: skipped, build_s, total_s, prepared, prepare_s}; None for Mpc.plan.
+        self.summary: Optional[Dict[str, Any]] = summary
         self.valid: bool = d["valid"]
         self.t0: float = d["t0"]
         self.first_number: int = d["first_number"]
@@ -155,7 +158,7 @@ class Mpc:
 
         mpc = galileo.mpc.Mpc("examples/scenarios/go1_stand.yaml")
         x = mpc.initial_state()              # or mpc.planner_state(qpos, qvel) from MuJoCo's
-        update = mpc.update(0.0, x, forward=0.3)
+        plan = mpc.update(0.0, x, forward=0.3)   # plan.summary: the update's
         x_ref, u_ref, stance = mpc.sample(0.01)   # what to track at t = 0.01
 
     The state is the planner's (``state_names``): for the single rigid body, momentum about
@@ -193,14 +196,16 @@ class Mpc:
 
     def update(self, t: float, x: Any, forward: float = 0.0, lateral: float = 0.0,
                yaw_rate: float = 0.0, height: float = float("nan"),
-               heading: float = float("nan")) -> Dict[str, Any]:
+               heading: float = float("nan")) -> Plan:
         """Plans from the measured state `x` at time `t` (s, the gait clock's), for the command
         (m/s forward and lateral in the heading frame, rad/s; base height in m, NaN: the home
-        pose's; the heading the path starts from, NaN: the measured one). Returns {status,
-        message, iterations, objective, used, skipped, build_s, total_s}: ``used`` when the plan
-        was replaced, ``skipped`` when the current phase ends too soon to replan."""
-        return self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(),
-                                _command(forward, lateral, yaw_rate, height, heading), False)
+        pose's; the heading the path starts from, NaN: the measured one). Returns the plan to
+        track from now on, with the update's ``summary``: ``used`` when the plan was replaced
+        (else the last one holds), ``skipped`` when the current phase ends too soon to
+        replan."""
+        summary = self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(),
+                                   _command(forward, lateral, yaw_rate, height, heading), False)
+        return Plan(self._mpc.plan(), summary)
 
     def prepare(self, t: float, forward: float = 0.0, lateral: float = 0.0,
                 yaw_rate: float = 0.0, height: float = float("nan"),
@@ -215,12 +220,14 @@ class Mpc:
 
     def feedback(self, t: float, x: Any, forward: float = 0.0, lateral: float = 0.0,
                  yaw_rate: float = 0.0, height: float = float("nan"),
-                 heading: float = float("nan")) -> Dict[str, Any]:
+                 heading: float = float("nan")) -> Plan:
         """The second half: the prepared update's QP with the measured state (milliseconds
         less than ``update``); without a preparation for this t and these phases, a whole
-        update. Returns update's dict; ``prepared`` tells which it was."""
-        return self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(),
-                                _command(forward, lateral, yaw_rate, height, heading), True)
+        update. Returns the plan as ``update`` does; its ``summary["prepared"]`` tells which
+        it was."""
+        summary = self._mpc.update(float(t), np.asarray(x, dtype=float).tolist(),
+                                   _command(forward, lateral, yaw_rate, height, heading), True)
+        return Plan(self._mpc.plan(), summary)
 
     @property
     def plan(self) -> Plan:

@@ -111,11 +111,13 @@ def test_the_first_plan_from_python_is_galileo_mpcs(tmp_path):
     logged = dict(zip(header, rows[0]))  # the step from t = 0, on the first plan
     mpc = galileo.mpc.Mpc(path)
     # The command at t = 0: the scenario's first command ramps in from rest.
-    update = mpc.update(0.0, mpc.initial_state(), forward=float(logged["cmd_forward"]),
-                        lateral=float(logged["cmd_lateral"]),
-                        yaw_rate=float(logged["cmd_yaw_rate"]),
-                        heading=float(logged["cmd_heading"]))
+    plan = mpc.update(0.0, mpc.initial_state(), forward=float(logged["cmd_forward"]),
+                      lateral=float(logged["cmd_lateral"]),
+                      yaw_rate=float(logged["cmd_yaw_rate"]),
+                      heading=float(logged["cmd_heading"]))
+    update = plan.summary
     assert update["used"] and update["status"] in ("success", "acceptable", "max_iterations")
+    assert plan.valid and plan.t0 == 0.0 and plan.phases[0].time[0] == 0.0
     x, u, stance = mpc.sample(0.0)
     assert "".join("1" if s else "0" for s in stance) == logged["stance"]
     for f, foot in enumerate(["FR_foot", "FL_foot", "RR_foot", "RL_foot"]):
@@ -134,7 +136,7 @@ def test_a_loop_closed_in_python_follows_its_command():
     failures = 0
     for k in range(50):  # 1 s at 50 Hz; the "simulator" follows the plan exactly
         t = 0.02 * k
-        update = mpc.update(t, x, forward=0.3)
+        update = mpc.update(t, x, forward=0.3).summary
         failures += not update["used"] and not update["skipped"]
         names = names or mpc.state_names
         if start is None:
@@ -164,7 +166,7 @@ def test_the_planner_state_from_mujocos_state(tmp_path):
     # the CoM and the feet 0.1 m higher, the momentum m v with the model's mass, which
     # galileo check-robot reads independently.
     home = mpc.initial_state()
-    assert mpc.update(0.0, home)["used"]
+    assert mpc.update(0.0, home).summary["used"]
     names = mpc.state_names
     qpos = [0.0, 0.0, 0.2878 + 0.1, 1.0, 0.0, 0.0, 0.0] + [0.0, 0.9, -1.8] * 4
     qvel = [1.0] + [0.0] * 17
@@ -229,7 +231,7 @@ def test_the_real_time_iteration_stepped_from_python_is_galileo_mpcs(tmp_path):
     prepared = []
 
     def controller(mpc, t, x, c):
-        prepared.append(mpc.feedback(t, x, **c)["prepared"])
+        prepared.append(mpc.feedback(t, x, **c).summary["prepared"])
         t_next = t + 1.0 * period
         mpc.prepare(t_next, **dict(c, heading=c["heading"] + c["yaw_rate"] * (t_next - t)))
 
