@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <galileo/plugin/plugin.hpp>
+#include <mutex>
 #include <vector>
 
 #include "galileo/core/backend_base.hpp"
@@ -194,6 +195,11 @@ class IpoptBackend final : public galileo::NlpBackendBase {
 
   void do_solve(galileo::TimedNlp& nlp, const SolverOptions& options, Clock::time_point start,
                 galileo::BackendRun* run) override {
+    // One Ipopt solve at a time in a process: the sequential MUMPS keeps global state, from
+    // the first factorization to ~IpoptApplication, and two solves at once crashed in it
+    // (DMUMPS_LOAD_INIT). Taken before the application is made, released after it is gone.
+    static std::mutex mumps;
+    const std::lock_guard<std::mutex> one_at_a_time(mumps);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     std::string why;
     if (!configure(*app, options, &why)) throw galileo::Error(why);

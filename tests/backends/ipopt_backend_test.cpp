@@ -1,11 +1,13 @@
 // The Ipopt backend: options checked against Ipopt's registry before a solve, limits and
-// interrupts reported as statuses, time split between our evaluations and the solver, and a
-// warm start from a workspace's multipliers.
+// interrupts reported as statuses, time split between our evaluations and the solver, a
+// warm start from a workspace's multipliers, and solves from several threads.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <thread>
+#include <vector>
 
 #include "testing/cli.hpp"
 #include "testing/testing.hpp"
@@ -55,6 +57,27 @@ TEST_F(IpoptBackendTest, StartsFromTheLastSolvesMultipliersInAWorkspace) {
   std::printf(
       "van der Pol from a nearby start: %d Ipopt iterations from the last multipliers, %d cold\n",
       warm.summary.iterations, cold.summary.iterations);
+}
+
+// Ipopt's MUMPS is not reentrant: four solves started at once from four threads crashed the
+// process. The backend takes them one at a time; each gives what it gives alone.
+TEST_F(IpoptBackendTest, SolvesFromSeveralThreadsGiveTheirSerialResults) {
+  const SolveResult alone = solve_problem(pf_.problem, *backend_, pf_.solver);
+  ASSERT_TRUE(alone.summary.converged()) << alone.summary.message;
+  std::vector<SolveResult> results(4);
+  std::vector<std::shared_ptr<NlpBackend>> backends;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    backends.push_back(host_.make_backend("ipopt", Config::map()));
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < results.size(); ++i)
+    threads.emplace_back(
+        [&, i] { results[i] = solve_problem(pf_.problem, *backends[i], pf_.solver); });
+  for (std::thread& t : threads) t.join();
+  for (const SolveResult& r : results) {
+    EXPECT_EQ(r.summary.status, alone.summary.status);
+    EXPECT_EQ(r.summary.iterations, alone.summary.iterations);
+    EXPECT_EQ(r.summary.objective, alone.summary.objective);
+  }
 }
 
 TEST_F(IpoptBackendTest, AcceptsValidOptionsOfEachType) {
