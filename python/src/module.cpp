@@ -51,8 +51,9 @@ struct Solution {
   std::string backend;
 };
 
-// Solves and MPC runs from several Python threads take turns: Ipopt's linear solver (MUMPS,
-// sequential) keeps global state and crashes when two solves run at once. Taken without
+// Solves and MPC runs from several Python threads take turns, loading included: Ipopt's
+// linear solver (MUMPS) crashed with two at once, which its backend now prevents itself, and
+// no other part promises to be reentrant (the plugin host, the plugins). Taken without
 // the GIL, which a solve's callbacks need (a thread waiting here must not hold it); recursive,
 // for a controller's MPC update inside a run.
 std::unique_lock<std::recursive_mutex> exclusive() {
@@ -73,11 +74,17 @@ std::shared_ptr<galileo::PluginHost> make_host(const std::vector<std::string>& p
   return host;
 }
 
+// The source's tree, its overrides applied.
+galileo::Config parsed(const Source& s) {
+  const galileo::Config root = s.path.empty() ? galileo::Config::from_yaml_string(s.text, s.name)
+                                              : galileo::Config::from_yaml_file(s.path);
+  galileo::apply_overrides(root, s.overrides);
+  return root;
+}
+
 galileo::ProblemFile load(const Source& s, galileo::PluginHost& host) {
   if (!s.path.empty()) return galileo::load_problem_file(s.path, host, s.overrides);
-  const galileo::Config root = galileo::Config::from_yaml_string(s.text, s.name);
-  galileo::apply_overrides(root, s.overrides);
-  galileo::ProblemFile pf = galileo::load_problem(root, host, s.base_dir);
+  galileo::ProblemFile pf = galileo::load_problem(parsed(s), host, s.base_dir);
   pf.path = s.name;
   pf.overrides = s.overrides;
   return pf;
@@ -161,24 +168,38 @@ py::list costates(const std::vector<galileo::PhaseCostates>& cs) {
   return out;
 }
 
-// Python's Ctrl-C reaches a solve that released the GIL through this: at each iteration the
-// callback takes the GIL and runs the interpreter's pending signal handlers (which only the
-// main thread does). A KeyboardInterrupt raised there stops the solve (status interrupted);
-// another exception of the user's callback is raised again after the solve.
-struct IterationBridge {
-  py::object callback;  // None or a callable(dict) -> bool | None
+// What stops a C++ loop that released the GIL and calls back into Python now and then (a
+// solve's iterations, a run's status lines and MPC ticks): Ctrl-C, which reaches it when a
+// call-back runs the interpreter's pending signal handlers (only the main thread does), or
+// an exception of the user's function, raised again once the loop is over. With the GIL.
+struct PythonStop {
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
 
+  /// Runs the pending signal handlers; false, and stopped, when one raised.
+  bool signals_pass() {
+    if (PyErr_CheckSignals() == 0) return true;
+    caught(py::error_already_set());
+    return false;
+  }
+  /// A KeyboardInterrupt only stops the loop (status interrupted); another error is kept.
+  void caught(py::error_already_set e) {
+    if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
+    stop = true;
+  }
+  void raise_kept() {
+    if (error) throw std::move(*error);
+  }
+};
+
+// A solve's iteration callback: Ctrl-C and the user's on_iteration.
+struct IterationBridge {
+  py::object callback;  // None or a callable(dict) -> bool | None
+  PythonStop python;
+
   bool operator()(const galileo::IterationInfo& it) {
     py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      const bool interrupted = PyErr_ExceptionMatches(PyExc_KeyboardInterrupt);
-      py::error_already_set e;
-      if (!interrupted) error = std::move(e);
-      stop = true;
-      return false;
-    }
+    if (!python.signals_pass()) return false;
     if (callback.is_none()) return true;
     try {
       py::dict d;
@@ -192,8 +213,7 @@ struct IterationBridge {
       const py::object r = callback(d);
       return r.is_none() || py::bool_(r);  // its truth, as Python's `if` takes it
     } catch (py::error_already_set& e) {
-      if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
-      stop = true;
+      python.caught(std::move(e));
       return false;
     }
   }
@@ -229,14 +249,14 @@ std::shared_ptr<Solution> solve(const Source& source, const std::string& backend
   IterationBridge bridge;
   bridge.callback = on_iteration;
   opts.on_iteration = [&bridge](const galileo::IterationInfo& it) { return bridge(it); };
-  opts.interrupt = &bridge.stop;
+  opts.interrupt = &bridge.python.stop;
   {
     py::gil_scoped_release nogil;
     s->solved = galileo::solve_problem_file(pf, *nlp_backend, opts);
   }
   opts.on_iteration = nullptr;
   opts.interrupt = nullptr;
-  if (bridge.error) throw std::move(*bridge.error);
+  bridge.python.raise_kept();
   if (!source.path.empty())
     s->origin.problem_file = fs::absolute(source.path).lexically_normal().string();
   s->origin.overrides = pf.overrides;
@@ -272,14 +292,6 @@ void write_folder(const Solution& s, const std::string& dir) {
 }
 
 #ifdef GALILEO_HAVE_MPC
-galileo::Config scenario_root(const Source& source) {
-  const galileo::Config root = source.path.empty()
-                                   ? galileo::Config::from_yaml_string(source.text, source.name)
-                                   : galileo::Config::from_yaml_file(source.path);
-  galileo::apply_overrides(root, source.overrides);
-  return root;
-}
-
 // The scenario's path: a file's, or for text a name in base_dir (its relative paths' folder).
 std::string scenario_path(const Source& source) {
   return source.path.empty() ? (fs::path(source.base_dir) / (source.name + ".yaml")).string()
@@ -317,12 +329,11 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
                       const py::object& controller, const std::vector<std::string>& plugin_paths) {
   const auto turn = exclusive();
   auto host = make_host(plugin_paths);
-  std::atomic<bool> stop{false};
-  std::optional<py::error_already_set> error;
+  PythonStop python;
   galileo::sim::ScenarioOverrides overrides;
   overrides.duration = duration;
   overrides.backend = backend;
-  overrides.interrupt = &stop;
+  overrides.interrupt = &python.stop;
   // A controller gets the running MPC (borrowed until the run ends), the time, the measured
   // state and the command, and updates the MPC itself; its update's summary goes back.
   auto handle = std::make_shared<MpcHandle>();
@@ -333,7 +344,7 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
       galileo::mpc::Mpc::Summary skipped;
       skipped.skipped = true;
       py::gil_scoped_acquire gil;
-      if (stop) return skipped;
+      if (python.stop) return skipped;
       handle->borrowed = &mpc;
       handle->nx = x.size();
       handle->updated = false;
@@ -346,13 +357,12 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
         command["heading"] = c.heading;
         controller(py_handle, t, array1(x), command);
       } catch (py::error_already_set& e) {
-        if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
-        stop = true;
+        python.caught(std::move(e));
         return skipped;
       }
       return handle->updated ? handle->last : skipped;
     };
-  galileo::sim::ScenarioRun run(*host, scenario_path(source), scenario_root(source), overrides);
+  galileo::sim::ScenarioRun run(*host, scenario_path(source), parsed(source), overrides);
   struct Expire {
     MpcHandle& h;
     ~Expire() { h.expired = true; }
@@ -362,32 +372,24 @@ py::dict run_scenario(const Source& source, std::optional<double> duration,
     py::gil_scoped_release nogil;
     r = run.run([&](const std::string& line) {
       py::gil_scoped_acquire gil;
-      if (stop) return;
-      if (PyErr_CheckSignals() != 0) {
-        py::error_already_set e;
-        if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
-        stop = true;
-        return;
-      }
-      if (on_status.is_none()) return;
+      if (python.stop || !python.signals_pass() || on_status.is_none()) return;
       try {
         on_status(line);
       } catch (py::error_already_set& e) {
-        if (!e.matches(PyExc_KeyboardInterrupt)) error = std::move(e);
-        stop = true;
+        python.caught(std::move(e));
       }
     });
   } catch (const galileo::Error&) {
     // A controller that raised stopped the run before its first plan: its exception, not
     // the run's "no plan to track", is what to raise.
-    if (error) throw std::move(*error);
-    if (stop) {
+    python.raise_kept();
+    if (python.stop) {
       PyErr_SetNone(PyExc_KeyboardInterrupt);
       throw py::error_already_set();
     }
     throw;
   }
-  if (error) throw std::move(*error);
+  python.raise_kept();
   py::dict d;
   d["status"] = r.status;
   d["summary_json"] = r.summary_json;
@@ -404,7 +406,7 @@ std::shared_ptr<MpcHandle> make_mpc(const Source& source, const std::string& bac
   galileo::sim::ScenarioOverrides overrides;
   overrides.backend = backend;
   h->scenario = std::make_unique<galileo::sim::ScenarioRun>(*h->host, scenario_path(source),
-                                                            scenario_root(source), overrides);
+                                                            parsed(source), overrides);
   h->nx = h->sim().initial_planner_state().size();
   return h;
 }
@@ -527,15 +529,7 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("source"), py::arg("plugin_paths"));
   m.def(
-      "read_tree",
-      [](const Source& s) {
-        const galileo::Config root = s.path.empty()
-                                         ? galileo::Config::from_yaml_string(s.text, s.name)
-                                         : galileo::Config::from_yaml_file(s.path);
-        galileo::apply_overrides(root, s.overrides);
-        return to_python(root);
-      },
-      py::arg("source"));
+      "read_tree", [](const Source& s) { return to_python(parsed(s)); }, py::arg("source"));
   m.def(
       "plugins_json",
       [](const std::vector<std::string>& plugin_paths) {

@@ -40,12 +40,13 @@ print("status", r.status, r.iterations, flush=True)
 """
 
 
-def run_and_interrupt(mode):
-    env = dict(os.environ)
-    p = subprocess.Popen([sys.executable, "-c", CHILD, example("van_der_pol.yaml"), mode],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+def interrupt_child(script, args, wait):
+    """Starts `python -c script args`, sends SIGINT `wait` seconds after it prints "started",
+    and returns what it printed then, as words (it must exit 0)."""
+    p = subprocess.Popen([sys.executable, "-c", script, *args], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
     assert p.stdout.readline().strip() == "started"
-    time.sleep(0.2 if mode == "callback" else 1.0)
+    time.sleep(wait)
     p.send_signal(signal.SIGINT)
     try:
         out, err = p.communicate(timeout=60)
@@ -54,6 +55,11 @@ def run_and_interrupt(mode):
         raise
     assert p.returncode == 0, err
     return out.split()
+
+
+def run_and_interrupt(mode):
+    return interrupt_child(CHILD, [example("van_der_pol.yaml"), mode],
+                           0.2 if mode == "callback" else 1.0)
 
 
 def test_ctrl_c_during_the_solver_is_status_interrupted():
@@ -126,17 +132,6 @@ def test_ctrl_c_during_an_mpc_run_is_status_interrupted():
     if not galileo._core.has_mpc:
         pytest.skip("this build has no MuJoCo, so no galileo.mpc")
     scenario = os.path.join(os.path.dirname(example("x")), "scenarios", "go1_stand.yaml")
-    p = subprocess.Popen([sys.executable, "-c", MPC_CHILD, scenario], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "started"
-    time.sleep(0.5)
-    p.send_signal(signal.SIGINT)
-    try:
-        out, err = p.communicate(timeout=60)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        raise
-    assert p.returncode == 0, err
-    words = out.split()
+    words = interrupt_child(MPC_CHILD, [scenario], 0.5)
     assert words[:2] == ["status", "interrupted"], words
     assert 0 < float(words[2]) < 60.0
